@@ -1,0 +1,107 @@
+// The stasis detector, the cycle detector and the gate on the random-injection synapses,
+// exactly as ../shared/spec/detectors.md pins their discrete-time arithmetic. They work on any
+// agent's sensor stream: a vector of n sensor values and a reward per step.
+//
+// Defaults are the constants the forager uses (see docs/calibration.md for why).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace unstuck {
+
+/// Stasis detector constants.
+struct StasisParams {
+  double dt = 0.1;      ///< step duration Δt [s], > 0
+  double k1 = 0.02;     ///< decay rate of σ while input changes [1/s], >= 0
+  double k2 = 0.04;     ///< growth rate of σ while input is unchanging [1/s], >= 0
+  double tau_s = 0.01;  ///< sensor-change threshold τ_s [sensor units/s], >= 0
+  /// Throws InvalidInput naming the first invalid constant.
+  void validate() const;
+  friend bool operator==(const StasisParams&, const StasisParams&) = default;
+};
+
+/// Cycle detector constants.
+struct CycleParams {
+  double dt = 0.1;          ///< step duration Δt [s], > 0
+  double alpha_tau = 0.05;  ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
+  double k3 = 0.01;         ///< decay rate of c [1/s], >= 0
+  double k4 = 1.0;          ///< increase of c per similar interval [1/s per event], >= 0
+  double window = 1.0;      ///< w: largest difference of successive intervals that counts [s], > 0
+  void validate() const;
+  friend bool operator==(const CycleParams&, const CycleParams&) = default;
+};
+
+/// Gate constants: gate = w_max · min(1, base)^λ, base = c (+ (σ−τ_σ)/(1−τ_σ) once σ >= τ_σ).
+struct GateParams {
+  double w_max = 4.0;      ///< largest synapse weight, >= 0
+  double tau_sigma = 0.5;  ///< stasis level at which stasis starts opening the gate, [0, 1)
+  double lambda = 2.0;     ///< exponent λ of the power law, > 0
+  void validate() const;
+  friend bool operator==(const GateParams&, const GateParams&) = default;
+};
+
+/// Stasis level σ in [0, 1]: grows while the sensors are unchanging and no reward comes.
+class StasisDetector {
+ public:
+  /// n_sensors >= 1. Validates params.
+  StasisDetector(const StasisParams& params, std::size_t n_sensors);
+
+  /// Feeds sample k (n_sensors finite values) and its reward; returns σ after the update.
+  double observe(std::span<const double> sensors, double reward);
+
+  double level() const { return sigma_; }
+  /// Normalised rate of sensor change of the last sample [units/s] (0 at k = 0).
+  double last_rate() const { return rate_; }
+  std::size_t sensors() const { return previous_.size(); }
+  const StasisParams& params() const { return params_; }
+
+ private:
+  StasisParams params_;
+  std::vector<double> previous_;
+  double sigma_ = 0.0;
+  double rate_ = 0.0;
+  bool started_ = false;
+};
+
+/// Cyclic level c in [0, 1]: grows when sensor events (upward crossings of an adaptive
+/// threshold) recur at near-constant intervals.
+class CycleDetector {
+ public:
+  CycleDetector(const CycleParams& params, std::size_t n_sensors);
+
+  /// Feeds sample k; returns c after the update.
+  double observe(std::span<const double> sensors);
+
+  double level() const { return c_; }
+  /// Adaptive threshold τ_i of sensor i.
+  double threshold(std::size_t i) const { return tau_[i]; }
+  /// Number of similar-interval events of the last sample.
+  int last_hits() const { return hits_; }
+  std::size_t sensors() const { return previous_.size(); }
+  const CycleParams& params() const { return params_; }
+
+ private:
+  CycleParams params_;
+  std::vector<double> previous_;
+  std::vector<double> tau_;
+  std::vector<double> e0_;  // time of the event before the last [s]; NaN = none yet
+  std::vector<double> e1_;  // time of the last event [s]; NaN = none yet
+  double c_ = 0.0;
+  long long k_ = -1;
+  int hits_ = 0;
+};
+
+/// Weight of the gated synapses for stasis level sigma and cyclic level c (both in [0, 1]).
+double gate_weight(const GateParams& params, double sigma, double c);
+
+/// All detector constants together, as the forager and `unstuck detect` use them.
+struct DetectorParams {
+  StasisParams stasis;
+  CycleParams cycle;
+  GateParams gate;
+  friend bool operator==(const DetectorParams&, const DetectorParams&) = default;
+};
+
+}  // namespace unstuck

@@ -1,0 +1,68 @@
+// The paper's experiment: conditions × trials in parallel, summarised as Table 1 with Welch
+// t-tests. Each trial's stream is seeded from (seed, condition, trial), so results do not
+// depend on thread count or execution order.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "unstuck/forager.hpp"
+#include "unstuck/stats.hpp"
+#include "unstuck/trial.hpp"
+
+namespace unstuck {
+
+struct ExperimentConfig {
+  int trials = 100;                 ///< per condition, >= 1
+  std::uint64_t seed = 1;           ///< experiment seed
+  int threads = 0;                  ///< worker threads; 0 = all hardware threads
+  long long max_steps = 1'000'000;  ///< step limit per trial, >= 1
+  std::vector<Condition> conditions{kAllConditions.begin(), kAllConditions.end()};
+  void validate() const;
+};
+
+struct ConditionResult {
+  Condition condition = Condition::reactive;
+  std::vector<TrialResult> runs;  ///< indexed by trial
+  int found_all = 0;
+  Summary steps;  ///< over the trials that found all food
+};
+
+struct Comparison {
+  Condition a = Condition::reactive;
+  Condition b = Condition::reactive;
+  std::optional<WelchResult> test;  ///< nullopt if either side has < 2 successes
+};
+
+struct ExperimentResult {
+  ExperimentConfig config;
+  std::vector<ConditionResult> conditions;
+  std::vector<Comparison> comparisons;  ///< every pair, in condition order
+  long long total_steps = 0;
+  double wall_seconds = 0.0;
+  bool complete = true;  ///< false if stopped early; unfinished runs have steps == 0
+};
+
+/// Seed of trial `trial` of condition `c` in an experiment with seed `seed`.
+std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial);
+
+/// Fills per-condition summaries and comparisons from runs.
+void summarize_experiment(ExperimentResult& result);
+
+/// Hooks into a running experiment (all optional).
+struct ExperimentHooks {
+  /// Trials already done (e.g. from a journal) and skipped: (condition index, trial) -> result.
+  std::function<std::optional<TrialResult>(std::size_t, int)> known;
+  /// Called (serialised) after each trial finishes with (condition index, trial, result).
+  std::function<void(std::size_t, int, const TrialResult&)> on_trial;
+  /// Checked between trials; set it to stop early.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfig& config,
+                                const ExperimentHooks& hooks = {});
+
+}  // namespace unstuck

@@ -1,0 +1,186 @@
+// The simulated forager of the paper: a differential-drive disc with two chemosensors and a
+// taste sensor, controlled by the chemotaxis CTRNN, watched by the stasis and cycle detectors
+// that gate random current into its motors. Core only: no files, no terminal, no graphics.
+//
+// Coordinates: x to the right, y downward (as the paper's figures are drawn); heading θ is
+// measured from +x towards +y, so dθ/dt = k_θ (m_l − m_r) > 0 is a right turn, as in the paper.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "unstuck/ctrnn.hpp"
+#include "unstuck/detectors.hpp"
+#include "unstuck/geometry.hpp"
+#include "unstuck/random.hpp"
+
+namespace unstuck {
+
+/// The five experimental conditions of the paper's Table 1.
+enum class Condition { reactive, random, stasis, stasis_noise, stasis_cyclic };
+inline constexpr std::array<Condition, 5> kAllConditions = {
+    Condition::reactive, Condition::random, Condition::stasis, Condition::stasis_noise,
+    Condition::stasis_cyclic};
+
+/// "reactive", "random", "stasis", "stasis+noise", "stasis+cyclic".
+std::string_view condition_name(Condition c);
+std::optional<Condition> parse_condition(std::string_view name);
+
+/// Axis-aligned rectangle [x0, x1] × [y0, y1] [length units].
+struct Rect {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  friend bool operator==(const Rect&, const Rect&) = default;
+};
+
+/// A food patch: a disc whose radius and chemical signal scale with its size.
+struct PatchDef {
+  Vec2 center;      ///< [u], inside the arena
+  double size = 1;  ///< p_i, the initial amount of food and signal strength, > 0
+  friend bool operator==(const PatchDef&, const PatchDef&) = default;
+};
+
+/// The arena: a walled rectangle [0, width] × [0, height] with barriers and food.
+struct ArenaDef {
+  double width = 100.0;   ///< [u], > 0
+  double height = 100.0;  ///< [u], > 0
+  std::vector<Segment> barriers;  ///< block motion, not chemicals
+  std::vector<PatchDef> patches;  ///< at least one
+  Rect start_region;              ///< trials start at a free point inside it
+  friend bool operator==(const ArenaDef&, const ArenaDef&) = default;
+};
+
+/// How food is eaten.
+struct FoodDef {
+  double radius_per_sqrt_size = 3.0;  ///< patch radius = this · sqrt(size) [u], > 0
+  double eat_rate = 0.05;             ///< size eaten per second of contact [size/s], > 0
+  double consumed_below = 0.05;       ///< a patch smaller than this is gone [size], > 0
+  friend bool operator==(const FoodDef&, const FoodDef&) = default;
+};
+
+/// The agent's body, sensors and locomotion.
+struct BodyDef {
+  double radius = 2.0;        ///< body radius [u], > 0
+  double sensor_angle = 1.0;  ///< angle of each chemosensor from the heading [rad], (0, π/2]
+  double k_v = 10.0;          ///< speed per unit mean motor rate [u/s], >= 0
+  double k_theta = 2.0;       ///< turn rate per unit motor-rate difference [rad/s], >= 0
+  /// Chemosensor transduction: current = chem_gain · ln(1 + c / chem_reference), a
+  /// Weber-Fechner law, so steering depends on relative, not absolute, concentration.
+  double chem_gain = 0.12;        ///< >= 0
+  double chem_reference = 1e-4;   ///< concentration giving ln 2 [size/u²], > 0
+  friend bool operator==(const BodyDef&, const BodyDef&) = default;
+};
+
+/// What distinguishes the conditions.
+struct ConditionParams {
+  double injection_amplitude = 1.0;  ///< random current into LMI and RMI: uniform [−a, a] per step
+  double random_weight = 4.0;        ///< `random`: fixed weight of LMI→LM and RMI→RM, >= 0
+  double noise_amplitude = 0.05;     ///< `stasis+noise`: uniform [−a, a] into LM and RM per step
+  friend bool operator==(const ConditionParams&, const ConditionParams&) = default;
+};
+
+/// How a trial that did not find all food is classified, from its last `window_steps` steps.
+struct ClassifyParams {
+  long long window_steps = 20000;  ///< steps examined at the end of a failed trial, >= 1
+  double stuck_extent = 4.0;       ///< stasis: the path stays within a box this wide [u]
+  double loop_extent = 50.0;       ///< cycle: the path stays within a box this wide [u] ...
+  double loop_turns = 10.0;        ///< ... while the heading turns at least this many times
+  friend bool operator==(const ClassifyParams&, const ClassifyParams&) = default;
+};
+
+/// Everything that defines an experiment's world and agent. paper_scenario() is the default.
+struct Scenario {
+  double dt = 0.1;  ///< step duration Δt [s], > 0, <= every neuron time constant
+  ArenaDef arena;
+  FoodDef food;
+  BodyDef body;
+  NetworkDef network;  ///< must contain LCS RCS TS LM RM LSI RSI LMI RMI
+  DetectorParams detectors;  ///< their dt is overridden by Scenario::dt
+  ConditionParams conditions;
+  ClassifyParams classify;
+  friend bool operator==(const Scenario&, const Scenario&) = default;
+};
+
+/// The built-in scenario, calibrated to the paper (docs/calibration.md).
+Scenario paper_scenario();
+
+/// The names of the neurons the forager wires its sensors and motors to.
+inline constexpr std::array<const char*, 9> kRequiredNeurons = {
+    "LCS", "RCS", "TS", "LM", "RM", "LSI", "RSI", "LMI", "RMI"};
+
+/// A live food patch.
+struct PatchState {
+  Vec2 center;
+  double size = 0.0;    ///< remaining food
+  double radius = 0.0;  ///< current radius [u]
+  bool eaten = false;   ///< consumed: no longer sensed, touched or drawn
+  friend bool operator==(const PatchState&, const PatchState&) = default;
+};
+
+/// The whole mutable state of one forager trial. Copying it is a snapshot.
+struct ForagerState {
+  long long step = 0;  ///< steps taken
+  Vec2 position;
+  double heading = 0.0;  ///< [rad], in (−π, π]
+  std::vector<PatchState> patches;
+  int patches_left = 0;
+  CtrnnState network;
+  StasisDetector stasis{StasisParams{}, 3};
+  CycleDetector cycle{CycleParams{}, 3};
+  double gate = 0.0;        ///< weight of the gated synapses used at the next step
+  double taste = 0.0;       ///< taste sensor of the last step (1 feeding, 0 not)
+  double chem_left = 0.0;   ///< concentration at the left chemosensor, last step
+  double chem_right = 0.0;  ///< concentration at the right chemosensor, last step
+  double turn = 0.0;        ///< heading change of the last step [rad]
+  Rng rng;
+  long long fault_step = -1;  ///< first step whose state was not finite, or −1
+  std::vector<double> input;  ///< scratch: external currents of the network
+};
+
+/// A validated scenario compiled for stepping. Immutable and shareable between threads.
+class ForagerModel {
+ public:
+  /// Validates every part of the scenario; throws InvalidInput naming the key.
+  explicit ForagerModel(const Scenario& scenario);
+
+  const Scenario& scenario() const { return scenario_; }
+  const Ctrnn& network() const { return network_; }
+  /// Walls and barriers, the segments the body collides with.
+  const std::vector<Segment>& solids() const { return solids_; }
+
+  /// A start at a uniformly random free pose in the start region, drawn from rng.
+  ForagerState make_state(std::uint64_t seed) const;
+  /// A start at a given pose (must be free); the rng is seeded for the condition's noise.
+  ForagerState make_state(Vec2 position, double heading, std::uint64_t seed) const;
+
+  /// One time step: sense and eat, network, detectors and gate, motion and collision.
+  /// Allocates nothing. Sets state.fault_step if the state becomes non-finite.
+  void step(Condition condition, ForagerState& state) const;
+
+  /// Concentration Σ p_i / d_i² at a point over the live patches; inside a patch, d_i is
+  /// taken as the patch's radius, so the field is finite everywhere.
+  double concentration(const std::vector<PatchState>& patches, Vec2 at) const;
+
+  /// Whether a body centred at p overlaps no solid and no patch, with `margin` to spare.
+  bool is_free(Vec2 p, double margin) const;
+
+  /// Neuron indices.
+  struct Wiring {
+    std::size_t lcs, rcs, ts, lm, rm, lsi, rsi, lmi, rmi;
+  };
+  const Wiring& wiring() const { return wiring_; }
+
+  Vec2 left_sensor(const ForagerState& s) const;
+  Vec2 right_sensor(const ForagerState& s) const;
+
+ private:
+  Scenario scenario_;
+  Ctrnn network_;
+  std::vector<Segment> solids_;
+  Wiring wiring_{};
+};
+
+}  // namespace unstuck

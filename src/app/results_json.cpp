@@ -1,0 +1,107 @@
+#include "results_json.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace unstuck {
+
+PaperRow paper_row(Condition c) {
+  constexpr double none = std::numeric_limits<double>::quiet_NaN();
+  switch (c) {
+    case Condition::reactive: return {0, none, none};
+    case Condition::random: return {100, 25868, 12999};
+    case Condition::stasis: return {90, 15074, 9476};
+    case Condition::stasis_noise: return {100, 18505, 13869};
+    case Condition::stasis_cyclic: return {100, 15438, 8587};
+  }
+  return {0, none, none};
+}
+
+std::uint64_t scenario_hash(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+namespace {
+
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std::string& command,
+                                       std::uint64_t scenario_hash) {
+  using json = nlohmann::ordered_json;
+  json doc;
+  const ExperimentConfig& cfg = result.config;
+  doc["seed"] = cfg.seed;
+  doc["trials"] = cfg.trials;
+  doc["max_steps"] = cfg.max_steps;
+  doc["total_steps"] = result.total_steps;
+  doc["wall_seconds"] = result.wall_seconds;
+  doc["steps_per_second"] =
+      result.wall_seconds > 0 ? static_cast<double>(result.total_steps) / result.wall_seconds : 0.0;
+  doc["threads"] = cfg.threads;
+  doc["command"] = command;
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(scenario_hash));
+  doc["scenario_hash"] = hash;
+  doc["seed_derivation"] = "trial seed = derive_seed(seed, condition index, trial index)";
+  json conditions = json::array();
+  for (const ConditionResult& cr : result.conditions) {
+    json c;
+    c["name"] = std::string(condition_name(cr.condition));
+    c["trials"] = cr.runs.size();
+    c["found_all"] = cr.found_all;
+    c["mean_steps"] = cr.found_all > 0 ? json(cr.steps.mean) : json(nullptr);
+    c["sd_steps"] = cr.found_all > 1 ? json(cr.steps.sd) : json(nullptr);
+    json failures = json::object();
+    for (Failure f : {Failure::stasis, Failure::cycle, Failure::other, Failure::numerical}) {
+      int n = 0;
+      for (const TrialResult& r : cr.runs) n += r.failure == f ? 1 : 0;
+      failures[std::string(failure_name(f))] = n;
+    }
+    c["failures"] = failures;
+    const PaperRow paper = paper_row(cr.condition);
+    c["paper"] = {{"found_all", paper.found_all},
+                  {"mean_steps", number_or_null(paper.mean)},
+                  {"sd_steps", number_or_null(paper.sd)}};
+    json runs = json::array();
+    for (std::size_t i = 0; i < cr.runs.size(); ++i) {
+      const TrialResult& r = cr.runs[i];
+      json run;
+      run["trial"] = i;
+      run["seed"] = r.seed;
+      run["found_all"] = r.found_all;
+      run["steps"] = r.steps;
+      run["patches_eaten"] = r.patches_eaten;
+      run["failure"] =
+          r.failure == Failure::none ? json(nullptr) : json(std::string(failure_name(r.failure)));
+      if (r.failure == Failure::numerical) run["fault_step"] = r.fault_step;
+      runs.push_back(run);
+    }
+    c["runs"] = runs;
+    conditions.push_back(c);
+  }
+  doc["conditions"] = conditions;
+  json comparisons = json::array();
+  for (const Comparison& cmp : result.comparisons) {
+    json c;
+    c["a"] = std::string(condition_name(cmp.a));
+    c["b"] = std::string(condition_name(cmp.b));
+    c["t"] = cmp.test ? json(cmp.test->t) : json(nullptr);
+    c["df"] = cmp.test ? json(cmp.test->df) : json(nullptr);
+    c["p"] = cmp.test ? json(cmp.test->p) : json(nullptr);
+    c["significant"] = cmp.test ? json(cmp.test->p < 0.05) : json(nullptr);
+    comparisons.push_back(c);
+  }
+  doc["comparisons"] = comparisons;
+  return doc;
+}
+
+}  // namespace unstuck

@@ -1,0 +1,319 @@
+#include "commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "atomic_file.hpp"
+#include "csv.hpp"
+#include "results_json.hpp"
+#include "scenario_toml.hpp"
+#include "unstuck/detectors.hpp"
+#include "unstuck/error.hpp"
+#include "unstuck/experiment.hpp"
+#include "unstuck/forager.hpp"
+#include "unstuck/trial.hpp"
+
+namespace unstuck::cli {
+
+namespace {
+
+Scenario scenario_or_default(const std::string& path) {
+  return path.empty() ? paper_scenario() : load_scenario(path);
+}
+
+Condition condition_or_throw(const std::string& name, const std::string& flag) {
+  if (auto c = parse_condition(name)) return *c;
+  throw InvalidInput(flag + ": unknown condition '" + name +
+                     "' (expected reactive, random, stasis, stasis+noise or stasis+cyclic)");
+}
+
+std::string thousands(double v) {
+  if (!std::isfinite(v)) return "-";
+  const long long n = std::llround(v);
+  std::string digits = std::to_string(n < 0 ? -n : n);
+  std::string out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return (n < 0 ? "-" : "") + out;
+}
+
+void print_table(std::ostream& o, const ExperimentResult& r) {
+  char line[256];
+  o << "Table 1: foraging time in steps, over the trials that found all food\n";
+  std::snprintf(line, sizeof line, "  %-14s %10s %9s %9s   | paper: %5s %9s %9s\n", "condition",
+                "found all", "mean", "sd", "found", "mean", "sd");
+  o << line;
+  for (const ConditionResult& cr : r.conditions) {
+    const PaperRow p = paper_row(cr.condition);
+    const std::string found =
+        std::to_string(cr.found_all) + "/" + std::to_string(cr.runs.size());
+    std::snprintf(line, sizeof line, "  %-14s %10s %9s %9s   |        %5d %9s %9s\n",
+                  std::string(condition_name(cr.condition)).c_str(), found.c_str(),
+                  cr.found_all > 0 ? thousands(cr.steps.mean).c_str() : "-",
+                  cr.found_all > 1 ? thousands(cr.steps.sd).c_str() : "-", p.found_all,
+                  thousands(p.mean).c_str(), thousands(p.sd).c_str());
+    o << line;
+  }
+  o << "\nTrials that did not find all food, by failure (stasis: stuck in place; cycle: looping)\n";
+  for (const ConditionResult& cr : r.conditions) {
+    std::map<Failure, int> count;
+    for (const TrialResult& t : cr.runs) {
+      if (t.failure != Failure::none) ++count[t.failure];
+    }
+    std::string text;
+    for (const auto& [f, n] : count)
+      text += (text.empty() ? "" : ", ") + std::to_string(n) + " " + std::string(failure_name(f));
+    std::snprintf(line, sizeof line, "  %-14s %s\n",
+                  std::string(condition_name(cr.condition)).c_str(),
+                  text.empty() ? "none" : text.c_str());
+    o << line;
+  }
+  o << "\nWelch's t-tests on the mean steps (two-sided; significant at alpha = 0.05)\n";
+  std::snprintf(line, sizeof line, "  %-14s %-14s %9s %9s %11s\n", "a", "b", "t", "df", "p");
+  o << line;
+  for (const Comparison& c : r.comparisons) {
+    const std::string a(condition_name(c.a)), b(condition_name(c.b));
+    if (!c.test) {
+      std::snprintf(line, sizeof line, "  %-14s %-14s %9s %9s %11s  (too few trials found all)\n",
+                    a.c_str(), b.c_str(), "-", "-", "-");
+    } else {
+      std::snprintf(line, sizeof line, "  %-14s %-14s %9.3f %9.1f %11.3g  %s\n", a.c_str(),
+                    b.c_str(), c.test->t, c.test->df, c.test->p,
+                    c.test->p < 0.05 ? "significant" : "not significant");
+    }
+    o << line;
+  }
+}
+
+}  // namespace
+
+int reproduce(const ReproduceOptions& opt) {
+  const Scenario scenario = scenario_or_default(opt.scenario);
+  const ForagerModel model(scenario);
+  ExperimentConfig config;
+  config.trials = opt.trials;
+  config.seed = opt.seed;
+  config.threads = opt.threads;
+  config.max_steps = opt.max_steps;
+  if (!opt.conditions.empty()) {
+    config.conditions.clear();
+    for (const std::string& name : opt.conditions)
+      config.conditions.push_back(condition_or_throw(name, "--conditions"));
+  }
+  config.validate();
+  std::filesystem::create_directories(opt.out);
+
+  std::cout << "unstuck reproduce: " << config.conditions.size() << " conditions x "
+            << config.trials << " trials, seed " << config.seed << ", step limit "
+            << thousands(static_cast<double>(config.max_steps)) << ", scenario "
+            << (opt.scenario.empty() ? "built-in (paper)" : opt.scenario) << "\n\n"
+            << std::flush;
+  const ExperimentResult result = run_experiment(model, config);
+  print_table(std::cout, result);
+
+  const std::string toml = scenario_to_toml(scenario);
+  const auto doc = results_to_json(result, opt.command_line, scenario_hash(toml));
+  const std::filesystem::path results = std::filesystem::path(opt.out) / "results.json";
+  write_file_atomically(results, doc.dump(2) + "\n");
+  write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
+  std::cout << "\n"
+            << thousands(static_cast<double>(result.total_steps)) << " steps in "
+            << result.wall_seconds << " s: "
+            << thousands(static_cast<double>(result.total_steps) / result.wall_seconds)
+            << " steps per second\n"
+            << "results: " << results.string() << "\n";
+  return 0;
+}
+
+int run(const RunOptions& opt) {
+  const Condition condition = condition_or_throw(opt.condition, "--condition");
+  const Scenario scenario = scenario_or_default(opt.scenario);
+  const ForagerModel model(scenario);
+  const std::uint64_t seed = trial_seed(opt.seed, condition, opt.trial);
+  ForagerState state = model.make_state(seed);
+  const Vec2 start = state.position;
+  const double start_heading = state.heading;
+
+  TrialResult result;
+  if (opt.trace.empty()) {
+    result = run_trial(model, condition, state, opt.max_steps);
+  } else {
+    AtomicFile trace(opt.trace);
+    std::ostream& o = trace.stream();
+    o << "step,x,y,heading,stasis,cyclic,gate,patches_left,taste,lsi,rsi,ts,lm,rm,chem_left,"
+         "chem_right\n";
+    const auto& w = model.wiring();
+    auto row = [&](const ForagerState& s) {
+      o << s.step << ',' << format_double(s.position.x) << ',' << format_double(s.position.y)
+        << ',' << format_double(s.heading) << ',' << format_double(s.stasis.level()) << ','
+        << format_double(s.cycle.level()) << ',' << format_double(s.gate) << ','
+        << s.patches_left << ',' << s.taste << ',' << format_double(s.network.rate[w.lsi])
+        << ',' << format_double(s.network.rate[w.rsi]) << ','
+        << format_double(s.network.rate[w.ts]) << ',' << format_double(s.network.rate[w.lm])
+        << ',' << format_double(s.network.rate[w.rm]) << ',' << format_double(s.chem_left)
+        << ',' << format_double(s.chem_right) << '\n';
+    };
+    row(state);
+    result = run_trial(model, condition, state, opt.max_steps, row);
+    trace.commit();
+  }
+  result.seed = seed;
+  std::cout << "condition      " << condition_name(condition) << "\n"
+            << "trial          " << opt.trial << " (experiment seed " << opt.seed
+            << ", trial seed " << seed << ")\n"
+            << "start          x " << start.x << ", y " << start.y << ", heading "
+            << start_heading << " rad\n"
+            << "found all      " << (result.found_all ? "yes" : "no") << "\n"
+            << "steps          " << result.steps << "\n"
+            << "patches eaten  " << result.patches_eaten << " of " << state.patches.size()
+            << "\n";
+  if (!result.found_all) std::cout << "failure        " << failure_name(result.failure) << "\n";
+  if (result.failure == Failure::numerical)
+    std::cout << "fault step     " << result.fault_step << "\n";
+  std::cout << "end            x " << state.position.x << ", y " << state.position.y
+            << ", stasis " << state.stasis.level() << ", cyclic " << state.cycle.level()
+            << "\n";
+  if (!opt.trace.empty()) std::cout << "trace          " << opt.trace << "\n";
+  return 0;
+}
+
+namespace {
+
+// "tau_s: expected ..." from a params validate() becomes "--tau-s: expected ...".
+[[noreturn]] void rethrow_as_flag(const InvalidInput& e) {
+  std::string message = e.what();
+  const std::size_t colon = message.find(':');
+  std::string name = message.substr(0, colon);
+  for (char& c : name) c = c == '_' ? '-' : c;
+  throw InvalidInput("--" + name + message.substr(colon));
+}
+
+}  // namespace
+
+int detect(const DetectOptions& opt) {
+  DetectorParams p = paper_scenario().detectors;
+  const double scenario_dt = paper_scenario().dt;
+  p.stasis.dt = p.cycle.dt = opt.dt.value_or(scenario_dt);
+  auto set = [](double& field, const std::optional<double>& v) {
+    if (v) field = *v;
+  };
+  set(p.stasis.k1, opt.k1);
+  set(p.stasis.k2, opt.k2);
+  set(p.stasis.tau_s, opt.tau_s);
+  set(p.cycle.alpha_tau, opt.alpha_tau);
+  set(p.cycle.k3, opt.k3);
+  set(p.cycle.k4, opt.k4);
+  set(p.cycle.window, opt.window);
+  set(p.gate.w_max, opt.w_max);
+  set(p.gate.tau_sigma, opt.tau_sigma);
+  set(p.gate.lambda, opt.lambda);
+  try {
+    p.stasis.validate();
+    p.cycle.validate();
+    p.gate.validate();
+  } catch (const InvalidInput& e) {
+    rethrow_as_flag(e);
+  }
+
+  std::ifstream in(opt.input, std::ios::binary);
+  if (!in) throw InvalidInput(opt.input + ": cannot open input file");
+  CsvReader csv(in, opt.input);
+  std::vector<std::string> header;
+  if (!csv.next(header)) throw InvalidInput(opt.input + ": empty file (expected a header row)");
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i].empty())
+      throw InvalidInput(opt.input + ":" + std::to_string(csv.line()) + ": column " +
+                         std::to_string(i + 1) + " has an empty name");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (header[j] == header[i])
+        throw InvalidInput(opt.input + ":" + std::to_string(csv.line()) + ": column name '" +
+                           header[i] + "' appears twice");
+    }
+  }
+  auto column = [&](const std::string& name) -> std::optional<std::size_t> {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    return std::nullopt;
+  };
+  const std::optional<std::size_t> reward_col = column(opt.reward);
+  if (!reward_col) {
+    if (opt.reward != "reward")
+      throw InvalidInput("--reward: no column named '" + opt.reward + "' in " + opt.input);
+    std::cerr << "unstuck: note: " << opt.input
+              << " has no 'reward' column; reward is 0 throughout\n";
+  }
+  std::vector<std::size_t> sensor_cols;
+  if (!opt.sensors.empty()) {
+    for (const std::string& name : opt.sensors) {
+      const auto c = column(name);
+      if (!c) throw InvalidInput("--sensors: no column named '" + name + "' in " + opt.input);
+      sensor_cols.push_back(*c);
+    }
+  } else {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (reward_col && i == *reward_col) continue;
+      if (header[i] == "step" || header[i] == "time") continue;
+      sensor_cols.push_back(i);
+    }
+  }
+  if (sensor_cols.empty())
+    throw InvalidInput(opt.input + ": no sensor columns (every column is step, time or reward)");
+
+  StasisDetector stasis(p.stasis, sensor_cols.size());
+  CycleDetector cycle(p.cycle, sensor_cols.size());
+  std::unique_ptr<AtomicFile> file;
+  if (!opt.output.empty()) file = std::make_unique<AtomicFile>(opt.output);
+  std::ostream& out = file ? file->stream() : std::cout;
+  out << "step,stasis,cyclic,gate\n";
+  std::vector<std::string> cells;
+  std::vector<double> sample(sensor_cols.size());
+  long long k = 0;
+  while (csv.next(cells)) {
+    const std::string where = opt.input + ":" + std::to_string(csv.line());
+    if (cells.size() != header.size()) {
+      throw InvalidInput(where + ": expected " + std::to_string(header.size()) +
+                         " columns as in the header, got " + std::to_string(cells.size()));
+    }
+    auto value = [&](std::size_t col) {
+      const auto v = parse_finite(cells[col]);
+      if (!v) {
+        throw InvalidInput(where + ": column " + std::to_string(col + 1) + " ('" + header[col] +
+                           "'): expected a finite number, got '" + cells[col] + "'");
+      }
+      return *v;
+    };
+    for (std::size_t i = 0; i < sensor_cols.size(); ++i) sample[i] = value(sensor_cols[i]);
+    const double reward = reward_col ? value(*reward_col) : 0.0;
+    const double sigma = stasis.observe(sample, reward);
+    const double c = cycle.observe(sample);
+    out << k << ',' << format_double(sigma) << ',' << format_double(c) << ','
+        << format_double(gate_weight(p.gate, sigma, c)) << '\n';
+    ++k;
+  }
+  if (k == 0) throw InvalidInput(opt.input + ": no data rows after the header");
+  if (file) file->commit();
+  return 0;
+}
+
+int scenario(const ScenarioOptions& opt) {
+  if (!opt.write.empty()) {
+    write_file_atomically(opt.write, scenario_to_toml(paper_scenario()));
+    std::cout << "wrote the built-in paper scenario to " << opt.write << "\n";
+    return 0;
+  }
+  const Scenario s = load_scenario(opt.check);
+  std::cout << opt.check << ": valid scenario (" << s.arena.patches.size() << " patches, "
+            << s.arena.barriers.size() << " barriers, " << s.network.neurons.size()
+            << " neurons)\n";
+  return 0;
+}
+
+}  // namespace unstuck::cli

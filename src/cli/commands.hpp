@@ -1,0 +1,49 @@
+// The unstuck subcommands. Each returns the process exit status; bad input throws
+// InvalidInput, which main() reports and turns into exit status 2.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace unstuck::cli {
+
+struct ReproduceOptions {
+  int trials = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  long long max_steps = 1'000'000;
+  std::string scenario;  ///< empty: the built-in paper scenario
+  std::string out = "results";
+  std::vector<std::string> conditions;  ///< empty: all five
+  std::string command_line;
+};
+int reproduce(const ReproduceOptions& options);
+
+struct RunOptions {
+  std::string condition;
+  std::uint64_t seed = 1;
+  int trial = 0;
+  std::string scenario;
+  long long max_steps = 1'000'000;
+  std::string trace;
+};
+int run(const RunOptions& options);
+
+struct DetectOptions {
+  std::string input;
+  std::string output;  ///< empty: stdout
+  std::vector<std::string> sensors;
+  std::string reward = "reward";
+  std::optional<double> dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lambda;
+};
+int detect(const DetectOptions& options);
+
+struct ScenarioOptions {
+  std::string write;
+  std::string check;
+};
+int scenario(const ScenarioOptions& options);
+
+}  // namespace unstuck::cli

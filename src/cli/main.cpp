@@ -1,0 +1,124 @@
+// unstuck: command-line front end. Errors in input are reported here, once, as
+// "unstuck: <what>" with exit status 2.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.hpp"
+#include "unstuck/error.hpp"
+
+namespace {
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::string item;
+  for (char c : s) {
+    if (c == ',') {
+      out.push_back(item);
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace unstuck::cli;
+  CLI::App app{"unstuck: detect and escape static and cyclic behaviour in autonomous agents"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "unstuck 0.1.0");
+
+  ReproduceOptions rep;
+  std::string rep_conditions;
+  auto* reproduce_cmd =
+      app.add_subcommand("reproduce", "Run the paper's experiment (Table 1) and write results");
+  reproduce_cmd->add_option("--trials", rep.trials, "Trials per condition")
+      ->check(CLI::Range(1, 1000000));
+  reproduce_cmd->add_option("--seed", rep.seed, "Experiment seed");
+  reproduce_cmd->add_option("--threads", rep.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  reproduce_cmd->add_option("--max-steps", rep.max_steps, "Step limit per trial")
+      ->check(CLI::Range(1LL, 1000000000000LL));
+  reproduce_cmd->add_option("--scenario", rep.scenario, "Scenario TOML file (default: built-in)");
+  reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
+  reproduce_cmd->add_option("--conditions", rep_conditions,
+                            "Comma-separated subset of: reactive,random,stasis,stasis+noise,"
+                            "stasis+cyclic");
+
+  RunOptions run_opts;
+  auto* run_cmd = app.add_subcommand("run", "Run one trial and print a summary");
+  run_cmd->add_option("--condition", run_opts.condition, "Condition name")->required();
+  run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)");
+  run_cmd->add_option("--trial", run_opts.trial, "Trial index: the trial reproduce runs")
+      ->check(CLI::Range(0, 1000000000));
+  run_cmd->add_option("--scenario", run_opts.scenario, "Scenario TOML file");
+  run_cmd->add_option("--max-steps", run_opts.max_steps, "Step limit")
+      ->check(CLI::Range(1LL, 1000000000000LL));
+  run_cmd->add_option("--trace", run_opts.trace, "Write a per-step CSV trace to this file");
+
+  DetectOptions det;
+  std::string det_sensors;
+  auto* detect_cmd = app.add_subcommand(
+      "detect", "Run the stasis and cycle detectors and the gate over a logged sensor CSV");
+  detect_cmd->add_option("input", det.input, "CSV with a header and one row per step")
+      ->required();
+  detect_cmd->add_option("--output", det.output, "Output CSV (default: stdout)");
+  detect_cmd->add_option("--sensors", det_sensors, "Comma-separated sensor columns");
+  detect_cmd->add_option("--reward", det.reward, "Reward column name")->capture_default_str();
+  detect_cmd->add_option("--dt", det.dt, "Step duration [s]");
+  detect_cmd->add_option("--k1", det.k1, "Stasis decay rate [1/s]");
+  detect_cmd->add_option("--k2", det.k2, "Stasis growth rate [1/s]");
+  detect_cmd->add_option("--tau-s", det.tau_s, "Sensor-change threshold");
+  detect_cmd->add_option("--alpha-tau", det.alpha_tau, "Event-threshold adaptation rate [1/s]");
+  detect_cmd->add_option("--k3", det.k3, "Cyclic decay rate [1/s]");
+  detect_cmd->add_option("--k4", det.k4, "Cyclic increase per similar interval");
+  detect_cmd->add_option("--window", det.window, "Interval similarity window w [s]");
+  detect_cmd->add_option("--w-max", det.w_max, "Largest gated weight");
+  detect_cmd->add_option("--tau-sigma", det.tau_sigma, "Stasis level that opens the gate");
+  detect_cmd->add_option("--lambda", det.lambda, "Gate exponent");
+
+  ScenarioOptions sc;
+  auto* scenario_cmd =
+      app.add_subcommand("scenario", "Write the built-in scenario as TOML, or check a file");
+  auto* write_opt = scenario_cmd->add_option("--write", sc.write, "Write the paper scenario here");
+  auto* check_opt = scenario_cmd->add_option("--check", sc.check, "Validate a scenario file");
+  write_opt->excludes(check_opt);
+  scenario_cmd->require_option(1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "unstuck: " << e.what() << "\n(run 'unstuck --help' or 'unstuck COMMAND --help')\n";
+    return 2;
+  }
+
+  try {
+    if (*reproduce_cmd) {
+      if (!rep_conditions.empty()) rep.conditions = split_commas(rep_conditions);
+      for (int i = 0; i < argc; ++i) rep.command_line += (i ? " " : "") + std::string(argv[i]);
+      return reproduce(rep);
+    }
+    if (*run_cmd) return run(run_opts);
+    if (*detect_cmd) {
+      if (!det_sensors.empty()) det.sensors = split_commas(det_sensors);
+      return detect(det);
+    }
+    if (*scenario_cmd) return scenario(sc);
+  } catch (const unstuck::InvalidInput& e) {
+    std::cerr << "unstuck: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "unstuck: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,126 @@
+#include "unstuck/detectors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "unstuck/error.hpp"
+
+namespace unstuck {
+
+namespace {
+
+void require_finite_samples(std::span<const double> sensors, std::size_t n) {
+  if (sensors.size() != n) {
+    throw InvalidInput("sensor sample: expected " + std::to_string(n) + " values, got " +
+                       std::to_string(sensors.size()));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    require(std::isfinite(sensors[i]), "sensor " + std::to_string(i), "a finite value",
+            sensors[i]);
+  }
+}
+
+}  // namespace
+
+void StasisParams::validate() const {
+  require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
+  require(std::isfinite(k1) && k1 >= 0.0, "k1", "a finite value >= 0", k1);
+  require(std::isfinite(k2) && k2 >= 0.0, "k2", "a finite value >= 0", k2);
+  require(std::isfinite(tau_s) && tau_s >= 0.0, "tau_s", "a finite value >= 0", tau_s);
+}
+
+void CycleParams::validate() const {
+  require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
+  require(std::isfinite(alpha_tau) && alpha_tau >= 0.0 && alpha_tau * dt <= 1.0, "alpha_tau",
+          "a value with 0 <= alpha_tau*dt <= 1", alpha_tau);
+  require(std::isfinite(k3) && k3 >= 0.0, "k3", "a finite value >= 0", k3);
+  require(std::isfinite(k4) && k4 >= 0.0, "k4", "a finite value >= 0", k4);
+  require(std::isfinite(window) && window > 0.0, "window", "a finite value > 0", window);
+}
+
+void GateParams::validate() const {
+  require(std::isfinite(w_max) && w_max >= 0.0, "w_max", "a finite value >= 0", w_max);
+  require(std::isfinite(tau_sigma) && tau_sigma >= 0.0 && tau_sigma < 1.0, "tau_sigma",
+          "a value in [0, 1)", tau_sigma);
+  require(std::isfinite(lambda) && lambda > 0.0, "lambda", "a finite value > 0", lambda);
+}
+
+StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors)
+    : params_(params), previous_(n_sensors, 0.0) {
+  params.validate();
+  require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
+}
+
+double StasisDetector::observe(std::span<const double> sensors, double reward) {
+  require_finite_samples(sensors, previous_.size());
+  require(std::isfinite(reward), "reward", "a finite value", reward);
+  const std::size_t n = previous_.size();
+  if (!started_) {
+    started_ = true;
+    std::copy(sensors.begin(), sensors.end(), previous_.begin());
+    return sigma_;
+  }
+  double change = 0.0;
+  for (std::size_t i = 0; i < n; ++i) change += std::abs(sensors[i] - previous_[i]);
+  rate_ = change / (static_cast<double>(n) * params_.dt);
+  if (reward != 0.0) {
+    sigma_ = 0.0;
+  } else if (rate_ < params_.tau_s) {
+    sigma_ = std::min(1.0, sigma_ + params_.k2 * params_.dt);
+  } else {
+    sigma_ = std::max(0.0, sigma_ - params_.k1 * params_.dt);
+  }
+  std::copy(sensors.begin(), sensors.end(), previous_.begin());
+  return sigma_;
+}
+
+CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors)
+    : params_(params),
+      previous_(n_sensors, 0.0),
+      tau_(n_sensors, 0.0),
+      e0_(n_sensors, std::numeric_limits<double>::quiet_NaN()),
+      e1_(n_sensors, std::numeric_limits<double>::quiet_NaN()) {
+  params.validate();
+  require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
+}
+
+double CycleDetector::observe(std::span<const double> sensors) {
+  require_finite_samples(sensors, previous_.size());
+  const std::size_t n = previous_.size();
+  ++k_;
+  hits_ = 0;
+  if (k_ == 0) {
+    std::copy(sensors.begin(), sensors.end(), tau_.begin());
+    std::copy(sensors.begin(), sensors.end(), previous_.begin());
+    return c_;
+  }
+  const double t = static_cast<double>(k_) * params_.dt;
+  const double adapt = params_.alpha_tau * params_.dt;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = sensors[i];
+    if (previous_[i] < tau_[i] && s >= tau_[i]) {
+      // NaN compares false, so undefined events never count.
+      if (std::abs((t - e1_[i]) - (e1_[i] - e0_[i])) < params_.window) ++hits_;
+      e0_[i] = e1_[i];
+      e1_[i] = t;
+    }
+    tau_[i] += adapt * (s - tau_[i]);
+    previous_[i] = s;
+  }
+  c_ = std::clamp(c_ + params_.dt * (-params_.k3 + params_.k4 * hits_), 0.0, 1.0);
+  return c_;
+}
+
+double gate_weight(const GateParams& params, double sigma, double c) {
+  double base = c;
+  if (sigma >= params.tau_sigma) base += (sigma - params.tau_sigma) / (1.0 - params.tau_sigma);
+  base = std::min(1.0, base);
+  if (base <= 0.0) return 0.0;
+  // Exact products for the common exponents; pow() otherwise.
+  if (params.lambda == 1.0) return params.w_max * base;
+  if (params.lambda == 2.0) return params.w_max * (base * base);
+  return params.w_max * std::pow(base, params.lambda);
+}
+
+}  // namespace unstuck

@@ -1,0 +1,283 @@
+#include "unstuck/forager.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "unstuck/error.hpp"
+
+namespace unstuck {
+
+std::string_view condition_name(Condition c) {
+  switch (c) {
+    case Condition::reactive: return "reactive";
+    case Condition::random: return "random";
+    case Condition::stasis: return "stasis";
+    case Condition::stasis_noise: return "stasis+noise";
+    case Condition::stasis_cyclic: return "stasis+cyclic";
+  }
+  return "?";
+}
+
+std::optional<Condition> parse_condition(std::string_view name) {
+  for (Condition c : kAllConditions) {
+    if (condition_name(c) == name) return c;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+void require_positive(double value, const std::string& key, const std::string& unit) {
+  require(std::isfinite(value) && value > 0.0, key, "a finite value > 0 " + unit, value);
+}
+void require_nonnegative(double value, const std::string& key) {
+  require(std::isfinite(value) && value >= 0.0, key, "a finite value >= 0", value);
+}
+
+bool uses_injection(Condition c) { return c != Condition::reactive; }
+
+}  // namespace
+
+ForagerModel::ForagerModel(const Scenario& s)
+    : scenario_(s), network_((require_positive(s.dt, "dt", "s"), s.network), s.dt) {
+  const ArenaDef& a = s.arena;
+  require_positive(a.width, "arena.width", "");
+  require_positive(a.height, "arena.height", "");
+  const BodyDef& b = s.body;
+  require_positive(b.radius, "body.radius", "");
+  require(std::isfinite(b.sensor_angle) && b.sensor_angle > 0.0 &&
+              b.sensor_angle <= std::numbers::pi / 2,
+          "body.sensor_angle", "an angle in (0, pi/2] rad", b.sensor_angle);
+  require_nonnegative(b.k_v, "body.k_v");
+  require_nonnegative(b.k_theta, "body.k_theta");
+  require_nonnegative(b.chem_gain, "body.chem_gain");
+  require_positive(b.chem_reference, "body.chem_reference", "");
+  require(2 * b.radius < a.width && 2 * b.radius < a.height, "body.radius",
+          "a body that fits in the arena", b.radius);
+  const FoodDef& f = s.food;
+  require_positive(f.radius_per_sqrt_size, "food.radius_per_sqrt_size", "");
+  require_positive(f.eat_rate, "food.eat_rate", "size/s");
+  require_positive(f.consumed_below, "food.consumed_below", "");
+  const ConditionParams& c = s.conditions;
+  require_nonnegative(c.injection_amplitude, "conditions.injection_amplitude");
+  require_nonnegative(c.random_weight, "conditions.random_weight");
+  require_nonnegative(c.noise_amplitude, "conditions.noise_amplitude");
+  const ClassifyParams& k = s.classify;
+  require(k.window_steps >= 1, "classify.window_steps", "at least 1 step",
+          static_cast<double>(k.window_steps));
+  require_positive(k.stuck_extent, "classify.stuck_extent", "");
+  require_positive(k.loop_extent, "classify.loop_extent", "");
+  require_positive(k.loop_turns, "classify.loop_turns", "");
+
+  DetectorParams d = s.detectors;
+  d.stasis.dt = d.cycle.dt = s.dt;
+  try {
+    d.stasis.validate();
+    d.cycle.validate();
+    d.gate.validate();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("detectors.") + e.what());
+  }
+  scenario_.detectors = d;
+
+  const double w = a.width, h = a.height;
+  solids_ = {{{0, 0}, {w, 0}}, {{w, 0}, {w, h}}, {{w, h}, {0, h}}, {{0, h}, {0, 0}}};
+  for (std::size_t i = 0; i < a.barriers.size(); ++i) {
+    const Segment& seg = a.barriers[i];
+    const std::string key = "arena.barriers[" + std::to_string(i) + "]";
+    for (double v : {seg.a.x, seg.a.y, seg.b.x, seg.b.y})
+      require(std::isfinite(v), key, "finite coordinates", v);
+    solids_.push_back(seg);
+  }
+  if (a.patches.empty()) throw InvalidInput("arena.patches: expected at least one food patch");
+  for (std::size_t i = 0; i < a.patches.size(); ++i) {
+    const PatchDef& p = a.patches[i];
+    const std::string key = "arena.patches[" + std::to_string(i) + "]";
+    require_positive(p.size, key + ".size", "");
+    require(p.size >= f.consumed_below, key + ".size", "a size >= food.consumed_below", p.size);
+    const double r = f.radius_per_sqrt_size * std::sqrt(p.size);
+    require(std::isfinite(p.center.x) && p.center.x - r >= 0 && p.center.x + r <= w,
+            key + ".x", "a patch inside the arena", p.center.x);
+    require(std::isfinite(p.center.y) && p.center.y - r >= 0 && p.center.y + r <= h,
+            key + ".y", "a patch inside the arena", p.center.y);
+    for (std::size_t j = 0; j < a.barriers.size(); ++j) {
+      require(distance(a.barriers[j], p.center) >= r, key,
+              "a patch that does not overlap arena.barriers[" + std::to_string(j) +
+                  "] (distance from its centre to the barrier)",
+              distance(a.barriers[j], p.center));
+    }
+  }
+  const Rect& r = a.start_region;
+  for (double v : {r.x0, r.y0, r.x1, r.y1})
+    require(std::isfinite(v), "arena.start_region", "finite coordinates", v);
+  require(r.x0 <= r.x1 && r.y0 <= r.y1, "arena.start_region", "x0 <= x1 and y0 <= y1",
+          r.x1 - r.x0);
+
+  auto& wiring = wiring_;
+  std::size_t* slots[] = {&wiring.lcs, &wiring.rcs, &wiring.ts,  &wiring.lm, &wiring.rm,
+                          &wiring.lsi, &wiring.rsi, &wiring.lmi, &wiring.rmi};
+  for (std::size_t i = 0; i < kRequiredNeurons.size(); ++i) {
+    try {
+      *slots[i] = network_.index(kRequiredNeurons[i]);
+    } catch (const InvalidInput&) {
+      throw InvalidInput(std::string("network.neurons: expected a neuron named ") +
+                         kRequiredNeurons[i] + " (the forager wires its sensors and motors to it)");
+    }
+  }
+  // A start region without free space is an error now, not a hang later.
+  (void)make_state(0);
+}
+
+double ForagerModel::concentration(const std::vector<PatchState>& patches, Vec2 at) const {
+  double c = 0.0;
+  for (const PatchState& p : patches) {
+    if (p.eaten) continue;
+    const Vec2 d = at - p.center;
+    const double d2 = std::max(dot(d, d), p.radius * p.radius);
+    c += p.size / d2;
+  }
+  return c;
+}
+
+bool ForagerModel::is_free(Vec2 p, double margin) const {
+  const double r = scenario_.body.radius;
+  for (const Segment& s : solids_) {
+    if (distance(s, p) < r + margin) return false;
+  }
+  for (const PatchDef& patch : scenario_.arena.patches) {
+    const double pr = scenario_.food.radius_per_sqrt_size * std::sqrt(patch.size);
+    if (norm(p - patch.center) < r + pr + margin) return false;
+  }
+  return true;
+}
+
+ForagerState ForagerModel::make_state(std::uint64_t seed) const {
+  Rng rng(seed);
+  const Rect& r = scenario_.arena.start_region;
+  const double margin = scenario_.body.radius;
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    const Vec2 p{rng.uniform(r.x0, r.x1), rng.uniform(r.y0, r.y1)};
+    const double heading = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    if (is_free(p, margin)) {
+      ForagerState s = make_state(p, heading, seed);
+      s.rng = rng;  // continue the same stream: the trial is a function of its seed alone
+      return s;
+    }
+  }
+  throw InvalidInput(
+      "arena.start_region: no free start point (every point tried is within a body radius of "
+      "a wall, barrier or patch)");
+}
+
+ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64_t seed) const {
+  ForagerState s;
+  s.position = position;
+  s.heading = heading;
+  s.rng.reseed(seed);
+  for (const PatchDef& p : scenario_.arena.patches) {
+    s.patches.push_back({p.center, p.size,
+                         scenario_.food.radius_per_sqrt_size * std::sqrt(p.size), false});
+  }
+  s.patches_left = static_cast<int>(s.patches.size());
+  s.network = network_.make_state();
+  s.stasis = StasisDetector(scenario_.detectors.stasis, 3);
+  s.cycle = CycleDetector(scenario_.detectors.cycle, 3);
+  s.input.assign(network_.size(), 0.0);
+  return s;
+}
+
+Vec2 ForagerModel::left_sensor(const ForagerState& s) const {
+  const double a = s.heading - scenario_.body.sensor_angle;
+  return s.position + scenario_.body.radius * Vec2{std::cos(a), std::sin(a)};
+}
+
+Vec2 ForagerModel::right_sensor(const ForagerState& s) const {
+  const double a = s.heading + scenario_.body.sensor_angle;
+  return s.position + scenario_.body.radius * Vec2{std::cos(a), std::sin(a)};
+}
+
+void ForagerModel::step(Condition condition, ForagerState& s) const {
+  const Scenario& sc = scenario_;
+  const double dt = sc.dt;
+  const Wiring& w = wiring_;
+
+  // 1. Sense, and eat while touching a patch (the nearest one, if several).
+  s.chem_left = concentration(s.patches, left_sensor(s));
+  s.chem_right = concentration(s.patches, right_sensor(s));
+  PatchState* meal = nullptr;
+  double meal_gap = 0.0;
+  for (PatchState& p : s.patches) {
+    if (p.eaten) continue;
+    const double gap = norm(s.position - p.center) - p.radius - sc.body.radius;
+    if (gap <= 0.0 && (meal == nullptr || gap < meal_gap)) {
+      meal = &p;
+      meal_gap = gap;
+    }
+  }
+  s.taste = meal != nullptr ? 1.0 : 0.0;
+  if (meal != nullptr) {
+    meal->size -= sc.food.eat_rate * dt;
+    if (meal->size < sc.food.consumed_below) {
+      meal->eaten = true;
+      meal->size = 0.0;
+      meal->radius = 0.0;
+      --s.patches_left;
+    } else {
+      meal->radius = sc.food.radius_per_sqrt_size * std::sqrt(meal->size);
+    }
+  }
+
+  // 2. Network: sensor currents, random injection, motor noise.
+  const double g = sc.body.chem_gain, c0 = sc.body.chem_reference;
+  s.input[w.lcs] = g * std::log1p(s.chem_left / c0);
+  s.input[w.rcs] = g * std::log1p(s.chem_right / c0);
+  s.input[w.ts] = s.taste;
+  if (uses_injection(condition)) {
+    const double a = sc.conditions.injection_amplitude;
+    s.input[w.lmi] = s.rng.uniform(-a, a);
+    s.input[w.rmi] = s.rng.uniform(-a, a);
+  }
+  if (condition == Condition::stasis_noise) {
+    const double a = sc.conditions.noise_amplitude;
+    s.input[w.lm] = s.rng.uniform(-a, a);
+    s.input[w.rm] = s.rng.uniform(-a, a);
+  }
+  network_.step(s.network, s.input, s.gate, dt);
+
+  // 3. Detectors on LSI, RSI and TS, reward = taste; the gate for the next step.
+  const std::array<double, 3> watched = {s.network.rate[w.lsi], s.network.rate[w.rsi],
+                                         s.network.rate[w.ts]};
+  const bool finite_rates = std::isfinite(watched[0] + watched[1] + watched[2]);
+  if (finite_rates) {
+    const double sigma = s.stasis.observe(watched, s.taste);
+    const double cyc = s.cycle.observe(watched);
+    switch (condition) {
+      case Condition::reactive: s.gate = 0.0; break;
+      case Condition::random: s.gate = sc.conditions.random_weight; break;
+      case Condition::stasis:
+      case Condition::stasis_noise: s.gate = gate_weight(sc.detectors.gate, sigma, 0.0); break;
+      case Condition::stasis_cyclic: s.gate = gate_weight(sc.detectors.gate, sigma, cyc); break;
+    }
+  }
+
+  // 4. Differential drive, then collision with walls and barriers.
+  const double ml = s.network.rate[w.lm], mr = s.network.rate[w.rm];
+  const double speed = sc.body.k_v * 0.5 * (ml + mr);
+  s.turn = sc.body.k_theta * (ml - mr) * dt;
+  double heading = s.heading + s.turn;
+  if (heading > std::numbers::pi) heading -= 2 * std::numbers::pi;
+  if (heading <= -std::numbers::pi) heading += 2 * std::numbers::pi;
+  s.heading = heading;
+  const Vec2 displacement = (speed * dt) * Vec2{std::cos(heading), std::sin(heading)};
+  s.position = move_disc(s.position, displacement, sc.body.radius, solids_);
+  ++s.step;
+
+  // 5. Numerical guard: a non-finite state is caught at the step it appears.
+  double sum = s.position.x + s.position.y + s.heading + s.gate;
+  for (double v : s.network.v) sum += v;
+  if (!finite_rates || !std::isfinite(sum)) {
+    if (s.fault_step < 0) s.fault_step = s.step;
+  }
+}
+
+}  // namespace unstuck

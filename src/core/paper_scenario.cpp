@@ -1,0 +1,59 @@
+// The built-in scenario: the paper's arena and agent as far as its text pins them, with the
+// constants it leaves open chosen and calibrated as docs/calibration.md explains.
+#include "unstuck/forager.hpp"
+
+namespace unstuck {
+
+namespace {
+
+NetworkDef chemotaxis_circuit() {
+  NetworkDef net;
+  // name, time constant [s], firing threshold, bias (tonic current)
+  net.neurons = {
+      {"LCS", 0.1, 0.0, 0.0},  // left chemosensor neuron
+      {"RCS", 0.1, 0.0, 0.0},  // right chemosensor neuron
+      {"TS", 0.1, 0.0, 0.0},   // taste sensor neuron
+      {"LI", 0.2, 0.0, 0.0},   // left interneuron: right side stronger -> turn right
+      {"RI", 0.2, 0.0, 0.0},   // right interneuron
+      {"LM", 0.3, 0.0, 0.5},   // left motor neuron, tonic forward drive
+      {"RM", 0.3, 0.0, 0.5},   // right motor neuron
+      {"LSI", 3.0, 0.0, 0.0},  // left sensory integrator (watched by the detectors)
+      {"RSI", 3.0, 0.0, 0.0},  // right sensory integrator
+      {"LMI", 1.0, 0.0, 0.0},  // left motor integrator (random current)
+      {"RMI", 1.0, 0.0, 0.0},  // right motor integrator
+  };
+  // from, to, weight, gated
+  net.synapses = {
+      {"RCS", "LI", 20.0, false}, {"LCS", "LI", -20.0, false},
+      {"LCS", "RI", 20.0, false}, {"RCS", "RI", -20.0, false},
+      {"LI", "LM", 0.5, false},   {"RI", "RM", 0.5, false},
+      {"TS", "LM", -2.0, false},  {"TS", "RM", -2.0, false},
+      {"LCS", "LSI", 1.0, false}, {"RCS", "RSI", 1.0, false},
+      {"LMI", "LM", 1.0, true},   {"RMI", "RM", 1.0, true},
+  };
+  return net;
+}
+
+}  // namespace
+
+Scenario paper_scenario() {
+  Scenario s;
+  s.dt = 0.1;
+  ArenaDef& a = s.arena;
+  a.width = 100.0;
+  a.height = 100.0;
+  a.barriers = {
+      {{0.0, 60.0}, {80.0, 60.0}},  // separates the lower food; the gap is at the right
+  };
+  a.patches = {
+      {{15.0, 18.0}, 1.0},  // upper left
+      {{28.0, 34.0}, 1.0},  // upper left
+      {{20.0, 82.0}, 1.0},  // lower
+      {{42.0, 88.0}, 1.0},  // lower
+  };
+  a.start_region = {35.0, 5.0, 95.0, 50.0};
+  s.network = chemotaxis_circuit();
+  return s;
+}
+
+}  // namespace unstuck

@@ -1,0 +1,50 @@
+#include "unstuck/trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace unstuck {
+
+std::string_view failure_name(Failure f) {
+  switch (f) {
+    case Failure::none: return "";
+    case Failure::stasis: return "stasis";
+    case Failure::cycle: return "cycle";
+    case Failure::other: return "other";
+    case Failure::numerical: return "numerical";
+  }
+  return "?";
+}
+
+void FailureClassifier::observe(Vec2 p, double turn) {
+  if (samples_ == 0) {
+    x0_ = x1_ = p.x;
+    y0_ = y1_ = p.y;
+  }
+  x0_ = std::min(x0_, p.x);
+  x1_ = std::max(x1_, p.x);
+  y0_ = std::min(y0_, p.y);
+  y1_ = std::max(y1_, p.y);
+  net_turn_ += turn;
+  ++samples_;
+}
+
+Failure FailureClassifier::classify() const {
+  if (samples_ == 0) return Failure::other;
+  const double extent = std::max(x1_ - x0_, y1_ - y0_);
+  if (extent <= params_.stuck_extent) return Failure::stasis;
+  const double turns = std::abs(net_turn_) / (2 * std::numbers::pi);
+  if (extent <= params_.loop_extent && turns >= params_.loop_turns) return Failure::cycle;
+  return Failure::other;
+}
+
+TrialResult run_trial(const ForagerModel& model, Condition condition, std::uint64_t seed,
+                      long long max_steps) {
+  ForagerState state = model.make_state(seed);
+  TrialResult r = run_trial(model, condition, state, max_steps);
+  r.seed = seed;
+  return r;
+}
+
+}  // namespace unstuck
