@@ -1,1 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# unstuck_test(NAME sources...): one GoogleTest executable, its tests discovered by ctest.
+# Whole-program tests find the CLI through the UNSTUCK_BIN compile definition.
+function(unstuck_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE unstuck_io GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    UNSTUCK_BIN="$<TARGET_FILE:unstuck>"
+    UNSTUCK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(${name} unstuck)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Each module's suite mirrors its source file: src/core/foo.cpp -> tests/foo_test.cpp.
