@@ -56,6 +56,7 @@ target_link_libraries(unstuck_core PUBLIC unstuck_options Threads::Threads)
 add_library(unstuck_io
   src/app/atomic_file.cpp
   src/app/csv.cpp
+  src/app/journal.cpp
   src/app/results_json.cpp
   src/app/scenario_toml.cpp
 )
@@ -63,7 +64,8 @@ target_include_directories(unstuck_io PUBLIC src/app)
 target_link_libraries(unstuck_io PUBLIC unstuck_core tomlplusplus::tomlplusplus
                                         nlohmann_json::nlohmann_json)
 
-add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp)
+add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.cpp
+                       src/cli/journaled_run.cpp src/cli/progress.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 
 if(UNSTUCK_BUILD_TESTS)

@@ -19,3 +19,8 @@ unstuck_test(ctrnn_test ctrnn_test.cpp)
 unstuck_test(geometry_test geometry_test.cpp)
 unstuck_test(detectors_test detectors_test.cpp)
 unstuck_test(forager_test forager_test.cpp)
+
+# Bad input, interruptions and numerical faults (issue 5).
+unstuck_test(journal_test journal_test.cpp)
+unstuck_test(cli_interrupt_test cli_interrupt_test.cpp)
+target_link_libraries(cli_interrupt_test PRIVATE util)

@@ -144,6 +144,8 @@ class Reader {
     const std::string key = prefix + name;
     note(key, *n);
     if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) {
+      // TOML has nan and inf literals; no scenario quantity may take them.
+      if (!std::isfinite(*v)) fail(n, key, "expected a finite number, got " + format_double(*v));
       out = *v;
       return;
     }
@@ -197,6 +199,8 @@ class Reader {
       auto v = (*arr)[i].value<double>();
       if (!v || !((*arr)[i].is_floating_point() || (*arr)[i].is_integer()))
         fail(n, key, "expected a point [x, y] of numbers");
+      if (!std::isfinite(*v))
+        fail(n, key, "expected a point [x, y] of finite numbers, got " + format_double(*v));
       xy[i] = *v;
     }
     out = {xy[0], xy[1]};

@@ -10,6 +10,7 @@
 
 #include "atomic_file.hpp"
 #include "csv.hpp"
+#include "journaled_run.hpp"
 #include "results_json.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/detectors.hpp"
@@ -94,7 +95,10 @@ void print_table(std::ostream& o, const ExperimentResult& r) {
 
 }  // namespace
 
-int reproduce(const ReproduceOptions& opt) {
+int reproduce(const ReproduceOptions& options) {
+  ReproduceOptions opt = options;
+  std::optional<JournalContents> resumed;
+  if (!opt.resume.empty()) resumed = adopt_journal_settings(opt);
   const Scenario scenario = scenario_or_default(opt.scenario);
   const ForagerModel model(scenario);
   ExperimentConfig config;
@@ -109,20 +113,30 @@ int reproduce(const ReproduceOptions& opt) {
   }
   config.validate();
   std::filesystem::create_directories(opt.out);
+  const std::string toml = scenario_to_toml(scenario);
+  JournaledRun journal(opt.out, journal_header(config, scenario_hash(toml)), std::move(resumed));
 
   std::cout << "unstuck reproduce: " << config.conditions.size() << " conditions x "
             << config.trials << " trials, seed " << config.seed << ", step limit "
             << thousands(static_cast<double>(config.max_steps)) << ", scenario "
-            << (opt.scenario.empty() ? "built-in (paper)" : opt.scenario) << "\n\n"
-            << std::flush;
-  const ExperimentResult result = run_experiment(model, config);
+            << (opt.scenario.empty() ? "built-in (paper)" : opt.scenario) << "\n";
+  if (journal.finished_before() > 0)
+    std::cout << "resuming: " << journal.finished_before() << " trials already journaled in "
+              << journal.journal_path().string() << "\n";
+  std::cout << "\n" << std::flush;
+  const ExperimentResult result = journal.run(model, config);
+  if (!result.complete) {
+    return journal.report_interrupted(
+        std::cerr, "unstuck reproduce --resume " + opt.out +
+                       (opt.scenario.empty() ? "" : " --scenario " + opt.scenario));
+  }
   print_table(std::cout, result);
 
-  const std::string toml = scenario_to_toml(scenario);
   const auto doc = results_to_json(result, opt.command_line, scenario_hash(toml));
   const std::filesystem::path results = std::filesystem::path(opt.out) / "results.json";
   write_file_atomically(results, doc.dump(2) + "\n");
   write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
+  journal.completed();
   std::cout << "\n"
             << thousands(static_cast<double>(result.total_steps)) << " steps in "
             << result.wall_seconds << " s: "

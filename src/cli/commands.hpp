@@ -18,6 +18,8 @@ struct ReproduceOptions {
   std::string out = "results";
   std::vector<std::string> conditions;  ///< empty: all five
   std::string command_line;
+  std::string resume;                    ///< --resume DIR: finish the run journaled there
+  std::vector<std::string> given_flags;  ///< flags given on the command line, e.g. "--seed"
 };
 int reproduce(const ReproduceOptions& options);
 

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "unstuck/error.hpp"
 
 namespace {
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("reproduce", "Run the paper's experiment (Table 1) and write results");
   reproduce_cmd->add_option("--trials", rep.trials, "Trials per condition")
       ->check(CLI::Range(1, 1000000));
-  reproduce_cmd->add_option("--seed", rep.seed, "Experiment seed");
+  reproduce_cmd->add_option("--seed", rep.seed, "Experiment seed")->check(seed_validator());
   reproduce_cmd->add_option("--threads", rep.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024));
   reproduce_cmd->add_option("--max-steps", rep.max_steps, "Step limit per trial")
@@ -47,11 +48,15 @@ int main(int argc, char** argv) {
   reproduce_cmd->add_option("--conditions", rep_conditions,
                             "Comma-separated subset of: reactive,random,stasis,stasis+noise,"
                             "stasis+cyclic");
+  reproduce_cmd->add_option("--resume", rep.resume,
+                            "Finish the interrupted run journaled in DIR (settings not given are "
+                            "taken from its journal)");
 
   RunOptions run_opts;
   auto* run_cmd = app.add_subcommand("run", "Run one trial and print a summary");
   run_cmd->add_option("--condition", run_opts.condition, "Condition name")->required();
-  run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)");
+  run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)")
+      ->check(seed_validator());
   run_cmd->add_option("--trial", run_opts.trial, "Trial index: the trial reproduce runs")
       ->check(CLI::Range(0, 1000000000));
   run_cmd->add_option("--scenario", run_opts.scenario, "Scenario TOML file");
@@ -105,6 +110,9 @@ int main(int argc, char** argv) {
     if (*reproduce_cmd) {
       if (!rep_conditions.empty()) rep.conditions = split_commas(rep_conditions);
       for (int i = 0; i < argc; ++i) rep.command_line += (i ? " " : "") + std::string(argv[i]);
+      for (const char* flag : {"--seed", "--trials", "--max-steps", "--conditions", "--out"}) {
+        if (reproduce_cmd->count(flag) > 0) rep.given_flags.emplace_back(flag);
+      }
       return reproduce(rep);
     }
     if (*run_cmd) return run(run_opts);

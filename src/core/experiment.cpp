@@ -41,6 +41,25 @@ void summarize_experiment(ExperimentResult& result) {
   }
 }
 
+namespace {
+
+struct TrialCancelled {};
+
+// A trial that also stops, by throwing TrialCancelled, when *stop is set: checked every 65,536
+// steps, so that a stop request is honoured within milliseconds even in a 10^6-step trial.
+TrialResult run_stoppable_trial(const ForagerModel& model, Condition c, std::uint64_t seed,
+                                long long max_steps, const std::atomic<bool>* stop) {
+  if (stop == nullptr) return run_trial(model, c, seed, max_steps);
+  ForagerState state = model.make_state(seed);
+  TrialResult r = run_trial(model, c, state, max_steps, [stop](const ForagerState& s) {
+    if ((s.step & 0xFFFF) == 0 && stop->load(std::memory_order_relaxed)) throw TrialCancelled{};
+  });
+  r.seed = seed;
+  return r;
+}
+
+}  // namespace
+
 ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfig& config,
                                 const ExperimentHooks& hooks) {
   config.validate();
@@ -76,7 +95,13 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
           continue;
         }
       }
-      TrialResult r = run_trial(model, c, trial_seed(config.seed, c, trial), config.max_steps);
+      TrialResult r;
+      try {
+        r = run_stoppable_trial(model, c, trial_seed(config.seed, c, trial), config.max_steps,
+                                hooks.stop);
+      } catch (const TrialCancelled&) {
+        return;  // not done: a resumed run starts this trial again from its seed
+      }
       slot = r;
       done[job] = 1;
       if (hooks.on_trial) {

@@ -112,6 +112,11 @@ ForagerModel::ForagerModel(const Scenario& s)
     require(std::isfinite(v), "arena.start_region", "finite coordinates", v);
   require(r.x0 <= r.x1 && r.y0 <= r.y1, "arena.start_region", "x0 <= x1 and y0 <= y1",
           r.x1 - r.x0);
+  // Outside the walls every point is far from them, so is_free() alone would accept it.
+  require(r.x0 >= 0 && r.x1 <= w, "arena.start_region",
+          "x0 and x1 within the arena [0, arena.width]", r.x0 < 0 ? r.x0 : r.x1);
+  require(r.y0 >= 0 && r.y1 <= h, "arena.start_region",
+          "y0 and y1 within the arena [0, arena.height]", r.y0 < 0 ? r.y0 : r.y1);
 
   auto& wiring = wiring_;
   std::size_t* slots[] = {&wiring.lcs, &wiring.rcs, &wiring.ts,  &wiring.lm, &wiring.rm,

@@ -1,0 +1,89 @@
+// The run journal of `unstuck reproduce`: DIR/journal.jsonl, one JSON object per line. The first
+// line is a header naming the experiment (seed, trials, step limit, conditions, scenario hash);
+// each further line is one finished trial. Lines are appended with a single write(2) each, so a
+// killed run loses at most the trial being written, and that torn last line is ignored on resume.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "unstuck/experiment.hpp"
+
+namespace unstuck {
+
+/// What identifies an experiment: a journal may only be resumed by the same one.
+struct JournalHeader {
+  std::uint64_t seed = 0;
+  int trials = 0;
+  long long max_steps = 0;
+  std::vector<Condition> conditions;
+  std::uint64_t scenario_hash = 0;
+  friend bool operator==(const JournalHeader&, const JournalHeader&) = default;
+};
+
+JournalHeader journal_header(const ExperimentConfig& config, std::uint64_t scenario_hash);
+
+/// A journal as read back: its header and the trials it records.
+struct JournalContents {
+  JournalHeader header;
+  /// results[ci * trials + trial]: the finished trial, or nullopt if it is not journaled.
+  std::vector<std::optional<TrialResult>> results;
+  std::size_t finished = 0;       ///< number of journaled trials
+  std::uintmax_t valid_bytes = 0; ///< length of the file up to the last complete line
+  bool torn_tail = false;         ///< the last line was incomplete (a kill mid-write); ignored
+
+  const std::optional<TrialResult>& at(std::size_t condition_index, int trial) const {
+    return results[condition_index * static_cast<std::size_t>(header.trials) +
+                   static_cast<std::size_t>(trial)];
+  }
+};
+
+/// Reads and checks a journal. A malformed line (other than a torn last one), a trial outside
+/// the header's experiment, a seed that is not the trial's derived seed, or a trial recorded
+/// twice throws InvalidInput "path:line: what".
+JournalContents read_journal(const std::filesystem::path& path);
+
+/// Throws InvalidInput naming the first setting in which `journal` and `run` differ, with the
+/// flag that sets it (e.g. "--seed: the journal path was written with seed 1, this run has 2").
+void require_same_experiment(const JournalHeader& journal, const JournalHeader& run,
+                             const std::string& journal_path);
+
+/// Appends trials to a journal. Not thread-safe: the experiment calls on_trial serialised.
+class JournalWriter {
+ public:
+  /// Creates (or truncates) the journal at `path` and writes the header line.
+  static JournalWriter create(const std::filesystem::path& path, const JournalHeader& header);
+  /// Opens an existing journal for appending, first cutting it to `valid_bytes` (dropping a
+  /// torn last line, so that appended lines start on a line of their own).
+  static JournalWriter append_to(const std::filesystem::path& path, const JournalHeader& header,
+                                 std::uintmax_t valid_bytes);
+
+  JournalWriter(JournalWriter&& other) noexcept;
+  JournalWriter& operator=(JournalWriter&&) = delete;
+  JournalWriter(const JournalWriter&) = delete;
+  ~JournalWriter();
+
+  /// Appends one finished trial as one line; throws std::runtime_error if the write fails.
+  void append(std::size_t condition_index, int trial, const TrialResult& result);
+  /// fsync: what was appended reaches the disk (appends alone survive a killed process, not a
+  /// power cut).
+  void sync();
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  JournalWriter(std::filesystem::path path, JournalHeader header, int fd);
+  void write_line(const std::string& line);
+
+  std::filesystem::path path_;
+  JournalHeader header_;
+  int fd_ = -1;
+};
+
+/// The journal's name inside a reproduce output directory.
+inline constexpr const char* kJournalName = "journal.jsonl";
+
+}  // namespace unstuck

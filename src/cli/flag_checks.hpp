@@ -1,0 +1,27 @@
+// Checks of command-line values that CLI11's built-in validators do not make.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
+#include <string>
+
+namespace unstuck::cli {
+
+/// An experiment seed: a decimal integer in [0, 2^64 − 1]. CLI11 alone would wrap "-1" to
+/// 2^64 − 1 and saturate an overflowing number; both are refused here instead.
+inline CLI::Validator seed_validator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end)
+          return "expected a seed: a whole number from 0 to 18446744073709551615, got '" + text +
+                 "'";
+        return {};
+      },
+      "SEED in [0, 2^64-1]");
+}
+
+}  // namespace unstuck::cli

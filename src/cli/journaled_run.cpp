@@ -1,0 +1,114 @@
+#include "journaled_run.hpp"
+
+#include <iostream>
+#include <mutex>
+#include <stdexcept>
+
+#include "interrupt.hpp"
+#include "progress.hpp"
+#include "unstuck/error.hpp"
+
+namespace unstuck::cli {
+
+namespace {
+
+bool given(const ReproduceOptions& o, const std::string& flag) {
+  for (const std::string& f : o.given_flags) {
+    if (f == flag) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+JournalContents adopt_journal_settings(ReproduceOptions& o) {
+  const std::filesystem::path dir = o.resume;
+  if (given(o, "--out") && std::filesystem::path(o.out) != dir)
+    throw InvalidInput("--out: conflicts with --resume " + o.resume +
+                       " (a resumed run writes its results to the journal's directory)");
+  const std::filesystem::path path = dir / kJournalName;
+  if (!std::filesystem::exists(path)) {
+    throw InvalidInput("--resume: no journal " + path.string() +
+                       (std::filesystem::exists(dir / "results.json")
+                            ? " (the run in that directory is complete)"
+                            : " (expected the output directory of an interrupted reproduce)"));
+  }
+  JournalContents journal = read_journal(path);
+  const JournalHeader& h = journal.header;
+  if (!given(o, "--seed")) o.seed = h.seed;
+  if (!given(o, "--trials")) o.trials = h.trials;
+  if (!given(o, "--max-steps")) o.max_steps = h.max_steps;
+  if (!given(o, "--conditions")) {
+    o.conditions.clear();
+    for (Condition c : h.conditions) o.conditions.emplace_back(condition_name(c));
+  }
+  o.out = o.resume;
+  return journal;
+}
+
+JournaledRun::JournaledRun(const std::filesystem::path& dir, const JournalHeader& header,
+                           std::optional<JournalContents> resumed)
+    : dir_(dir), path_(dir / kJournalName), header_(header), resumed_(std::move(resumed)) {
+  if (resumed_) {
+    require_same_experiment(resumed_->header, header_, path_.string());
+    finished_before_ = static_cast<long long>(resumed_->finished);
+    writer_.emplace(JournalWriter::append_to(path_, header_, resumed_->valid_bytes));
+    return;
+  }
+  if (std::filesystem::exists(path_)) {
+    throw InvalidInput("--out: " + dir.string() + " holds the journal of an unfinished run (" +
+                       path_.string() + "); finish it with --resume " + dir.string() +
+                       ", or delete the journal to start over");
+  }
+  std::filesystem::remove(dir / "results.json");
+  writer_.emplace(JournalWriter::create(path_, header_));
+}
+
+ExperimentResult JournaledRun::run(const ForagerModel& model, const ExperimentConfig& config) {
+  InterruptGuard interrupt;
+  const long long total =
+      static_cast<long long>(config.conditions.size()) * static_cast<long long>(config.trials);
+  ProgressLine progress(std::cerr, stderr_is_terminal(), total, finished_before_);
+  std::string write_error;
+  ExperimentHooks hooks;
+  if (resumed_) {
+    hooks.known = [this](std::size_t ci, int trial) { return resumed_->at(ci, trial); };
+  }
+  hooks.on_trial = [&](std::size_t ci, int trial, const TrialResult& r) {
+    if (!write_error.empty()) return;
+    try {
+      writer_->append(ci, trial, r);
+      ++finished_now_;
+    } catch (const std::exception& e) {
+      // Without a journal, finished work could be lost: stop as if interrupted, then fail.
+      write_error = e.what();
+      interrupt.flag().store(true);
+    }
+    progress.trial_done(r.steps);
+  };
+  hooks.stop = &interrupt.flag();
+  ExperimentResult result = run_experiment(model, config, hooks);
+  progress.clear();
+  writer_->sync();
+  signal_ = interrupt.signal();
+  if (!write_error.empty()) throw std::runtime_error(write_error);
+  return result;
+}
+
+int JournaledRun::report_interrupted(std::ostream& err, const std::string& command_hint) const {
+  const long long total =
+      static_cast<long long>(header_.conditions.size()) * static_cast<long long>(header_.trials);
+  err << "unstuck: interrupted by " << signal_label(signal_) << ": "
+      << finished_before_ + finished_now_ << " of " << total << " trials done ("
+      << finished_now_ << " in this session), journaled in " << path_.string()
+      << "\nunstuck: no results.json was written; finish the run with: " << command_hint << "\n";
+  return kInterruptedStatus;
+}
+
+void JournaledRun::completed() {
+  writer_.reset();
+  std::error_code ignored;
+  std::filesystem::remove(path_, ignored);
+}
+
+}  // namespace unstuck::cli

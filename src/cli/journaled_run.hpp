@@ -1,0 +1,57 @@
+// `unstuck reproduce` with a journal: every finished trial is appended to DIR/journal.jsonl,
+// SIGINT/SIGTERM stop the run between trials (or inside a long one) with exit status 130, and
+// `--resume DIR` runs only what the journal lacks. Whole results appear only on completion.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+
+#include "commands.hpp"
+#include "journal.hpp"
+#include "unstuck/experiment.hpp"
+
+namespace unstuck::cli {
+
+/// For `--resume DIR`: reads DIR/journal.jsonl; settings the command line left unset (seed,
+/// trials, max steps, conditions) are taken from its header, and the output directory becomes
+/// DIR. Throws InvalidInput if there is no journal, it is malformed, or --out names another
+/// directory. Settings given on the command line are checked later, by JournaledRun.
+JournalContents adopt_journal_settings(ReproduceOptions& options);
+
+class JournaledRun {
+ public:
+  /// A fresh run (resumed == nullopt) refuses a directory that holds an unfinished run's journal,
+  /// removes an earlier run's results.json (so that DIR never shows complete-looking results of
+  /// another run) and starts a new journal. A resumed run checks that the journal's experiment is
+  /// this one (exit 2 otherwise, naming the flag) and appends to it.
+  JournaledRun(const std::filesystem::path& dir, const JournalHeader& header,
+               std::optional<JournalContents> resumed);
+
+  /// Runs the experiment: skips journaled trials, journals the others, shows the progress line
+  /// on a terminal, and stops early on SIGINT/SIGTERM (result.complete is then false).
+  /// Throws std::runtime_error if the journal cannot be written.
+  ExperimentResult run(const ForagerModel& model, const ExperimentConfig& config);
+
+  /// After an incomplete run: says what was done and how to resume, on `err`. Returns 130.
+  int report_interrupted(std::ostream& err, const std::string& command_hint) const;
+
+  /// After results.json is written: the journal has served its purpose and is removed.
+  void completed();
+
+  const std::filesystem::path& journal_path() const { return path_; }
+  long long finished_before() const { return finished_before_; }
+  long long finished_now() const { return finished_now_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::filesystem::path path_;
+  JournalHeader header_;
+  std::optional<JournalContents> resumed_;
+  std::optional<JournalWriter> writer_;
+  long long finished_before_ = 0;
+  long long finished_now_ = 0;
+  int signal_ = 0;
+};
+
+}  // namespace unstuck::cli

@@ -1,0 +1,148 @@
+// Running the real `unstuck` binary from a test: spawn it with arguments, capture its output in
+// files, signal it, and wait with a deadline. POSIX only.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace unstuck::testing {
+
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+/// A running `unstuck` process whose stdout and stderr go to files.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::filesystem::path& out,
+        const std::filesystem::path& err)
+      : out_(out), err_(err) {
+    std::vector<std::string> argv_text = {UNSTUCK_BIN};
+    argv_text.insert(argv_text.end(), args.begin(), args.end());
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      const int in = ::open("/dev/null", O_RDONLY);
+      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(in, 0);
+      ::dup2(o, 1);
+      ::dup2(e, 2);
+      std::vector<char*> argv;
+      for (std::string& a : argv_text) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+
+  pid_t pid() const { return pid_; }
+  void signal(int sig) const { ::kill(pid_, sig); }
+
+  /// Waits up to `timeout` seconds; returns the exit status, or 128 + signal if it was killed
+  /// by one, or -1 on timeout (the process is then killed).
+  int wait(double timeout_seconds) {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(timeout_seconds);
+    for (;;) {
+      int status = 0;
+      rusage usage{};
+      const pid_t r = ::wait4(pid_, &status, WNOHANG, &usage);
+      if (r == pid_) {
+        reaped_ = true;
+        max_rss_kib_ = usage.ru_maxrss;
+        if (WIFEXITED(status)) return WEXITSTATUS(status);
+        if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+        return -2;
+      }
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, nullptr, 0);
+        reaped_ = true;
+        return -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  /// Whether the process has not exited yet (it is not reaped: wait() still works).
+  bool running() const {
+    if (reaped_) return false;
+    siginfo_t info{};
+    return ::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+           info.si_pid == 0;
+  }
+
+  std::string out() const { return read_text(out_); }
+  std::string err() const { return read_text(err_); }
+  /// Peak resident memory of the process [KiB], after wait().
+  long max_rss_kib() const { return max_rss_kib_; }
+
+ private:
+  std::filesystem::path out_, err_;
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  long max_rss_kib_ = 0;
+};
+
+struct CliResult {
+  int status = -1;  ///< exit status (128 + signal if killed, -1 on timeout)
+  std::string out;
+  std::string err;
+  long max_rss_kib = 0;
+};
+
+/// Runs `unstuck args...` to completion (killed after timeout_seconds).
+inline CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                         double timeout_seconds = 300) {
+  static int counter = 0;
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const auto out = dir / ("stdout_" + tag), err = dir / ("stderr_" + tag);
+  Child child(args, out, err);
+  CliResult r;
+  r.status = child.wait(timeout_seconds);
+  r.out = child.out();
+  r.err = child.err();
+  r.max_rss_kib = child.max_rss_kib();
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+/// A fresh, empty directory for one test, under the system temporary directory.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("unstuck_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace unstuck::testing
