@@ -19,6 +19,10 @@ unstuck_test(ctrnn_test ctrnn_test.cpp)
 unstuck_test(geometry_test geometry_test.cpp)
 unstuck_test(detectors_test detectors_test.cpp)
 unstuck_test(forager_test forager_test.cpp)
+unstuck_test(stats_test stats_test.cpp)
+unstuck_test(trial_test trial_test.cpp)
+unstuck_test(experiment_test experiment_test.cpp)
+unstuck_test(scenario_toml_test scenario_toml_test.cpp)
 
 # Bad input, interruptions and numerical faults (issue 5).
 unstuck_test(journal_test journal_test.cpp)

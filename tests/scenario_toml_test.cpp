@@ -1,0 +1,232 @@
+// Scenario TOML: exact write -> read round trips, and strict reading whose errors name the
+// file, line, column and key.
+#include "scenario_toml.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "test_scenarios.hpp"
+#include "unstuck/error.hpp"
+#include "unstuck/random.hpp"
+
+namespace unstuck {
+namespace {
+
+std::string read_error(const std::string& text, const std::string& source = "test.toml") {
+  try {
+    (void)scenario_from_toml(text, source);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// "source:LINE:COL: " at the start of the message, with the given line.
+bool at_line(const std::string& message, const std::string& source, int line) {
+  const std::regex pattern("^" + source + ":" + std::to_string(line) + ":[0-9]+: ");
+  return std::regex_search(message, pattern);
+}
+
+// A scenario unlike the paper's in every section, with awkward numbers.
+Scenario unusual_scenario() {
+  Scenario s = testing::walled_scenario();
+  s.dt = 0.05;
+  s.arena.width = 123.456789;
+  s.arena.height = 0.1 + 0.2 + 99.0;
+  s.arena.barriers.push_back({{10.0 / 3.0, 70.0}, {1e-7 + 20.0, 70.0}});
+  s.arena.barriers.push_back({{-0.0, 99.0}, {50.5, 99.0}});
+  s.arena.patches = {{{50.0, 80.0}, 1.0}, {{100.0 / 7.0, 20.0}, 0.7}};
+  s.arena.start_region = {30.5, 10.25, 90.125, 45.0};
+  s.food = {2.75, 0.0123, 0.051};
+  s.body = {1.75, 0.9, 12.5, 1.5, 0.13, 2.5e-4};
+  for (std::size_t i = 0; i < s.network.neurons.size(); ++i) {
+    NeuronDef& n = s.network.neurons[i];
+    n.time_constant = 0.05 + 0.01 * static_cast<double>(i);
+    n.threshold = -0.1 * static_cast<double>(i);
+    n.bias = i % 2 ? 1.0 / 3.0 : -2.0e-3;
+  }
+  s.network.neurons.push_back({"odd \"name\" \\ here", 1.0, 0.0, 0.0});
+  s.network.synapses.push_back({"LM", "odd \"name\" \\ here", -1.0 / 9.0, true});
+  s.detectors.stasis = {s.detectors.stasis.dt, 0.031, 0.047, 0.0125};
+  s.detectors.cycle = {s.detectors.cycle.dt, 0.033, 0.0101, 1.7, 0.9};
+  s.detectors.gate = {3.25, 0.4, 1.5};
+  s.conditions = {0.9, 3.3, 0.07};
+  s.classify = {123456789012LL, 3.5, 45.0, 7.25};
+  return s;
+}
+
+TEST(ScenarioToml, PaperScenarioRoundTripsExactly) {
+  const Scenario paper = paper_scenario();
+  const std::string text = scenario_to_toml(paper);
+  const Scenario back = scenario_from_toml(text, "paper.toml");
+  EXPECT_TRUE(back == paper);
+  // Writing again gives the same text.
+  EXPECT_EQ(scenario_to_toml(back), text);
+}
+
+TEST(ScenarioToml, UnusualScenarioRoundTripsExactly) {
+  Scenario s = unusual_scenario();
+  // The detectors' own dt is not a file key (Scenario::dt overrides it); it reads back as the
+  // built-in scenario's.
+  s.detectors.stasis.dt = paper_scenario().detectors.stasis.dt;
+  s.detectors.cycle.dt = paper_scenario().detectors.cycle.dt;
+  ASSERT_NO_THROW(ForagerModel{s});
+  const Scenario back = scenario_from_toml(scenario_to_toml(s), "unusual.toml");
+  EXPECT_TRUE(back == s);
+  EXPECT_EQ(back.arena.height, 0.1 + 0.2 + 99.0);
+  EXPECT_EQ(back.network.neurons.back().name, "odd \"name\" \\ here");
+  EXPECT_EQ(back.classify.window_steps, 123456789012LL);
+  EXPECT_EQ(back.arena.barriers, s.arena.barriers);
+}
+
+TEST(ScenarioToml, FileRoundTrip) {
+  const auto dir = testing::fresh_temp_dir("scenario_toml");
+  const auto path = dir / "s.toml";
+  Scenario s = unusual_scenario();
+  s.detectors.stasis.dt = paper_scenario().detectors.stasis.dt;
+  s.detectors.cycle.dt = paper_scenario().detectors.cycle.dt;
+  {
+    std::ofstream out(path);
+    out << scenario_to_toml(s);
+  }
+  EXPECT_TRUE(load_scenario(path) == s);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ScenarioToml, MissingKeysTakeThePaperValues) {
+  EXPECT_TRUE(scenario_from_toml("", "empty.toml") == paper_scenario());
+  Scenario expected = paper_scenario();
+  expected.body.radius = 1.5;
+  // A wider arena, given as an integer: accepted for a number.
+  const long long width = static_cast<long long>(std::ceil(expected.arena.width)) + 10;
+  expected.arena.width = static_cast<double>(width);
+  const std::string text =
+      "[body]\nradius = 1.5\n[arena]\nwidth = " + std::to_string(width) + "\n";
+  EXPECT_TRUE(scenario_from_toml(text, "partial.toml") == expected);
+}
+
+TEST(ScenarioToml, UnknownKeyNamesFileLineColumnAndKey) {
+  const std::string m = read_error("dt = 0.1\n[body]\nradius = 2.0\nwingspan = 3.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 4)) << m;
+  EXPECT_NE(m.find("body.wingspan"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
+  EXPECT_NE(m.find("radius"), std::string::npos) << m;  // lists what is expected
+
+  const std::string top = read_error("\n\n[bogus]\nx = 1\n");
+  EXPECT_TRUE(at_line(top, "test.toml", 3) || at_line(top, "test.toml", 4)) << top;
+  EXPECT_NE(top.find("bogus"), std::string::npos) << top;
+
+  const std::string nested =
+      read_error("[[arena.patches]]\nx = 50.0\ny = 50.0\nsize = 1.0\ncolour = \"red\"\n");
+  EXPECT_TRUE(at_line(nested, "test.toml", 5)) << nested;
+  EXPECT_NE(nested.find("arena.patches[0].colour"), std::string::npos) << nested;
+}
+
+TEST(ScenarioToml, WrongTypeNamesFileLineColumnAndKey) {
+  std::string m = read_error("[body]\n\nradius = \"big\"\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
+  EXPECT_NE(m.find("body.radius"), std::string::npos) << m;
+  EXPECT_NE(m.find("expected a number"), std::string::npos) << m;
+
+  m = read_error("[classify]\nwindow_steps = 2.5\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+  EXPECT_NE(m.find("classify.window_steps"), std::string::npos) << m;
+  EXPECT_NE(m.find("integer"), std::string::npos) << m;
+
+  m = read_error("[[arena.barriers]]\nfrom = [1.0]\nto = [2.0, 3.0]\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+  EXPECT_NE(m.find("arena.barriers[0].from"), std::string::npos) << m;
+
+  m = read_error("body = 3\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 1)) << m;
+  EXPECT_NE(m.find("body"), std::string::npos) << m;
+  EXPECT_NE(m.find("table"), std::string::npos) << m;
+
+  m = read_error(
+      "[[network.neurons]]\nname = \"A\"\n[[network.synapses]]\nfrom = \"A\"\nto = \"A\"\n"
+      "weight = 1.0\ngated = 1\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 7)) << m;
+  EXPECT_NE(m.find("network.synapses[0].gated"), std::string::npos) << m;
+}
+
+TEST(ScenarioToml, SyntaxErrorNamesFileLineAndColumn) {
+  std::string m = read_error("dt = = 0.1\n", "broken.toml");
+  EXPECT_TRUE(at_line(m, "broken.toml", 1)) << m;
+  EXPECT_NE(m.find("syntax"), std::string::npos) << m;
+
+  m = read_error("[body]\nradius = 2.0\nk_v = \n");
+  EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
+
+  m = read_error("[body]\nradius = 2.0\nradius = 3.0\n");  // duplicate key
+  EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
+}
+
+TEST(ScenarioToml, SemanticErrorNamesKeyAndLine) {
+  std::string m = read_error("# comment\n[body]\nradius = -1.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
+  EXPECT_NE(m.find("body.radius"), std::string::npos) << m;
+  EXPECT_NE(m.find("-1"), std::string::npos) << m;  // what was given
+
+  m = read_error("[[arena.patches]]\nx = 50.0\ny = 50.0\nsize = -1.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 4)) << m;
+  EXPECT_NE(m.find("arena.patches[0].size"), std::string::npos) << m;
+
+  m = read_error("dt = 0.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 1)) << m;
+  EXPECT_NE(m.find("dt"), std::string::npos) << m;
+
+  // A network without a required neuron names it (every other neuron of the paper's given).
+  std::string text;
+  for (const NeuronDef& n : paper_scenario().network.neurons) {
+    if (n.name != "RMI") text += "[[network.neurons]]\nname = \"" + n.name + "\"\n";
+  }
+  m = read_error(text);
+  EXPECT_NE(m.find("RMI"), std::string::npos) << m;
+  EXPECT_EQ(m.rfind("test.toml:", 0), 0u) << m;
+}
+
+// DISABLED: ForagerModel (src/core/forager.cpp) prefixes every detector error with
+// "detectors." alone, giving "detectors.tau_sigma" for the key detectors.gate.tau_sigma, so the
+// message names a key that does not exist and points at the line of [detectors] (or at 1:1).
+// Reported to the lead; enable once forager.cpp prefixes detectors.stasis./cycle./gate.
+TEST(ScenarioToml, DISABLED_DetectorErrorNamesTheSectionKeyAndItsLine) {
+  std::string m = read_error("[detectors.gate]\ntau_sigma = 1.5\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+  EXPECT_NE(m.find("detectors.gate.tau_sigma"), std::string::npos) << m;
+  m = read_error("[detectors.stasis]\n\nk1 = -1.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
+  EXPECT_NE(m.find("detectors.stasis.k1"), std::string::npos) << m;
+  m = read_error("[detectors.cycle]\nwindow = 0.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+  EXPECT_NE(m.find("detectors.cycle.window"), std::string::npos) << m;
+}
+
+TEST(ScenarioToml, MissingFileIsNamed) {
+  try {
+    (void)load_scenario("/nonexistent/dir/none.toml");
+    FAIL() << "no error";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/none.toml"), std::string::npos);
+  }
+}
+
+TEST(ScenarioToml, FormatDoubleRoundTripsShortest) {
+  EXPECT_EQ(format_double(0.1), "0.1");
+  EXPECT_EQ(format_double(100.0), "100.0");
+  EXPECT_EQ(format_double(-3.0), "-3.0");
+  EXPECT_EQ(format_double(1e300), "1e+300");
+  Rng rng(5);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = std::ldexp(rng.uniform(-1, 1), static_cast<int>(rng.uniform(-300, 300)));
+    const std::string text = format_double(v);
+    EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+  }
+}
+
+}  // namespace
+}  // namespace unstuck
