@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "unstuck/error.hpp"
 
@@ -36,10 +37,27 @@ void require_nonnegative(double value, const std::string& key) {
 
 bool uses_injection(Condition c) { return c != Condition::reactive; }
 
+// Euler integration of T dv/dt = ... is stable only for dt <= T: refuse a step longer than the
+// fastest neuron's time constant, naming dt and that neuron.
+void check_dt(const Scenario& s) {
+  require_positive(s.dt, "dt", "s");
+  const NeuronDef* fastest = nullptr;
+  for (const NeuronDef& n : s.network.neurons) {
+    if (std::isfinite(n.time_constant) && n.time_constant > 0 &&
+        (fastest == nullptr || n.time_constant < fastest->time_constant))
+      fastest = &n;
+  }
+  if (fastest == nullptr) return;  // Ctrnn reports the missing or invalid time constants
+  std::ostringstream bound;
+  bound << "a step <= the fastest neuron time constant (" << fastest->name << ": "
+        << fastest->time_constant << " s), for a stable Euler integration";
+  require(s.dt <= fastest->time_constant, "dt", bound.str(), s.dt);
+}
+
 }  // namespace
 
 ForagerModel::ForagerModel(const Scenario& s)
-    : scenario_(s), network_((require_positive(s.dt, "dt", "s"), s.network), s.dt) {
+    : scenario_(s), network_((check_dt(s), s.network), s.dt) {
   const ArenaDef& a = s.arena;
   require_positive(a.width, "arena.width", "");
   require_positive(a.height, "arena.height", "");
