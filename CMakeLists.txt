@@ -64,9 +64,28 @@ target_include_directories(unstuck_io PUBLIC src/app)
 target_link_libraries(unstuck_io PUBLIC unstuck_core tomlplusplus::tomlplusplus
                                         nlohmann_json::nlohmann_json)
 
+# Figures and report.html: Cairo drawings of recorded trials and results (reads state, never
+# simulates inside a drawing).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(unstuck_render
+  src/render/arena_figure.cpp
+  src/render/figure.cpp
+  src/render/figure_set.cpp
+  src/render/path_record.cpp
+  src/render/plot.cpp
+  src/render/report.cpp
+  src/render/timeline_figure.cpp
+  src/render/times_figure.cpp
+)
+target_include_directories(unstuck_render PUBLIC src/render)
+target_link_libraries(unstuck_render PUBLIC unstuck_io PkgConfig::CAIRO)
+
 add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.cpp
                        src/cli/journaled_run.cpp src/cli/progress.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
+target_sources(unstuck PRIVATE src/cli/figures.cpp)
+target_link_libraries(unstuck PRIVATE unstuck_render)
 
 if(UNSTUCK_BUILD_TESTS)
   enable_testing()

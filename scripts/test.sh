@@ -2,7 +2,10 @@
 # The test job: install, build (Release, warnings as errors) and run every test with ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+# The figure tests also load report.html in a browser and check SVGs with xmllint; with
+# UNSTUCK_REQUIRE_CHROMIUM set they fail rather than skip if the browser is missing.
+bash scripts/install-deps.sh chromium libxml2-utils
+export UNSTUCK_REQUIRE_CHROMIUM=1
 build="${UNSTUCK_BUILD_DIR:-build-test}"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUNSTUCK_WERROR=ON \
   -DUNSTUCK_BUILD_TESTS=ON "$@" >/dev/null

@@ -10,6 +10,7 @@
 
 #include "atomic_file.hpp"
 #include "csv.hpp"
+#include "figures.hpp"
 #include "journaled_run.hpp"
 #include "results_json.hpp"
 #include "scenario_toml.hpp"
@@ -136,6 +137,8 @@ int reproduce(const ReproduceOptions& options) {
   const std::filesystem::path results = std::filesystem::path(opt.out) / "results.json";
   write_file_atomically(results, doc.dump(2) + "\n");
   write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
+  write_figures_and_report(model, result, opt.out, opt.command_line,
+                           opt.scenario.empty() ? "built-in (paper)" : opt.scenario);
   journal.completed();
   std::cout << "\n"
             << thousands(static_cast<double>(result.total_steps)) << " steps in "
@@ -148,6 +151,7 @@ int reproduce(const ReproduceOptions& options) {
 
 int run(const RunOptions& opt) {
   const Condition condition = condition_or_throw(opt.condition, "--condition");
+  if (!opt.figure.empty()) check_figure_path(opt.figure, "--figure");
   const Scenario scenario = scenario_or_default(opt.scenario);
   const ForagerModel model(scenario);
   const std::uint64_t seed = trial_seed(opt.seed, condition, opt.trial);
@@ -195,6 +199,8 @@ int run(const RunOptions& opt) {
             << ", stasis " << state.stasis.level() << ", cyclic " << state.cycle.level()
             << "\n";
   if (!opt.trace.empty()) std::cout << "trace          " << opt.trace << "\n";
+  if (!opt.figure.empty())
+    write_trial_figure(model, condition, opt.seed, opt.trial, opt.max_steps, opt.figure);
   return 0;
 }
 

@@ -30,6 +30,7 @@ struct RunOptions {
   std::string scenario;
   long long max_steps = 1'000'000;
   std::string trace;
+  std::string figure;  ///< draw the path to this .svg or .png
 };
 int run(const RunOptions& options);
 

@@ -102,7 +102,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "unstuck: " << e.what() << "\n(run 'unstuck --help' or 'unstuck COMMAND --help')\n";
+    // CLI11 reports a mistyped command only as "A subcommand is required": name it instead.
+    std::string what = e.what();
+    if (argc > 1 && argv[1][0] != '-') {
+      try {
+        (void)app.get_subcommand(argv[1]);
+      } catch (const CLI::OptionNotFound&) {
+        what = "unknown command '" + std::string(argv[1]) + "'";
+      }
+    }
+    std::cerr << "unstuck: " << what << "\n(run 'unstuck --help' or 'unstuck COMMAND --help')\n";
     return 2;
   }
 

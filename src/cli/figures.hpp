@@ -1,0 +1,34 @@
+// Figure output of the CLI: the figures and report.html of `unstuck reproduce`, the path
+// figure of `unstuck run --figure`, and `unstuck render TRACE.csv --figure FILE`.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "unstuck/experiment.hpp"
+
+namespace unstuck::cli {
+
+/// Writes out/figures/<id>.svg and .png for every figure of the experiment, and
+/// out/report.html (all atomically); prints what it wrote.
+void write_figures_and_report(const ForagerModel& model, const ExperimentResult& result,
+                              const std::filesystem::path& out, const std::string& command_line,
+                              const std::string& scenario_label);
+
+/// Throws InvalidInput naming `flag` unless path ends in .svg or .png.
+void check_figure_path(const std::string& path, const std::string& flag);
+
+/// Runs trial `trial` of `condition` (experiment seed `seed`) again, recording it, and draws
+/// its path to `path` (.svg or .png).
+void write_trial_figure(const ForagerModel& model, Condition condition, std::uint64_t seed,
+                        int trial, long long max_steps, const std::string& path);
+
+struct RenderOptions {
+  std::string trace;     ///< CSV written by `unstuck run --trace`
+  std::string figure;    ///< output, .svg or .png
+  std::string scenario;  ///< the scenario the trace was recorded in; empty: built-in
+};
+int render_trace(const RenderOptions& options);
+
+}  // namespace unstuck::cli

@@ -1,0 +1,184 @@
+#include "figure_set.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "arena_figure.hpp"
+#include "timeline_figure.hpp"
+#include "times_figure.hpp"
+#include "unstuck/trial.hpp"
+
+namespace unstuck::render {
+
+namespace {
+
+std::string condition_note(const Scenario& s, Condition c) {
+  char buf[400];
+  switch (c) {
+    case Condition::reactive:
+      return "Chemotaxis only: no random current reaches the motors.";
+    case Condition::random:
+      std::snprintf(buf, sizeof buf,
+                    "Uniform random current in [-%g, %g] into LMI and RMI at every step, through "
+                    "synapses of fixed weight %g: the whole path is driven by injection.",
+                    s.conditions.injection_amplitude, s.conditions.injection_amplitude,
+                    s.conditions.random_weight);
+      return buf;
+    case Condition::stasis:
+      return "The stasis detector alone opens the gate on the random current.";
+    case Condition::stasis_noise:
+      std::snprintf(buf, sizeof buf,
+                    "The stasis detector opens the gate; in addition, motor noise in [-%g, %g] "
+                    "reaches the motors at every step (not shown by colour).",
+                    s.conditions.noise_amplitude, s.conditions.noise_amplitude);
+      return buf;
+    case Condition::stasis_cyclic:
+      return "The stasis and cycle detectors together open the gate.";
+  }
+  return "";
+}
+
+}  // namespace
+
+int typical_trial(const ConditionResult& result) {
+  std::vector<std::pair<long long, int>> found;
+  for (std::size_t i = 0; i < result.runs.size(); ++i)
+    if (result.runs[i].found_all) found.emplace_back(result.runs[i].steps, static_cast<int>(i));
+  if (!found.empty() && 2 * found.size() >= result.runs.size()) {
+    std::sort(found.begin(), found.end());
+    return found[(found.size() - 1) / 2].second;
+  }
+  std::vector<std::pair<Failure, int>> first_and_count;  // failure -> count, in order seen
+  std::vector<int> first_trial;
+  for (std::size_t i = 0; i < result.runs.size(); ++i) {
+    const TrialResult& r = result.runs[i];
+    if (r.found_all || r.steps == 0) continue;
+    std::size_t k = 0;
+    while (k < first_and_count.size() && first_and_count[k].first != r.failure) ++k;
+    if (k == first_and_count.size()) {
+      first_and_count.push_back({r.failure, 0});
+      first_trial.push_back(static_cast<int>(i));
+    }
+    ++first_and_count[k].second;
+  }
+  if (first_and_count.empty()) return 0;
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < first_and_count.size(); ++k)
+    if (first_and_count[k].second > first_and_count[best].second) best = k;
+  return first_trial[best];
+}
+
+PathRecord record_trial(const ForagerModel& model, Condition condition, std::uint64_t seed,
+                        long long max_steps) {
+  ForagerState state = model.make_state(seed);
+  PathRecorder recorder(model, state);
+  run_trial(model, condition, state, max_steps, recorder);
+  return recorder.take();
+}
+
+FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std::string id,
+                       std::string title, std::string caption) {
+  const ArenaLayout layout = arena_layout(model.scenario());
+  FigureSpec f{std::move(id), std::move(title), std::move(caption), layout.width, layout.height,
+               {}};
+  f.draw = [&model, &record, layout, title = f.title, caption = f.caption](cairo_t* cr, double,
+                                                                          double) {
+    draw_path_figure(cr, layout, model, record, title, caption);
+  };
+  return f;
+}
+
+std::string outcome_text(const PathRecord& record, const TrialResult& r, long long max_steps) {
+  const int patches = static_cast<int>(record.final_patches.size());
+  if (r.found_all)
+    return "It found all " + std::to_string(patches) + " patches in " + with_commas(r.steps) +
+           " steps.";
+  std::string s = "It ate " + std::to_string(r.patches_eaten) + " of " + std::to_string(patches) +
+                  " patches";
+  if (r.failure == Failure::numerical)
+    return s + " before its state became non-finite at step " + with_commas(r.fault_step) + ".";
+  s += " and was cut off at the step limit of " + with_commas(max_steps) + " steps";
+  return s + " (failure: " + std::string(failure_name(r.failure)) + ").";
+}
+
+void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
+                                const std::function<void(const FigureSpec&)>& emit) {
+  const Scenario& s = model.scenario();
+  const ExperimentConfig& cfg = result.config;
+  {
+    const Condition first = result.conditions.empty() ? Condition::reactive
+                                                      : result.conditions.front().condition;
+    const std::uint64_t seed = trial_seed(cfg.seed, first, 0);
+    const std::optional<ForagerState> agent = model.make_state(seed);
+    const ArenaLayout layout = arena_layout(s);
+    char size[120];
+    std::snprintf(size, sizeof size, "%g x %g length units", s.arena.width, s.arena.height);
+    const std::string title = "The arena (the paper's Figure 2)";
+    const std::string caption =
+        std::string("The default arena, ") + size + ", drawn to scale. Barriers (black) block "
+        "motion but not chemicals; each patch's radius grows with the square root of its size "
+        "p; the shading is the chemical field (log scale) the chemosensors read. The agent is "
+        "drawn at the start of " + std::string(condition_name(first)) + " trial 0 (seed " +
+        std::to_string(seed) + "), with its heading and its two chemosensors.";
+    emit({"arena", title, caption, layout.width, layout.height,
+          [&model, layout, agent, title, caption](cairo_t* cr, double, double) {
+            draw_arena_figure(cr, layout, model, agent, title, caption);
+          }});
+  }
+  for (const ConditionResult& c : result.conditions) {
+    const int trial = typical_trial(c);
+    if (trial >= static_cast<int>(c.runs.size()) || c.runs[trial].steps == 0) continue;
+    const std::uint64_t seed = trial_seed(cfg.seed, c.condition, trial);
+    const PathRecord record = record_trial(model, c.condition, seed, cfg.max_steps);
+    const std::string name(condition_name(c.condition));
+    const int n = static_cast<int>(c.runs.size());
+    std::string why;
+    if (c.runs[trial].found_all) {
+      why = "the median time among the " + std::to_string(c.found_all) + " of " +
+            std::to_string(n) + " trials that found all food";
+    } else {
+      int same = 0;
+      for (const TrialResult& t : c.runs) same += !t.found_all && t.failure == c.runs[trial].failure;
+      why = std::to_string(n - c.found_all) + " of " + std::to_string(n) +
+            " trials did not find all food; this is the first of the " + std::to_string(same) +
+            " that failed by " + std::string(failure_name(c.runs[trial].failure));
+    }
+    const std::string caption = "Typical " + name + " trial: trial " + std::to_string(trial) +
+                                " (" + why +
+                                "), experiment seed " + std::to_string(cfg.seed) +
+                                ", trial seed " + std::to_string(seed) + ". " +
+                                outcome_text(record, c.runs[trial], cfg.max_steps) + " " +
+                                condition_note(s, c.condition);
+    emit(path_figure(model, record, "path-" + name, "Path of a typical " + name + " trial",
+                     caption));
+    if (c.condition == Condition::stasis_cyclic) {
+      const std::string tcap =
+          "The internal state of the stasis+cyclic trial drawn in path-stasis+cyclic (trial " +
+          std::to_string(trial) + ", trial seed " + std::to_string(seed) +
+          "). When the sensory integrators stop changing and no food is tasted, the stasis "
+          "level rises; above the threshold it opens the gate and random current drives the "
+          "motors, until the chemical input changes again. Numbers mark the steps at which "
+          "patches were eaten up.";
+      const std::string ttitle = "Detectors, gate and sensors over time (stasis+cyclic)";
+      const GateParams gate = s.detectors.gate;
+      const double dt = s.dt;
+      emit({"timeline-stasis+cyclic", ttitle, tcap, kTimelineWidth, kTimelineHeight,
+            [&record, gate, dt, ttitle, tcap](cairo_t* cr, double w, double h) {
+              draw_timeline_figure(cr, w, h, record, gate, dt, ttitle, tcap);
+            }});
+    }
+  }
+  const std::string title = "Steps to find all food, per condition";
+  const std::string caption =
+      "Left: each point is a trial that found all food; triangles are trials cut off at the "
+      "step limit; boxes span the quartiles of the trials that found all. Right: Kaplan-Meier "
+      "curves of the fraction of trials still searching; + marks trials censored at the step "
+      "limit. " + std::to_string(cfg.trials) + " trials per condition, seed " +
+      std::to_string(cfg.seed) + ".";
+  emit({"times", title, caption, kTimesWidth, kTimesHeight,
+        [&result, title, caption](cairo_t* cr, double w, double h) {
+          draw_times_figure(cr, w, h, result, title, caption);
+        }});
+}
+
+}  // namespace unstuck::render

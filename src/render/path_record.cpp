@@ -1,0 +1,160 @@
+#include "path_record.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+
+#include "csv.hpp"
+#include "unstuck/error.hpp"
+
+namespace unstuck::render {
+
+Driver driver_of(double gate, double w_max) {
+  const double f = w_max > 0 ? gate / w_max : (gate > 0 ? 1.0 : 0.0);
+  if (f >= kStrongInjectionFrom) return Driver::strong_injection;
+  if (f >= kWeakInjectionFrom) return Driver::weak_injection;
+  return Driver::chemotaxis;
+}
+
+PathRecorder::PathRecorder(const ForagerModel& model, const ForagerState& start)
+    : wiring_(model.wiring()) {
+  record_.first_step = start.step;
+  for (const PatchState& p : start.patches) was_eaten_.push_back(p.eaten);
+  add(start);
+}
+
+void PathRecorder::add(const ForagerState& s) {
+  PathSample p;
+  p.x = static_cast<float>(s.position.x);
+  p.y = static_cast<float>(s.position.y);
+  p.heading = static_cast<float>(s.heading);
+  p.gate = static_cast<float>(s.gate);
+  p.stasis = static_cast<float>(s.stasis.level());
+  p.cyclic = static_cast<float>(s.cycle.level());
+  p.lsi = static_cast<float>(s.network.rate[wiring_.lsi]);
+  p.rsi = static_cast<float>(s.network.rate[wiring_.rsi]);
+  p.ts = static_cast<float>(s.network.rate[wiring_.ts]);
+  p.patches_left = s.patches_left;
+  record_.samples.push_back(p);
+  last_patches_ = s.patches;
+}
+
+void PathRecorder::operator()(const ForagerState& s) {
+  add(s);
+  for (std::size_t i = 0; i < s.patches.size() && i < was_eaten_.size(); ++i) {
+    if (s.patches[i].eaten && !was_eaten_[i]) {
+      was_eaten_[i] = true;
+      record_.eaten.push_back({s.step, static_cast<int>(i)});
+    }
+  }
+}
+
+PathRecord PathRecorder::take() {
+  record_.final_patches = last_patches_;
+  return std::move(record_);
+}
+
+PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenario) {
+  const std::string name = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(name + ": cannot open trace file");
+  CsvReader csv(in, name);
+  std::vector<std::string> header;
+  if (!csv.next(header))
+    throw InvalidInput(name + ": empty file (expected the header of `unstuck run --trace`)");
+  auto column = [&](const char* col) -> std::optional<std::size_t> {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == col) return i;
+    return std::nullopt;
+  };
+  auto required = [&](const char* col) {
+    const auto c = column(col);
+    if (!c)
+      throw InvalidInput(name + ":" + std::to_string(csv.line()) + ": no column '" + col +
+                         "' (expected a trace written by `unstuck run --trace`)");
+    return *c;
+  };
+  const std::size_t c_step = required("step"), c_x = required("x"), c_y = required("y"),
+                    c_gate = required("gate"), c_stasis = required("stasis"),
+                    c_cyclic = required("cyclic"), c_left = required("patches_left");
+  const auto c_heading = column("heading"), c_lsi = column("lsi"), c_rsi = column("rsi"),
+             c_ts = column("ts");
+
+  PathRecord r;
+  for (const PatchDef& d : scenario.arena.patches) {
+    PatchState p;
+    p.center = d.center;
+    p.size = d.size;
+    p.radius = scenario.food.radius_per_sqrt_size * std::sqrt(d.size);
+    r.final_patches.push_back(p);
+  }
+  const int n_patches = static_cast<int>(r.final_patches.size());
+  std::vector<std::string> cells;
+  long long previous_step = 0;
+  int previous_left = n_patches;
+  while (csv.next(cells)) {
+    const std::string where = name + ":" + std::to_string(csv.line());
+    if (cells.size() != header.size())
+      throw InvalidInput(where + ": expected " + std::to_string(header.size()) +
+                         " columns as in the header, got " + std::to_string(cells.size()));
+    auto value = [&](std::size_t col) {
+      const auto v = parse_finite(cells[col]);
+      if (!v)
+        throw InvalidInput(where + ": column '" + header[col] + "': expected a finite number, got '" +
+                           cells[col] + "'");
+      return *v;
+    };
+    auto optional_value = [&](const std::optional<std::size_t>& col) {
+      return col ? static_cast<float>(value(*col)) : 0.0f;
+    };
+    const double step = value(c_step);
+    const double left = value(c_left);
+    if (step != std::floor(step) || step < 0 || step > 1e15)
+      throw InvalidInput(where + ": column 'step': expected a whole number >= 0, got '" +
+                         cells[c_step] + "'");
+    const long long k = static_cast<long long>(step);
+    if (r.samples.empty()) {
+      r.first_step = k;
+    } else if (k != previous_step + 1) {
+      throw InvalidInput(where + ": column 'step': expected " + std::to_string(previous_step + 1) +
+                         " (one row per step), got " + cells[c_step]);
+    }
+    if (left != std::floor(left) || left < 0 || left > previous_left)
+      throw InvalidInput(where + ": column 'patches_left': expected a whole number from 0 to " +
+                         std::to_string(previous_left) + " (the scenario has " +
+                         std::to_string(n_patches) + " patches and they do not come back), got '" +
+                         cells[c_left] + "'");
+    PathSample s;
+    s.x = static_cast<float>(value(c_x));
+    s.y = static_cast<float>(value(c_y));
+    s.gate = static_cast<float>(value(c_gate));
+    s.stasis = static_cast<float>(value(c_stasis));
+    s.cyclic = static_cast<float>(value(c_cyclic));
+    s.heading = optional_value(c_heading);
+    s.lsi = optional_value(c_lsi);
+    s.rsi = optional_value(c_rsi);
+    s.ts = optional_value(c_ts);
+    s.patches_left = static_cast<std::int32_t>(left);
+    if (r.samples.empty() && s.patches_left < n_patches) previous_left = s.patches_left;
+    // Patches eaten at this step: the uneaten ones nearest the body.
+    for (int gone = previous_left - s.patches_left; gone > 0; --gone) {
+      int best = -1;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < n_patches; ++i) {
+        if (r.final_patches[i].eaten) continue;
+        const double d = norm(r.final_patches[i].center - Vec2{s.x, s.y});
+        if (d < best_d) best_d = d, best = i;
+      }
+      r.final_patches[best].eaten = true;
+      r.eaten.push_back({k, best});
+    }
+    previous_left = s.patches_left;
+    previous_step = k;
+    r.samples.push_back(s);
+  }
+  if (r.samples.empty()) throw InvalidInput(name + ": no data rows after the header");
+  return r;
+}
+
+}  // namespace unstuck::render

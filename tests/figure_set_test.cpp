@@ -1,0 +1,103 @@
+// Which trial stands for a condition, and every figure of an experiment is a valid, non-blank
+// SVG and PNG of the same drawing.
+#include "figure_set.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "atomic_file.hpp"
+#include "figure.hpp"
+#include "render_fixtures.hpp"
+
+namespace unstuck::render {
+namespace {
+
+using testing::TempDir;
+
+ConditionResult runs(std::vector<std::pair<long long, Failure>> trials) {
+  ConditionResult c;
+  for (const auto& [steps, failure] : trials) {
+    TrialResult t;
+    t.steps = steps;
+    t.found_all = failure == Failure::none;
+    t.failure = failure;
+    c.runs.push_back(t);
+    c.found_all += t.found_all;
+  }
+  return c;
+}
+
+TEST(TypicalTrial, IsTheMedianOfTheTrialsThatFoundAll) {
+  const auto f = Failure::none, cyc = Failure::cycle;
+  EXPECT_EQ(typical_trial(runs({{500, f}, {100, f}, {300, f}})), 2);
+  // Even count: the lower median; the failed trial is left out.
+  EXPECT_EQ(typical_trial(runs({{500, f}, {100, f}, {1000, cyc}, {300, f}, {400, f}})), 3);
+  // Ties go to the lowest trial index.
+  EXPECT_EQ(typical_trial(runs({{300, f}, {300, f}, {300, f}})), 1);
+}
+
+TEST(TypicalTrial, IsTheFirstOfTheCommonestFailureWhenMostFail) {
+  const auto f = Failure::none, st = Failure::stasis, cyc = Failure::cycle;
+  EXPECT_EQ(typical_trial(runs({{1000, cyc}, {1000, st}, {200, f}, {1000, st}})), 1);
+  EXPECT_EQ(typical_trial(runs({{1000, st}, {1000, st}, {1000, st}})), 0);
+  EXPECT_EQ(typical_trial(runs({{1000, cyc}, {1000, st}})), 0);  // tie: the class seen first
+}
+
+TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
+  const ForagerModel model(testing::tiny_scenario());
+  ExperimentConfig cfg;
+  cfg.trials = 3;
+  cfg.seed = 11;
+  cfg.max_steps = 4000;
+  cfg.threads = 1;
+  const ExperimentResult result = run_experiment(model, cfg);
+  TempDir dir;
+  std::set<std::string> ids;
+  for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
+    ids.insert(f.id);
+    EXPECT_FALSE(f.title.empty());
+    EXPECT_NE(f.caption.find("seed"), std::string::npos) << f.id << ": " << f.caption;
+    const auto svg = dir / (f.id + ".svg"), png = dir / (f.id + ".png");
+    write_file_atomically(svg, render_svg(f.draw, f.width, f.height));
+    const std::string png_bytes = render_png(f.draw, f.width, f.height, 2.0);
+    write_file_atomically(png, png_bytes);
+    const auto [w, h] = testing::png_size(png_bytes);
+    EXPECT_EQ(w, static_cast<unsigned>(f.width * 2 + 0.5)) << f.id;
+    EXPECT_EQ(h, static_cast<unsigned>(f.height * 2 + 0.5)) << f.id;
+    testing::expect_valid_figure_files(svg, png);
+  });
+  const std::set<std::string> expected = {"arena",
+                                          "path-reactive",
+                                          "path-random",
+                                          "path-stasis",
+                                          "path-stasis+noise",
+                                          "path-stasis+cyclic",
+                                          "timeline-stasis+cyclic",
+                                          "times"};
+  EXPECT_EQ(ids, expected);
+}
+
+TEST(ExperimentFigures, PathCaptionNamesTheTypicalTrialAndItsSeed) {
+  const ForagerModel model(testing::tiny_scenario());
+  ExperimentConfig cfg;
+  cfg.trials = 3;
+  cfg.seed = 4;
+  cfg.max_steps = 3000;
+  cfg.threads = 1;
+  cfg.conditions = {Condition::stasis_cyclic};
+  const ExperimentResult result = run_experiment(model, cfg);
+  const int trial = typical_trial(result.conditions[0]);
+  const std::string seed = std::to_string(trial_seed(4, Condition::stasis_cyclic, trial));
+  int paths = 0;
+  for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
+    if (f.id != "path-stasis+cyclic") return;
+    ++paths;
+    EXPECT_NE(f.caption.find("trial " + std::to_string(trial)), std::string::npos) << f.caption;
+    EXPECT_NE(f.caption.find("trial seed " + seed), std::string::npos) << f.caption;
+  });
+  EXPECT_EQ(paths, 1);
+}
+
+}  // namespace
+}  // namespace unstuck::render

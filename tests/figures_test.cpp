@@ -1,0 +1,107 @@
+// The CLI's figure output: reproduce writes every figure and report.html; run --figure and
+// render TRACE --figure draw a path; bad figure names and traces exit 2 with a message.
+#include <gtest/gtest.h>
+
+#include "arena_figure.hpp"
+#include "atomic_file.hpp"
+#include "render_fixtures.hpp"
+#include "scenario_toml.hpp"
+
+namespace unstuck::render {
+namespace {
+
+using testing::run_cli;
+using testing::TempDir;
+
+class FiguresCli : public ::testing::Test {
+ protected:
+  FiguresCli() {
+    write_file_atomically(dir_ / "tiny.toml", scenario_to_toml(testing::tiny_scenario()));
+  }
+  std::string scenario() const { return " --scenario '" + (dir_ / "tiny.toml").string() + "'"; }
+  std::string q(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
+  TempDir dir_;
+};
+
+TEST_F(FiguresCli, ReproduceWritesEveryFigureAsSvgAndPngAndTheReport) {
+  const auto r = run_cli("reproduce --trials 2 --max-steps 2000 --threads 1" + scenario() +
+                         " --out " + q("out"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* id : {"arena", "path-reactive", "path-random", "path-stasis",
+                         "path-stasis+noise", "path-stasis+cyclic", "timeline-stasis+cyclic",
+                         "times"}) {
+    SCOPED_TRACE(id);
+    testing::expect_valid_figure_files(dir_ / "out" / "figures" / (std::string(id) + ".svg"),
+                                       dir_ / "out" / "figures" / (std::string(id) + ".png"));
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "report.html"));
+  EXPECT_NE(r.output.find("report.html"), std::string::npos);
+  // Written atomically: no temporaries left behind.
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir_ / "out"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(FiguresCli, ReproduceOfOneConditionDrawsOnlyItsPath) {
+  const auto r = run_cli("reproduce --trials 2 --max-steps 1500 --conditions random" +
+                         scenario() + " --out " + q("one"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "one" / "figures" / "path-random.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "one" / "figures" / "path-stasis.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "one" / "figures" / "timeline-stasis+cyclic.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "one" / "figures" / "times.svg"));
+}
+
+TEST_F(FiguresCli, RunFigureAndRenderOfItsTraceDrawTheSamePath) {
+  const auto r = run_cli("run --condition stasis+cyclic --seed 3 --max-steps 3000" + scenario() +
+                         " --trace " + q("t.csv") + " --figure " + q("run.png"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto s = run_cli("render " + q("t.csv") + " --figure " + q("render.png") + scenario());
+  ASSERT_EQ(s.status, 0) << s.output;
+  const auto v = run_cli("render " + q("t.csv") + " --figure " + q("render.svg") + scenario());
+  ASSERT_EQ(v.status, 0) << v.output;
+  testing::expect_valid_figure_files(dir_ / "render.svg", dir_ / "render.png");
+  // Same size; the path pixels agree (titles and captions differ, so compare the arena only).
+  cairo_surface_t* a = cairo_image_surface_create_from_png((dir_ / "run.png").c_str());
+  cairo_surface_t* b = cairo_image_surface_create_from_png((dir_ / "render.png").c_str());
+  ASSERT_EQ(cairo_image_surface_get_width(a), cairo_image_surface_get_width(b));
+  ASSERT_EQ(cairo_image_surface_get_height(a), cairo_image_surface_get_height(b));
+  const ArenaLayout l = arena_layout(testing::tiny_scenario());
+  long differ = 0, total = 0;
+  for (int y = static_cast<int>(l.arena.top * 2); y < l.arena.bottom * 2; y += 3) {
+    for (int x = static_cast<int>(l.arena.left * 2); x < l.arena.right * 2; x += 3) {
+      ++total;
+      differ += testing::colour_distance(testing::pixel(a, x, y), testing::pixel(b, x, y)) > 0.1;
+    }
+  }
+  cairo_surface_destroy(a);
+  cairo_surface_destroy(b);
+  EXPECT_LT(static_cast<double>(differ) / total, 0.002) << differ << " of " << total;
+}
+
+TEST_F(FiguresCli, UnknownFigureFormatIsExit2NamingTheFlag) {
+  const auto r = run_cli("run --condition random --max-steps 10 --figure " + q("x.jpg"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--figure"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(".svg or .png"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "x.jpg"));
+  write_file_atomically(dir_ / "t.csv", "step,x,y,gate,stasis,cyclic,patches_left\n0,1,1,0,0,0,2\n");
+  const auto s = run_cli("render " + q("t.csv") + " --figure " + q("x.pdf"));
+  EXPECT_EQ(s.status, 2) << s.output;
+  EXPECT_NE(s.output.find("--figure"), std::string::npos) << s.output;
+}
+
+TEST_F(FiguresCli, BadTraceIsExit2NamingFileAndLine) {
+  write_file_atomically(dir_ / "bad.csv",
+                        "step,x,y,gate,stasis,cyclic,patches_left\n0,1,1,0,0,0,2\n1,1,zz,0,0,0,2\n");
+  const auto r = run_cli("render " + q("bad.csv") + " --figure " + q("out.png") + scenario());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find((dir_ / "bad.csv").string() + ":3: column 'y'"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out.png"));
+  const auto m = run_cli("render " + q("missing.csv") + " --figure " + q("out.png"));
+  EXPECT_EQ(m.status, 2) << m.output;
+  EXPECT_NE(m.output.find("cannot open trace file"), std::string::npos) << m.output;
+}
+
+}  // namespace
+}  // namespace unstuck::render

@@ -1,0 +1,186 @@
+// report.html: its pieces (base64, escaping, tables), and the page `unstuck reproduce` writes
+// loaded in headless Chromium: no page error, every image decodes, a screenshot is drawn.
+#include "report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "atomic_file.hpp"
+#include "render_fixtures.hpp"
+#include "results_json.hpp"
+#include "scenario_toml.hpp"
+
+namespace unstuck::render {
+namespace {
+
+using testing::TempDir;
+
+TEST(Base64, MatchesRfc4648TestVectors) {
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64(std::string("\xff\x00\x10", 3)), "/wAQ");
+}
+
+TEST(HtmlEscape, EscapesMarkup) {
+  EXPECT_EQ(html_escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
+}
+
+TEST(ReportHtml, HasTable1BesideThePaperTheTestsAndEveryFigure) {
+  ExperimentResult r;
+  r.config.seed = 77;
+  r.config.trials = 2;
+  r.config.max_steps = 1000;
+  for (Condition c : {Condition::random, Condition::stasis_cyclic}) {
+    ConditionResult cr;
+    cr.condition = c;
+    for (long long steps : {400LL, 600LL}) cr.runs.push_back({1, true, steps, 4, Failure::none, -1});
+    r.conditions.push_back(cr);
+  }
+  summarize_experiment(r);
+  ReportInputs in;
+  in.command = "unstuck reproduce --seed 77 <x>";
+  in.scenario = "built-in (paper)";
+  in.figures.push_back({"arena", "The arena", "A caption & more", "PNGDATA", 720});
+  const std::string html = report_html(r, in);
+  EXPECT_NE(html.find("unstuck reproduce --seed 77 &lt;x&gt;"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"name\">random</td><td>2 / 2</td><td>500</td>"),
+            std::string::npos);
+  // The paper's numbers for the same row.
+  EXPECT_NE(html.find("<td>100 / 100</td><td>25,868</td><td>12,999</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>100 / 100</td><td>15,438</td><td>8,587</td>"), std::string::npos);
+  // One comparison row: random vs stasis+cyclic, equal means, so t = 0 and not significant.
+  EXPECT_NE(html.find("<td>0.000</td>"), std::string::npos);
+  EXPECT_NE(html.find("not significant"), std::string::npos);
+  EXPECT_NE(html.find("src=\"data:image/png;base64," + base64("PNGDATA") + "\""),
+            std::string::npos);
+  EXPECT_NE(html.find("A caption &amp; more"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), std::string::npos);  // opens offline
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+}
+
+std::string chromium_binary() {
+  for (const char* name : {"chromium", "chromium-browser", "google-chrome"}) {
+    const std::string cmd = std::string("command -v ") + name + " >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) return name;
+  }
+  return "";
+}
+
+struct Chromium {
+  std::string binary;
+  std::string run(const std::string& args, const std::filesystem::path& profile) const {
+    const std::string cmd =
+        "timeout 60 " + binary +
+        " --headless --no-sandbox --disable-gpu --disable-background-networking "
+        "--disable-component-update --disable-sync --no-first-run --disable-extensions "
+        "--user-data-dir='" + profile.string() + "' " + args + " 2>/dev/null";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+    if (p) pclose(p);
+    return out;
+  }
+};
+
+// Prepended to the page: records every error event (script errors and resources that fail to
+// load, in the capture phase) and, once loaded, writes how many images decoded into the DOM.
+const char* kChecker = R"(<script>
+window.__errors = [];
+window.addEventListener('error', function (e) {
+  window.__errors.push(String(e.message || (e.target && e.target.tagName) || 'error'));
+}, true);
+window.addEventListener('load', function () {
+  var n = 0, broken = 0;
+  for (var i = 0; i < document.images.length; ++i) {
+    var im = document.images[i];
+    ++n;
+    if (!im.complete || im.naturalWidth === 0) ++broken;
+  }
+  var d = document.createElement('pre');
+  d.textContent = 'UNSTUCK-CHECK images=' + n + ' broken=' + broken + ' errors=' +
+                  window.__errors.length + ' END';
+  document.body.appendChild(d);
+});
+</script>)";
+
+struct Check {
+  int images = -1, broken = -1, errors = -1;
+};
+Check check_page(const Chromium& chrome, const std::filesystem::path& page,
+                 const std::filesystem::path& profile) {
+  const std::string dom =
+      chrome.run("--virtual-time-budget=10000 --dump-dom 'file://" + page.string() + "'", profile);
+  std::smatch m;
+  Check c;
+  if (std::regex_search(dom, m, std::regex("UNSTUCK-CHECK images=(\\d+) broken=(\\d+) errors=(\\d+) END"))) {
+    c.images = std::stoi(m[1]);
+    c.broken = std::stoi(m[2]);
+    c.errors = std::stoi(m[3]);
+  } else {
+    ADD_FAILURE() << "the checker did not run; DOM starts: " << dom.substr(0, 500);
+  }
+  return c;
+}
+
+TEST(ReportInChromium, LoadsWithoutErrorsAndEveryFigureDecodes) {
+  const std::string binary = chromium_binary();
+  if (binary.empty()) {
+    if (std::getenv("UNSTUCK_REQUIRE_CHROMIUM"))
+      FAIL() << "UNSTUCK_REQUIRE_CHROMIUM is set but no chromium is installed";
+    GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  }
+  const Chromium chrome{binary};
+  TempDir dir;
+  write_file_atomically(dir / "tiny.toml", scenario_to_toml(testing::tiny_scenario()));
+  const auto cli = testing::run_cli("reproduce --trials 2 --max-steps 3000 --threads 2 --seed 9 --scenario '" +
+                                    (dir / "tiny.toml").string() + "' --out '" +
+                                    (dir / "out").string() + "'");
+  ASSERT_EQ(cli.status, 0) << cli.output;
+  const std::string html = testing::read_bytes(dir / "out" / "report.html");
+  ASSERT_NE(html.find("<head>"), std::string::npos);
+  EXPECT_NE(html.find("<dt>Experiment seed</dt><dd>9</dd>"), std::string::npos)
+      << "the report names the seed";
+  EXPECT_NE(html.find("--seed 9"), std::string::npos) << "the report names the command";
+
+  std::string checked = html;
+  checked.insert(checked.find("<head>") + 6, kChecker);
+  write_file_atomically(dir / "checked.html", checked);
+  const Check ok = check_page(chrome, dir / "checked.html", dir / "profile1");
+  EXPECT_EQ(ok.images, 8);
+  EXPECT_EQ(ok.broken, 0);
+  EXPECT_EQ(ok.errors, 0);
+
+  // The check can fail: a corrupted image and a script error are both caught.
+  std::string bad = checked;
+  const std::size_t at = bad.find("base64,iVBOR");
+  ASSERT_NE(at, std::string::npos);
+  bad.replace(at + 7, 5, "AAAAA");
+  bad.insert(bad.find("</body>"), "<script>undefined_function();</script>");
+  write_file_atomically(dir / "bad.html", bad);
+  const Check b = check_page(chrome, dir / "bad.html", dir / "profile2");
+  EXPECT_EQ(b.broken, 1);
+  EXPECT_GE(b.errors, 2);
+
+  // A screenshot of the page is a real, non-blank image.
+  const auto shot = dir / "shot.png";
+  chrome.run("--window-size=1200,2400 --screenshot='" + shot.string() + "' 'file://" +
+                 (dir / "out" / "report.html").string() + "'",
+             dir / "profile3");
+  ASSERT_TRUE(std::filesystem::exists(shot)) << "chromium wrote no screenshot";
+  const auto [w, h] = testing::png_size(testing::read_bytes(shot));
+  EXPECT_EQ(w, 1200u);
+  EXPECT_EQ(h, 2400u);
+  const testing::Ink ink = testing::ink_of_png(shot);
+  EXPECT_GT(ink.non_white, 0.05);
+  EXPECT_GE(ink.colours, 8u);
+}
+
+}  // namespace
+}  // namespace unstuck::render
