@@ -75,7 +75,17 @@ TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
                                           "path-stasis+cyclic",
                                           "timeline-stasis+cyclic",
                                           "times"};
-  EXPECT_EQ(ids, expected);
+  for (const std::string& id : expected) EXPECT_EQ(ids.count(id), 1u) << id;
+  for (const std::string& id : ids) {  // the only extras: failed trials of a condition run
+    if (expected.count(id)) continue;
+    EXPECT_TRUE(id.starts_with("path-") && id.ends_with("-failure")) << id;
+    const std::string name = id.substr(5, id.size() - 5 - 8);
+    const auto c = parse_condition(name);
+    ASSERT_TRUE(c) << id;
+    const auto& runs = result.conditions[static_cast<std::size_t>(*c)];
+    EXPECT_GT(runs.found_all, 0) << id;
+    EXPECT_LT(runs.found_all, cfg.trials) << id;
+  }
 }
 
 TEST(ExperimentFigures, PathCaptionNamesTheTypicalTrialAndItsSeed) {

@@ -153,7 +153,11 @@ TEST(ReportInChromium, LoadsWithoutErrorsAndEveryFigureDecodes) {
   checked.insert(checked.find("<head>") + 6, kChecker);
   write_file_atomically(dir / "checked.html", checked);
   const Check ok = check_page(chrome, dir / "checked.html", dir / "profile1");
-  EXPECT_EQ(ok.images, 8);
+  int pngs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "out" / "figures"))
+    pngs += e.path().extension() == ".png";
+  EXPECT_GE(pngs, 8);
+  EXPECT_EQ(ok.images, pngs);
   EXPECT_EQ(ok.broken, 0);
   EXPECT_EQ(ok.errors, 0);
 

@@ -151,6 +151,31 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
                                 condition_note(s, c.condition);
     emit(path_figure(model, record, "path-" + name, "Path of a typical " + name + " trial",
                      caption));
+    // Where most trials found all food but some did not, the way they failed is shown too
+    // (the paper's stasis agent looping round a patch for ever).
+    if (c.runs[trial].found_all && c.found_all < n) {
+      int fail = -1, same = 0;
+      for (int i = 0; i < n; ++i) {
+        const TrialResult& t = c.runs[i];
+        if (t.found_all || t.steps == 0) continue;
+        if (fail < 0) fail = i;
+      }
+      if (fail >= 0) {
+        for (const TrialResult& t : c.runs)
+          same += !t.found_all && t.steps > 0 && t.failure == c.runs[fail].failure;
+        const std::uint64_t fseed = trial_seed(cfg.seed, c.condition, fail);
+        const PathRecord frec = record_trial(model, c.condition, fseed, cfg.max_steps);
+        const std::string fcap =
+            "A failed " + name + " trial: trial " + std::to_string(fail) + ", the first of the " +
+            std::to_string(n - c.found_all) + " of " + std::to_string(n) +
+            " that did not find all food (" + std::to_string(same) + " of them by " +
+            std::string(failure_name(c.runs[fail].failure)) + "), experiment seed " +
+            std::to_string(cfg.seed) + ", trial seed " + std::to_string(fseed) + ". " +
+            outcome_text(frec, c.runs[fail], cfg.max_steps) + " " + condition_note(s, c.condition);
+        emit(path_figure(model, frec, "path-" + name + "-failure",
+                         "Path of a failed " + name + " trial", fcap));
+      }
+    }
     if (c.condition == Condition::stasis_cyclic) {
       const std::string tcap =
           "The internal state of the stasis+cyclic trial drawn in path-stasis+cyclic (trial " +

@@ -38,8 +38,9 @@ FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std:
 std::string outcome_text(const PathRecord& record, const TrialResult& result,
                          long long max_steps);
 
-/// Calls emit for each figure of the experiment in turn: arena, a path per condition run,
-/// timeline-stasis+cyclic (if that condition was run), times. Recorded trials live only while
+/// Calls emit for each figure of the experiment in turn: arena, a path per condition run (and,
+/// where the typical trial found all food but some trials did not, path-<name>-failure of the
+/// first that failed), timeline-stasis+cyclic (if that condition was run), times. Recorded trials live only while
 /// their figures are emitted, so memory stays at one trial's record.
 void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
                                 const std::function<void(const FigureSpec&)>& emit);
