@@ -5,6 +5,7 @@ option(UNSTUCK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(UNSTUCK_BUILD_BENCH "Build the Google Benchmark suite" OFF)
 option(UNSTUCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UNSTUCK_WERROR "Treat warnings as errors" OFF)
+option(UNSTUCK_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -34,6 +35,15 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
+if(UNSTUCK_BUILD_FUZZ)
+  # Everything instrumented for coverage-guided fuzzing under ASan + UBSan; toml++ compiled from
+  # its headers (not the prebuilt library) so that the fuzzer sees inside the parser too.
+  target_compile_options(unstuck_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(unstuck_options INTERFACE -fsanitize=address,undefined)
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS -DTOML_HEADER_ONLY=1)
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_LINK_LIBRARIES "")
+endif()
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -56,9 +66,11 @@ target_link_libraries(unstuck_core PUBLIC unstuck_options Threads::Threads)
 add_library(unstuck_io
   src/app/atomic_file.cpp
   src/app/csv.cpp
+  src/app/detect_log.cpp
   src/app/journal.cpp
   src/app/results_json.cpp
   src/app/scenario_toml.cpp
+  src/app/toml_guard.cpp
 )
 target_include_directories(unstuck_io PUBLIC src/app)
 target_link_libraries(unstuck_io PUBLIC unstuck_core tomlplusplus::tomlplusplus
@@ -93,4 +105,7 @@ if(UNSTUCK_BUILD_TESTS)
 endif()
 if(UNSTUCK_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(UNSTUCK_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

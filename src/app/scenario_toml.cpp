@@ -2,12 +2,14 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "toml_guard.hpp"
 #include "unstuck/error.hpp"
 
 namespace unstuck {
@@ -27,11 +29,22 @@ namespace {
 std::string num(double v) { return format_double(v); }
 std::string point(Vec2 p) { return "[" + num(p.x) + ", " + num(p.y) + "]"; }
 
+// A TOML basic string. Control characters must be escaped (found by fuzzing: a neuron named
+// "a\nb" was written with a raw newline, which does not read back).
 std::string quoted(const std::string& s) {
   std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04X", static_cast<unsigned>(u));
+      out += escape;
+    } else {
+      out += c;
+    }
   }
   return out + "\"";
 }
@@ -49,8 +62,10 @@ std::string scenario_to_toml(const Scenario& s) {
     << "height = " << num(a.height) << "  # [u]\n"
     << "# Trials start at a uniformly random free point in this rectangle [u].\n"
     << "start_region = { x0 = " << num(a.start_region.x0) << ", y0 = " << num(a.start_region.y0)
-    << ", x1 = " << num(a.start_region.x1) << ", y1 = " << num(a.start_region.y1) << " }\n\n";
-  o << "# Barriers: segments [u] that block motion but not chemicals.\n";
+    << ", x1 = " << num(a.start_region.x1) << ", y1 = " << num(a.start_region.y1) << " }\n";
+  // Left out, the list would take the paper's barriers: "none" must be said.
+  if (a.barriers.empty()) o << "barriers = []  # none\n";
+  o << "\n# Barriers: segments [u] that block motion but not chemicals.\n";
   for (const Segment& b : a.barriers) {
     o << "[[arena.barriers]]\nfrom = " << point(b.a) << "\nto = " << point(b.b) << "\n\n";
   }
@@ -73,6 +88,7 @@ std::string scenario_to_toml(const Scenario& s) {
     << "chem_gain = " << num(b.chem_gain)
     << "  # sensor current = chem_gain * ln(1 + c / chem_reference)\n"
     << "chem_reference = " << num(b.chem_reference) << "\n\n";
+  if (s.network.synapses.empty()) o << "[network]\nsynapses = []  # none\n\n";
   o << "# The chemotaxis circuit. f(v) = clamp(v - threshold, 0, 1);\n"
     << "# time_constant * dv/dt = -v + sum(weight * f(from)) + bias + input.\n";
   for (const NeuronDef& n : s.network.neurons) {
@@ -220,7 +236,8 @@ class Reader {
     if (n == nullptr) return nullptr;
     note(prefix + name, *n);
     const toml::array* arr = n->as_array();
-    if (arr == nullptr || !arr->is_array_of_tables())
+    // An empty list is written [] (no tables): it means "none", not "the default".
+    if (arr == nullptr || !(arr->empty() || arr->is_array_of_tables()))
       fail(n, prefix + name, "expected an array of tables ([[" + prefix + name + "]])");
     return arr;
   }
@@ -388,6 +405,7 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
 }  // namespace
 
 Scenario scenario_from_toml(std::string_view text, const std::string& source) {
+  guard_toml_text(text, source);
   toml::table root;
   try {
     root = toml::parse(text, source);

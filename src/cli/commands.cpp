@@ -10,6 +10,7 @@
 
 #include "atomic_file.hpp"
 #include "csv.hpp"
+#include "detect_log.hpp"
 #include "figures.hpp"
 #include "journaled_run.hpp"
 #include "results_json.hpp"
@@ -244,81 +245,13 @@ int detect(const DetectOptions& opt) {
 
   std::ifstream in(opt.input, std::ios::binary);
   if (!in) throw InvalidInput(opt.input + ": cannot open input file");
-  CsvReader csv(in, opt.input);
-  std::vector<std::string> header;
-  if (!csv.next(header)) throw InvalidInput(opt.input + ": empty file (expected a header row)");
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i].empty())
-      throw InvalidInput(opt.input + ":" + std::to_string(csv.line()) + ": column " +
-                         std::to_string(i + 1) + " has an empty name");
-    for (std::size_t j = 0; j < i; ++j) {
-      if (header[j] == header[i])
-        throw InvalidInput(opt.input + ":" + std::to_string(csv.line()) + ": column name '" +
-                           header[i] + "' appears twice");
-    }
-  }
-  auto column = [&](const std::string& name) -> std::optional<std::size_t> {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    return std::nullopt;
-  };
-  const std::optional<std::size_t> reward_col = column(opt.reward);
-  if (!reward_col) {
-    if (opt.reward != "reward")
-      throw InvalidInput("--reward: no column named '" + opt.reward + "' in " + opt.input);
-    std::cerr << "unstuck: note: " << opt.input
-              << " has no 'reward' column; reward is 0 throughout\n";
-  }
-  std::vector<std::size_t> sensor_cols;
-  if (!opt.sensors.empty()) {
-    for (const std::string& name : opt.sensors) {
-      const auto c = column(name);
-      if (!c) throw InvalidInput("--sensors: no column named '" + name + "' in " + opt.input);
-      sensor_cols.push_back(*c);
-    }
-  } else {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (reward_col && i == *reward_col) continue;
-      if (header[i] == "step" || header[i] == "time") continue;
-      sensor_cols.push_back(i);
-    }
-  }
-  if (sensor_cols.empty())
-    throw InvalidInput(opt.input + ": no sensor columns (every column is step, time or reward)");
-
-  StasisDetector stasis(p.stasis, sensor_cols.size());
-  CycleDetector cycle(p.cycle, sensor_cols.size());
   std::unique_ptr<AtomicFile> file;
-  if (!opt.output.empty()) file = std::make_unique<AtomicFile>(opt.output);
-  std::ostream& out = file ? file->stream() : std::cout;
-  out << "step,stasis,cyclic,gate\n";
-  std::vector<std::string> cells;
-  std::vector<double> sample(sensor_cols.size());
-  long long k = 0;
-  while (csv.next(cells)) {
-    const std::string where = opt.input + ":" + std::to_string(csv.line());
-    if (cells.size() != header.size()) {
-      throw InvalidInput(where + ": expected " + std::to_string(header.size()) +
-                         " columns as in the header, got " + std::to_string(cells.size()));
-    }
-    auto value = [&](std::size_t col) {
-      const auto v = parse_finite(cells[col]);
-      if (!v) {
-        throw InvalidInput(where + ": column " + std::to_string(col + 1) + " ('" + header[col] +
-                           "'): expected a finite number, got '" + cells[col] + "'");
-      }
-      return *v;
-    };
-    for (std::size_t i = 0; i < sensor_cols.size(); ++i) sample[i] = value(sensor_cols[i]);
-    const double reward = reward_col ? value(*reward_col) : 0.0;
-    const double sigma = stasis.observe(sample, reward);
-    const double c = cycle.observe(sample);
-    out << k << ',' << format_double(sigma) << ',' << format_double(c) << ','
-        << format_double(gate_weight(p.gate, sigma, c)) << '\n';
-    ++k;
-  }
-  if (k == 0) throw InvalidInput(opt.input + ": no data rows after the header");
+  auto open_output = [&]() -> std::ostream& {
+    if (opt.output.empty()) return std::cout;
+    file = std::make_unique<AtomicFile>(opt.output);
+    return file->stream();
+  };
+  detect_log(in, opt.input, {opt.sensors, opt.reward}, p, open_output, std::cerr);
   if (file) file->commit();
   return 0;
 }

@@ -89,13 +89,17 @@ ForagerModel::ForagerModel(const Scenario& s)
 
   DetectorParams d = s.detectors;
   d.stasis.dt = d.cycle.dt = s.dt;
-  try {
-    d.stasis.validate();
-    d.cycle.validate();
-    d.gate.validate();
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(std::string("detectors.") + e.what());
-  }
+  // Each section's errors carry its scenario key, e.g. "detectors.gate.tau_sigma".
+  auto validate_section = [](const char* section, auto&& validate) {
+    try {
+      validate();
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(std::string("detectors.") + section + "." + e.what());
+    }
+  };
+  validate_section("stasis", [&] { d.stasis.validate(); });
+  validate_section("cycle", [&] { d.cycle.validate(); });
+  validate_section("gate", [&] { d.gate.validate(); });
   scenario_.detectors = d;
 
   const double w = a.width, h = a.height;

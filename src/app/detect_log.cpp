@@ -1,0 +1,91 @@
+#include "detect_log.hpp"
+
+#include <optional>
+
+#include "csv.hpp"
+#include "scenario_toml.hpp"
+#include "unstuck/error.hpp"
+
+namespace unstuck {
+
+long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
+                     const DetectorParams& params, const std::function<std::ostream&()>& open_output,
+                     std::ostream& notes) {
+  CsvReader csv(in, source);
+  std::vector<std::string> header;
+  if (!csv.next(header)) throw InvalidInput(source + ": empty file (expected a header row)");
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i].empty())
+      throw InvalidInput(source + ":" + std::to_string(csv.line()) + ": column " +
+                         std::to_string(i + 1) + " has an empty name");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (header[j] == header[i])
+        throw InvalidInput(source + ":" + std::to_string(csv.line()) + ": column name '" +
+                           header[i] + "' appears twice");
+    }
+  }
+  auto column = [&](const std::string& name) -> std::optional<std::size_t> {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    return std::nullopt;
+  };
+  const std::optional<std::size_t> reward_col = column(columns.reward);
+  if (!reward_col) {
+    if (columns.reward != "reward")
+      throw InvalidInput("--reward: no column named '" + columns.reward + "' in " + source);
+    notes << "unstuck: note: " << source
+              << " has no 'reward' column; reward is 0 throughout\n";
+  }
+  std::vector<std::size_t> sensor_cols;
+  if (!columns.sensors.empty()) {
+    for (const std::string& name : columns.sensors) {
+      const auto c = column(name);
+      if (!c) throw InvalidInput("--sensors: no column named '" + name + "' in " + source);
+      sensor_cols.push_back(*c);
+    }
+  } else {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (reward_col && i == *reward_col) continue;
+      if (header[i] == "step" || header[i] == "time") continue;
+      sensor_cols.push_back(i);
+    }
+  }
+  if (sensor_cols.empty())
+    throw InvalidInput(source + ": no sensor columns (every column is step, time or reward)");
+
+  StasisDetector stasis(params.stasis, sensor_cols.size());
+  CycleDetector cycle(params.cycle, sensor_cols.size());
+  std::ostream& out = open_output();
+  out << "step,stasis,cyclic,gate\n";
+  std::vector<std::string> cells;
+  std::vector<double> sample(sensor_cols.size());
+  long long k = 0;
+  while (csv.next(cells)) {
+    const std::string where = source + ":" + std::to_string(csv.line());
+    if (cells.size() != header.size()) {
+      throw InvalidInput(where + ": expected " + std::to_string(header.size()) +
+                         " columns as in the header, got " + std::to_string(cells.size()));
+    }
+    auto value = [&](std::size_t col) {
+      const auto v = parse_finite(cells[col]);
+      if (!v) {
+        throw InvalidInput(where + ": column " + std::to_string(col + 1) + " ('" + header[col] +
+                           "'): expected a finite number, got '" + cells[col] + "'");
+      }
+      return *v;
+    };
+    for (std::size_t i = 0; i < sensor_cols.size(); ++i) sample[i] = value(sensor_cols[i]);
+    const double reward = reward_col ? value(*reward_col) : 0.0;
+    const double sigma = stasis.observe(sample, reward);
+    const double c = cycle.observe(sample);
+    out << k << ',' << format_double(sigma) << ',' << format_double(c) << ','
+        << format_double(gate_weight(params.gate, sigma, c)) << '\n';
+    ++k;
+  }
+  if (k == 0) throw InvalidInput(source + ": no data rows after the header");
+  return k;
+}
+
+
+}  // namespace unstuck

@@ -1,0 +1,34 @@
+// `unstuck detect` without the command line: runs the stasis and cycle detectors and the gate
+// over a logged sensor stream (CSV with a header and one row per step), streaming, one row in
+// memory at a time. Kept apart from the CLI so that it can be tested and fuzzed on its own.
+#pragma once
+
+#include <functional>
+#include <istream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "unstuck/detectors.hpp"
+
+namespace unstuck {
+
+/// Which columns feed the detectors.
+struct DetectColumns {
+  /// Sensor column names; empty: every column except the reward column, `step` and `time`.
+  std::vector<std::string> sensors;
+  /// Reward column name. If the file has none and this is the default name, the reward is 0
+  /// and a note says so; any other missing name is an error.
+  std::string reward = "reward";
+};
+
+/// Reads the log from `in` (named `source` in messages), then calls open_output() once the
+/// header is valid and writes "step,stasis,cyclic,gate" and one row per input row to it, numbers
+/// in round-trip precision. Notes go to `notes`. Returns the number of rows. Bad input throws
+/// InvalidInput naming the source, line and column (or the --sensors/--reward flag).
+/// `params` must be valid.
+long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
+                     const DetectorParams& params, const std::function<std::ostream&()>& open_output,
+                     std::ostream& notes);
+
+}  // namespace unstuck

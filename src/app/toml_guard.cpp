@@ -1,0 +1,104 @@
+#include "toml_guard.hpp"
+
+#include "unstuck/error.hpp"
+
+namespace unstuck {
+
+void guard_toml_text(std::string_view t, const std::string& source) {
+  enum class State { normal, comment, basic, literal, multi_basic, multi_literal };
+  State state = State::normal;
+  long long line = 1, column = 1;
+  auto fail = [&](const std::string& what) {
+    throw InvalidInput(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                       ": TOML syntax error: " + what);
+  };
+  auto starts = [&](std::size_t i, std::string_view s) { return t.substr(i, s.size()) == s; };
+  std::size_t i = starts(0, "\xEF\xBB\xBF") ? 3 : 0;  // a UTF-8 byte order mark is allowed
+  // Moves past n bytes, keeping line and column.
+  auto advance = [&](std::size_t n) {
+    for (; n > 0 && i < t.size(); --n, ++i) {
+      if (t[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+  };
+  while (i < t.size()) {
+    const unsigned char c = static_cast<unsigned char>(t[i]);
+    switch (state) {
+      case State::normal:
+        if (c >= 0x80) fail("non-ASCII character outside a string or comment");
+        if (c == '#') {
+          state = State::comment;
+        } else if (starts(i, "\"\"\"")) {
+          state = State::multi_basic;
+          advance(2);
+        } else if (starts(i, "'''")) {
+          state = State::multi_literal;
+          advance(2);
+        } else if (c == '"') {
+          state = State::basic;
+        } else if (c == '\'') {
+          state = State::literal;
+        }
+        advance(1);
+        break;
+      case State::comment:
+        if (c == '\n') state = State::normal;
+        advance(1);
+        break;
+      case State::basic:
+        if (c == '\\') {
+          advance(2);  // an escape: the next byte is never the closing quote
+          break;
+        }
+        if (c == '"' || c == '\n') state = State::normal;
+        advance(1);
+        break;
+      case State::literal:
+        if (c == '\'' || c == '\n') state = State::normal;
+        advance(1);
+        break;
+      case State::multi_basic:
+        if (c == '\\') {
+          std::size_t j = i + 1;
+          while (j < t.size() && (t[j] == ' ' || t[j] == '\t')) ++j;
+          if (j < t.size() && (t[j] == '\n' || t[j] == '\r')) {
+            // Line-ending backslash: whitespace and newlines up to the next text are trimmed.
+            while (j < t.size() && (t[j] == ' ' || t[j] == '\t' || t[j] == '\n' || t[j] == '\r'))
+              ++j;
+            advance(j - i);
+            if (i < t.size() && static_cast<unsigned char>(t[i]) >= 0x80)
+              fail("a non-ASCII character right after a line-ending backslash is not supported "
+                   "(it trips a bug of the TOML parser, toml++ 3.3)");
+            break;
+          }
+          advance(2);
+          break;
+        }
+        if (starts(i, "\"\"\"")) {
+          state = State::normal;
+          std::size_t n = 3;
+          while (n < 5 && i + n < t.size() && t[i + n] == '"') ++n;  // """"" ends with quotes
+          advance(n);
+          break;
+        }
+        advance(1);
+        break;
+      case State::multi_literal:
+        if (starts(i, "'''")) {
+          state = State::normal;
+          std::size_t n = 3;
+          while (n < 5 && i + n < t.size() && t[i + n] == '\'') ++n;
+          advance(n);
+          break;
+        }
+        advance(1);
+        break;
+    }
+  }
+}
+
+}  // namespace unstuck

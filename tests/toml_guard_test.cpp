@@ -1,0 +1,64 @@
+// The guard in front of toml++ and the names' escaping: both found by fuzzing the scenario
+// loader (docs/robustness.md).
+#include "toml_guard.hpp"
+
+#include <gtest/gtest.h>
+
+#include "robust_scenarios.hpp"
+#include "scenario_toml.hpp"
+#include "unstuck/error.hpp"
+
+namespace unstuck {
+namespace {
+
+std::string guard_error(const std::string& text) {
+  try {
+    guard_toml_text(text, "g.toml");
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TomlGuard, NonAsciiOutsideStringsAndCommentsIsASyntaxError) {
+  // The fuzzer's input: U+035E after a bare key, which sent toml++ 3.3 into unreachable code.
+  EXPECT_EQ(guard_error("nte\xcd\x9e,!A"),
+            "g.toml:1:4: TOML syntax error: non-ASCII character outside a string or comment");
+  EXPECT_EQ(guard_error("dt = 0.1\n[body]\nradius = 2\xc3\xa9\n").rfind("g.toml:3:11:", 0), 0u);
+  // The multi-line string case of upstream issue #190.
+  EXPECT_NE(guard_error("s = \"\"\"\\\n  \xc2\xa7\"\"\"\n").find("g.toml:2:3: TOML syntax error: "
+                                                               "a non-ASCII character right after "
+                                                               "a line-ending backslash"),
+            std::string::npos);
+}
+
+TEST(TomlGuard, NonAsciiInsideStringsAndCommentsIsLeftAlone) {
+  for (const char* text : {
+           "# caf\xc3\xa9\ndt = 0.1\n",
+           "\xEF\xBB\xBF" "dt = 0.1\n",  // byte order mark
+           "a = \"\xce\xa9\"\n",
+           "a = '\xce\xa9'\n",
+           "a = \"\\\"\xce\xa9\"\n",  // escaped quote inside
+           "a = \"\"\"\n\xce\xa9\n\"\"\"\n",
+           "a = \"\"\"x\"\"\"\"\"\n# \xce\xa9\n",  // closing quotes plus two more
+           "a = '''\n\xce\xa9'''\n",
+           "a = \"\"\"\\\n  x\xce\xa9\"\"\"\n",
+       }) {
+    EXPECT_EQ(guard_error(text), "") << text;
+  }
+  // And through the loader: a non-ASCII comment in a real scenario.
+  const std::string toml = "# r\xc3\xa9glage\n" + scenario_to_toml(testing::robust_scenario());
+  EXPECT_EQ(scenario_from_toml(toml, "s.toml"), testing::robust_scenario());
+}
+
+TEST(ScenarioTomlNames, ControlCharactersInNamesRoundTrip) {
+  Scenario s = testing::robust_scenario();
+  s.network.neurons.push_back({"odd\nname\t\x7f\"\\", 1.0, 0.0, 0.0});
+  s.network.synapses.push_back({"odd\nname\t\x7f\"\\", "LM", 0.5, false});
+  const std::string toml = scenario_to_toml(s);
+  EXPECT_NE(toml.find("\"odd\\u000Aname\\u0009\\u007F\\\"\\\\\""), std::string::npos) << toml;
+  EXPECT_EQ(scenario_from_toml(toml, "names.toml"), s);
+}
+
+}  // namespace
+}  // namespace unstuck
