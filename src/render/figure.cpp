@@ -89,3 +89,9 @@ std::string render(Format format, const DrawFn& draw, double width, double heigh
 }
 
 }  // namespace unstuck::render
+
+#if defined(__SANITIZE_ADDRESS__)
+// Fontconfig, which Cairo's text uses, keeps process-lifetime caches that LeakSanitizer reports
+// at exit; they are not leaks of this program. (Linked into every binary that draws.)
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+#endif
