@@ -57,9 +57,14 @@ TEST_F(FiguresCli, RunFigureAndRenderOfItsTraceDrawTheSamePath) {
   ASSERT_EQ(r.status, 0) << r.output;
   const auto s = run_cli("render " + q("t.csv") + " --figure " + q("render.png") + scenario());
   ASSERT_EQ(s.status, 0) << s.output;
-  const auto v = run_cli("render " + q("t.csv") + " --figure " + q("render.svg") + scenario());
+  const auto v = run_cli("render " + q("t.csv") + " --figure " + q("render.svg") + scenario() +
+                         " --timeline " + q("timeline.svg"));
   ASSERT_EQ(v.status, 0) << v.output;
   testing::expect_valid_figure_files(dir_ / "render.svg", dir_ / "render.png");
+  const auto t = run_cli("render " + q("t.csv") + " --figure " + q("r2.svg") + scenario() +
+                         " --timeline " + q("timeline.png"));
+  ASSERT_EQ(t.status, 0) << t.output;
+  testing::expect_valid_figure_files(dir_ / "timeline.svg", dir_ / "timeline.png");
   // Same size; the path pixels agree (titles and captions differ, so compare the arena only).
   cairo_surface_t* a = cairo_image_surface_create_from_png((dir_ / "run.png").c_str());
   cairo_surface_t* b = cairo_image_surface_create_from_png((dir_ / "render.png").c_str());
@@ -88,6 +93,11 @@ TEST_F(FiguresCli, UnknownFigureFormatIsExit2NamingTheFlag) {
   const auto s = run_cli("render " + q("t.csv") + " --figure " + q("x.pdf"));
   EXPECT_EQ(s.status, 2) << s.output;
   EXPECT_NE(s.output.find("--figure"), std::string::npos) << s.output;
+  const auto t = run_cli("render " + q("t.csv") + " --figure " + q("ok.png") + " --timeline " +
+                         q("x.gif"));
+  EXPECT_EQ(t.status, 2) << t.output;
+  EXPECT_NE(t.output.find("--timeline"), std::string::npos) << t.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "ok.png"));  // refused before drawing anything
 }
 
 TEST_F(FiguresCli, BadTraceIsExit2NamingFileAndLine) {

@@ -6,6 +6,7 @@
 #include "figure_set.hpp"
 #include "report.hpp"
 #include "scenario_toml.hpp"
+#include "timeline_figure.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/trial.hpp"
 
@@ -70,6 +71,7 @@ void write_trial_figure(const ForagerModel& model, Condition condition, std::uin
 
 int render_trace(const RenderOptions& opt) {
   check_figure_path(opt.figure, "--figure");
+  if (!opt.timeline.empty()) check_figure_path(opt.timeline, "--timeline");
   const Scenario scenario = opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario);
   const ForagerModel model(scenario);
   const render::PathRecord record = render::read_trace(opt.trace, scenario);
@@ -89,6 +91,21 @@ int render_trace(const RenderOptions& opt) {
                opt.figure);
   std::cout << "figure: " << opt.figure << " (" << record.samples.size() << " steps from "
             << opt.trace << ")\n";
+  if (!opt.timeline.empty()) {
+    const std::string name = std::filesystem::path(opt.trace).filename().string();
+    const std::string title = "Detectors, gate and sensors over time (" + name + ")";
+    const std::string tcap = "Trace " + name + ", steps " + std::to_string(record.first_step) +
+                             " to " + std::to_string(record.last_step()) +
+                             ". Numbers mark the steps at which patches were eaten up.";
+    const render::FigureSpec f{
+        "timeline", title, tcap, render::kTimelineWidth, render::kTimelineHeight,
+        [&](cairo_t* cr, double w, double h) {
+          render::draw_timeline_figure(cr, w, h, record, scenario.detectors.gate, scenario.dt,
+                                       title, tcap);
+        }};
+    write_figure(f, opt.timeline);
+    std::cout << "timeline: " << opt.timeline << "\n";
+  }
   return 0;
 }
 

@@ -28,6 +28,7 @@ struct RenderOptions {
   std::string trace;     ///< CSV written by `unstuck run --trace`
   std::string figure;    ///< output, .svg or .png
   std::string scenario;  ///< the scenario the trace was recorded in; empty: built-in
+  std::string timeline;  ///< optional: also draw its detectors, gate and sensors against time
 };
 int render_trace(const RenderOptions& options);
 

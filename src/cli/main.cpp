@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "figures.hpp"
 #include "flag_checks.hpp"
 #include "unstuck/error.hpp"
 
@@ -63,6 +64,17 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--max-steps", run_opts.max_steps, "Step limit")
       ->check(CLI::Range(1LL, 1000000000000LL));
   run_cmd->add_option("--trace", run_opts.trace, "Write a per-step CSV trace to this file");
+  run_cmd->add_option("--figure", run_opts.figure, "Draw the path to this .svg or .png file");
+
+  RenderOptions render_opts;
+  auto* render_cmd =
+      app.add_subcommand("render", "Draw the path of a trace written by 'unstuck run --trace'");
+  render_cmd->add_option("trace", render_opts.trace, "Trace CSV")->required();
+  render_cmd->add_option("--figure", render_opts.figure, "Output .svg or .png file")->required();
+  render_cmd->add_option("--scenario", render_opts.scenario,
+                         "Scenario TOML the trace was recorded in (default: built-in)");
+  render_cmd->add_option("--timeline", render_opts.timeline,
+                         "Also draw stasis, cyclic, gate, LSI/RSI and TS against time (.svg/.png)");
 
   DetectOptions det;
   std::string det_sensors;
@@ -125,6 +137,7 @@ int main(int argc, char** argv) {
       return reproduce(rep);
     }
     if (*run_cmd) return run(run_opts);
+    if (*render_cmd) return render_trace(render_opts);
     if (*detect_cmd) {
       if (!det_sensors.empty()) det.sensors = split_commas(det_sensors);
       return detect(det);
