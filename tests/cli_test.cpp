@@ -450,6 +450,23 @@ TEST_F(Cli, DetectSensorsRewardAndParameters) {
   expect_detect_output(o.out, detect_in_process(rows, p, true, true));
 }
 
+TEST_F(Cli, DetectReadsWindowsLineEndsAndByteOrderMark) {
+  // Spreadsheets write CRLF line ends and often a UTF-8 byte order mark before the header.
+  const std::vector<Sample> rows = sensor_log();
+  const std::string lf = csv_of(rows, true);
+  std::string crlf;
+  for (char c : lf) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  spit(path("crlf.csv"), crlf);
+  spit(path("bom.csv"), "\xEF\xBB\xBF" + crlf);
+  const Expected expected = detect_in_process(rows, forager_defaults(), true, true);
+  const Outcome a = run("detect crlf.csv");
+  ASSERT_EQ(a.status, 0) << a.err;
+  expect_detect_output(a.out, expected);
+  const Outcome b = run("detect bom.csv");
+  ASSERT_EQ(b.status, 0) << b.err;
+  expect_detect_output(b.out, expected);  // 'step' is recognised, not taken as a sensor
+}
+
 TEST_F(Cli, DetectWithoutRewardColumnNotesIt) {
   const std::vector<Sample> rows = sensor_log();
   spit(path("log.csv"), csv_of(rows, false));  // columns time,a,b

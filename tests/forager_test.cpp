@@ -445,10 +445,8 @@ TEST(Forager, ValidationNamesTheKey) {
   EXPECT_TRUE(m.find("time_constant") != std::string::npos || starts_with(m, "dt:")) << m;
 }
 
-// DISABLED: the detector constants' errors are prefixed "detectors." alone (forager.cpp), so
-// they name "detectors.tau_sigma" instead of the scenario key "detectors.gate.tau_sigma".
-// Reported to the lead; enable once forager.cpp names the section.
-TEST(Forager, DISABLED_DetectorValidationNamesTheScenarioKey) {
+// The detector constants' errors name the scenario key, section included.
+TEST(Forager, DetectorValidationNamesTheScenarioKey) {
   Scenario s = walled_scenario();
   s.detectors.stasis.k1 = -1;
   EXPECT_TRUE(starts_with(model_error(s), "detectors.stasis.k1:")) << model_error(s);

@@ -52,6 +52,7 @@ Scenario unusual_scenario() {
   }
   s.network.neurons.push_back({"odd \"name\" \\ here", 1.0, 0.0, 0.0});
   s.network.synapses.push_back({"LM", "odd \"name\" \\ here", -1.0 / 9.0, true});
+  s.network.neurons.push_back({"tab\tnew\nline\x01", 1.0, 0.0, 0.0});  // control characters
   s.detectors.stasis = {s.detectors.stasis.dt, 0.031, 0.047, 0.0125};
   s.detectors.cycle = {s.detectors.cycle.dt, 0.033, 0.0101, 1.7, 0.9};
   s.detectors.gate = {3.25, 0.4, 1.5};
@@ -79,7 +80,8 @@ TEST(ScenarioToml, UnusualScenarioRoundTripsExactly) {
   const Scenario back = scenario_from_toml(scenario_to_toml(s), "unusual.toml");
   EXPECT_TRUE(back == s);
   EXPECT_EQ(back.arena.height, 0.1 + 0.2 + 99.0);
-  EXPECT_EQ(back.network.neurons.back().name, "odd \"name\" \\ here");
+  EXPECT_EQ(back.network.neurons.back().name, "tab\tnew\nline\x01");
+  EXPECT_EQ(back.network.neurons[back.network.neurons.size() - 2].name, "odd \"name\" \\ here");
   EXPECT_EQ(back.classify.window_steps, 123456789012LL);
   EXPECT_EQ(back.arena.barriers, s.arena.barriers);
 }
@@ -190,11 +192,8 @@ TEST(ScenarioToml, SemanticErrorNamesKeyAndLine) {
   EXPECT_EQ(m.rfind("test.toml:", 0), 0u) << m;
 }
 
-// DISABLED: ForagerModel (src/core/forager.cpp) prefixes every detector error with
-// "detectors." alone, giving "detectors.tau_sigma" for the key detectors.gate.tau_sigma, so the
-// message names a key that does not exist and points at the line of [detectors] (or at 1:1).
-// Reported to the lead; enable once forager.cpp prefixes detectors.stasis./cycle./gate.
-TEST(ScenarioToml, DISABLED_DetectorErrorNamesTheSectionKeyAndItsLine) {
+// A detector constant's error names its key with the section and points at its line.
+TEST(ScenarioToml, DetectorErrorNamesTheSectionKeyAndItsLine) {
   std::string m = read_error("[detectors.gate]\ntau_sigma = 1.5\n");
   EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
   EXPECT_NE(m.find("detectors.gate.tau_sigma"), std::string::npos) << m;

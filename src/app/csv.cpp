@@ -22,6 +22,8 @@ bool CsvReader::next(std::vector<std::string>& cells) {
   cells.clear();
   while (std::getline(in_, buffer_)) {
     ++line_;
+    // A UTF-8 byte order mark (as spreadsheets write) is not part of the first cell.
+    if (line_ == 1 && buffer_.rfind("\xEF\xBB\xBF", 0) == 0) buffer_.erase(0, 3);
     if (trim(buffer_).empty()) continue;
     std::string cell;
     bool quoted = false, was_quoted = false;
