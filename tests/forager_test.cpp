@@ -232,6 +232,34 @@ TEST(Forager, StraightDriveSpeedIsKvTimesMeanMotorRate) {
   EXPECT_EQ(st.turn, 0.0);
 }
 
+TEST(Forager, TurnRateIsKThetaTimesMotorDifference) {
+  Scenario s = open_scenario(0.5, false);
+  for (NeuronDef& n : s.network.neurons) {
+    if (n.name == "LM") n.bias = 0.7;
+    if (n.name == "RM") n.bias = 0.3;
+  }
+  const ForagerModel model(s);
+  ForagerState st = model.make_state({50, 30}, 3.0, 1);
+  for (int k = 0; k < 20; ++k) model.step(Condition::reactive, st);
+  double x0 = st.position.x, x1 = x0, y0 = st.position.y, y1 = y0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec2 before = st.position;
+    model.step(Condition::reactive, st);
+    // m_l - m_r = 0.4 (a right turn, dtheta > 0); speed k_v (0.7 + 0.3) / 2.
+    ASSERT_NEAR(st.turn, s.body.k_theta * 0.4 * s.dt, 1e-12);
+    ASSERT_NEAR(norm(st.position - before), s.body.k_v * 0.5 * s.dt, 1e-9);
+    // The heading stays in (-pi, pi] as it wraps round.
+    ASSERT_GT(st.heading, -std::numbers::pi);
+    ASSERT_LE(st.heading, std::numbers::pi);
+    x0 = std::min(x0, st.position.x), x1 = std::max(x1, st.position.x);
+    y0 = std::min(y0, st.position.y), y1 = std::max(y1, st.position.y);
+  }
+  // The path is a circle of radius v / omega (here 6.25 u, clear of every wall).
+  const double radius = (s.body.k_v * 0.5) / (s.body.k_theta * 0.4);
+  EXPECT_NEAR(x1 - x0, 2 * radius, 0.02 * radius);
+  EXPECT_NEAR(y1 - y0, 2 * radius, 0.02 * radius);
+}
+
 void expect_never_crosses(const Scenario& s, Vec2 start, double heading, int steps) {
   const ForagerModel model(s);
   const double r = s.body.radius;
