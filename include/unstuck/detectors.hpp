@@ -14,9 +14,9 @@ namespace unstuck {
 /// Stasis detector constants.
 struct StasisParams {
   double dt = 0.1;      ///< step duration Δt [s], > 0
-  double k1 = 0.02;     ///< decay rate of σ while input changes [1/s], >= 0
+  double k1 = 0.1;      ///< decay rate of σ while input changes [1/s], >= 0
   double k2 = 0.04;     ///< growth rate of σ while input is unchanging [1/s], >= 0
-  double tau_s = 0.01;  ///< sensor-change threshold τ_s [sensor units/s], >= 0
+  double tau_s = 0.003;  ///< sensor-change threshold τ_s [sensor units/s], >= 0
   /// Throws InvalidInput naming the first invalid constant.
   void validate() const;
   friend bool operator==(const StasisParams&, const StasisParams&) = default;
@@ -25,8 +25,8 @@ struct StasisParams {
 /// Cycle detector constants.
 struct CycleParams {
   double dt = 0.1;          ///< step duration Δt [s], > 0
-  double alpha_tau = 0.05;  ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
-  double k3 = 0.01;         ///< decay rate of c [1/s], >= 0
+  double alpha_tau = 0.005;  ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
+  double k3 = 0.001;        ///< decay rate of c [1/s], >= 0
   double k4 = 1.0;          ///< increase of c per similar interval [1/s per event], >= 0
   double window = 1.0;      ///< w: largest difference of successive intervals that counts [s], > 0
   void validate() const;
@@ -35,7 +35,7 @@ struct CycleParams {
 
 /// Gate constants: gate = w_max · min(1, base)^λ, base = c (+ (σ−τ_σ)/(1−τ_σ) once σ >= τ_σ).
 struct GateParams {
-  double w_max = 4.0;      ///< largest synapse weight, >= 0
+  double w_max = 8.0;      ///< largest synapse weight, >= 0
   double tau_sigma = 0.5;  ///< stasis level at which stasis starts opening the gate, [0, 1)
   double lambda = 2.0;     ///< exponent λ of the power law, > 0
   void validate() const;

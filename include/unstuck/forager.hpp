@@ -65,8 +65,8 @@ struct FoodDef {
 struct BodyDef {
   double radius = 2.0;        ///< body radius [u], > 0
   double sensor_angle = 1.0;  ///< angle of each chemosensor from the heading [rad], (0, π/2]
-  double k_v = 10.0;          ///< speed per unit mean motor rate [u/s], >= 0
-  double k_theta = 2.0;       ///< turn rate per unit motor-rate difference [rad/s], >= 0
+  double k_v = 9.6;           ///< speed per unit mean motor rate [u/s], >= 0
+  double k_theta = 1.17;      ///< turn rate per unit motor-rate difference [rad/s], >= 0
   /// Chemosensor transduction: current = chem_gain · ln(1 + c / chem_reference), a
   /// Weber-Fechner law, so steering depends on relative, not absolute, concentration.
   double chem_gain = 0.12;        ///< >= 0
@@ -77,7 +77,7 @@ struct BodyDef {
 /// What distinguishes the conditions.
 struct ConditionParams {
   double injection_amplitude = 1.0;  ///< random current into LMI and RMI: uniform [−a, a] per step
-  double random_weight = 4.0;        ///< `random`: fixed weight of LMI→LM and RMI→RM, >= 0
+  double random_weight = 8.0;        ///< `random`: fixed weight of LMI→LM and RMI→RM, >= 0
   double noise_amplitude = 0.05;     ///< `stasis+noise`: uniform [−a, a] into LM and RM per step
   friend bool operator==(const ConditionParams&, const ConditionParams&) = default;
 };
@@ -86,7 +86,7 @@ struct ConditionParams {
 struct ClassifyParams {
   long long window_steps = 20000;  ///< steps examined at the end of a failed trial, >= 1
   double stuck_extent = 4.0;       ///< stasis: the path stays within a box this wide [u]
-  double loop_extent = 50.0;       ///< cycle: the path stays within a box this wide [u] ...
+  double loop_extent = 70.0;       ///< cycle: the path stays within a box this wide [u] ...
   double loop_turns = 10.0;        ///< ... while the heading turns at least this many times
   friend bool operator==(const ClassifyParams&, const ClassifyParams&) = default;
 };

@@ -12,15 +12,15 @@ NetworkDef chemotaxis_circuit() {
   net.neurons = {
       {"LCS", 0.1, 0.0, 0.0},  // left chemosensor neuron
       {"RCS", 0.1, 0.0, 0.0},  // right chemosensor neuron
-      {"TS", 0.1, 0.0, 0.0},   // taste sensor neuron
+      {"TS", 1.0, 0.0, 0.0},   // taste sensor neuron (slow: see docs/calibration.md)
       {"LI", 0.2, 0.0, 0.0},   // left interneuron: right side stronger -> turn right
       {"RI", 0.2, 0.0, 0.0},   // right interneuron
       {"LM", 0.3, 0.0, 0.5},   // left motor neuron, tonic forward drive
       {"RM", 0.3, 0.0, 0.5},   // right motor neuron
-      {"LSI", 3.0, 0.0, 0.0},  // left sensory integrator (watched by the detectors)
-      {"RSI", 3.0, 0.0, 0.0},  // right sensory integrator
-      {"LMI", 1.0, 0.0, 0.0},  // left motor integrator (random current)
-      {"RMI", 1.0, 0.0, 0.0},  // right motor integrator
+      {"LSI", 10.0, 0.0, 0.0},  // left sensory integrator (watched by the detectors)
+      {"RSI", 10.0, 0.0, 0.0},  // right sensory integrator
+      {"LMI", 0.3, 0.0, 0.0},  // left motor integrator (random current)
+      {"RMI", 0.3, 0.0, 0.0},  // right motor integrator
   };
   // from, to, weight, gated
   net.synapses = {
@@ -29,7 +29,9 @@ NetworkDef chemotaxis_circuit() {
       {"LI", "LM", 0.5, false},   {"RI", "RM", 0.5, false},
       {"TS", "LM", -2.0, false},  {"TS", "RM", -2.0, false},
       {"LCS", "LSI", 1.0, false}, {"RCS", "RSI", 1.0, false},
+      // Gated push-pull: random activity steers without changing the mean speed.
       {"LMI", "LM", 1.0, true},   {"RMI", "RM", 1.0, true},
+      {"LMI", "RM", -1.0, true},  {"RMI", "LM", -1.0, true},
   };
   return net;
 }
@@ -43,15 +45,17 @@ Scenario paper_scenario() {
   a.width = 100.0;
   a.height = 100.0;
   a.barriers = {
-      {{0.0, 60.0}, {80.0, 60.0}},  // separates the lower food; the gap is at the right
+      {{0.0, 60.0}, {80.0, 60.0}},   // separates the lower food from the upper part
+      {{80.0, 60.0}, {80.0, 30.0}},  // walls off the gap: it is reached only over the top
+      {{100.0, 15.0}, {84.0, 15.0}}, // shelf: an agent sliding down the right wall is turned away
   };
   a.patches = {
-      {{15.0, 18.0}, 1.0},  // upper left
-      {{28.0, 34.0}, 1.0},  // upper left
+      {{30.0, 22.0}, 1.0},  // upper left, eaten first from the start region
+      {{14.0, 40.0}, 1.0},  // upper left, left heading south-west towards the barrier
       {{20.0, 82.0}, 1.0},  // lower
       {{42.0, 88.0}, 1.0},  // lower
   };
-  a.start_region = {35.0, 5.0, 95.0, 50.0};
+  a.start_region = {40.0, 5.0, 77.0, 30.0};
   s.network = chemotaxis_circuit();
   return s;
 }
