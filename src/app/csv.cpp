@@ -24,6 +24,8 @@ bool CsvReader::next(std::vector<std::string>& cells) {
     ++line_;
     // A UTF-8 byte order mark (as spreadsheets write) is not part of the first cell.
     if (line_ == 1 && buffer_.rfind("\xEF\xBB\xBF", 0) == 0) buffer_.erase(0, 3);
+    // A CRLF line end is not part of the last cell, quoted or not.
+    if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();
     if (trim(buffer_).empty()) continue;
     std::string cell;
     bool quoted = false, was_quoted = false;
@@ -63,7 +65,10 @@ std::optional<double> parse_finite(const std::string& cell) {
   if (cell.empty()) return std::nullopt;
   const char* begin = cell.data();
   const char* end = begin + cell.size();
-  if (*begin == '+') ++begin;
+  if (*begin == '+') {
+    ++begin;
+    if (begin == end || *begin == '-') return std::nullopt;  // "+-1" is not a number
+  }
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
