@@ -13,7 +13,7 @@ constexpr double kFont = 12.0;
 constexpr double kTitleFont = 15.0;
 constexpr double kLeft = 64.0, kRight = 24.0, kTop = 44.0;
 constexpr double kBelowArena = 48.0;  // x tick labels and axis title
-constexpr double kLegendAndCaption = 150.0;
+constexpr double kLegend = 84.0;  // legend rows and the field's scale bar, above the caption
 
 double patch_radius(const Scenario& s, double size) {
   return s.food.radius_per_sqrt_size * std::sqrt(size);
@@ -170,7 +170,7 @@ Rgb driver_colour(Driver d) {
   return kChemotaxisColour;
 }
 
-ArenaLayout arena_layout(const Scenario& s, double width) {
+ArenaLayout arena_layout(const Scenario& s, const std::string& caption, double width) {
   ArenaLayout l;
   l.width = width;
   l.scale = (width - kLeft - kRight) / s.arena.width;
@@ -181,7 +181,8 @@ ArenaLayout arena_layout(const Scenario& s, double width) {
   l.arena.x = Axis{0.0, s.arena.width, false, "x [length units]"};
   l.arena.y = Axis{0.0, s.arena.height, false, "y [length units]", true};
   l.legend_top = l.arena.bottom + kBelowArena;
-  l.height = std::ceil(l.legend_top + kLegendAndCaption);
+  const int lines = wrapped_lines(caption, kFont, width - kLeft - kRight);
+  l.height = std::ceil(l.legend_top + kLegend + 1.35 * kFont * lines + 12);
   return l;
 }
 
@@ -233,7 +234,7 @@ void draw_arena_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mo
   const double h = draw_legend(cr, l.arena.left, l.legend_top, l.width - l.arena.left - kRight,
                                items, kFont);
   draw_field_scale(cr, l.arena.left + 30, l.legend_top + h + 8);
-  draw_caption(cr, l, l.legend_top + h + 44, caption);
+  draw_caption(cr, l, l.legend_top + h + 48, caption);
 }
 
 void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& model,
@@ -367,7 +368,7 @@ void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mod
       {"wall / barrier", kBarrierColour, Marker::line}};
   const double h = draw_legend(cr, l.arena.left, l.legend_top, l.width - l.arena.left - kRight,
                                items, kFont);
-  draw_caption(cr, l, l.legend_top + h + 18, caption);
+  draw_caption(cr, l, l.legend_top + h + 30, caption);
 }
 
 }  // namespace unstuck::render

@@ -30,8 +30,10 @@ struct ArenaLayout {
   double legend_top = 0;         ///< below the arena's axis labels
   Vec2 to_figure(Vec2 world) const { return {arena.px(world.x), arena.py(world.y)}; }
 };
-/// The layout of an arena figure `width` points wide (height follows the arena's aspect).
-ArenaLayout arena_layout(const Scenario& scenario, double width = 720.0);
+/// The layout of an arena figure `width` points wide; its height follows the arena's aspect
+/// and leaves room for the caption.
+ArenaLayout arena_layout(const Scenario& scenario, const std::string& caption = "",
+                         double width = 720.0);
 
 /// Figure 2: walls, barriers, patches at their initial size, the start region, a faint log-scale
 /// map of the chemical field, and (if given) the agent with its heading and chemosensors.

@@ -78,7 +78,7 @@ PathRecord record_trial(const ForagerModel& model, Condition condition, std::uin
 
 FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std::string id,
                        std::string title, std::string caption) {
-  const ArenaLayout layout = arena_layout(model.scenario());
+  const ArenaLayout layout = arena_layout(model.scenario(), caption);
   FigureSpec f{std::move(id), std::move(title), std::move(caption), layout.width, layout.height,
                {}};
   f.draw = [&model, &record, layout, title = f.title, caption = f.caption](cairo_t* cr, double,
@@ -110,7 +110,6 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
                                                       : result.conditions.front().condition;
     const std::uint64_t seed = trial_seed(cfg.seed, first, 0);
     const std::optional<ForagerState> agent = model.make_state(seed);
-    const ArenaLayout layout = arena_layout(s);
     char size[120];
     std::snprintf(size, sizeof size, "%g x %g length units", s.arena.width, s.arena.height);
     const std::string title = "The arena (the paper's Figure 2)";
@@ -120,6 +119,7 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
         "p; the shading is the chemical field (log scale) the chemosensors read. The agent is "
         "drawn at the start of " + std::string(condition_name(first)) + " trial 0 (seed " +
         std::to_string(seed) + "), with its heading and its two chemosensors.";
+    const ArenaLayout layout = arena_layout(s, caption);
     emit({"arena", title, caption, layout.width, layout.height,
           [&model, layout, agent, title, caption](cairo_t* cr, double, double) {
             draw_arena_figure(cr, layout, model, agent, title, caption);

@@ -217,6 +217,14 @@ void draw_marker(cairo_t* cr, Marker m, double x, double y, double size, Rgb c, 
       cairo_line_to(cr, x - h * 0.6, y + h * 0.6);
       cairo_stroke(cr);
       break;
+    case Marker::plus:
+      set_colour(cr, c);
+      cairo_move_to(cr, x - h * 0.7, y);
+      cairo_line_to(cr, x + h * 0.7, y);
+      cairo_move_to(cr, x, y - h * 0.7);
+      cairo_line_to(cr, x, y + h * 0.7);
+      cairo_stroke(cr);
+      break;
     case Marker::triangle:
       set_colour(cr, c);
       cairo_move_to(cr, x, y - h * 0.7);
@@ -251,6 +259,27 @@ double draw_legend(cairo_t* cr, double x, double y, double max_width,
     cx += w + spacing;
   }
   return cy + row / 2 - y;
+}
+
+int wrapped_lines(const std::string& text, double size, double max_width, bool bold) {
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+  cairo_t* cr = cairo_create(scratch);
+  std::istringstream words(text);
+  std::string word, line;
+  int lines = 0;
+  while (words >> word) {
+    const std::string candidate = line.empty() ? word : line + " " + word;
+    if (!line.empty() && text_width(cr, candidate, size, bold) > max_width) {
+      ++lines;
+      line = word;
+    } else {
+      line = candidate;
+    }
+  }
+  if (!line.empty()) ++lines;
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+  return lines;
 }
 
 double draw_wrapped(cairo_t* cr, double x, double y, double max_width, const std::string& text,

@@ -80,7 +80,7 @@ struct AxesStyle {
 /// Frame, light grid, ticks with labels and the axis titles.
 void draw_axes(cairo_t* cr, const PlotArea& area, const AxesStyle& style = {});
 
-enum class Marker { line, dashed_line, disc, ring, square, cross, triangle, band };
+enum class Marker { line, dashed_line, disc, ring, square, cross, plus, triangle, band };
 /// Draws a marker centred at (x, y), about `size` wide.
 void draw_marker(cairo_t* cr, Marker m, double x, double y, double size, Rgb colour,
                  double line_width = 1.5);
@@ -93,6 +93,9 @@ struct LegendItem {
 /// A legend of items in rows wrapping at max_width; returns its height [pt].
 double draw_legend(cairo_t* cr, double x, double y, double max_width,
                    const std::vector<LegendItem>& items, double font = 12.0);
+
+/// How many lines draw_wrapped needs for text at max_width (measured on a scratch surface).
+int wrapped_lines(const std::string& text, double size, double max_width, bool bold = false);
 
 /// Draws text wrapped at max_width starting at baseline y; returns the y after the last line.
 double draw_wrapped(cairo_t* cr, double x, double y, double max_width, const std::string& text,

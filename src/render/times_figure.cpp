@@ -179,9 +179,9 @@ void draw_times_figure(cairo_t* cr, double width, double height, const Experimen
               HAlign::centre, VAlign::top);
     draw_text(cr, cx, box.bottom + 24,
               std::to_string(found.size()) + "/" + std::to_string(c.runs.size()) + " found all",
-              11.0, HAlign::centre, VAlign::top);
+              10.0, HAlign::centre, VAlign::top);
     if (censored > 0)
-      draw_text(cr, cx, box.bottom + 38, std::to_string(censored) + " cut off", 11.0,
+      draw_text(cr, cx, box.bottom + 38, std::to_string(censored) + " cut off", 10.0,
                 HAlign::centre, VAlign::top);
   }
   draw_legend(cr, box.left, bottom + 60, box.right - box.left,
@@ -243,7 +243,7 @@ void draw_times_figure(cairo_t* cr, double width, double height, const Experimen
     legend.push_back({std::string(condition_name(c.condition)), colour,
                       dashed ? Marker::dashed_line : Marker::line});
   }
-  legend.push_back({"+ censored: cut off at the limit", okabe_ito::black, Marker::cross});
+  legend.push_back({"censored: cut off at the step limit", okabe_ito::black, Marker::plus});
   draw_legend(cr, sv.left, bottom + 50, sv.right - sv.left, legend, kFont);
   set_colour(cr, okabe_ito::black);
   draw_wrapped(cr, 80, height - 40, width - 110, caption, kFont);
