@@ -42,3 +42,6 @@ foreach(suite arena_figure_test path_record_test figure_set_test times_figure_te
   unstuck_test(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE unstuck_render)
 endforeach()
+
+# Golden results: per-trial results and final-state hashes pinned before the speed work (issue 4).
+unstuck_test(golden_test golden_test.cpp)

@@ -1,0 +1,212 @@
+// Golden results: the referee of every speed-up (issue 4). A fixed scenario
+// (tests/data/golden_scenario.toml, the built-in scenario as it was when the golden values were
+// made, so that later calibration does not move it) is run for a fixed seed, and each trial's
+// steps, found_all, patches_eaten and failure must equal tests/data/golden_results.txt exactly.
+// So must a hash of the bits of the whole final ForagerState (pose, heading, patches, network,
+// detectors, gate, random stream) of one trial per condition, computed on 1 and on 2 threads.
+//
+// The expected values are generated once, from the code before any optimisation:
+//   UNSTUCK_GOLDEN_GENERATE=1 ./build/tests/golden_test
+// writes tests/data/golden_results.txt (and the tests are skipped). Never regenerate them to make
+// an optimisation pass: a change of any value means the optimisation changed what a trial does.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "scenario_toml.hpp"
+#include "unstuck/experiment.hpp"
+#include "unstuck/forager.hpp"
+#include "unstuck/trial.hpp"
+
+namespace unstuck {
+namespace {
+
+constexpr std::uint64_t kSeed = 20261212;
+constexpr int kTrials = 6;
+constexpr long long kMaxSteps = 30000;
+
+const std::string kScenarioPath = std::string(UNSTUCK_TEST_DATA) + "/golden_scenario.toml";
+const std::string kResultsPath = std::string(UNSTUCK_TEST_DATA) + "/golden_results.txt";
+
+// FNV-1a over 64-bit words.
+struct Hasher {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void word(std::uint64_t w) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= (w >> (8 * i)) & 0xFF;
+      h *= 0x100000001b3ull;
+    }
+  }
+  void real(double d) { word(std::bit_cast<std::uint64_t>(d)); }
+};
+
+std::uint64_t state_hash(const ForagerState& s) {
+  Hasher h;
+  h.word(static_cast<std::uint64_t>(s.step));
+  h.real(s.position.x);
+  h.real(s.position.y);
+  h.real(s.heading);
+  for (const PatchState& p : s.patches) {
+    h.real(p.center.x);
+    h.real(p.center.y);
+    h.real(p.size);
+    h.real(p.radius);
+    h.word(p.eaten ? 1 : 0);
+  }
+  h.word(static_cast<std::uint64_t>(s.patches_left));
+  for (double v : s.network.v) h.real(v);
+  for (double v : s.network.rate) h.real(v);
+  for (double v : s.network.net) h.real(v);
+  h.real(s.stasis.level());
+  h.real(s.stasis.last_rate());
+  h.real(s.cycle.level());
+  h.word(static_cast<std::uint64_t>(s.cycle.last_hits()));
+  for (std::size_t i = 0; i < s.cycle.sensors(); ++i) h.real(s.cycle.threshold(i));
+  h.real(s.gate);
+  h.real(s.taste);
+  h.real(s.chem_left);
+  h.real(s.chem_right);
+  h.real(s.turn);
+  Rng rng = s.rng;  // the stream's position: its next draws
+  h.word(rng.next_u64());
+  h.word(rng.next_u64());
+  h.word(static_cast<std::uint64_t>(s.fault_step));
+  return h.h;
+}
+
+std::string hex(std::uint64_t v) {
+  std::ostringstream out;
+  out << std::hex << v;
+  return out.str();
+}
+
+std::string result_line(Condition c, int trial, const TrialResult& r) {
+  std::ostringstream out;
+  out << "trial " << condition_name(c) << ' ' << trial << ' ' << r.seed << ' ' << r.steps << ' '
+      << (r.found_all ? 1 : 0) << ' ' << r.patches_eaten << ' '
+      << (r.failure == Failure::none ? "-" : std::string(failure_name(r.failure)));
+  return out.str();
+}
+
+std::string hash_line(Condition c, std::uint64_t hash) {
+  return "state " + std::string(condition_name(c)) + " 0 " + hex(hash);
+}
+
+// Final-state hash of trial 0 of every condition, the trials shared among `threads` threads.
+std::vector<std::uint64_t> final_state_hashes(const ForagerModel& model, int threads) {
+  std::vector<std::uint64_t> hashes(kAllConditions.size());
+  auto work = [&](int first) {
+    for (std::size_t i = static_cast<std::size_t>(first); i < kAllConditions.size();
+         i += static_cast<std::size_t>(threads)) {
+      const Condition c = kAllConditions[i];
+      ForagerState s = model.make_state(trial_seed(kSeed, c, 0));
+      run_trial(model, c, s, kMaxSteps);
+      hashes[i] = state_hash(s);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& t : pool) t.join();
+  return hashes;
+}
+
+ExperimentResult run_golden(const ForagerModel& model, int threads) {
+  ExperimentConfig config;
+  config.trials = kTrials;
+  config.seed = kSeed;
+  config.threads = threads;
+  config.max_steps = kMaxSteps;
+  return run_experiment(model, config);
+}
+
+std::vector<std::string> golden_lines(const ExperimentResult& result,
+                                      const std::vector<std::uint64_t>& hashes) {
+  std::vector<std::string> lines;
+  for (const ConditionResult& cr : result.conditions) {
+    for (int t = 0; t < kTrials; ++t)
+      lines.push_back(result_line(cr.condition, t, cr.runs[static_cast<std::size_t>(t)]));
+  }
+  for (std::size_t i = 0; i < kAllConditions.size(); ++i)
+    lines.push_back(hash_line(kAllConditions[i], hashes[i]));
+  return lines;
+}
+
+std::vector<std::string> read_expected() {
+  std::ifstream in(kResultsPath);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+class Golden : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { model_ = new ForagerModel(load_scenario(kScenarioPath)); }
+  static void TearDownTestSuite() {
+    delete model_;
+    model_ = nullptr;
+  }
+  static ForagerModel* model_;
+};
+ForagerModel* Golden::model_ = nullptr;
+
+TEST_F(Golden, GenerateWhenAsked) {
+  if (std::getenv("UNSTUCK_GOLDEN_GENERATE") == nullptr) GTEST_SKIP() << "not generating";
+  const std::vector<std::string> lines =
+      golden_lines(run_golden(*model_, 1), final_state_hashes(*model_, 1));
+  std::ofstream out(kResultsPath);
+  out << "# Golden results of tests/golden_test.cpp: seed " << kSeed << ", " << kTrials
+      << " trials per condition, max_steps " << kMaxSteps << ", tests/data/golden_scenario.toml.\n"
+      << "# trial CONDITION TRIAL SEED STEPS FOUND_ALL PATCHES_EATEN FAILURE\n"
+      << "# state CONDITION TRIAL FNV1A-HASH-OF-THE-FINAL-FORAGERSTATE\n"
+      << "# Generated once, before the speed work (UNSTUCK_GOLDEN_GENERATE=1); do not regenerate.\n";
+  for (const std::string& line : lines) out << line << '\n';
+  ASSERT_TRUE(out.good());
+}
+
+TEST_F(Golden, ScenarioFileIsStable) {
+  // The scenario file reads back to itself, so the golden values do not depend on the defaults.
+  const Scenario s = load_scenario(kScenarioPath);
+  EXPECT_EQ(scenario_from_toml(scenario_to_toml(s), "round trip"), s);
+}
+
+TEST_F(Golden, PerTrialResultsOnOneAndTwoThreads) {
+  if (std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr) GTEST_SKIP() << "generating";
+  const std::vector<std::string> expected = read_expected();
+  ASSERT_EQ(expected.size(), kAllConditions.size() * (kTrials + 1))
+      << "missing or incomplete " << kResultsPath;
+  const std::vector<std::uint64_t> hashes = final_state_hashes(*model_, 1);
+  for (int threads : {1, 2}) {
+    const std::vector<std::string> got = golden_lines(run_golden(*model_, threads), hashes);
+    ASSERT_EQ(got.size(), expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i)
+      EXPECT_EQ(got[i], expected[i]) << "threads = " << threads << ", line " << i;
+  }
+}
+
+TEST_F(Golden, FinalStateHashIndependentOfThreads) {
+  if (std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr) GTEST_SKIP() << "generating";
+  const std::vector<std::uint64_t> one = final_state_hashes(*model_, 1);
+  const std::vector<std::uint64_t> two = final_state_hashes(*model_, 2);
+  EXPECT_EQ(one, two);
+  // A run interrupted by nothing and one stepped by hand end in the same state.
+  const Condition c = Condition::stasis_cyclic;
+  ForagerState by_hand = model_->make_state(trial_seed(kSeed, c, 0));
+  while (by_hand.step < kMaxSteps && by_hand.patches_left > 0 && by_hand.fault_step < 0)
+    model_->step(c, by_hand);
+  EXPECT_EQ(state_hash(by_hand), one[4]);
+}
+
+}  // namespace
+}  // namespace unstuck
