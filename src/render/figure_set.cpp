@@ -182,8 +182,9 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
           std::to_string(trial) + ", trial seed " + std::to_string(seed) +
           "). When the sensory integrators stop changing and no food is tasted, the stasis "
           "level rises; above the threshold it opens the gate and random current drives the "
-          "motors, until the chemical input changes again. Numbers mark the steps at which "
-          "patches were eaten up.";
+          "motors, until the chemical input changes again. When sensor events recur at "
+          "regular intervals (a loop), the cyclic level rises and opens the gate too. Numbers "
+          "mark the steps at which patches were eaten up.";
       const std::string ttitle = "Detectors, gate and sensors over time (stasis+cyclic)";
       const GateParams gate = s.detectors.gate;
       const double dt = s.dt;

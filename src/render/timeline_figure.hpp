@@ -13,7 +13,7 @@
 namespace unstuck::render {
 
 inline constexpr double kTimelineWidth = 900.0;   ///< [pt]
-inline constexpr double kTimelineHeight = 820.0;  ///< [pt]
+inline constexpr double kTimelineHeight = 790.0;  ///< [pt]
 
 void draw_timeline_figure(cairo_t* cr, double width, double height, const PathRecord& record,
                           const GateParams& gate, double dt, const std::string& title,
