@@ -58,6 +58,30 @@ TEST(CliAtomicWrite, KilledTraceLeavesTheTargetUntouched) {
   }
 }
 
+TEST(CliAtomicWrite, InterruptedTraceLeavesNeitherTargetNorTemporary) {
+  const auto dir = scratch_dir("atomic_trace_int");
+  const auto scenario = dir / "walled.toml";
+  write_text(scenario, scenario_to_toml(testing::robust_scenario(true)));
+  const auto target = dir / "trace.csv";
+  Child child({"run", "--condition", "random", "--scenario", scenario.string(), "--max-steps",
+               "1000000000", "--trace", target.string()},
+              dir / "out", dir / "err");
+  int temps = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (temp_bytes(target, &temps) < 300'000 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(child.running()) << child.err();
+  const auto signalled = std::chrono::steady_clock::now();
+  child.signal(SIGINT);
+  EXPECT_EQ(child.wait(30), 130) << child.err();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
+            1.0);
+  EXPECT_NE(child.err().find("interrupted by SIGINT at step"), std::string::npos) << child.err();
+  EXPECT_FALSE(std::filesystem::exists(target));
+  temp_bytes(target, &temps);
+  EXPECT_EQ(temps, 0) << "the temporary is removed on a clean stop";
+}
+
 TEST(CliAtomicWrite, KilledReproduceWritesNoResults) {
   const auto dir = scratch_dir("atomic_reproduce");
   const auto scenario = dir / "walled.toml";

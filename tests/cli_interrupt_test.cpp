@@ -25,7 +25,7 @@ using testing::write_text;
 // Every trial of the walled scenario runs to the step limit, so a run's length is known:
 // 2 conditions x kTrials x kMaxSteps steps, a few seconds in an optimised build.
 #if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
-constexpr const char* kMaxSteps = "40000";
+constexpr const char* kMaxSteps = "20000";
 #else
 constexpr const char* kMaxSteps = "200000";
 #endif

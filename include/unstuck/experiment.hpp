@@ -58,7 +58,7 @@ struct ExperimentHooks {
   std::function<std::optional<TrialResult>(std::size_t, int)> known;
   /// Called (serialised) after each trial finishes with (condition index, trial, result).
   std::function<void(std::size_t, int, const TrialResult&)> on_trial;
-  /// Checked between trials and every 65,536 steps inside one; set it to stop early. A trial
+  /// Checked between trials and every 4,096 steps inside one; set it to stop early. A trial
   /// stopped inside is not reported to on_trial and its result stays unfinished.
   const std::atomic<bool>* stop = nullptr;
 };

@@ -11,6 +11,7 @@
 #include "atomic_file.hpp"
 #include "csv.hpp"
 #include "detect_log.hpp"
+#include "interrupt.hpp"
 #include "figures.hpp"
 #include "journaled_run.hpp"
 #include "results_json.hpp"
@@ -138,15 +139,17 @@ int reproduce(const ReproduceOptions& options) {
   const std::filesystem::path results = std::filesystem::path(opt.out) / "results.json";
   write_file_atomically(results, doc.dump(2) + "\n");
   write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
+  journal.completed();
   write_figures_and_report(model, result, opt.out, opt.command_line,
                            opt.scenario.empty() ? "built-in (paper)" : opt.scenario);
-  journal.completed();
+  // Steps simulated by this process (a resumed run took the others from its journal).
+  const double simulated = static_cast<double>(journal.steps_now());
   std::cout << "\n"
-            << thousands(static_cast<double>(result.total_steps)) << " steps in "
-            << result.wall_seconds << " s: "
-            << thousands(static_cast<double>(result.total_steps) / result.wall_seconds)
-            << " steps per second\n"
-            << "results: " << results.string() << "\n";
+            << thousands(simulated) << " steps in " << result.wall_seconds << " s: "
+            << thousands(simulated / result.wall_seconds) << " steps per second";
+  if (journal.finished_before() > 0)
+    std::cout << " (" << journal.finished_before() << " trials came from the journal)";
+  std::cout << "\nresults: " << results.string() << "\n";
   return 0;
 }
 
@@ -164,12 +167,17 @@ int run(const RunOptions& opt) {
   if (opt.trace.empty()) {
     result = run_trial(model, condition, state, opt.max_steps);
   } else {
+    // Ctrl-C during a long traced run: stop, and leave no temporary behind (exit 130).
+    InterruptGuard interrupt;
+    struct Stopped {};
     AtomicFile trace(opt.trace);
     std::ostream& o = trace.stream();
     o << "step,x,y,heading,stasis,cyclic,gate,patches_left,taste,lsi,rsi,ts,lm,rm,chem_left,"
          "chem_right\n";
     const auto& w = model.wiring();
     auto row = [&](const ForagerState& s) {
+      if ((s.step & 0x3FF) == 0 && interrupt.flag().load(std::memory_order_relaxed))
+        throw Stopped{};
       o << s.step << ',' << format_double(s.position.x) << ',' << format_double(s.position.y)
         << ',' << format_double(s.heading) << ',' << format_double(s.stasis.level()) << ','
         << format_double(s.cycle.level()) << ',' << format_double(s.gate) << ','
@@ -180,7 +188,13 @@ int run(const RunOptions& opt) {
         << ',' << format_double(s.chem_right) << '\n';
     };
     row(state);
-    result = run_trial(model, condition, state, opt.max_steps, row);
+    try {
+      result = run_trial(model, condition, state, opt.max_steps, row);
+    } catch (const Stopped&) {
+      std::cerr << "unstuck: interrupted by " << signal_label(interrupt.signal()) << " at step "
+                << state.step << "; no trace written (" << opt.trace << " is as it was)\n";
+      return kInterruptedStatus;
+    }
     trace.commit();
   }
   result.seed = seed;

@@ -1,5 +1,5 @@
 // SIGINT / SIGTERM during a long command: the handler only raises a flag, which the experiment
-// checks between trials and every 65,536 steps inside a trial; the command then stops cleanly.
+// checks between trials and every 4,096 steps inside a trial; the command then stops cleanly.
 #pragma once
 
 #include <atomic>

@@ -75,6 +75,7 @@ ExperimentResult JournaledRun::run(const ForagerModel& model, const ExperimentCo
     hooks.known = [this](std::size_t ci, int trial) { return resumed_->at(ci, trial); };
   }
   hooks.on_trial = [&](std::size_t ci, int trial, const TrialResult& r) {
+    steps_now_ += r.steps;
     if (!write_error.empty()) return;
     try {
       writer_->append(ci, trial, r);

@@ -42,6 +42,8 @@ class JournaledRun {
   const std::filesystem::path& journal_path() const { return path_; }
   long long finished_before() const { return finished_before_; }
   long long finished_now() const { return finished_now_; }
+  /// Steps simulated by the trials finished in this session.
+  long long steps_now() const { return steps_now_; }
 
  private:
   std::filesystem::path dir_;
@@ -51,6 +53,7 @@ class JournaledRun {
   std::optional<JournalWriter> writer_;
   long long finished_before_ = 0;
   long long finished_now_ = 0;
+  long long steps_now_ = 0;
   int signal_ = 0;
 };
 

@@ -45,14 +45,14 @@ namespace {
 
 struct TrialCancelled {};
 
-// A trial that also stops, by throwing TrialCancelled, when *stop is set: checked every 65,536
+// A trial that also stops, by throwing TrialCancelled, when *stop is set: checked every 4,096
 // steps, so that a stop request is honoured within milliseconds even in a 10^6-step trial.
 TrialResult run_stoppable_trial(const ForagerModel& model, Condition c, std::uint64_t seed,
                                 long long max_steps, const std::atomic<bool>* stop) {
   if (stop == nullptr) return run_trial(model, c, seed, max_steps);
   ForagerState state = model.make_state(seed);
   TrialResult r = run_trial(model, c, state, max_steps, [stop](const ForagerState& s) {
-    if ((s.step & 0xFFFF) == 0 && stop->load(std::memory_order_relaxed)) throw TrialCancelled{};
+    if ((s.step & 0xFFF) == 0 && stop->load(std::memory_order_relaxed)) throw TrialCancelled{};
   });
   r.seed = seed;
   return r;
