@@ -79,6 +79,7 @@ struct Chromium {
         "timeout 60 " + binary +
         " --headless --no-sandbox --disable-gpu --disable-background-networking "
         "--disable-component-update --disable-sync --no-first-run --disable-extensions "
+        "--disable-dev-shm-usage --hide-scrollbars "
         "--user-data-dir='" + profile.string() + "' " + args + " 2>/dev/null";
     FILE* p = popen(cmd.c_str(), "r");
     std::string out;
