@@ -25,6 +25,7 @@ unstuck_test(trial_test trial_test.cpp)
 unstuck_test(experiment_test experiment_test.cpp)
 unstuck_test(scenario_toml_test scenario_toml_test.cpp)
 unstuck_test(csv_test csv_test.cpp)
+unstuck_test(results_json_test results_json_test.cpp)
 
 # Bad input, interruptions and numerical faults (issue 5).
 unstuck_test(journal_test journal_test.cpp)
