@@ -25,6 +25,16 @@ TEST(TomlGuard, NonAsciiOutsideStringsAndCommentsIsASyntaxError) {
   EXPECT_EQ(guard_error("nte\xcd\x9e,!A"),
             "g.toml:1:4: TOML syntax error: non-ASCII character outside a string or comment");
   EXPECT_EQ(guard_error("dt = 0.1\n[body]\nradius = 2\xc3\xa9\n").rfind("g.toml:3:11:", 0), 0u);
+  // The fuzzer's second input: a backslash then U+FEC5 in a multi-line string (toml++ looks for
+  // a line-ending backslash's whitespace); and the same in single-line strings, after spaces.
+  EXPECT_EQ(guard_error("[\"\"\"ta\\\xef\xbb\x85\x1c\\\\\\\\"),
+            "g.toml:1:8: TOML syntax error: non-ASCII character after a backslash (not a TOML "
+            "escape)");
+  EXPECT_EQ(guard_error("a = \"x\\  \xc3\xa9\"\n").rfind("g.toml:1:10: TOML syntax error: "
+                                                          "non-ASCII character after a backslash",
+                                                          0),
+            0u)
+      << guard_error("a = \"x\\  \xc3\xa9\"\n");
   // The multi-line string case of upstream issue #190.
   EXPECT_NE(guard_error("s = \"\"\"\\\n  \xc2\xa7\"\"\"\n").find("g.toml:2:3: TOML syntax error: "
                                                                "a non-ASCII character right after "

@@ -25,6 +25,17 @@ void guard_toml_text(std::string_view t, const std::string& source) {
       }
     }
   };
+  // After a backslash in a basic string toml++ tests the next characters for whitespace (a
+  // line-ending backslash?), so a non-ASCII one there trips the bug too. No TOML escape starts
+  // with a non-ASCII character, so refusing it refuses nothing valid.
+  auto check_after_backslash = [&] {
+    std::size_t j = i + 1;
+    while (j < t.size() && (t[j] == ' ' || t[j] == '\t')) ++j;
+    if (j < t.size() && static_cast<unsigned char>(t[j]) >= 0x80) {
+      advance(j - i);
+      fail("non-ASCII character after a backslash (not a TOML escape)");
+    }
+  };
   while (i < t.size()) {
     const unsigned char c = static_cast<unsigned char>(t[i]);
     switch (state) {
@@ -51,6 +62,7 @@ void guard_toml_text(std::string_view t, const std::string& source) {
         break;
       case State::basic:
         if (c == '\\') {
+          check_after_backslash();
           advance(2);  // an escape: the next byte is never the closing quote
           break;
         }
@@ -63,6 +75,7 @@ void guard_toml_text(std::string_view t, const std::string& source) {
         break;
       case State::multi_basic:
         if (c == '\\') {
+          check_after_backslash();
           std::size_t j = i + 1;
           while (j < t.size() && (t[j] == ' ' || t[j] == '\t')) ++j;
           if (j < t.size() && (t[j] == '\n' || t[j] == '\r')) {
