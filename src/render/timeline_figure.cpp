@@ -53,59 +53,68 @@ void draw_series(cairo_t* cr, const PlotArea& p, const PathRecord& rec, const Se
 
 }  // namespace
 
-void draw_timeline_figure(cairo_t* cr, double width, double height, const PathRecord& rec,
-                          const GateParams& gate, double dt, const std::string& title,
-                          const std::string& caption) {
-  clear_background(cr, width, height);
-  set_colour(cr, okabe_ito::black);
-  draw_text(cr, 80, 26, title, 15.0, HAlign::left, VAlign::baseline, true);
+namespace {
+constexpr double kLegendH = 22, kGap = 14, kTop = 64, kLeft = 80, kXAxis = 44;
+}  // namespace
 
+std::vector<PlotArea> timeline_panels(double width, double height, const PathRecord& rec,
+                                      const GateParams& gate) {
   float max_gate = static_cast<float>(gate.w_max), max_si = 0.05f, max_ts = 1.0f;
   for (const PathSample& s : rec.samples) {
     max_gate = std::max(max_gate, s.gate);
     max_si = std::max({max_si, s.lsi, s.rsi});
     max_ts = std::max(max_ts, s.ts);
   }
-  const double left = 80, right = width - 24, top = 64;
-  const double caption_space = 120, legend_h = 22, x_axis = 44;
-  const double gap = 14;
-  const double panel_h =
-      (height - top - caption_space - x_axis - 4 * (legend_h + gap)) / 4;
+  const double right = width - 24;
+  const double caption_space = 120;
+  const double panel_h = (height - kTop - caption_space - kXAxis - 4 * (kLegendH + kGap)) / 4;
   const Axis steps{static_cast<double>(rec.first_step),
                    static_cast<double>(std::max(rec.last_step(), rec.first_step + 1)), false,
                    "time [steps]"};
+  const Axis ys[] = {Axis{0, 1, false, "level"}, Axis{0, max_gate * 1.05, false, "weight"},
+                     Axis{0, max_si * 1.1, false, "firing rate"},
+                     Axis{0, max_ts * 1.1, false, "firing rate"}};
+  std::vector<PlotArea> areas;
+  double y = kTop;
+  for (const Axis& a : ys) {
+    y += kLegendH;
+    areas.push_back(PlotArea{kLeft, y, right, y + panel_h, steps, a});
+    y += panel_h + kGap;
+  }
+  return areas;
+}
+
+void draw_timeline_figure(cairo_t* cr, double width, double height, const PathRecord& rec,
+                          const GateParams& gate, double dt, const std::string& title,
+                          const std::string& caption) {
+  clear_background(cr, width, height);
+  set_colour(cr, okabe_ito::black);
+  draw_text(cr, kLeft, 26, title, 15.0, HAlign::left, VAlign::baseline, true);
+  const std::vector<PlotArea> areas = timeline_panels(width, height, rec, gate);
+  const double left = areas.front().left, right = areas.front().right;
   struct Panel {
-    Axis y;
     std::vector<Series> series;
     std::vector<LegendItem> legend;
   };
   std::vector<Panel> panels = {
-      {Axis{0, 1, false, "level"},
-       {{[](const PathSample& s) { return s.stasis; }, okabe_ito::blue},
+      {{{[](const PathSample& s) { return s.stasis; }, okabe_ito::blue},
         {[](const PathSample& s) { return s.cyclic; }, okabe_ito::vermillion}},
        {{"stasis level \u03c3", okabe_ito::blue, Marker::line},
         {"cyclic level c", okabe_ito::vermillion, Marker::line},
         {"\u03c4\u03c3: stasis opens the gate", kGrey, Marker::dashed_line}}},
-      {Axis{0, max_gate * 1.05, false, "weight"},
-       {{[](const PathSample& s) { return s.gate; }, okabe_ito::black}},
+      {{{[](const PathSample& s) { return s.gate; }, okabe_ito::black}},
        {{"gate: weight of LMI\u2192LM and RMI\u2192RM", okabe_ito::black, Marker::line}}},
-      {Axis{0, max_si * 1.1, false, "firing rate"},
-       {{[](const PathSample& s) { return s.lsi; }, okabe_ito::bluish_green},
+      {{{[](const PathSample& s) { return s.lsi; }, okabe_ito::bluish_green},
         {[](const PathSample& s) { return s.rsi; }, okabe_ito::reddish_purple}},
        {{"LSI (left sensory integrator)", okabe_ito::bluish_green, Marker::line},
         {"RSI (right sensory integrator)", okabe_ito::reddish_purple, Marker::line}}},
-      {Axis{0, max_ts * 1.1, false, "firing rate"},
-       {{[](const PathSample& s) { return s.ts; }, okabe_ito::orange}},
+      {{{[](const PathSample& s) { return s.ts; }, okabe_ito::orange}},
        {{"TS (taste sensor: feeding)", okabe_ito::orange, Marker::line},
         {"patch eaten up", kGrey, Marker::dashed_line}}},
   };
-  double y = top;
-  double last_bottom = y;
-  std::vector<PlotArea> areas;
   for (std::size_t i = 0; i < panels.size(); ++i) {
-    draw_legend(cr, left, y, right - left, panels[i].legend, kFont);
-    y += legend_h;
-    PlotArea p{left, y, right, y + panel_h, steps, panels[i].y};
+    const PlotArea& p = areas[i];
+    draw_legend(cr, left, p.top - kLegendH, right - left, panels[i].legend, kFont);
     AxesStyle style;
     style.font = kFont;
     style.max_y_ticks = 4;
@@ -123,10 +132,8 @@ void draw_timeline_figure(cairo_t* cr, double width, double height, const PathRe
       cairo_restore(cr);
     }
     for (const Series& s : panels[i].series) draw_series(cr, p, rec, s);
-    areas.push_back(p);
-    last_bottom = p.bottom;
-    y = p.bottom + gap;
   }
+  const double last_bottom = areas.back().bottom;
   // Patch-eaten marks through all panels, numbered as in the path figures.
   cairo_save(cr);
   const double dash[] = {4.0, 3.0};
@@ -150,8 +157,8 @@ void draw_timeline_figure(cairo_t* cr, double width, double height, const PathRe
   set_colour(cr, okabe_ito::black);
   char seconds[96];
   std::snprintf(seconds, sizeof seconds, "(1 step = %g s of simulated time)", dt);
-  draw_text(cr, right, last_bottom + x_axis + 6, seconds, 11.0, HAlign::right, VAlign::top);
-  draw_wrapped(cr, left, last_bottom + x_axis + 34, right - left, caption, kFont);
+  draw_text(cr, right, last_bottom + kXAxis + 6, seconds, 11.0, HAlign::right, VAlign::top);
+  draw_wrapped(cr, left, last_bottom + kXAxis + 34, right - left, caption, kFont);
 }
 
 }  // namespace unstuck::render
