@@ -77,11 +77,16 @@ class Ctrnn {
   std::vector<double> tau_inverse_;
   std::vector<double> threshold_;
   std::vector<double> bias_;
-  // Synapses as parallel arrays, ungated first then gated, for a tight inner loop.
+  double dt_ = 0.0;                 // the dt given at construction (0: none)
+  std::vector<double> dt_tau_;      // dt_ * tau_inverse_[i], the Euler factor at dt_
+  // Synapses grouped by target neuron (compressed rows): those into neuron i are
+  // [row_[i], row_[i + 1]), the ungated ones first, then from gated_row_[i] the gated ones, each
+  // group in definition order, so every neuron's input is summed in the same order as by
+  // adding the synapses one by one, ungated first then gated.
+  std::vector<unsigned> row_;
+  std::vector<unsigned> gated_row_;
   std::vector<unsigned> from_;
-  std::vector<unsigned> to_;
   std::vector<double> weight_;
-  std::size_t first_gated_ = 0;
 };
 
 }  // namespace unstuck

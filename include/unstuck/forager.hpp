@@ -180,6 +180,7 @@ class ForagerModel {
   Scenario scenario_;
   Ctrnn network_;
   std::vector<Segment> solids_;
+  PreparedSolids prepared_solids_;  // solids_ with their collision data computed once
   Wiring wiring_{};
 };
 

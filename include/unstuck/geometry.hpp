@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <span>
+#include <vector>
 
 namespace unstuck {
 
@@ -40,5 +41,34 @@ double distance(const Segment& s, Vec2 p);
 /// centre; *contacts receives how many contacts were resolved.
 Vec2 move_disc(Vec2 from, Vec2 displacement, double r, std::span<const Segment> solids,
                int* contacts = nullptr);
+
+/// Solid segments with what move_disc needs computed once: each segment's direction, length,
+/// unit normal and a padded bounding box. Its move_disc gives bit for bit the result of the free
+/// move_disc over the same segments in the same order; it is faster because it skips the
+/// segments that the move cannot come near (a conservative bounding-box test, with a margin far
+/// larger than any rounding error, so a skipped segment is one the full test would have found
+/// no contact with and no overlap against).
+class PreparedSolids {
+ public:
+  PreparedSolids() = default;
+  explicit PreparedSolids(std::span<const Segment> segments);
+
+  Vec2 move_disc(Vec2 from, Vec2 displacement, double r, int* contacts = nullptr) const;
+
+  /// A segment and its precomputed quantities (exactly those move_disc would compute).
+  struct Item {
+    Segment s;
+    Vec2 e;              ///< b − a
+    double len2 = 0.0;   ///< dot(e, e)
+    double len = 0.0;    ///< sqrt(len2)
+    Vec2 u;              ///< e / len (zero if len == 0)
+    Vec2 n;              ///< (−u.y, u.x)
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< bounding box, padded
+  };
+  std::span<const Item> items() const { return items_; }
+
+ private:
+  std::vector<Item> items_;
+};
 
 }  // namespace unstuck

@@ -30,21 +30,35 @@ Ctrnn::Ctrnn(const NetworkDef& def, double dt) : def_(def) {
     threshold_.push_back(n.threshold);
     bias_.push_back(n.bias);
   }
-  for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1) first_gated_ = from_.size();
-    for (std::size_t s = 0; s < def.synapses.size(); ++s) {
-      const SynapseDef& syn = def.synapses[s];
-      if (syn.gated != (pass == 1)) continue;
-      const std::string key = "network.synapses[" + std::to_string(s) + "]";
-      require(std::isfinite(syn.weight), key + ".weight", "a finite number", syn.weight);
-      try {
-        from_.push_back(static_cast<unsigned>(index(syn.from)));
-        to_.push_back(static_cast<unsigned>(index(syn.to)));
-      } catch (const InvalidInput& e) {
-        throw InvalidInput(key + ": " + e.what());
-      }
-      weight_.push_back(syn.weight);
+  // Validate and resolve the synapses in definition order (so the first bad one is reported).
+  std::vector<unsigned> from(def.synapses.size()), to(def.synapses.size());
+  for (std::size_t s = 0; s < def.synapses.size(); ++s) {
+    const SynapseDef& syn = def.synapses[s];
+    const std::string key = "network.synapses[" + std::to_string(s) + "]";
+    require(std::isfinite(syn.weight), key + ".weight", "a finite number", syn.weight);
+    try {
+      from[s] = static_cast<unsigned>(index(syn.from));
+      to[s] = static_cast<unsigned>(index(syn.to));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(key + ": " + e.what());
     }
+  }
+  const std::size_t n = def.neurons.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    row_.push_back(static_cast<unsigned>(from_.size()));
+    for (int gated = 0; gated < 2; ++gated) {
+      if (gated == 1) gated_row_.push_back(static_cast<unsigned>(from_.size()));
+      for (std::size_t s = 0; s < def.synapses.size(); ++s) {
+        if (to[s] != i || def.synapses[s].gated != (gated == 1)) continue;
+        from_.push_back(from[s]);
+        weight_.push_back(def.synapses[s].weight);
+      }
+    }
+  }
+  row_.push_back(static_cast<unsigned>(from_.size()));
+  if (dt > 0.0) {
+    dt_ = dt;
+    for (double ti : tau_inverse_) dt_tau_.push_back(dt * ti);
   }
 }
 
@@ -70,14 +84,37 @@ void Ctrnn::step(CtrnnState& state, std::span<const double> input, double gate,
   assert(state.v.size() == n && state.rate.size() == n && state.net.size() == n &&
          input.size() == n);
   double* net = state.net.data();
-  const double* rate = state.rate.data();
-  for (std::size_t i = 0; i < n; ++i) net[i] = bias_[i] + input[i];
-  for (std::size_t s = 0; s < first_gated_; ++s) net[to_[s]] += weight_[s] * rate[from_[s]];
-  for (std::size_t s = first_gated_; s < from_.size(); ++s)
-    net[to_[s]] += gate * weight_[s] * rate[from_[s]];
+  double* v = state.v.data();
+  double* rate = state.rate.data();
+  const double* in = input.data();
+  const unsigned* row = row_.data();
+  const unsigned* gated_row = gated_row_.data();
+  const unsigned* from = from_.data();
+  const double* weight = weight_.data();
+  const double* bias = bias_.data();
+  // net_i = bias_i + I_i + sum of w f(v_j) over its ungated synapses, then gate w f(v_j) over
+  // its gated ones (the sums in definition order), all from the rates of the previous step.
   for (std::size_t i = 0; i < n; ++i) {
-    state.v[i] += dt * tau_inverse_[i] * (net[i] - state.v[i]);
-    state.rate[i] = fire(state.v[i], threshold_[i]);
+    double acc = bias[i] + in[i];
+    for (unsigned s = row[i]; s < gated_row[i]; ++s) acc += weight[s] * rate[from[s]];
+    for (unsigned s = gated_row[i]; s < row[i + 1]; ++s) acc += gate * weight[s] * rate[from[s]];
+    net[i] = acc;
+  }
+  // v += dt / T (net - v), with dt / T from the table when dt is the construction's dt (the
+  // same product dt * (1 / T) either way).
+  const double* threshold = threshold_.data();
+  if (dt == dt_ && !dt_tau_.empty()) {
+    const double* k = dt_tau_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] += k[i] * (net[i] - v[i]);
+      rate[i] = fire(v[i], threshold[i]);
+    }
+  } else {
+    const double* tau_inverse = tau_inverse_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] += dt * tau_inverse[i] * (net[i] - v[i]);
+      rate[i] = fire(v[i], threshold[i]);
+    }
   }
 }
 

@@ -15,9 +15,10 @@ void require_finite_samples(std::span<const double> sensors, std::size_t n) {
     throw InvalidInput("sensor sample: expected " + std::to_string(n) + " values, got " +
                        std::to_string(sensors.size()));
   }
+  // The message is built only on failure: this runs every step of every trial.
   for (std::size_t i = 0; i < n; ++i) {
-    require(std::isfinite(sensors[i]), "sensor " + std::to_string(i), "a finite value",
-            sensors[i]);
+    if (!std::isfinite(sensors[i]))
+      require(false, "sensor " + std::to_string(i), "a finite value", sensors[i]);
   }
 }
 
@@ -54,7 +55,7 @@ StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors
 
 double StasisDetector::observe(std::span<const double> sensors, double reward) {
   require_finite_samples(sensors, previous_.size());
-  require(std::isfinite(reward), "reward", "a finite value", reward);
+  if (!std::isfinite(reward)) require(false, "reward", "a finite value", reward);
   const std::size_t n = previous_.size();
   if (!started_) {
     started_ = true;

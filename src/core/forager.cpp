@@ -112,6 +112,7 @@ ForagerModel::ForagerModel(const Scenario& s)
       require(std::isfinite(v), key, "finite coordinates", v);
     solids_.push_back(seg);
   }
+  prepared_solids_ = PreparedSolids(solids_);
   if (a.patches.empty()) throw InvalidInput("arena.patches: expected at least one food patch");
   for (std::size_t i = 0; i < a.patches.size(); ++i) {
     const PatchDef& p = a.patches[i];
@@ -236,7 +237,14 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   double meal_gap = 0.0;
   for (PatchState& p : s.patches) {
     if (p.eaten) continue;
-    const double gap = norm(s.position - p.center) - p.radius - sc.body.radius;
+    // A patch clearly out of reach (squared distance above 1.25 times the squared touching
+    // distance: far beyond any rounding) has gap > 0; skipping its square root changes nothing.
+    // A NaN distance is not skipped.
+    const Vec2 to_patch = s.position - p.center;
+    const double reach = p.radius + sc.body.radius;
+    const double d2 = dot(to_patch, to_patch);
+    if (d2 > 1.25 * (reach * reach)) continue;
+    const double gap = std::sqrt(d2) - p.radius - sc.body.radius;
     if (gap <= 0.0 && (meal == nullptr || gap < meal_gap)) {
       meal = &p;
       meal_gap = gap;
@@ -297,7 +305,7 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   if (heading <= -std::numbers::pi) heading += 2 * std::numbers::pi;
   s.heading = heading;
   const Vec2 displacement = (speed * dt) * Vec2{std::cos(heading), std::sin(heading)};
-  s.position = move_disc(s.position, displacement, sc.body.radius, solids_);
+  s.position = prepared_solids_.move_disc(s.position, displacement, sc.body.radius);
   ++s.step;
 
   // 5. Numerical guard: a non-finite state is caught at the step it appears.

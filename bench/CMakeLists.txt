@@ -1,0 +1,5 @@
+# The Google Benchmark suite (issue 4): off by default (-DUNSTUCK_BUILD_BENCH=ON), built and
+# smoke-run once by .ci/run. Figures and how to reproduce them: docs/performance.md.
+find_package(benchmark REQUIRED)
+add_executable(unstuck_bench bench_main.cpp)
+target_link_libraries(unstuck_bench PRIVATE unstuck_core unstuck_options benchmark::benchmark)

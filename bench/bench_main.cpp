@@ -1,0 +1,243 @@
+// Google Benchmark suite of the forager (issue 4). Figures and how to read them:
+// docs/performance.md. Build with -DUNSTUCK_BUILD_BENCH=ON (Release), then run e.g.
+//   ./build-bench/bench/unstuck_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// Every benchmark uses the built-in paper scenario. "Agent-step" benchmarks step one agent for
+// as long as the benchmark runs, restarting from its initial state (a copy, no allocation) when a
+// trial ends, so the time per iteration is the time of one step over a realistic mix of
+// free motion, wall contact and feeding. The part benchmarks replay inputs recorded from a
+// stasis+cyclic trial, so they see the same data the full step sees.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "unstuck/ctrnn.hpp"
+#include "unstuck/detectors.hpp"
+#include "unstuck/experiment.hpp"
+#include "unstuck/forager.hpp"
+#include "unstuck/geometry.hpp"
+#include "unstuck/random.hpp"
+#include "unstuck/trial.hpp"
+
+namespace unstuck {
+namespace {
+
+const ForagerModel& model() {
+  static const ForagerModel m(paper_scenario());
+  return m;
+}
+
+constexpr std::uint64_t kSeed = 1;
+// Longest stretch an agent-step benchmark runs one trial before restarting it: reactive trials
+// would otherwise spend all their time pressed against a barrier, which is also what they do in
+// `unstuck reproduce` (all 100 run to the 10^6-step cap).
+constexpr long long kTrialCap = 1'000'000;
+
+void agent_step(benchmark::State& st, Condition c) {
+  const ForagerModel& m = model();
+  const ForagerState start = m.make_state(trial_seed(kSeed, c, 0));
+  ForagerState s = start;
+  long long restarts = 0;
+  for (auto _ : st) {
+    m.step(c, s);
+    if (s.patches_left == 0 || s.step >= kTrialCap || s.fault_step >= 0) {
+      s = start;
+      ++restarts;
+    }
+    benchmark::DoNotOptimize(s.position);
+  }
+  st.counters["restarts"] = static_cast<double>(restarts);
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_AgentStep_reactive(benchmark::State& st) { agent_step(st, Condition::reactive); }
+void BM_AgentStep_random(benchmark::State& st) { agent_step(st, Condition::random); }
+void BM_AgentStep_stasis(benchmark::State& st) { agent_step(st, Condition::stasis); }
+void BM_AgentStep_stasis_noise(benchmark::State& st) { agent_step(st, Condition::stasis_noise); }
+void BM_AgentStep_stasis_cyclic(benchmark::State& st) { agent_step(st, Condition::stasis_cyclic); }
+BENCHMARK(BM_AgentStep_reactive);
+BENCHMARK(BM_AgentStep_random);
+BENCHMARK(BM_AgentStep_stasis);
+BENCHMARK(BM_AgentStep_stasis_noise);
+BENCHMARK(BM_AgentStep_stasis_cyclic);
+
+// Inputs of the parts, recorded step by step from one stasis+cyclic trial.
+struct Recording {
+  std::vector<ForagerState> snapshots;  // a few states, for the field benchmark
+  std::vector<Vec2> sensor_points;      // left and right chemosensor positions
+  std::vector<Vec2> from, displacement; // each step's move before collision
+  std::vector<std::array<double, 9>> inputs;  // external currents (LCS RCS TS LM RM LSI RSI LMI RMI)
+  std::vector<double> gates;
+  std::vector<std::array<double, 3>> watched;  // LSI, RSI, TS rates
+  std::vector<double> reward;
+};
+
+const Recording& recording() {
+  static const Recording rec = [] {
+    Recording r;
+    const ForagerModel& m = model();
+    const Condition c = Condition::stasis_cyclic;
+    const auto& w = m.wiring();
+    ForagerState s = m.make_state(trial_seed(kSeed, c, 0));
+    while (s.patches_left > 0 && s.step < 200000) {
+      r.sensor_points.push_back(m.left_sensor(s));
+      r.sensor_points.push_back(m.right_sensor(s));
+      if (s.step % 1000 == 0) r.snapshots.push_back(s);
+      const Vec2 from = s.position;
+      const double gate = s.gate;
+      m.step(c, s);
+      const double ml = s.network.rate[w.lm], mr = s.network.rate[w.rm];
+      const double speed = m.scenario().body.k_v * 0.5 * (ml + mr);
+      r.from.push_back(from);
+      r.displacement.push_back((speed * m.scenario().dt) *
+                               Vec2{std::cos(s.heading), std::sin(s.heading)});
+      std::array<double, 9> in{};
+      const std::size_t idx[9] = {w.lcs, w.rcs, w.ts, w.lm, w.rm, w.lsi, w.rsi, w.lmi, w.rmi};
+      for (int i = 0; i < 9; ++i) in[i] = s.input[idx[i]];
+      r.inputs.push_back(in);
+      r.gates.push_back(gate);
+      r.watched.push_back({s.network.rate[w.lsi], s.network.rate[w.rsi], s.network.rate[w.ts]});
+      r.reward.push_back(s.taste);
+    }
+    return r;
+  }();
+  return rec;
+}
+
+// The field: concentration at one chemosensor (Σ p/d² over the live patches).
+void BM_Field_concentration(benchmark::State& st) {
+  const Recording& r = recording();
+  const ForagerModel& m = model();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const ForagerState& snap = r.snapshots[(i / 2000) % r.snapshots.size()];
+    benchmark::DoNotOptimize(m.concentration(snap.patches, r.sensor_points[i]));
+    if (++i == r.sensor_points.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Field_concentration);
+
+// Collision: one swept-disc move among the walls and barriers, on the moves of a real trial.
+void BM_Collision_move_disc(benchmark::State& st) {
+  const Recording& r = recording();
+  const ForagerModel& m = model();
+  const double radius = m.scenario().body.radius;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(move_disc(r.from[i], r.displacement[i], radius, m.solids()));
+    if (++i == r.from.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Collision_move_disc);
+
+// Collision while pressed against a barrier: the reactive agent's usual situation.
+void BM_Collision_move_disc_contact(benchmark::State& st) {
+  const ForagerModel& m = model();
+  const double radius = m.scenario().body.radius;
+  // Touching the long horizontal barrier y = 60 from above, pushing down and to the right.
+  const Vec2 from{40.0, 60.0 - radius - 1e-6};
+  const Vec2 d{0.3, 0.8};
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(move_disc(from, d, radius, m.solids()));
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Collision_move_disc_contact);
+
+// The network: one Euler step of the paper's circuit with the trial's inputs and gate.
+void BM_Network_step(benchmark::State& st) {
+  const Recording& r = recording();
+  const ForagerModel& m = model();
+  const auto& w = m.wiring();
+  const std::size_t idx[9] = {w.lcs, w.rcs, w.ts, w.lm, w.rm, w.lsi, w.rsi, w.lmi, w.rmi};
+  CtrnnState net = m.network().make_state();
+  std::vector<double> input(m.network().size(), 0.0);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    for (int k = 0; k < 9; ++k) input[idx[k]] = r.inputs[i][k];
+    m.network().step(net, input, r.gates[i], m.scenario().dt);
+    benchmark::DoNotOptimize(net.v.data());
+    if (++i == r.inputs.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Network_step);
+
+// The detectors and the gate: stasis and cycle detectors on LSI, RSI, TS, then gate_weight.
+void BM_Detectors_observe_and_gate(benchmark::State& st) {
+  const Recording& r = recording();
+  const DetectorParams& d = model().scenario().detectors;
+  StasisDetector stasis(d.stasis, 3);
+  CycleDetector cycle(d.cycle, 3);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const double sigma = stasis.observe(r.watched[i], r.reward[i]);
+    const double c = cycle.observe(r.watched[i]);
+    benchmark::DoNotOptimize(gate_weight(d.gate, sigma, c));
+    if (++i == r.watched.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Detectors_observe_and_gate);
+
+// Random draws: the two uniform currents a gated condition draws per step.
+void BM_Random_two_uniform(benchmark::State& st) {
+  Rng rng(12345);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(rng.uniform(-1.0, 1.0));
+    benchmark::DoNotOptimize(rng.uniform(-1.0, 1.0));
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Random_two_uniform);
+
+// Transcendentals of one step: two sensor directions and the heading (sin, cos), two log1p.
+void BM_Math_sincos_log1p(benchmark::State& st) {
+  double h = 0.1;
+  for (auto _ : st) {
+    const double a = std::cos(h - 1.0) + std::sin(h - 1.0) + std::cos(h + 1.0) +
+                     std::sin(h + 1.0) + std::cos(h) + std::sin(h);
+    const double b = std::log1p(h * 1e4) + std::log1p(h * 2e4);
+    benchmark::DoNotOptimize(a + b);
+    h += 1e-3;
+    if (h > 3.0) h = -3.0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Math_sincos_log1p);
+
+// Whole trials, from make_state to the end (all food or the cap), one per iteration, cycling
+// through the first 8 trial seeds. ns_per_step = wall time / steps simulated.
+void whole_trial(benchmark::State& st, Condition c, long long max_steps) {
+  const ForagerModel& m = model();
+  long long steps = 0;
+  int trial = 0;
+  for (auto _ : st) {
+    const TrialResult r = run_trial(m, c, trial_seed(kSeed, c, trial), max_steps);
+    steps += r.steps;
+    trial = (trial + 1) % 8;
+    benchmark::DoNotOptimize(r.steps);
+  }
+  st.counters["steps"] = static_cast<double>(steps);
+  st.counters["ns_per_step"] =
+      benchmark::Counter(static_cast<double>(steps) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+void BM_Trial_stasis_cyclic(benchmark::State& st) {
+  whole_trial(st, Condition::stasis_cyclic, 1'000'000);
+}
+void BM_Trial_reactive_100k(benchmark::State& st) {
+  whole_trial(st, Condition::reactive, 100'000);
+}
+BENCHMARK(BM_Trial_stasis_cyclic)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Trial_reactive_100k)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace unstuck
+
+BENCHMARK_MAIN();
