@@ -35,6 +35,14 @@ TEST(TomlGuard, NonAsciiOutsideStringsAndCommentsIsASyntaxError) {
                                                           0),
             0u)
       << guard_error("a = \"x\\  \xc3\xa9\"\n");
+  // The fuzzer's third input: quotes where no string may start, which toml++ does not read as a
+  // string (so the non-ASCII character after them is outside one).
+  EXPECT_EQ(guard_error("d=0\"\"\"x\xca\xa2"),
+            "g.toml:1:4: TOML syntax error: unexpected '\"' (a string starts a key or a value "
+            "only)");
+  EXPECT_NE(guard_error("a = \"x\"'y'\n").find("1:8: TOML syntax error: unexpected \"'\""),
+            std::string::npos)
+      << guard_error("a = \"x\"'y'\n");
   // The multi-line string case of upstream issue #190.
   EXPECT_NE(guard_error("s = \"\"\"\\\n  \xc2\xa7\"\"\"\n").find("g.toml:2:3: TOML syntax error: "
                                                                "a non-ASCII character right after "
@@ -52,6 +60,7 @@ TEST(TomlGuard, NonAsciiInsideStringsAndCommentsIsLeftAlone) {
            "a = \"\"\"\n\xce\xa9\n\"\"\"\n",
            "a = \"\"\"x\"\"\"\"\"\n# \xce\xa9\n",  // closing quotes plus two more
            "a = '''\n\xce\xa9'''\n",
+           "\"k\" = 1\n[\"t\"]\n[[ 'u' ]]\nv.\"w\" = { x = \"\xce\xa9\", 'y' = [ \"a\",\n # c\n 'b' ] }\n",
            "a = \"\"\"\\\n  x\xce\xa9\"\"\"\n",
        }) {
     EXPECT_EQ(guard_error(text), "") << text;

@@ -36,11 +36,20 @@ void guard_toml_text(std::string_view t, const std::string& source) {
       fail("non-ASCII character after a backslash (not a TOML escape)");
     }
   };
+  unsigned char last = '\n';  // last byte outside strings other than a space or tab
   while (i < t.size()) {
     const unsigned char c = static_cast<unsigned char>(t[i]);
     switch (state) {
       case State::normal:
         if (c >= 0x80) fail("non-ASCII character outside a string or comment");
+        // A string starts only where a key or a value may: at the start of a line, after '=',
+        // '.', '[', '{' or ','. Anywhere else a quote is a syntax error, and refusing it keeps
+        // this scan in step with toml++ (found by fuzzing: d=0"""x...).
+        if ((c == '"' || c == '\'') && last != '\n' && last != '\r' && last != '=' &&
+            last != '.' && last != '[' && last != '{' && last != ',')
+          fail(std::string("unexpected ") + (c == '"' ? "'\"'" : "\"'\"") +
+               " (a string starts a key or a value only)");
+        if (c != ' ' && c != '\t') last = c;
         if (c == '#') {
           state = State::comment;
         } else if (starts(i, "\"\"\"")) {
@@ -57,7 +66,10 @@ void guard_toml_text(std::string_view t, const std::string& source) {
         advance(1);
         break;
       case State::comment:
-        if (c == '\n') state = State::normal;
+        if (c == '\n') {
+          state = State::normal;
+          last = '\n';
+        }
         advance(1);
         break;
       case State::basic:
