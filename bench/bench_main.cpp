@@ -121,7 +121,35 @@ void BM_Field_concentration(benchmark::State& st) {
 }
 BENCHMARK(BM_Field_concentration);
 
-// Collision: one swept-disc move among the walls and barriers, on the moves of a real trial.
+// Collision: one swept-disc move among the walls and barriers, on the moves of a real trial,
+// with the segments prepared once (PreparedSolids, what the forager uses).
+void BM_Collision_prepared(benchmark::State& st) {
+  const Recording& r = recording();
+  const ForagerModel& m = model();
+  const PreparedSolids solids(m.solids());
+  const double radius = m.scenario().body.radius;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(solids.move_disc(r.from[i], r.displacement[i], radius));
+    if (++i == r.from.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Collision_prepared);
+
+// The same pressed against a barrier: the pinned reactive agent's situation.
+void BM_Collision_prepared_contact(benchmark::State& st) {
+  const ForagerModel& m = model();
+  const PreparedSolids solids(m.solids());
+  const double radius = m.scenario().body.radius;
+  const Vec2 from{40.0, 60.0 + radius + 3e-9};
+  const Vec2 d{-1.8e-16, -0.48};
+  for (auto _ : st) benchmark::DoNotOptimize(solids.move_disc(from, d, radius));
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Collision_prepared_contact);
+
+// Collision through the span overload (segments prepared on every call), for comparison.
 void BM_Collision_move_disc(benchmark::State& st) {
   const Recording& r = recording();
   const ForagerModel& m = model();
@@ -224,9 +252,9 @@ void whole_trial(benchmark::State& st, Condition c, long long max_steps) {
     benchmark::DoNotOptimize(r.steps);
   }
   st.counters["steps"] = static_cast<double>(steps);
-  st.counters["ns_per_step"] =
-      benchmark::Counter(static_cast<double>(steps) * 1e-9,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // Seconds per step (printed with an SI prefix, e.g. 180n = 180 ns).
+  st.counters["time_per_step"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 void BM_Trial_stasis_cyclic(benchmark::State& st) {
   whole_trial(st, Condition::stasis_cyclic, 1'000'000);

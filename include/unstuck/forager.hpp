@@ -120,6 +120,31 @@ struct PatchState {
   friend bool operator==(const PatchState&, const PatchState&) = default;
 };
 
+/// Scratch of ForagerModel::step, not part of the model's state: the results of the step's
+/// pure computations (sensor and heading sines and cosines, the sensor logarithms, the
+/// collision move, and, while the agent is not moving, the field and the network update), kept
+/// with the exact bits of their inputs and reused when the same inputs come again, as they do
+/// every step for an agent pinned against a barrier. A reuse gives the very bits a
+/// recomputation would, so no result depends on it (tests/golden_test.cpp).
+struct StepMemo {
+  std::uint64_t model = 0;  ///< id of the ForagerModel that filled it; 0: empty
+  bool pinned = false;      ///< the last step's move repeated the one before (same from, same d)
+  bool sense_ok = false, turn_ok = false, move_ok = false, field_ok = false, net_ok = false;
+  bool log_ok[2] = {false, false};
+  double sense_heading = 0.0;  ///< heading of left_dir, right_dir
+  Vec2 left_dir, right_dir;    ///< (cos, sin) of heading ∓ sensor angle
+  double turn_heading = 0.0;   ///< heading of move_dir
+  Vec2 move_dir;               ///< (cos, sin) of turn_heading
+  double log_x[2] = {0, 0}, log_y[2] = {0, 0};  ///< log1p(x) = y, left and right
+  Vec2 move_from, move_d, move_to;              ///< move_disc(from, d) = to
+  Vec2 field_at[2];                              ///< concentration at field_at = field
+  double field[2] = {0, 0};
+  std::vector<PatchState> field_patches;  ///< the patches field was computed with
+  double net_gate = 0.0;
+  std::vector<double> net_key;  ///< v, rate, input before the step (3 n)
+  std::vector<double> net_out;  ///< v, rate, net after it (3 n)
+};
+
 /// The whole mutable state of one forager trial. Copying it is a snapshot.
 struct ForagerState {
   long long step = 0;  ///< steps taken
@@ -138,6 +163,7 @@ struct ForagerState {
   Rng rng;
   long long fault_step = -1;  ///< first step whose state was not finite, or −1
   std::vector<double> input;  ///< scratch: external currents of the network
+  StepMemo memo;              ///< scratch: see StepMemo
 };
 
 /// A validated scenario compiled for stepping. Immutable and shareable between threads.
@@ -182,6 +208,7 @@ class ForagerModel {
   std::vector<Segment> solids_;
   PreparedSolids prepared_solids_;  // solids_ with their collision data computed once
   Wiring wiring_{};
+  std::uint64_t id_ = 0;  // distinct per constructed model: whose results a StepMemo holds
 };
 
 }  // namespace unstuck

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "unstuck/error.hpp"
 
@@ -10,16 +11,35 @@ namespace unstuck {
 
 namespace {
 
-void require_finite_samples(std::span<const double> sensors, std::size_t n) {
+// Throws the error for a sample that failed the check below (kept out of line and cold: the
+// check runs every step of every trial, the message only once).
+[[noreturn, gnu::noinline, gnu::cold]] void bad_sample(std::span<const double> sensors,
+                                                       std::size_t n) {
   if (sensors.size() != n) {
     throw InvalidInput("sensor sample: expected " + std::to_string(n) + " values, got " +
                        std::to_string(sensors.size()));
   }
-  // The message is built only on failure: this runs every step of every trial.
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(sensors[i]))
       require(false, "sensor " + std::to_string(i), "a finite value", sensors[i]);
   }
+  throw InvalidInput("sensor sample: invalid");  // not reached
+}
+
+inline void require_finite_samples(std::span<const double> sensors, std::size_t n) {
+  bool ok = sensors.size() == n;
+  for (std::size_t i = 0; ok && i < n; ++i) ok = std::isfinite(sensors[i]);
+  if (!ok) bad_sample(sensors, n);
+}
+
+// Calls body(count) with count = 3 as a compile-time constant when n is 3 (the forager's LSI,
+// RSI, TS), so that its loops unroll; with n otherwise. The same operations either way.
+template <class Body>
+inline void with_count(std::size_t n, Body&& body) {
+  if (n == 3)
+    body(std::integral_constant<std::size_t, 3>{});
+  else
+    body(n);
 }
 
 }  // namespace
@@ -63,7 +83,11 @@ double StasisDetector::observe(std::span<const double> sensors, double reward) {
     return sigma_;
   }
   double change = 0.0;
-  for (std::size_t i = 0; i < n; ++i) change += std::abs(sensors[i] - previous_[i]);
+  const double* in = sensors.data();
+  double* prev = previous_.data();
+  with_count(n, [&](auto count) {
+    for (std::size_t i = 0; i < count; ++i) change += std::abs(in[i] - prev[i]);
+  });
   rate_ = change / (static_cast<double>(n) * params_.dt);
   if (reward != 0.0) {
     sigma_ = 0.0;
@@ -98,17 +122,26 @@ double CycleDetector::observe(std::span<const double> sensors) {
   }
   const double t = static_cast<double>(k_) * params_.dt;
   const double adapt = params_.alpha_tau * params_.dt;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double s = sensors[i];
-    if (previous_[i] < tau_[i] && s >= tau_[i]) {
-      // NaN compares false, so undefined events never count.
-      if (std::abs((t - e1_[i]) - (e1_[i] - e0_[i])) < params_.window) ++hits_;
-      e0_[i] = e1_[i];
-      e1_[i] = t;
+  const double* in = sensors.data();
+  double* prev = previous_.data();
+  double* tau = tau_.data();
+  double* e0 = e0_.data();
+  double* e1 = e1_.data();
+  int hits = 0;
+  with_count(n, [&](auto count) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const double s = in[i];
+      if (prev[i] < tau[i] && s >= tau[i]) {
+        // NaN compares false, so undefined events never count.
+        if (std::abs((t - e1[i]) - (e1[i] - e0[i])) < params_.window) ++hits;
+        e0[i] = e1[i];
+        e1[i] = t;
+      }
+      tau[i] += adapt * (s - tau[i]);
+      prev[i] = s;
     }
-    tau_[i] += adapt * (s - tau_[i]);
-    previous_[i] = s;
-  }
+  });
+  hits_ = hits;
   c_ = std::clamp(c_ + params_.dt * (-params_.k3 + params_.k4 * hits_), 0.0, 1.0);
   return c_;
 }

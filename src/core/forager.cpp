@@ -1,6 +1,9 @@
 #include "unstuck/forager.hpp"
 
+#include <atomic>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <sstream>
 
@@ -153,6 +156,8 @@ ForagerModel::ForagerModel(const Scenario& s)
                          kRequiredNeurons[i] + " (the forager wires its sensors and motors to it)");
     }
   }
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id.fetch_add(1, std::memory_order_relaxed);
   // A start region without free space is an error now, not a hang later.
   (void)make_state(0);
 }
@@ -212,6 +217,10 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   s.stasis = StasisDetector(scenario_.detectors.stasis, 3);
   s.cycle = CycleDetector(scenario_.detectors.cycle, 3);
   s.input.assign(network_.size(), 0.0);
+  // The memo's buffers, so that the step loop allocates nothing.
+  s.memo.field_patches.reserve(s.patches.size());
+  s.memo.net_key.assign(3 * network_.size(), 0.0);
+  s.memo.net_out.assign(3 * network_.size(), 0.0);
   return s;
 }
 
@@ -225,14 +234,71 @@ Vec2 ForagerModel::right_sensor(const ForagerState& s) const {
   return s.position + scenario_.body.radius * Vec2{std::cos(a), std::sin(a)};
 }
 
+namespace {
+
+// Bitwise equality: the memo reuses a result only for inputs with the very same bits (so -0.0
+// and 0.0 differ, and a NaN never matches a non-NaN).
+bool same(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+bool same(Vec2 a, Vec2 b) { return same(a.x, b.x) && same(a.y, b.y); }
+bool same(const PatchState& a, const PatchState& b) {
+  return same(a.center, b.center) && same(a.size, b.size) && same(a.radius, b.radius) &&
+         a.eaten == b.eaten;
+}
+bool same_bits(const double* a, const double* b, std::size_t n) {
+  return std::memcmp(a, b, n * sizeof(double)) == 0;
+}
+
+}  // namespace
+
 void ForagerModel::step(Condition condition, ForagerState& s) const {
   const Scenario& sc = scenario_;
   const double dt = sc.dt;
   const Wiring& w = wiring_;
+  StepMemo& memo = s.memo;
+  if (memo.model != id_) {
+    memo.model = id_;
+    memo.pinned = memo.sense_ok = memo.turn_ok = memo.move_ok = memo.field_ok = memo.net_ok =
+        false;
+    memo.log_ok[0] = memo.log_ok[1] = false;
+  }
 
   // 1. Sense, and eat while touching a patch (the nearest one, if several).
-  s.chem_left = concentration(s.patches, left_sensor(s));
-  s.chem_right = concentration(s.patches, right_sensor(s));
+  if (!(memo.sense_ok && same(memo.sense_heading, s.heading))) {
+    const double al = s.heading - sc.body.sensor_angle;
+    const double ar = s.heading + sc.body.sensor_angle;
+    memo.left_dir = Vec2{std::cos(al), std::sin(al)};
+    memo.right_dir = Vec2{std::cos(ar), std::sin(ar)};
+    memo.sense_heading = s.heading;
+    memo.sense_ok = true;
+  }
+  const Vec2 left = s.position + sc.body.radius * memo.left_dir;
+  const Vec2 right = s.position + sc.body.radius * memo.right_dir;
+  // While the agent stands still the field at its sensors is reused, unless a patch changed.
+  bool field_hit = false;
+  if (memo.pinned && memo.field_ok && same(memo.field_at[0], left) &&
+      same(memo.field_at[1], right) && memo.field_patches.size() == s.patches.size()) {
+    field_hit = true;
+    for (std::size_t i = 0; i < s.patches.size() && field_hit; ++i)
+      field_hit = same(memo.field_patches[i], s.patches[i]);
+  }
+  if (field_hit) {
+    s.chem_left = memo.field[0];
+    s.chem_right = memo.field[1];
+  } else {
+    s.chem_left = concentration(s.patches, left);
+    s.chem_right = concentration(s.patches, right);
+    memo.field_ok = false;
+    if (memo.pinned && memo.field_patches.capacity() >= s.patches.size()) {
+      memo.field_patches.assign(s.patches.begin(), s.patches.end());  // within capacity
+      memo.field_at[0] = left;
+      memo.field_at[1] = right;
+      memo.field[0] = s.chem_left;
+      memo.field[1] = s.chem_right;
+      memo.field_ok = true;
+    }
+  }
   PatchState* meal = nullptr;
   double meal_gap = 0.0;
   for (PatchState& p : s.patches) {
@@ -265,8 +331,16 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
 
   // 2. Network: sensor currents, random injection, motor noise.
   const double g = sc.body.chem_gain, c0 = sc.body.chem_reference;
-  s.input[w.lcs] = g * std::log1p(s.chem_left / c0);
-  s.input[w.rcs] = g * std::log1p(s.chem_right / c0);
+  const auto log_term = [&memo](int side, double x) {
+    if (!(memo.log_ok[side] && same(memo.log_x[side], x))) {
+      memo.log_x[side] = x;
+      memo.log_y[side] = std::log1p(x);
+      memo.log_ok[side] = true;
+    }
+    return memo.log_y[side];
+  };
+  s.input[w.lcs] = g * log_term(0, s.chem_left / c0);
+  s.input[w.rcs] = g * log_term(1, s.chem_right / c0);
   s.input[w.ts] = s.taste;
   if (uses_injection(condition)) {
     const double a = sc.conditions.injection_amplitude;
@@ -278,7 +352,34 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     s.input[w.lm] = s.rng.uniform(-a, a);
     s.input[w.rm] = s.rng.uniform(-a, a);
   }
-  network_.step(s.network, s.input, s.gate, dt);
+  // While the agent stands still its network may sit at a fixed point: the update is reused
+  // when v, rates, inputs and gate all repeat.
+  const std::size_t n = network_.size();
+  CtrnnState& net = s.network;
+  const bool net_memo = memo.pinned && memo.net_key.size() == 3 * n &&
+                        memo.net_out.size() == 3 * n && net.v.size() == n &&
+                        net.rate.size() == n && net.net.size() == n && s.input.size() == n;
+  double* key = memo.net_key.data();
+  double* out = memo.net_out.data();
+  if (net_memo && memo.net_ok && same(memo.net_gate, s.gate) && same_bits(key, net.v.data(), n) &&
+      same_bits(key + n, net.rate.data(), n) && same_bits(key + 2 * n, s.input.data(), n)) {
+    std::memcpy(net.v.data(), out, n * sizeof(double));
+    std::memcpy(net.rate.data(), out + n, n * sizeof(double));
+    std::memcpy(net.net.data(), out + 2 * n, n * sizeof(double));
+  } else if (net_memo) {
+    std::memcpy(key, net.v.data(), n * sizeof(double));
+    std::memcpy(key + n, net.rate.data(), n * sizeof(double));
+    std::memcpy(key + 2 * n, s.input.data(), n * sizeof(double));
+    memo.net_gate = s.gate;
+    network_.step(net, s.input, s.gate, dt);
+    std::memcpy(out, net.v.data(), n * sizeof(double));
+    std::memcpy(out + n, net.rate.data(), n * sizeof(double));
+    std::memcpy(out + 2 * n, net.net.data(), n * sizeof(double));
+    memo.net_ok = true;
+  } else {
+    memo.net_ok = false;
+    network_.step(net, s.input, s.gate, dt);
+  }
 
   // 3. Detectors on LSI, RSI and TS, reward = taste; the gate for the next step.
   const std::array<double, 3> watched = {s.network.rate[w.lsi], s.network.rate[w.rsi],
@@ -304,8 +405,22 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   if (heading > std::numbers::pi) heading -= 2 * std::numbers::pi;
   if (heading <= -std::numbers::pi) heading += 2 * std::numbers::pi;
   s.heading = heading;
-  const Vec2 displacement = (speed * dt) * Vec2{std::cos(heading), std::sin(heading)};
-  s.position = prepared_solids_.move_disc(s.position, displacement, sc.body.radius);
+  if (!(memo.turn_ok && same(memo.turn_heading, heading))) {
+    memo.move_dir = Vec2{std::cos(heading), std::sin(heading)};
+    memo.turn_heading = heading;
+    memo.turn_ok = true;
+  }
+  const Vec2 displacement = (speed * dt) * memo.move_dir;
+  const bool move_hit =
+      memo.move_ok && same(memo.move_from, s.position) && same(memo.move_d, displacement);
+  if (!move_hit) {
+    memo.move_from = s.position;
+    memo.move_d = displacement;
+    memo.move_to = prepared_solids_.move_disc(s.position, displacement, sc.body.radius);
+    memo.move_ok = true;
+  }
+  s.position = memo.move_to;
+  memo.pinned = move_hit;
   ++s.step;
 
   // 5. Numerical guard: a non-finite state is caught at the step it appears.

@@ -56,12 +56,28 @@ struct Contact {
 
 // Earliest fraction t in [0, 1] of displacement d at which a disc of radius r centred at p
 // touches segment s while moving towards it. Keeps the earlier of `best` and the new contact.
+// Whether p is certainly more than r from segment s, because its distance |h0| to the
+// segment's line already exceeds r by more than any rounding error (the distance to the
+// segment is at least that to its line). Lets the touching test and the final overlap check
+// skip a division and a square root without changing their outcome. The rounding errors of h0
+// and of the distance are a few ulps of |p| + |a| (below 1e-15 (|p| + |a|)); the margin is
+// 1e-12 (1 + r + |p| + |a|), a thousand times more, yet below the skin a contact leaves
+// (1e-9 (1 + r)) at arena magnitudes, so a disc resting against a segment skips both.
+bool clearly_beyond(const Item& s, Vec2 p, double r) {
+  if (!(s.len > 0.0)) return false;
+  const double h0 = dot(p - s.s.a, s.n);
+  const double margin =
+      1e-12 * (1.0 + r + std::abs(p.x) + std::abs(p.y) + std::abs(s.s.a.x) + std::abs(s.s.a.y));
+  return std::abs(h0) > r + margin;
+}
+
 void sweep_against(const Item& s, Vec2 p, Vec2 d, double r, Contact& best) {
   // Already touching or (by rounding) slightly inside: block only the inward component.
-  const Vec2 q = closest_point(s, p);
+  const bool far = clearly_beyond(s, p, r);
+  const Vec2 q = far ? Vec2{} : closest_point(s, p);
   const Vec2 away = p - q;
-  const double dist = norm(away);
-  if (dist <= r) {
+  const double dist = far ? r : norm(away);
+  if (!far && dist <= r) {
     if (dist == 0.0) return;  // degenerate; the final overlap check handles it
     const Vec2 n = (1.0 / dist) * away;
     if (dot(d, n) < 0.0 && 0.0 < best.t) best = {0.0, n};
@@ -155,6 +171,7 @@ Vec2 move_impl(Vec2 from, Vec2 displacement, double r, std::size_t n, ItemAt ite
   // Last line of defence: a move that would end overlapping a segment is not taken.
   for (std::size_t k = 0; k < visits; ++k) {
     const Item& s = visit(k);
+    if (clearly_beyond(s, p, r)) continue;  // then distance(s, p) > r
     const double to_end = distance(s, p);
     if (to_end < r && to_end < distance(s, from)) return from;
   }
