@@ -265,6 +265,24 @@ void BM_Trial_reactive_100k(benchmark::State& st) {
 BENCHMARK(BM_Trial_stasis_cyclic)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Trial_reactive_100k)->Unit(benchmark::kMillisecond);
 
+// A small experiment (5 conditions x 10 trials, cap 100,000 steps) on 1 and 2 worker threads:
+// the thread scaling of run_experiment. Real (wall) time is what counts here.
+void BM_Experiment_threads(benchmark::State& st) {
+  ExperimentConfig config;
+  config.trials = 10;
+  config.max_steps = 100'000;
+  config.threads = static_cast<int>(st.range(0));
+  long long steps = 0;
+  for (auto _ : st) {
+    const ExperimentResult r = run_experiment(model(), config);
+    steps += r.total_steps;
+  }
+  st.counters["steps"] = static_cast<double>(steps);
+  st.counters["time_per_step"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Experiment_threads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace unstuck
 
