@@ -54,17 +54,23 @@ TEST(TomlGuard, NonAsciiInsideStringsAndCommentsIsLeftAlone) {
   for (const char* text : {
            "# caf\xc3\xa9\ndt = 0.1\n",
            "\xEF\xBB\xBF" "dt = 0.1\n",  // byte order mark
-           "a = \"\xce\xa9\"\n",
-           "a = '\xce\xa9'\n",
-           "a = \"\\\"\xce\xa9\"\n",  // escaped quote inside
-           "a = \"\"\"\n\xce\xa9\n\"\"\"\n",
-           "a = \"\"\"x\"\"\"\"\"\n# \xce\xa9\n",  // closing quotes plus two more
-           "a = '''\n\xce\xa9'''\n",
-           "\"k\" = 1\n[\"t\"]\n[[ 'u' ]]\nv.\"w\" = { x = \"\xce\xa9\", 'y' = [ \"a\",\n # c\n 'b' ] }\n",
-           "a = \"\"\"\\\n  x\xce\xa9\"\"\"\n",
+           "a = \"\xe2\x86\x92\"\n",
+           "a = '\xe2\x86\x92'\n",
+           "a = \"\\\"\xe2\x86\x92\"\n",  // escaped quote inside
+           "a = \"\"\"\n\xe2\x86\x92\n\"\"\"\n",
+           "a = \"\"\"x\"\"\"\"\"\n# \xe2\x86\x92\n",  // closing quotes plus two more
+           "a = '''\n\xe2\x86\x92'''\n",
+           "\"k\" = 1\n[\"t\"]\n[[ 'u' ]]\nv.\"w\" = { x = \"\xe2\x86\x92\", 'y' = [ \"a\",\n # c\n 'b' ] }\n",
+           "a = \"\"\"\\\n  x\xe2\x86\x92\"\"\"\n",
        }) {
     EXPECT_EQ(guard_error(text), "") << text;
   }
+  // The two blocks that trip toml++ are refused in strings (names), and allowed in comments.
+  EXPECT_EQ(guard_error("a = \"\xce\xa9\"\n"),
+            "g.toml:1:6: TOML syntax error: character U+03A9 is only allowed in comments "
+            "(U+00A1-U+0499 and U+FB26-U+FEFE trip a bug of the TOML parser, toml++ 3.3)");
+  EXPECT_NE(guard_error("a = '''x\n\xef\xb3\xbf'''\n").find("character U+FCFF"), std::string::npos);
+  EXPECT_EQ(guard_error("# \xce\xa9 \xef\xb3\xbf\na = 1\n"), "");
   // And through the loader: a non-ASCII comment in a real scenario.
   const std::string toml = "# r\xc3\xa9glage\n" + scenario_to_toml(testing::robust_scenario());
   EXPECT_EQ(scenario_from_toml(toml, "s.toml"), testing::robust_scenario());
@@ -76,6 +82,16 @@ TEST(ScenarioTomlNames, ControlCharactersInNamesRoundTrip) {
   s.network.synapses.push_back({"odd\nname\t\x7f\"\\", "LM", 0.5, false});
   const std::string toml = scenario_to_toml(s);
   EXPECT_NE(toml.find("\"odd\\u000Aname\\u0009\\u007F\\\"\\\\\""), std::string::npos) << toml;
+  EXPECT_EQ(scenario_from_toml(toml, "names.toml"), s);
+}
+
+TEST(ScenarioTomlNames, NonAsciiNamesAreWrittenAsEscapes) {
+  // The fuzzer's fourth input loaded a name "\u014F" (an escape, so the guard let it pass) and
+  // wrote it raw, which the guard then refused: names are now written in ASCII.
+  Scenario s = testing::robust_scenario();
+  s.network.neurons.push_back({"\xc5\x8f-\xe2\x86\x92-\xf0\x9f\x90\x9c", 1.0, 0.0, 0.0});
+  const std::string toml = scenario_to_toml(s);
+  EXPECT_NE(toml.find("\"\\u014F-\\u2192-\\U0001F41C\""), std::string::npos) << toml;
   EXPECT_EQ(scenario_from_toml(toml, "names.toml"), s);
 }
 

@@ -29,19 +29,38 @@ namespace {
 std::string num(double v) { return format_double(v); }
 std::string point(Vec2 p) { return "[" + num(p.x) + ", " + num(p.y) + "]"; }
 
-// A TOML basic string. Control characters must be escaped (found by fuzzing: a neuron named
-// "a\nb" was written with a raw newline, which does not read back).
+// A TOML basic string in ASCII: control characters and every non-ASCII character escaped
+// (found by fuzzing: a neuron named "a\nb" was written with a raw newline, and one named
+// "\u014F" raw, which the guard in front of toml++ refuses, so neither read back).
 std::string quoted(const std::string& s) {
   std::string out = "\"";
-  for (const char c : s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
     const auto u = static_cast<unsigned char>(c);
+    char escape[16];
     if (c == '"' || c == '\\') {
       out += '\\';
       out += c;
     } else if (u < 0x20 || u == 0x7f) {
-      char escape[8];
       std::snprintf(escape, sizeof escape, "\\u%04X", static_cast<unsigned>(u));
       out += escape;
+    } else if (u >= 0xC2 && u <= 0xF4) {
+      // A UTF-8 sequence (names read from TOML are valid UTF-8): write its code point.
+      const std::size_t n = u < 0xE0 ? 2 : (u < 0xF0 ? 3 : 4);
+      unsigned cp = u & (n == 2 ? 0x1Fu : (n == 3 ? 0x0Fu : 0x07u));
+      bool valid = i + n <= s.size();
+      for (std::size_t k = 1; valid && k < n; ++k) {
+        const auto b = static_cast<unsigned char>(s[i + k]);
+        valid = (b & 0xC0u) == 0x80u;
+        cp = (cp << 6) | (b & 0x3Fu);
+      }
+      if (!valid) {
+        out += c;  // not UTF-8: left for the reader to refuse
+        continue;
+      }
+      std::snprintf(escape, sizeof escape, cp <= 0xFFFF ? "\\u%04X" : "\\U%08X", cp);
+      out += escape;
+      i += n - 1;
     } else {
       out += c;
     }

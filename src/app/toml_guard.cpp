@@ -1,5 +1,7 @@
 #include "toml_guard.hpp"
 
+#include <cstdio>
+
 #include "unstuck/error.hpp"
 
 namespace unstuck {
@@ -39,6 +41,23 @@ void guard_toml_text(std::string_view t, const std::string& source) {
   unsigned char last = '\n';  // last byte outside strings other than a space or tab
   while (i < t.size()) {
     const unsigned char c = static_cast<unsigned char>(t[i]);
+    // The buggy function misbehaves only for code points in two blocks; toml++ also scans bare
+    // values up to their end (across quotes and brackets), so the only place this scan can be
+    // sure such a character never reaches it is a comment. Refuse them everywhere else.
+    if (c >= 0xC2 && c <= 0xEF && state != State::comment && state != State::normal &&
+        i + 1 < t.size()) {
+      const auto c1 = static_cast<unsigned char>(t[i + 1]);
+      const auto c2 = i + 2 < t.size() ? static_cast<unsigned char>(t[i + 2]) : 0u;
+      const unsigned cp = c < 0xE0 ? ((c & 0x1Fu) << 6) | (c1 & 0x3Fu)
+                                   : ((c & 0x0Fu) << 12) | ((c1 & 0x3Fu) << 6) | (c2 & 0x3Fu);
+      if ((cp >= 0xA1 && cp <= 0x499) || (cp >= 0xFB26 && cp <= 0xFEFE)) {
+        char code[16];
+        std::snprintf(code, sizeof code, "U+%04X", cp);
+        fail(std::string("character ") + code +
+             " is only allowed in comments (U+00A1-U+0499 and U+FB26-U+FEFE trip a bug of the "
+             "TOML parser, toml++ 3.3)");
+      }
+    }
     switch (state) {
       case State::normal:
         if (c >= 0x80) fail("non-ASCII character outside a string or comment");
