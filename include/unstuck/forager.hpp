@@ -141,6 +141,7 @@ struct StepMemo {
   double field[2] = {0, 0};
   std::vector<PatchState> field_patches;  ///< the patches field was computed with
   double net_gate = 0.0;
+  bool net_fixed = false;       ///< net_out's v and rates equal net_key's
   std::vector<double> net_key;  ///< v, rate, input before the step (3 n)
   std::vector<double> net_out;  ///< v, rate, net after it (3 n)
 };

@@ -363,8 +363,12 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   double* out = memo.net_out.data();
   if (net_memo && memo.net_ok && same(memo.net_gate, s.gate) && same_bits(key, net.v.data(), n) &&
       same_bits(key + n, net.rate.data(), n) && same_bits(key + 2 * n, s.input.data(), n)) {
-    std::memcpy(net.v.data(), out, n * sizeof(double));
-    std::memcpy(net.rate.data(), out + n, n * sizeof(double));
+    // At a fixed point (output v and rates = input ones, which the state has just matched) only
+    // the net inputs need writing.
+    if (!memo.net_fixed) {
+      std::memcpy(net.v.data(), out, n * sizeof(double));
+      std::memcpy(net.rate.data(), out + n, n * sizeof(double));
+    }
     std::memcpy(net.net.data(), out + 2 * n, n * sizeof(double));
   } else if (net_memo) {
     std::memcpy(key, net.v.data(), n * sizeof(double));
@@ -375,6 +379,7 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     std::memcpy(out, net.v.data(), n * sizeof(double));
     std::memcpy(out + n, net.rate.data(), n * sizeof(double));
     std::memcpy(out + 2 * n, net.net.data(), n * sizeof(double));
+    memo.net_fixed = same_bits(key, out, 2 * n);
     memo.net_ok = true;
   } else {
     memo.net_ok = false;
