@@ -222,6 +222,8 @@ TEST_F(CliInterrupt, ProgressLineAppearsOnATerminal) {
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
+    // The run may be shorter than the line's usual one-second delay on a fast machine.
+    ::setenv("UNSTUCK_PROGRESS_AFTER", "0", 1);
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace unstuck::cli {
 
@@ -25,7 +26,14 @@ std::string duration_text(double seconds) {
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 ProgressLine::ProgressLine(std::ostream& out, bool enabled, long long total, long long already)
-    : out_(out), enabled_(enabled), total_(total), already_(already) {}
+    : out_(out), enabled_(enabled), total_(total), already_(already) {
+  // UNSTUCK_PROGRESS_AFTER (seconds, default 1) lets tests see the line without a slow run.
+  if (const char* after = std::getenv("UNSTUCK_PROGRESS_AFTER")) {
+    char* end = nullptr;
+    const double v = std::strtod(after, &end);
+    if (end != after && *end == '\0' && std::isfinite(v) && v >= 0) show_after_ = v;
+  }
+}
 
 ProgressLine::~ProgressLine() { clear(); }
 
@@ -48,7 +56,7 @@ void ProgressLine::trial_done(long long steps) {
   if (!enabled_) return;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  if (elapsed < 1.0 || (last_draw_ >= 0 && elapsed - last_draw_ < 0.25)) return;
+  if (elapsed < show_after_ || (last_draw_ >= 0 && elapsed - last_draw_ < 0.25)) return;
   last_draw_ = elapsed;
   std::string t = text(elapsed);
   const std::size_t width = t.size();

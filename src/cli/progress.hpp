@@ -33,6 +33,7 @@ class ProgressLine {
   long long session_steps_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double last_draw_ = -1.0;
+  double show_after_ = 1.0;  ///< [s]; the line appears only in runs longer than this
   std::size_t drawn_width_ = 0;
 };
 
