@@ -1,5 +1,6 @@
 // Ctrnn: Euler integration of T dv/dt = -v + sum w f(v_j) + bias + I, linear-threshold firing,
 // gated synapses, and validation of network definitions.
+#include "invalid_message.hpp"
 #include "unstuck/ctrnn.hpp"
 
 #include <gtest/gtest.h>
@@ -19,16 +20,7 @@ NetworkDef lone(double tau, double threshold = 0.0, double bias = 0.0) {
   return def;
 }
 
-// The message of the InvalidInput thrown by f, or "" if none was thrown.
-template <class F>
-std::string invalid_message(F&& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "";
-}
+using unstuck::testing::invalid_message;
 
 TEST(Ctrnn, LoneNeuronRelaxesAsExactDiscreteSolutionAndExponential) {
   for (const double tau : {0.5, 1.0, 3.0}) {

@@ -1,6 +1,7 @@
 // Stasis detector, cycle detector and gate against hand-computed values of
 // ../shared/spec/detectors.md, plus synthetic streams: a fixed point, a limit cycle, a random
 // walk.
+#include "invalid_message.hpp"
 #include "unstuck/detectors.hpp"
 
 #include <gtest/gtest.h>
@@ -16,15 +17,7 @@
 namespace unstuck {
 namespace {
 
-template <class F>
-std::string invalid_message(F&& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "";
-}
+using unstuck::testing::invalid_message;
 
 // ---- Stasis: hand-computed trace (dyadic numbers, so every value is exact) ----------------
 

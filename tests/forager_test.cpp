@@ -1,6 +1,7 @@
 // The forager: the chemical field, sensors, taste and eating, locomotion against barriers,
 // the conditions' wiring, determinism, and validation. Every scenario here is built in the
 // test (test_scenarios.hpp), never the calibrated paper scenario.
+#include "invalid_message.hpp"
 #include "unstuck/forager.hpp"
 
 #include <gtest/gtest.h>
@@ -19,15 +20,7 @@ namespace {
 using testing::open_scenario;
 using testing::walled_scenario;
 
-template <class F>
-std::string invalid_message(F&& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "";
-}
+using unstuck::testing::invalid_message;
 
 PatchState patch(Vec2 c, double size, double radius) { return {c, size, radius, false}; }
 
