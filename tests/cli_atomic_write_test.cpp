@@ -30,6 +30,20 @@ std::uintmax_t temp_bytes(const std::filesystem::path& target, int* count) {
   return bytes;
 }
 
+// Arguments of a traced run with no step limit to speak of.
+std::vector<std::string> long_trace_args(const std::filesystem::path& scenario,
+                                         const std::filesystem::path& target) {
+  return {"run", "--condition", "random", "--scenario", scenario.string(), "--max-steps",
+          "1000000000", "--trace", target.string()};
+}
+
+// Waits (at most a minute) until a few hundred kB of trace have gone to the temporary.
+void wait_for_trace(const std::filesystem::path& target, int* temps) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (temp_bytes(target, temps) < 300'000 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+}
+
 TEST(CliAtomicWrite, KilledTraceLeavesTheTargetUntouched) {
   const auto dir = scratch_dir("atomic_trace");
   const auto scenario = dir / "walled.toml";
@@ -37,14 +51,10 @@ TEST(CliAtomicWrite, KilledTraceLeavesTheTargetUntouched) {
   for (bool existed : {true, false}) {
     const auto target = dir / (existed ? "old.csv" : "new.csv");
     if (existed) write_text(target, "step,x\n0,1\n");
-    Child child({"run", "--condition", "random", "--scenario", scenario.string(), "--max-steps",
-                 "1000000000", "--trace", target.string()},
-                dir / "out", dir / "err");
     // Kill it once the trace is well under way (a few hundred kB written).
     int temps = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (temp_bytes(target, &temps) < 300'000 && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    Child child(long_trace_args(scenario, target), dir / "out", dir / "err");
+    wait_for_trace(target, &temps);
     ASSERT_TRUE(child.running()) << child.err();
     ASSERT_EQ(temps, 1);
     child.signal(SIGKILL);
@@ -63,13 +73,9 @@ TEST(CliAtomicWrite, InterruptedTraceLeavesNeitherTargetNorTemporary) {
   const auto scenario = dir / "walled.toml";
   write_text(scenario, scenario_to_toml(testing::robust_scenario(true)));
   const auto target = dir / "trace.csv";
-  Child child({"run", "--condition", "random", "--scenario", scenario.string(), "--max-steps",
-               "1000000000", "--trace", target.string()},
-              dir / "out", dir / "err");
   int temps = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (temp_bytes(target, &temps) < 300'000 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  Child child(long_trace_args(scenario, target), dir / "out", dir / "err");
+  wait_for_trace(target, &temps);
   ASSERT_TRUE(child.running()) << child.err();
   const auto signalled = std::chrono::steady_clock::now();
   child.signal(SIGINT);

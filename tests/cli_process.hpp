@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "scratch_dir.hpp"
+
 namespace unstuck::testing {
 
 inline std::string read_text(const std::filesystem::path& p) {
@@ -134,15 +136,6 @@ inline CliResult run_cli(const std::vector<std::string>& args, const std::filesy
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
-}
-
-/// A fresh, empty directory for one test, under the system temporary directory.
-inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("unstuck_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
 }
 
 }  // namespace unstuck::testing

@@ -62,7 +62,7 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = unstuck::testing::fresh_temp_dir(std::string("cli_") + info->name());
+    dir_ = unstuck::testing::scratch_dir(std::string("cli_") + info->name());
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);

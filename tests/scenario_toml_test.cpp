@@ -87,7 +87,7 @@ TEST(ScenarioToml, UnusualScenarioRoundTripsExactly) {
 }
 
 TEST(ScenarioToml, FileRoundTrip) {
-  const auto dir = testing::fresh_temp_dir("scenario_toml");
+  const auto dir = testing::scratch_dir("scenario_toml");
   const auto path = dir / "s.toml";
   Scenario s = unusual_scenario();
   s.detectors.stasis.dt = paper_scenario().detectors.stasis.dt;

@@ -8,6 +8,8 @@
 
 #include "unstuck/forager.hpp"
 
+#include "scratch_dir.hpp"
+
 namespace unstuck::testing {
 
 /// The nine neurons the forager wires to, all with time constant tau, plus motor bias.
@@ -58,15 +60,6 @@ inline Scenario walled_scenario(double motor_bias = 0.5, bool chemotaxis = true)
   Scenario s = open_scenario(motor_bias, chemotaxis);
   s.arena.barriers = {{{0.0, 50.0}, {100.0, 50.0}}};
   return s;
-}
-
-/// A fresh, empty temporary directory for one test.
-inline std::filesystem::path fresh_temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("unstuck_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
 }
 
 }  // namespace unstuck::testing

@@ -62,17 +62,22 @@ void patch_label(cairo_t* cr, const ArenaLayout& l, Vec2 centre, double radius_u
   draw_text(cr, c.x, y, text, 11.0, HAlign::centre, VAlign::bottom);
 }
 
+// A disc filled with `fill` and outlined in black: the agent's body and the path's end mark.
+void fill_outlined_disc(cairo_t* cr, Vec2 centre, double r, Rgb fill) {
+  set_colour(cr, fill);
+  cairo_arc(cr, centre.x, centre.y, r, 0, 2 * M_PI);
+  cairo_fill_preserve(cr);
+  set_colour(cr, okabe_ito::black);
+  cairo_set_line_width(cr, 1.5);
+  cairo_stroke(cr);
+}
+
 void draw_agent(cairo_t* cr, const ArenaLayout& l, const ForagerModel& model,
                 const ForagerState& s, Rgb fill) {
   const double r = model.scenario().body.radius * l.scale;
   const Vec2 c = l.to_figure(s.position);
   cairo_save(cr);
-  set_colour(cr, fill);
-  cairo_arc(cr, c.x, c.y, r, 0, 2 * M_PI);
-  cairo_fill_preserve(cr);
-  set_colour(cr, okabe_ito::black);
-  cairo_set_line_width(cr, 1.5);
-  cairo_stroke(cr);
+  fill_outlined_disc(cr, c, r, fill);
   cairo_move_to(cr, c.x, c.y);
   cairo_line_to(cr, c.x + r * std::cos(s.heading), c.y + r * std::sin(s.heading));
   cairo_set_line_width(cr, 2.0);
@@ -334,12 +339,7 @@ void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mod
     const Vec2 e = l.to_figure({rec.samples.back().x, rec.samples.back().y});
     const double r = s.body.radius * l.scale;
     cairo_save(cr);
-    set_colour(cr, kEndColour);
-    cairo_arc(cr, e.x, e.y, r, 0, 2 * M_PI);
-    cairo_fill_preserve(cr);
-    set_colour(cr, okabe_ito::black);
-    cairo_set_line_width(cr, 1.5);
-    cairo_stroke(cr);
+    fill_outlined_disc(cr, e, r, kEndColour);
     const double c = r * 0.55;
     cairo_move_to(cr, e.x - c, e.y - c);
     cairo_line_to(cr, e.x + c, e.y + c);
