@@ -16,6 +16,7 @@ endfunction()
 
 # Each module's suite mirrors its source file: src/core/foo.cpp -> tests/foo_test.cpp.
 unstuck_test(ctrnn_test ctrnn_test.cpp)
+unstuck_test(portable_math_test portable_math_test.cpp)
 unstuck_test(geometry_test geometry_test.cpp)
 unstuck_test(detectors_test detectors_test.cpp)
 unstuck_test(forager_test forager_test.cpp)

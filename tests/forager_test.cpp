@@ -98,6 +98,22 @@ TEST(Forager, SensorsAreLeftAndRightOfHeadingInYDownCoordinates) {
   EXPECT_GT(model.right_sensor(st).y, 30.0);
 }
 
+TEST(Forager, BothMathLibrariesPlaceTheSensorsAlike) {
+  // portable rotates the heading's direction by the sensor angle; libm takes sin and cos of
+  // heading ∓ angle: the same points up to rounding.
+  Scenario s = open_scenario();
+  s.math = MathLibrary::portable;
+  const ForagerModel portable(s);
+  s.math = MathLibrary::libm;
+  const ForagerModel libm(s);
+  for (double heading = -3.1; heading <= 3.1; heading += 0.05) {
+    const ForagerState a = portable.make_state({50, 30}, heading, 1);
+    const ForagerState b = libm.make_state({50, 30}, heading, 1);
+    EXPECT_LT(norm(portable.left_sensor(a) - libm.left_sensor(b)), 1e-13) << heading;
+    EXPECT_LT(norm(portable.right_sensor(a) - libm.right_sensor(b)), 1e-13) << heading;
+  }
+}
+
 // Cumulative turn of the first `steps` steps of a reactive agent at rest position p.
 double turn_toward(Vec2 patch_center, double heading, int steps) {
   Scenario s = open_scenario();

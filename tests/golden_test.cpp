@@ -5,10 +5,15 @@
 // So must a hash of the bits of the whole final ForagerState (pose, heading, patches, network,
 // detectors, gate, random stream) of one trial per condition, computed on 1 and on 2 threads.
 //
-// The expected values are generated once, from the code before any optimisation:
-//   UNSTUCK_GOLDEN_GENERATE=1 ./build/tests/golden_test
-// writes tests/data/golden_results.txt (and the tests are skipped). Never regenerate them to make
-// an optimisation pass: a change of any value means the optimisation changed what a trial does.
+// The scenario runs twice, once per MathLibrary, each against its own pin:
+// - libm: tests/data/golden_results.txt, generated from the code before any optimisation, when
+//   the C library's sin, cos and log1p were the model's only ones;
+// - portable: tests/data/golden_results_portable.txt, generated when unstuck's own functions
+//   (portable_math.hpp) were added, before any optimisation that followed.
+// A pin is generated once, e.g. for the portable one:
+//   UNSTUCK_GOLDEN_GENERATE=portable ./build/tests/golden_test
+// (the tests are then skipped). Never regenerate one to make an optimisation pass: a change of
+// any value means the optimisation changed what a trial does.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -16,6 +21,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -34,7 +40,10 @@ constexpr int kTrials = 6;
 constexpr long long kMaxSteps = 30000;
 
 const std::string kScenarioPath = std::string(UNSTUCK_TEST_DATA) + "/golden_scenario.toml";
-const std::string kResultsPath = std::string(UNSTUCK_TEST_DATA) + "/golden_results.txt";
+std::string results_path(MathLibrary math) {
+  return std::string(UNSTUCK_TEST_DATA) +
+         (math == MathLibrary::libm ? "/golden_results.txt" : "/golden_results_portable.txt");
+}
 
 // FNV-1a over 64-bit words.
 struct Hasher {
@@ -140,8 +149,8 @@ std::vector<std::string> golden_lines(const ExperimentResult& result,
   return lines;
 }
 
-std::vector<std::string> read_expected() {
-  std::ifstream in(kResultsPath);
+std::vector<std::string> read_expected(MathLibrary math) {
+  std::ifstream in(results_path(math));
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
@@ -150,42 +159,46 @@ std::vector<std::string> read_expected() {
   return lines;
 }
 
-class Golden : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { model_ = new ForagerModel(load_scenario(kScenarioPath)); }
-  static void TearDownTestSuite() {
-    delete model_;
-    model_ = nullptr;
-  }
-  static ForagerModel* model_;
-};
-ForagerModel* Golden::model_ = nullptr;
+bool generating() { return std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr; }
 
-TEST_F(Golden, GenerateWhenAsked) {
-  if (std::getenv("UNSTUCK_GOLDEN_GENERATE") == nullptr) GTEST_SKIP() << "not generating";
+class Golden : public ::testing::TestWithParam<MathLibrary> {
+ protected:
+  void SetUp() override {
+    Scenario scenario = load_scenario(kScenarioPath);
+    scenario.math = GetParam();
+    model_ = std::make_unique<ForagerModel>(scenario);
+  }
+  std::unique_ptr<ForagerModel> model_;
+};
+
+TEST_P(Golden, GenerateWhenAsked) {
+  const char* which = std::getenv("UNSTUCK_GOLDEN_GENERATE");
+  if (which == nullptr || which != math_library_name(GetParam())) GTEST_SKIP() << "not generating";
   const std::vector<std::string> lines =
       golden_lines(run_golden(*model_, 1), final_state_hashes(*model_, 1));
-  std::ofstream out(kResultsPath);
+  std::ofstream out(results_path(GetParam()));
   out << "# Golden results of tests/golden_test.cpp: seed " << kSeed << ", " << kTrials
-      << " trials per condition, max_steps " << kMaxSteps << ", tests/data/golden_scenario.toml.\n"
+      << " trials per condition, max_steps " << kMaxSteps
+      << ", tests/data/golden_scenario.toml, math = " << which << ".\n"
       << "# trial CONDITION TRIAL SEED STEPS FOUND_ALL PATCHES_EATEN FAILURE\n"
       << "# state CONDITION TRIAL FNV1A-HASH-OF-THE-FINAL-FORAGERSTATE\n"
-      << "# Generated once, before the speed work (UNSTUCK_GOLDEN_GENERATE=1); do not regenerate.\n";
+      << "# Generated once, before the speed work that followed (UNSTUCK_GOLDEN_GENERATE); do not "
+         "regenerate.\n";
   for (const std::string& line : lines) out << line << '\n';
   ASSERT_TRUE(out.good());
 }
 
-TEST_F(Golden, ScenarioFileIsStable) {
+TEST_P(Golden, ScenarioFileIsStable) {
   // The scenario file reads back to itself, so the golden values do not depend on the defaults.
   const Scenario s = load_scenario(kScenarioPath);
   EXPECT_EQ(scenario_from_toml(scenario_to_toml(s), "round trip"), s);
 }
 
-TEST_F(Golden, PerTrialResultsOnOneAndTwoThreads) {
-  if (std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr) GTEST_SKIP() << "generating";
-  const std::vector<std::string> expected = read_expected();
+TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
+  if (generating()) GTEST_SKIP() << "generating";
+  const std::vector<std::string> expected = read_expected(GetParam());
   ASSERT_EQ(expected.size(), kAllConditions.size() * (kTrials + 1))
-      << "missing or incomplete " << kResultsPath;
+      << "missing or incomplete " << results_path(GetParam());
   const std::vector<std::uint64_t> hashes = final_state_hashes(*model_, 1);
   for (int threads : {1, 2}) {
     const std::vector<std::string> got = golden_lines(run_golden(*model_, threads), hashes);
@@ -195,8 +208,8 @@ TEST_F(Golden, PerTrialResultsOnOneAndTwoThreads) {
   }
 }
 
-TEST_F(Golden, FinalStateHashIndependentOfThreads) {
-  if (std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr) GTEST_SKIP() << "generating";
+TEST_P(Golden, FinalStateHashIndependentOfThreads) {
+  if (generating()) GTEST_SKIP() << "generating";
   const std::vector<std::uint64_t> one = final_state_hashes(*model_, 1);
   const std::vector<std::uint64_t> two = final_state_hashes(*model_, 2);
   EXPECT_EQ(one, two);
@@ -207,6 +220,17 @@ TEST_F(Golden, FinalStateHashIndependentOfThreads) {
     model_->step(c, by_hand);
   EXPECT_EQ(state_hash(by_hand), one[4]);
 }
+
+// The two libraries give different trials (else the portable pin would prove nothing new).
+TEST(GoldenPins, DifferBetweenMathLibraries) {
+  EXPECT_NE(read_expected(MathLibrary::libm), read_expected(MathLibrary::portable));
+}
+
+INSTANTIATE_TEST_SUITE_P(Math, Golden,
+                         ::testing::Values(MathLibrary::libm, MathLibrary::portable),
+                         [](const ::testing::TestParamInfo<MathLibrary>& info) {
+                           return std::string(math_library_name(info.param));
+                         });
 
 }  // namespace
 }  // namespace unstuck

@@ -16,6 +16,7 @@
 #include "unstuck/ctrnn.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/geometry.hpp"
+#include "unstuck/portable_math.hpp"
 #include "unstuck/random.hpp"
 
 namespace unstuck {
@@ -29,6 +30,19 @@ inline constexpr std::array<Condition, 5> kAllConditions = {
 /// "reactive", "random", "stasis", "stasis+noise", "stasis+cyclic".
 std::string_view condition_name(Condition c);
 std::optional<Condition> parse_condition(std::string_view name);
+
+/// Where the step's sines, cosines and logarithms come from.
+enum class MathLibrary {
+  /// unstuck's own (portable_math.hpp): the same bits on every machine and C library; one
+  /// sine-cosine pair per step, the sensor directions rotated from the heading's.
+  portable,
+  /// The C library's std::sin, std::cos and std::log1p, three sine-cosine pairs per step (the
+  /// model as first written; results can differ between C libraries in the last bit, and so
+  /// can trials).
+  libm,
+};
+std::string_view math_library_name(MathLibrary m);
+std::optional<MathLibrary> parse_math_library(std::string_view name);
 
 /// Axis-aligned rectangle [x0, x1] × [y0, y1] [length units].
 struct Rect {
@@ -94,6 +108,7 @@ struct ClassifyParams {
 /// Everything that defines an experiment's world and agent. paper_scenario() is the default.
 struct Scenario {
   double dt = 0.1;  ///< step duration Δt [s], > 0, <= every neuron time constant
+  MathLibrary math = MathLibrary::portable;  ///< transcendental functions of the step
   ArenaDef arena;
   FoodDef food;
   BodyDef body;
@@ -209,6 +224,7 @@ class ForagerModel {
   std::vector<Segment> solids_;
   PreparedSolids prepared_solids_;  // solids_ with their collision data computed once
   Wiring wiring_{};
+  SinCos sensor_angle_;   // sin and cos of body.sensor_angle (portable maths)
   std::uint64_t id_ = 0;  // distinct per constructed model: whose results a StepMemo holds
 };
 

@@ -75,7 +75,10 @@ std::string scenario_to_toml(const Scenario& s) {
   const ArenaDef& a = s.arena;
   o << "# unstuck scenario. Units: length u, time s. Coordinates: x right, y down.\n"
     << "# Keys left out take the built-in paper scenario's values; unknown keys are errors.\n\n"
-    << "dt = " << num(s.dt) << "  # step duration [s], <= every neuron time constant\n\n"
+    << "dt = " << num(s.dt) << "  # step duration [s], <= every neuron time constant\n"
+    << "math = \"" << math_library_name(s.math)
+    << "\"  # sin, cos, log1p: \"portable\" (unstuck's own, the same bits everywhere) or "
+       "\"libm\"\n\n"
     << "[arena]\n"
     << "width = " << num(a.width) << "  # [u]\n"
     << "height = " << num(a.height) << "  # [u]\n"
@@ -283,9 +286,16 @@ class Reader {
 
 Scenario read_scenario(const toml::table& root, Reader& r) {
   Scenario s = paper_scenario();
-  r.only(root, "", {"dt", "arena", "food", "body", "network", "detectors", "conditions",
+  r.only(root, "", {"dt", "math", "arena", "food", "body", "network", "detectors", "conditions",
                     "classify"});
   r.number(root, "", "dt", s.dt);
+  std::string math(math_library_name(s.math));
+  r.text(root, "", "math", math);
+  if (const auto m = parse_math_library(math)) {
+    s.math = *m;
+  } else {
+    r.fail(root.get("math"), "math", "expected \"portable\" or \"libm\"");
+  }
   if (const toml::table* a = r.table(root, "", "arena")) {
     r.only(*a, "arena.", {"width", "height", "start_region", "barriers", "patches"});
     r.number(*a, "arena.", "width", s.arena.width);

@@ -29,6 +29,16 @@ std::optional<Condition> parse_condition(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view math_library_name(MathLibrary m) {
+  return m == MathLibrary::libm ? "libm" : "portable";
+}
+
+std::optional<MathLibrary> parse_math_library(std::string_view name) {
+  if (name == "portable") return MathLibrary::portable;
+  if (name == "libm") return MathLibrary::libm;
+  return std::nullopt;
+}
+
 namespace {
 
 void require_positive(double value, const std::string& key, const std::string& unit) {
@@ -156,6 +166,7 @@ ForagerModel::ForagerModel(const Scenario& s)
                          kRequiredNeurons[i] + " (the forager wires its sensors and motors to it)");
     }
   }
+  sensor_angle_ = portable_sin_cos(b.sensor_angle);
   static std::atomic<std::uint64_t> next_id{1};
   id_ = next_id.fetch_add(1, std::memory_order_relaxed);
   // A start region without free space is an error now, not a hang later.
@@ -224,14 +235,33 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   return s;
 }
 
+namespace {
+
+// (cos, sin) of heading ∓ sensor angle from (cos, sin) of the heading h and (cos, sin) of the
+// sensor angle a: the angle-difference and angle-sum identities.
+Vec2 rotate_back(Vec2 h, SinCos a) { return {h.x * a.cos + h.y * a.sin, h.y * a.cos - h.x * a.sin}; }
+Vec2 rotate_on(Vec2 h, SinCos a) { return {h.x * a.cos - h.y * a.sin, h.y * a.cos + h.x * a.sin}; }
+Vec2 direction(double angle) {
+  const SinCos sc = portable_sin_cos(angle);
+  return {sc.cos, sc.sin};
+}
+
+}  // namespace
+
 Vec2 ForagerModel::left_sensor(const ForagerState& s) const {
-  const double a = s.heading - scenario_.body.sensor_angle;
-  return s.position + scenario_.body.radius * Vec2{std::cos(a), std::sin(a)};
+  const BodyDef& b = scenario_.body;
+  if (scenario_.math == MathLibrary::portable)
+    return s.position + b.radius * rotate_back(direction(s.heading), sensor_angle_);
+  const double a = s.heading - b.sensor_angle;
+  return s.position + b.radius * Vec2{std::cos(a), std::sin(a)};
 }
 
 Vec2 ForagerModel::right_sensor(const ForagerState& s) const {
-  const double a = s.heading + scenario_.body.sensor_angle;
-  return s.position + scenario_.body.radius * Vec2{std::cos(a), std::sin(a)};
+  const BodyDef& b = scenario_.body;
+  if (scenario_.math == MathLibrary::portable)
+    return s.position + b.radius * rotate_on(direction(s.heading), sensor_angle_);
+  const double a = s.heading + b.sensor_angle;
+  return s.position + b.radius * Vec2{std::cos(a), std::sin(a)};
 }
 
 namespace {
@@ -264,8 +294,19 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     memo.log_ok[0] = memo.log_ok[1] = false;
   }
 
+  const bool portable = sc.math == MathLibrary::portable;
   // 1. Sense, and eat while touching a patch (the nearest one, if several).
-  if (!(memo.sense_ok && same(memo.sense_heading, s.heading))) {
+  if (portable) {
+    // The heading's direction is the one the last step moved along (unless the state was
+    // made or changed since).
+    if (!(memo.turn_ok && same(memo.turn_heading, s.heading))) {
+      memo.move_dir = direction(s.heading);
+      memo.turn_heading = s.heading;
+      memo.turn_ok = true;
+    }
+    memo.left_dir = rotate_back(memo.move_dir, sensor_angle_);
+    memo.right_dir = rotate_on(memo.move_dir, sensor_angle_);
+  } else if (!(memo.sense_ok && same(memo.sense_heading, s.heading))) {
     const double al = s.heading - sc.body.sensor_angle;
     const double ar = s.heading + sc.body.sensor_angle;
     memo.left_dir = Vec2{std::cos(al), std::sin(al)};
@@ -331,10 +372,10 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
 
   // 2. Network: sensor currents, random injection, motor noise.
   const double g = sc.body.chem_gain, c0 = sc.body.chem_reference;
-  const auto log_term = [&memo](int side, double x) {
+  const auto log_term = [&memo, portable](int side, double x) {
     if (!(memo.log_ok[side] && same(memo.log_x[side], x))) {
       memo.log_x[side] = x;
-      memo.log_y[side] = std::log1p(x);
+      memo.log_y[side] = portable ? portable_log1p(x) : std::log1p(x);
       memo.log_ok[side] = true;
     }
     return memo.log_y[side];
@@ -411,7 +452,7 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   if (heading <= -std::numbers::pi) heading += 2 * std::numbers::pi;
   s.heading = heading;
   if (!(memo.turn_ok && same(memo.turn_heading, heading))) {
-    memo.move_dir = Vec2{std::cos(heading), std::sin(heading)};
+    memo.move_dir = portable ? direction(heading) : Vec2{std::cos(heading), std::sin(heading)};
     memo.turn_heading = heading;
     memo.turn_ok = true;
   }

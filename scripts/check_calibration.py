@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""Checks the calibration targets of docs/calibration.md over several experiment seeds.
+
+Runs `unstuck reproduce` (defaults: 100 trials, 10^6 steps) once per seed and prints, per seed,
+each condition's found-all count and mean, then which targets hold:
+
+  reactive finds all in 0 of 100; random, stasis+noise, stasis+cyclic in >= 97; stasis in
+  75..97 with cycle failures only; mean steps stasis+cyclic < stasis+noise < random; each mean
+  within a factor 1.5 of the paper's; random vs stasis+cyclic significant (Welch, p < 0.05).
+
+  scripts/check_calibration.py --seeds 1-10 [--scenario FILE] [--unstuck build/unstuck]
+
+Exit status 0 if every target holds for every seed, 1 otherwise.
+"""
+import argparse, json, os, subprocess, sys, tempfile
+
+PAPER = {"random": 25868, "stasis": 15074, "stasis+noise": 18505, "stasis+cyclic": 15438}
+
+
+def seeds(text):
+    out = []
+    for part in text.split(","):
+        lo, _, hi = part.partition("-")
+        out += list(range(int(lo), int(hi or lo) + 1))
+    return out
+
+
+def check(res):
+    c = {x["name"]: x for x in res["conditions"]}
+    fails = []
+    if c["reactive"]["found_all"] != 0:
+        fails.append(f"reactive {c['reactive']['found_all']}/100")
+    for name in ("random", "stasis+noise", "stasis+cyclic"):
+        if c[name]["found_all"] < 97:
+            fails.append(f"{name} {c[name]['found_all']}/100")
+    st = c["stasis"]
+    if not 75 <= st["found_all"] <= 97:
+        fails.append(f"stasis {st['found_all']}/100")
+    classes = {r["failure"] for r in st["runs"] if not r["found_all"]}
+    if classes - {"cycle"}:
+        fails.append(f"stasis failures {sorted(classes)}")
+    m = {k: c[k]["mean_steps"] for k in PAPER}
+    if not (m["stasis+cyclic"] < m["stasis+noise"] < m["random"]):
+        fails.append("order s+c < s+n < random")
+    for k, paper in PAPER.items():
+        if m[k] is None or not paper / 1.5 <= m[k] <= paper * 1.5:
+            fails.append(f"{k} mean {m[k]:.0f}")
+    p = [x["p"] for x in res["comparisons"] if {x["a"], x["b"]} == {"random", "stasis+cyclic"}]
+    if not p or not p[0] < 0.05:
+        fails.append("random vs s+c not significant")
+    return c, fails
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seeds", default="1-10")
+    ap.add_argument("--unstuck", default="build/unstuck")
+    ap.add_argument("--scenario")
+    ap.add_argument("--max-steps", type=int, default=1000000)
+    args = ap.parse_args()
+    all_ok = True
+    names = ["reactive", "random", "stasis", "stasis+noise", "stasis+cyclic"]
+    print("seed  " + "  ".join(f"{n:>18}" for n in names) + "  targets")
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in seeds(args.seeds):
+            cmd = [args.unstuck, "reproduce", "--seed", str(seed), "--out", tmp,
+                   "--max-steps", str(args.max_steps)]
+            if args.scenario:
+                cmd += ["--scenario", args.scenario]
+            subprocess.run(cmd, check=True, capture_output=True)
+            with open(os.path.join(tmp, "results.json")) as f:
+                c, fails = check(json.load(f))
+            cells = []
+            for n in names:
+                mean = c[n]["mean_steps"]
+                cells.append(f"{c[n]['found_all']:>3} {'-' if mean is None else round(mean):>14}")
+            print(f"{seed:>4}  " + "  ".join(cells) + "  " + ("ok" if not fails else "; ".join(fails)),
+                  flush=True)
+            all_ok &= not fails
+    return 0 if all_ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
