@@ -2,6 +2,8 @@
 // render TRACE --figure draw a path; bad figure names and traces exit 2 with a message.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "arena_figure.hpp"
 #include "atomic_file.hpp"
 #include "render_fixtures.hpp"
@@ -49,6 +51,35 @@ TEST_F(FiguresCli, ReproduceOfOneConditionDrawsOnlyItsPath) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "one" / "figures" / "path-stasis.png"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "one" / "figures" / "timeline-stasis+cyclic.png"));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "one" / "figures" / "times.svg"));
+}
+
+// Workers re-run the drawn trials and encode the PNGs while one thread draws every figure in
+// order: the files are the same bytes for any --threads. (An SVG carries the surface numbers
+// Cairo counts over the whole process, so drawing out of order, or on several threads, would
+// show here.) Seed 3 draws three failed trials, one of them before the timeline.
+TEST_F(FiguresCli, ReproduceFiguresAreTheSameBytesForAnyThreadCount) {
+  for (const std::string threads : {"1", "2", "3"}) {
+    const auto r = run_cli("reproduce --trials 3 --max-steps 20000 --seed 3 --threads " + threads +
+                           " --out " + q("t" + threads));
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir_ / "t1" / "figures"))
+    names.insert(e.path().filename().string());
+  EXPECT_EQ(names.size(), 20u);
+  EXPECT_EQ(names.count("path-stasis+cyclic-failure.svg"), 1u);
+  for (const std::string threads : {"2", "3"}) {
+    std::size_t files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir_ / ("t" + threads) / "figures")) {
+      ++files;
+      const std::string name = e.path().filename().string();
+      EXPECT_EQ(names.count(name), 1u) << name;
+      EXPECT_TRUE(testing::read_bytes(e.path()) ==
+                  testing::read_bytes(dir_ / "t1" / "figures" / name))
+          << name << " differs between --threads 1 and --threads " << threads;
+    }
+    EXPECT_EQ(files, names.size());
+  }
 }
 
 TEST_F(FiguresCli, RunFigureAndRenderOfItsTraceDrawTheSamePath) {

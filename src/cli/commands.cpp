@@ -141,7 +141,8 @@ int reproduce(const ReproduceOptions& options) {
   write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
   journal.completed();
   write_figures_and_report(model, result, opt.out, opt.command_line,
-                           opt.scenario.empty() ? "built-in (paper)" : opt.scenario);
+                           opt.scenario.empty() ? "built-in (paper)" : opt.scenario,
+                           config.threads);
   // Steps simulated by this process (a resumed run took the others from its journal).
   const double simulated = static_cast<double>(journal.steps_now());
   std::cout << "\n"

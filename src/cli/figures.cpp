@@ -1,6 +1,15 @@
 #include "figures.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <future>
 #include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "atomic_file.hpp"
 #include "figure_set.hpp"
@@ -21,6 +30,74 @@ void write_figure(const render::FigureSpec& f, const std::filesystem::path& path
   write_file_atomically(path, render::render(*format, f.draw, f.width, f.height, kPngScale));
 }
 
+// Worker threads taking tasks first in, first out; a task's result or exception comes back
+// through its future. Without workers, run() runs the task at once on the calling thread.
+// Destroying the pool drops the tasks not started and waits for those running.
+class TaskPool {
+ public:
+  explicit TaskPool(unsigned workers) {
+    for (unsigned i = 0; i < workers; ++i) workers_.emplace_back([this] { work(); });
+  }
+  ~TaskPool() {
+    std::deque<std::function<void()>> dropped;
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+      dropped.swap(queue_);
+    }
+    ready_.notify_all();
+    for (std::thread& w : workers_) w.join();
+  }
+  TaskPool(const TaskPool&) = delete;
+  TaskPool& operator=(const TaskPool&) = delete;
+
+  template <class F>
+  auto run(F f) -> std::future<decltype(f())> {
+    auto task = std::make_shared<std::packaged_task<decltype(f())()>>(std::move(f));
+    auto future = task->get_future();
+    if (workers_.empty()) {
+      (*task)();
+      return future;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      queue_.emplace_back([task] { (*task)(); });
+    }
+    ready_.notify_one();
+    return future;
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      std::function<void()> task;
+      {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        if (stopping_) return;
+        task = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      task();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<std::function<void()>> queue_;
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+};
+
+// A figure drawn, on its way to its files and the report.
+struct DrawnFigure {
+  std::string id, title, caption;
+  double width = 0;
+  std::string svg;
+  bool svg_written = false;
+  std::future<std::string> png;
+};
+
 }  // namespace
 
 void check_figure_path(const std::string& path, const std::string& flag) {
@@ -31,7 +108,7 @@ void check_figure_path(const std::string& path, const std::string& flag) {
 
 void write_figures_and_report(const ForagerModel& model, const ExperimentResult& result,
                               const std::filesystem::path& out, const std::string& command_line,
-                              const std::string& scenario_label) {
+                              const std::string& scenario_label, int threads) {
   const std::filesystem::path dir = out / "figures";
   std::filesystem::create_directories(dir);
   render::ReportInputs report;
@@ -39,12 +116,70 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
   report.scenario = scenario_label;
   if (!result.complete)
     report.notes.push_back("The run was stopped early; the figures show the trials that ran.");
-  render::for_each_experiment_figure(model, result, [&](const render::FigureSpec& f) {
-    write_file_atomically(dir / (f.id + ".svg"), render::render_svg(f.draw, f.width, f.height));
-    std::string png = render::render_png(f.draw, f.width, f.height, kPngScale);
-    write_file_atomically(dir / (f.id + ".png"), png);
-    report.figures.push_back({f.id, f.title, f.caption, std::move(png), f.width});
-  });
+
+  // Cairo numbers the surfaces of the whole process in one sequence, and an SVG carries those
+  // numbers (id="surface42"): for the same bytes as drawn one after the other, everything that
+  // measures text or draws happens here, on this thread, in the figures' order. The workers
+  // re-run the recorded trials (and prepare their paths) ahead of it, and encode the PNGs
+  // behind it; files are written in the figures' order as their PNGs are ready.
+  const std::vector<render::FigureTrial> trials = render::experiment_figure_trials(result);
+  // --threads 1: no workers, all on this thread; more workers than tasks would only wait.
+  const unsigned tasks =
+      static_cast<unsigned>(trials.size() + 2 * result.conditions.size() + 2);
+  const unsigned asked = threads > 0 ? static_cast<unsigned>(threads)
+                                     : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned workers = asked <= 1 ? 0u : std::min(asked, tasks);
+  std::deque<DrawnFigure> figures;
+  std::size_t written = 0;  // figures whose files are written, from the first
+  auto write_drawn = [&](bool wait) {
+    for (; written < figures.size(); ++written) {
+      DrawnFigure& f = figures[written];
+      if (!f.svg_written) {
+        write_file_atomically(dir / (f.id + ".svg"), f.svg);
+        f.svg_written = true;
+        std::string().swap(f.svg);
+      }
+      if (!f.png.valid()) return;  // its drawing failed
+      if (!wait && f.png.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      std::string png = f.png.get();
+      write_file_atomically(dir / (f.id + ".png"), png);
+      report.figures.push_back({f.id, f.title, f.caption, std::move(png), f.width});
+    }
+  };
+  {
+    TaskPool pool(workers);  // before the futures it fulfils are waited on, after what it reads
+    std::vector<std::future<render::RecordedFigureTrial>> recorded;
+    if (workers > 0) {
+      for (const render::FigureTrial& t : trials)
+        recorded.push_back(pool.run([&model, &t, &result] {
+          return render::record_figure_trial(model, t, result.config.max_steps);
+        }));
+    }
+    const render::FigureTrialSource source = [&](std::size_t i) {
+      if (workers > 0) return recorded.at(i).get();
+      return render::record_figure_trial(model, trials.at(i), result.config.max_steps);
+    };
+    try {
+      render::for_each_experiment_figure(
+          model, result,
+          [&](const render::FigureSpec& f) {
+            figures.push_back({f.id, f.title, f.caption, f.width,
+                               render::render_svg(f.draw, f.width, f.height), false, {}});
+            write_drawn(false);
+            const std::shared_ptr<cairo_surface_t> image(
+                render::render_image(f.draw, f.width, f.height, kPngScale), cairo_surface_destroy);
+            figures.back().png = pool.run([image] { return render::encode_png(image.get()); });
+            write_drawn(false);
+          },
+          source);
+      write_drawn(true);
+    } catch (...) {
+      // What was drawn before the failure is written, as if drawn one after the other (an
+      // earlier figure's failure, found only now, replaces this one).
+      write_drawn(true);
+      throw;
+    }
+  }
   const std::filesystem::path html = out / "report.html";
   write_file_atomically(html, render::report_html(result, report));
   std::cout << "figures: " << dir.string() << " (" << report.figures.size()

@@ -11,10 +11,12 @@
 namespace unstuck::cli {
 
 /// Writes out/figures/<id>.svg and .png for every figure of the experiment, and
-/// out/report.html (all atomically); prints what it wrote.
+/// out/report.html (all atomically, in the figures' order); prints what it wrote. `threads`
+/// worker threads (0: one per core; 1: none, all on the calling thread) re-run the drawn trials
+/// and encode the PNGs while the calling thread draws; the files are the same for any count.
 void write_figures_and_report(const ForagerModel& model, const ExperimentResult& result,
                               const std::filesystem::path& out, const std::string& command_line,
-                              const std::string& scenario_label);
+                              const std::string& scenario_label, int threads = 1);
 
 /// Throws InvalidInput naming `flag` unless path ends in .svg or .png.
 void check_figure_path(const std::string& path, const std::string& flag);

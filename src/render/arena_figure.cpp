@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <unordered_set>
 
 namespace unstuck::render {
@@ -175,7 +176,7 @@ Rgb driver_colour(Driver d) {
   return kChemotaxisColour;
 }
 
-ArenaLayout arena_layout(const Scenario& s, const std::string& caption, double width) {
+ArenaLayout arena_frame(const Scenario& s, double width) {
   ArenaLayout l;
   l.width = width;
   l.scale = (width - kLeft - kRight) / s.arena.width;
@@ -185,6 +186,11 @@ ArenaLayout arena_layout(const Scenario& s, const std::string& caption, double w
   l.arena.bottom = kTop + s.arena.height * l.scale;
   l.arena.x = Axis{0.0, s.arena.width, false, "x [length units]"};
   l.arena.y = Axis{0.0, s.arena.height, false, "y [length units]", true};
+  return l;
+}
+
+ArenaLayout arena_layout(const Scenario& s, const std::string& caption, double width) {
+  ArenaLayout l = arena_frame(s, width);
   l.legend_top = l.arena.bottom + kBelowArena;
   const int lines = wrapped_lines(caption, kFont, width - kLeft - kRight);
   l.height = std::ceil(l.legend_top + kLegend + 1.35 * kFont * lines + 12);
@@ -242,9 +248,64 @@ void draw_arena_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mo
   draw_caption(cr, l, l.legend_top + h + 48, caption);
 }
 
+PathDrawing prepare_path_drawing(const ArenaLayout& l, const Scenario& s,
+                                 const PathRecord& rec) {
+  const double w_max = s.detectors.gate.w_max;
+  PathDrawing path;
+  path.arena = l.arena;
+  path.eaten = rec.eaten;
+  path.final_patches = rec.final_patches;
+  if (rec.samples.empty()) return path;
+  path.first = rec.samples.front();
+  path.last = rec.samples.back();
+  // The path, in chronological runs of one driver. Segments are snapped to a 0.5 pt grid and a
+  // segment already drawn in the same colour is skipped, so a trial that loops for 10^6 steps
+  // costs no more to draw (or store as SVG) than the pixels it covers.
+  std::vector<PathDrawing::Run>& runs = path.runs;
+  std::unordered_set<std::uint64_t> drawn;
+  const double q = 0.5;
+  auto cell = [&](const PathSample& p) {
+    const Vec2 f = l.to_figure({p.x, p.y});
+    return std::pair<std::int64_t, std::int64_t>{std::clamp<std::int64_t>(std::llround(f.x / q), 0, 8191),
+                                                 std::clamp<std::int64_t>(std::llround(f.y / q), 0, 8191)};
+  };
+  auto prev = cell(rec.samples.front());
+  bool open = false;
+  for (std::size_t k = 1; k < rec.samples.size(); ++k) {
+    const auto cur = cell(rec.samples[k]);
+    const Driver d = driver_of(rec.samples[k].gate, w_max);
+    if (cur == prev) continue;
+    const std::uint64_t key = (static_cast<std::uint64_t>(prev.first) << 41) |
+                              (static_cast<std::uint64_t>(prev.second) << 28) |
+                              (static_cast<std::uint64_t>(cur.first) << 15) |
+                              (static_cast<std::uint64_t>(cur.second) << 2) |
+                              static_cast<std::uint64_t>(d);
+    if (!drawn.insert(key).second) {
+      open = false;
+    } else {
+      if (!open || runs.back().driver != d) {
+        runs.push_back({d, {{prev.first * q, prev.second * q}}});
+        open = true;
+      }
+      runs.back().points.push_back({cur.first * q, cur.second * q});
+    }
+    prev = cur;
+  }
+  return path;
+}
+
 void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& model,
                       const PathRecord& rec, const std::string& title,
                       const std::string& caption) {
+  draw_path_figure(cr, l, model, prepare_path_drawing(l, model.scenario(), rec), title, caption);
+}
+
+void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& model,
+                      const PathDrawing& path, const std::string& title,
+                      const std::string& caption) {
+  if (path.arena.left != l.arena.left || path.arena.top != l.arena.top ||
+      path.arena.right != l.arena.right || path.arena.bottom != l.arena.bottom)
+    throw std::logic_error("draw_path_figure: the path was prepared for another layout");
   const Scenario& s = model.scenario();
   const double w_max = s.detectors.gate.w_max;
   clear_background(cr, l.width, l.height);
@@ -254,7 +315,7 @@ void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mod
     const PatchDef& d = s.arena.patches[i];
     const double r0 = patch_radius(s, d.size) * l.scale;
     const Vec2 c = l.to_figure(d.center);
-    const bool eaten = i < rec.final_patches.size() && rec.final_patches[i].eaten;
+    const bool eaten = i < path.final_patches.size() && path.final_patches[i].eaten;
     cairo_save(cr);
     if (eaten) {
       const double dash[] = {4.0, 3.0};
@@ -264,64 +325,25 @@ void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mod
       cairo_arc(cr, c.x, c.y, r0, 0, 2 * M_PI);
       cairo_stroke(cr);
     } else {
-      const double r = i < rec.final_patches.size() ? rec.final_patches[i].radius * l.scale : r0;
+      const double r = i < path.final_patches.size() ? path.final_patches[i].radius * l.scale : r0;
       set_colour(cr, kPatchColour);
       cairo_arc(cr, c.x, c.y, r, 0, 2 * M_PI);
       cairo_fill(cr);
     }
     cairo_restore(cr);
     std::string label = "patch " + std::to_string(i + 1);
-    for (const EatenEvent& e : rec.eaten)
+    for (const EatenEvent& e : path.eaten)
       if (e.patch == static_cast<int>(i)) label += ": eaten at step " + with_commas(e.step);
     if (!eaten) label += ": left";
     patch_label(cr, l, d.center, patch_radius(s, d.size), label);
   }
   draw_walls_and_barriers(cr, l, s);
 
-  // The path, in chronological runs of one driver. Segments are snapped to a 0.5 pt grid and a
-  // segment already drawn in the same colour is skipped, so a trial that loops for 10^6 steps
-  // costs no more to draw (or store as SVG) than the pixels it covers.
-  struct Run {
-    Driver driver;
-    std::vector<Vec2> points;
-  };
-  std::vector<Run> runs;
-  std::unordered_set<std::uint64_t> drawn;
-  const double q = 0.5;
-  auto cell = [&](const PathSample& p) {
-    const Vec2 f = l.to_figure({p.x, p.y});
-    return std::pair<std::int64_t, std::int64_t>{std::clamp<std::int64_t>(std::llround(f.x / q), 0, 8191),
-                                                 std::clamp<std::int64_t>(std::llround(f.y / q), 0, 8191)};
-  };
-  if (!rec.samples.empty()) {
-    auto prev = cell(rec.samples.front());
-    bool open = false;
-    for (std::size_t k = 1; k < rec.samples.size(); ++k) {
-      const auto cur = cell(rec.samples[k]);
-      const Driver d = driver_of(rec.samples[k].gate, w_max);
-      if (cur == prev) continue;
-      const std::uint64_t key = (static_cast<std::uint64_t>(prev.first) << 41) |
-                                (static_cast<std::uint64_t>(prev.second) << 28) |
-                                (static_cast<std::uint64_t>(cur.first) << 15) |
-                                (static_cast<std::uint64_t>(cur.second) << 2) |
-                                static_cast<std::uint64_t>(d);
-      if (!drawn.insert(key).second) {
-        open = false;
-      } else {
-        if (!open || runs.back().driver != d) {
-          runs.push_back({d, {{prev.first * q, prev.second * q}}});
-          open = true;
-        }
-        runs.back().points.push_back({cur.first * q, cur.second * q});
-      }
-      prev = cur;
-    }
-  }
   cairo_save(cr);
   cairo_set_line_width(cr, 1.4);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  for (const Run& run : runs) {
+  for (const PathDrawing::Run& run : path.runs) {
     set_colour(cr, driver_colour(run.driver));
     cairo_move_to(cr, run.points.front().x, run.points.front().y);
     for (std::size_t i = 1; i < run.points.size(); ++i)
@@ -331,12 +353,12 @@ void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mod
   cairo_restore(cr);
 
   // Start: the body with its heading; end: a yellow disc with a cross.
-  if (!rec.samples.empty()) {
+  if (path.first && path.last) {
     ForagerState start;
-    start.position = {rec.samples.front().x, rec.samples.front().y};
-    start.heading = rec.samples.front().heading;
+    start.position = {path.first->x, path.first->y};
+    start.heading = path.first->heading;
     draw_agent(cr, l, model, start, kWhite);
-    const Vec2 e = l.to_figure({rec.samples.back().x, rec.samples.back().y});
+    const Vec2 e = l.to_figure({path.last->x, path.last->y});
     const double r = s.body.radius * l.scale;
     cairo_save(cr);
     fill_outlined_disc(cr, e, r, kEndColour);

@@ -73,12 +73,22 @@ cairo_surface_t* render_image(const DrawFn& draw, double width, double height, d
   return surface;
 }
 
+std::string encode_png(cairo_surface_t* image) {
+  std::string out;
+  check_cairo(cairo_surface_write_to_png_stream(image, append_to_string, &out), "PNG encoding");
+  return out;
+}
+
 std::string render_png(const DrawFn& draw, double width, double height, double scale) {
   cairo_surface_t* surface = render_image(draw, width, height, scale);
   std::string out;
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append_to_string, &out);
+  try {
+    out = encode_png(surface);
+  } catch (...) {
+    cairo_surface_destroy(surface);
+    throw;
+  }
   cairo_surface_destroy(surface);
-  check_cairo(status, "PNG encoding");
   return out;
 }
 

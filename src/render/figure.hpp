@@ -34,6 +34,10 @@ std::string render(Format format, const DrawFn& draw, double width, double heigh
 cairo_surface_t* render_image(const DrawFn& draw, double width, double height,
                               double scale = 1.0);
 
+/// An image surface (render_image) encoded as a PNG file. Creates no Cairo surface and uses no
+/// font, so it may run on another thread than the drawing (each surface on one thread at a time).
+std::string encode_png(cairo_surface_t* image);
+
 /// Throws std::runtime_error if a Cairo object is in an error state, naming what was drawn.
 void check_cairo(cairo_status_t status, const std::string& what);
 

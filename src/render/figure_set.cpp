@@ -40,6 +40,33 @@ std::string condition_note(const Scenario& s, Condition c) {
 
 }  // namespace
 
+namespace {
+
+// The trials a condition's figures draw: its typical trial (none if it ran no step), and where
+// that found all food but some trials did not, the first that failed (else -1).
+struct ChosenTrials {
+  int typical = -1, failed = -1;
+};
+
+ChosenTrials chosen_trials(const ConditionResult& c) {
+  ChosenTrials chosen;
+  const int trial = typical_trial(c);
+  if (trial >= static_cast<int>(c.runs.size()) || c.runs[trial].steps == 0) return chosen;
+  chosen.typical = trial;
+  const int n = static_cast<int>(c.runs.size());
+  if (c.runs[trial].found_all && c.found_all < n) {
+    for (int i = 0; i < n; ++i) {
+      const TrialResult& t = c.runs[i];
+      if (t.found_all || t.steps == 0) continue;
+      chosen.failed = i;
+      break;
+    }
+  }
+  return chosen;
+}
+
+}  // namespace
+
 int typical_trial(const ConditionResult& result) {
   std::vector<std::pair<long long, int>> found;
   for (std::size_t i = 0; i < result.runs.size(); ++i)
@@ -76,6 +103,45 @@ PathRecord record_trial(const ForagerModel& model, Condition condition, std::uin
   return recorder.take();
 }
 
+std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result) {
+  std::vector<FigureTrial> trials;
+  for (const ConditionResult& c : result.conditions) {
+    const ChosenTrials chosen = chosen_trials(c);
+    if (chosen.typical < 0) continue;
+    for (const int i : {chosen.typical, chosen.failed}) {
+      if (i < 0) continue;
+      trials.push_back({c.condition, i, trial_seed(result.config.seed, c.condition, i),
+                        c.runs[i].steps,
+                        i == chosen.typical && c.condition == Condition::stasis_cyclic});
+    }
+  }
+  return trials;
+}
+
+RecordedFigureTrial record_figure_trial(const ForagerModel& model, const FigureTrial& trial,
+                                        long long max_steps) {
+  ForagerState state = model.make_state(trial.seed);
+  PathRecorder recorder(model, state);
+  recorder.reserve(static_cast<std::size_t>(std::max(trial.steps, 0LL)) + 1);
+  run_trial(model, trial.condition, state, max_steps, recorder);
+  RecordedFigureTrial r{recorder.take(), {}};
+  r.path = prepare_path_drawing(arena_frame(model.scenario()), model.scenario(), r.record);
+  if (!trial.timeline) std::vector<PathSample>().swap(r.record.samples);
+  return r;
+}
+
+FigureSpec path_figure(const ForagerModel& model, const PathDrawing& path, std::string id,
+                       std::string title, std::string caption) {
+  const ArenaLayout layout = arena_layout(model.scenario(), caption);
+  FigureSpec f{std::move(id), std::move(title), std::move(caption), layout.width, layout.height,
+               {}};
+  f.draw = [&model, &path, layout, title = f.title, caption = f.caption](cairo_t* cr, double,
+                                                                        double) {
+    draw_path_figure(cr, layout, model, path, title, caption);
+  };
+  return f;
+}
+
 FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std::string id,
                        std::string title, std::string caption) {
   const ArenaLayout layout = arena_layout(model.scenario(), caption);
@@ -103,8 +169,18 @@ std::string outcome_text(const PathRecord& record, const TrialResult& r, long lo
 
 void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
                                 const std::function<void(const FigureSpec&)>& emit) {
+  const std::vector<FigureTrial> trials = experiment_figure_trials(result);
+  for_each_experiment_figure(model, result, emit, [&](std::size_t i) {
+    return record_figure_trial(model, trials.at(i), result.config.max_steps);
+  });
+}
+
+void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
+                                const std::function<void(const FigureSpec&)>& emit,
+                                const FigureTrialSource& trials) {
   const Scenario& s = model.scenario();
   const ExperimentConfig& cfg = result.config;
+  std::size_t next_trial = 0;  // into experiment_figure_trials(result)
   {
     const Condition first = result.conditions.empty() ? Condition::reactive
                                                       : result.conditions.front().condition;
@@ -126,10 +202,12 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
           }});
   }
   for (const ConditionResult& c : result.conditions) {
-    const int trial = typical_trial(c);
-    if (trial >= static_cast<int>(c.runs.size()) || c.runs[trial].steps == 0) continue;
+    const ChosenTrials chosen = chosen_trials(c);
+    if (chosen.typical < 0) continue;
+    const int trial = chosen.typical;
     const std::uint64_t seed = trial_seed(cfg.seed, c.condition, trial);
-    const PathRecord record = record_trial(model, c.condition, seed, cfg.max_steps);
+    const RecordedFigureTrial typical = trials(next_trial++);
+    const PathRecord& record = typical.record;
     const std::string name(condition_name(c.condition));
     const int n = static_cast<int>(c.runs.size());
     std::string why;
@@ -149,32 +227,27 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
                                 ", trial seed " + std::to_string(seed) + ". " +
                                 outcome_text(record, c.runs[trial], cfg.max_steps) + " " +
                                 condition_note(s, c.condition);
-    emit(path_figure(model, record, "path-" + name, "Path of a typical " + name + " trial",
+    emit(path_figure(model, typical.path, "path-" + name, "Path of a typical " + name + " trial",
                      caption));
     // Where most trials found all food but some did not, the way they failed is shown too
     // (the paper's stasis agent looping round a patch for ever).
-    if (c.runs[trial].found_all && c.found_all < n) {
-      int fail = -1, same = 0;
-      for (int i = 0; i < n; ++i) {
-        const TrialResult& t = c.runs[i];
-        if (t.found_all || t.steps == 0) continue;
-        if (fail < 0) fail = i;
-      }
-      if (fail >= 0) {
-        for (const TrialResult& t : c.runs)
-          same += !t.found_all && t.steps > 0 && t.failure == c.runs[fail].failure;
-        const std::uint64_t fseed = trial_seed(cfg.seed, c.condition, fail);
-        const PathRecord frec = record_trial(model, c.condition, fseed, cfg.max_steps);
-        const std::string fcap =
-            "A failed " + name + " trial: trial " + std::to_string(fail) + ", the first of the " +
-            std::to_string(n - c.found_all) + " of " + std::to_string(n) +
-            " that did not find all food (" + std::to_string(same) + " of them by " +
-            std::string(failure_name(c.runs[fail].failure)) + "), experiment seed " +
-            std::to_string(cfg.seed) + ", trial seed " + std::to_string(fseed) + ". " +
-            outcome_text(frec, c.runs[fail], cfg.max_steps) + " " + condition_note(s, c.condition);
-        emit(path_figure(model, frec, "path-" + name + "-failure",
-                         "Path of a failed " + name + " trial", fcap));
-      }
+    if (chosen.failed >= 0) {
+      const int fail = chosen.failed;
+      int same = 0;
+      for (const TrialResult& t : c.runs)
+        same += !t.found_all && t.steps > 0 && t.failure == c.runs[fail].failure;
+      const std::uint64_t fseed = trial_seed(cfg.seed, c.condition, fail);
+      const RecordedFigureTrial failed = trials(next_trial++);
+      const std::string fcap =
+          "A failed " + name + " trial: trial " + std::to_string(fail) + ", the first of the " +
+          std::to_string(n - c.found_all) + " of " + std::to_string(n) +
+          " that did not find all food (" + std::to_string(same) + " of them by " +
+          std::string(failure_name(c.runs[fail].failure)) + "), experiment seed " +
+          std::to_string(cfg.seed) + ", trial seed " + std::to_string(fseed) + ". " +
+          outcome_text(failed.record, c.runs[fail], cfg.max_steps) + " " +
+          condition_note(s, c.condition);
+      emit(path_figure(model, failed.path, "path-" + name + "-failure",
+                       "Path of a failed " + name + " trial", fcap));
     }
     if (c.condition == Condition::stasis_cyclic) {
       const std::string tcap =

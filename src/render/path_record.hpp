@@ -49,6 +49,9 @@ class PathRecorder {
  public:
   PathRecorder(const ForagerModel& model, const ForagerState& start);
   void operator()(const ForagerState& state);
+  /// Makes room for `samples` samples in all (the start included), so that recording a trial
+  /// whose length is known does not copy its record as it grows.
+  void reserve(std::size_t samples) { record_.samples.reserve(samples); }
   /// The record so far, with the final patches of the last state seen.
   PathRecord take();
 
