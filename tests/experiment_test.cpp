@@ -199,6 +199,8 @@ TEST(Experiment, HooksSeeEveryTrialAndKnownResultsAreNotRerun) {
   EXPECT_EQ(seen.size(), 2u * 4u - 1u);  // every trial but the known one
   EXPECT_EQ(std::count(seen.begin(), seen.end(), std::pair<std::size_t, int>{1, 2}), 0);
   EXPECT_TRUE(r.complete);
+  // The known trial's steps count in the total but were not simulated by this call.
+  EXPECT_EQ(r.simulated_steps, r.total_steps - fake.steps);
   EXPECT_EQ(r.conditions[1].found_all, 1 + static_cast<int>(std::count_if(
                                                r.conditions[1].runs.begin(),
                                                r.conditions[1].runs.end(),

@@ -41,8 +41,9 @@ struct ExperimentResult {
   ExperimentConfig config;
   std::vector<ConditionResult> conditions;
   std::vector<Comparison> comparisons;  ///< every pair, in condition order
-  long long total_steps = 0;
-  double wall_seconds = 0.0;
+  long long total_steps = 0;      ///< steps of every trial, including those hooks.known gave
+  long long simulated_steps = 0;  ///< steps of the trials this call ran (not hooks.known's)
+  double wall_seconds = 0.0;      ///< of this call
   bool complete = true;  ///< false if stopped early; unfinished runs have steps == 0
 };
 

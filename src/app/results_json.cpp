@@ -44,8 +44,10 @@ nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std
   doc["max_steps"] = cfg.max_steps;
   doc["total_steps"] = result.total_steps;
   doc["wall_seconds"] = result.wall_seconds;
-  doc["steps_per_second"] =
-      result.wall_seconds > 0 ? static_cast<double>(result.total_steps) / result.wall_seconds : 0.0;
+  // Of this process: a resumed run's journaled trials took no time here.
+  doc["steps_per_second"] = result.wall_seconds > 0
+                                ? static_cast<double>(result.simulated_steps) / result.wall_seconds
+                                : 0.0;
   doc["threads"] = cfg.threads;
   doc["command"] = command;
   char hash[17];

@@ -92,18 +92,14 @@ void Ctrnn::step(CtrnnState& state, std::span<const double> input, double gate,
   const unsigned* from = from_.data();
   const double* weight = weight_.data();
   const double* bias = bias_.data();
-  // net_i = bias_i + I_i + sum of w f(v_j) over its ungated synapses, then gate w f(v_j) over
+  // net_i = bias_i + I_i + sum of w f(v_j) over its ungated synapses, then (gate w) f(v_j) over
   // its gated ones (the sums in definition order), all from the rates of the previous step.
-  // One loop over each neuron's synapses: the factor is gate for a gated synapse and 1.0 for
-  // an ungated one, and (1.0 * w) * f is exactly w * f, so the sums are those of adding
-  // w f(v_j), then (gate w) f(v_j), synapse by synapse.
   for (std::size_t i = 0; i < n; ++i) {
     double acc = bias[i] + in[i];
-    const unsigned end = row[i + 1], first_gated = gated_row[i];
-    for (unsigned s = row[i]; s < end; ++s) {
-      const double factor = s >= first_gated ? gate : 1.0;
-      acc += factor * weight[s] * rate[from[s]];
-    }
+    unsigned s = row[i];
+    const unsigned first_gated = gated_row[i], end = row[i + 1];
+    for (; s < first_gated; ++s) acc += weight[s] * rate[from[s]];
+    for (; s < end; ++s) acc += gate * weight[s] * rate[from[s]];
     net[i] = acc;
   }
   // v += dt / T (net - v), with dt / T from the table when dt is the construction's dt (the

@@ -78,6 +78,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
   const std::size_t n_jobs = n_conditions * static_cast<std::size_t>(config.trials);
   std::vector<char> done(n_jobs, 0);
   std::atomic<std::size_t> next{0};
+  std::atomic<long long> simulated{0};
   std::mutex report;
   auto worker = [&] {
     for (;;) {
@@ -104,6 +105,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       }
       slot = r;
       done[job] = 1;
+      simulated.fetch_add(r.steps, std::memory_order_relaxed);
       if (hooks.on_trial) {
         std::lock_guard lock(report);
         hooks.on_trial(ci, trial, r);
@@ -119,6 +121,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
   for (std::thread& t : pool) t.join();
   for (char d : done) result.complete = result.complete && d != 0;
   summarize_experiment(result);
+  result.simulated_steps = simulated.load();
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
