@@ -90,14 +90,19 @@ class Ctrnn {
   std::vector<double> bias_;
   double dt_ = 0.0;                 // the dt given at construction (0: none)
   std::vector<double> dt_tau_;      // dt_ * tau_inverse_[i], the Euler factor at dt_
-  // Synapses grouped by target neuron (compressed rows): those into neuron i are
-  // [row_[i], row_[i + 1]), the ungated ones first, then from gated_row_[i] the gated ones, each
-  // group in definition order, so every neuron's input is summed in the same order as by
-  // adding the synapses one by one, ungated first then gated.
-  std::vector<unsigned> row_;
-  std::vector<unsigned> gated_row_;
-  std::vector<unsigned> from_;
-  std::vector<double> weight_;
+  // The synapses into neuron `to`: terms [begin, gated) are ungated, [gated, end) gated, each
+  // group in definition order, so its input is summed in the same order as by adding its
+  // synapses one by one, ungated first then gated. Only neurons with synapses have a row (the
+  // others' net input is bias + input), so the loop over rows has no empty iterations.
+  struct Row {
+    unsigned to = 0, begin = 0, gated = 0, end = 0;
+  };
+  struct Term {
+    unsigned from = 0;
+    double weight = 0.0;
+  };
+  std::vector<Row> rows_;
+  std::vector<Term> terms_;
 };
 
 }  // namespace unstuck

@@ -5,8 +5,12 @@
 // Defaults are the constants the forager uses (see docs/calibration.md for why).
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 namespace unstuck {
@@ -50,6 +54,10 @@ class StasisDetector {
 
   /// Feeds sample k (n_sensors finite values) and its reward; returns σ after the update.
   double observe(std::span<const double> sensors, double reward);
+  /// The same for three sensors (the forager's LSI, RSI, TS), inline in the caller's step; a
+  /// detector of another size, or a sample that is not finite, goes to the span version (which
+  /// throws).
+  double observe(const std::array<double, 3>& sensors, double reward);
 
   double level() const { return sigma_; }
   /// Normalised rate of sensor change of the last sample [units/s] (0 at k = 0).
@@ -58,6 +66,10 @@ class StasisDetector {
   const StasisParams& params() const { return params_; }
 
  private:
+  // The update after the checks, on `count` sensors (a compile-time 3 or a size_t).
+  template <class Count>
+  double update(const double* in, double reward, Count count);
+
   StasisParams params_;
   std::vector<double> previous_;
   double sigma_ = 0.0;
@@ -73,6 +85,8 @@ class CycleDetector {
 
   /// Feeds sample k; returns c after the update.
   double observe(std::span<const double> sensors);
+  /// The same for three sensors, inline (as StasisDetector's).
+  double observe(const std::array<double, 3>& sensors);
 
   double level() const { return c_; }
   /// Adaptive threshold τ_i of sensor i.
@@ -83,6 +97,9 @@ class CycleDetector {
   const CycleParams& params() const { return params_; }
 
  private:
+  template <class Count>
+  double update(const double* in, Count count);
+
   CycleParams params_;
   std::vector<double> previous_;
   std::vector<double> tau_;
@@ -94,7 +111,16 @@ class CycleDetector {
 };
 
 /// Weight of the gated synapses for stasis level sigma and cyclic level c (both in [0, 1]).
-double gate_weight(const GateParams& params, double sigma, double c);
+inline double gate_weight(const GateParams& params, double sigma, double c) {
+  double base = c;
+  if (sigma >= params.tau_sigma) base += (sigma - params.tau_sigma) / (1.0 - params.tau_sigma);
+  base = std::min(1.0, base);
+  if (base <= 0.0) return 0.0;
+  // Exact products for the common exponents; pow() otherwise.
+  if (params.lambda == 1.0) return params.w_max * base;
+  if (params.lambda == 2.0) return params.w_max * (base * base);
+  return params.w_max * std::pow(base, params.lambda);
+}
 
 /// All detector constants together, as the forager and `unstuck detect` use them.
 struct DetectorParams {
@@ -103,5 +129,77 @@ struct DetectorParams {
   GateParams gate;
   friend bool operator==(const DetectorParams&, const DetectorParams&) = default;
 };
+
+// The updates are inline so that the forager's step, which calls the three-sensor overloads
+// every step, runs them without a call, a span or a second finiteness check; the span versions
+// (detectors.cpp) check their sample and run the same code.
+
+template <class Count>
+inline double StasisDetector::update(const double* in, double reward, Count count) {
+  double* prev = previous_.data();
+  if (!started_) {
+    started_ = true;
+    std::copy(in, in + count, prev);
+    return sigma_;
+  }
+  double change = 0.0;
+  for (std::size_t i = 0; i < count; ++i) change += std::abs(in[i] - prev[i]);
+  rate_ = change / (static_cast<double>(count) * params_.dt);
+  if (reward != 0.0) {
+    sigma_ = 0.0;
+  } else if (rate_ < params_.tau_s) {
+    sigma_ = std::min(1.0, sigma_ + params_.k2 * params_.dt);
+  } else {
+    sigma_ = std::max(0.0, sigma_ - params_.k1 * params_.dt);
+  }
+  std::copy(in, in + count, prev);
+  return sigma_;
+}
+
+inline double StasisDetector::observe(const std::array<double, 3>& sensors, double reward) {
+  // A finite sum means three finite values (an infinity or NaN would make it infinite or NaN).
+  if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]) ||
+      !std::isfinite(reward))
+    return observe(std::span<const double>(sensors), reward);
+  return update(sensors.data(), reward, std::integral_constant<std::size_t, 3>{});
+}
+
+template <class Count>
+inline double CycleDetector::update(const double* in, Count count) {
+  ++k_;
+  hits_ = 0;
+  if (k_ == 0) {
+    std::copy(in, in + count, tau_.data());
+    std::copy(in, in + count, previous_.data());
+    return c_;
+  }
+  const double t = static_cast<double>(k_) * params_.dt;
+  const double adapt = params_.alpha_tau * params_.dt;
+  double* prev = previous_.data();
+  double* tau = tau_.data();
+  double* e0 = e0_.data();
+  double* e1 = e1_.data();
+  int hits = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double s = in[i];
+    if (prev[i] < tau[i] && s >= tau[i]) {
+      // NaN compares false, so undefined events never count.
+      if (std::abs((t - e1[i]) - (e1[i] - e0[i])) < params_.window) ++hits;
+      e0[i] = e1[i];
+      e1[i] = t;
+    }
+    tau[i] += adapt * (s - tau[i]);
+    prev[i] = s;
+  }
+  hits_ = hits;
+  c_ = std::clamp(c_ + params_.dt * (-params_.k3 + params_.k4 * hits_), 0.0, 1.0);
+  return c_;
+}
+
+inline double CycleDetector::observe(const std::array<double, 3>& sensors) {
+  if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]))
+    return observe(std::span<const double>(sensors));
+  return update(sensors.data(), std::integral_constant<std::size_t, 3>{});
+}
 
 }  // namespace unstuck

@@ -141,6 +141,13 @@ struct PatchState {
 /// with the exact bits of their inputs and reused when the same inputs come again, as they do
 /// every step for an agent pinned against a barrier. A reuse gives the very bits a
 /// recomputation would, so no result depends on it (tests/golden_test.cpp).
+///
+/// The fixed point: a reactive step (no random draws) that left every part of the state it
+/// reads unchanged (pose, patches, network v and rates, inputs, gate) is a fixed point of
+/// everything the step does but the detectors. Its state is kept (fixed_*); a reactive step
+/// from a state with the very bits of those parts writes the kept outputs (field, taste, turn,
+/// net inputs) and gives every part it reads the bits it already has, so it only does that, runs
+/// the detectors and counts itself.
 struct StepMemo {
   std::uint64_t model = 0;  ///< id of the ForagerModel that filled it; 0: empty
   bool pinned = false;      ///< the last step's move repeated the one before (same from, same d)
@@ -159,6 +166,14 @@ struct StepMemo {
   bool net_fixed = false;       ///< net_out's v and rates equal net_key's
   std::vector<double> net_key;  ///< v, rate, input before the step (3 n)
   std::vector<double> net_out;  ///< v, rate, net after it (3 n)
+  bool fixed_ok = false;        ///< fixed_* hold a reactive fixed point
+  bool fixed_finite = false;    ///< its rates were finite (so the detectors run and set the gate)
+  bool fixed_fault = false;     ///< the numerical guard found it non-finite
+  Vec2 fixed_position;
+  double fixed_heading = 0.0, fixed_gate = 0.0, fixed_taste = 0.0, fixed_turn = 0.0;
+  double fixed_chem[2] = {0, 0};            ///< chem_left, chem_right
+  std::vector<PatchState> fixed_patches;
+  std::vector<double> fixed_net;            ///< v, rate, net, input (4 n)
 };
 
 /// The whole mutable state of one forager trial. Copying it is a snapshot.
@@ -219,6 +234,9 @@ class ForagerModel {
   Vec2 right_sensor(const ForagerState& s) const;
 
  private:
+  // Step 3: the detectors on LSI, RSI and TS (reward = taste), and the gate for the next step.
+  void observe_and_gate(Condition condition, ForagerState& state) const;
+
   Scenario scenario_;
   Ctrnn network_;
   std::vector<Segment> solids_;

@@ -76,28 +76,9 @@ StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors
 double StasisDetector::observe(std::span<const double> sensors, double reward) {
   require_finite_samples(sensors, previous_.size());
   if (!std::isfinite(reward)) require(false, "reward", "a finite value", reward);
-  const std::size_t n = previous_.size();
-  if (!started_) {
-    started_ = true;
-    std::copy(sensors.begin(), sensors.end(), previous_.begin());
-    return sigma_;
-  }
-  double change = 0.0;
-  const double* in = sensors.data();
-  double* prev = previous_.data();
-  with_count(n, [&](auto count) {
-    for (std::size_t i = 0; i < count; ++i) change += std::abs(in[i] - prev[i]);
-  });
-  rate_ = change / (static_cast<double>(n) * params_.dt);
-  if (reward != 0.0) {
-    sigma_ = 0.0;
-  } else if (rate_ < params_.tau_s) {
-    sigma_ = std::min(1.0, sigma_ + params_.k2 * params_.dt);
-  } else {
-    sigma_ = std::max(0.0, sigma_ - params_.k1 * params_.dt);
-  }
-  std::copy(sensors.begin(), sensors.end(), previous_.begin());
-  return sigma_;
+  double sigma = 0.0;
+  with_count(previous_.size(), [&](auto count) { sigma = update(sensors.data(), reward, count); });
+  return sigma;
 }
 
 CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors)
@@ -112,49 +93,9 @@ CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors)
 
 double CycleDetector::observe(std::span<const double> sensors) {
   require_finite_samples(sensors, previous_.size());
-  const std::size_t n = previous_.size();
-  ++k_;
-  hits_ = 0;
-  if (k_ == 0) {
-    std::copy(sensors.begin(), sensors.end(), tau_.begin());
-    std::copy(sensors.begin(), sensors.end(), previous_.begin());
-    return c_;
-  }
-  const double t = static_cast<double>(k_) * params_.dt;
-  const double adapt = params_.alpha_tau * params_.dt;
-  const double* in = sensors.data();
-  double* prev = previous_.data();
-  double* tau = tau_.data();
-  double* e0 = e0_.data();
-  double* e1 = e1_.data();
-  int hits = 0;
-  with_count(n, [&](auto count) {
-    for (std::size_t i = 0; i < count; ++i) {
-      const double s = in[i];
-      if (prev[i] < tau[i] && s >= tau[i]) {
-        // NaN compares false, so undefined events never count.
-        if (std::abs((t - e1[i]) - (e1[i] - e0[i])) < params_.window) ++hits;
-        e0[i] = e1[i];
-        e1[i] = t;
-      }
-      tau[i] += adapt * (s - tau[i]);
-      prev[i] = s;
-    }
-  });
-  hits_ = hits;
-  c_ = std::clamp(c_ + params_.dt * (-params_.k3 + params_.k4 * hits_), 0.0, 1.0);
-  return c_;
-}
-
-double gate_weight(const GateParams& params, double sigma, double c) {
-  double base = c;
-  if (sigma >= params.tau_sigma) base += (sigma - params.tau_sigma) / (1.0 - params.tau_sigma);
-  base = std::min(1.0, base);
-  if (base <= 0.0) return 0.0;
-  // Exact products for the common exponents; pow() otherwise.
-  if (params.lambda == 1.0) return params.w_max * base;
-  if (params.lambda == 2.0) return params.w_max * (base * base);
-  return params.w_max * std::pow(base, params.lambda);
+  double c = 0.0;
+  with_count(previous_.size(), [&](auto count) { c = update(sensors.data(), count); });
+  return c;
 }
 
 }  // namespace unstuck

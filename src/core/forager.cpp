@@ -232,6 +232,8 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   s.memo.field_patches.reserve(s.patches.size());
   s.memo.net_key.assign(3 * network_.size(), 0.0);
   s.memo.net_out.assign(3 * network_.size(), 0.0);
+  s.memo.fixed_patches.reserve(s.patches.size());
+  s.memo.fixed_net.assign(4 * network_.size(), 0.0);
   return s;
 }
 
@@ -279,8 +281,78 @@ bool same(const PatchState& a, const PatchState& b) {
 bool same_bits(const double* a, const double* b, std::size_t n) {
   return std::memcmp(a, b, n * sizeof(double)) == 0;
 }
+// The bits in which a and b differ (0: the same bits), to test many values with one branch.
+std::uint64_t bit_diff(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) ^ std::bit_cast<std::uint64_t>(b);
+}
+std::uint64_t bit_diff(const PatchState& a, const PatchState& b) {
+  return bit_diff(a.center.x, b.center.x) | bit_diff(a.center.y, b.center.y) |
+         bit_diff(a.size, b.size) | bit_diff(a.radius, b.radius) |
+         static_cast<std::uint64_t>(a.eaten != b.eaten);
+}
+// Whether the state has the very bits of the memo's fixed point (see StepMemo) in every part a
+// reactive step reads: pose, patches, network v and rates, inputs and gate.
+bool at_fixed_point(const StepMemo& m, const ForagerState& s, std::size_t n) {
+  const CtrnnState& net = s.network;
+  if (m.fixed_patches.size() != s.patches.size() || m.fixed_net.size() != 4 * n ||
+      net.v.size() != n || net.rate.size() != n || net.net.size() != n || s.input.size() != n)
+    return false;
+  std::uint64_t diff = bit_diff(m.fixed_position.x, s.position.x) |
+                       bit_diff(m.fixed_position.y, s.position.y) |
+                       bit_diff(m.fixed_heading, s.heading) | bit_diff(m.fixed_gate, s.gate);
+  for (std::size_t i = 0; i < s.patches.size(); ++i)
+    diff |= bit_diff(m.fixed_patches[i], s.patches[i]);
+  const double* k = m.fixed_net.data();
+  return diff == 0 && same_bits(k, net.v.data(), n) && same_bits(k + n, net.rate.data(), n) &&
+         same_bits(k + 3 * n, s.input.data(), n);
+}
+
+// Keeps the state, just stepped from a state with the same bits in every part it reads, as the
+// fixed point; false if the memo's buffers were not made for it (nothing is allocated here).
+bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool finite,
+                      bool fault) {
+  const CtrnnState& net = s.network;
+  if (m.fixed_patches.capacity() < s.patches.size() || m.fixed_net.size() != 4 * n ||
+      net.v.size() != n || net.rate.size() != n || net.net.size() != n || s.input.size() != n)
+    return false;
+  m.fixed_position = s.position;
+  m.fixed_heading = s.heading;
+  m.fixed_gate = s.gate;
+  m.fixed_taste = s.taste;
+  m.fixed_turn = s.turn;
+  m.fixed_chem[0] = s.chem_left;
+  m.fixed_chem[1] = s.chem_right;
+  m.fixed_patches.assign(s.patches.begin(), s.patches.end());  // within capacity
+  double* k = m.fixed_net.data();
+  std::memcpy(k, net.v.data(), n * sizeof(double));
+  std::memcpy(k + n, net.rate.data(), n * sizeof(double));
+  std::memcpy(k + 2 * n, net.net.data(), n * sizeof(double));
+  std::memcpy(k + 3 * n, s.input.data(), n * sizeof(double));
+  m.fixed_finite = finite;
+  m.fixed_fault = fault;
+  return true;
+}
 
 }  // namespace
+
+// Inlined into both paths of step(), which call it every step.
+[[gnu::always_inline]] inline void ForagerModel::observe_and_gate(Condition condition,
+                                                                  ForagerState& s) const {
+  // Detectors on LSI, RSI and TS, reward = taste; the gate for the next step.
+  const Wiring& w = wiring_;
+  const std::array<double, 3> watched = {s.network.rate[w.lsi], s.network.rate[w.rsi],
+                                         s.network.rate[w.ts]};
+  const double sigma = s.stasis.observe(watched, s.taste);
+  const double cyc = s.cycle.observe(watched);
+  const Scenario& sc = scenario_;
+  switch (condition) {
+    case Condition::reactive: s.gate = 0.0; break;
+    case Condition::random: s.gate = sc.conditions.random_weight; break;
+    case Condition::stasis:
+    case Condition::stasis_noise: s.gate = gate_weight(sc.detectors.gate, sigma, 0.0); break;
+    case Condition::stasis_cyclic: s.gate = gate_weight(sc.detectors.gate, sigma, cyc); break;
+  }
+}
 
 void ForagerModel::step(Condition condition, ForagerState& s) const {
   const Scenario& sc = scenario_;
@@ -292,7 +364,26 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     memo.pinned = memo.sense_ok = memo.turn_ok = memo.move_ok = memo.field_ok = memo.net_ok =
         false;
     memo.log_ok[0] = memo.log_ok[1] = false;
+    memo.fixed_ok = false;
   }
+  const std::size_t n = network_.size();
+  const bool reactive = condition == Condition::reactive;
+  if (reactive && memo.fixed_ok && at_fixed_point(memo, s, n)) {
+    // The step would compute the fixed point's outputs and write back the bits every part it
+    // reads already has (see StepMemo); the guard's verdict is the fixed point's.
+    s.chem_left = memo.fixed_chem[0];
+    s.chem_right = memo.fixed_chem[1];
+    s.taste = memo.fixed_taste;
+    s.turn = memo.fixed_turn;
+    std::memcpy(s.network.net.data(), memo.fixed_net.data() + 2 * n, n * sizeof(double));
+    if (memo.fixed_finite) observe_and_gate(condition, s);
+    ++s.step;
+    if (memo.fixed_fault && s.fault_step < 0) s.fault_step = s.step;
+    return;
+  }
+  // What a reactive step reads and may write, to tell whether it is a fixed point.
+  const Vec2 position0 = s.position;
+  const double heading0 = s.heading, gate0 = s.gate;
 
   const bool portable = sc.math == MathLibrary::portable;
   // 1. Sense, and eat while touching a patch (the nearest one, if several).
@@ -380,8 +471,12 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     }
     return memo.log_y[side];
   };
-  s.input[w.lcs] = g * log_term(0, s.chem_left / c0);
-  s.input[w.rcs] = g * log_term(1, s.chem_right / c0);
+  const double lcs = g * log_term(0, s.chem_left / c0);
+  const double rcs = g * log_term(1, s.chem_right / c0);
+  const bool inputs_kept =
+      same(s.input[w.lcs], lcs) && same(s.input[w.rcs], rcs) && same(s.input[w.ts], s.taste);
+  s.input[w.lcs] = lcs;
+  s.input[w.rcs] = rcs;
   s.input[w.ts] = s.taste;
   if (uses_injection(condition)) {
     const double a = sc.conditions.injection_amplitude;
@@ -395,7 +490,6 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   }
   // While the agent stands still its network may sit at a fixed point: the update is reused
   // when v, rates, inputs and gate all repeat.
-  const std::size_t n = network_.size();
   CtrnnState& net = s.network;
   const bool net_memo = memo.pinned && memo.net_key.size() == 3 * n &&
                         memo.net_out.size() == 3 * n && net.v.size() == n &&
@@ -427,21 +521,10 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     network_.step(net, s.input, s.gate, dt);
   }
 
-  // 3. Detectors on LSI, RSI and TS, reward = taste; the gate for the next step.
-  const std::array<double, 3> watched = {s.network.rate[w.lsi], s.network.rate[w.rsi],
-                                         s.network.rate[w.ts]};
-  const bool finite_rates = std::isfinite(watched[0] + watched[1] + watched[2]);
-  if (finite_rates) {
-    const double sigma = s.stasis.observe(watched, s.taste);
-    const double cyc = s.cycle.observe(watched);
-    switch (condition) {
-      case Condition::reactive: s.gate = 0.0; break;
-      case Condition::random: s.gate = sc.conditions.random_weight; break;
-      case Condition::stasis:
-      case Condition::stasis_noise: s.gate = gate_weight(sc.detectors.gate, sigma, 0.0); break;
-      case Condition::stasis_cyclic: s.gate = gate_weight(sc.detectors.gate, sigma, cyc); break;
-    }
-  }
+  // 3. Detectors and gate.
+  const bool finite_rates =
+      std::isfinite(s.network.rate[w.lsi] + s.network.rate[w.rsi] + s.network.rate[w.ts]);
+  if (finite_rates) observe_and_gate(condition, s);
 
   // 4. Differential drive, then collision with walls and barriers.
   const double ml = s.network.rate[w.lm], mr = s.network.rate[w.rm];
@@ -472,9 +555,14 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   // 5. Numerical guard: a non-finite state is caught at the step it appears.
   double sum = s.position.x + s.position.y + s.heading + s.gate;
   for (double v : s.network.v) sum += v;
-  if (!finite_rates || !std::isfinite(sum)) {
-    if (s.fault_step < 0) s.fault_step = s.step;
-  }
+  const bool fault = !finite_rates || !std::isfinite(sum);
+  if (fault && s.fault_step < 0) s.fault_step = s.step;
+
+  // A reactive step that changed nothing it reads (no meal, the same pose, network and gate
+  // as before it) is a fixed point.
+  memo.fixed_ok = reactive && meal == nullptr && inputs_kept && net_memo && memo.net_fixed &&
+                  same(s.position, position0) && same(s.heading, heading0) &&
+                  same(s.gate, gate0) && keep_fixed_point(memo, s, n, finite_rates, fault);
 }
 
 }  // namespace unstuck
