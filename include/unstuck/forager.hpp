@@ -161,7 +161,7 @@ struct StepMemo {
   Vec2 move_from, move_d, move_to;              ///< move_disc(from, d) = to
   Vec2 field_at[2];                              ///< concentration at field_at = field
   double field[2] = {0, 0};
-  std::vector<PatchState> field_patches;  ///< the patches field was computed with
+  std::vector<PatchState> field_patches;  ///< the patches field was computed with (sized)
   double net_gate = 0.0;
   bool net_fixed = false;       ///< net_out's v and rates equal net_key's
   std::vector<double> net_key;  ///< v, rate, input before the step (3 n)

@@ -1,5 +1,6 @@
 #include "unstuck/forager.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -229,10 +230,11 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   s.cycle = CycleDetector(scenario_.detectors.cycle, 3);
   s.input.assign(network_.size(), 0.0);
   // The memo's buffers, so that the step loop allocates nothing.
-  s.memo.field_patches.reserve(s.patches.size());
+  // Sized rather than reserved: a copy of the state keeps a vector's size, not its capacity.
+  s.memo.field_patches = s.patches;
   s.memo.net_key.assign(3 * network_.size(), 0.0);
   s.memo.net_out.assign(3 * network_.size(), 0.0);
-  s.memo.fixed_patches.reserve(s.patches.size());
+  s.memo.fixed_patches = s.patches;
   s.memo.fixed_net.assign(4 * network_.size(), 0.0);
   return s;
 }
@@ -312,7 +314,7 @@ bool at_fixed_point(const StepMemo& m, const ForagerState& s, std::size_t n) {
 bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool finite,
                       bool fault) {
   const CtrnnState& net = s.network;
-  if (m.fixed_patches.capacity() < s.patches.size() || m.fixed_net.size() != 4 * n ||
+  if (m.fixed_patches.size() != s.patches.size() || m.fixed_net.size() != 4 * n ||
       net.v.size() != n || net.rate.size() != n || net.net.size() != n || s.input.size() != n)
     return false;
   m.fixed_position = s.position;
@@ -322,7 +324,7 @@ bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool fi
   m.fixed_turn = s.turn;
   m.fixed_chem[0] = s.chem_left;
   m.fixed_chem[1] = s.chem_right;
-  m.fixed_patches.assign(s.patches.begin(), s.patches.end());  // within capacity
+  std::copy(s.patches.begin(), s.patches.end(), m.fixed_patches.begin());
   double* k = m.fixed_net.data();
   std::memcpy(k, net.v.data(), n * sizeof(double));
   std::memcpy(k + n, net.rate.data(), n * sizeof(double));
@@ -422,8 +424,8 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     s.chem_left = concentration(s.patches, left);
     s.chem_right = concentration(s.patches, right);
     memo.field_ok = false;
-    if (memo.pinned && memo.field_patches.capacity() >= s.patches.size()) {
-      memo.field_patches.assign(s.patches.begin(), s.patches.end());  // within capacity
+    if (memo.pinned && memo.field_patches.size() == s.patches.size()) {
+      std::copy(s.patches.begin(), s.patches.end(), memo.field_patches.begin());
       memo.field_at[0] = left;
       memo.field_at[1] = right;
       memo.field[0] = s.chem_left;
