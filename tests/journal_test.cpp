@@ -60,6 +60,25 @@ TEST(Journal, AppendedTrialsReadBackExactly) {
   EXPECT_FALSE(j.at(1, 2).has_value());
 }
 
+TEST(Journal, AppendsReachTheDiskAtMostASyncIntervalApart) {
+  const auto dir = scratch_dir("journal_sync");
+  const auto path = dir / kJournalName;
+  const JournalHeader h = header();
+  JournalWriter every = JournalWriter::create(path, h);
+  EXPECT_EQ(every.syncs(), 1);  // the header
+  EXPECT_EQ(every.sync_interval(), 1.0);
+  every.set_sync_interval(0.0);
+  every.append(0, 0, result_for(h, 0, 0, Failure::none));
+  every.append(0, 1, result_for(h, 0, 1, Failure::none));
+  EXPECT_EQ(every.syncs(), 3);
+
+  JournalWriter rarely = JournalWriter::create(dir / "other.jsonl", h);
+  rarely.set_sync_interval(3600.0);
+  for (int t = 0; t < 3; ++t) rarely.append(1, t, result_for(h, 1, t, Failure::none));
+  EXPECT_EQ(rarely.syncs(), 1);
+  EXPECT_EQ(read_journal(dir / "other.jsonl").finished, 3u);  // written, if not yet synced
+}
+
 TEST(Journal, TornLastLineIsDroppedAndTrimmedBeforeAppending) {
   const auto dir = scratch_dir("journal_torn");
   const auto path = dir / kJournalName;

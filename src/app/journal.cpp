@@ -241,7 +241,12 @@ JournalWriter::JournalWriter(std::filesystem::path path, JournalHeader header, i
     : path_(std::move(path)), header_(std::move(header)), fd_(fd) {}
 
 JournalWriter::JournalWriter(JournalWriter&& other) noexcept
-    : path_(std::move(other.path_)), header_(std::move(other.header_)), fd_(other.fd_) {
+    : path_(std::move(other.path_)),
+      header_(std::move(other.header_)),
+      fd_(other.fd_),
+      sync_interval_(other.sync_interval_),
+      last_sync_(other.last_sync_),
+      syncs_(other.syncs_) {
   other.fd_ = -1;
 }
 
@@ -290,6 +295,11 @@ void JournalWriter::append(std::size_t condition_index, int trial, const TrialRe
   j["failure"] = r.failure == Failure::none ? json(nullptr) : json(std::string(failure_name(r.failure)));
   j["fault_step"] = r.fault_step;
   write_line(j.dump());
+  // A trial takes milliseconds to minutes; an fsync per trial could cost more than the trials,
+  // so the journal reaches the disk at most sync_interval_ after a trial ends.
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sync_).count() >=
+      sync_interval_)
+    sync();
 }
 
 void JournalWriter::write_line(const std::string& text) {
@@ -308,7 +318,10 @@ void JournalWriter::write_line(const std::string& text) {
 }
 
 void JournalWriter::sync() {
-  if (fd_ >= 0) (void)::fsync(fd_);
+  if (fd_ < 0) return;
+  (void)::fsync(fd_);
+  ++syncs_;
+  last_sync_ = std::chrono::steady_clock::now();
 }
 
 }  // namespace unstuck

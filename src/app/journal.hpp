@@ -4,6 +4,7 @@
 // killed run loses at most the trial being written, and that torn last line is ignored on resume.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -67,10 +68,17 @@ class JournalWriter {
   ~JournalWriter();
 
   /// Appends one finished trial as one line; throws std::runtime_error if the write fails.
+  /// Every append survives a killed process; an append also fsyncs when the last fsync is at
+  /// least sync_interval() old, so a power cut loses at most that much finished work.
   void append(std::size_t condition_index, int trial, const TrialResult& result);
-  /// fsync: what was appended reaches the disk (appends alone survive a killed process, not a
-  /// power cut).
+  /// fsync: what was appended reaches the disk.
   void sync();
+
+  /// Longest time between fsyncs while trials are appended [s] (default 1 s; 0: every append).
+  double sync_interval() const { return sync_interval_; }
+  void set_sync_interval(double seconds) { sync_interval_ = seconds; }
+  /// fsyncs done so far.
+  long long syncs() const { return syncs_; }
 
   const std::filesystem::path& path() const { return path_; }
 
@@ -81,6 +89,9 @@ class JournalWriter {
   std::filesystem::path path_;
   JournalHeader header_;
   int fd_ = -1;
+  double sync_interval_ = 1.0;
+  std::chrono::steady_clock::time_point last_sync_ = std::chrono::steady_clock::now();
+  long long syncs_ = 0;
 };
 
 /// The journal's name inside a reproduce output directory.
