@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 
 #include "arena_figure.hpp"
 #include "timeline_figure.hpp"
@@ -96,9 +97,10 @@ int typical_trial(const ConditionResult& result) {
 }
 
 PathRecord record_trial(const ForagerModel& model, Condition condition, std::uint64_t seed,
-                        long long max_steps) {
+                        long long max_steps, long long expected_steps) {
   ForagerState state = model.make_state(seed);
   PathRecorder recorder(model, state);
+  recorder.reserve(static_cast<std::size_t>(std::max(expected_steps, 0LL)) + 1);
   run_trial(model, condition, state, max_steps, recorder);
   return recorder.take();
 }
@@ -120,11 +122,8 @@ std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result
 
 RecordedFigureTrial record_figure_trial(const ForagerModel& model, const FigureTrial& trial,
                                         long long max_steps) {
-  ForagerState state = model.make_state(trial.seed);
-  PathRecorder recorder(model, state);
-  recorder.reserve(static_cast<std::size_t>(std::max(trial.steps, 0LL)) + 1);
-  run_trial(model, trial.condition, state, max_steps, recorder);
-  RecordedFigureTrial r{recorder.take(), {}};
+  RecordedFigureTrial r{record_trial(model, trial.condition, trial.seed, max_steps, trial.steps),
+                        {}};
   r.path = prepare_path_drawing(arena_frame(model.scenario()), model.scenario(), r.record);
   if (!trial.timeline) std::vector<PathSample>().swap(r.record.samples);
   return r;
@@ -144,13 +143,12 @@ FigureSpec path_figure(const ForagerModel& model, const PathDrawing& path, std::
 
 FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std::string id,
                        std::string title, std::string caption) {
-  const ArenaLayout layout = arena_layout(model.scenario(), caption);
-  FigureSpec f{std::move(id), std::move(title), std::move(caption), layout.width, layout.height,
-               {}};
-  f.draw = [&model, &record, layout, title = f.title, caption = f.caption](cairo_t* cr, double,
-                                                                          double) {
-    draw_path_figure(cr, layout, model, record, title, caption);
-  };
+  // The drawing is prepared here (no Cairo calls) and owned by the figure's draw function.
+  auto path = std::make_shared<const PathDrawing>(
+      prepare_path_drawing(arena_frame(model.scenario()), model.scenario(), record));
+  FigureSpec f =
+      path_figure(model, *path, std::move(id), std::move(title), std::move(caption));
+  f.draw = [path, draw = std::move(f.draw)](cairo_t* cr, double w, double h) { draw(cr, w, h); };
   return f;
 }
 

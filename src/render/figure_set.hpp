@@ -29,9 +29,9 @@ struct FigureSpec {
 int typical_trial(const ConditionResult& result);
 
 /// Runs trial `trial` of `condition` again from its seed (trials are deterministic), recording
-/// every step.
+/// every step; `expected_steps` (its known length, if any) sizes the record up front.
 PathRecord record_trial(const ForagerModel& model, Condition condition, std::uint64_t seed,
-                        long long max_steps);
+                        long long max_steps, long long expected_steps = 0);
 
 /// The path figure of a recorded trial.
 FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std::string id,
