@@ -239,6 +239,61 @@ void BM_Math_sincos_log1p(benchmark::State& st) {
 }
 BENCHMARK(BM_Math_sincos_log1p);
 
+// The same with math = "portable": one sine-cosine pair (the sensor directions are rotations of
+// the heading's) and two log1p, unstuck's own.
+void BM_Math_portable_step(benchmark::State& st) {
+  double h = 0.1;
+  for (auto _ : st) {
+    const SinCos sc = portable_sin_cos(h);
+    const double b = portable_log1p(h * 1e4 + 31.0) + portable_log1p(h * 2e4 + 31.0);
+    benchmark::DoNotOptimize(sc.sin + sc.cos + b);
+    h += 1e-3;
+    if (h > 3.0) h = -3.0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Math_portable_step);
+
+// One function at a time, on arguments from a table (independent calls: throughput).
+const std::vector<double>& math_arguments() {
+  static const std::vector<double> xs = [] {
+    std::vector<double> v(1024);
+    Rng rng(7);
+    for (double& x : v) x = rng.uniform(-3.14, 3.14);
+    return v;
+  }();
+  return xs;
+}
+template <class F>
+void math_throughput(benchmark::State& st, F f) {
+  const std::vector<double>& xs = math_arguments();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f(xs[i]));
+    i = (i + 1) & 1023;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+void BM_Math_libm_sin_and_cos(benchmark::State& st) {
+  math_throughput(st, [](double x) { return std::sin(x) + std::cos(x); });
+}
+void BM_Math_portable_sin_cos(benchmark::State& st) {
+  math_throughput(st, [](double x) {
+    const SinCos sc = portable_sin_cos(x);
+    return sc.sin + sc.cos;
+  });
+}
+void BM_Math_libm_log1p(benchmark::State& st) {
+  math_throughput(st, [](double x) { return std::log1p(x + 3.2); });
+}
+void BM_Math_portable_log1p(benchmark::State& st) {
+  math_throughput(st, [](double x) { return portable_log1p(x + 3.2); });
+}
+BENCHMARK(BM_Math_libm_sin_and_cos);
+BENCHMARK(BM_Math_portable_sin_cos);
+BENCHMARK(BM_Math_libm_log1p);
+BENCHMARK(BM_Math_portable_log1p);
+
 // Whole trials, from make_state to the end (all food or the cap), one per iteration, cycling
 // through the first 8 trial seeds. ns_per_step = wall time / steps simulated.
 void whole_trial(benchmark::State& st, Condition c, long long max_steps) {

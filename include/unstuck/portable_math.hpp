@@ -4,7 +4,7 @@
 // between platforms in the last bit, and a last bit is enough to send a simulated trial down
 // another path after a few thousand steps; these do not. They are branch-free in the data (no
 // mispredicted quadrant or range tests) and about as fast as glibc's (bench/bench_main.cpp,
-// BM_Math_*).
+// BM_Math_portable_* against BM_Math_libm_*).
 //
 // Accuracy (tests/portable_math_test.cpp, against long-double references): sin and cos within
 // 1.5 ulp on [−π, π] and 3 ulp for |x| <= kPortableTrigLimit; log1p within 1 ulp for every

@@ -292,13 +292,18 @@ std::uint64_t bit_diff(const PatchState& a, const PatchState& b) {
          bit_diff(a.size, b.size) | bit_diff(a.radius, b.radius) |
          static_cast<std::uint64_t>(a.eaten != b.eaten);
 }
+// Whether the memo's fixed-point buffers were made for this state (make_state sizes them).
+bool fixed_buffers_fit(const StepMemo& m, const ForagerState& s, std::size_t n) {
+  const CtrnnState& net = s.network;
+  return m.fixed_patches.size() == s.patches.size() && m.fixed_net.size() == 4 * n &&
+         net.v.size() == n && net.rate.size() == n && net.net.size() == n && s.input.size() == n;
+}
+
 // Whether the state has the very bits of the memo's fixed point (see StepMemo) in every part a
 // reactive step reads: pose, patches, network v and rates, inputs and gate.
 bool at_fixed_point(const StepMemo& m, const ForagerState& s, std::size_t n) {
+  if (!fixed_buffers_fit(m, s, n)) return false;
   const CtrnnState& net = s.network;
-  if (m.fixed_patches.size() != s.patches.size() || m.fixed_net.size() != 4 * n ||
-      net.v.size() != n || net.rate.size() != n || net.net.size() != n || s.input.size() != n)
-    return false;
   std::uint64_t diff = bit_diff(m.fixed_position.x, s.position.x) |
                        bit_diff(m.fixed_position.y, s.position.y) |
                        bit_diff(m.fixed_heading, s.heading) | bit_diff(m.fixed_gate, s.gate);
@@ -313,10 +318,8 @@ bool at_fixed_point(const StepMemo& m, const ForagerState& s, std::size_t n) {
 // fixed point; false if the memo's buffers were not made for it (nothing is allocated here).
 bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool finite,
                       bool fault) {
+  if (!fixed_buffers_fit(m, s, n)) return false;
   const CtrnnState& net = s.network;
-  if (m.fixed_patches.size() != s.patches.size() || m.fixed_net.size() != 4 * n ||
-      net.v.size() != n || net.rate.size() != n || net.net.size() != n || s.input.size() != n)
-    return false;
   m.fixed_position = s.position;
   m.fixed_heading = s.heading;
   m.fixed_gate = s.gate;
