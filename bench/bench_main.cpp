@@ -1,6 +1,7 @@
 // Google Benchmark suite of the forager (issue 4). Figures and how to read them:
 // docs/performance.md. Build with -DUNSTUCK_BUILD_BENCH=ON (Release), then run e.g.
-//   ./build-bench/bench/unstuck_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   ./build-bench/bench/unstuck_bench --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 //
 // Every benchmark uses the built-in paper scenario. "Agent-step" benchmarks step one agent for
 // as long as the benchmark runs, restarting from its initial state (a copy, no allocation) when a
@@ -18,6 +19,7 @@
 #include "unstuck/detectors.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
+#include "unstuck/forager_batch.hpp"
 #include "unstuck/geometry.hpp"
 #include "unstuck/random.hpp"
 #include "unstuck/trial.hpp"
@@ -53,23 +55,90 @@ void agent_step(benchmark::State& st, Condition c) {
   st.SetItemsProcessed(st.iterations());
 }
 
-void BM_AgentStep_reactive(benchmark::State& st) { agent_step(st, Condition::reactive); }
-void BM_AgentStep_random(benchmark::State& st) { agent_step(st, Condition::random); }
-void BM_AgentStep_stasis(benchmark::State& st) { agent_step(st, Condition::stasis); }
-void BM_AgentStep_stasis_noise(benchmark::State& st) { agent_step(st, Condition::stasis_noise); }
-void BM_AgentStep_stasis_cyclic(benchmark::State& st) { agent_step(st, Condition::stasis_cyclic); }
+void BM_AgentStep_reactive(benchmark::State& st) {
+  agent_step(st, Condition::reactive);
+}
+void BM_AgentStep_random(benchmark::State& st) {
+  agent_step(st, Condition::random);
+}
+void BM_AgentStep_stasis(benchmark::State& st) {
+  agent_step(st, Condition::stasis);
+}
+void BM_AgentStep_stasis_noise(benchmark::State& st) {
+  agent_step(st, Condition::stasis_noise);
+}
+void BM_AgentStep_stasis_cyclic(benchmark::State& st) {
+  agent_step(st, Condition::stasis_cyclic);
+}
 BENCHMARK(BM_AgentStep_reactive);
 BENCHMARK(BM_AgentStep_random);
 BENCHMARK(BM_AgentStep_stasis);
 BENCHMARK(BM_AgentStep_stasis_noise);
 BENCHMARK(BM_AgentStep_stasis_cyclic);
 
+// The same in ForagerBatch lanes: trials 0-3 of the condition side by side, each lane restarted
+// from its start when its trial ends. One iteration is one batch step, i.e. kLanes agent-steps;
+// the per_agent_step counter is the time of one of them.
+void batch_agent_step(benchmark::State& st, Condition c) {
+  const ForagerModel& m = model();
+  if (!ForagerBatch::supports(m)) {
+    st.SkipWithError("no SIMD batch on this build or CPU");
+    return;
+  }
+  constexpr int kLanes = ForagerBatch::kLanes;
+  std::vector<ForagerState> start;
+  for (int lane = 0; lane < kLanes; ++lane)
+    start.push_back(m.make_state(trial_seed(kSeed, c, lane)));
+  ForagerBatch batch(m);
+  for (int lane = 0; lane < kLanes; ++lane)
+    batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
+  long long restarts = 0;
+  for (auto _ : st) {
+    batch.step();
+    for (int lane = 0; lane < kLanes; ++lane) {
+      if (batch.patches_left(lane) == 0 || batch.steps(lane) >= kTrialCap ||
+          batch.fault_step(lane) >= 0) {
+        batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
+        ++restarts;
+      }
+    }
+    benchmark::DoNotOptimize(batch);
+  }
+  st.counters["restarts"] = static_cast<double>(restarts);
+  st.counters["per_agent_step"] =
+      benchmark::Counter(static_cast<double>(kLanes) * static_cast<double>(st.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  st.SetItemsProcessed(kLanes * st.iterations());
+}
+
+void BM_BatchAgentStep_reactive(benchmark::State& st) {
+  batch_agent_step(st, Condition::reactive);
+}
+void BM_BatchAgentStep_random(benchmark::State& st) {
+  batch_agent_step(st, Condition::random);
+}
+void BM_BatchAgentStep_stasis(benchmark::State& st) {
+  batch_agent_step(st, Condition::stasis);
+}
+void BM_BatchAgentStep_stasis_noise(benchmark::State& st) {
+  batch_agent_step(st, Condition::stasis_noise);
+}
+void BM_BatchAgentStep_stasis_cyclic(benchmark::State& st) {
+  batch_agent_step(st, Condition::stasis_cyclic);
+}
+BENCHMARK(BM_BatchAgentStep_reactive);
+BENCHMARK(BM_BatchAgentStep_random);
+BENCHMARK(BM_BatchAgentStep_stasis);
+BENCHMARK(BM_BatchAgentStep_stasis_noise);
+BENCHMARK(BM_BatchAgentStep_stasis_cyclic);
+
 // Inputs of the parts, recorded step by step from one stasis+cyclic trial.
 struct Recording {
-  std::vector<ForagerState> snapshots;  // a few states, for the field benchmark
-  std::vector<Vec2> sensor_points;      // left and right chemosensor positions
-  std::vector<Vec2> from, displacement; // each step's move before collision
-  std::vector<std::array<double, 9>> inputs;  // external currents (LCS RCS TS LM RM LSI RSI LMI RMI)
+  std::vector<ForagerState> snapshots;   // a few states, for the field benchmark
+  std::vector<Vec2> sensor_points;       // left and right chemosensor positions
+  std::vector<Vec2> from, displacement;  // each step's move before collision
+  std::vector<std::array<double, 9>>
+      inputs;  // external currents (LCS RCS TS LM RM LSI RSI LMI RMI)
   std::vector<double> gates;
   std::vector<std::array<double, 3>> watched;  // LSI, RSI, TS rates
   std::vector<double> reward;
@@ -228,8 +297,8 @@ BENCHMARK(BM_Random_two_uniform);
 void BM_Math_sincos_log1p(benchmark::State& st) {
   double h = 0.1;
   for (auto _ : st) {
-    const double a = std::cos(h - 1.0) + std::sin(h - 1.0) + std::cos(h + 1.0) +
-                     std::sin(h + 1.0) + std::cos(h) + std::sin(h);
+    const double a = std::cos(h - 1.0) + std::sin(h - 1.0) + std::cos(h + 1.0) + std::sin(h + 1.0) +
+                     std::cos(h) + std::sin(h);
     const double b = std::log1p(h * 1e4) + std::log1p(h * 2e4);
     benchmark::DoNotOptimize(a + b);
     h += 1e-3;
@@ -320,13 +389,15 @@ void BM_Trial_reactive_100k(benchmark::State& st) {
 BENCHMARK(BM_Trial_stasis_cyclic)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Trial_reactive_100k)->Unit(benchmark::kMillisecond);
 
-// A small experiment (5 conditions x 10 trials, cap 100,000 steps) on 1 and 2 worker threads:
-// the thread scaling of run_experiment. Real (wall) time is what counts here.
+// A small experiment (5 conditions x 10 trials, cap 100,000 steps) on 1 and 2 worker threads,
+// one trial at a time or in SIMD lanes (args: threads, lanes): the thread scaling of
+// run_experiment. Real (wall) time is what counts here.
 void BM_Experiment_threads(benchmark::State& st) {
   ExperimentConfig config;
   config.trials = 10;
   config.max_steps = 100'000;
   config.threads = static_cast<int>(st.range(0));
+  config.lanes = static_cast<int>(st.range(1));
   long long steps = 0;
   for (auto _ : st) {
     const ExperimentResult r = run_experiment(model(), config);
@@ -336,7 +407,14 @@ void BM_Experiment_threads(benchmark::State& st) {
   st.counters["time_per_step"] = benchmark::Counter(
       static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_Experiment_threads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Experiment_threads)
+    ->ArgNames({"threads", "lanes"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, ForagerBatch::kLanes})
+    ->Args({2, ForagerBatch::kLanes})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace unstuck

@@ -302,15 +302,21 @@ TEST_F(Cli, ReproduceWritesPinnedSchemaIndependentOfThreadCount) {
     EXPECT_NE(one.out.find(std::string(condition_name(c))), std::string::npos);
   const Outcome two = run("reproduce --trials 3 --max-steps 3000 --seed 5 --threads 2 --out two");
   ASSERT_EQ(two.status, 0) << two.err;
+  // One trial at a time instead of SIMD lanes.
+  const Outcome scalar =
+      run("reproduce --trials 3 --max-steps 3000 --seed 5 --threads 2 --lanes 1 --out scalar");
+  ASSERT_EQ(scalar.status, 0) << scalar.err;
   ASSERT_TRUE(fs::exists(path("one/results.json")));
   ASSERT_TRUE(fs::exists(path("two/results.json")));
   const json a = load_json(path("one/results.json")), b = load_json(path("two/results.json"));
+  const json c = load_json(path("scalar/results.json"));
   check_results_schema(a, 3, 3000, 5);
   check_results_schema(b, 3, 3000, 5);
   // Everything but timing and the command line is identical.
   for (const char* key : {"seed", "trials", "max_steps", "total_steps", "conditions",
                           "comparisons"}) {
     EXPECT_EQ(a[key], b[key]) << key;
+    EXPECT_EQ(a[key], c[key]) << key;
   }
   // `run --seed S --trial I` replays trial I of that experiment.
   const json& stasis = a["conditions"][2];
@@ -333,6 +339,7 @@ TEST_F(Cli, ReproduceErrorsWriteNothing) {
   expect_usage_error("reproduce --trials three --out o1", {"--trials"});
   expect_usage_error("reproduce --max-steps 0 --out o1", {"--max-steps"});
   expect_usage_error("reproduce --threads -1 --out o1", {"--threads"});
+  expect_usage_error("reproduce --lanes 3 --out o1", {"--lanes"});
   expect_usage_error("reproduce --seed -1 --out o1", {"--seed"});
   expect_usage_error("reproduce --conditions stasis,bogus --out o1", {"--conditions", "bogus"});
   expect_usage_error("reproduce --scenario nowhere.toml --out o1", {"nowhere.toml"});

@@ -30,6 +30,7 @@
 #include "scenario_toml.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
+#include "unstuck/forager_batch.hpp"
 #include "unstuck/trial.hpp"
 
 namespace unstuck {
@@ -128,11 +129,12 @@ std::vector<std::uint64_t> final_state_hashes(const ForagerModel& model, int thr
   return hashes;
 }
 
-ExperimentResult run_golden(const ForagerModel& model, int threads) {
+ExperimentResult run_golden(const ForagerModel& model, int threads, int lanes) {
   ExperimentConfig config;
   config.trials = kTrials;
   config.seed = kSeed;
   config.threads = threads;
+  config.lanes = lanes;
   config.max_steps = kMaxSteps;
   return run_experiment(model, config);
 }
@@ -159,7 +161,9 @@ std::vector<std::string> read_expected(MathLibrary math) {
   return lines;
 }
 
-bool generating() { return std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr; }
+bool generating() {
+  return std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr;
+}
 
 class Golden : public ::testing::TestWithParam<MathLibrary> {
  protected:
@@ -175,7 +179,7 @@ TEST_P(Golden, GenerateWhenAsked) {
   const char* which = std::getenv("UNSTUCK_GOLDEN_GENERATE");
   if (which == nullptr || which != math_library_name(GetParam())) GTEST_SKIP() << "not generating";
   const std::vector<std::string> lines =
-      golden_lines(run_golden(*model_, 1), final_state_hashes(*model_, 1));
+      golden_lines(run_golden(*model_, 1, 1), final_state_hashes(*model_, 1));
   std::ofstream out(results_path(GetParam()));
   out << "# Golden results of tests/golden_test.cpp: seed " << kSeed << ", " << kTrials
       << " trials per condition, max_steps " << kMaxSteps
@@ -200,12 +204,50 @@ TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
   ASSERT_EQ(expected.size(), kAllConditions.size() * (kTrials + 1))
       << "missing or incomplete " << results_path(GetParam());
   const std::vector<std::uint64_t> hashes = final_state_hashes(*model_, 1);
-  for (int threads : {1, 2}) {
-    const std::vector<std::string> got = golden_lines(run_golden(*model_, threads), hashes);
-    ASSERT_EQ(got.size(), expected.size());
-    for (std::size_t i = 0; i < got.size(); ++i)
-      EXPECT_EQ(got[i], expected[i]) << "threads = " << threads << ", line " << i;
+  // lanes = 4 steps the trials in ForagerBatch lanes (where the build and CPU have them), 1 with
+  // ForagerModel::step alone: both must give the pinned results.
+  for (int lanes : {1, ForagerBatch::kLanes}) {
+    for (int threads : {1, 2}) {
+      const std::vector<std::string> got =
+          golden_lines(run_golden(*model_, threads, lanes), hashes);
+      ASSERT_EQ(got.size(), expected.size());
+      for (std::size_t i = 0; i < got.size(); ++i)
+        EXPECT_EQ(got[i], expected[i])
+            << "threads = " << threads << ", lanes = " << lanes << ", line " << i;
+    }
   }
+}
+
+TEST_P(Golden, FinalStateHashThroughBatchLanes) {
+  if (generating()) GTEST_SKIP() << "generating";
+  if (!ForagerBatch::supports(*model_)) GTEST_SKIP() << "no SIMD batch for this model or CPU";
+  // Trial 0 of the first four conditions side by side in one batch, each stepped until it ends
+  // as run_trial would end it; the stored states hash as the scalar ones do.
+  const std::vector<std::uint64_t> expected = final_state_hashes(*model_, 1);
+  ForagerBatch batch(*model_);
+  std::vector<ForagerState> states;
+  for (int lane = 0; lane < ForagerBatch::kLanes; ++lane)
+    states.push_back(model_->make_state(trial_seed(kSeed, kAllConditions[lane], 0)));
+  for (int lane = 0; lane < ForagerBatch::kLanes; ++lane)
+    batch.load(lane, kAllConditions[lane], states[static_cast<std::size_t>(lane)]);
+  for (bool any = true; any;) {
+    any = false;
+    for (int lane = 0; lane < ForagerBatch::kLanes; ++lane) {
+      if (!batch.busy(lane)) continue;
+      if (batch.steps(lane) >= kMaxSteps || batch.patches_left(lane) == 0 ||
+          batch.fault_step(lane) >= 0) {
+        batch.store(lane, states[static_cast<std::size_t>(lane)]);
+        batch.release(lane);
+      } else {
+        any = true;
+      }
+    }
+    if (any) batch.step();
+  }
+  for (int lane = 0; lane < ForagerBatch::kLanes; ++lane)
+    EXPECT_EQ(state_hash(states[static_cast<std::size_t>(lane)]),
+              expected[static_cast<std::size_t>(lane)])
+        << condition_name(kAllConditions[lane]);
 }
 
 TEST_P(Golden, FinalStateHashIndependentOfThreads) {
@@ -226,8 +268,7 @@ TEST(GoldenPins, DifferBetweenMathLibraries) {
   EXPECT_NE(read_expected(MathLibrary::libm), read_expected(MathLibrary::portable));
 }
 
-INSTANTIATE_TEST_SUITE_P(Math, Golden,
-                         ::testing::Values(MathLibrary::libm, MathLibrary::portable),
+INSTANTIATE_TEST_SUITE_P(Math, Golden, ::testing::Values(MathLibrary::libm, MathLibrary::portable),
                          [](const ::testing::TestParamInfo<MathLibrary>& info) {
                            return std::string(math_library_name(info.param));
                          });

@@ -128,8 +128,8 @@ TEST(RunTrial, ChemotaxisFindsAReachablePatch) {
   const ForagerModel model(open_scenario());
   ForagerState st = model.make_state({50, 30}, std::numbers::pi / 2, 5);
   long long observed = 0;
-  const TrialResult r = run_trial(model, Condition::reactive, st, 20000,
-                                  [&](const ForagerState&) { ++observed; });
+  const TrialResult r =
+      run_trial(model, Condition::reactive, st, 20000, [&](const ForagerState&) { ++observed; });
   EXPECT_TRUE(r.found_all);
   EXPECT_EQ(r.failure, Failure::none);
   EXPECT_EQ(r.patches_eaten, 1);
@@ -201,6 +201,77 @@ TEST(RunTrial, SeededOverloadRecordsSeedAndMatchesExplicitStart) {
     manual.seed = 1234;
     EXPECT_EQ(r, manual) << condition_name(c);
   }
+}
+
+// Counts the states it is shown; a SparseObserver when kEvery > 0 (then it only looks at steps
+// that are multiples of kEvery).
+template <long long Every>
+struct CountingObserver {
+  static constexpr long long kEvery = Every;
+  long long* seen;
+  long long* last;
+  void operator()(const ForagerState& s) const {
+    if (s.step % kEvery != 0) return;
+    ++*seen;
+    *last = s.step;
+  }
+};
+struct EveryStepObserver {
+  long long* seen;
+  void operator()(const ForagerState&) const { ++*seen; }
+};
+
+TEST(RunTrial, FixedPointStretchesGiveTheStepByStepState) {
+  // A reactive agent pressed against the barrier reaches its fixed point; run_trial then takes
+  // the steps before the classifier's window in stretches. The state, detectors included, must
+  // be the one ForagerModel::step gives step by step, and so must the result.
+  // The window is short and the run not long enough for the cycle detector's thresholds to
+  // settle to their last bit, so a step missed or repeated would show in them.
+  Scenario walled = walled_scenario(1.0, false);
+  walled.classify.window_steps = 1000;
+  const ForagerModel model(walled);
+  const Scenario& sc = model.scenario();
+  const long long cap = 20000;
+  ForagerState by_hand = model.make_state({50, 30}, std::numbers::pi / 2, 5);
+  ForagerState stretched = by_hand, every_step = by_hand, sparse = by_hand;
+  FailureClassifier classifier(sc.classify);
+  while (by_hand.step < cap) {
+    model.step(Condition::reactive, by_hand);
+    if (by_hand.step > cap - sc.classify.window_steps)
+      classifier.observe(by_hand.position, by_hand.turn);
+  }
+  const TrialResult expected = trial_result(by_hand, 1, classifier);
+  const TrialResult r1 = run_trial(model, Condition::reactive, stretched, cap);
+  long long seen_all = 0, seen_sparse = 0, last = -1;
+  const TrialResult r2 =
+      run_trial(model, Condition::reactive, every_step, cap, EveryStepObserver{&seen_all});
+  const TrialResult r3 = run_trial(model, Condition::reactive, sparse, cap,
+                                   CountingObserver<1000>{&seen_sparse, &last});
+  EXPECT_EQ(r1, expected);
+  EXPECT_EQ(r2, expected);
+  EXPECT_EQ(r3, expected);
+  EXPECT_EQ(r1.failure, Failure::stasis);
+  // It did reach the fixed point, so the stretches were taken.
+  EXPECT_TRUE(model.at_reactive_fixed_point(Condition::reactive, stretched));
+  for (const ForagerState* s : {&stretched, &every_step, &sparse}) {
+    EXPECT_EQ(s->step, by_hand.step);
+    EXPECT_EQ(s->position, by_hand.position);
+    EXPECT_EQ(s->network.v, by_hand.network.v);
+    EXPECT_EQ(s->network.net, by_hand.network.net);
+    EXPECT_EQ(s->stasis.level(), by_hand.stasis.level());
+    EXPECT_EQ(s->stasis.last_rate(), by_hand.stasis.last_rate());
+    EXPECT_EQ(s->cycle.level(), by_hand.cycle.level());
+    EXPECT_EQ(s->cycle.samples(), by_hand.cycle.samples());
+    for (std::size_t i = 0; i < 3; ++i)
+      EXPECT_EQ(s->cycle.threshold(i), by_hand.cycle.threshold(i));
+    EXPECT_EQ(s->gate, by_hand.gate);
+    EXPECT_EQ(s->chem_left, by_hand.chem_left);
+    EXPECT_EQ(s->turn, by_hand.turn);
+  }
+  // An observer of every step sees every step; a sparse one every step it asks for.
+  EXPECT_EQ(seen_all, cap);
+  EXPECT_EQ(seen_sparse, cap / 1000);
+  EXPECT_EQ(last, cap);
 }
 
 }  // namespace

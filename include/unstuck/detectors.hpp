@@ -17,9 +17,9 @@ namespace unstuck {
 
 /// Stasis detector constants.
 struct StasisParams {
-  double dt = 0.1;      ///< step duration Δt [s], > 0
-  double k1 = 0.1;      ///< decay rate of σ while input changes [1/s], >= 0
-  double k2 = 0.04;     ///< growth rate of σ while input is unchanging [1/s], >= 0
+  double dt = 0.1;       ///< step duration Δt [s], > 0
+  double k1 = 0.1;       ///< decay rate of σ while input changes [1/s], >= 0
+  double k2 = 0.04;      ///< growth rate of σ while input is unchanging [1/s], >= 0
   double tau_s = 0.003;  ///< sensor-change threshold τ_s [sensor units/s], >= 0
   /// Throws InvalidInput naming the first invalid constant.
   void validate() const;
@@ -28,11 +28,12 @@ struct StasisParams {
 
 /// Cycle detector constants.
 struct CycleParams {
-  double dt = 0.1;          ///< step duration Δt [s], > 0
-  double alpha_tau = 0.005;  ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
-  double k3 = 0.001;        ///< decay rate of c [1/s], >= 0
-  double k4 = 1.0;          ///< increase of c per similar interval [1/s per event], >= 0
-  double window = 1.0;      ///< w: largest difference of successive intervals that counts [s], > 0
+  double dt = 0.1;  ///< step duration Δt [s], > 0
+  double alpha_tau =
+      0.005;          ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
+  double k3 = 0.001;  ///< decay rate of c [1/s], >= 0
+  double k4 = 1.0;    ///< increase of c per similar interval [1/s per event], >= 0
+  double window = 1.0;  ///< w: largest difference of successive intervals that counts [s], > 0
   void validate() const;
   friend bool operator==(const CycleParams&, const CycleParams&) = default;
 };
@@ -70,6 +71,7 @@ class StasisDetector {
   template <class Count>
   double update(const double* in, double reward, Count count);
 
+  friend class ForagerBatch;  // loads and stores a detector's state into a SIMD lane
   StasisParams params_;
   std::vector<double> previous_;
   double sigma_ = 0.0;
@@ -93,6 +95,8 @@ class CycleDetector {
   double threshold(std::size_t i) const { return tau_[i]; }
   /// Number of similar-interval events of the last sample.
   int last_hits() const { return hits_; }
+  /// Samples observed so far (the detector's clock: sample k is at time k·dt).
+  long long samples() const { return k_ + 1; }
   std::size_t sensors() const { return previous_.size(); }
   const CycleParams& params() const { return params_; }
 
@@ -100,6 +104,7 @@ class CycleDetector {
   template <class Count>
   double update(const double* in, Count count);
 
+  friend class ForagerBatch;
   CycleParams params_;
   std::vector<double> previous_;
   std::vector<double> tau_;

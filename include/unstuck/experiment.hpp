@@ -21,6 +21,9 @@ struct ExperimentConfig {
   int threads = 0;                  ///< worker threads; 0 = all hardware threads
   long long max_steps = 1'000'000;  ///< step limit per trial, >= 1
   std::vector<Condition> conditions{kAllConditions.begin(), kAllConditions.end()};
+  /// Trials each worker steps at once: ForagerBatch::kLanes (SIMD lanes, used where
+  /// ForagerBatch::supports the model and CPU) or 1. The results are the same either way.
+  int lanes = 4;
   void validate() const;
 };
 

@@ -59,8 +59,8 @@ struct PatchDef {
 
 /// The arena: a walled rectangle [0, width] × [0, height] with barriers and food.
 struct ArenaDef {
-  double width = 100.0;   ///< [u], > 0
-  double height = 100.0;  ///< [u], > 0
+  double width = 100.0;           ///< [u], > 0
+  double height = 100.0;          ///< [u], > 0
   std::vector<Segment> barriers;  ///< block motion, not chemicals
   std::vector<PatchDef> patches;  ///< at least one
   Rect start_region;              ///< trials start at a free point inside it
@@ -83,8 +83,8 @@ struct BodyDef {
   double k_theta = 1.17;      ///< turn rate per unit motor-rate difference [rad/s], >= 0
   /// Chemosensor transduction: current = chem_gain · ln(1 + c / chem_reference), a
   /// Weber-Fechner law, so steering depends on relative, not absolute, concentration.
-  double chem_gain = 0.12;        ///< >= 0
-  double chem_reference = 1e-4;   ///< concentration giving ln 2 [size/u²], > 0
+  double chem_gain = 0.12;       ///< >= 0
+  double chem_reference = 1e-4;  ///< concentration giving ln 2 [size/u²], > 0
   friend bool operator==(const BodyDef&, const BodyDef&) = default;
 };
 
@@ -112,7 +112,7 @@ struct Scenario {
   ArenaDef arena;
   FoodDef food;
   BodyDef body;
-  NetworkDef network;  ///< must contain LCS RCS TS LM RM LSI RSI LMI RMI
+  NetworkDef network;        ///< must contain LCS RCS TS LM RM LSI RSI LMI RMI
   DetectorParams detectors;  ///< their dt is overridden by Scenario::dt
   ConditionParams conditions;
   ClassifyParams classify;
@@ -123,8 +123,8 @@ struct Scenario {
 Scenario paper_scenario();
 
 /// The names of the neurons the forager wires its sensors and motors to.
-inline constexpr std::array<const char*, 9> kRequiredNeurons = {
-    "LCS", "RCS", "TS", "LM", "RM", "LSI", "RSI", "LMI", "RMI"};
+inline constexpr std::array<const char*, 9> kRequiredNeurons = {"LCS", "RCS", "TS",  "LM", "RM",
+                                                                "LSI", "RSI", "LMI", "RMI"};
 
 /// A live food patch.
 struct PatchState {
@@ -153,13 +153,13 @@ struct StepMemo {
   bool pinned = false;      ///< the last step's move repeated the one before (same from, same d)
   bool sense_ok = false, turn_ok = false, move_ok = false, field_ok = false, net_ok = false;
   bool log_ok[2] = {false, false};
-  double sense_heading = 0.0;  ///< heading of left_dir, right_dir
-  Vec2 left_dir, right_dir;    ///< (cos, sin) of heading ∓ sensor angle
-  double turn_heading = 0.0;   ///< heading of move_dir
-  Vec2 move_dir;               ///< (cos, sin) of turn_heading
+  double sense_heading = 0.0;                   ///< heading of left_dir, right_dir
+  Vec2 left_dir, right_dir;                     ///< (cos, sin) of heading ∓ sensor angle
+  double turn_heading = 0.0;                    ///< heading of move_dir
+  Vec2 move_dir;                                ///< (cos, sin) of turn_heading
   double log_x[2] = {0, 0}, log_y[2] = {0, 0};  ///< log1p(x) = y, left and right
   Vec2 move_from, move_d, move_to;              ///< move_disc(from, d) = to
-  Vec2 field_at[2];                              ///< concentration at field_at = field
+  Vec2 field_at[2];                             ///< concentration at field_at = field
   double field[2] = {0, 0};
   std::vector<PatchState> field_patches;  ///< the patches field was computed with (sized)
   double net_gate = 0.0;
@@ -171,9 +171,9 @@ struct StepMemo {
   bool fixed_fault = false;     ///< the numerical guard found it non-finite
   Vec2 fixed_position;
   double fixed_heading = 0.0, fixed_gate = 0.0, fixed_taste = 0.0, fixed_turn = 0.0;
-  double fixed_chem[2] = {0, 0};            ///< chem_left, chem_right
+  double fixed_chem[2] = {0, 0};  ///< chem_left, chem_right
   std::vector<PatchState> fixed_patches;
-  std::vector<double> fixed_net;            ///< v, rate, net, input (4 n)
+  std::vector<double> fixed_net;  ///< v, rate, net, input (4 n)
 };
 
 /// The whole mutable state of one forager trial. Copying it is a snapshot.
@@ -221,6 +221,23 @@ class ForagerModel {
   /// taken as the patch's radius, so the field is finite everywhere.
   double concentration(const std::vector<PatchState>& patches, Vec2 at) const;
 
+  /// Whether a reactive step from `state` starts at the fixed point its memo holds (see
+  /// StepMemo): a state such a step leaves unchanged in every part it reads. That step, and so
+  /// every step after it while nothing else changes the state, only writes the fixed point's
+  /// outputs, runs the detectors and the gate, and counts itself.
+  bool at_reactive_fixed_point(Condition condition, const ForagerState& state) const;
+  /// step(Condition::reactive, state) for a state at_reactive_fixed_point(): the same bits,
+  /// without the check (undefined for any other state). run_trial takes the steps of a trial
+  /// that reached its fixed point with it.
+  void step_at_fixed_point(ForagerState& state) const;
+  /// `count` (>= 1) step_at_fixed_point() calls, for a fixed point whose numerical guard found
+  /// nothing: the outputs written once, then the detectors and the gate run `count` times and
+  /// the steps are counted. The same bits as those calls.
+  void repeat_fixed_point(ForagerState& state, long long count) const;
+  /// Whether the fixed point a state is at (at_reactive_fixed_point()) failed the numerical
+  /// guard, so that its next step ends the trial.
+  static bool fixed_point_faults(const ForagerState& state) { return state.memo.fixed_fault; }
+
   /// Whether a body centred at p overlaps no solid and no patch, with `margin` to spare.
   bool is_free(Vec2 p, double margin) const;
 
@@ -236,6 +253,7 @@ class ForagerModel {
  private:
   // Step 3: the detectors on LSI, RSI and TS (reward = taste), and the gate for the next step.
   void observe_and_gate(Condition condition, ForagerState& state) const;
+  friend class ForagerBatch;
 
   Scenario scenario_;
   Ctrnn network_;

@@ -44,47 +44,53 @@ inline constexpr double kLn2Hi = 0x1.62e42fee00000p-1;
 inline constexpr double kLn2Lo = 0x1.a39ef35793c76p-33;
 
 // Taylor coefficients ±1/n!; on |r| <= π/4 the first omitted terms are below 10^-19.
-inline constexpr double f(int n) { return n <= 1 ? 1.0 : n * f(n - 1); }
+inline constexpr double f(int n) {
+  return n <= 1 ? 1.0 : n * f(n - 1);
+}
 
 // The polynomials are evaluated by Estrin's scheme (pairs, then pairs of pairs) rather than
-// Horner's: the same accuracy here, half the dependency chain.
+// Horner's: the same accuracy here, half the dependency chain. They are templates so that the
+// batch step (forager_batch.cpp) runs the very same operations on vectors of lanes.
 
 // sin r = r + r z P(z), z = r², |r| <= π/4.
-inline double sin_kernel(double r, double z) {
-  const double z2 = z * z, z4 = z2 * z2;
-  const double a = -1.0 / f(3) + z * (1.0 / f(5));
-  const double b = -1.0 / f(7) + z * (1.0 / f(9));
-  const double c = -1.0 / f(11) + z * (1.0 / f(13));
-  const double d = -1.0 / f(15) + z * (1.0 / f(17));
-  const double p = (a + z2 * b) + z4 * (c + z2 * d);
+template <class T>
+[[gnu::always_inline]] inline T sin_kernel(T r, T z) {
+  const T z2 = z * z, z4 = z2 * z2;
+  const T a = -1.0 / f(3) + z * (1.0 / f(5));
+  const T b = -1.0 / f(7) + z * (1.0 / f(9));
+  const T c = -1.0 / f(11) + z * (1.0 / f(13));
+  const T d = -1.0 / f(15) + z * (1.0 / f(17));
+  const T p = (a + z2 * b) + z4 * (c + z2 * d);
   return r + r * (z * p);
 }
 
 // cos r = 1 − z/2 + z² Q(z); the rounding error of 1 − z/2 is added back.
-inline double cos_kernel(double z) {
-  const double z2 = z * z, z4 = z2 * z2;
-  const double a = 1.0 / f(4) + z * (-1.0 / f(6));
-  const double b = 1.0 / f(8) + z * (-1.0 / f(10));
-  const double c = 1.0 / f(12) + z * (-1.0 / f(14));
-  const double d = 1.0 / f(16) + z * (-1.0 / f(18));
-  const double q = (a + z2 * b) + z4 * (c + z2 * d);
-  const double hz = 0.5 * z;
-  const double w = 1.0 - hz;
+template <class T>
+[[gnu::always_inline]] inline T cos_kernel(T z) {
+  const T z2 = z * z, z4 = z2 * z2;
+  const T a = 1.0 / f(4) + z * (-1.0 / f(6));
+  const T b = 1.0 / f(8) + z * (-1.0 / f(10));
+  const T c = 1.0 / f(12) + z * (-1.0 / f(14));
+  const T d = 1.0 / f(16) + z * (-1.0 / f(18));
+  const T q = (a + z2 * b) + z4 * (c + z2 * d);
+  const T hz = 0.5 * z;
+  const T w = 1.0 - hz;
   return w + (((1.0 - w) - hz) + z2 * q);
 }
 
 // 2 atanh(s)/s − 2 = 2z/3 + 2z²/5 + ... + 2z^11/23, z = s²; terms past z^11 are below 10^-18
 // for |s| <= 0.1716.
-inline double atanh_series(double z) {
-  const double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-  const double a = 2.0 / 3 + z * (2.0 / 5);
-  const double b = 2.0 / 7 + z * (2.0 / 9);
-  const double c = 2.0 / 11 + z * (2.0 / 13);
-  const double d = 2.0 / 15 + z * (2.0 / 17);
-  const double e = 2.0 / 19 + z * (2.0 / 21);
+template <class T>
+[[gnu::always_inline]] inline T atanh_series(T z) {
+  const T z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+  const T a = 2.0 / 3 + z * (2.0 / 5);
+  const T b = 2.0 / 7 + z * (2.0 / 9);
+  const T c = 2.0 / 11 + z * (2.0 / 13);
+  const T d = 2.0 / 15 + z * (2.0 / 17);
+  const T e = 2.0 / 19 + z * (2.0 / 21);
   const double g = 2.0 / 23;
-  const double low = (a + z2 * b) + z4 * (c + z2 * d);
-  const double high = e + z2 * g;
+  const T low = (a + z2 * b) + z4 * (c + z2 * d);
+  const T high = e + z2 * g;
   return z * (low + z8 * high);
 }
 
@@ -110,7 +116,8 @@ inline double select(std::uint64_t mask, double a, double b) {
 
 }  // namespace portable_math_detail
 
-/// sin x and cos x (within 1.5 ulp on [−π, π]), the same bits everywhere for |x| <= kPortableTrigLimit.
+/// sin x and cos x (within 1.5 ulp on [−π, π]), the same bits everywhere for |x| <=
+/// kPortableTrigLimit.
 inline SinCos portable_sin_cos(double x) {
   namespace d = portable_math_detail;
   if (!(std::abs(x) <= kPortableTrigLimit)) return d::sin_cos_libm(x);
@@ -123,9 +130,9 @@ inline SinCos portable_sin_cos(double x) {
   // Quadrant q = k mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s), chosen without a
   // branch (the quadrant of a turning agent's heading is not predictable).
   const std::uint64_t q = static_cast<std::uint64_t>(static_cast<std::int64_t>(k));
-  const std::uint64_t odd = 0 - (q & 1);                 // all ones for q = 1, 3
-  const std::uint64_t sin_neg = (q & 2) << 62;           // q = 2, 3
-  const std::uint64_t cos_neg = ((q + 1) & 2) << 62;     // q = 1, 2
+  const std::uint64_t odd = 0 - (q & 1);              // all ones for q = 1, 3
+  const std::uint64_t sin_neg = (q & 2) << 62;        // q = 2, 3
+  const std::uint64_t cos_neg = ((q + 1) & 2) << 62;  // q = 1, 2
   return {d::flip_sign(d::select(odd, c, s), sin_neg), d::flip_sign(d::select(odd, s, c), cos_neg)};
 }
 

@@ -55,6 +55,7 @@ class Rng {
   friend bool operator==(const Rng&, const Rng&) = default;
 
  private:
+  friend class ForagerBatch;  // steps several streams at once, lane by lane the same bits
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4]{};
 };

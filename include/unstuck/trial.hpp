@@ -2,8 +2,11 @@
 // with the failure of an unfinished trial classified from its last steps.
 #pragma once
 
+#include <algorithm>
+#include <concepts>
 #include <cstdint>
 #include <string_view>
+#include <type_traits>
 
 #include "unstuck/forager.hpp"
 
@@ -49,8 +52,58 @@ struct TrialResult {
 
 /// An observer that sees nothing; run_trial's default.
 struct NoObserver {
+  static constexpr long long kEvery = 0;  // never looks (see SparseObserver)
   void operator()(const ForagerState&) const {}
 };
+
+/// An observer that looks only at the states whose step is a multiple of its kEvery (0: at
+/// none), and ignores the others. advance_trial may then skip calling it for those others,
+/// which lets a reactive trial at its fixed point run its steps in long stretches.
+template <class O>
+concept SparseObserver = requires {
+  { std::remove_cvref_t<O>::kEvery } -> std::convertible_to<long long>;
+};
+
+/// Steps a trial on from `state` until all food is eaten, the state goes non-finite, or
+/// max_steps, feeding `classifier` the steps of the last ClassifyParams::window_steps before the
+/// limit. observe(const ForagerState&) is called after every step. run_trial's loop, for a
+/// trial whose first steps were taken elsewhere (e.g. in a ForagerBatch lane).
+template <class Observer = NoObserver>
+void advance_trial(const ForagerModel& model, Condition condition, ForagerState& state,
+                   long long max_steps, FailureClassifier& classifier, Observer&& observe = {}) {
+  const long long watch_from = max_steps - model.scenario().classify.window_steps;
+  while (state.step < max_steps && state.patches_left > 0 && state.fault_step < 0) {
+    if (model.at_reactive_fixed_point(condition, state)) {
+      // A reactive fixed point: every step from here leaves all that the step reads as it is,
+      // so it stays one (observe() sees the state only as const), and the check is not
+      // repeated. The steps are the same, detectors included.
+      while (state.step < max_steps && state.patches_left > 0 && state.fault_step < 0) {
+        if constexpr (SparseObserver<Observer>) {
+          // Up to the next step the observer or the classifier looks at, in one stretch.
+          long long until = std::min(max_steps, std::max(watch_from, state.step));
+          constexpr long long every = std::remove_cvref_t<Observer>::kEvery;
+          if constexpr (every > 0) until = std::min(until, (state.step / every + 1) * every - 1);
+          if (until > state.step && !ForagerModel::fixed_point_faults(state)) {
+            model.repeat_fixed_point(state, until - state.step);
+            continue;
+          }
+        }
+        model.step_at_fixed_point(state);
+        observe(static_cast<const ForagerState&>(state));
+        if (state.step > watch_from) classifier.observe(state.position, state.turn);
+      }
+      break;
+    }
+    model.step(condition, state);
+    observe(static_cast<const ForagerState&>(state));
+    if (state.step > watch_from) classifier.observe(state.position, state.turn);
+  }
+}
+
+/// The result of a trial that started with `patches` patches and ended in `state`, its failure
+/// classified from what `classifier` was fed (seed left 0).
+TrialResult trial_result(const ForagerState& state, int patches,
+                         const FailureClassifier& classifier);
 
 /// Runs a trial from `state` (fresh from model.make_state) until all food is eaten, the state
 /// goes non-finite, or max_steps. observe(const ForagerState&) is called after every step.
@@ -58,25 +111,9 @@ template <class Observer = NoObserver>
 TrialResult run_trial(const ForagerModel& model, Condition condition, ForagerState& state,
                       long long max_steps, Observer&& observe = {}) {
   FailureClassifier classifier(model.scenario().classify);
-  const long long watch_from = max_steps - model.scenario().classify.window_steps;
   const int patches = state.patches_left;
-  while (state.step < max_steps && state.patches_left > 0 && state.fault_step < 0) {
-    model.step(condition, state);
-    observe(static_cast<const ForagerState&>(state));
-    if (state.step > watch_from) classifier.observe(state.position, state.turn);
-  }
-  TrialResult r;
-  r.steps = state.step;
-  r.patches_eaten = patches - state.patches_left;
-  r.found_all = state.patches_left == 0;
-  if (state.fault_step >= 0) {
-    r.failure = Failure::numerical;
-    r.fault_step = state.fault_step;
-    r.found_all = false;
-  } else if (!r.found_all) {
-    r.failure = classifier.classify();
-  }
-  return r;
+  advance_trial(model, condition, state, max_steps, classifier, observe);
+  return trial_result(state, patches, classifier);
 }
 
 /// A trial of `condition` from the start drawn by seed.

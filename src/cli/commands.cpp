@@ -108,6 +108,7 @@ int reproduce(const ReproduceOptions& options) {
   config.trials = opt.trials;
   config.seed = opt.seed;
   config.threads = opt.threads;
+  config.lanes = opt.lanes;
   config.max_steps = opt.max_steps;
   if (!opt.conditions.empty()) {
     config.conditions.clear();

@@ -42,6 +42,12 @@ int main(int argc, char** argv) {
   reproduce_cmd->add_option("--seed", rep.seed, "Experiment seed")->check(seed_validator());
   reproduce_cmd->add_option("--threads", rep.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024));
+  reproduce_cmd
+      ->add_option("--lanes", rep.lanes,
+                   "Trials each thread steps at once in SIMD lanes: 4 (where the CPU has AVX2) "
+                   "or 1; the results are the same")
+      ->check(CLI::IsMember({1, 4}))
+      ->capture_default_str();
   reproduce_cmd->add_option("--max-steps", rep.max_steps, "Step limit per trial")
       ->check(CLI::Range(1LL, 1000000000000LL));
   reproduce_cmd->add_option("--scenario", rep.scenario, "Scenario TOML file (default: built-in)");

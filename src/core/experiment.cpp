@@ -1,10 +1,12 @@
 #include "unstuck/experiment.hpp"
 
+#include <array>
 #include <chrono>
 #include <mutex>
 #include <thread>
 
 #include "unstuck/error.hpp"
+#include "unstuck/forager_batch.hpp"
 #include "unstuck/random.hpp"
 
 namespace unstuck {
@@ -13,6 +15,8 @@ void ExperimentConfig::validate() const {
   require(trials >= 1, "trials", "at least 1", trials);
   require(threads >= 0, "threads", "0 (all cores) or more", threads);
   require(max_steps >= 1, "max_steps", "at least 1", static_cast<double>(max_steps));
+  require(lanes == 1 || lanes == ForagerBatch::kLanes, "lanes",
+          "1 or " + std::to_string(ForagerBatch::kLanes), lanes);
   if (conditions.empty()) throw InvalidInput("conditions: expected at least one condition");
 }
 
@@ -45,15 +49,22 @@ namespace {
 
 struct TrialCancelled {};
 
-// A trial that also stops, by throwing TrialCancelled, when *stop is set: checked every 4,096
-// steps, so that a stop request is honoured within milliseconds even in a 10^6-step trial.
+// Throws TrialCancelled when *stop is set, looking every 4,096 steps, so that a stop request is
+// honoured within milliseconds even in a 10^6-step trial.
+struct StopCheck {
+  static constexpr long long kEvery = 4096;  // a SparseObserver
+  const std::atomic<bool>* stop;
+  void operator()(const ForagerState& s) const {
+    if (s.step % kEvery == 0 && stop->load(std::memory_order_relaxed)) throw TrialCancelled{};
+  }
+};
+
+// A trial that also stops, by throwing TrialCancelled, when *stop is set.
 TrialResult run_stoppable_trial(const ForagerModel& model, Condition c, std::uint64_t seed,
                                 long long max_steps, const std::atomic<bool>* stop) {
   if (stop == nullptr) return run_trial(model, c, seed, max_steps);
   ForagerState state = model.make_state(seed);
-  TrialResult r = run_trial(model, c, state, max_steps, [stop](const ForagerState& s) {
-    if ((s.step & 0xFFF) == 0 && stop->load(std::memory_order_relaxed)) throw TrialCancelled{};
-  });
+  TrialResult r = run_trial(model, c, state, max_steps, StopCheck{stop});
   r.seed = seed;
   return r;
 }
@@ -80,40 +91,135 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
   std::atomic<std::size_t> next{0};
   std::atomic<long long> simulated{0};
   std::mutex report;
-  auto worker = [&] {
+  // The next job to run, skipping (and recording) those hooks.known already has; nullopt when
+  // none is left or a stop was requested.
+  const auto take_job = [&]() -> std::optional<std::size_t> {
     for (;;) {
-      if (hooks.stop != nullptr && hooks.stop->load()) return;
+      if (hooks.stop != nullptr && hooks.stop->load()) return std::nullopt;
       const std::size_t job = next.fetch_add(1);
-      if (job >= n_jobs) return;
+      if (job >= n_jobs) return std::nullopt;
       const std::size_t ci = job % n_conditions;
       const int trial = static_cast<int>(job / n_conditions);
-      const Condition c = config.conditions[ci];
-      TrialResult& slot = result.conditions[ci].runs[static_cast<std::size_t>(trial)];
       if (hooks.known) {
         if (auto k = hooks.known(ci, trial)) {
-          slot = *k;
+          result.conditions[ci].runs[static_cast<std::size_t>(trial)] = *k;
           done[job] = 1;
           continue;
         }
       }
+      return job;
+    }
+  };
+  const auto condition_of = [&](std::size_t job) { return config.conditions[job % n_conditions]; };
+  const auto trial_of = [&](std::size_t job) { return static_cast<int>(job / n_conditions); };
+  const auto seed_of = [&](std::size_t job) {
+    return trial_seed(config.seed, condition_of(job), trial_of(job));
+  };
+  const auto finish = [&](std::size_t job, TrialResult r) {
+    const std::size_t ci = job % n_conditions;
+    const int trial = trial_of(job);
+    r.seed = seed_of(job);
+    result.conditions[ci].runs[static_cast<std::size_t>(trial)] = r;
+    done[job] = 1;
+    simulated.fetch_add(r.steps, std::memory_order_relaxed);
+    if (hooks.on_trial) {
+      std::lock_guard lock(report);
+      hooks.on_trial(ci, trial, r);
+    }
+  };
+  // One trial after another, each with ForagerModel::step.
+  auto scalar_worker = [&] {
+    while (const std::optional<std::size_t> job = take_job()) {
       TrialResult r;
       try {
-        r = run_stoppable_trial(model, c, trial_seed(config.seed, c, trial), config.max_steps,
+        r = run_stoppable_trial(model, condition_of(*job), seed_of(*job), config.max_steps,
                                 hooks.stop);
       } catch (const TrialCancelled&) {
         return;  // not done: a resumed run starts this trial again from its seed
       }
-      slot = r;
-      done[job] = 1;
-      simulated.fetch_add(r.steps, std::memory_order_relaxed);
-      if (hooks.on_trial) {
-        std::lock_guard lock(report);
-        hooks.on_trial(ci, trial, r);
+      finish(*job, r);
+    }
+  };
+  // ForagerBatch::kLanes trials at once, a lane taking the next job as soon as its trial ends.
+  // A reactive agent that stands still is handed to the scalar step, whose memo makes a pinned
+  // agent's steps cheap. Either way every trial's steps are those of ForagerModel::step.
+  auto batch_worker = [&] {
+    struct Lane {
+      std::size_t job;
+      Condition condition;
+      ForagerState state;
+      FailureClassifier classifier;
+      int patches;
+      int still = 0;
+    };
+    constexpr int kLanes = ForagerBatch::kLanes;
+    const long long watch_from = config.max_steps - model.scenario().classify.window_steps;
+    ForagerBatch batch(model);
+    std::array<std::optional<Lane>, kLanes> lanes;
+    const auto fill = [&](int li) {
+      std::optional<Lane>& lane = lanes[static_cast<std::size_t>(li)];
+      lane.reset();
+      batch.release(li);
+      if (const std::optional<std::size_t> job = take_job()) {
+        lane.emplace(Lane{*job, condition_of(*job), model.make_state(seed_of(*job)),
+                          FailureClassifier(model.scenario().classify), 0});
+        lane->patches = lane->state.patches_left;
+        batch.load(li, lane->condition, lane->state);
+      }
+    };
+    for (int li = 0; li < kLanes; ++li) fill(li);
+    long long until_check = 4096;
+    for (;;) {
+      int busy = 0;
+      for (const std::optional<Lane>& lane : lanes) busy += lane.has_value() ? 1 : 0;
+      if (busy == 0) return;
+      // A batch step costs about the same however many lanes are busy: once the jobs have run
+      // out, two or fewer trials go faster one after the other in the scalar step.
+      const bool scalar_is_faster = busy <= 2 && next.load() >= n_jobs;
+      if (!scalar_is_faster) batch.step();
+      if (--until_check == 0) {
+        until_check = 4096;
+        if (hooks.stop != nullptr && hooks.stop->load()) return;  // lanes' trials not done
+      }
+      for (int li = 0; li < kLanes; ++li) {
+        std::optional<Lane>& slot = lanes[static_cast<std::size_t>(li)];
+        if (!slot) continue;
+        Lane& lane = *slot;
+        bool ended = false;
+        if (!scalar_is_faster) {
+          const long long step = batch.steps(li);
+          if (step > watch_from) lane.classifier.observe(batch.position(li), batch.turn(li));
+          ended =
+              step >= config.max_steps || batch.patches_left(li) == 0 || batch.fault_step(li) >= 0;
+          lane.still = batch.stood_still(li) ? lane.still + 1 : 0;
+          if (!ended && !(lane.condition == Condition::reactive && lane.still >= 8)) continue;
+        }
+        batch.store(li, lane.state);
+        if (!ended) {
+          try {
+            if (hooks.stop != nullptr)
+              advance_trial(model, lane.condition, lane.state, config.max_steps, lane.classifier,
+                            StopCheck{hooks.stop});
+            else
+              advance_trial(model, lane.condition, lane.state, config.max_steps, lane.classifier);
+          } catch (const TrialCancelled&) {
+            return;
+          }
+        }
+        finish(lane.job, trial_result(lane.state, lane.patches, lane.classifier));
+        fill(li);
       }
     }
   };
-  int threads = config.threads > 0 ? config.threads
-                                   : static_cast<int>(std::thread::hardware_concurrency());
+  const bool batched = config.lanes > 1 && ForagerBatch::supports(model);
+  auto worker = [&] {
+    if (batched)
+      batch_worker();
+    else
+      scalar_worker();
+  };
+  int threads =
+      config.threads > 0 ? config.threads : static_cast<int>(std::thread::hardware_concurrency());
   if (threads < 1) threads = 1;
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(worker);

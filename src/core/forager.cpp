@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -14,11 +15,16 @@ namespace unstuck {
 
 std::string_view condition_name(Condition c) {
   switch (c) {
-    case Condition::reactive: return "reactive";
-    case Condition::random: return "random";
-    case Condition::stasis: return "stasis";
-    case Condition::stasis_noise: return "stasis+noise";
-    case Condition::stasis_cyclic: return "stasis+cyclic";
+    case Condition::reactive:
+      return "reactive";
+    case Condition::random:
+      return "random";
+    case Condition::stasis:
+      return "stasis";
+    case Condition::stasis_noise:
+      return "stasis+noise";
+    case Condition::stasis_cyclic:
+      return "stasis+cyclic";
   }
   return "?";
 }
@@ -50,7 +56,9 @@ void require_nonnegative(double value, const std::string& key) {
   require(std::isfinite(value) && value >= 0.0, key, "a finite value >= 0", value);
 }
 
-bool uses_injection(Condition c) { return c != Condition::reactive; }
+bool uses_injection(Condition c) {
+  return c != Condition::reactive;
+}
 
 // Euler integration of T dv/dt = ... is stable only for dt <= T: refuse a step longer than the
 // fastest neuron's time constant, naming dt and that neuron.
@@ -134,10 +142,10 @@ ForagerModel::ForagerModel(const Scenario& s)
     require_positive(p.size, key + ".size", "");
     require(p.size >= f.consumed_below, key + ".size", "a size >= food.consumed_below", p.size);
     const double r = f.radius_per_sqrt_size * std::sqrt(p.size);
-    require(std::isfinite(p.center.x) && p.center.x - r >= 0 && p.center.x + r <= w,
-            key + ".x", "a patch inside the arena", p.center.x);
-    require(std::isfinite(p.center.y) && p.center.y - r >= 0 && p.center.y + r <= h,
-            key + ".y", "a patch inside the arena", p.center.y);
+    require(std::isfinite(p.center.x) && p.center.x - r >= 0 && p.center.x + r <= w, key + ".x",
+            "a patch inside the arena", p.center.x);
+    require(std::isfinite(p.center.y) && p.center.y - r >= 0 && p.center.y + r <= h, key + ".y",
+            "a patch inside the arena", p.center.y);
     for (std::size_t j = 0; j < a.barriers.size(); ++j) {
       require(distance(a.barriers[j], p.center) >= r, key,
               "a patch that does not overlap arena.barriers[" + std::to_string(j) +
@@ -148,8 +156,7 @@ ForagerModel::ForagerModel(const Scenario& s)
   const Rect& r = a.start_region;
   for (double v : {r.x0, r.y0, r.x1, r.y1})
     require(std::isfinite(v), "arena.start_region", "finite coordinates", v);
-  require(r.x0 <= r.x1 && r.y0 <= r.y1, "arena.start_region", "x0 <= x1 and y0 <= y1",
-          r.x1 - r.x0);
+  require(r.x0 <= r.x1 && r.y0 <= r.y1, "arena.start_region", "x0 <= x1 and y0 <= y1", r.x1 - r.x0);
   // Outside the walls every point is far from them, so is_free() alone would accept it.
   require(r.x0 >= 0 && r.x1 <= w, "arena.start_region",
           "x0 and x1 within the arena [0, arena.width]", r.x0 < 0 ? r.x0 : r.x1);
@@ -221,8 +228,8 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   s.heading = heading;
   s.rng.reseed(seed);
   for (const PatchDef& p : scenario_.arena.patches) {
-    s.patches.push_back({p.center, p.size,
-                         scenario_.food.radius_per_sqrt_size * std::sqrt(p.size), false});
+    s.patches.push_back(
+        {p.center, p.size, scenario_.food.radius_per_sqrt_size * std::sqrt(p.size), false});
   }
   s.patches_left = static_cast<int>(s.patches.size());
   s.network = network_.make_state();
@@ -243,8 +250,12 @@ namespace {
 
 // (cos, sin) of heading ∓ sensor angle from (cos, sin) of the heading h and (cos, sin) of the
 // sensor angle a: the angle-difference and angle-sum identities.
-Vec2 rotate_back(Vec2 h, SinCos a) { return {h.x * a.cos + h.y * a.sin, h.y * a.cos - h.x * a.sin}; }
-Vec2 rotate_on(Vec2 h, SinCos a) { return {h.x * a.cos - h.y * a.sin, h.y * a.cos + h.x * a.sin}; }
+Vec2 rotate_back(Vec2 h, SinCos a) {
+  return {h.x * a.cos + h.y * a.sin, h.y * a.cos - h.x * a.sin};
+}
+Vec2 rotate_on(Vec2 h, SinCos a) {
+  return {h.x * a.cos - h.y * a.sin, h.y * a.cos + h.x * a.sin};
+}
 Vec2 direction(double angle) {
   const SinCos sc = portable_sin_cos(angle);
   return {sc.cos, sc.sin};
@@ -275,7 +286,9 @@ namespace {
 bool same(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
-bool same(Vec2 a, Vec2 b) { return same(a.x, b.x) && same(a.y, b.y); }
+bool same(Vec2 a, Vec2 b) {
+  return same(a.x, b.x) && same(a.y, b.y);
+}
 bool same(const PatchState& a, const PatchState& b) {
   return same(a.center, b.center) && same(a.size, b.size) && same(a.radius, b.radius) &&
          a.eaten == b.eaten;
@@ -316,8 +329,7 @@ bool at_fixed_point(const StepMemo& m, const ForagerState& s, std::size_t n) {
 
 // Keeps the state, just stepped from a state with the same bits in every part it reads, as the
 // fixed point; false if the memo's buffers were not made for it (nothing is allocated here).
-bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool finite,
-                      bool fault) {
+bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool finite, bool fault) {
   if (!fixed_buffers_fit(m, s, n)) return false;
   const CtrnnState& net = s.network;
   m.fixed_position = s.position;
@@ -351,12 +363,50 @@ bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool fi
   const double cyc = s.cycle.observe(watched);
   const Scenario& sc = scenario_;
   switch (condition) {
-    case Condition::reactive: s.gate = 0.0; break;
-    case Condition::random: s.gate = sc.conditions.random_weight; break;
+    case Condition::reactive:
+      s.gate = 0.0;
+      break;
+    case Condition::random:
+      s.gate = sc.conditions.random_weight;
+      break;
     case Condition::stasis:
-    case Condition::stasis_noise: s.gate = gate_weight(sc.detectors.gate, sigma, 0.0); break;
-    case Condition::stasis_cyclic: s.gate = gate_weight(sc.detectors.gate, sigma, cyc); break;
+    case Condition::stasis_noise:
+      s.gate = gate_weight(sc.detectors.gate, sigma, 0.0);
+      break;
+    case Condition::stasis_cyclic:
+      s.gate = gate_weight(sc.detectors.gate, sigma, cyc);
+      break;
   }
+}
+
+bool ForagerModel::at_reactive_fixed_point(Condition condition, const ForagerState& s) const {
+  const StepMemo& memo = s.memo;
+  return condition == Condition::reactive && memo.model == id_ && memo.fixed_ok &&
+         at_fixed_point(memo, s, network_.size());
+}
+
+void ForagerModel::step_at_fixed_point(ForagerState& s) const {
+  // The step would compute the fixed point's outputs and write back the bits every part it
+  // reads already has (see StepMemo); the guard's verdict is the fixed point's.
+  const StepMemo& memo = s.memo;
+  const std::size_t n = network_.size();
+  s.chem_left = memo.fixed_chem[0];
+  s.chem_right = memo.fixed_chem[1];
+  s.taste = memo.fixed_taste;
+  s.turn = memo.fixed_turn;
+  std::memcpy(s.network.net.data(), memo.fixed_net.data() + 2 * n, n * sizeof(double));
+  if (memo.fixed_finite) observe_and_gate(Condition::reactive, s);
+  ++s.step;
+  if (memo.fixed_fault && s.fault_step < 0) s.fault_step = s.step;
+}
+
+void ForagerModel::repeat_fixed_point(ForagerState& s, long long count) const {
+  assert(count >= 1 && !s.memo.fixed_fault);
+  step_at_fixed_point(s);  // writes the outputs, which the other steps would write again
+  if (s.memo.fixed_finite) {
+    for (long long k = 1; k < count; ++k) observe_and_gate(Condition::reactive, s);
+  }
+  s.step += count - 1;
 }
 
 void ForagerModel::step(Condition condition, ForagerState& s) const {
@@ -366,24 +416,14 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   StepMemo& memo = s.memo;
   if (memo.model != id_) {
     memo.model = id_;
-    memo.pinned = memo.sense_ok = memo.turn_ok = memo.move_ok = memo.field_ok = memo.net_ok =
-        false;
+    memo.pinned = memo.sense_ok = memo.turn_ok = memo.move_ok = memo.field_ok = memo.net_ok = false;
     memo.log_ok[0] = memo.log_ok[1] = false;
     memo.fixed_ok = false;
   }
   const std::size_t n = network_.size();
   const bool reactive = condition == Condition::reactive;
   if (reactive && memo.fixed_ok && at_fixed_point(memo, s, n)) {
-    // The step would compute the fixed point's outputs and write back the bits every part it
-    // reads already has (see StepMemo); the guard's verdict is the fixed point's.
-    s.chem_left = memo.fixed_chem[0];
-    s.chem_right = memo.fixed_chem[1];
-    s.taste = memo.fixed_taste;
-    s.turn = memo.fixed_turn;
-    std::memcpy(s.network.net.data(), memo.fixed_net.data() + 2 * n, n * sizeof(double));
-    if (memo.fixed_finite) observe_and_gate(condition, s);
-    ++s.step;
-    if (memo.fixed_fault && s.fault_step < 0) s.fault_step = s.step;
+    step_at_fixed_point(s);
     return;
   }
   // What a reactive step reads and may write, to tell whether it is a fixed point.
@@ -497,8 +537,8 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   // when v, rates, inputs and gate all repeat.
   CtrnnState& net = s.network;
   const bool net_memo = memo.pinned && memo.net_key.size() == 3 * n &&
-                        memo.net_out.size() == 3 * n && net.v.size() == n &&
-                        net.rate.size() == n && net.net.size() == n && s.input.size() == n;
+                        memo.net_out.size() == 3 * n && net.v.size() == n && net.rate.size() == n &&
+                        net.net.size() == n && s.input.size() == n;
   double* key = memo.net_key.data();
   double* out = memo.net_out.data();
   if (net_memo && memo.net_ok && same(memo.net_gate, s.gate) && same_bits(key, net.v.data(), n) &&
@@ -566,8 +606,8 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   // A reactive step that changed nothing it reads (no meal, the same pose, network and gate
   // as before it) is a fixed point.
   memo.fixed_ok = reactive && meal == nullptr && inputs_kept && net_memo && memo.net_fixed &&
-                  same(s.position, position0) && same(s.heading, heading0) &&
-                  same(s.gate, gate0) && keep_fixed_point(memo, s, n, finite_rates, fault);
+                  same(s.position, position0) && same(s.heading, heading0) && same(s.gate, gate0) &&
+                  keep_fixed_point(memo, s, n, finite_rates, fault);
 }
 
 }  // namespace unstuck

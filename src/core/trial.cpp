@@ -39,6 +39,22 @@ Failure FailureClassifier::classify() const {
   return Failure::other;
 }
 
+TrialResult trial_result(const ForagerState& state, int patches,
+                         const FailureClassifier& classifier) {
+  TrialResult r;
+  r.steps = state.step;
+  r.patches_eaten = patches - state.patches_left;
+  r.found_all = state.patches_left == 0;
+  if (state.fault_step >= 0) {
+    r.failure = Failure::numerical;
+    r.fault_step = state.fault_step;
+    r.found_all = false;
+  } else if (!r.found_all) {
+    r.failure = classifier.classify();
+  }
+  return r;
+}
+
 TrialResult run_trial(const ForagerModel& model, Condition condition, std::uint64_t seed,
                       long long max_steps) {
   ForagerState state = model.make_state(seed);

@@ -1,0 +1,93 @@
+// Several forager trials stepped at once, one per SIMD lane (structure of arrays across trials),
+// each lane getting exactly the bits ForagerModel::step gives its trial.
+//
+// One step of one agent is a long chain of dependent arithmetic (field, log1p, network, turn,
+// sine and cosine, collision) with little to run beside it; four independent trials side by
+// side give the core four chains at once and let every arithmetic instruction serve four agents.
+// Every operation is the scalar step's, in the same order, on IEEE doubles (no FMA contraction),
+// so a lane and the scalar step agree bit for bit (tests/forager_batch_test.cpp compares whole
+// trials and final states). Branches of the scalar step become per-lane selects; its rare paths
+// (a move that comes near a wall, a non-finite value, a gate exponent other than 1 or 2) run the
+// scalar code for the lanes that need them.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "unstuck/forager.hpp"
+
+namespace unstuck {
+
+/// Up to kLanes trials of a model, each with its own condition, stepped together.
+class ForagerBatch {
+ public:
+  static constexpr int kLanes = 4;
+
+  /// Whether the batch can step this model's trials (it implements the portable arithmetic,
+  /// math = "portable", only; with "libm" use ForagerModel::step).
+  static bool supports(const ForagerModel& model);
+
+  /// A batch with every lane free. `model` must outlive it and supports(model).
+  explicit ForagerBatch(const ForagerModel& model);
+  ~ForagerBatch();
+  ForagerBatch(const ForagerBatch&) = delete;
+  ForagerBatch& operator=(const ForagerBatch&) = delete;
+
+  /// Puts a trial in `lane` (0 <= lane < kLanes): its condition and its state, which must come
+  /// from model.make_state (possibly stepped since). The lane becomes busy.
+  void load(int lane, Condition condition, const ForagerState& state);
+  /// Writes the lane's trial back into `state` (the one it was loaded from, or another state of
+  /// the same model): every part of ForagerState but the step memo, which is reset.
+  void store(int lane, ForagerState& state) const;
+  /// Frees the lane: step() no longer advances it.
+  void release(int lane);
+  bool busy(int lane) const { return busy_[static_cast<std::size_t>(lane)]; }
+
+  /// One ForagerModel::step of every busy lane's trial. Allocates nothing.
+  void step();
+
+  // The lane's trial, as after its last step.
+  long long steps(int lane) const { return step_[lane]; }
+  int patches_left(int lane) const { return static_cast<int>(patches_left_[lane]); }
+  long long fault_step(int lane) const { return fault_step_[lane]; }
+  Vec2 position(int lane) const { return {x_[lane], y_[lane]}; }
+  double turn(int lane) const { return turn_[lane]; }
+  /// Whether the last step left the lane's position, heading and every neuron's potential with
+  /// the same bits: an agent pinned against a barrier whose network has settled.
+  bool stood_still(int lane) const { return still_[static_cast<std::size_t>(lane)]; }
+
+  // Lane vectors: GCC/Clang vector extensions, one double (or integer) per lane. Aligned to 8
+  // only, so that the type has one layout whatever the instruction set a file is compiled for
+  // (natural alignment would be 16 without AVX and 32 with it); loads are unaligned ones. Not
+  // for template arguments, which would drop the alignment attribute.
+  using Real = double __attribute__((vector_size(8 * kLanes), aligned(8)));
+  using Int = std::int64_t __attribute__((vector_size(8 * kLanes), aligned(8)));
+  using Bits = std::uint64_t __attribute__((vector_size(8 * kLanes), aligned(8)));
+
+ private:
+  const ForagerModel* model_;
+  std::array<bool, kLanes> busy_{};
+  std::array<bool, kLanes> still_{};
+  // Per-lane conditions, as masks (all ones where the lane's condition is the named one).
+  Int reactive_{}, injects_{}, noisy_{}, random_{}, stasis_gate_{}, cyclic_gate_{};
+  Int active_{};  // all ones where busy
+
+  Real x_{}, y_{}, heading_{}, gate_{}, taste_{}, chem_left_{}, chem_right_{}, turn_{};
+  Int step_{}, fault_step_{}, patches_left_{};
+  std::size_t n_ = 0;        // neurons
+  std::size_t patches_ = 0;  // food patches
+  Real* lanes_ = nullptr;    // owned: v_, rate_, net_, input_ (n_ each), size_, radius_ (patches_)
+  Real *v_ = nullptr, *rate_ = nullptr, *net_ = nullptr, *input_ = nullptr;
+  Real *size_ = nullptr, *radius_ = nullptr;
+  Int* eaten_ = nullptr;  // owned, per patch: all ones where consumed
+  Bits rng_[4]{};
+  // Stasis detector.
+  Real st_prev_[3]{}, st_sigma_{}, st_rate_{};
+  Int st_started_{};
+  // Cycle detector.
+  Real cy_prev_[3]{}, cy_tau_[3]{}, cy_e0_[3]{}, cy_e1_[3]{}, cy_c_{};
+  Int cy_k_{}, cy_hits_{};
+};
+
+}  // namespace unstuck

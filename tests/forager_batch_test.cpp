@@ -1,0 +1,225 @@
+// ForagerBatch: each lane must give the bits ForagerModel::step gives the same trial.
+#include "unstuck/forager_batch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "unstuck/error.hpp"
+#include "unstuck/experiment.hpp"
+#include "unstuck/trial.hpp"
+
+namespace unstuck {
+namespace {
+
+std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
+}
+
+// Every part of the state a later step can depend on, compared bit for bit; the detectors'
+// hidden parts (previous samples, event times) are compared through the steps that follow.
+void expect_same_state(const ForagerState& a, const ForagerState& b, const char* where) {
+  SCOPED_TRACE(where);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(bits(a.position.x), bits(b.position.x));
+  EXPECT_EQ(bits(a.position.y), bits(b.position.y));
+  EXPECT_EQ(bits(a.heading), bits(b.heading));
+  EXPECT_EQ(a.patches_left, b.patches_left);
+  ASSERT_EQ(a.patches.size(), b.patches.size());
+  for (std::size_t i = 0; i < a.patches.size(); ++i) {
+    EXPECT_EQ(bits(a.patches[i].size), bits(b.patches[i].size));
+    EXPECT_EQ(bits(a.patches[i].radius), bits(b.patches[i].radius));
+    EXPECT_EQ(a.patches[i].eaten, b.patches[i].eaten);
+  }
+  for (std::size_t i = 0; i < a.network.v.size(); ++i) {
+    EXPECT_EQ(bits(a.network.v[i]), bits(b.network.v[i])) << "v " << i;
+    EXPECT_EQ(bits(a.network.rate[i]), bits(b.network.rate[i])) << "rate " << i;
+    EXPECT_EQ(bits(a.network.net[i]), bits(b.network.net[i])) << "net " << i;
+    EXPECT_EQ(bits(a.input[i]), bits(b.input[i])) << "input " << i;
+  }
+  EXPECT_EQ(bits(a.stasis.level()), bits(b.stasis.level()));
+  EXPECT_EQ(bits(a.stasis.last_rate()), bits(b.stasis.last_rate()));
+  EXPECT_EQ(bits(a.cycle.level()), bits(b.cycle.level()));
+  EXPECT_EQ(a.cycle.last_hits(), b.cycle.last_hits());
+  EXPECT_EQ(a.cycle.samples(), b.cycle.samples());
+  for (std::size_t i = 0; i < a.cycle.sensors(); ++i)
+    EXPECT_EQ(bits(a.cycle.threshold(i)), bits(b.cycle.threshold(i)));
+  EXPECT_EQ(bits(a.gate), bits(b.gate));
+  EXPECT_EQ(bits(a.taste), bits(b.taste));
+  EXPECT_EQ(bits(a.chem_left), bits(b.chem_left));
+  EXPECT_EQ(bits(a.chem_right), bits(b.chem_right));
+  EXPECT_EQ(bits(a.turn), bits(b.turn));
+  EXPECT_TRUE(a.rng == b.rng);
+  EXPECT_EQ(a.fault_step, b.fault_step);
+}
+
+class ForagerBatchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!ForagerBatch::supports(model_))
+      GTEST_SKIP() << "this build or CPU has no SIMD batch (AVX2, GCC)";
+  }
+
+  // Steps `states` (one per lane, conditions[i]) in a batch and, beside it, copies of them with
+  // ForagerModel::step, for `steps` steps or until each trial ends; compares every lane with its
+  // scalar twin every `every` steps and at the end.
+  void expect_lanes_match_scalar(const ForagerModel& model, std::vector<ForagerState> states,
+                                 const std::vector<Condition>& conditions, long long steps,
+                                 long long every) {
+    ForagerBatch batch(model);
+    std::vector<ForagerState> twins = states;
+    std::vector<ForagerState> out = states;
+    const int lanes = static_cast<int>(states.size());
+    for (int i = 0; i < lanes; ++i) batch.load(i, conditions[i], states[i]);
+    for (long long k = 1; k <= steps; ++k) {
+      batch.step();
+      for (int i = 0; i < lanes; ++i) {
+        if (!batch.busy(i)) continue;
+        model.step(conditions[i], twins[i]);
+        const bool ended = twins[i].patches_left == 0 || twins[i].fault_step >= 0;
+        if (ended || k % every == 0 || k == steps) {
+          batch.store(i, out[i]);
+          expect_same_state(out[i], twins[i], condition_name(conditions[i]).data());
+          if (::testing::Test::HasFailure()) return;
+        }
+        if (ended) batch.release(i);
+      }
+    }
+  }
+
+  ForagerModel model_{paper_scenario()};
+};
+
+TEST_F(ForagerBatchTest, EveryLaneGivesTheScalarStepsBitsInEveryCondition) {
+  // Twelve trials, the five conditions mixed across lanes, 30,000 steps: feeding, walls,
+  // barriers, injection, noise, open and shut gates.
+  for (int group = 0; group < 3; ++group) {
+    std::vector<ForagerState> states;
+    std::vector<Condition> conditions;
+    for (int lane = 0; lane < ForagerBatch::kLanes; ++lane) {
+      const Condition c = kAllConditions[static_cast<std::size_t>(group * 4 + lane) % 5];
+      conditions.push_back(c);
+      states.push_back(model_.make_state(trial_seed(7, c, group * 4 + lane)));
+    }
+    expect_lanes_match_scalar(model_, states, conditions, 30000, 997);
+    if (HasFailure()) return;
+  }
+}
+
+TEST_F(ForagerBatchTest, LanesMatchWithAGateExponentAndNetworkOfAnotherShape) {
+  // λ = 1.5 takes the gate's pow() path; an extra neuron and synapse give the network an odd
+  // shape; a stronger injection reaches the walls more often.
+  Scenario s = paper_scenario();
+  s.detectors.gate.lambda = 1.5;
+  s.detectors.gate.tau_sigma = 0.3;
+  s.conditions.injection_amplitude = 2.0;
+  s.network.neurons.push_back({"EXTRA", 0.5, 0.1, 0.2});
+  s.network.synapses.push_back({"LCS", "EXTRA", 0.7, false});
+  s.network.synapses.push_back({"EXTRA", "RM", -0.3, true});
+  const ForagerModel model(s);
+  std::vector<ForagerState> states;
+  std::vector<Condition> conditions = {Condition::stasis_cyclic, Condition::stasis,
+                                       Condition::random, Condition::stasis_noise};
+  for (int lane = 0; lane < 4; ++lane)
+    states.push_back(model.make_state(trial_seed(3, conditions[lane], lane)));
+  expect_lanes_match_scalar(model, states, conditions, 20000, 1009);
+}
+
+TEST_F(ForagerBatchTest, OddStatesTakeTheScalarFunctionsRarePathsAlike) {
+  // A heading of 1e-30 (sin x = x), one beyond the reduction's range (the C library's sin and
+  // cos), a NaN (the numerical guard), and an ordinary one, side by side.
+  std::vector<ForagerState> states;
+  std::vector<Condition> conditions(4, Condition::stasis_cyclic);
+  const double headings[] = {1e-30, 1e7, std::numeric_limits<double>::quiet_NaN(), 0.5};
+  for (int lane = 0; lane < 4; ++lane) {
+    ForagerState st = model_.make_state(trial_seed(5, conditions[lane], lane));
+    st.heading = headings[lane];
+    states.push_back(st);
+  }
+  expect_lanes_match_scalar(model_, states, conditions, 300, 1);
+}
+
+TEST_F(ForagerBatchTest, StoreGivesBackWhatLoadTook) {
+  ForagerState st = model_.make_state(trial_seed(2, Condition::stasis_noise, 4));
+  for (int k = 0; k < 2500; ++k) model_.step(Condition::stasis_noise, st);
+  ForagerBatch batch(model_);
+  batch.load(3, Condition::stasis_noise, st);
+  ForagerState back = model_.make_state(trial_seed(9, Condition::reactive, 0));
+  batch.store(3, back);
+  expect_same_state(back, st, "round trip");
+  EXPECT_EQ(batch.steps(3), st.step);
+  EXPECT_EQ(batch.patches_left(3), st.patches_left);
+  EXPECT_EQ(batch.position(3), st.position);
+}
+
+TEST_F(ForagerBatchTest, OnlyBusyLanesAdvance) {
+  ForagerBatch batch(model_);
+  for (int lane = 0; lane < 4; ++lane) EXPECT_FALSE(batch.busy(lane));
+  const ForagerState st = model_.make_state(trial_seed(1, Condition::random, 0));
+  batch.load(0, Condition::random, st);
+  batch.load(2, Condition::random, st);
+  batch.release(2);
+  for (int k = 0; k < 10; ++k) batch.step();
+  EXPECT_TRUE(batch.busy(0));
+  EXPECT_FALSE(batch.busy(2));
+  EXPECT_EQ(batch.steps(0), 10);
+  EXPECT_EQ(batch.steps(2), 0);
+}
+
+TEST_F(ForagerBatchTest, StoodStillMeansPinnedWithASettledNetwork) {
+  // A reactive agent pressed against a barrier for 20,000 steps has settled; a fresh one moves.
+  ForagerState pinned = model_.make_state(trial_seed(1, Condition::reactive, 0));
+  for (int k = 0; k < 20000; ++k) model_.step(Condition::reactive, pinned);
+  const ForagerState fresh = model_.make_state(trial_seed(1, Condition::reactive, 1));
+  ForagerBatch batch(model_);
+  batch.load(0, Condition::reactive, pinned);
+  batch.load(1, Condition::reactive, fresh);
+  batch.step();
+  EXPECT_TRUE(batch.stood_still(0));
+  EXPECT_FALSE(batch.stood_still(1));
+}
+
+TEST(ForagerBatchSupport, OnlyThePortableArithmetic) {
+  Scenario s = paper_scenario();
+  s.math = MathLibrary::libm;
+  EXPECT_FALSE(ForagerBatch::supports(ForagerModel(s)));
+}
+
+TEST(ForagerBatchExperiment, LanesGiveTheSameResultsAsOneTrialAtATime) {
+  const ForagerModel model(paper_scenario());
+  ExperimentConfig config;
+  config.trials = 12;
+  config.seed = 11;
+  config.max_steps = 40000;
+  std::vector<std::vector<TrialResult>> runs;
+  for (int lanes : {1, ForagerBatch::kLanes}) {
+    for (int threads : {1, 2}) {
+      config.lanes = lanes;
+      config.threads = threads;
+      const ExperimentResult r = run_experiment(model, config);
+      std::vector<TrialResult> all;
+      for (const ConditionResult& c : r.conditions)
+        all.insert(all.end(), c.runs.begin(), c.runs.end());
+      runs.push_back(all);
+    }
+  }
+  for (std::size_t i = 1; i < runs.size(); ++i) EXPECT_EQ(runs[i], runs[0]) << "run " << i;
+  // Some trials found all food and some failed, so both endings went through the lanes.
+  int found = 0;
+  for (const TrialResult& t : runs[0]) found += t.found_all ? 1 : 0;
+  EXPECT_GT(found, 0);
+  EXPECT_LT(found, static_cast<int>(runs[0].size()));
+}
+
+TEST(ForagerBatchExperiment, RefusesOtherLaneCounts) {
+  ExperimentConfig config;
+  config.lanes = 3;
+  EXPECT_THROW(config.validate(), InvalidInput);
+}
+
+}  // namespace
+}  // namespace unstuck
