@@ -81,6 +81,7 @@ target_link_libraries(unstuck_io PUBLIC unstuck_core tomlplusplus::tomlplusplus
 # simulates inside a drawing).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(unstuck_render
   src/render/arena_figure.cpp
   src/render/figure.cpp
@@ -92,7 +93,7 @@ add_library(unstuck_render
   src/render/times_figure.cpp
 )
 target_include_directories(unstuck_render PUBLIC src/render)
-target_link_libraries(unstuck_render PUBLIC unstuck_io PkgConfig::CAIRO)
+target_link_libraries(unstuck_render PUBLIC unstuck_io PkgConfig::CAIRO PRIVATE PkgConfig::PNG)
 
 add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.cpp
                        src/cli/journaled_run.cpp src/cli/progress.cpp)

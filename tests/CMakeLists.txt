@@ -40,7 +40,7 @@ unstuck_test(cli_atomic_write_test cli_atomic_write_test.cpp)
 unstuck_test(toml_guard_test toml_guard_test.cpp)
 
 # Figures and report.html (issue 3).
-foreach(suite arena_figure_test path_record_test figure_set_test times_figure_test report_test
+foreach(suite figure_test arena_figure_test path_record_test figure_set_test times_figure_test report_test
               figures_test timeline_figure_test)
   unstuck_test(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE unstuck_render)
