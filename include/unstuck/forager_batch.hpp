@@ -74,6 +74,7 @@ class ForagerBatch {
   Int active_{};  // all ones where busy
 
   Real x_{}, y_{}, heading_{}, gate_{}, taste_{}, chem_left_{}, chem_right_{}, turn_{};
+  Real dir_sin_{}, dir_cos_{};  // portable_sin_cos(heading_)
   Int step_{}, fault_step_{}, patches_left_{};
   std::size_t n_ = 0;        // neurons
   std::size_t patches_ = 0;  // food patches

@@ -300,32 +300,36 @@ void sweep_against(const Item& s, LaneVec p, LaneVec d, double r, Int on, LaneCo
   }
 }
 
-// move_impl() with pruning, for the lanes of `on`; the other lanes' results are unspecified.
-LaneVec move_discs(std::span<const Item> items, LaneVec from, LaneVec displacement, double r,
-                   Int on) {
+// move_impl's list size: past it, every segment is visited.
+constexpr std::size_t kMaxListed = 64;
+
+// move_impl() with pruning for the lanes of `on`; the other lanes' results are unspecified.
+// listed_buffer[i]: the lanes whose move's box meets segment i's (move_impl's list), or nullptr
+// past kMaxListed segments.
+LaneVec move_discs(std::span<const Item> items, const Int* listed_buffer, LaneVec from,
+                   LaneVec displacement, double r, Int on) {
   const double skin = 1e-9 * (1.0 + r);
-  // The segments each lane visits (all of them past move_impl's list size, as there).
-  constexpr std::size_t kMaxListed = 64;
   const std::size_t n = items.size();
-  Int listed_buffer[kMaxListed];
-  const bool use_list = n <= kMaxListed;
+  const bool use_list = listed_buffer != nullptr;
+  const auto listed = [&](std::size_t i) { return use_list ? listed_buffer[i] & on : on; };
+  // The segments some lane visits, in their order.
+  std::uint32_t visited_buffer[kMaxListed];
+  std::size_t n_visited = 0;
   if (use_list) {
-    const Real span = vabs(displacement.x) + vabs(displacement.y);
-    const Real reach = span + r + 1e-6 * (1.0 + r + span + vabs(from.x) + vabs(from.y));
-    const Real bx0 = from.x - reach, bx1 = from.x + reach;
-    const Real by0 = from.y - reach, by1 = from.y + reach;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Item& s = items[i];
-      listed_buffer[i] = on & ~((s.x0 > bx1) | (s.x1 < bx0) | (s.y0 > by1) | (s.y1 < by0));
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (any(listed(i))) visited_buffer[n_visited++] = static_cast<std::uint32_t>(i);
   }
-  const auto listed = [&](std::size_t i) { return use_list ? listed_buffer[i] : on; };
+  const std::size_t visits = use_list ? n_visited : n;
+  const auto visited = [&](std::size_t k) -> std::size_t {
+    return use_list ? visited_buffer[k] : k;
+  };
   LaneVec p = from;
   LaneVec rest = displacement;
   Int running = on;
   for (int iteration = 0; iteration < 4 && any(running); ++iteration) {
     LaneContact hit{splat(HUGE_VAL), {splat(0.0), splat(0.0)}};
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < visits; ++k) {
+      const std::size_t i = visited(k);
       const Int visit = listed(i) & running;
       if (any(visit)) sweep_against(items[i], p, rest, r, visit, hit);
     }
@@ -343,7 +347,8 @@ LaneVec move_discs(std::span<const Item> items, LaneVec from, LaneVec displaceme
   }
   // Last line of defence: a move that would end overlapping a segment is not taken.
   Int refused = splat_int(0);
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t k = 0; k < visits; ++k) {
+    const std::size_t i = visited(k);
     const Int check = listed(i) & ~clearly_beyond(items[i], p, r);
     if (!any(check)) continue;
     const Real to_end = norm(p - closest_point(items[i], p));
@@ -399,6 +404,9 @@ void ForagerBatch::load(int lane, Condition c, const ForagerState& s) {
   x_[lane] = s.position.x;
   y_[lane] = s.position.y;
   heading_[lane] = s.heading;
+  const SinCos dir = portable_sin_cos(s.heading);
+  dir_sin_[lane] = dir.sin;
+  dir_cos_[lane] = dir.cos;
   gate_[lane] = s.gate;
   taste_[lane] = s.taste;
   chem_left_[lane] = s.chem_left;
@@ -497,7 +505,9 @@ void ForagerBatch::step() {
   const Real x0 = x_, y0 = y_, heading0 = heading_;
 
   // 1. Sense, and eat while touching a patch (the nearest one, if several).
-  const LaneSinCos h = sin_cos(heading_);
+  // (cos, sin) of the heading: the last step's direction of motion (direction() of this very
+  // heading), as the scalar step's memo has it.
+  const LaneSinCos h{dir_sin_, dir_cos_};
   const SinCos a = model.sensor_angle_;
   const double br = sc.body.radius;
   // rotate_back, rotate_on (forager.cpp): (cos, sin) of heading ∓ sensor angle.
@@ -526,9 +536,11 @@ void ForagerBatch::step() {
     const Real tx = x_ - c.x, ty = y_ - c.y;
     const Real reach = radius_[p] + br;
     const Real d2 = tx * tx + ty * ty;
+    // As in the scalar step, a patch clearly out of reach needs no square root.
+    const Int within = ~eaten_[p] & ~(d2 > 1.25 * (reach * reach));
+    if (!any(within)) continue;
     const Real gap = sqrt(d2) - radius_[p] - br;
-    const Int eats = ~eaten_[p] & ~(d2 > 1.25 * (reach * reach)) & (gap <= 0.0) &
-                     ((meal < 0) | (gap < meal_gap));
+    const Int eats = within & (gap <= 0.0) & ((meal < 0) | (gap < meal_gap));
     meal = select(eats, splat_int(static_cast<std::int64_t>(p)), meal);
     meal_gap = select(eats, gap, meal_gap);
   }
@@ -657,6 +669,8 @@ void ForagerBatch::step() {
   turn_ = select(active, turn, turn_);
   heading_ = select(active, heading, heading_);
   const LaneSinCos dir = sin_cos(heading_);
+  dir_sin_ = select(active, dir.sin, dir_sin_);
+  dir_cos_ = select(active, dir.cos, dir_cos_);
   const Real step_length = speed * dt;
   const Real dx = step_length * dir.cos, dy = step_length * dir.sin;
   // move_disc's broad phase (geometry.cpp), lane by lane: a move whose box meets no segment's
@@ -664,16 +678,22 @@ void ForagerBatch::step() {
   const Real span = vabs(dx) + vabs(dy);
   const Real reach = span + br + 1e-6 * (1.0 + br + span + vabs(x_) + vabs(y_));
   const Real bx0 = x_ - reach, bx1 = x_ + reach, by0 = y_ - reach, by1 = y_ + reach;
+  const std::span<const PreparedSolids::Item> items = model.prepared_solids_.items();
+  Int listed[kMaxListed];
+  const bool use_list = items.size() <= kMaxListed;
   Int near = splat_int(0);
-  for (const PreparedSolids::Item& s : model.prepared_solids_.items()) {
-    near |= ~((s.x0 > bx1) | (s.x1 < bx0) | (s.y0 > by1) | (s.y1 < by0));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const PreparedSolids::Item& s = items[i];
+    const Int meets = ~((s.x0 > bx1) | (s.x1 < bx0) | (s.y0 > by1) | (s.y1 < by0));
+    if (use_list) listed[i] = meets;
+    near |= meets;
   }
   const Real free_x = x_ + dx, free_y = y_ + dy;
   near &= active;
   x_ = select(active, free_x, x_);
   y_ = select(active, free_y, y_);
   if (any(near)) {
-    const LaneVec to = move_discs(model.prepared_solids_.items(), {x0, y0}, {dx, dy}, br, near);
+    const LaneVec to = move_discs(items, use_list ? listed : nullptr, {x0, y0}, {dx, dy}, br, near);
     x_ = select(near, to.x, x_);
     y_ = select(near, to.y, y_);
   }
