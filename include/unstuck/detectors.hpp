@@ -59,6 +59,9 @@ class StasisDetector {
   /// detector of another size, or a sample that is not finite, goes to the span version (which
   /// throws).
   double observe(const std::array<double, 3>& sensors, double reward);
+  /// observe(sensors, reward) `times` (>= 1) times with the same sample, e.g. from an agent held
+  /// still: the same bits as those calls, with their checks made once.
+  double observe_repeatedly(const std::array<double, 3>& sensors, double reward, long long times);
 
   double level() const { return sigma_; }
   /// Normalised rate of sensor change of the last sample [units/s] (0 at k = 0).
@@ -89,6 +92,8 @@ class CycleDetector {
   double observe(std::span<const double> sensors);
   /// The same for three sensors, inline (as StasisDetector's).
   double observe(const std::array<double, 3>& sensors);
+  /// observe(sensors) `times` (>= 1) times with the same sample (as StasisDetector's).
+  double observe_repeatedly(const std::array<double, 3>& sensors, long long times);
 
   double level() const { return c_; }
   /// Adaptive threshold τ_i of sensor i.
@@ -205,6 +210,25 @@ inline double CycleDetector::observe(const std::array<double, 3>& sensors) {
   if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]))
     return observe(std::span<const double>(sensors));
   return update(sensors.data(), std::integral_constant<std::size_t, 3>{});
+}
+
+inline double StasisDetector::observe_repeatedly(const std::array<double, 3>& sensors,
+                                                 double reward, long long times) {
+  if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]) ||
+      !std::isfinite(reward))
+    return observe(std::span<const double>(sensors), reward);  // throws
+  for (long long k = 0; k < times; ++k)
+    update(sensors.data(), reward, std::integral_constant<std::size_t, 3>{});
+  return sigma_;
+}
+
+inline double CycleDetector::observe_repeatedly(const std::array<double, 3>& sensors,
+                                                long long times) {
+  if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]))
+    return observe(std::span<const double>(sensors));  // throws
+  for (long long k = 0; k < times; ++k)
+    update(sensors.data(), std::integral_constant<std::size_t, 3>{});
+  return c_;
 }
 
 }  // namespace unstuck

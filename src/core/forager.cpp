@@ -403,8 +403,16 @@ void ForagerModel::step_at_fixed_point(ForagerState& s) const {
 void ForagerModel::repeat_fixed_point(ForagerState& s, long long count) const {
   assert(count >= 1 && !s.memo.fixed_fault);
   step_at_fixed_point(s);  // writes the outputs, which the other steps would write again
-  if (s.memo.fixed_finite) {
-    for (long long k = 1; k < count; ++k) observe_and_gate(Condition::reactive, s);
+  if (s.memo.fixed_finite && count > 1) {
+    // observe_and_gate(reactive) count − 1 more times: the detectors see the same sample every
+    // time (the state is fixed), each detector's updates depend on its own state only, and the
+    // reactive gate is 0 whatever they say.
+    const Wiring& w = wiring_;
+    const std::array<double, 3> watched = {s.network.rate[w.lsi], s.network.rate[w.rsi],
+                                           s.network.rate[w.ts]};
+    s.stasis.observe_repeatedly(watched, s.taste, count - 1);
+    s.cycle.observe_repeatedly(watched, count - 1);
+    s.gate = 0.0;
   }
   s.step += count - 1;
 }
