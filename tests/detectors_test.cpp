@@ -1,7 +1,6 @@
 // Stasis detector, cycle detector and gate against hand-computed values of
 // ../shared/spec/detectors.md, plus synthetic streams: a fixed point, a limit cycle, a random
 // walk.
-#include "invalid_message.hpp"
 #include "unstuck/detectors.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "invalid_message.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/random.hpp"
 
@@ -28,16 +28,15 @@ TEST(StasisDetector, HandComputedTrace) {
     double a, b, reward, rate, sigma;
   };
   const Row rows[] = {
-      {0.0, 0.0, 0.0, 0.0, 0.0},        // k=0: nothing happens
-      {0.125, 0.125, 0.0, 0.25, 0.2},   // rate 0.25/(2·0.5) = 0.25 < 0.5: grows by k2·dt
-      {0.125, 0.125, 0.0, 0.0, 0.4},    // unchanged: grows
-      {0.625, 0.625, 0.0, 1.0, 0.3},    // rate 1.0 >= 0.5: fades by k1·dt
-      {0.625, 1.125, 0.0, 0.5, 0.2},    // rate == tau_s exactly: "not below", so it fades
-      {0.625, 1.125, 1.0, 0.0, 0.0},    // reward: reset to 0 although input is unchanging
-      {0.625, 1.125, 0.0, 0.0, 0.2},    // grows again
-      {5.0, -3.0, -2.0, 8.5, 0.0},      // any nonzero reward (here negative) resets
-      {5.0, -3.0, 0.0, 0.0, 0.2},
-      {5.0, -3.0, 0.0, 0.0, 0.4},
+      {0.0, 0.0, 0.0, 0.0, 0.0},       // k=0: nothing happens
+      {0.125, 0.125, 0.0, 0.25, 0.2},  // rate 0.25/(2·0.5) = 0.25 < 0.5: grows by k2·dt
+      {0.125, 0.125, 0.0, 0.0, 0.4},   // unchanged: grows
+      {0.625, 0.625, 0.0, 1.0, 0.3},   // rate 1.0 >= 0.5: fades by k1·dt
+      {0.625, 1.125, 0.0, 0.5, 0.2},   // rate == tau_s exactly: "not below", so it fades
+      {0.625, 1.125, 1.0, 0.0, 0.0},   // reward: reset to 0 although input is unchanging
+      {0.625, 1.125, 0.0, 0.0, 0.2},   // grows again
+      {5.0, -3.0, -2.0, 8.5, 0.0},     // any nonzero reward (here negative) resets
+      {5.0, -3.0, 0.0, 0.0, 0.2},     {5.0, -3.0, 0.0, 0.0, 0.4},
   };
   for (std::size_t k = 0; k < std::size(rows); ++k) {
     const Row& r = rows[k];
@@ -112,38 +111,38 @@ TEST(CycleDetector, HandComputedTraceWithFixedThreshold) {
     double c;
   };
   const Row rows[] = {
-      {0.5, 0, 0.0},     // k=0: tau = 0.5
-      {0.0, 0, 0.0},     // 1
-      {1.0, 0, 0.0},     // 2: event 1 (no earlier events)
-      {0.0, 0, 0.0},     // 3
-      {1.0, 0, 0.0},     // 4: event 2 (one interval: needs two previous events)
-      {0.0, 0, 0.0},     // 5
-      {1.0, 1, 0.375},   // 6: event 3: intervals 2 and 2 -> similar
-      {0.0, 0, 0.25},    // 7: decays
-      {0.0, 0, 0.125},   // 8
-      {0.0, 0, 0.0},     // 9
-      {0.0, 0, 0.0},     // 10: clamped at 0
-      {1.0, 0, 0.0},     // 11: interval 5 after 2: |5 - 2| = 3 >= 1.5
-      {0.0, 0, 0.0},     // 12
-      {1.0, 0, 0.0},     // 13: interval 2 after 5: 2 - 5 = -3 < 1.5 but |-3| >= 1.5
-      {0.0, 0, 0.0},     // 14
-      {1.0, 1, 0.375},   // 15: interval 2 after 2
-      {1.0, 0, 0.25},    // 16: still above: no event without a crossing
-      {0.5, 0, 0.125},   // 17: falls to the threshold: not an upward crossing
-      {0.0, 0, 0.0},     // 18
-      {0.5, 0, 0.0},     // 19: s >= tau counts as a crossing: event, interval 4 after 2
-      {0.0, 0, 0.0},     // 20
-      {0.5, 0, 0.0},     // 21: event, interval 2 after 4: |2 - 4| = 2 >= 1.5
-      {0.0, 0, 0.0},     // 22
-      {0.5, 1, 0.375},   // 23: interval 2 after 2
-      {0.0, 0, 0.25},    // 24
-      {0.0, 0, 0.125},   // 25
-      {0.5, 1, 0.5},     // 26: interval 3 after 2: |1| < 1.5 -> similar
-      {0.0, 0, 0.375},   // 27
-      {0.0, 0, 0.25},    // 28
-      {0.0, 0, 0.125},   // 29
-      {0.0, 0, 0.0},     // 30
-      {0.5, 0, 0.0},     // 31: interval 5 after 3: |2| >= 1.5
+      {0.5, 0, 0.0},    // k=0: tau = 0.5
+      {0.0, 0, 0.0},    // 1
+      {1.0, 0, 0.0},    // 2: event 1 (no earlier events)
+      {0.0, 0, 0.0},    // 3
+      {1.0, 0, 0.0},    // 4: event 2 (one interval: needs two previous events)
+      {0.0, 0, 0.0},    // 5
+      {1.0, 1, 0.375},  // 6: event 3: intervals 2 and 2 -> similar
+      {0.0, 0, 0.25},   // 7: decays
+      {0.0, 0, 0.125},  // 8
+      {0.0, 0, 0.0},    // 9
+      {0.0, 0, 0.0},    // 10: clamped at 0
+      {1.0, 0, 0.0},    // 11: interval 5 after 2: |5 - 2| = 3 >= 1.5
+      {0.0, 0, 0.0},    // 12
+      {1.0, 0, 0.0},    // 13: interval 2 after 5: 2 - 5 = -3 < 1.5 but |-3| >= 1.5
+      {0.0, 0, 0.0},    // 14
+      {1.0, 1, 0.375},  // 15: interval 2 after 2
+      {1.0, 0, 0.25},   // 16: still above: no event without a crossing
+      {0.5, 0, 0.125},  // 17: falls to the threshold: not an upward crossing
+      {0.0, 0, 0.0},    // 18
+      {0.5, 0, 0.0},    // 19: s >= tau counts as a crossing: event, interval 4 after 2
+      {0.0, 0, 0.0},    // 20
+      {0.5, 0, 0.0},    // 21: event, interval 2 after 4: |2 - 4| = 2 >= 1.5
+      {0.0, 0, 0.0},    // 22
+      {0.5, 1, 0.375},  // 23: interval 2 after 2
+      {0.0, 0, 0.25},   // 24
+      {0.0, 0, 0.125},  // 25
+      {0.5, 1, 0.5},    // 26: interval 3 after 2: |1| < 1.5 -> similar
+      {0.0, 0, 0.375},  // 27
+      {0.0, 0, 0.25},   // 28
+      {0.0, 0, 0.125},  // 29
+      {0.0, 0, 0.0},    // 30
+      {0.5, 0, 0.0},    // 31: interval 5 after 3: |2| >= 1.5
   };
   for (std::size_t k = 0; k < std::size(rows); ++k) {
     const double c = d.observe(std::vector<double>{rows[k].s});
@@ -213,15 +212,15 @@ TEST(CycleDetector, EventTestUsesThresholdOfBeforeTheSample) {
 TEST(Gate, HandComputedValues) {
   const GateParams g{4.0, 0.5, 2.0};
   EXPECT_EQ(gate_weight(g, 0.0, 0.0), 0.0);
-  EXPECT_EQ(gate_weight(g, 0.4, 0.25), 4.0 * 0.0625);        // sigma < tau_sigma: base = c
-  EXPECT_EQ(gate_weight(g, 0.49, 0.0), 0.0);                 // stasis alone below tau_sigma
-  EXPECT_EQ(gate_weight(g, 0.5, 0.25), 4.0 * 0.0625);        // at tau_sigma: adds 0
-  EXPECT_EQ(gate_weight(g, 0.75, 0.0), 4.0 * 0.25);          // (0.75-0.5)/0.5 = 0.5, squared
-  EXPECT_EQ(gate_weight(g, 0.75, 0.25), 4.0 * 0.5625);       // base 0.75
-  EXPECT_EQ(gate_weight(g, 1.0, 0.0), 4.0);                  // full stasis: w_max
-  EXPECT_EQ(gate_weight(g, 1.0, 0.5), 4.0);                  // base 1.5 capped at 1
-  EXPECT_EQ(gate_weight(g, 0.0, 1.0), 4.0);                  // full cyclic level: w_max
-  EXPECT_EQ(gate_weight(g, 0.9, 0.9), 4.0);                  // capped
+  EXPECT_EQ(gate_weight(g, 0.4, 0.25), 4.0 * 0.0625);   // sigma < tau_sigma: base = c
+  EXPECT_EQ(gate_weight(g, 0.49, 0.0), 0.0);            // stasis alone below tau_sigma
+  EXPECT_EQ(gate_weight(g, 0.5, 0.25), 4.0 * 0.0625);   // at tau_sigma: adds 0
+  EXPECT_EQ(gate_weight(g, 0.75, 0.0), 4.0 * 0.25);     // (0.75-0.5)/0.5 = 0.5, squared
+  EXPECT_EQ(gate_weight(g, 0.75, 0.25), 4.0 * 0.5625);  // base 0.75
+  EXPECT_EQ(gate_weight(g, 1.0, 0.0), 4.0);             // full stasis: w_max
+  EXPECT_EQ(gate_weight(g, 1.0, 0.5), 4.0);             // base 1.5 capped at 1
+  EXPECT_EQ(gate_weight(g, 0.0, 1.0), 4.0);             // full cyclic level: w_max
+  EXPECT_EQ(gate_weight(g, 0.9, 0.9), 4.0);             // capped
 }
 
 TEST(Gate, ExponentLambda) {
@@ -337,9 +336,7 @@ TEST(Detectors, ValidationNamesTheParameter) {
   auto stasis_error = [](StasisParams p) {
     return invalid_message([&] { StasisDetector d(p, 1); });
   };
-  auto cycle_error = [](CycleParams p) {
-    return invalid_message([&] { CycleDetector d(p, 1); });
-  };
+  auto cycle_error = [](CycleParams p) { return invalid_message([&] { CycleDetector d(p, 1); }); };
   auto gate_error = [](GateParams p) { return invalid_message([&] { p.validate(); }); };
   auto starts_with = [](const std::string& m, const std::string& name) {
     return m.rfind(name + ":", 0) == 0;
@@ -355,7 +352,7 @@ TEST(Detectors, ValidationNamesTheParameter) {
   EXPECT_TRUE(starts_with(cycle_error({0.0, 0.1, 0.1, 0.1, 1.0}), "dt"));
   EXPECT_TRUE(starts_with(cycle_error({0.1, -0.1, 0.1, 0.1, 1.0}), "alpha_tau"));
   EXPECT_TRUE(starts_with(cycle_error({0.1, 10.5, 0.1, 0.1, 1.0}), "alpha_tau"));  // ·dt > 1
-  EXPECT_TRUE(cycle_error({0.1, 10.0, 0.1, 0.1, 1.0}).empty());                   // ·dt = 1
+  EXPECT_TRUE(cycle_error({0.1, 10.0, 0.1, 0.1, 1.0}).empty());                    // ·dt = 1
   EXPECT_TRUE(starts_with(cycle_error({0.1, 0.1, -0.1, 0.1, 1.0}), "k3"));
   EXPECT_TRUE(starts_with(cycle_error({0.1, 0.1, 0.1, -0.1, 1.0}), "k4"));
   EXPECT_TRUE(starts_with(cycle_error({0.1, 0.1, 0.1, 0.1, 0.0}), "window"));
@@ -379,13 +376,56 @@ TEST(Detectors, RefuseBadSamples) {
   EXPECT_NE(invalid_message([&] { stasis.observe(std::vector<double>{1.0}, 0.0); }).find("2"),
             std::string::npos);
   EXPECT_FALSE(invalid_message([&] { cycle.observe(std::vector<double>{1, 2, 3}); }).empty());
-  const std::string m =
-      invalid_message([&] { stasis.observe(std::vector<double>{1.0, std::nan("")}, 0.0); });
+  const std::string m = invalid_message([&] {
+    stasis.observe(std::vector<double>{1.0, std::nan("")}, 0.0);
+  });
   EXPECT_NE(m.find("sensor 1"), std::string::npos) << m;
-  EXPECT_NE(invalid_message([&] { stasis.observe(std::vector<double>{1, 1}, INFINITY); })
-                .find("reward"),
+  EXPECT_NE(invalid_message([&] {
+              stasis.observe(std::vector<double>{1, 1}, INFINITY);
+            }).find("reward"),
             std::string::npos);
   EXPECT_FALSE(invalid_message([&] { cycle.observe(std::vector<double>{INFINITY, 0}); }).empty());
+}
+
+TEST(Detectors, RepeatedObservationEqualsObservingOneByOne) {
+  // From states partway through a varying stream, k more copies of one sample: observe_repeatedly
+  // gives the bits k observe() calls give (levels, rates, thresholds, clock).
+  for (const long long times : {1LL, 2LL, 7LL, 5000LL}) {
+    StasisParams sp;
+    CycleParams cp;
+    sp.dt = cp.dt = 0.1;
+    StasisDetector s1(sp, 3), s2(sp, 3);
+    CycleDetector c1(cp, 3), c2(cp, 3);
+    for (int k = 0; k < 300; ++k) {
+      const std::array<double, 3> x = {std::sin(0.3 * k), 0.5 + 0.4 * std::cos(0.11 * k), 0.01 * k};
+      const double reward = k % 97 == 0 ? 1.0 : 0.0;
+      s1.observe(x, reward);
+      s2.observe(x, reward);
+      c1.observe(x);
+      c2.observe(x);
+    }
+    const std::array<double, 3> held = {0.25, 0.75, 0.125};
+    for (long long k = 0; k < times; ++k) {
+      s1.observe(held, 0.0);
+      c1.observe(held);
+    }
+    EXPECT_EQ(s2.observe_repeatedly(held, 0.0, times), s1.level());
+    EXPECT_EQ(c2.observe_repeatedly(held, times), c1.level());
+    EXPECT_EQ(s2.level(), s1.level()) << times;
+    EXPECT_EQ(s2.last_rate(), s1.last_rate()) << times;
+    EXPECT_EQ(c2.level(), c1.level()) << times;
+    EXPECT_EQ(c2.samples(), c1.samples()) << times;
+    EXPECT_EQ(c2.last_hits(), c1.last_hits()) << times;
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(c2.threshold(i), c1.threshold(i)) << times;
+  }
+}
+
+TEST(Detectors, RepeatedObservationRefusesBadSamplesLikeOne) {
+  StasisDetector stasis(StasisParams{}, 3);
+  CycleDetector cycle(CycleParams{}, 3);
+  EXPECT_THROW(stasis.observe_repeatedly({0.0, NAN, 0.0}, 0.0, 10), InvalidInput);
+  EXPECT_THROW(stasis.observe_repeatedly({0.0, 0.0, 0.0}, INFINITY, 10), InvalidInput);
+  EXPECT_THROW(cycle.observe_repeatedly({INFINITY, 0.0, 0.0}, 10), InvalidInput);
 }
 
 }  // namespace
