@@ -56,17 +56,17 @@ TEST_F(FiguresCli, ReproduceOfOneConditionDrawsOnlyItsPath) {
 // Workers re-run the drawn trials and encode the PNGs while one thread draws every figure in
 // order: the files are the same bytes for any --threads. (An SVG carries the surface numbers
 // Cairo counts over the whole process, so drawing out of order, or on several threads, would
-// show here.) Seed 3 draws three failed trials, one of them before the timeline.
+// show here.) Seed 2 draws four failed trials, stasis+cyclic's before the timeline.
 TEST_F(FiguresCli, ReproduceFiguresAreTheSameBytesForAnyThreadCount) {
   for (const std::string threads : {"1", "2", "3"}) {
-    const auto r = run_cli("reproduce --trials 3 --max-steps 20000 --seed 3 --threads " + threads +
+    const auto r = run_cli("reproduce --trials 3 --max-steps 20000 --seed 2 --threads " + threads +
                            " --out " + q("t" + threads));
     ASSERT_EQ(r.status, 0) << r.output;
   }
   std::set<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir_ / "t1" / "figures"))
     names.insert(e.path().filename().string());
-  EXPECT_EQ(names.size(), 20u);
+  EXPECT_EQ(names.size(), 24u);
   EXPECT_EQ(names.count("path-stasis+cyclic-failure.svg"), 1u);
   for (const std::string threads : {"2", "3"}) {
     std::size_t files = 0;

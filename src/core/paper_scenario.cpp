@@ -44,16 +44,19 @@ Scenario paper_scenario() {
   ArenaDef& a = s.arena;
   a.width = 100.0;
   a.height = 100.0;
+  // The way down: east through the 8 u gap between B2's foot and B1 into the chamber under
+  // the roof, then down past B1's east end. Chemotaxis pulls south-west, so it never heads
+  // east through the gap (docs/model.md, "Arena").
   a.barriers = {
-      {{0.0, 60.0}, {80.0, 60.0}},   // separates the lower food from the upper part
-      {{80.0, 60.0}, {80.0, 30.0}},  // walls off the gap: it is reached only over the top
-      {{100.0, 15.0}, {84.0, 15.0}}, // shelf: an agent sliding down the right wall is turned away
+      {{0.0, 60.0}, {90.0, 60.0}},   // B1: separates the lower food from the upper part
+      {{80.0, 52.0}, {80.0, 30.0}},  // B2: the chamber's west wall, open below y = 52
+      {{80.0, 30.0}, {100.0, 30.0}}, // roof: long arcs from the upper patches slide off it west
   };
   a.patches = {
       {{30.0, 22.0}, 1.0},  // upper left, eaten first from the start region
       {{14.0, 40.0}, 1.0},  // upper left, left heading south-west towards the barrier
-      {{20.0, 82.0}, 1.0},  // lower
-      {{42.0, 88.0}, 1.0},  // lower
+      {{20.0, 84.0}, 1.0},  // lower
+      {{40.0, 86.0}, 1.0},  // lower
   };
   a.start_region = {40.0, 5.0, 77.0, 30.0};
   s.network = chemotaxis_circuit();
