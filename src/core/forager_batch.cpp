@@ -26,9 +26,26 @@
 // which are compiled outside this region, so a Clang build steps every trial with the scalar
 // step; ForagerBatch still compiles and agrees with it, just slowly.)
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define UNSTUCK_BATCH_AVX2 1
+#endif
+
+namespace unstuck {
+
+// Outside the AVX2 region: it runs on every CPU, to ask whether the rest may.
+bool ForagerBatch::supports(const ForagerModel& model) {
+#if defined(UNSTUCK_BATCH_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+#else
+  constexpr bool avx2 = false;
+#endif
+  return avx2 && model.scenario().math == MathLibrary::portable;
+}
+
+}  // namespace unstuck
+
+#if defined(UNSTUCK_BATCH_AVX2)
 #pragma GCC push_options
 #pragma GCC target("avx2")
-#define UNSTUCK_BATCH_AVX2 1
 #endif
 
 // Every expression below is the scalar step's (forager.cpp, ctrnn.cpp, detectors.hpp,
@@ -359,15 +376,6 @@ LaneVec move_discs(std::span<const Item> items, const Int* listed_buffer, LaneVe
 }
 
 }  // namespace
-
-bool ForagerBatch::supports(const ForagerModel& model) {
-#if defined(UNSTUCK_BATCH_AVX2)
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-#else
-  constexpr bool avx2 = false;
-#endif
-  return avx2 && model.scenario().math == MathLibrary::portable;
-}
 
 ForagerBatch::ForagerBatch(const ForagerModel& model)
     : model_(&model), n_(model.network().size()), patches_(model.scenario().arena.patches.size()) {
