@@ -11,7 +11,6 @@
 // scalar code for the lanes that need them.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -42,7 +41,7 @@ class ForagerBatch {
   void store(int lane, ForagerState& state) const;
   /// Frees the lane: step() no longer advances it.
   void release(int lane);
-  bool busy(int lane) const { return busy_[static_cast<std::size_t>(lane)]; }
+  bool busy(int lane) const { return active_[lane] != 0; }
 
   /// One ForagerModel::step of every busy lane's trial. Allocates nothing.
   void step();
@@ -55,7 +54,7 @@ class ForagerBatch {
   double turn(int lane) const { return turn_[lane]; }
   /// Whether the last step left the lane's position, heading and every neuron's potential with
   /// the same bits: an agent pinned against a barrier whose network has settled.
-  bool stood_still(int lane) const { return still_[static_cast<std::size_t>(lane)]; }
+  bool stood_still(int lane) const { return still_[lane] != 0; }
 
   // Lane vectors: GCC/Clang vector extensions, one double (or integer) per lane. Aligned to 8
   // only, so that the type has one layout whatever the instruction set a file is compiled for
@@ -67,11 +66,10 @@ class ForagerBatch {
 
  private:
   const ForagerModel* model_;
-  std::array<bool, kLanes> busy_{};
-  std::array<bool, kLanes> still_{};
   // Per-lane conditions, as masks (all ones where the lane's condition is the named one).
-  Int reactive_{}, injects_{}, noisy_{}, random_{}, stasis_gate_{}, cyclic_gate_{};
+  Int injects_{}, noisy_{}, random_{}, stasis_gate_{}, cyclic_gate_{};
   Int active_{};  // all ones where busy
+  Int still_{};   // all ones where the last step stood still (see stood_still)
 
   Real x_{}, y_{}, heading_{}, gate_{}, taste_{}, chem_left_{}, chem_right_{}, turn_{};
   Real dir_sin_{}, dir_cos_{};  // portable_sin_cos(heading_)

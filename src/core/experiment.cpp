@@ -49,25 +49,16 @@ namespace {
 
 struct TrialCancelled {};
 
-// Throws TrialCancelled when *stop is set, looking every 4,096 steps, so that a stop request is
-// honoured within milliseconds even in a 10^6-step trial.
+// Throws TrialCancelled when *stop is set (never, for a null stop), looking every 4,096 steps,
+// so that a stop request is honoured within milliseconds even in a 10^6-step trial.
 struct StopCheck {
   static constexpr long long kEvery = 4096;  // a SparseObserver
   const std::atomic<bool>* stop;
   void operator()(const ForagerState& s) const {
-    if (s.step % kEvery == 0 && stop->load(std::memory_order_relaxed)) throw TrialCancelled{};
+    if (stop != nullptr && s.step % kEvery == 0 && stop->load(std::memory_order_relaxed))
+      throw TrialCancelled{};
   }
 };
-
-// A trial that also stops, by throwing TrialCancelled, when *stop is set.
-TrialResult run_stoppable_trial(const ForagerModel& model, Condition c, std::uint64_t seed,
-                                long long max_steps, const std::atomic<bool>* stop) {
-  if (stop == nullptr) return run_trial(model, c, seed, max_steps);
-  ForagerState state = model.make_state(seed);
-  TrialResult r = run_trial(model, c, state, max_steps, StopCheck{stop});
-  r.seed = seed;
-  return r;
-}
 
 }  // namespace
 
@@ -132,8 +123,8 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
     while (const std::optional<std::size_t> job = take_job()) {
       TrialResult r;
       try {
-        r = run_stoppable_trial(model, condition_of(*job), seed_of(*job), config.max_steps,
-                                hooks.stop);
+        ForagerState state = model.make_state(seed_of(*job));
+        r = run_trial(model, condition_of(*job), state, config.max_steps, StopCheck{hooks.stop});
       } catch (const TrialCancelled&) {
         return;  // not done: a resumed run starts this trial again from its seed
       }
@@ -197,11 +188,8 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
         batch.store(li, lane.state);
         if (!ended) {
           try {
-            if (hooks.stop != nullptr)
-              advance_trial(model, lane.condition, lane.state, config.max_steps, lane.classifier,
-                            StopCheck{hooks.stop});
-            else
-              advance_trial(model, lane.condition, lane.state, config.max_steps, lane.classifier);
+            advance_trial(model, lane.condition, lane.state, config.max_steps, lane.classifier,
+                          StopCheck{hooks.stop});
           } catch (const TrialCancelled&) {
             return;
           }

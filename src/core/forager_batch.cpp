@@ -398,12 +398,9 @@ ForagerBatch::~ForagerBatch() {
 void ForagerBatch::load(int lane, Condition c, const ForagerState& s) {
   assert(lane >= 0 && lane < kLanes);
   assert(s.patches.size() == patches_ && s.network.v.size() == n_);
-  const std::size_t li = static_cast<std::size_t>(lane);
-  busy_[li] = true;
-  still_[li] = false;
   active_[lane] = -1;
+  still_[lane] = 0;
   const auto mask = [](bool b) -> std::int64_t { return b ? -1 : 0; };
-  reactive_[lane] = mask(c == Condition::reactive);
   injects_[lane] = mask(c != Condition::reactive);
   noisy_[lane] = mask(c == Condition::stasis_noise);
   random_[lane] = mask(c == Condition::random);
@@ -500,7 +497,6 @@ void ForagerBatch::store(int lane, ForagerState& s) const {
 
 void ForagerBatch::release(int lane) {
   assert(lane >= 0 && lane < kLanes);
-  busy_[static_cast<std::size_t>(lane)] = false;
   active_[lane] = 0;
 }
 
@@ -713,9 +709,8 @@ void ForagerBatch::step() {
   const Int fault = active & (~finite_rates | ~finite(sum));
   fault_step_ = select(fault & (fault_step_ < 0), step_, fault_step_);
 
-  const Int still = ((Bits)x_ == (Bits)x0) & ((Bits)y_ == (Bits)y0) &
-                    ((Bits)heading_ == (Bits)heading0) & (v_moved == 0);
-  for (int i = 0; i < kLanes; ++i) still_[static_cast<std::size_t>(i)] = still[i] != 0;
+  still_ = ((Bits)x_ == (Bits)x0) & ((Bits)y_ == (Bits)y0) & ((Bits)heading_ == (Bits)heading0) &
+           (v_moved == 0);
 }
 
 }  // namespace unstuck
