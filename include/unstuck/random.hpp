@@ -21,7 +21,23 @@ constexpr std::uint64_t derive_seed(std::uint64_t experiment_seed, std::uint64_t
   return mix64(mix64(mix64(experiment_seed) ^ (condition + 1)) ^ (trial + 0x632BE59BD9B4E019ull));
 }
 
-/// xoshiro256** (Blackman & Vigna): small state, fast, good statistical quality.
+/// One step of xoshiro256** (Blackman & Vigna) on the state words s, returning its output.
+/// W is std::uint64_t, or a vector of them (ForagerBatch steps one stream per lane with it).
+template <class W>
+[[gnu::always_inline]] inline W xoshiro256ss_next(W (&s)[4]) {
+  const auto rotl = [](W x, int k) { return (x << k) | (x >> (64 - k)); };
+  const W result = rotl(s[1] * 5, 7) * 9;
+  const W t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = rotl(s[3], 45);
+  return result;
+}
+
+/// xoshiro256**: small state, fast, good statistical quality.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 0) { reseed(seed); }
@@ -34,17 +50,7 @@ class Rng {
     }
   }
 
-  std::uint64_t next_u64() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
+  std::uint64_t next_u64() { return xoshiro256ss_next(s_); }
 
   /// Uniform in [0, 1), 53 random bits.
   double uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
@@ -56,7 +62,6 @@ class Rng {
 
  private:
   friend class ForagerBatch;  // steps several streams at once, lane by lane the same bits
-  static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4]{};
 };
 

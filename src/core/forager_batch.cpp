@@ -15,6 +15,7 @@
 #endif
 
 #include "unstuck/portable_math.hpp"
+#include "unstuck/random.hpp"
 
 // The lanes are 256-bit AVX vectors: the batch code is compiled for AVX2 (the whole of this
 // file from here, and nothing it includes), and ForagerBatch::supports() asks the CPU for it at
@@ -171,19 +172,9 @@ Real log1p(Real x) {
 }
 
 // xoshiro256** (random.hpp), advanced only in the lanes of `draw`.
-Bits rotl(Bits x, int k) {
-  return (x << k) | (x >> (64 - k));
-}
 Real uniform(Bits (&s)[4], Int draw, double lo, double hi) {
-  const Bits result = rotl(s[1] * 5, 7) * 9;
-  const Bits t = s[1] << 17;
   Bits n[4] = {s[0], s[1], s[2], s[3]};
-  n[2] ^= n[0];
-  n[3] ^= n[1];
-  n[1] ^= n[2];
-  n[0] ^= n[3];
-  n[2] ^= t;
-  n[3] = rotl(n[3], 45);
+  const Bits result = xoshiro256ss_next(n);
   const Bits keep = (Bits)draw;
   for (int j = 0; j < 4; ++j) s[j] = (n[j] & keep) | (s[j] & ~keep);
   // (result >> 11) < 2^53 converts exactly, as static_cast<double> does.
