@@ -21,19 +21,27 @@ constexpr std::uint64_t derive_seed(std::uint64_t experiment_seed, std::uint64_t
   return mix64(mix64(mix64(experiment_seed) ^ (condition + 1)) ^ (trial + 0x632BE59BD9B4E019ull));
 }
 
+/// x rotated left by k bits (0 < k < 64); W as for xoshiro256ss_next.
+template <class W>
+[[gnu::always_inline]] inline W rotl64(W x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
+
 /// One step of xoshiro256** (Blackman & Vigna) on the state words s, returning its output.
 /// W is std::uint64_t, or a vector of them (ForagerBatch steps one stream per lane with it).
+/// Both are always inlined: the batch's AVX2 code must not pass its vectors to a function
+/// compiled for another instruction set (in an unoptimised build, a call that is not inlined
+/// would get them with the wrong calling convention).
 template <class W>
 [[gnu::always_inline]] inline W xoshiro256ss_next(W (&s)[4]) {
-  const auto rotl = [](W x, int k) { return (x << k) | (x >> (64 - k)); };
-  const W result = rotl(s[1] * 5, 7) * 9;
+  const W result = rotl64(s[1] * 5, 7) * 9;
   const W t = s[1] << 17;
   s[2] ^= s[0];
   s[3] ^= s[1];
   s[1] ^= s[2];
   s[0] ^= s[3];
   s[2] ^= t;
-  s[3] = rotl(s[3], 45);
+  s[3] = rotl64(s[3], 45);
   return result;
 }
 

@@ -1,6 +1,9 @@
-// The lane vectors are passed by value only between the functions of this file (and the
-// portable_math.hpp templates it instantiates), so the ABI note compilers give for 32-byte
-// vectors without AVX concerns no interface.
+// The lane vectors are passed by value only between the functions of this file, all compiled
+// for AVX2 below, so the ABI note compilers give for 32-byte vectors without AVX concerns no
+// interface. The header templates this file instantiates on lane vectors (portable_math.hpp's
+// kernels, random.hpp's xoshiro256ss_next) are always inlined for that reason: compiled outside
+// the AVX2 region, a call to them would take the vectors by another convention (it did, in a
+// Debug build, before they were).
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include "unstuck/forager_batch.hpp"
