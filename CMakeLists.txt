@@ -55,6 +55,8 @@ add_library(unstuck_core
   src/core/experiment.cpp
   src/core/forager.cpp
   src/core/forager_batch.cpp
+  src/core/forager_batch_avx2.cpp
+  src/core/forager_batch_avx512.cpp
   src/core/geometry.cpp
   src/core/paper_scenario.cpp
   src/core/stats.cpp

@@ -76,20 +76,21 @@ BENCHMARK(BM_AgentStep_stasis);
 BENCHMARK(BM_AgentStep_stasis_noise);
 BENCHMARK(BM_AgentStep_stasis_cyclic);
 
-// The same in ForagerBatch lanes: trials 0-3 of the condition side by side, each lane restarted
-// from its start when its trial ends. One iteration is one batch step, i.e. kLanes agent-steps;
-// the per_agent_step counter is the time of one of them.
+// The same in ForagerBatch<W> lanes (W = 4: AVX2, 8: AVX-512): trials 0 to W-1 of the
+// condition side by side, each lane restarted from its start when its trial ends. One iteration
+// is one batch step, i.e. W agent-steps; the per_agent_step counter is the time of one of them.
+template <int W>
 void batch_agent_step(benchmark::State& st, Condition c) {
   const ForagerModel& m = model();
-  if (!ForagerBatch::supports(m)) {
-    st.SkipWithError("no SIMD batch on this build or CPU");
+  if (!ForagerBatch<W>::supports(m)) {
+    st.SkipWithError("no SIMD batch of this width on this build or CPU");
     return;
   }
-  constexpr int kLanes = ForagerBatch::kLanes;
+  constexpr int kLanes = W;
   std::vector<ForagerState> start;
   for (int lane = 0; lane < kLanes; ++lane)
     start.push_back(m.make_state(trial_seed(kSeed, c, lane)));
-  ForagerBatch batch(m);
+  ForagerBatch<W> batch(m);
   for (int lane = 0; lane < kLanes; ++lane)
     batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
   long long restarts = 0;
@@ -111,26 +112,36 @@ void batch_agent_step(benchmark::State& st, Condition c) {
   st.SetItemsProcessed(kLanes * st.iterations());
 }
 
+template <int W>
 void BM_BatchAgentStep_reactive(benchmark::State& st) {
-  batch_agent_step(st, Condition::reactive);
+  batch_agent_step<W>(st, Condition::reactive);
 }
+template <int W>
 void BM_BatchAgentStep_random(benchmark::State& st) {
-  batch_agent_step(st, Condition::random);
+  batch_agent_step<W>(st, Condition::random);
 }
+template <int W>
 void BM_BatchAgentStep_stasis(benchmark::State& st) {
-  batch_agent_step(st, Condition::stasis);
+  batch_agent_step<W>(st, Condition::stasis);
 }
+template <int W>
 void BM_BatchAgentStep_stasis_noise(benchmark::State& st) {
-  batch_agent_step(st, Condition::stasis_noise);
+  batch_agent_step<W>(st, Condition::stasis_noise);
 }
+template <int W>
 void BM_BatchAgentStep_stasis_cyclic(benchmark::State& st) {
-  batch_agent_step(st, Condition::stasis_cyclic);
+  batch_agent_step<W>(st, Condition::stasis_cyclic);
 }
-BENCHMARK(BM_BatchAgentStep_reactive);
-BENCHMARK(BM_BatchAgentStep_random);
-BENCHMARK(BM_BatchAgentStep_stasis);
-BENCHMARK(BM_BatchAgentStep_stasis_noise);
-BENCHMARK(BM_BatchAgentStep_stasis_cyclic);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_reactive, 4);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_reactive, 8);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_random, 4);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_random, 8);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis, 4);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis, 8);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_noise, 4);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_noise, 8);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_cyclic, 4);
+BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_cyclic, 8);
 
 // Inputs of the parts, recorded step by step from one stasis+cyclic trial.
 struct Recording {
@@ -411,8 +422,10 @@ BENCHMARK(BM_Experiment_threads)
     ->ArgNames({"threads", "lanes"})
     ->Args({1, 1})
     ->Args({2, 1})
-    ->Args({1, ForagerBatch::kLanes})
-    ->Args({2, ForagerBatch::kLanes})
+    ->Args({1, 4})
+    ->Args({2, 4})
+    ->Args({1, 8})
+    ->Args({2, 8})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "unstuck/error.hpp"
@@ -57,11 +58,16 @@ void expect_same_state(const ForagerState& a, const ForagerState& b, const char*
   EXPECT_EQ(a.fault_step, b.fault_step);
 }
 
+// Every test below runs for each batch width, on CPUs that have its instruction set.
+template <class Width>
 class ForagerBatchTest : public ::testing::Test {
  protected:
+  static constexpr int kLanes = Width::value;
+  using Batch = ForagerBatch<kLanes>;
+
   void SetUp() override {
-    if (!ForagerBatch::supports(model_))
-      GTEST_SKIP() << "this build or CPU has no SIMD batch (AVX2, GCC)";
+    if (!Batch::supports(model_))
+      GTEST_SKIP() << "this build or CPU has no " << kLanes << "-lane SIMD batch";
   }
 
   // Steps `states` (one per lane, conditions[i]) in a batch and, beside it, copies of them with
@@ -70,7 +76,7 @@ class ForagerBatchTest : public ::testing::Test {
   void expect_lanes_match_scalar(const ForagerModel& model, std::vector<ForagerState> states,
                                  const std::vector<Condition>& conditions, long long steps,
                                  long long every) {
-    ForagerBatch batch(model);
+    Batch batch(model);
     std::vector<ForagerState> twins = states;
     std::vector<ForagerState> out = states;
     const int lanes = static_cast<int>(states.size());
@@ -93,24 +99,27 @@ class ForagerBatchTest : public ::testing::Test {
 
   ForagerModel model_{paper_scenario()};
 };
+using Widths = ::testing::Types<std::integral_constant<int, 4>, std::integral_constant<int, 8>>;
+TYPED_TEST_SUITE(ForagerBatchTest, Widths);
 
-TEST_F(ForagerBatchTest, EveryLaneGivesTheScalarStepsBitsInEveryCondition) {
-  // Twelve trials, the five conditions mixed across lanes, 30,000 steps: feeding, walls,
-  // barriers, injection, noise, open and shut gates.
+TYPED_TEST(ForagerBatchTest, EveryLaneGivesTheScalarStepsBitsInEveryCondition) {
+  // Twelve (or 24) trials, the five conditions mixed across lanes, 30,000 steps: feeding,
+  // walls, barriers, injection, noise, open and shut gates.
+  constexpr int kLanes = TestFixture::kLanes;
   for (int group = 0; group < 3; ++group) {
     std::vector<ForagerState> states;
     std::vector<Condition> conditions;
-    for (int lane = 0; lane < ForagerBatch::kLanes; ++lane) {
-      const Condition c = kAllConditions[static_cast<std::size_t>(group * 4 + lane) % 5];
+    for (int lane = 0; lane < kLanes; ++lane) {
+      const Condition c = kAllConditions[static_cast<std::size_t>(group * kLanes + lane) % 5];
       conditions.push_back(c);
-      states.push_back(model_.make_state(trial_seed(7, c, group * 4 + lane)));
+      states.push_back(this->model_.make_state(trial_seed(7, c, group * kLanes + lane)));
     }
-    expect_lanes_match_scalar(model_, states, conditions, 30000, 997);
-    if (HasFailure()) return;
+    this->expect_lanes_match_scalar(this->model_, states, conditions, 30000, 997);
+    if (this->HasFailure()) return;
   }
 }
 
-TEST_F(ForagerBatchTest, LanesMatchWithAGateExponentAndNetworkOfAnotherShape) {
+TYPED_TEST(ForagerBatchTest, LanesMatchWithAGateExponentAndNetworkOfAnotherShape) {
   // λ = 1.5 takes the gate's pow() path; an extra neuron and synapse give the network an odd
   // shape; a stronger injection reaches the walls more often.
   Scenario s = paper_scenario();
@@ -121,61 +130,71 @@ TEST_F(ForagerBatchTest, LanesMatchWithAGateExponentAndNetworkOfAnotherShape) {
   s.network.synapses.push_back({"LCS", "EXTRA", 0.7, false});
   s.network.synapses.push_back({"EXTRA", "RM", -0.3, true});
   const ForagerModel model(s);
+  const Condition kinds[] = {Condition::stasis_cyclic, Condition::stasis, Condition::random,
+                             Condition::stasis_noise};
   std::vector<ForagerState> states;
-  std::vector<Condition> conditions = {Condition::stasis_cyclic, Condition::stasis,
-                                       Condition::random, Condition::stasis_noise};
-  for (int lane = 0; lane < 4; ++lane)
-    states.push_back(model.make_state(trial_seed(3, conditions[lane], lane)));
-  expect_lanes_match_scalar(model, states, conditions, 20000, 1009);
+  std::vector<Condition> conditions;
+  for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
+    conditions.push_back(kinds[lane % 4]);
+    states.push_back(model.make_state(trial_seed(3, conditions.back(), lane)));
+  }
+  this->expect_lanes_match_scalar(model, states, conditions, 20000, 1009);
 }
 
-TEST_F(ForagerBatchTest, OddStatesTakeTheScalarFunctionsRarePathsAlike) {
+TYPED_TEST(ForagerBatchTest, OddStatesTakeTheScalarFunctionsRarePathsAlike) {
   // A heading of 1e-30 (sin x = x), one beyond the reduction's range (the C library's sin and
   // cos), a NaN (the numerical guard), and an ordinary one, side by side.
   std::vector<ForagerState> states;
-  std::vector<Condition> conditions(4, Condition::stasis_cyclic);
+  std::vector<Condition> conditions(TestFixture::kLanes, Condition::stasis_cyclic);
   const double headings[] = {1e-30, 1e7, std::numeric_limits<double>::quiet_NaN(), 0.5};
-  for (int lane = 0; lane < 4; ++lane) {
-    ForagerState st = model_.make_state(trial_seed(5, conditions[lane], lane));
-    st.heading = headings[lane];
+  for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
+    ForagerState st = this->model_.make_state(trial_seed(5, conditions[lane], lane));
+    st.heading = headings[lane % 4];
     states.push_back(st);
   }
-  expect_lanes_match_scalar(model_, states, conditions, 300, 1);
+  this->expect_lanes_match_scalar(this->model_, states, conditions, 300, 1);
 }
 
-TEST_F(ForagerBatchTest, StoreGivesBackWhatLoadTook) {
-  ForagerState st = model_.make_state(trial_seed(2, Condition::stasis_noise, 4));
-  for (int k = 0; k < 2500; ++k) model_.step(Condition::stasis_noise, st);
-  ForagerBatch batch(model_);
-  batch.load(3, Condition::stasis_noise, st);
-  ForagerState back = model_.make_state(trial_seed(9, Condition::reactive, 0));
-  batch.store(3, back);
+TYPED_TEST(ForagerBatchTest, StoreGivesBackWhatLoadTook) {
+  const ForagerModel& model = this->model_;
+  ForagerState st = model.make_state(trial_seed(2, Condition::stasis_noise, 4));
+  for (int k = 0; k < 2500; ++k) model.step(Condition::stasis_noise, st);
+  typename TestFixture::Batch batch(model);
+  const int lane = TestFixture::kLanes - 1;
+  batch.load(lane, Condition::stasis_noise, st);
+  ForagerState back = model.make_state(trial_seed(9, Condition::reactive, 0));
+  batch.store(lane, back);
   expect_same_state(back, st, "round trip");
-  EXPECT_EQ(batch.steps(3), st.step);
-  EXPECT_EQ(batch.patches_left(3), st.patches_left);
-  EXPECT_EQ(batch.position(3), st.position);
+  EXPECT_EQ(batch.steps(lane), st.step);
+  EXPECT_EQ(batch.patches_left(lane), st.patches_left);
+  EXPECT_EQ(batch.position(lane), st.position);
 }
 
-TEST_F(ForagerBatchTest, OnlyBusyLanesAdvance) {
-  ForagerBatch batch(model_);
-  for (int lane = 0; lane < 4; ++lane) EXPECT_FALSE(batch.busy(lane));
-  const ForagerState st = model_.make_state(trial_seed(1, Condition::random, 0));
+TYPED_TEST(ForagerBatchTest, OnlyBusyLanesAdvance) {
+  typename TestFixture::Batch batch(this->model_);
+  for (int lane = 0; lane < TestFixture::kLanes; ++lane) EXPECT_FALSE(batch.busy(lane));
+  const ForagerState st = this->model_.make_state(trial_seed(1, Condition::random, 0));
+  const int last = TestFixture::kLanes - 1;
   batch.load(0, Condition::random, st);
   batch.load(2, Condition::random, st);
+  batch.load(last, Condition::random, st);
   batch.release(2);
   for (int k = 0; k < 10; ++k) batch.step();
   EXPECT_TRUE(batch.busy(0));
   EXPECT_FALSE(batch.busy(2));
   EXPECT_EQ(batch.steps(0), 10);
   EXPECT_EQ(batch.steps(2), 0);
+  EXPECT_EQ(batch.steps(last), 10);
+  EXPECT_EQ(batch.position(last), batch.position(0));
 }
 
-TEST_F(ForagerBatchTest, StoodStillMeansPinnedWithASettledNetwork) {
+TYPED_TEST(ForagerBatchTest, StoodStillMeansPinnedWithASettledNetwork) {
   // A reactive agent pressed against a barrier for 20,000 steps has settled; a fresh one moves.
-  ForagerState pinned = model_.make_state(trial_seed(1, Condition::reactive, 0));
-  for (int k = 0; k < 20000; ++k) model_.step(Condition::reactive, pinned);
-  const ForagerState fresh = model_.make_state(trial_seed(1, Condition::reactive, 1));
-  ForagerBatch batch(model_);
+  const ForagerModel& model = this->model_;
+  ForagerState pinned = model.make_state(trial_seed(1, Condition::reactive, 0));
+  for (int k = 0; k < 20000; ++k) model.step(Condition::reactive, pinned);
+  const ForagerState fresh = model.make_state(trial_seed(1, Condition::reactive, 1));
+  typename TestFixture::Batch batch(model);
   batch.load(0, Condition::reactive, pinned);
   batch.load(1, Condition::reactive, fresh);
   batch.step();
@@ -186,7 +205,21 @@ TEST_F(ForagerBatchTest, StoodStillMeansPinnedWithASettledNetwork) {
 TEST(ForagerBatchSupport, OnlyThePortableArithmetic) {
   Scenario s = paper_scenario();
   s.math = MathLibrary::libm;
-  EXPECT_FALSE(ForagerBatch::supports(ForagerModel(s)));
+  EXPECT_FALSE(ForagerBatch<4>::supports(ForagerModel(s)));
+  EXPECT_FALSE(ForagerBatch<8>::supports(ForagerModel(s)));
+}
+
+TEST(ForagerBatchSupport, BatchWidthIsTheWidestSupportedUpToTheRequest) {
+  const ForagerModel model(paper_scenario());
+  const bool has4 = ForagerBatch<4>::supports(model), has8 = ForagerBatch<8>::supports(model);
+  const int widest = has8 ? 8 : has4 ? 4 : 1;
+  EXPECT_EQ(batch_width(0, model), widest);
+  EXPECT_EQ(batch_width(8, model), widest);
+  EXPECT_EQ(batch_width(4, model), has4 ? 4 : 1);
+  EXPECT_EQ(batch_width(1, model), 1);
+  Scenario s = paper_scenario();
+  s.math = MathLibrary::libm;
+  EXPECT_EQ(batch_width(0, ForagerModel(s)), 1);
 }
 
 TEST(ForagerBatchExperiment, LanesGiveTheSameResultsAsOneTrialAtATime) {
@@ -196,7 +229,7 @@ TEST(ForagerBatchExperiment, LanesGiveTheSameResultsAsOneTrialAtATime) {
   config.seed = 11;
   config.max_steps = 40000;
   std::vector<std::vector<TrialResult>> runs;
-  for (int lanes : {1, ForagerBatch::kLanes}) {
+  for (int lanes : {1, 4, 8}) {
     for (int threads : {1, 2}) {
       config.lanes = lanes;
       config.threads = threads;

@@ -204,9 +204,9 @@ TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
   ASSERT_EQ(expected.size(), kAllConditions.size() * (kTrials + 1))
       << "missing or incomplete " << results_path(GetParam());
   const std::vector<std::uint64_t> hashes = final_state_hashes(*model_, 1);
-  // lanes = 4 steps the trials in ForagerBatch lanes (where the build and CPU have them), 1 with
-  // ForagerModel::step alone: both must give the pinned results.
-  for (int lanes : {1, ForagerBatch::kLanes}) {
+  // lanes = 8 and 4 step the trials in ForagerBatch lanes of that width (where the build and CPU
+  // have them), 1 with ForagerModel::step alone: all must give the pinned results.
+  for (int lanes : {1, 4, 8}) {
     for (int threads : {1, 2}) {
       const std::vector<std::string> got =
           golden_lines(run_golden(*model_, threads, lanes), hashes);
@@ -218,21 +218,22 @@ TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
   }
 }
 
-TEST_P(Golden, FinalStateHashThroughBatchLanes) {
-  if (generating()) GTEST_SKIP() << "generating";
-  if (!ForagerBatch::supports(*model_)) GTEST_SKIP() << "no SIMD batch for this model or CPU";
-  // Trial 0 of the first four conditions side by side in one batch, each stepped until it ends
-  // as run_trial would end it; the stored states hash as the scalar ones do.
-  const std::vector<std::uint64_t> expected = final_state_hashes(*model_, 1);
-  ForagerBatch batch(*model_);
+// Trial 0 of every condition in the lanes of one ForagerBatch<W> (conditions repeating across
+// the lanes), each stepped until it ends as run_trial would end it; the stored states hash as
+// the scalar ones do.
+template <int W>
+void expect_batch_final_states(const ForagerModel& model) {
+  const std::vector<std::uint64_t> expected = final_state_hashes(model, 1);
+  const auto condition = [](int lane) { return kAllConditions[lane % kAllConditions.size()]; };
+  ForagerBatch<W> batch(model);
   std::vector<ForagerState> states;
-  for (int lane = 0; lane < ForagerBatch::kLanes; ++lane)
-    states.push_back(model_->make_state(trial_seed(kSeed, kAllConditions[lane], 0)));
-  for (int lane = 0; lane < ForagerBatch::kLanes; ++lane)
-    batch.load(lane, kAllConditions[lane], states[static_cast<std::size_t>(lane)]);
+  for (int lane = 0; lane < W; ++lane)
+    states.push_back(model.make_state(trial_seed(kSeed, condition(lane), 0)));
+  for (int lane = 0; lane < W; ++lane)
+    batch.load(lane, condition(lane), states[static_cast<std::size_t>(lane)]);
   for (bool any = true; any;) {
     any = false;
-    for (int lane = 0; lane < ForagerBatch::kLanes; ++lane) {
+    for (int lane = 0; lane < W; ++lane) {
       if (!batch.busy(lane)) continue;
       if (batch.steps(lane) >= kMaxSteps || batch.patches_left(lane) == 0 ||
           batch.fault_step(lane) >= 0) {
@@ -244,10 +245,24 @@ TEST_P(Golden, FinalStateHashThroughBatchLanes) {
     }
     if (any) batch.step();
   }
-  for (int lane = 0; lane < ForagerBatch::kLanes; ++lane)
+  for (int lane = 0; lane < W; ++lane)
     EXPECT_EQ(state_hash(states[static_cast<std::size_t>(lane)]),
-              expected[static_cast<std::size_t>(lane)])
-        << condition_name(kAllConditions[lane]);
+              expected[static_cast<std::size_t>(lane) % kAllConditions.size()])
+        << W << " lanes, lane " << lane << ", " << condition_name(condition(lane));
+}
+
+TEST_P(Golden, FinalStateHashThroughBatchLanes) {
+  if (generating()) GTEST_SKIP() << "generating";
+  bool ran = false;
+  if (ForagerBatch<4>::supports(*model_)) {
+    expect_batch_final_states<4>(*model_);
+    ran = true;
+  }
+  if (ForagerBatch<8>::supports(*model_)) {
+    expect_batch_final_states<8>(*model_);
+    ran = true;
+  }
+  if (!ran) GTEST_SKIP() << "no SIMD batch for this model or CPU";
 }
 
 TEST_P(Golden, FinalStateHashIndependentOfThreads) {

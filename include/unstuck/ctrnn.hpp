@@ -103,6 +103,7 @@ class Ctrnn {
   };
   std::vector<Row> rows_;
   std::vector<Term> terms_;
+  template <int Width>
   friend class ForagerBatch;  // steps several networks at once, with these very operations
 };
 

@@ -74,6 +74,7 @@ class StasisDetector {
   template <class Count>
   double update(const double* in, double reward, Count count);
 
+  template <int Width>
   friend class ForagerBatch;  // loads and stores a detector's state into a SIMD lane
   StasisParams params_;
   std::vector<double> previous_;
@@ -109,6 +110,7 @@ class CycleDetector {
   template <class Count>
   double update(const double* in, Count count);
 
+  template <int Width>
   friend class ForagerBatch;
   CycleParams params_;
   std::vector<double> previous_;

@@ -21,9 +21,10 @@ struct ExperimentConfig {
   int threads = 0;                  ///< worker threads; 0 = all hardware threads
   long long max_steps = 1'000'000;  ///< step limit per trial, >= 1
   std::vector<Condition> conditions{kAllConditions.begin(), kAllConditions.end()};
-  /// Trials each worker steps at once: ForagerBatch::kLanes (SIMD lanes, used where
-  /// ForagerBatch::supports the model and CPU) or 1. The results are the same either way.
-  int lanes = 4;
+  /// Trials each worker steps at once, in ForagerBatch SIMD lanes: 0 for the widest batch the
+  /// CPU and model support, 8 or 4 for at most that many, 1 for one trial at a time (see
+  /// batch_width). The results are the same whatever the lanes.
+  int lanes = 0;
   void validate() const;
 };
 
@@ -49,6 +50,11 @@ struct ExperimentResult {
   double wall_seconds = 0.0;      ///< of this call
   bool complete = true;  ///< false if stopped early; unfinished runs have steps == 0
 };
+
+/// The trials a worker steps at once for ExperimentConfig::lanes = `lanes` on this CPU: the
+/// widest ForagerBatch width (8, then 4) that is at most `lanes` (any, for 0) and supports the
+/// model, else 1.
+int batch_width(int lanes, const ForagerModel& model);
 
 /// Seed of trial `trial` of condition `c` in an experiment with seed `seed`.
 std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial);

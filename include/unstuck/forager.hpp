@@ -253,6 +253,7 @@ class ForagerModel {
  private:
   // Step 3: the detectors on LSI, RSI and TS (reward = taste), and the gate for the next step.
   void observe_and_gate(Condition condition, ForagerState& state) const;
+  template <int Width>
   friend class ForagerBatch;
 
   Scenario scenario_;

@@ -2,8 +2,9 @@
 // each lane getting exactly the bits ForagerModel::step gives its trial.
 //
 // One step of one agent is a long chain of dependent arithmetic (field, log1p, network, turn,
-// sine and cosine, collision) with little to run beside it; four independent trials side by
-// side give the core four chains at once and let every arithmetic instruction serve four agents.
+// sine and cosine, collision) with little to run beside it; four or eight independent trials
+// side by side give the core that many chains at once and let every arithmetic instruction serve
+// that many agents.
 // Every operation is the scalar step's, in the same order, on IEEE doubles (no FMA contraction),
 // so a lane and the scalar step agree bit for bit (tests/forager_batch_test.cpp compares whole
 // trials and final states). Branches of the scalar step become per-lane selects; its rare paths
@@ -18,13 +19,37 @@
 
 namespace unstuck {
 
-/// Up to kLanes trials of a model, each with its own condition, stepped together.
+/// The lane vectors of a batch of `Width` trials: GCC/Clang vector extensions, one double (or
+/// integer) per lane. Aligned to 8 only, so that a type has one layout whatever the instruction
+/// set a file is compiled for (natural alignment would change with it); loads are unaligned
+/// ones. Written out per width because GCC drops a vector_size that depends on a template
+/// parameter; not for template arguments, which would drop the alignment attribute.
+template <int Width>
+struct LaneVectors;
+template <>
+struct LaneVectors<4> {  // one AVX2 register
+  using Real = double __attribute__((vector_size(32), aligned(8)));
+  using Int = std::int64_t __attribute__((vector_size(32), aligned(8)));
+  using Bits = std::uint64_t __attribute__((vector_size(32), aligned(8)));
+};
+template <>
+struct LaneVectors<8> {  // one AVX-512 register
+  using Real = double __attribute__((vector_size(64), aligned(8)));
+  using Int = std::int64_t __attribute__((vector_size(64), aligned(8)));
+  using Bits = std::uint64_t __attribute__((vector_size(64), aligned(8)));
+};
+
+/// Up to `Width` trials of a model, each with its own condition, stepped together: 4 lanes in
+/// AVX2 registers or 8 in AVX-512 ones, each width compiled for its instruction set and used
+/// after a run-time check of the CPU (supports()).
+template <int Width>
 class ForagerBatch {
  public:
-  static constexpr int kLanes = 4;
+  static constexpr int kLanes = Width;
 
-  /// Whether the batch can step this model's trials (it implements the portable arithmetic,
-  /// math = "portable", only; with "libm" use ForagerModel::step).
+  /// Whether the batch can step this model's trials on this CPU: it needs the width's
+  /// instruction set (AVX2, or AVX-512 F/DQ/VL) in a GCC x86-64 build, and the portable
+  /// arithmetic (math = "portable"; with "libm" use ForagerModel::step).
   static bool supports(const ForagerModel& model);
 
   /// A batch with every lane free. `model` must outlive it and supports(model).
@@ -56,13 +81,9 @@ class ForagerBatch {
   /// the same bits: an agent pinned against a barrier whose network has settled.
   bool stood_still(int lane) const { return still_[lane] != 0; }
 
-  // Lane vectors: GCC/Clang vector extensions, one double (or integer) per lane. Aligned to 8
-  // only, so that the type has one layout whatever the instruction set a file is compiled for
-  // (natural alignment would be 16 without AVX and 32 with it); loads are unaligned ones. Not
-  // for template arguments, which would drop the alignment attribute.
-  using Real = double __attribute__((vector_size(8 * kLanes), aligned(8)));
-  using Int = std::int64_t __attribute__((vector_size(8 * kLanes), aligned(8)));
-  using Bits = std::uint64_t __attribute__((vector_size(8 * kLanes), aligned(8)));
+  using Real = typename LaneVectors<Width>::Real;
+  using Int = typename LaneVectors<Width>::Int;
+  using Bits = typename LaneVectors<Width>::Bits;
 
  private:
   const ForagerModel* model_;
@@ -88,5 +109,17 @@ class ForagerBatch {
   Real cy_prev_[3]{}, cy_tau_[3]{}, cy_e0_[3]{}, cy_e1_[3]{}, cy_c_{};
   Int cy_k_{}, cy_hits_{};
 };
+
+// step() of each width is defined in its own file, compiled for its instruction set
+// (forager_batch_avx2.cpp, forager_batch_avx512.cpp); the rest in forager_batch.cpp.
+template <>
+void ForagerBatch<4>::step();
+template <>
+void ForagerBatch<8>::step();
+extern template class ForagerBatch<4>;
+extern template class ForagerBatch<8>;
+
+/// The batch widths, widest first.
+inline constexpr int kBatchWidths[] = {8, 4};
 
 }  // namespace unstuck

@@ -69,6 +69,7 @@ class Rng {
   friend bool operator==(const Rng&, const Rng&) = default;
 
  private:
+  template <int Width>
   friend class ForagerBatch;  // steps several streams at once, lane by lane the same bits
   std::uint64_t s_[4]{};
 };

@@ -13,7 +13,7 @@ struct ReproduceOptions {
   int trials = 100;
   std::uint64_t seed = 1;
   int threads = 0;
-  int lanes = 4;  ///< trials each thread steps at once (SIMD lanes): 4 or 1, the same results
+  int lanes = 0;  ///< ExperimentConfig::lanes: 0 (widest), 8, 4 or 1; the same results
   long long max_steps = 1'000'000;
   std::string scenario;  ///< empty: the built-in paper scenario
   std::string out = "results";

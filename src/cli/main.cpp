@@ -44,9 +44,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   reproduce_cmd
       ->add_option("--lanes", rep.lanes,
-                   "Trials each thread steps at once in SIMD lanes: 4 (where the CPU has AVX2) "
-                   "or 1; the results are the same")
-      ->check(CLI::IsMember({1, 4}))
+                   "Trials each thread steps at once in SIMD lanes: at most 8 (AVX-512) or 4 "
+                   "(AVX2), 1 for one at a time, 0 for the widest the CPU has; the results are "
+                   "the same")
+      ->check(CLI::IsMember({0, 1, 4, 8}))
       ->capture_default_str();
   reproduce_cmd->add_option("--max-steps", rep.max_steps, "Step limit per trial")
       ->check(CLI::Range(1LL, 1000000000000LL));

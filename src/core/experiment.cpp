@@ -15,9 +15,15 @@ void ExperimentConfig::validate() const {
   require(trials >= 1, "trials", "at least 1", trials);
   require(threads >= 0, "threads", "0 (all cores) or more", threads);
   require(max_steps >= 1, "max_steps", "at least 1", static_cast<double>(max_steps));
-  require(lanes == 1 || lanes == ForagerBatch::kLanes, "lanes",
-          "1 or " + std::to_string(ForagerBatch::kLanes), lanes);
+  require(lanes == 0 || lanes == 1 || lanes == 4 || lanes == 8, "lanes", "0, 1, 4 or 8", lanes);
   if (conditions.empty()) throw InvalidInput("conditions: expected at least one condition");
+}
+
+int batch_width(int lanes, const ForagerModel& model) {
+  const bool wide = lanes == 0 || lanes >= 8;
+  if (wide && ForagerBatch<8>::supports(model)) return 8;
+  if ((wide || lanes >= 4) && ForagerBatch<4>::supports(model)) return 4;
+  return 1;
 }
 
 std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial) {
@@ -131,10 +137,10 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       finish(*job, r);
     }
   };
-  // ForagerBatch::kLanes trials at once, a lane taking the next job as soon as its trial ends.
+  // kLanes trials at once, a lane taking the next job as soon as its trial ends.
   // A reactive agent that stands still is handed to the scalar step, whose memo makes a pinned
   // agent's steps cheap. Either way every trial's steps are those of ForagerModel::step.
-  auto batch_worker = [&] {
+  auto batch_worker = [&]<int kLanes>() {
     struct Lane {
       std::size_t job;
       Condition condition;
@@ -143,9 +149,8 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       int patches;
       int still = 0;
     };
-    constexpr int kLanes = ForagerBatch::kLanes;
     const long long watch_from = config.max_steps - model.scenario().classify.window_steps;
-    ForagerBatch batch(model);
+    ForagerBatch<kLanes> batch(model);
     std::array<std::optional<Lane>, kLanes> lanes;
     const auto fill = [&](int li) {
       std::optional<Lane>& lane = lanes[static_cast<std::size_t>(li)];
@@ -199,10 +204,12 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       }
     }
   };
-  const bool batched = config.lanes > 1 && ForagerBatch::supports(model);
+  const int width = batch_width(config.lanes, model);
   auto worker = [&] {
-    if (batched)
-      batch_worker();
+    if (width == 8)
+      batch_worker.template operator()<8>();
+    else if (width == 4)
+      batch_worker.template operator()<4>();
     else
       scalar_worker();
   };
