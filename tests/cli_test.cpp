@@ -302,14 +302,18 @@ TEST_F(Cli, ReproduceWritesPinnedSchemaIndependentOfThreadCount) {
     EXPECT_NE(one.out.find(std::string(condition_name(c))), std::string::npos);
   const Outcome two = run("reproduce --trials 3 --max-steps 3000 --seed 5 --threads 2 --out two");
   ASSERT_EQ(two.status, 0) << two.err;
-  // One trial at a time instead of SIMD lanes.
+  // One trial at a time instead of SIMD lanes, and at most four lanes instead of the widest.
   const Outcome scalar =
       run("reproduce --trials 3 --max-steps 3000 --seed 5 --threads 2 --lanes 1 --out scalar");
   ASSERT_EQ(scalar.status, 0) << scalar.err;
+  const Outcome four =
+      run("reproduce --trials 3 --max-steps 3000 --seed 5 --threads 2 --lanes 4 --out four");
+  ASSERT_EQ(four.status, 0) << four.err;
   ASSERT_TRUE(fs::exists(path("one/results.json")));
   ASSERT_TRUE(fs::exists(path("two/results.json")));
   const json a = load_json(path("one/results.json")), b = load_json(path("two/results.json"));
   const json c = load_json(path("scalar/results.json"));
+  const json d = load_json(path("four/results.json"));
   check_results_schema(a, 3, 3000, 5);
   check_results_schema(b, 3, 3000, 5);
   // Everything but timing and the command line is identical.
@@ -317,6 +321,7 @@ TEST_F(Cli, ReproduceWritesPinnedSchemaIndependentOfThreadCount) {
                           "comparisons"}) {
     EXPECT_EQ(a[key], b[key]) << key;
     EXPECT_EQ(a[key], c[key]) << key;
+    EXPECT_EQ(a[key], d[key]) << key;
   }
   // `run --seed S --trial I` replays trial I of that experiment.
   const json& stasis = a["conditions"][2];

@@ -119,7 +119,4 @@ void ForagerBatch<8>::step();
 extern template class ForagerBatch<4>;
 extern template class ForagerBatch<8>;
 
-/// The batch widths, widest first.
-inline constexpr int kBatchWidths[] = {8, 4};
-
 }  // namespace unstuck
