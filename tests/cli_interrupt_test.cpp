@@ -61,10 +61,13 @@ class CliInterrupt : public ::testing::Test {
     scenario_ = dir_ / "walled.toml";
     write_text(scenario_, scenario_to_toml(testing::robust_scenario(true)));
   }
+  // One trial at a time per thread (--lanes 1), so that trials end one after another and each
+  // signal lands while trials are still running: in SIMD lanes, the 16 trials in flight on two
+  // threads end close together, and a signal after the last could find the run already over.
   std::vector<std::string> reproduce(const std::filesystem::path& out) const {
     return {"reproduce", "--scenario", scenario_.string(), "--trials", kTrials, "--max-steps",
             kMaxSteps,  "--conditions", "random,stasis+cyclic", "--seed", "11", "--threads", "2",
-            "--out", out.string()};
+            "--lanes",  "1", "--out", out.string()};
   }
   std::filesystem::path dir_, scenario_;
 };
@@ -111,7 +114,7 @@ TEST_F(CliInterrupt, SignalsStopKeepTheJournalAndResumeMatchesAnUninterruptedRun
 
   // 2. Resume (settings from the journal), stopped again by SIGTERM.
   const std::vector<std::string> resume = {"reproduce", "--resume", cut.string(), "--scenario",
-                                           scenario_.string(), "--threads", "2"};
+                                           scenario_.string(), "--threads", "2", "--lanes", "1"};
   {
     Child child(resume, dir_ / "out2", dir_ / "err2");
     ASSERT_TRUE(wait_for_lines(child, journal, 1 + journaled + 2)) << child.err();

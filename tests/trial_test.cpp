@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "test_scenarios.hpp"
+#include "unstuck/experiment.hpp"
 #include "unstuck/random.hpp"
 
 namespace unstuck {
@@ -169,6 +170,18 @@ TEST(RunTrial, AgentTurningInCirclesFailsByCycle) {
   const ForagerModel model(s);
   ForagerState st = model.make_state({50, 35}, 0.0, 5);
   const TrialResult r = run_trial(model, Condition::reactive, st, 3000);
+  EXPECT_FALSE(r.found_all);
+  EXPECT_EQ(r.failure, Failure::cycle);
+}
+
+TEST(RunTrial, TheDefaultArenasWidestLoopIsACycle) {
+  // Stasis trial 3 of seed 34 loops for ever round the upper compartment, along B1 from x = 2
+  // to x = 83 and up the west wall: 81 u wide, about 40 turns in the last 20,000 steps. The
+  // default loop_extent must admit a loop that spans the compartment (it was 70 u, and this
+  // trial was "other").
+  const ForagerModel model(paper_scenario());
+  ForagerState st = model.make_state(trial_seed(34, Condition::stasis, 3));
+  const TrialResult r = run_trial(model, Condition::stasis, st, 1'000'000);
   EXPECT_FALSE(r.found_all);
   EXPECT_EQ(r.failure, Failure::cycle);
 }

@@ -100,7 +100,7 @@ struct ConditionParams {
 struct ClassifyParams {
   long long window_steps = 20000;  ///< steps examined at the end of a failed trial, >= 1
   double stuck_extent = 4.0;       ///< stasis: the path stays within a box this wide [u]
-  double loop_extent = 70.0;       ///< cycle: the path stays within a box this wide [u] ...
+  double loop_extent = 90.0;       ///< cycle: the path stays within a box this wide [u] ...
   double loop_turns = 10.0;        ///< ... while the heading turns at least this many times
   friend bool operator==(const ClassifyParams&, const ClassifyParams&) = default;
 };
