@@ -141,6 +141,34 @@ TYPED_TEST(ForagerBatchTest, LanesMatchWithAGateExponentAndNetworkOfAnotherShape
   this->expect_lanes_match_scalar(model, states, conditions, 20000, 1009);
 }
 
+TYPED_TEST(ForagerBatchTest, LanesMatchInArenasWithFewerAndMoreSegments) {
+  // The collision takes each lane's segments in rounds when the walls and barriers fit in one
+  // lane vector, and the segments some lane lists otherwise: four walls alone (rounds at both
+  // widths), eight segments with a degenerate one (rounds with 8 lanes, lists with 4), and
+  // thirteen with diagonals (lists at both widths).
+  Scenario bare = paper_scenario();
+  bare.arena.barriers.clear();
+  Scenario eight = paper_scenario();
+  eight.arena.barriers.push_back({{36, 22}, {36, 22}});  // a point, beside patch (30, 22)
+  Scenario many = eight;
+  many.arena.barriers.push_back({{50, 70}, {70, 90}});
+  many.arena.barriers.push_back({{5, 50}, {25, 50}});
+  many.arena.barriers.push_back({{60, 10}, {60, 20}});
+  many.arena.barriers.push_back({{45, 40}, {55, 45}});
+  many.arena.barriers.push_back({{85, 70}, {95, 80}});
+  for (const Scenario* s : {&bare, &eight, &many}) {
+    const ForagerModel model(*s);
+    std::vector<ForagerState> states;
+    std::vector<Condition> conditions;
+    for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
+      conditions.push_back(kAllConditions[static_cast<std::size_t>(lane + 1) % 5]);
+      states.push_back(model.make_state(trial_seed(13, conditions.back(), lane)));
+    }
+    this->expect_lanes_match_scalar(model, states, conditions, 20000, 1013);
+    if (this->HasFailure()) return;
+  }
+}
+
 TYPED_TEST(ForagerBatchTest, OddStatesTakeTheScalarFunctionsRarePathsAlike) {
   // A heading of 1e-30 (sin x = x), one beyond the reduction's range (the C library's sin and
   // cos), a NaN (the numerical guard), and an ordinary one, side by side.

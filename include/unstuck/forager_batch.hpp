@@ -101,6 +101,11 @@ class ForagerBatch {
   Real *v_ = nullptr, *rate_ = nullptr, *net_ = nullptr, *input_ = nullptr;
   Real *size_ = nullptr, *radius_ = nullptr;
   Int* eaten_ = nullptr;  // owned, per patch: all ones where consumed
+  // Owned, where the model has at most kLanes walls and barriers (else null): field f of the
+  // prepared segment i (a, b, e, len2, len, u, n; kSegmentFields doubles) in lane i of vector f,
+  // from which the collision gathers each lane's segments.
+  static constexpr int kSegmentFields = 12;
+  Real* segment_fields_ = nullptr;
   Bits rng_[4]{};
   // Stasis detector.
   Real st_prev_[3]{}, st_sigma_{}, st_rate_{};

@@ -32,12 +32,24 @@ ForagerBatch<Width>::ForagerBatch(const ForagerModel& model)
   size_ = input_ + n_;
   radius_ = size_ + patches_;
   eaten_ = new Int[patches_]();
+  const std::span<const PreparedSolids::Item> items = model.prepared_solids_.items();
+  if (items.size() <= static_cast<std::size_t>(kLanes)) {
+    segment_fields_ = new Real[kSegmentFields]();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const PreparedSolids::Item& it = items[i];
+      const double fields[kSegmentFields] = {it.s.a.x, it.s.a.y, it.s.b.x, it.s.b.y,
+                                             it.e.x,   it.e.y,   it.len2,  it.len,
+                                             it.u.x,   it.u.y,   it.n.x,   it.n.y};
+      for (int f = 0; f < kSegmentFields; ++f) segment_fields_[f][i] = fields[f];
+    }
+  }
 }
 
 template <int Width>
 ForagerBatch<Width>::~ForagerBatch() {
   delete[] lanes_;
   delete[] eaten_;
+  delete[] segment_fields_;
 }
 
 template <int Width>
@@ -147,7 +159,6 @@ void ForagerBatch<Width>::release(int lane) {
   assert(lane >= 0 && lane < kLanes);
   active_[lane] = 0;
 }
-
 
 template class ForagerBatch<4>;
 template class ForagerBatch<8>;

@@ -202,22 +202,61 @@ LaneVec select(Int m, LaneVec a, LaneVec b) {
   return {select(m, a.x, b.x), select(m, a.y, b.y)};
 }
 
+// A segment for every lane: the same prepared Item in all of them, or each lane's own
+// (LaneSegment, the Item's fields gathered lane by lane, with the Item's member names). The
+// functions below take either; the scalar function's branches on the segment's shape become
+// masks where each lane has its own segment.
+struct LaneSegment {
+  struct {
+    LaneVec a, b;
+  } s;
+  LaneVec e;
+  Real len2, len;
+  LaneVec u, n;
+};
+LaneVec minus(LaneVec a, LaneVec b) {
+  return a - b;
+}
+Int mask_of(bool b) {
+  return splat_int(b ? -1 : 0);
+}
+Int mask_of(Int m) {
+  return m;
+}
+double magnitude(double x) {
+  return std::abs(x);
+}
+Real magnitude(Real x) {
+  return vabs(x);
+}
+LaneVec lanes_of(Vec2 v) {
+  return {splat(v.x), splat(v.y)};
+}
+LaneVec lanes_of(LaneVec v) {
+  return v;
+}
+
 // clearly_beyond(): false for a degenerate segment.
-Int clearly_beyond(const Item& s, LaneVec p, double r) {
-  if (!(s.len > 0.0)) return splat_int(0);
+template <class Segment>
+[[gnu::always_inline]] inline Int clearly_beyond(const Segment& s, LaneVec p, double r) {
+  const Int proper = mask_of(s.len > 0.0);
+  if (!any(proper)) return splat_int(0);
   const Real h0 = dot(minus(p, s.s.a), s.n);
   const Real margin =
-      1e-12 * (1.0 + r + vabs(p.x) + vabs(p.y) + std::abs(s.s.a.x) + std::abs(s.s.a.y));
-  return vabs(h0) > r + margin;
+      1e-12 * (1.0 + r + vabs(p.x) + vabs(p.y) + magnitude(s.s.a.x) + magnitude(s.s.a.y));
+  return proper & (vabs(h0) > r + margin);
 }
 
 // closest_point() on a prepared segment: std::clamp(x, 0, 1) is min(max(x, 0), 1).
-LaneVec closest_point(const Item& s, LaneVec p) {
-  if (s.len2 == 0.0) return {splat(s.s.a.x), splat(s.s.a.y)};
+template <class Segment>
+LaneVec closest_point(const Segment& s, LaneVec p) {
+  const Int point = mask_of(s.len2 == 0.0);
+  if (!any(~point)) return lanes_of(s.s.a);
   const Real x = dot(minus(p, s.s.a), s.e) / s.len2;
   const Real lo = select(x < 0.0, splat(0.0), x);
   const Real t = select(1.0 < lo, splat(1.0), lo);
-  return {s.s.a.x + t * s.e.x, s.s.a.y + t * s.e.y};
+  const LaneVec c = {s.s.a.x + t * s.e.x, s.s.a.y + t * s.e.y};
+  return any(point) ? select(point, lanes_of(s.s.a), c) : c;
 }
 
 Real norm(LaneVec a) {
@@ -230,8 +269,12 @@ struct LaneContact {
 };
 
 // sweep_against() for the lanes of `on`: the same tests in the same order, each early return
-// of the scalar function a mask that keeps the later tests from updating `best`.
-void sweep_against(const Item& s, LaneVec p, LaneVec d, double r, Int on, LaneContact& best) {
+// of the scalar function a mask that keeps the later tests from updating `best`. Inlined into
+// its callers, as move_discs is: called, they pass the lane vectors through memory (the 4-lane
+// step was 20 % slower when GCC stopped inlining them on its own).
+template <class Segment>
+[[gnu::always_inline]] inline void sweep_against(const Segment& s, LaneVec p, LaneVec d, double r,
+                                                 Int on, LaneContact& best) {
   // Each costly part (a division, a square root) is computed only if some lane needs it.
   const Int far = clearly_beyond(s, p, r);
   Int touching = splat_int(0);
@@ -249,11 +292,12 @@ void sweep_against(const Item& s, LaneVec p, LaneVec d, double r, Int on, LaneCo
     }
   }
   Int live = on & ~touching;
-  if (s.len > 0.0) {
+  const Int proper = mask_of(s.len > 0.0);
+  if (any(proper)) {
     const Real h0 = dot(minus(p, s.s.a), s.n);
     const Real hd = dot(d, s.n);
     const Real side = select(h0 >= 0.0, splat(1.0), splat(-1.0));
-    const Int facing = live & (vabs(h0) >= r) & (hd * side < 0.0);
+    const Int facing = live & proper & (vabs(h0) >= r) & (hd * side < 0.0);
     if (any(facing)) {
       const Real t = (vabs(h0) - r) / vabs(hd);
       const Int earlier = facing & (t <= 1.0) & (t < best.t);
@@ -265,7 +309,7 @@ void sweep_against(const Item& s, LaneVec p, LaneVec d, double r, Int on, LaneCo
   }
   const Real a = dot(d, d);
   live &= ~(a == 0.0);
-  for (const Vec2 c : {s.s.a, s.s.b}) {
+  for (const auto& c : {s.s.a, s.s.b}) {
     const LaneVec m = minus(p, c);
     const Real b = dot(m, d);
     const Real disc = b * b - a * (dot(m, m) - r * r);
@@ -283,36 +327,22 @@ void sweep_against(const Item& s, LaneVec p, LaneVec d, double r, Int on, LaneCo
 // move_impl's list size: past it, every segment is visited.
 constexpr std::size_t kMaxListed = 64;
 
-// move_impl() with pruning for the lanes of `on`; the other lanes' results are unspecified.
-// listed_buffer[i]: the lanes whose move's box meets segment i's (move_impl's list), or nullptr
-// past kMaxListed segments.
-LaneVec move_discs(std::span<const Item> items, const Int* listed_buffer, LaneVec from,
-                   LaneVec displacement, double r, Int on) {
+// move_impl() for the lanes of `on`; the other lanes' results are unspecified. visit(f) calls
+// f(segment, lanes) for the segments to test, each lane meeting its own listed segments in
+// their order (move_impl's list), as the scalar function does.
+template <class Visit>
+[[gnu::always_inline]] inline LaneVec move_discs(const Visit& visit, LaneVec from,
+                                                 LaneVec displacement, double r, Int on) {
   const double skin = 1e-9 * (1.0 + r);
-  const std::size_t n = items.size();
-  const bool use_list = listed_buffer != nullptr;
-  const auto listed = [&](std::size_t i) { return use_list ? listed_buffer[i] & on : on; };
-  // The segments some lane visits, in their order.
-  std::uint32_t visited_buffer[kMaxListed];
-  std::size_t n_visited = 0;
-  if (use_list) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (any(listed(i))) visited_buffer[n_visited++] = static_cast<std::uint32_t>(i);
-  }
-  const std::size_t visits = use_list ? n_visited : n;
-  const auto visited = [&](std::size_t k) -> std::size_t {
-    return use_list ? visited_buffer[k] : k;
-  };
   LaneVec p = from;
   LaneVec rest = displacement;
   Int running = on;
   for (int iteration = 0; iteration < 4 && any(running); ++iteration) {
     LaneContact hit{splat(HUGE_VAL), {splat(0.0), splat(0.0)}};
-    for (std::size_t k = 0; k < visits; ++k) {
-      const std::size_t i = visited(k);
-      const Int visit = listed(i) & running;
-      if (any(visit)) sweep_against(items[i], p, rest, r, visit, hit);
-    }
+    visit([&](const auto& segment, Int lanes) __attribute__((always_inline)) {
+      const Int sweeping = lanes & running;
+      if (any(sweeping)) sweep_against(segment, p, rest, r, sweeping, hit);
+    });
     const Int missed = running & ~(hit.t <= 1.0);
     p = select(missed, p + rest, p);
     rest = select(missed, LaneVec{splat(0.0), splat(0.0)}, rest);
@@ -327,15 +357,69 @@ LaneVec move_discs(std::span<const Item> items, const Int* listed_buffer, LaneVe
   }
   // Last line of defence: a move that would end overlapping a segment is not taken.
   Int refused = splat_int(0);
-  for (std::size_t k = 0; k < visits; ++k) {
-    const std::size_t i = visited(k);
-    const Int check = listed(i) & ~clearly_beyond(items[i], p, r);
-    if (!any(check)) continue;
-    const Real to_end = norm(p - closest_point(items[i], p));
-    const Real to_start = norm(from - closest_point(items[i], from));
+  visit([&](const auto& segment, Int lanes) __attribute__((always_inline)) {
+    const Int check = lanes & ~clearly_beyond(segment, p, r);
+    if (!any(check)) return;
+    const Real to_end = norm(p - closest_point(segment, p));
+    const Real to_start = norm(from - closest_point(segment, from));
     refused |= check & (to_end < r) & (to_end < to_start);
-  }
+  });
   return select(refused, from, p);
+}
+
+// move_discs() over the segments of `items` that some lane of `on` lists (listed[i]: the lanes
+// whose move's box meets segment i's), in index order, each for the lanes that list it; every
+// segment for every lane if listed is null (past kMaxListed segments).
+LaneVec move_discs_listed(std::span<const Item> items, const Int* listed, LaneVec from,
+                          LaneVec displacement, double r, Int on) {
+  std::uint32_t visited[kMaxListed];
+  std::size_t n_visited = 0;
+  if (listed != nullptr) {
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (any(listed[i] & on)) visited[n_visited++] = static_cast<std::uint32_t>(i);
+  }
+  const auto visit = [&](const auto& f) __attribute__((always_inline)) {
+    if (listed == nullptr) {
+      for (const Item& item : items) f(item, on);
+    } else {
+      for (std::size_t k = 0; k < n_visited; ++k) f(items[visited[k]], listed[visited[k]] & on);
+    }
+  };
+  return move_discs(visit, from, displacement, r, on);
+}
+
+// move_discs() with each lane's listed segments taken in rounds, round k giving every lane its
+// k-th listed segment (in index order), gathered from `fields` (kSegmentFields vectors, field f
+// of segment i in lane i of fields[f]; there are at most kLanes segments). A batch step then
+// sweeps as often as the lane with the most segments in reach needs, rather than once for every
+// segment some lane has in reach: eight lanes along different walls need one round, not four.
+LaneVec move_discs_in_rounds(const Real* fields, std::size_t n, const Int* listed, LaneVec from,
+                             LaneVec displacement, double r, Int on) {
+  Int index[kLanes] = {};
+  Int count = splat_int(0);
+  int rounds = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Int lanes = listed[i] & on;
+    if (!any(lanes)) continue;
+    for (int k = 0; k <= rounds && k < kLanes; ++k)
+      index[k] = select(lanes & (count == k), splat_int(static_cast<std::int64_t>(i)), index[k]);
+    if (any(lanes & (count == rounds))) ++rounds;
+    count -= lanes;  // all ones is −1
+  }
+  LaneSegment segment[kLanes];
+  for (int k = 0; k < rounds; ++k) {
+    const auto pick = [&](int f) { return __builtin_shuffle(fields[f], index[k]); };
+    segment[k] = {{{pick(0), pick(1)}, {pick(2), pick(3)}},
+                  {pick(4), pick(5)},
+                  pick(6),
+                  pick(7),
+                  {pick(8), pick(9)},
+                  {pick(10), pick(11)}};
+  }
+  const auto visit = [&](const auto& f) __attribute__((always_inline)) {
+    for (int k = 0; k < rounds; ++k) f(segment[k], on & (count > k));
+  };
+  return move_discs(visit, from, displacement, r, on);
 }
 
 }  // namespace
@@ -538,7 +622,11 @@ void ForagerBatch<kLanes>::step() {
   x_ = select(active, free_x, x_);
   y_ = select(active, free_y, y_);
   if (any(near)) {
-    const LaneVec to = move_discs(items, use_list ? listed : nullptr, {x0, y0}, {dx, dy}, br, near);
+    const LaneVec to =
+        use_list && segment_fields_ != nullptr
+            ? move_discs_in_rounds(segment_fields_, items.size(), listed, {x0, y0}, {dx, dy}, br,
+                                   near)
+            : move_discs_listed(items, use_list ? listed : nullptr, {x0, y0}, {dx, dy}, br, near);
     x_ = select(near, to.x, x_);
     y_ = select(near, to.y, y_);
   }
