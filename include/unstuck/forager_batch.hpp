@@ -86,15 +86,28 @@ class ForagerBatch {
   using Bits = typename LaneVectors<Width>::Bits;
 
  private:
-  const ForagerModel* model_;
+  // The lane vectors first, each on a boundary of its own size (alignas: the types are aligned to
+  // 8 only, see LaneVectors), so that no load or store of one straddles two cache lines; the
+  // heap arrays are allocated on the same boundary.
+  static constexpr std::size_t kAlign = 8 * Width;
   // Per-lane conditions, as masks (all ones where the lane's condition is the named one).
-  Int injects_{}, noisy_{}, random_{}, stasis_gate_{}, cyclic_gate_{};
+  alignas(kAlign) Int injects_{};
+  Int noisy_{}, random_{}, stasis_gate_{}, cyclic_gate_{};
   Int active_{};  // all ones where busy
   Int still_{};   // all ones where the last step stood still (see stood_still)
 
   Real x_{}, y_{}, heading_{}, gate_{}, taste_{}, chem_left_{}, chem_right_{}, turn_{};
   Real dir_sin_{}, dir_cos_{};  // portable_sin_cos(heading_)
   Int step_{}, fault_step_{}, patches_left_{};
+  Bits rng_[4]{};
+  // Stasis detector.
+  Real st_prev_[3]{}, st_sigma_{}, st_rate_{};
+  Int st_started_{};
+  // Cycle detector.
+  Real cy_prev_[3]{}, cy_tau_[3]{}, cy_e0_[3]{}, cy_e1_[3]{}, cy_c_{};
+  Int cy_k_{}, cy_hits_{};
+
+  const ForagerModel* model_;
   std::size_t n_ = 0;        // neurons
   std::size_t patches_ = 0;  // food patches
   Real* lanes_ = nullptr;    // owned: v_, rate_, net_, input_ (n_ each), size_, radius_ (patches_)
@@ -106,13 +119,6 @@ class ForagerBatch {
   // from which the collision gathers each lane's segments.
   static constexpr int kSegmentFields = 12;
   Real* segment_fields_ = nullptr;
-  Bits rng_[4]{};
-  // Stasis detector.
-  Real st_prev_[3]{}, st_sigma_{}, st_rate_{};
-  Int st_started_{};
-  // Cycle detector.
-  Real cy_prev_[3]{}, cy_tau_[3]{}, cy_e0_[3]{}, cy_e1_[3]{}, cy_c_{};
-  Int cy_k_{}, cy_hits_{};
 };
 
 // step() of each width is defined in its own file, compiled for its instruction set

@@ -4,7 +4,26 @@
 // forager_batch_avx512.cpp, both from forager_batch_lanes.inc).
 #include "forager_batch_target.hpp"
 
+#include <cstring>
+#include <new>
+
 namespace unstuck {
+
+namespace {
+
+// Zeroed lane vectors on an `align`-byte boundary (vector types are trivial: operator new's
+// storage holds them once written).
+template <class T>
+T* allocate_lanes(std::size_t count, std::size_t align) {
+  void* p = ::operator new[](count * sizeof(T), std::align_val_t{align});
+  std::memset(p, 0, count * sizeof(T));
+  return static_cast<T*>(p);
+}
+void free_lanes(void* p, std::size_t align) {
+  if (p != nullptr) ::operator delete[](p, std::align_val_t{align});
+}
+
+}  // namespace
 
 template <int Width>
 bool ForagerBatch<Width>::supports(const ForagerModel& model) {
@@ -24,17 +43,17 @@ template <int Width>
 ForagerBatch<Width>::ForagerBatch(const ForagerModel& model)
     : model_(&model), n_(model.network().size()), patches_(model.scenario().arena.patches.size()) {
   assert(supports(model));
-  lanes_ = new Real[4 * n_ + 2 * patches_]();
+  lanes_ = allocate_lanes<Real>(4 * n_ + 2 * patches_, kAlign);
   v_ = lanes_;
   rate_ = v_ + n_;
   net_ = rate_ + n_;
   input_ = net_ + n_;
   size_ = input_ + n_;
   radius_ = size_ + patches_;
-  eaten_ = new Int[patches_]();
+  eaten_ = allocate_lanes<Int>(patches_, kAlign);
   const std::span<const PreparedSolids::Item> items = model.prepared_solids_.items();
   if (items.size() <= static_cast<std::size_t>(kLanes)) {
-    segment_fields_ = new Real[kSegmentFields]();
+    segment_fields_ = allocate_lanes<Real>(kSegmentFields, kAlign);
     for (std::size_t i = 0; i < items.size(); ++i) {
       const PreparedSolids::Item& it = items[i];
       const double fields[kSegmentFields] = {it.s.a.x, it.s.a.y, it.s.b.x, it.s.b.y,
@@ -47,9 +66,9 @@ ForagerBatch<Width>::ForagerBatch(const ForagerModel& model)
 
 template <int Width>
 ForagerBatch<Width>::~ForagerBatch() {
-  delete[] lanes_;
-  delete[] eaten_;
-  delete[] segment_fields_;
+  free_lanes(lanes_, kAlign);
+  free_lanes(eaten_, kAlign);
+  free_lanes(segment_fields_, kAlign);
 }
 
 template <int Width>
