@@ -70,8 +70,15 @@ Int finite(Real x) {
 Real fire(Real v, Real threshold) {
   const Real x = v - threshold;
   const Real zero = splat(0.0), one = splat(1.0);
+#if defined(UNSTUCK_BATCH_SIMD) && UNSTUCK_BATCH_LANES == 8
+  // maxpd(a, b) is a > b ? a : b and minpd(a, b) a < b ? a : b, NaN and signed zeros included;
+  // GCC writes the selects below as a compare and a masked move, one instruction more each.
+  const Real y = (Real)_mm512_maskz_max_pd(0xff, (__m512d)zero, (__m512d)x);
+  return (Real)_mm512_maskz_min_pd(0xff, (__m512d)one, (__m512d)y);
+#else
   const Real y = zero > x ? zero : x;
   return one < y ? one : y;
+#endif
 }
 
 struct LaneSinCos {
