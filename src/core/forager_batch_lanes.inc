@@ -21,16 +21,22 @@ using Real = ForagerBatch<kLanes>::Real;
 using Int = ForagerBatch<kLanes>::Int;
 using Bits = ForagerBatch<kLanes>::Bits;
 
+// Every lane x (a broadcast; spelt out, since GCC builds the loop form lane by lane).
+#if UNSTUCK_BATCH_LANES == 8
 Real splat(double x) {
-  Real r{};
-  for (int i = 0; i < kLanes; ++i) r[i] = x;
-  return r;
+  return Real{x, x, x, x, x, x, x, x};
 }
 Int splat_int(std::int64_t x) {
-  Int r{};
-  for (int i = 0; i < kLanes; ++i) r[i] = x;
-  return r;
+  return Int{x, x, x, x, x, x, x, x};
 }
+#else
+Real splat(double x) {
+  return Real{x, x, x, x};
+}
+Int splat_int(std::int64_t x) {
+  return Int{x, x, x, x};
+}
+#endif
 Real vabs(Real x) {
   return (Real)((Bits)x & 0x7fffffffffffffffull);
 }
