@@ -408,29 +408,27 @@ LaneVec move_discs_listed(std::span<const Item> items, const Int* listed, LaneVe
 // segment some lane has in reach: eight lanes along different walls need one round, not four.
 LaneVec move_discs_in_rounds(const Real* fields, std::size_t n, const Int* listed, LaneVec from,
                              LaneVec displacement, double r, Int on) {
-  Int index[kLanes] = {};
-  Int count = splat_int(0);
-  int rounds = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Int lanes = listed[i] & on;
-    if (!any(lanes)) continue;
-    for (int k = 0; k <= rounds && k < kLanes; ++k)
-      index[k] = select(lanes & (count == k), splat_int(static_cast<std::int64_t>(i)), index[k]);
-    if (any(lanes & (count == rounds))) ++rounds;
-    count -= lanes;  // all ones is −1
-  }
+  // Bit i of a lane's word: the lane lists segment i. Each round takes every lane's lowest
+  // bit left; its index is the exponent of that power of two, converted exactly to a double.
+  Int bits = splat_int(0);
+  for (std::size_t i = 0; i < n; ++i) bits |= listed[i] & splat_int(std::int64_t{1} << i);
+  bits &= on;
   LaneSegment segment[kLanes];
-  for (int k = 0; k < rounds; ++k) {
-    const auto pick = [&](int f) { return __builtin_shuffle(fields[f], index[k]); };
-    segment[k] = {{{pick(0), pick(1)}, {pick(2), pick(3)}},
-                  {pick(4), pick(5)},
-                  pick(6),
-                  pick(7),
-                  {pick(8), pick(9)},
-                  {pick(10), pick(11)}};
+  Int has[kLanes];
+  int rounds = 0;
+  for (; rounds < kLanes; ++rounds) {
+    const Int left = bits != 0;
+    if (!any(left)) break;
+    const Int lowest = bits & -bits;
+    const Int index = (Int)((Bits)__builtin_convertvector(lowest, Real) >> 52) - 1023;
+    const auto pick = [&](int f) { return __builtin_shuffle(fields[f], index); };
+    segment[rounds] = {{{pick(0), pick(1)}, {pick(2), pick(3)}}, {pick(4), pick(5)}, pick(6),
+                       pick(7), {pick(8), pick(9)}, {pick(10), pick(11)}};
+    has[rounds] = left;
+    bits &= bits - 1;
   }
   const auto visit = [&](const auto& f) __attribute__((always_inline)) {
-    for (int k = 0; k < rounds; ++k) f(segment[k], on & (count > k));
+    for (int k = 0; k < rounds; ++k) f(segment[k], has[k]);
   };
   return move_discs(visit, from, displacement, r, on);
 }
