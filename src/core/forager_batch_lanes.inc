@@ -68,6 +68,16 @@ Real sqrt(Real x) {
   return x;
 #endif
 }
+// Lane i of the result is lane index[i] of v (indices taken modulo kLanes): one vpermpd.
+Real permute(Real v, Int index) {
+#if defined(UNSTUCK_BATCH_SIMD)
+  return __builtin_shuffle(v, index);
+#else
+  Real r{};  // Clang has no __builtin_shuffle with a variable mask
+  for (int i = 0; i < kLanes; ++i) r[i] = v[index[i] & (kLanes - 1)];
+  return r;
+#endif
+}
 // All ones where x is finite: x − x is 0 for a finite x and NaN for ±inf and NaN.
 Int finite(Real x) {
   return (x - x) == 0.0;
@@ -421,7 +431,7 @@ LaneVec move_discs_in_rounds(const Real* fields, std::size_t n, const Int* liste
     if (!any(left)) break;
     const Int lowest = bits & -bits;
     const Int index = (Int)((Bits)__builtin_convertvector(lowest, Real) >> 52) - 1023;
-    const auto pick = [&](int f) { return __builtin_shuffle(fields[f], index); };
+    const auto pick = [&](int f) { return permute(fields[f], index); };
     segment[rounds] = {{{pick(0), pick(1)}, {pick(2), pick(3)}}, {pick(4), pick(5)}, pick(6),
                        pick(7), {pick(8), pick(9)}, {pick(10), pick(11)}};
     has[rounds] = left;
