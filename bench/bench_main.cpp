@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "unstuck/ctrnn.hpp"
@@ -55,26 +56,19 @@ void agent_step(benchmark::State& st, Condition c) {
   st.SetItemsProcessed(st.iterations());
 }
 
-void BM_AgentStep_reactive(benchmark::State& st) {
-  agent_step(st, Condition::reactive);
+// BM_AgentStep_<condition>, e.g. BM_AgentStep_stasis_cyclic ("+" spelt "_").
+std::string benchmark_name(const char* prefix, Condition c) {
+  std::string name = prefix + std::string(condition_name(c));
+  for (char& ch : name)
+    if (ch == '+') ch = '_';
+  return name;
 }
-void BM_AgentStep_random(benchmark::State& st) {
-  agent_step(st, Condition::random);
-}
-void BM_AgentStep_stasis(benchmark::State& st) {
-  agent_step(st, Condition::stasis);
-}
-void BM_AgentStep_stasis_noise(benchmark::State& st) {
-  agent_step(st, Condition::stasis_noise);
-}
-void BM_AgentStep_stasis_cyclic(benchmark::State& st) {
-  agent_step(st, Condition::stasis_cyclic);
-}
-BENCHMARK(BM_AgentStep_reactive);
-BENCHMARK(BM_AgentStep_random);
-BENCHMARK(BM_AgentStep_stasis);
-BENCHMARK(BM_AgentStep_stasis_noise);
-BENCHMARK(BM_AgentStep_stasis_cyclic);
+const bool agent_steps_registered = [] {
+  for (const Condition c : kAllConditions)
+    benchmark::RegisterBenchmark(benchmark_name("BM_AgentStep_", c).c_str(),
+                                 [c](benchmark::State& st) { agent_step(st, c); });
+  return true;
+}();
 
 // The same in ForagerBatch<W> lanes (W = 4: AVX2, 8: AVX-512): trials 0 to W-1 of the
 // condition side by side, each lane restarted from its start when its trial ends. One iteration
@@ -112,36 +106,16 @@ void batch_agent_step(benchmark::State& st, Condition c) {
   st.SetItemsProcessed(kLanes * st.iterations());
 }
 
-template <int W>
-void BM_BatchAgentStep_reactive(benchmark::State& st) {
-  batch_agent_step<W>(st, Condition::reactive);
-}
-template <int W>
-void BM_BatchAgentStep_random(benchmark::State& st) {
-  batch_agent_step<W>(st, Condition::random);
-}
-template <int W>
-void BM_BatchAgentStep_stasis(benchmark::State& st) {
-  batch_agent_step<W>(st, Condition::stasis);
-}
-template <int W>
-void BM_BatchAgentStep_stasis_noise(benchmark::State& st) {
-  batch_agent_step<W>(st, Condition::stasis_noise);
-}
-template <int W>
-void BM_BatchAgentStep_stasis_cyclic(benchmark::State& st) {
-  batch_agent_step<W>(st, Condition::stasis_cyclic);
-}
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_reactive, 4);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_reactive, 8);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_random, 4);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_random, 8);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis, 4);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis, 8);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_noise, 4);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_noise, 8);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_cyclic, 4);
-BENCHMARK_TEMPLATE(BM_BatchAgentStep_stasis_cyclic, 8);
+// BM_BatchAgentStep_<condition><W>, e.g. BM_BatchAgentStep_stasis_cyclic<8>.
+const bool batch_agent_steps_registered = [] {
+  for (const Condition c : kAllConditions) {
+    benchmark::RegisterBenchmark((benchmark_name("BM_BatchAgentStep_", c) + "<4>").c_str(),
+                                 [c](benchmark::State& st) { batch_agent_step<4>(st, c); });
+    benchmark::RegisterBenchmark((benchmark_name("BM_BatchAgentStep_", c) + "<8>").c_str(),
+                                 [c](benchmark::State& st) { batch_agent_step<8>(st, c); });
+  }
+  return true;
+}();
 
 // Inputs of the parts, recorded step by step from one stasis+cyclic trial.
 struct Recording {
