@@ -1,6 +1,7 @@
 // What forager_batch_avx2.cpp and forager_batch_avx512.cpp include before their target pragma:
 // every header forager_batch_lanes.inc uses (so that nothing they define is compiled for the
-// wider instruction set), and UNSTUCK_BATCH_SIMD where the lanes are compiled for it.
+// wider instruction set), and UNSTUCK_BATCH_SIMD where the lanes are compiled for it (which
+// forager_batch.cpp's supports() asks too).
 #pragma once
 #pragma GCC diagnostic ignored "-Wpsabi"  // see forager_batch_lanes.inc
 
