@@ -28,11 +28,10 @@ struct StasisParams {
 
 /// Cycle detector constants.
 struct CycleParams {
-  double dt = 0.1;  ///< step duration Δt [s], > 0
-  double alpha_tau =
-      0.005;          ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
-  double k3 = 0.001;  ///< decay rate of c [1/s], >= 0
-  double k4 = 1.0;    ///< increase of c per similar interval [1/s per event], >= 0
+  double dt = 0.1;          ///< step duration Δt [s], > 0
+  double alpha_tau = 0.02;  ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
+  double k3 = 0.001;        ///< decay rate of c [1/s], >= 0
+  double k4 = 1.0;          ///< increase of c per similar interval [1/s per event], >= 0
   double window = 1.0;  ///< w: largest difference of successive intervals that counts [s], > 0
   void validate() const;
   friend bool operator==(const CycleParams&, const CycleParams&) = default;

@@ -91,7 +91,7 @@ struct BodyDef {
 /// What distinguishes the conditions.
 struct ConditionParams {
   double injection_amplitude = 1.0;  ///< random current into LMI and RMI: uniform [−a, a] per step
-  double random_weight = 8.0;        ///< `random`: fixed weight of LMI→LM and RMI→RM, >= 0
+  double random_weight = 9.0;        ///< `random`: fixed weight of LMI→LM and RMI→RM, >= 0
   double noise_amplitude = 0.05;     ///< `stasis+noise`: uniform [−a, a] into LM and RM per step
   friend bool operator==(const ConditionParams&, const ConditionParams&) = default;
 };
