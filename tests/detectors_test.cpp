@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -389,35 +391,43 @@ TEST(Detectors, RefuseBadSamples) {
 
 TEST(Detectors, RepeatedObservationEqualsObservingOneByOne) {
   // From states partway through a varying stream, k more copies of one sample: observe_repeatedly
-  // gives the bits k observe() calls give (levels, rates, thresholds, clock).
-  for (const long long times : {1LL, 2LL, 7LL, 5000LL}) {
-    StasisParams sp;
-    CycleParams cp;
-    sp.dt = cp.dt = 0.1;
-    StasisDetector s1(sp, 3), s2(sp, 3);
-    CycleDetector c1(cp, 3), c2(cp, 3);
-    for (int k = 0; k < 300; ++k) {
-      const std::array<double, 3> x = {std::sin(0.3 * k), 0.5 + 0.4 * std::cos(0.11 * k), 0.01 * k};
-      const double reward = k % 97 == 0 ? 1.0 : 0.0;
-      s1.observe(x, reward);
-      s2.observe(x, reward);
-      c1.observe(x);
-      c2.observe(x);
+  // gives the bits k observe() calls give (levels, rates, thresholds, clock). 400,000 copies of
+  // a sample with a 0 take a threshold into the subnormal numbers, where it stalls (checked
+  // below) and observe_repeatedly skips the updates that change nothing.
+  for (const std::array<double, 3> held :
+       {std::array<double, 3>{0.25, 0.75, 0.125}, std::array<double, 3>{0.25, 0.0, 0.125}})
+    for (const long long times : {1LL, 2LL, 7LL, 5000LL, 400000LL}) {
+      StasisParams sp;
+      CycleParams cp;
+      sp.dt = cp.dt = 0.1;
+      StasisDetector s1(sp, 3), s2(sp, 3);
+      CycleDetector c1(cp, 3), c2(cp, 3);
+      for (int k = 0; k < 300; ++k) {
+        const std::array<double, 3> x = {std::sin(0.3 * k), 0.5 + 0.4 * std::cos(0.11 * k),
+                                         0.01 * k};
+        const double reward = k % 97 == 0 ? 1.0 : 0.0;
+        s1.observe(x, reward);
+        s2.observe(x, reward);
+        c1.observe(x);
+        c2.observe(x);
+      }
+      for (long long k = 0; k < times; ++k) {
+        s1.observe(held, 0.0);
+        c1.observe(held);
+      }
+      EXPECT_EQ(s2.observe_repeatedly(held, 0.0, times), s1.level());
+      EXPECT_EQ(c2.observe_repeatedly(held, times), c1.level());
+      EXPECT_EQ(s2.level(), s1.level()) << times;
+      EXPECT_EQ(s2.last_rate(), s1.last_rate()) << times;
+      EXPECT_EQ(c2.level(), c1.level()) << times;
+      EXPECT_EQ(c2.samples(), c1.samples()) << times;
+      EXPECT_EQ(c2.last_hits(), c1.last_hits()) << times;
+      for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(c2.threshold(i), c1.threshold(i)) << times;
+      if (held[1] == 0.0 && times == 400000) {
+        EXPECT_GT(c1.threshold(1), 0.0);                                 // stalled short of 0 ...
+        EXPECT_LT(c1.threshold(1), std::numeric_limits<double>::min());  // ... below the normals
+      }
     }
-    const std::array<double, 3> held = {0.25, 0.75, 0.125};
-    for (long long k = 0; k < times; ++k) {
-      s1.observe(held, 0.0);
-      c1.observe(held);
-    }
-    EXPECT_EQ(s2.observe_repeatedly(held, 0.0, times), s1.level());
-    EXPECT_EQ(c2.observe_repeatedly(held, times), c1.level());
-    EXPECT_EQ(s2.level(), s1.level()) << times;
-    EXPECT_EQ(s2.last_rate(), s1.last_rate()) << times;
-    EXPECT_EQ(c2.level(), c1.level()) << times;
-    EXPECT_EQ(c2.samples(), c1.samples()) << times;
-    EXPECT_EQ(c2.last_hits(), c1.last_hits()) << times;
-    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(c2.threshold(i), c1.threshold(i)) << times;
-  }
 }
 
 TEST(Detectors, RepeatedObservationRefusesBadSamplesLikeOne) {

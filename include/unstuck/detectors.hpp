@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -141,6 +143,15 @@ struct DetectorParams {
   friend bool operator==(const DetectorParams&, const DetectorParams&) = default;
 };
 
+namespace detail {
+/// Whether three doubles have the same bits as three others.
+inline bool same_bits(const double* a, const double* b) {
+  for (int i = 0; i < 3; ++i)
+    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
+  return true;
+}
+}  // namespace detail
+
 // The updates are inline so that the forager's step, which calls the three-sensor overloads
 // every step, runs them without a call, a span or a second finiteness check; the span versions
 // (detectors.cpp) check their sample and run the same code.
@@ -218,8 +229,16 @@ inline double StasisDetector::observe_repeatedly(const std::array<double, 3>& se
   if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]) ||
       !std::isfinite(reward))
     return observe(std::span<const double>(sensors), reward);  // throws
-  for (long long k = 0; k < times; ++k)
+  for (long long k = 0; k < times; ++k) {
+    const bool repeat = started_ && detail::same_bits(previous_.data(), sensors.data());
+    const double sigma = sigma_, rate = rate_;
     update(sensors.data(), reward, std::integral_constant<std::size_t, 3>{});
+    // A sample seen again gives σ a function of σ alone: once an update changes no bit, no
+    // later one does, so the rest are skipped (the same bits as running them).
+    if (repeat && std::bit_cast<std::uint64_t>(sigma) == std::bit_cast<std::uint64_t>(sigma_) &&
+        std::bit_cast<std::uint64_t>(rate) == std::bit_cast<std::uint64_t>(rate_))
+      break;
+  }
   return sigma_;
 }
 
@@ -227,8 +246,21 @@ inline double CycleDetector::observe_repeatedly(const std::array<double, 3>& sen
                                                 long long times) {
   if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]))
     return observe(std::span<const double>(sensors));  // throws
-  for (long long k = 0; k < times; ++k)
+  for (long long k = 0; k < times; ++k) {
+    const bool repeat = k_ >= 0 && detail::same_bits(previous_.data(), sensors.data());
+    const std::array<double, 3> tau = {tau_[0], tau_[1], tau_[2]};
+    const double c = c_;
     update(sensors.data(), std::integral_constant<std::size_t, 3>{});
+    // A sample seen again cannot cross a threshold (no event, no hit), so the update is τ's and
+    // c's, each a function of itself alone: once it changes no bit, no later one does but the
+    // clock. Skipping the rest matters beyond speed: a threshold decaying towards a zero input
+    // stalls among the subnormal numbers, where every further update is slow arithmetic.
+    if (repeat && detail::same_bits(tau.data(), tau_.data()) &&
+        std::bit_cast<std::uint64_t>(c) == std::bit_cast<std::uint64_t>(c_)) {
+      k_ += times - 1 - k;
+      break;
+    }
+  }
   return c_;
 }
 
