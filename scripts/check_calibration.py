@@ -60,6 +60,7 @@ def main():
     ap.add_argument("--max-steps", type=int, default=1000000)
     args = ap.parse_args()
     all_ok = True
+    passed = checked = 0
     names = ["reactive", "random", "stasis", "stasis+noise", "stasis+cyclic"]
     print("seed  " + "  ".join(f"{n:>18}" for n in names) + "  targets")
     with tempfile.TemporaryDirectory() as tmp:
@@ -78,6 +79,9 @@ def main():
             print(f"{seed:>4}  " + "  ".join(cells) + "  " + ("ok" if not fails else "; ".join(fails)),
                   flush=True)
             all_ok &= not fails
+            passed += not fails
+            checked += 1
+    print(f"every target holds on {passed} of {checked} seeds")
     return 0 if all_ok else 1
 
 
