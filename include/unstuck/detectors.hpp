@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -144,11 +145,14 @@ struct DetectorParams {
 };
 
 namespace detail {
-/// Whether three doubles have the same bits as three others.
-inline bool same_bits(const double* a, const double* b) {
-  for (int i = 0; i < 3; ++i)
-    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
-  return true;
+/// Whether a and b have the same bits (so −0.0 and 0.0 differ, and a NaN matches only its own
+/// bits): the test for "this update changed nothing" that the fixed-point shortcuts rely on.
+inline bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+/// The same for n doubles.
+inline bool same_bits(const double* a, const double* b, std::size_t n) {
+  return std::memcmp(a, b, n * sizeof(double)) == 0;
 }
 }  // namespace detail
 
@@ -230,14 +234,12 @@ inline double StasisDetector::observe_repeatedly(const std::array<double, 3>& se
       !std::isfinite(reward))
     return observe(std::span<const double>(sensors), reward);  // throws
   for (long long k = 0; k < times; ++k) {
-    const bool repeat = started_ && detail::same_bits(previous_.data(), sensors.data());
+    const bool repeat = started_ && detail::same_bits(previous_.data(), sensors.data(), 3);
     const double sigma = sigma_, rate = rate_;
     update(sensors.data(), reward, std::integral_constant<std::size_t, 3>{});
     // A sample seen again gives σ a function of σ alone: once an update changes no bit, no
     // later one does, so the rest are skipped (the same bits as running them).
-    if (repeat && std::bit_cast<std::uint64_t>(sigma) == std::bit_cast<std::uint64_t>(sigma_) &&
-        std::bit_cast<std::uint64_t>(rate) == std::bit_cast<std::uint64_t>(rate_))
-      break;
+    if (repeat && detail::same_bits(sigma, sigma_) && detail::same_bits(rate, rate_)) break;
   }
   return sigma_;
 }
@@ -247,7 +249,7 @@ inline double CycleDetector::observe_repeatedly(const std::array<double, 3>& sen
   if (previous_.size() != 3 || !std::isfinite(sensors[0] + sensors[1] + sensors[2]))
     return observe(std::span<const double>(sensors));  // throws
   for (long long k = 0; k < times; ++k) {
-    const bool repeat = k_ >= 0 && detail::same_bits(previous_.data(), sensors.data());
+    const bool repeat = k_ >= 0 && detail::same_bits(previous_.data(), sensors.data(), 3);
     const std::array<double, 3> tau = {tau_[0], tau_[1], tau_[2]};
     const double c = c_;
     update(sensors.data(), std::integral_constant<std::size_t, 3>{});
@@ -255,8 +257,7 @@ inline double CycleDetector::observe_repeatedly(const std::array<double, 3>& sen
     // c's, each a function of itself alone: once it changes no bit, no later one does but the
     // clock. Skipping the rest matters beyond speed: a threshold decaying towards a zero input
     // stalls among the subnormal numbers, where every further update is slow arithmetic.
-    if (repeat && detail::same_bits(tau.data(), tau_.data()) &&
-        std::bit_cast<std::uint64_t>(c) == std::bit_cast<std::uint64_t>(c_)) {
+    if (repeat && detail::same_bits(tau.data(), tau_.data(), 3) && detail::same_bits(c, c_)) {
       k_ += times - 1 - k;
       break;
     }

@@ -284,7 +284,7 @@ namespace {
 // Bitwise equality: the memo reuses a result only for inputs with the very same bits (so -0.0
 // and 0.0 differ, and a NaN never matches a non-NaN).
 bool same(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+  return detail::same_bits(a, b);
 }
 bool same(Vec2 a, Vec2 b) {
   return same(a.x, b.x) && same(a.y, b.y);
@@ -293,9 +293,7 @@ bool same(const PatchState& a, const PatchState& b) {
   return same(a.center, b.center) && same(a.size, b.size) && same(a.radius, b.radius) &&
          a.eaten == b.eaten;
 }
-bool same_bits(const double* a, const double* b, std::size_t n) {
-  return std::memcmp(a, b, n * sizeof(double)) == 0;
-}
+using detail::same_bits;
 // The bits in which a and b differ (0: the same bits), to test many values with one branch.
 std::uint64_t bit_diff(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) ^ std::bit_cast<std::uint64_t>(b);
