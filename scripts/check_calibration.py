@@ -59,7 +59,6 @@ def main():
     ap.add_argument("--scenario")
     ap.add_argument("--max-steps", type=int, default=1000000)
     args = ap.parse_args()
-    all_ok = True
     passed = checked = 0
     names = ["reactive", "random", "stasis", "stasis+noise", "stasis+cyclic"]
     print("seed  " + "  ".join(f"{n:>18}" for n in names) + "  targets")
@@ -78,11 +77,10 @@ def main():
                 cells.append(f"{c[n]['found_all']:>3} {'-' if mean is None else round(mean):>14}")
             print(f"{seed:>4}  " + "  ".join(cells) + "  " + ("ok" if not fails else "; ".join(fails)),
                   flush=True)
-            all_ok &= not fails
             passed += not fails
             checked += 1
     print(f"every target holds on {passed} of {checked} seeds")
-    return 0 if all_ok else 1
+    return 0 if passed == checked else 1
 
 
 if __name__ == "__main__":
