@@ -8,6 +8,8 @@ synapse (synapse.LMI>RM.weight=0). Several overrides separated by
 spaces form one variant; give variants as separate arguments joined with '+' between overrides,
 e.g.  scripts/sweep.py body.k_theta=1.3 detectors.cycle.k3=0.01+detectors.cycle.alpha_tau=0.05
 The baseline (no override) is always run first. Prints one line per variant.
+With --write FILE, writes the one variant given as a scenario file instead, e.g. for
+  scripts/check_calibration.py --seeds 21-40 --scenario FILE
 """
 import argparse, json, os, re, subprocess, sys, tempfile
 
@@ -46,11 +48,19 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--max-steps", type=int, default=300000)
     ap.add_argument("--conditions", default="reactive,random,stasis,stasis+noise,stasis+cyclic")
+    ap.add_argument("--write", metavar="FILE",
+                    help="write the one variant given as a scenario file (for --scenario) and stop")
     args = ap.parse_args()
+    if args.write and len(args.variants) != 1:
+        ap.error("--write takes exactly one variant")
     with tempfile.TemporaryDirectory() as tmp:
         base_path = os.path.join(tmp, "base.toml")
         subprocess.run([args.unstuck, "scenario", "--write", base_path], check=True, capture_output=True)
         base = open(base_path).read()
+        if args.write:
+            overrides = dict(kv.split("=", 1) for kv in args.variants[0].split("+") if kv)
+            open(args.write, "w").write(patch(base, overrides))
+            return
         for variant in [""] + args.variants:
             overrides = dict(kv.split("=", 1) for kv in variant.split("+") if kv)
             path = os.path.join(tmp, "variant.toml")
