@@ -266,6 +266,8 @@ TEST_F(CliBadInput, EveryNumericFlagIsRangeChecked) {
       {{"reproduce", "--out", out, "--max-steps", "0"}, "--max-steps"},
       {{"reproduce", "--out", out, "--max-steps", "-5"}, "--max-steps"},
       {{"reproduce", "--out", out, "--conditions", "random,bogus"}, "--conditions"},
+      {{"reproduce", "--out", out, "--starts", "paired"}, "--starts"},
+      {{"run", "--condition", "random", "--starts", "same"}, "--starts"},
       {{"run", "--condition", "bogus"}, "--condition"},
       {{"run", "--condition", "random", "--seed", "x"}, "--seed"},
       {{"run", "--condition", "random", "--trial", "-1"}, "--trial"},

@@ -144,13 +144,15 @@ TEST_F(CliInterrupt, SignalsStopKeepTheJournalAndResumeMatchesAnUninterruptedRun
 }
 
 TEST_F(CliInterrupt, ResumeUsesTheJournalAndRefusesAnotherExperiment) {
-  // A hand-written journal of the experiment (seed 11, 2 trials of random, 300 steps) with
-  // trial 0 recorded: the resumed run must take it from the journal, not run it again.
+  // A hand-written journal of the experiment (seed 11, 2 trials of random, 300 steps,
+  // independent starts) with trial 0 recorded: the resumed run must take it from the journal,
+  // not run it again, and must take its starts too.
   const auto run_dir = dir_ / "run";
   std::filesystem::create_directories(run_dir);
   const auto journal = run_dir / kJournalName;
   const Scenario s = load_scenario(scenario_);
-  JournalHeader h{11, 2, 300, {Condition::random}, scenario_hash(scenario_to_toml(s))};
+  JournalHeader h{11, 2, 300, {Condition::random}, scenario_hash(scenario_to_toml(s)),
+                  Starts::independent};
   TrialResult recorded;
   recorded.seed = trial_seed(11, Condition::random, 0);
   recorded.steps = 123;  // not what the simulation gives (300): proves the journal is used
@@ -181,6 +183,13 @@ TEST_F(CliInterrupt, ResumeUsesTheJournalAndRefusesAnotherExperiment) {
                                   "random,stasis"});
   EXPECT_EQ(s4, 2);
   EXPECT_NE(e4.find("--conditions:"), std::string::npos) << e4;
+  auto [s9, e9] =
+      status_and_err({"reproduce", "--resume", d, "--scenario", f, "--starts", "shared"});
+  EXPECT_EQ(s9, 2);
+  EXPECT_NE(e9.find("--starts: the journal " + journal.string() +
+                    " was written with starts independent, this run has shared"),
+            std::string::npos)
+      << e9;
   auto [s5, e5] = status_and_err({"reproduce", "--resume", d, "--out", (dir_ / "x").string()});
   EXPECT_EQ(s5, 2);
   EXPECT_NE(e5.find("--out: conflicts with --resume"), std::string::npos) << e5;
@@ -207,6 +216,7 @@ TEST_F(CliInterrupt, ResumeUsesTheJournalAndRefusesAnotherExperiment) {
   EXPECT_EQ(j["seed"], 11);
   EXPECT_EQ(j["trials"], 2);
   EXPECT_EQ(j["max_steps"], 300);
+  EXPECT_EQ(j["starts"], "independent");
   const auto& runs = j["conditions"][0]["runs"];
   EXPECT_EQ(runs[0]["steps"], 123);
   EXPECT_EQ(runs[0]["failure"], "other");

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -227,6 +228,10 @@ void check_results_schema(const json& doc, int trials, long long max_steps, std:
   EXPECT_GE(doc["wall_seconds"].get<double>(), 0.0);
   ASSERT_TRUE(doc["conditions"].is_array());
   ASSERT_EQ(doc["conditions"].size(), kAllConditions.size());
+  ASSERT_TRUE(doc.contains("starts"));
+  const std::optional<Starts> parsed_starts = parse_starts(doc["starts"].get<std::string>());
+  ASSERT_TRUE(parsed_starts.has_value()) << doc["starts"];
+  const Starts starts = *parsed_starts;
   long long total = 0;
   for (std::size_t ci = 0; ci < kAllConditions.size(); ++ci) {
     const json& c = doc["conditions"][ci];
@@ -244,6 +249,7 @@ void check_results_schema(const json& doc, int trials, long long max_steps, std:
         ASSERT_TRUE(r.contains(key)) << "run lacks " << key;
       EXPECT_EQ(r["trial"].get<int>(), i);
       EXPECT_EQ(r["seed"].get<std::uint64_t>(), trial_seed(seed, cond, i));
+      EXPECT_EQ(r["start_seed"].get<std::uint64_t>(), start_seed(seed, cond, i, starts));
       const long long steps = r["steps"].get<long long>();
       EXPECT_GE(steps, 1);
       EXPECT_LE(steps, max_steps);
@@ -330,6 +336,39 @@ TEST_F(Cli, ReproduceWritesPinnedSchemaIndependentOfThreadCount) {
   ASSERT_EQ(r.status, 0) << r.err;
   const json& trial = stasis["runs"][2];
   EXPECT_NE(r.out.find(std::to_string(trial["seed"].get<std::uint64_t>())), std::string::npos)
+      << r.out;
+  const std::size_t at = r.out.find("steps");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(std::stoll(r.out.substr(r.out.find_first_of("0123456789", at))),
+            trial["steps"].get<long long>())
+      << r.out;
+  EXPECT_EQ(a["starts"], "independent");
+  EXPECT_EQ(trial["start_seed"], trial["seed"]);
+  EXPECT_NE(r.out.find("independent starts, start seed " +
+                       std::to_string(trial["start_seed"].get<std::uint64_t>())),
+            std::string::npos)
+      << r.out;
+}
+
+// --starts shared: trial k of every condition starts from the same pose, and `run` with the
+// same flag replays one of them from it.
+TEST_F(Cli, SharedStartsAreRecordedAndReplayedByRun) {
+  const Outcome rep =
+      run("reproduce --trials 2 --max-steps 3000 --seed 5 --starts shared --out shared");
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  const json doc = load_json(path("shared/results.json"));
+  check_results_schema(doc, 2, 3000, 5);
+  EXPECT_EQ(doc["starts"], "shared");
+  for (const json& c : doc["conditions"])
+    EXPECT_EQ(c["runs"][1]["start_seed"], doc["conditions"][0]["runs"][1]["start_seed"]);
+  const json& trial = doc["conditions"][3]["runs"][1];
+  ASSERT_EQ(doc["conditions"][3]["name"], "stasis+noise");
+  const Outcome r =
+      run("run --condition stasis+noise --seed 5 --trial 1 --max-steps 3000 --starts shared");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("shared starts, start seed " +
+                       std::to_string(trial["start_seed"].get<std::uint64_t>())),
+            std::string::npos)
       << r.out;
   const std::size_t at = r.out.find("steps");
   ASSERT_NE(at, std::string::npos);

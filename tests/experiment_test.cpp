@@ -51,21 +51,67 @@ TEST(Experiment, SameSeedSameResultsWithOneAndTwoThreads) {
   EXPECT_TRUE(two.complete);
 }
 
+// A trial of an experiment is make_trial_state's start run alone: with either kind of start.
 TEST(Experiment, RecordedSeedsAreTrialSeedsAndRunsAreReproducibleAlone) {
   const ForagerModel model(small_scenario());
-  const ExperimentConfig config = small_config(2);
-  const ExperimentResult r = run_experiment(model, config);
-  std::set<std::uint64_t> seeds;
-  for (const ConditionResult& cr : r.conditions) {
-    for (int i = 0; i < config.trials; ++i) {
-      const TrialResult& run = cr.runs[static_cast<std::size_t>(i)];
-      EXPECT_EQ(run.seed, trial_seed(config.seed, cr.condition, i));
-      seeds.insert(run.seed);
-      // Each trial is a function of its seed alone.
-      EXPECT_EQ(run, run_trial(model, cr.condition, run.seed, config.max_steps));
+  for (const Starts starts : {Starts::shared, Starts::independent}) {
+    SCOPED_TRACE(std::string(starts_name(starts)));
+    ExperimentConfig config = small_config(2);
+    config.starts = starts;
+    const ExperimentResult r = run_experiment(model, config);
+    std::set<std::uint64_t> seeds;
+    for (const ConditionResult& cr : r.conditions) {
+      for (int i = 0; i < config.trials; ++i) {
+        const TrialResult& run = cr.runs[static_cast<std::size_t>(i)];
+        EXPECT_EQ(run.seed, trial_seed(config.seed, cr.condition, i));
+        seeds.insert(run.seed);
+        ForagerState state = make_trial_state(model, config.seed, cr.condition, i, starts);
+        TrialResult alone = run_trial(model, cr.condition, state, config.max_steps);
+        alone.seed = run.seed;
+        EXPECT_EQ(run, alone);
+        // Independent starts: each trial is a function of its seed alone, as it always was.
+        if (starts == Starts::independent) {
+          EXPECT_EQ(run, run_trial(model, cr.condition, run.seed, config.max_steps));
+        }
+      }
     }
+    EXPECT_EQ(seeds.size(), kAllConditions.size() * static_cast<std::size_t>(config.trials));
   }
-  EXPECT_EQ(seeds.size(), kAllConditions.size() * static_cast<std::size_t>(config.trials));
+}
+
+// Shared starts: trial k of every condition starts from one pose, drawn from (seed, k); the
+// trials' own streams still differ. Independent starts (the default) differ by condition.
+TEST(Experiment, SharedStartsGiveTrialKOfEveryConditionTheSamePose) {
+  const ForagerModel model(small_scenario());
+  EXPECT_EQ(ExperimentConfig{}.starts, Starts::independent);
+  std::set<std::pair<double, double>> trial_starts;
+  for (int k = 0; k < 20; ++k) {
+    const ForagerState first = make_trial_state(model, 9, Condition::reactive, k, Starts::shared);
+    EXPECT_EQ(start_seed(9, Condition::reactive, k, Starts::shared), start_seed(9, k));
+    trial_starts.insert({first.position.x, first.heading});
+    std::set<double> independent_x;
+    for (const Condition c : kAllConditions) {
+      const ForagerState s = make_trial_state(model, 9, c, k, Starts::shared);
+      EXPECT_EQ(s.position, first.position) << condition_name(c) << " trial " << k;
+      EXPECT_EQ(s.heading, first.heading) << condition_name(c) << " trial " << k;
+      EXPECT_TRUE(s.rng == Rng(trial_seed(9, c, k))) << "its own stream, fresh";
+      const ForagerState own = make_trial_state(model, 9, c, k, Starts::independent);
+      EXPECT_EQ(start_seed(9, c, k, Starts::independent), trial_seed(9, c, k));
+      independent_x.insert(own.position.x);
+    }
+    EXPECT_EQ(independent_x.size(), kAllConditions.size()) << "trial " << k;
+  }
+  EXPECT_EQ(trial_starts.size(), 20u) << "each trial its own start";
+  EXPECT_NE(make_trial_state(model, 9, Condition::stasis, 0, Starts::shared).position,
+            make_trial_state(model, 10, Condition::stasis, 0, Starts::shared).position);
+  // The start stream is none of the trials' own streams.
+  for (const Condition c : kAllConditions) EXPECT_NE(start_seed(9, 3), trial_seed(9, c, 3));
+}
+
+TEST(Experiment, StartsNamesRoundTrip) {
+  for (const Starts s : {Starts::shared, Starts::independent})
+    EXPECT_EQ(parse_starts(starts_name(s)), s);
+  EXPECT_EQ(parse_starts("paired"), std::nullopt);
 }
 
 TEST(Experiment, TrialSeedDependsOnEveryPart) {

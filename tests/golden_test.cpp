@@ -136,6 +136,10 @@ ExperimentResult run_golden(const ForagerModel& model, int threads, int lanes) {
   config.threads = threads;
   config.lanes = lanes;
   config.max_steps = kMaxSteps;
+  // The default, said explicitly: the pins predate Starts::shared, and each (condition, trial)
+  // draws its start from its own seed, as make_state(trial_seed) below does. Shared starts
+  // differ only in the start pose drawn (experiment_test checks them), not in how a trial steps.
+  config.starts = Starts::independent;
   return run_experiment(model, config);
 }
 

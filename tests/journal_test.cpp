@@ -203,6 +203,47 @@ TEST(Journal, AnotherExperimentIsRefusedNamingTheFlag) {
   o.scenario_hash = 1;
   EXPECT_EQ(message(o).rfind("--scenario:", 0), 0u);
   EXPECT_NE(message(o).find("0123456789abcdef"), std::string::npos);
+  o = h;
+  o.starts = Starts::shared;
+  EXPECT_EQ(message(o).rfind("--starts: the journal DIR/journal.jsonl was written with starts "
+                             "independent, this run has shared",
+                             0),
+            0u)
+      << message(o);
+}
+
+// The header names how starts were drawn; a format-1 journal (before --starts) has no
+// "starts" and reads as independent starts, which is how its trials were run.
+TEST(Journal, HeaderRecordsTheStartsAndFormatOneMeansIndependent) {
+  const auto dir = scratch_dir("journal_starts");
+  const auto path = dir / kJournalName;
+  for (const Starts starts : {Starts::shared, Starts::independent}) {
+    JournalHeader h = header();
+    h.starts = starts;
+    { JournalWriter::create(path, h); }
+    EXPECT_NE(read_text(path).find("\"starts\":\"" + std::string(starts_name(starts)) + "\""),
+              std::string::npos);
+    EXPECT_EQ(read_journal(path).header, h);
+  }
+  const std::string v1 =
+      "{\"unstuck_journal\":1,\"seed\":7,\"trials\":3,\"max_steps\":5000,"
+      "\"conditions\":[\"random\"],\"scenario_hash\":\"0123456789abcdef\"}\n";
+  write_text(path, v1);
+  EXPECT_EQ(read_journal(path).header.starts, Starts::independent);
+  write_text(path, v1.substr(0, v1.size() - 2) + ",\"starts\":\"shared\"}\n");
+  EXPECT_NE(error_of(path).find(":1: unknown key 'starts'"), std::string::npos) << error_of(path);
+  std::string v2 = v1;
+  v2.replace(v2.find(":1,"), 3, ":2,");
+  write_text(path, v2);
+  EXPECT_NE(error_of(path).find(":1: missing key 'starts'"), std::string::npos) << error_of(path);
+  write_text(path, v2.substr(0, v2.size() - 2) + ",\"starts\":\"paired\"}\n");
+  EXPECT_NE(error_of(path).find("'starts': expected \"shared\" or \"independent\""),
+            std::string::npos)
+      << error_of(path);
+  v2.replace(v2.find(":2,"), 3, ":3,");
+  write_text(path, v2);
+  EXPECT_NE(error_of(path).find("expected unstuck_journal = 1 or 2"), std::string::npos)
+      << error_of(path);
 }
 
 }  // namespace

@@ -72,7 +72,8 @@ TEST(ReadTrace, ReadsBackWhatRunTraceWrote) {
     ASSERT_EQ(cli.status, 0) << cli.output;
     const PathRecord read = read_trace(dir / "t.csv", s);
     const PathRecord live = record_trial(
-        model, Condition::stasis_cyclic, trial_seed(5, Condition::stasis_cyclic, trial), 20000);
+        model, Condition::stasis_cyclic,
+        make_trial_state(model, 5, Condition::stasis_cyclic, trial, Starts::independent), 20000);
     ASSERT_EQ(read.samples.size(), live.samples.size());
     for (std::size_t k = 0; k < live.samples.size(); k += 97) {
       EXPECT_FLOAT_EQ(read.samples[k].x, live.samples[k].x) << k;

@@ -74,6 +74,14 @@ TEST(ResultsJson, PinnedKeysAndValues) {
   EXPECT_TRUE(run0["failure"].is_null());
   EXPECT_EQ(random["runs"][2]["trial"], 2);
   EXPECT_EQ(random["runs"][2]["failure"], "cycle");
+  // Independent starts, the default: a run's start seed is its own trial seed.
+  EXPECT_EQ(doc["starts"], "independent");
+  for (std::size_t ci = 0; ci < r.conditions.size(); ++ci) {
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(doc["conditions"][ci]["runs"][i]["start_seed"].get<std::uint64_t>(),
+                trial_seed(r.config.seed, r.conditions[ci].condition, i));
+    }
+  }
 
   const auto& cyclic = doc["conditions"][2];
   EXPECT_EQ(cyclic["name"], "stasis+cyclic");
@@ -122,6 +130,20 @@ TEST(ResultsJson, PaperRowsAreTheTable) {
   EXPECT_EQ(paper_row(Condition::stasis).mean, 15074);
   EXPECT_EQ(paper_row(Condition::stasis_noise).mean, 18505);
   EXPECT_EQ(paper_row(Condition::stasis_cyclic).mean, 15438);
+}
+
+// Shared starts: a run's start seed is its trial's, whatever the condition.
+TEST(ResultsJson, SharedStartsRecordOneStartSeedPerTrial) {
+  ExperimentResult r = hand_built();
+  r.config.starts = Starts::shared;
+  const auto doc = nlohmann::json::parse(results_to_json(r, "unstuck reproduce", 42).dump());
+  EXPECT_EQ(doc["starts"], "shared");
+  for (std::size_t ci = 0; ci < r.conditions.size(); ++ci) {
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(doc["conditions"][ci]["runs"][i]["start_seed"].get<std::uint64_t>(),
+                start_seed(r.config.seed, i));
+    }
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The paper's experiment: conditions × trials in parallel, summarised as Table 1 with Welch
-// t-tests. Each trial's stream is seeded from (seed, condition, trial), so results do not
+// t-tests. Each trial's stream is seeded from (seed, condition, trial), and so is its start pose
+// unless the conditions share starts (Starts::shared: from (seed, trial)); so results do not
 // depend on thread count or execution order.
 #pragma once
 
@@ -7,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "unstuck/forager.hpp"
@@ -14,6 +16,19 @@
 #include "unstuck/trial.hpp"
 
 namespace unstuck {
+
+/// Where a trial's start pose comes from.
+enum class Starts {
+  /// From the trial's own seed (experiment seed, condition, trial), the default: each condition
+  /// draws its own sample of starts, independent of the others'.
+  independent,
+  /// From (experiment seed, trial): trial k of every condition starts from the same pose
+  /// (common random numbers), so that a difference between two conditions' means is not partly
+  /// a difference between their samples of starts, and trials can be compared pair by pair.
+  shared,
+};
+std::string_view starts_name(Starts s);                    ///< "shared" or "independent"
+std::optional<Starts> parse_starts(std::string_view name);  ///< inverse of starts_name
 
 struct ExperimentConfig {
   int trials = 100;                 ///< per condition, >= 1
@@ -25,6 +40,7 @@ struct ExperimentConfig {
   /// CPU and model support, 8 or 4 for at most that many, 1 for one trial at a time (see
   /// batch_width). The results are the same whatever the lanes.
   int lanes = 0;
+  Starts starts = Starts::independent;  ///< where each trial's start pose comes from
   void validate() const;
 };
 
@@ -56,8 +72,18 @@ struct ExperimentResult {
 /// model, else 1.
 int batch_width(int lanes, const ForagerModel& model);
 
-/// Seed of trial `trial` of condition `c` in an experiment with seed `seed`.
+/// Seed of trial `trial` of condition `c` in an experiment with seed `seed`: the seed of the
+/// trial's own stream (and, with Starts::independent, of its start pose).
 std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial);
+/// Seed of the stream that draws trial `trial`'s start pose under Starts::shared.
+std::uint64_t start_seed(std::uint64_t seed, int trial);
+/// Seed of the stream that draws the start pose of trial `trial` of condition `c`.
+std::uint64_t start_seed(std::uint64_t seed, Condition c, int trial, Starts starts);
+
+/// The initial state of trial `trial` of condition `c` in an experiment with seed `seed`:
+/// what run_experiment starts that trial from, and `unstuck run --seed --trial` too.
+ForagerState make_trial_state(const ForagerModel& model, std::uint64_t seed, Condition c,
+                              int trial, Starts starts);
 
 /// Fills per-condition summaries and comparisons from runs.
 void summarize_experiment(ExperimentResult& result);

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "unstuck/ctrnn.hpp"
@@ -208,8 +209,12 @@ class ForagerModel {
   /// Walls and barriers, the segments the body collides with.
   const std::vector<Segment>& solids() const { return solids_; }
 
-  /// A start at a uniformly random free pose in the start region, drawn from rng.
+  /// A start at a uniformly random free pose in the start region, drawn from a stream seeded
+  /// with `seed`; the same stream then goes on as the trial's own (noise, random currents).
   ForagerState make_state(std::uint64_t seed) const;
+  /// A start whose pose is drawn from a stream seeded with `start_seed` and whose own stream is
+  /// seeded with `stream_seed`: trials of different conditions may share a start this way.
+  ForagerState make_state(std::uint64_t start_seed, std::uint64_t stream_seed) const;
   /// A start at a given pose (must be free); the rng is seeded for the condition's noise.
   ForagerState make_state(Vec2 position, double heading, std::uint64_t seed) const;
 
@@ -240,6 +245,9 @@ class ForagerModel {
 
   /// Whether a body centred at p overlaps no solid and no patch, with `margin` to spare.
   bool is_free(Vec2 p, double margin) const;
+  /// Draws a free pose (position, heading) in the start region from rng; throws InvalidInput
+  /// if 100,000 draws find none.
+  std::pair<Vec2, double> draw_start(Rng& rng) const;
 
   /// Neuron indices.
   struct Wiring {

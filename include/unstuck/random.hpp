@@ -1,5 +1,7 @@
 // Explicit, seedable random streams. There is no global generator: every trial owns one Rng,
-// seeded from (experiment seed, condition, trial index) by derive_seed().
+// seeded from (experiment seed, condition, trial index) by derive_seed(); its start pose may
+// come from a stream of its own, seeded from (experiment seed, trial index) by
+// derive_start_seed(), so that every condition's trial k starts alike.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +21,13 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
 constexpr std::uint64_t derive_seed(std::uint64_t experiment_seed, std::uint64_t condition,
                                     std::uint64_t trial) {
   return mix64(mix64(mix64(experiment_seed) ^ (condition + 1)) ^ (trial + 0x632BE59BD9B4E019ull));
+}
+
+/// Seed of the stream that draws trial `trial`'s start pose when every condition shares it
+/// (ExperimentConfig::starts): (experiment seed, trial index), no condition. The constant
+/// ("START") keeps it apart from derive_seed's condition slots 1, 2, ....
+constexpr std::uint64_t derive_start_seed(std::uint64_t experiment_seed, std::uint64_t trial) {
+  return mix64(mix64(mix64(experiment_seed) ^ 0x5354415254ull) ^ (trial + 0x632BE59BD9B4E019ull));
 }
 
 /// x rotated left by k bits (0 < k < 64); W as for xoshiro256ss_next.

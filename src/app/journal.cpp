@@ -19,7 +19,9 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-constexpr int kFormat = 1;
+// Format 2 added "starts"; a format-1 journal (unstuck before --starts) has none, and its
+// trials started independently.
+constexpr int kFormat = 2;
 
 std::string hex64(std::uint64_t v) {
   char text[17];
@@ -88,10 +90,23 @@ class LineReader {
 JournalHeader parse_header(const json& j, const std::string& where) {
   if (!j.is_object()) throw InvalidInput(where + ": expected the journal header object");
   LineReader r(j, where);
-  r.only({"unstuck_journal", "seed", "trials", "max_steps", "conditions", "scenario_hash"});
-  if (r.i64("unstuck_journal", 0, 1'000'000) != kFormat)
-    r.fail("unsupported journal format (expected unstuck_journal = 1)");
+  const long long format = r.i64("unstuck_journal", 0, 1'000'000);
+  if (format != 1 && format != kFormat)
+    r.fail("unsupported journal format (expected unstuck_journal = 1 or 2)");
+  if (format == 1)
+    r.only({"unstuck_journal", "seed", "trials", "max_steps", "conditions", "scenario_hash"});
+  else
+    r.only({"unstuck_journal", "seed", "trials", "max_steps", "conditions", "scenario_hash",
+            "starts"});
   JournalHeader h;
+  if (format == 1) {
+    h.starts = Starts::independent;
+  } else {
+    const std::string starts = r.text("starts");
+    const std::optional<Starts> parsed = parse_starts(starts);
+    if (!parsed) r.fail("'starts': expected \"shared\" or \"independent\", got \"" + starts + "\"");
+    h.starts = *parsed;
+  }
   h.seed = r.u64("seed");
   h.trials = static_cast<int>(r.i64("trials", 1, 1'000'000));
   h.max_steps = r.i64("max_steps", 1, 1'000'000'000'000LL);
@@ -114,7 +129,8 @@ JournalHeader parse_header(const json& j, const std::string& where) {
 }  // namespace
 
 JournalHeader journal_header(const ExperimentConfig& config, std::uint64_t scenario_hash) {
-  return {config.seed, config.trials, config.max_steps, config.conditions, scenario_hash};
+  return {config.seed, config.trials, config.max_steps, config.conditions, scenario_hash,
+          config.starts};
 }
 
 JournalContents read_journal(const std::filesystem::path& path) {
@@ -232,6 +248,9 @@ void require_same_experiment(const JournalHeader& journal, const JournalHeader& 
   if (journal.conditions != run.conditions)
     differ("--conditions", "conditions", conditions_text(journal.conditions),
            conditions_text(run.conditions));
+  if (journal.starts != run.starts)
+    differ("--starts", "starts", std::string(starts_name(journal.starts)),
+           std::string(starts_name(run.starts)));
   if (journal.scenario_hash != run.scenario_hash)
     differ("--scenario", "a scenario of hash", hex64(journal.scenario_hash),
            "a scenario of hash " + hex64(run.scenario_hash));
@@ -268,6 +287,7 @@ JournalWriter JournalWriter::create(const std::filesystem::path& path, const Jou
   for (Condition c : header.conditions) cs.push_back(std::string(condition_name(c)));
   h["conditions"] = cs;
   h["scenario_hash"] = hex64(header.scenario_hash);
+  h["starts"] = std::string(starts_name(header.starts));
   w.write_line(h.dump());
   w.sync();
   return w;

@@ -1,5 +1,6 @@
 // The run journal of `unstuck reproduce`: DIR/journal.jsonl, one JSON object per line. The first
-// line is a header naming the experiment (seed, trials, step limit, conditions, scenario hash);
+// line is a header naming the experiment (seed, trials, step limit, conditions, scenario hash,
+// starts);
 // each further line is one finished trial. Lines are appended with a single write(2) each, so a
 // killed run loses at most the trial being written, and that torn last line is ignored on resume.
 #pragma once
@@ -22,6 +23,7 @@ struct JournalHeader {
   long long max_steps = 0;
   std::vector<Condition> conditions;
   std::uint64_t scenario_hash = 0;
+  Starts starts = Starts::independent;
   friend bool operator==(const JournalHeader&, const JournalHeader&) = default;
 };
 

@@ -53,7 +53,13 @@ nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(scenario_hash));
   doc["scenario_hash"] = hash;
-  doc["seed_derivation"] = "trial seed = derive_seed(seed, condition index, trial index)";
+  doc["starts"] = std::string(starts_name(cfg.starts));
+  doc["seed_derivation"] =
+      cfg.starts == Starts::shared
+          ? "trial seed = derive_seed(seed, condition index, trial index); start pose from "
+            "start_seed = derive_start_seed(seed, trial index), the same for every condition"
+          : "trial seed = derive_seed(seed, condition index, trial index); start pose from "
+            "start_seed = the trial seed";
   json conditions = json::array();
   for (const ConditionResult& cr : result.conditions) {
     json c;
@@ -79,6 +85,7 @@ nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std
       json run;
       run["trial"] = i;
       run["seed"] = r.seed;
+      run["start_seed"] = start_seed(cfg.seed, cr.condition, static_cast<int>(i), cfg.starts);
       run["found_all"] = r.found_all;
       run["steps"] = r.steps;
       run["patches_eaten"] = r.patches_eaten;

@@ -30,6 +30,11 @@ Scenario scenario_or_default(const std::string& path) {
   return path.empty() ? paper_scenario() : load_scenario(path);
 }
 
+Starts starts_or_throw(const std::string& name, const std::string& flag) {
+  if (auto s = parse_starts(name)) return *s;
+  throw InvalidInput(flag + ": unknown start mode '" + name + "' (expected shared or independent)");
+}
+
 Condition condition_or_throw(const std::string& name, const std::string& flag) {
   if (auto c = parse_condition(name)) return *c;
   throw InvalidInput(flag + ": unknown condition '" + name +
@@ -110,6 +115,7 @@ int reproduce(const ReproduceOptions& options) {
   config.threads = opt.threads;
   config.lanes = opt.lanes;
   config.max_steps = opt.max_steps;
+  config.starts = starts_or_throw(opt.starts, "--starts");
   if (!opt.conditions.empty()) {
     config.conditions.clear();
     for (const std::string& name : opt.conditions)
@@ -160,8 +166,9 @@ int run(const RunOptions& opt) {
   if (!opt.figure.empty()) check_figure_path(opt.figure, "--figure");
   const Scenario scenario = scenario_or_default(opt.scenario);
   const ForagerModel model(scenario);
+  const Starts starts = starts_or_throw(opt.starts, "--starts");
   const std::uint64_t seed = trial_seed(opt.seed, condition, opt.trial);
-  ForagerState state = model.make_state(seed);
+  ForagerState state = make_trial_state(model, opt.seed, condition, opt.trial, starts);
   const Vec2 start = state.position;
   const double start_heading = state.heading;
 
@@ -204,7 +211,8 @@ int run(const RunOptions& opt) {
             << "trial          " << opt.trial << " (experiment seed " << opt.seed
             << ", trial seed " << seed << ")\n"
             << "start          x " << start.x << ", y " << start.y << ", heading "
-            << start_heading << " rad\n"
+            << start_heading << " rad (" << starts_name(starts) << " starts, start seed "
+            << start_seed(opt.seed, condition, opt.trial, starts) << ")\n"
             << "found all      " << (result.found_all ? "yes" : "no") << "\n"
             << "steps          " << result.steps << "\n"
             << "patches eaten  " << result.patches_eaten << " of " << state.patches.size()
@@ -217,7 +225,7 @@ int run(const RunOptions& opt) {
             << "\n";
   if (!opt.trace.empty()) std::cout << "trace          " << opt.trace << "\n";
   if (!opt.figure.empty())
-    write_trial_figure(model, condition, opt.seed, opt.trial, opt.max_steps, opt.figure);
+    write_trial_figure(model, condition, opt.seed, opt.trial, starts, opt.max_steps, opt.figure);
   return 0;
 }
 

@@ -18,6 +18,7 @@ struct ReproduceOptions {
   std::string scenario;  ///< empty: the built-in paper scenario
   std::string out = "results";
   std::vector<std::string> conditions;  ///< empty: all five
+  std::string starts = "independent";  ///< ExperimentConfig::starts: "independent" or "shared"
   std::string command_line;
   std::string resume;                    ///< --resume DIR: finish the run journaled there
   std::vector<std::string> given_flags;  ///< flags given on the command line, e.g. "--seed"
@@ -28,6 +29,7 @@ struct RunOptions {
   std::string condition;
   std::uint64_t seed = 1;
   int trial = 0;
+  std::string starts = "independent";  ///< as reproduce's, so that --seed --trial name its trial
   std::string scenario;
   long long max_steps = 1'000'000;
   std::string trace;

@@ -187,9 +187,9 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
 }
 
 void write_trial_figure(const ForagerModel& model, Condition condition, std::uint64_t seed,
-                        int trial, long long max_steps, const std::string& path) {
+                        int trial, Starts starts, long long max_steps, const std::string& path) {
   const std::uint64_t ts = trial_seed(seed, condition, trial);
-  ForagerState state = model.make_state(ts);
+  ForagerState state = make_trial_state(model, seed, condition, trial, starts);
   render::PathRecorder recorder(model, state);
   TrialResult result = run_trial(model, condition, state, max_steps, recorder);
   const render::PathRecord record = recorder.take();

@@ -21,10 +21,10 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
 /// Throws InvalidInput naming `flag` unless path ends in .svg or .png.
 void check_figure_path(const std::string& path, const std::string& flag);
 
-/// Runs trial `trial` of `condition` (experiment seed `seed`) again, recording it, and draws
-/// its path to `path` (.svg or .png).
+/// Runs trial `trial` of `condition` (experiment seed `seed`, start poses `starts`) again,
+/// recording it, and draws its path to `path` (.svg or .png).
 void write_trial_figure(const ForagerModel& model, Condition condition, std::uint64_t seed,
-                        int trial, long long max_steps, const std::string& path);
+                        int trial, Starts starts, long long max_steps, const std::string& path);
 
 struct RenderOptions {
   std::string trace;     ///< CSV written by `unstuck run --trace`

@@ -38,6 +38,7 @@ JournalContents adopt_journal_settings(ReproduceOptions& o) {
   if (!given(o, "--seed")) o.seed = h.seed;
   if (!given(o, "--trials")) o.trials = h.trials;
   if (!given(o, "--max-steps")) o.max_steps = h.max_steps;
+  if (!given(o, "--starts")) o.starts = std::string(starts_name(h.starts));
   if (!given(o, "--conditions")) {
     o.conditions.clear();
     for (Condition c : h.conditions) o.conditions.emplace_back(condition_name(c));

@@ -56,6 +56,12 @@ int main(int argc, char** argv) {
   reproduce_cmd->add_option("--conditions", rep_conditions,
                             "Comma-separated subset of: reactive,random,stasis,stasis+noise,"
                             "stasis+cyclic");
+  reproduce_cmd
+      ->add_option("--starts", rep.starts,
+                   "Start poses: independent (each condition draws its own) or shared (trial "
+                   "k of every condition starts from the same pose)")
+      ->check(CLI::IsMember({"independent", "shared"}))
+      ->capture_default_str();
   reproduce_cmd->add_option("--resume", rep.resume,
                             "Finish the interrupted run journaled in DIR (settings not given are "
                             "taken from its journal)");
@@ -67,6 +73,11 @@ int main(int argc, char** argv) {
       ->check(seed_validator());
   run_cmd->add_option("--trial", run_opts.trial, "Trial index: the trial reproduce runs")
       ->check(CLI::Range(0, 1000000000));
+  run_cmd
+      ->add_option("--starts", run_opts.starts,
+                   "Start poses as for reproduce: independent or shared")
+      ->check(CLI::IsMember({"independent", "shared"}))
+      ->capture_default_str();
   run_cmd->add_option("--scenario", run_opts.scenario, "Scenario TOML file");
   run_cmd->add_option("--max-steps", run_opts.max_steps, "Step limit")
       ->check(CLI::Range(1LL, 1000000000000LL));
@@ -138,7 +149,8 @@ int main(int argc, char** argv) {
     if (*reproduce_cmd) {
       if (!rep_conditions.empty()) rep.conditions = split_commas(rep_conditions);
       for (int i = 0; i < argc; ++i) rep.command_line += (i ? " " : "") + std::string(argv[i]);
-      for (const char* flag : {"--seed", "--trials", "--max-steps", "--conditions", "--out"}) {
+      for (const char* flag :
+           {"--seed", "--trials", "--max-steps", "--conditions", "--out", "--starts"}) {
         if (reproduce_cmd->count(flag) > 0) rep.given_flags.emplace_back(flag);
       }
       return reproduce(rep);

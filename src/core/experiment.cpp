@@ -30,6 +30,33 @@ std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial) {
   return derive_seed(seed, static_cast<std::uint64_t>(c), static_cast<std::uint64_t>(trial));
 }
 
+std::uint64_t start_seed(std::uint64_t seed, int trial) {
+  return derive_start_seed(seed, static_cast<std::uint64_t>(trial));
+}
+
+std::uint64_t start_seed(std::uint64_t seed, Condition c, int trial, Starts starts) {
+  return starts == Starts::shared ? start_seed(seed, trial) : trial_seed(seed, c, trial);
+}
+
+ForagerState make_trial_state(const ForagerModel& model, std::uint64_t seed, Condition c,
+                              int trial, Starts starts) {
+  const std::uint64_t own = trial_seed(seed, c, trial);
+  // Independent starts keep the one-stream form (pose, then noise, from one seed): the trials
+  // are bit for bit those of unstuck before --starts existed.
+  return starts == Starts::shared ? model.make_state(start_seed(seed, trial), own)
+                                  : model.make_state(own);
+}
+
+std::string_view starts_name(Starts s) {
+  return s == Starts::shared ? "shared" : "independent";
+}
+
+std::optional<Starts> parse_starts(std::string_view name) {
+  if (name == "shared") return Starts::shared;
+  if (name == "independent") return Starts::independent;
+  return std::nullopt;
+}
+
 void summarize_experiment(ExperimentResult& result) {
   result.total_steps = 0;
   for (ConditionResult& cr : result.conditions) {
@@ -112,6 +139,9 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
   const auto seed_of = [&](std::size_t job) {
     return trial_seed(config.seed, condition_of(job), trial_of(job));
   };
+  const auto state_of = [&](std::size_t job) {
+    return make_trial_state(model, config.seed, condition_of(job), trial_of(job), config.starts);
+  };
   const auto finish = [&](std::size_t job, TrialResult r) {
     const std::size_t ci = job % n_conditions;
     const int trial = trial_of(job);
@@ -129,7 +159,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
     while (const std::optional<std::size_t> job = take_job()) {
       TrialResult r;
       try {
-        ForagerState state = model.make_state(seed_of(*job));
+        ForagerState state = state_of(*job);
         r = run_trial(model, condition_of(*job), state, config.max_steps, StopCheck{hooks.stop});
       } catch (const TrialCancelled&) {
         return;  // not done: a resumed run starts this trial again from its seed
@@ -157,7 +187,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       lane.reset();
       batch.release(li);
       if (const std::optional<std::size_t> job = take_job()) {
-        lane.emplace(Lane{*job, condition_of(*job), model.make_state(seed_of(*job)),
+        lane.emplace(Lane{*job, condition_of(*job), state_of(*job),
                           FailureClassifier(model.scenario().classify), 0});
         lane->patches = lane->state.patches_left;
         batch.load(li, lane->condition, lane->state);

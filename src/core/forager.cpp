@@ -204,22 +204,31 @@ bool ForagerModel::is_free(Vec2 p, double margin) const {
   return true;
 }
 
-ForagerState ForagerModel::make_state(std::uint64_t seed) const {
-  Rng rng(seed);
+std::pair<Vec2, double> ForagerModel::draw_start(Rng& rng) const {
   const Rect& r = scenario_.arena.start_region;
   const double margin = scenario_.body.radius;
   for (int attempt = 0; attempt < 100000; ++attempt) {
     const Vec2 p{rng.uniform(r.x0, r.x1), rng.uniform(r.y0, r.y1)};
     const double heading = rng.uniform(-std::numbers::pi, std::numbers::pi);
-    if (is_free(p, margin)) {
-      ForagerState s = make_state(p, heading, seed);
-      s.rng = rng;  // continue the same stream: the trial is a function of its seed alone
-      return s;
-    }
+    if (is_free(p, margin)) return {p, heading};
   }
   throw InvalidInput(
       "arena.start_region: no free start point (every point tried is within a body radius of "
       "a wall, barrier or patch)");
+}
+
+ForagerState ForagerModel::make_state(std::uint64_t seed) const {
+  Rng rng(seed);
+  const auto [position, heading] = draw_start(rng);
+  ForagerState s = make_state(position, heading, seed);
+  s.rng = rng;  // continue the same stream: the trial is a function of its seed alone
+  return s;
+}
+
+ForagerState ForagerModel::make_state(std::uint64_t start_seed, std::uint64_t stream_seed) const {
+  Rng rng(start_seed);
+  const auto [position, heading] = draw_start(rng);
+  return make_state(position, heading, stream_seed);
 }
 
 ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64_t seed) const {

@@ -96,9 +96,8 @@ int typical_trial(const ConditionResult& result) {
   return first_trial[best];
 }
 
-PathRecord record_trial(const ForagerModel& model, Condition condition, std::uint64_t seed,
+PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
                         long long max_steps, long long expected_steps) {
-  ForagerState state = model.make_state(seed);
   PathRecorder recorder(model, state);
   recorder.reserve(static_cast<std::size_t>(std::max(expected_steps, 0LL)) + 1);
   run_trial(model, condition, state, max_steps, recorder);
@@ -113,7 +112,7 @@ std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result
     for (const int i : {chosen.typical, chosen.failed}) {
       if (i < 0) continue;
       trials.push_back({c.condition, i, trial_seed(result.config.seed, c.condition, i),
-                        c.runs[i].steps,
+                        result.config.seed, result.config.starts, c.runs[i].steps,
                         i == chosen.typical && c.condition == Condition::stasis_cyclic});
     }
   }
@@ -122,8 +121,12 @@ std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result
 
 RecordedFigureTrial record_figure_trial(const ForagerModel& model, const FigureTrial& trial,
                                         long long max_steps) {
-  RecordedFigureTrial r{record_trial(model, trial.condition, trial.seed, max_steps, trial.steps),
-                        {}};
+  RecordedFigureTrial r{
+      record_trial(model, trial.condition,
+                   make_trial_state(model, trial.experiment_seed, trial.condition, trial.trial,
+                                    trial.starts),
+                   max_steps, trial.steps),
+      {}};
   r.path = prepare_path_drawing(arena_frame(model.scenario()), model.scenario(), r.record);
   if (!trial.timeline) std::vector<PathSample>().swap(r.record.samples);
   return r;
@@ -182,8 +185,9 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
   {
     const Condition first = result.conditions.empty() ? Condition::reactive
                                                       : result.conditions.front().condition;
-    const std::uint64_t seed = trial_seed(cfg.seed, first, 0);
-    const std::optional<ForagerState> agent = model.make_state(seed);
+    const std::uint64_t seed = start_seed(cfg.seed, first, 0, cfg.starts);
+    const std::optional<ForagerState> agent =
+        make_trial_state(model, cfg.seed, first, 0, cfg.starts);
     char size[120];
     std::snprintf(size, sizeof size, "%g x %g length units", s.arena.width, s.arena.height);
     const std::string title = "The arena (the paper's Figure 2)";
@@ -191,7 +195,7 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
         std::string("The default arena, ") + size + ", drawn to scale. Barriers (black) block "
         "motion but not chemicals; each patch's radius grows with the square root of its size "
         "p; the shading is the chemical field (log scale) the chemosensors read. The agent is "
-        "drawn at the start of " + std::string(condition_name(first)) + " trial 0 (seed " +
+        "drawn at the start of " + std::string(condition_name(first)) + " trial 0 (start seed " +
         std::to_string(seed) + "), with its heading and its two chemosensors.";
     const ArenaLayout layout = arena_layout(s, caption);
     emit({"arena", title, caption, layout.width, layout.height,

@@ -28,9 +28,10 @@ struct FigureSpec {
 /// failure class (ties to the class seen first).
 int typical_trial(const ConditionResult& result);
 
-/// Runs trial `trial` of `condition` again from its seed (trials are deterministic), recording
-/// every step; `expected_steps` (its known length, if any) sizes the record up front.
-PathRecord record_trial(const ForagerModel& model, Condition condition, std::uint64_t seed,
+/// Runs a trial of `condition` from `state` (e.g. make_trial_state's: trials are
+/// deterministic), recording every step; `expected_steps` (its known length, if any) sizes the
+/// record up front.
+PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
                         long long max_steps, long long expected_steps = 0);
 
 /// The path figure of a recorded trial.
@@ -48,7 +49,9 @@ std::string outcome_text(const PathRecord& record, const TrialResult& result,
 struct FigureTrial {
   Condition condition = Condition::reactive;
   int trial = 0;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;             ///< the trial's seed (trial_seed)
+  std::uint64_t experiment_seed = 0;  ///< with `starts`, what make_trial_state needs
+  Starts starts = Starts::independent;
   long long steps = 0;    ///< its steps in the experiment: its record has steps + 1 samples
   bool timeline = false;  ///< drawn against time too (timeline-stasis+cyclic), not only its path
 };
