@@ -470,6 +470,12 @@ TEST(Forager, ValidationNamesTheKey) {
                           "conditions.noise_amplitude:"));
   EXPECT_TRUE(starts_with(broken([](Scenario& s) { s.classify.window_steps = 0; }),
                           "classify.window_steps:"));
+  EXPECT_TRUE(starts_with(broken([](Scenario& s) { s.classify.loop_returns = 0; }),
+                          "classify.loop_returns:"));
+  EXPECT_TRUE(starts_with(broken([](Scenario& s) { s.classify.return_radius = 0; }),
+                          "classify.return_radius:"));
+  EXPECT_TRUE(starts_with(broken([](Scenario& s) { s.classify.return_heading = NAN; }),
+                          "classify.return_heading:"));
   // Neurons: a missing required one is named; a time constant below dt is named.
   std::string m = broken([](Scenario& s) {
     std::erase_if(s.network.neurons, [](const NeuronDef& n) { return n.name == "RMI"; });

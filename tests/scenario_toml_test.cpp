@@ -57,7 +57,7 @@ Scenario unusual_scenario() {
   s.detectors.cycle = {s.detectors.cycle.dt, 0.033, 0.0101, 1.7, 0.9};
   s.detectors.gate = {3.25, 0.4, 1.5};
   s.conditions = {0.9, 3.3, 0.07};
-  s.classify = {123456789012LL, 3.5, 45.0, 7.25};
+  s.classify = {123456789012LL, 3.5, 45.0, 7.25, 987654321, 0.125, 0.3};
   s.math = MathLibrary::libm;
   return s;
 }
@@ -84,6 +84,7 @@ TEST(ScenarioToml, UnusualScenarioRoundTripsExactly) {
   EXPECT_EQ(back.network.neurons.back().name, "tab\tnew\nline\x01");
   EXPECT_EQ(back.network.neurons[back.network.neurons.size() - 2].name, "odd \"name\" \\ here");
   EXPECT_EQ(back.classify.window_steps, 123456789012LL);
+  EXPECT_EQ(back.classify.loop_returns, 987654321);
   EXPECT_EQ(back.arena.barriers, s.arena.barriers);
 }
 

@@ -111,6 +111,79 @@ TEST(FailureClassifier, WideRandomWalkIsOther) {
   EXPECT_EQ(f.classify(), Failure::other);
 }
 
+// A lemniscate of Gerono, x = a sin t, y = a sin t cos t, around c: a figure of eight whose
+// turns cancel every period, crossing its middle twice a period in two directions.
+FailureClassifier figure_eight(double a, int periods, int steps_per_period,
+                               const ClassifyParams& params = kParams) {
+  FailureClassifier f(params);
+  const Vec2 c{50, 50};
+  double last_heading = 0.0;
+  for (int k = 0; k < periods * steps_per_period; ++k) {
+    const double t = 2 * std::numbers::pi * k / steps_per_period;
+    const Vec2 p = c + Vec2{a * std::sin(t), a * std::sin(t) * std::cos(t)};
+    const double heading = std::atan2(a * std::cos(2 * t), a * std::cos(t));
+    const double turn =
+        k == 0 ? 0.0 : std::remainder(heading - last_heading, 2 * std::numbers::pi);
+    last_heading = heading;
+    f.observe(p, turn);
+  }
+  return f;
+}
+
+TEST(FailureClassifier, FigureOfEightIsCycleThoughItsTurnsCancel) {
+  const FailureClassifier f = figure_eight(20.0, 30, 400);
+  // Once a period (not at the crossing's other pass); the last sample, a step before the 31st
+  // period would begin, is already back near the first pose.
+  EXPECT_EQ(f.returns(), 30);
+  EXPECT_EQ(f.classify(), Failure::cycle);
+  // Its net turn is about zero: without the returns it would not be a cycle.
+  ClassifyParams turns_only = kParams;
+  turns_only.loop_returns = 1'000'000;
+  EXPECT_EQ(figure_eight(20.0, 30, 400, turns_only).classify(), Failure::other);
+  // A figure of eight wider than loop_extent is not confined.
+  EXPECT_EQ(figure_eight(30.0, 30, 400).classify(), Failure::other);
+}
+
+TEST(FailureClassifier, TooFewReturnsIsOther) {
+  const FailureClassifier f = figure_eight(20.0, 5, 400);
+  EXPECT_EQ(f.returns(), 5);
+  EXPECT_EQ(f.classify(), Failure::other);
+}
+
+TEST(FailureClassifier, ASlowPassCountsOnce) {
+  // 12 turns of a circle of radius 10 in 120,000 steps: each pass lingers about 200 steps near
+  // the first pose, and counts once.
+  FailureClassifier f(kParams);
+  const double dphi = 2 * std::numbers::pi * 12 / 120000;
+  for (int k = 0; k < 120000; ++k) {
+    const double phi = dphi * k;
+    f.observe(Vec2{50, 50} + 10.0 * Vec2{std::cos(phi), std::sin(phi)}, dphi);
+  }
+  EXPECT_EQ(f.returns(), 12);  // the twelfth turn ends a step short of, but near, the first pose
+}
+
+TEST(FailureClassifier, ConfinedRandomWalkIsOther) {
+  // A random walk reflected inside a 40 u box: confined, turning both ways, and back near its
+  // first pose only by chance, so neither a loop nor a closed orbit.
+  FailureClassifier f(kParams);
+  Rng rng(29);
+  double heading = 0.0;
+  Vec2 p{30, 30};
+  for (int k = 0; k < 20000; ++k) {
+    double turn = rng.uniform(-0.2, 0.2);
+    Vec2 next = p + 1.0 * Vec2{std::cos(heading + turn), std::sin(heading + turn)};
+    if (next.x < 10 || next.x > 50 || next.y < 10 || next.y > 50) {
+      turn += rng.uniform(0, 1) < 0.5 ? std::numbers::pi : -std::numbers::pi;  // back from the wall
+      next = p + 1.0 * Vec2{std::cos(heading + turn), std::sin(heading + turn)};
+    }
+    heading += turn;
+    p = next;
+    f.observe(p, turn);
+  }
+  EXPECT_LT(f.returns(), kParams.loop_returns);
+  EXPECT_EQ(f.classify(), Failure::other);
+}
+
 TEST(FailureClassifier, NoSamplesIsOther) {
   EXPECT_EQ(FailureClassifier(kParams).classify(), Failure::other);
 }

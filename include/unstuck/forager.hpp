@@ -102,7 +102,10 @@ struct ClassifyParams {
   long long window_steps = 20000;  ///< steps examined at the end of a failed trial, >= 1
   double stuck_extent = 4.0;       ///< stasis: the path stays within a box this wide [u]
   double loop_extent = 90.0;       ///< cycle: the path stays within a box this wide [u] ...
-  double loop_turns = 10.0;        ///< ... while the heading turns at least this many times
+  double loop_turns = 10.0;        ///< ... while the heading turns at least this many times,
+  long long loop_returns = 10;     ///< ... or comes back this many times, >= 1, to where ...
+  double return_radius = 1.0;      ///< ... (within this distance [u], > 0) ...
+  double return_heading = 0.5;     ///< ... and how (within this heading [rad], > 0) it began
   friend bool operator==(const ClassifyParams&, const ClassifyParams&) = default;
 };
 

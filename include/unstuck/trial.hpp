@@ -24,7 +24,9 @@ std::string_view failure_name(Failure f);  ///< "", "stasis", "cycle", "other", 
 
 /// Classifies a path from the poses of its last steps: stasis if it stays within a box
 /// `stuck_extent` wide; cycle if it stays within `loop_extent` while its heading turns at least
-/// `loop_turns` full turns in one direction; otherwise other.
+/// `loop_turns` full turns in one direction, or while it comes back `loop_returns` times to the
+/// pose it began with (within `return_radius` and `return_heading`: a closed orbit whose turns
+/// cancel, such as a figure of eight round two patches); otherwise other.
 class FailureClassifier {
  public:
   explicit FailureClassifier(const ClassifyParams& params) : params_(params) {}
@@ -32,12 +34,18 @@ class FailureClassifier {
   void observe(Vec2 position, double turn);
   Failure classify() const;
   long long samples() const { return samples_; }
+  /// Times the path came back to its first pose (entered its neighbourhood from outside).
+  long long returns() const { return returns_; }
 
  private:
   ClassifyParams params_;
   long long samples_ = 0;
   double x0_ = 0, x1_ = 0, y0_ = 0, y1_ = 0;
   double net_turn_ = 0.0;
+  Vec2 first_{};                 // the first pose's position ...
+  double first_turn_ = 0.0;      // ... and net_turn_ there, so that its heading is 0 relative
+  bool near_first_ = true;       // within the return neighbourhood at the last sample
+  long long returns_ = 0;
 };
 
 struct TrialResult {

@@ -151,7 +151,11 @@ std::string scenario_to_toml(const Scenario& s) {
     << "window_steps = " << k.window_steps << "\n"
     << "stuck_extent = " << num(k.stuck_extent) << "  # stasis: stays within this box [u]\n"
     << "loop_extent = " << num(k.loop_extent) << "  # cycle: stays within this box [u] ...\n"
-    << "loop_turns = " << num(k.loop_turns) << "  # ... turning at least this many times\n";
+    << "loop_turns = " << num(k.loop_turns) << "  # ... turning at least this many times,\n"
+    << "loop_returns = " << k.loop_returns << "  # ... or coming back this many times to where\n"
+    << "return_radius = " << num(k.return_radius) << "  # ... (within this distance [u])\n"
+    << "return_heading = " << num(k.return_heading)
+    << "  # ... and how (within this heading [rad]) it began\n";
   return o.str();
 }
 
@@ -422,11 +426,15 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
     r.number(*c, "conditions.", "noise_amplitude", s.conditions.noise_amplitude);
   }
   if (const toml::table* k = r.table(root, "", "classify")) {
-    r.only(*k, "classify.", {"window_steps", "stuck_extent", "loop_extent", "loop_turns"});
+    r.only(*k, "classify.", {"window_steps", "stuck_extent", "loop_extent", "loop_turns",
+                             "loop_returns", "return_radius", "return_heading"});
     r.integer(*k, "classify.", "window_steps", s.classify.window_steps);
     r.number(*k, "classify.", "stuck_extent", s.classify.stuck_extent);
     r.number(*k, "classify.", "loop_extent", s.classify.loop_extent);
     r.number(*k, "classify.", "loop_turns", s.classify.loop_turns);
+    r.integer(*k, "classify.", "loop_returns", s.classify.loop_returns);
+    r.number(*k, "classify.", "return_radius", s.classify.return_radius);
+    r.number(*k, "classify.", "return_heading", s.classify.return_heading);
   }
   return s;
 }

@@ -109,6 +109,10 @@ ForagerModel::ForagerModel(const Scenario& s)
   require_positive(k.stuck_extent, "classify.stuck_extent", "");
   require_positive(k.loop_extent, "classify.loop_extent", "");
   require_positive(k.loop_turns, "classify.loop_turns", "");
+  require(k.loop_returns >= 1, "classify.loop_returns", "at least 1",
+          static_cast<double>(k.loop_returns));
+  require_positive(k.return_radius, "classify.return_radius", "u");
+  require_positive(k.return_heading, "classify.return_heading", "rad");
 
   DetectorParams d = s.detectors;
   d.stasis.dt = d.cycle.dt = s.dt;

@@ -18,15 +18,24 @@ std::string_view failure_name(Failure f) {
 }
 
 void FailureClassifier::observe(Vec2 p, double turn) {
+  net_turn_ += turn;
   if (samples_ == 0) {
     x0_ = x1_ = p.x;
     y0_ = y1_ = p.y;
+    first_ = p;
+    first_turn_ = net_turn_;
   }
   x0_ = std::min(x0_, p.x);
   x1_ = std::max(x1_, p.x);
   y0_ = std::min(y0_, p.y);
   y1_ = std::max(y1_, p.y);
-  net_turn_ += turn;
+  // A return is an entry into the first pose's neighbourhood, counted once per pass. The heading
+  // matters: a figure of eight crosses its middle twice a period, once each way.
+  const double heading = std::remainder(net_turn_ - first_turn_, 2 * std::numbers::pi);
+  const bool near = norm(p - first_) <= params_.return_radius &&
+                    std::abs(heading) <= params_.return_heading;
+  if (near && !near_first_) ++returns_;
+  near_first_ = near;
   ++samples_;
 }
 
@@ -35,7 +44,9 @@ Failure FailureClassifier::classify() const {
   const double extent = std::max(x1_ - x0_, y1_ - y0_);
   if (extent <= params_.stuck_extent) return Failure::stasis;
   const double turns = std::abs(net_turn_) / (2 * std::numbers::pi);
-  if (extent <= params_.loop_extent && turns >= params_.loop_turns) return Failure::cycle;
+  if (extent <= params_.loop_extent &&
+      (turns >= params_.loop_turns || returns_ >= params_.loop_returns))
+    return Failure::cycle;
   return Failure::other;
 }
 
