@@ -42,8 +42,8 @@ class FailureClassifier {
   long long samples_ = 0;
   double x0_ = 0, x1_ = 0, y0_ = 0, y1_ = 0;
   double net_turn_ = 0.0;
-  Vec2 first_{};                 // the first pose's position ...
-  double first_turn_ = 0.0;      // ... and net_turn_ there, so that its heading is 0 relative
+  Vec2 first_{};                 // the first pose's position; its heading is 0 in heading_
+  double heading_ = 0.0;         // heading relative to the first pose's, in [-pi, pi]
   bool near_first_ = true;       // within the return neighbourhood at the last sample
   long long returns_ = 0;
 };

@@ -23,7 +23,12 @@ void FailureClassifier::observe(Vec2 p, double turn) {
     x0_ = x1_ = p.x;
     y0_ = y1_ = p.y;
     first_ = p;
-    first_turn_ = net_turn_;
+  } else {
+    // Kept in [-pi, pi] as it goes (a step turns far less than pi), so that a pinned agent's
+    // last 20,000 steps cost no remainder() each; a non-finite turn becomes NaN, never a hang.
+    heading_ += turn;
+    if (!(std::abs(heading_) <= std::numbers::pi))
+      heading_ = std::remainder(heading_, 2 * std::numbers::pi);
   }
   x0_ = std::min(x0_, p.x);
   x1_ = std::max(x1_, p.x);
@@ -31,9 +36,10 @@ void FailureClassifier::observe(Vec2 p, double turn) {
   y1_ = std::max(y1_, p.y);
   // A return is an entry into the first pose's neighbourhood, counted once per pass. The heading
   // matters: a figure of eight crosses its middle twice a period, once each way.
-  const double heading = std::remainder(net_turn_ - first_turn_, 2 * std::numbers::pi);
-  const bool near = norm(p - first_) <= params_.return_radius &&
-                    std::abs(heading) <= params_.return_heading;
+  const Vec2 d = p - first_;
+  const double r = params_.return_radius;
+  const bool near =
+      d.x * d.x + d.y * d.y <= r * r && std::abs(heading_) <= params_.return_heading;
   if (near && !near_first_) ++returns_;
   near_first_ = near;
   ++samples_;
