@@ -8,7 +8,8 @@ each condition's found-all count and mean, then which targets hold:
   75..97 with cycle failures only; mean steps stasis+cyclic < stasis+noise < random; each mean
   within a factor 1.5 of the paper's; random vs stasis+cyclic significant (Welch, p < 0.05).
 
-  scripts/check_calibration.py --seeds 1-10 [--scenario FILE] [--unstuck build/unstuck]
+  scripts/check_calibration.py --seeds 1-10 [--scenario FILE] [--starts shared]
+                               [--unstuck build/unstuck]
 
 Exit status 0 if every target holds for every seed, 1 otherwise.
 """
@@ -58,6 +59,8 @@ def main():
     ap.add_argument("--unstuck", default="build/unstuck")
     ap.add_argument("--scenario")
     ap.add_argument("--max-steps", type=int, default=1000000)
+    ap.add_argument("--starts", choices=["independent", "shared"], default="independent",
+                    help="unstuck reproduce --starts (default: independent, as the tables)")
     args = ap.parse_args()
     passed = checked = 0
     names = ["reactive", "random", "stasis", "stasis+noise", "stasis+cyclic"]
@@ -65,7 +68,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for seed in seeds(args.seeds):
             cmd = [args.unstuck, "reproduce", "--seed", str(seed), "--out", tmp,
-                   "--max-steps", str(args.max_steps)]
+                   "--max-steps", str(args.max_steps), "--starts", args.starts]
             if args.scenario:
                 cmd += ["--scenario", args.scenario]
             subprocess.run(cmd, check=True, capture_output=True)
