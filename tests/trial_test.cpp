@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "test_scenarios.hpp"
@@ -182,6 +183,18 @@ TEST(FailureClassifier, ConfinedRandomWalkIsOther) {
   }
   EXPECT_LT(f.returns(), kParams.loop_returns);
   EXPECT_EQ(f.classify(), Failure::other);
+}
+
+TEST(FailureClassifier, NonFiniteTurnIsNotAHang) {
+  // The heading is kept wrapped as it goes; an infinite turn must not spin that loop for ever.
+  for (const double turn : {std::numeric_limits<double>::infinity(),
+                            -std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::quiet_NaN(), 1e300}) {
+    FailureClassifier f(kParams);
+    for (int k = 0; k < 100; ++k) f.observe({30.0 + k, 40.0}, turn);
+    EXPECT_EQ(f.classify(), Failure::other) << turn;
+    EXPECT_EQ(f.returns(), 0) << turn;
+  }
 }
 
 TEST(FailureClassifier, NoSamplesIsOther) {
