@@ -237,7 +237,7 @@ TEST(Journal, HeaderRecordsTheStartsAndFormatOneMeansIndependent) {
   write_text(path, v2);
   EXPECT_NE(error_of(path).find(":1: missing key 'starts'"), std::string::npos) << error_of(path);
   write_text(path, v2.substr(0, v2.size() - 2) + ",\"starts\":\"paired\"}\n");
-  EXPECT_NE(error_of(path).find("'starts': expected \"shared\" or \"independent\""),
+  EXPECT_NE(error_of(path).find("'starts': expected \"independent\" or \"shared\""),
             std::string::npos)
       << error_of(path);
   v2.replace(v2.find(":2,"), 3, ":3,");

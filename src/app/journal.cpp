@@ -104,7 +104,7 @@ JournalHeader parse_header(const json& j, const std::string& where) {
   } else {
     const std::string starts = r.text("starts");
     const std::optional<Starts> parsed = parse_starts(starts);
-    if (!parsed) r.fail("'starts': expected \"shared\" or \"independent\", got \"" + starts + "\"");
+    if (!parsed) r.fail("'starts': expected \"independent\" or \"shared\", got \"" + starts + "\"");
     h.starts = *parsed;
   }
   h.seed = r.u64("seed");

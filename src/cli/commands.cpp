@@ -32,7 +32,7 @@ Scenario scenario_or_default(const std::string& path) {
 
 Starts starts_or_throw(const std::string& name, const std::string& flag) {
   if (auto s = parse_starts(name)) return *s;
-  throw InvalidInput(flag + ": unknown start mode '" + name + "' (expected shared or independent)");
+  throw InvalidInput(flag + ": unknown start mode '" + name + "' (expected independent or shared)");
 }
 
 Condition condition_or_throw(const std::string& name, const std::string& flag) {
