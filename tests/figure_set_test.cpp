@@ -109,5 +109,35 @@ TEST(ExperimentFigures, PathCaptionNamesTheTypicalTrialAndItsSeed) {
   EXPECT_EQ(paths, 1);
 }
 
+// A trial of a shared-starts run is replayed only with --starts shared: its captions say so, and
+// the arena shows the shared start of trial 0.
+TEST(ExperimentFigures, SharedStartsAreNamedInThePathCaptions) {
+  const ForagerModel model(testing::tiny_scenario());
+  for (const Starts starts : {Starts::independent, Starts::shared}) {
+    ExperimentConfig cfg;
+    cfg.trials = 2;
+    cfg.seed = 4;
+    cfg.max_steps = 2000;
+    cfg.threads = 1;
+    cfg.conditions = {Condition::stasis};
+    cfg.starts = starts;
+    const ExperimentResult result = run_experiment(model, cfg);
+    int paths = 0;
+    for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
+      if (f.id == "arena") {
+        EXPECT_NE(f.caption.find("start seed " +
+                                 std::to_string(start_seed(4, Condition::stasis, 0, starts))),
+                  std::string::npos)
+            << f.caption;
+      }
+      if (!f.id.starts_with("path-")) return;
+      ++paths;
+      EXPECT_EQ(f.caption.find("shared starts") != std::string::npos, starts == Starts::shared)
+          << f.caption;
+    });
+    EXPECT_GE(paths, 1);
+  }
+}
+
 }  // namespace
 }  // namespace unstuck::render

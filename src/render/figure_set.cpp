@@ -203,6 +203,10 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
             draw_arena_figure(cr, layout, model, agent, title, caption);
           }});
   }
+  // With shared starts a trial is replayed with --starts shared, so the captions say so.
+  const std::string shared_note =
+      cfg.starts == Starts::shared ? " (shared starts: trial k of every condition starts alike)"
+                                   : "";
   for (const ConditionResult& c : result.conditions) {
     const ChosenTrials chosen = chosen_trials(c);
     if (chosen.typical < 0) continue;
@@ -226,7 +230,7 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
     const std::string caption = "Typical " + name + " trial: trial " + std::to_string(trial) +
                                 " (" + why +
                                 "), experiment seed " + std::to_string(cfg.seed) +
-                                ", trial seed " + std::to_string(seed) + ". " +
+                                ", trial seed " + std::to_string(seed) + shared_note + ". " +
                                 outcome_text(record, c.runs[trial], cfg.max_steps) + " " +
                                 condition_note(s, c.condition);
     emit(path_figure(model, typical.path, "path-" + name, "Path of a typical " + name + " trial",
@@ -245,7 +249,7 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
           std::to_string(n - c.found_all) + " of " + std::to_string(n) +
           " that did not find all food (" + std::to_string(same) + " of them by " +
           std::string(failure_name(c.runs[fail].failure)) + "), experiment seed " +
-          std::to_string(cfg.seed) + ", trial seed " + std::to_string(fseed) + ". " +
+          std::to_string(cfg.seed) + ", trial seed " + std::to_string(fseed) + shared_note + ". " +
           outcome_text(failed.record, c.runs[fail], cfg.max_steps) + " " +
           condition_note(s, c.condition);
       emit(path_figure(model, failed.path, "path-" + name + "-failure",
