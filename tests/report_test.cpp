@@ -62,6 +62,11 @@ TEST(ReportHtml, HasTable1BesideThePaperTheTestsAndEveryFigure) {
   EXPECT_NE(html.find("A caption &amp; more"), std::string::npos);
   EXPECT_EQ(html.find("http://"), std::string::npos);  // opens offline
   EXPECT_EQ(html.find("https://"), std::string::npos);
+  // How to re-run one trial; with shared starts, that needs --starts shared.
+  EXPECT_NE(html.find("run --condition NAME --seed 77 --trial K</code>"), std::string::npos);
+  r.config.starts = Starts::shared;
+  EXPECT_NE(report_html(r, in).find("--seed 77 --trial K --starts shared</code>"),
+            std::string::npos);
 }
 
 std::string chromium_binary() {

@@ -111,7 +111,8 @@ std::string report_html(const ExperimentResult& r, const ReportInputs& in) {
     << "<p>Every trial is deterministic from its seed; the seeds of all trials are in "
        "<code>results.json</code> beside this page. Re-run a single trial with <code>unstuck "
        "run --condition NAME --seed "
-    << cfg.seed << " --trial K</code>.</p>\n";
+    << cfg.seed << " --trial K" << (cfg.starts == Starts::shared ? " --starts shared" : "")
+    << "</code>.</p>\n";
   if (!r.complete)
     o << "<p><strong>This run was stopped early: unfinished trials are left out.</strong></p>\n";
 
