@@ -111,8 +111,8 @@ std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result
     if (chosen.typical < 0) continue;
     for (const int i : {chosen.typical, chosen.failed}) {
       if (i < 0) continue;
-      trials.push_back({c.condition, i, trial_seed(result.config.seed, c.condition, i),
-                        result.config.seed, result.config.starts, c.runs[i].steps,
+      trials.push_back({c.condition, i, result.config.seed, result.config.starts,
+                        c.runs[i].steps,
                         i == chosen.typical && c.condition == Condition::stasis_cyclic});
     }
   }

@@ -49,7 +49,6 @@ std::string outcome_text(const PathRecord& record, const TrialResult& result,
 struct FigureTrial {
   Condition condition = Condition::reactive;
   int trial = 0;
-  std::uint64_t seed = 0;             ///< the trial's seed (trial_seed)
   std::uint64_t experiment_seed = 0;  ///< with `starts`, what make_trial_state needs
   Starts starts = Starts::independent;
   long long steps = 0;    ///< its steps in the experiment: its record has steps + 1 samples
