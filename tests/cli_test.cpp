@@ -107,6 +107,13 @@ std::vector<std::string> split(const std::string& line, char sep = ',') {
   return cells;
 }
 
+// The number on the "steps" line of `unstuck run`'s summary; -1 if there is none.
+long long printed_steps(const std::string& out) {
+  const std::size_t at = out.find("\nsteps ");
+  if (at == std::string::npos) return -1;
+  return std::stoll(out.substr(out.find_first_of("0123456789", at)));
+}
+
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
@@ -168,10 +175,8 @@ TEST_F(Cli, RunWritesOneTraceRowPerStep) {
     ASSERT_TRUE(col.count(name)) << "trace header lacks " << name << ": " << lines[0];
   }
   // The summary's step count.
-  const std::size_t at = o.out.find("steps");
-  ASSERT_NE(at, std::string::npos) << o.out;
-  const long long steps = std::stoll(o.out.substr(o.out.find_first_of("0123456789", at)));
-  ASSERT_GE(steps, 1);
+  const long long steps = printed_steps(o.out);
+  ASSERT_GE(steps, 1) << o.out;
   ASSERT_LE(steps, 2000);
   // Rows: the start (step 0) and then one per step, numbered consecutively.
   ASSERT_EQ(static_cast<long long>(lines.size()) - 1, steps + 1);
@@ -337,11 +342,7 @@ TEST_F(Cli, ReproduceWritesPinnedSchemaIndependentOfThreadCount) {
   const json& trial = stasis["runs"][2];
   EXPECT_NE(r.out.find(std::to_string(trial["seed"].get<std::uint64_t>())), std::string::npos)
       << r.out;
-  const std::size_t at = r.out.find("steps");
-  ASSERT_NE(at, std::string::npos);
-  EXPECT_EQ(std::stoll(r.out.substr(r.out.find_first_of("0123456789", at))),
-            trial["steps"].get<long long>())
-      << r.out;
+  EXPECT_EQ(printed_steps(r.out), trial["steps"].get<long long>()) << r.out;
   EXPECT_EQ(a["starts"], "independent");
   EXPECT_EQ(trial["start_seed"], trial["seed"]);
   EXPECT_NE(r.out.find("independent starts, start seed " +
@@ -370,11 +371,7 @@ TEST_F(Cli, SharedStartsAreRecordedAndReplayedByRun) {
                        std::to_string(trial["start_seed"].get<std::uint64_t>())),
             std::string::npos)
       << r.out;
-  const std::size_t at = r.out.find("steps");
-  ASSERT_NE(at, std::string::npos);
-  EXPECT_EQ(std::stoll(r.out.substr(r.out.find_first_of("0123456789", at))),
-            trial["steps"].get<long long>())
-      << r.out;
+  EXPECT_EQ(printed_steps(r.out), trial["steps"].get<long long>()) << r.out;
 }
 
 TEST_F(Cli, ReproduceErrorsWriteNothing) {
