@@ -203,6 +203,19 @@ TEST_F(Cli, RunWritesOneTraceRowPerStep) {
   EXPECT_EQ(slurp(path("t.csv")), slurp(path("t2.csv")));
 }
 
+// A failed trial's summary says what the classifier saw: a reactive agent pinned against the
+// barrier is stasis, in a box of (about) nothing, over the steps it watched.
+TEST_F(Cli, RunSaysWhatTheFailureClassifierSaw) {
+  const Outcome r = run("run --condition reactive --seed 1 --trial 0 --max-steps 30000");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("failure        stasis (last 20000 steps: within a "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(" returns to their first pose)"), std::string::npos) << r.out;
+  const Outcome found = run("run --condition stasis+cyclic --seed 1 --trial 0");
+  ASSERT_EQ(found.status, 0) << found.err;
+  EXPECT_EQ(found.out.find("failure"), std::string::npos) << found.out;
+}
+
 TEST_F(Cli, RunErrors) {
   expect_usage_error("run --condition sideways", {"--condition", "sideways"});
   expect_usage_error("run", {"--condition"});

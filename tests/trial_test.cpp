@@ -136,6 +136,8 @@ TEST(FailureClassifier, FigureOfEightIsCycleThoughItsTurnsCancel) {
   // Once a period (not at the crossing's other pass); the last sample, a step before the 31st
   // period would begin, is already back near the first pose.
   EXPECT_EQ(f.returns(), 30);
+  EXPECT_LT(f.turns(), 0.5);                 // its turns cancel
+  EXPECT_NEAR(f.extent(), 40.0, 1e-3);       // the box is 2a wide (and a tall)
   EXPECT_EQ(f.classify(), Failure::cycle);
   // Its net turn is about zero: without the returns it would not be a cycle.
   ClassifyParams turns_only = kParams;

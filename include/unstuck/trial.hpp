@@ -36,6 +36,10 @@ class FailureClassifier {
   long long samples() const { return samples_; }
   /// Times the path came back to its first pose (entered its neighbourhood from outside).
   long long returns() const { return returns_; }
+  /// Width [u] of the smallest axis-aligned box holding the path (0 before any sample).
+  double extent() const;
+  /// Net full turns of the heading, either direction.
+  double turns() const;
 
  private:
   ClassifyParams params_;

@@ -173,8 +173,12 @@ int run(const RunOptions& opt) {
   const double start_heading = state.heading;
 
   TrialResult result;
+  // run_trial's steps, with the classifier kept, so that the summary can say what it saw.
+  FailureClassifier classifier(scenario.classify);
   if (opt.trace.empty()) {
-    result = run_trial(model, condition, state, opt.max_steps);
+    const int patches = state.patches_left;
+    advance_trial(model, condition, state, opt.max_steps, classifier);
+    result = trial_result(state, patches, classifier);
   } else {
     // Ctrl-C during a long traced run: stop, and leave no temporary behind (exit 130).
     InterruptGuard interrupt;
@@ -198,7 +202,9 @@ int run(const RunOptions& opt) {
     };
     row(state);
     try {
-      result = run_trial(model, condition, state, opt.max_steps, row);
+      const int patches = state.patches_left;
+      advance_trial(model, condition, state, opt.max_steps, classifier, row);
+      result = trial_result(state, patches, classifier);
     } catch (const Stopped&) {
       std::cerr << "unstuck: interrupted by " << signal_label(interrupt.signal()) << " at step "
                 << state.step << "; no trace written (" << opt.trace << " is as it was)\n";
@@ -217,7 +223,15 @@ int run(const RunOptions& opt) {
             << "steps          " << result.steps << "\n"
             << "patches eaten  " << result.patches_eaten << " of " << state.patches.size()
             << "\n";
-  if (!result.found_all) std::cout << "failure        " << failure_name(result.failure) << "\n";
+  if (!result.found_all) {
+    std::cout << "failure        " << failure_name(result.failure);
+    if (classifier.samples() > 0) {
+      std::cout << " (last " << classifier.samples() << " steps: within a " << classifier.extent()
+                << " u box, " << classifier.turns() << " net turns, " << classifier.returns()
+                << " returns to their first pose)";
+    }
+    std::cout << "\n";
+  }
   if (result.failure == Failure::numerical)
     std::cout << "fault step     " << result.fault_step << "\n";
   std::cout << "end            x " << state.position.x << ", y " << state.position.y

@@ -45,13 +45,20 @@ void FailureClassifier::observe(Vec2 p, double turn) {
   ++samples_;
 }
 
+double FailureClassifier::extent() const {
+  return std::max(x1_ - x0_, y1_ - y0_);
+}
+
+double FailureClassifier::turns() const {
+  return std::abs(net_turn_) / (2 * std::numbers::pi);
+}
+
 Failure FailureClassifier::classify() const {
   if (samples_ == 0) return Failure::other;
-  const double extent = std::max(x1_ - x0_, y1_ - y0_);
-  if (extent <= params_.stuck_extent) return Failure::stasis;
-  const double turns = std::abs(net_turn_) / (2 * std::numbers::pi);
-  if (extent <= params_.loop_extent &&
-      (turns >= params_.loop_turns || returns_ >= params_.loop_returns))
+  const double box = extent();
+  if (box <= params_.stuck_extent) return Failure::stasis;
+  if (box <= params_.loop_extent &&
+      (turns() >= params_.loop_turns || returns_ >= params_.loop_returns))
     return Failure::cycle;
   return Failure::other;
 }
