@@ -26,29 +26,39 @@ def seeds(text):
     return out
 
 
-def check(res):
-    c = {x["name"]: x for x in res["conditions"]}
+def targets(found, means, stasis_failures, p_random_sc):
+    """The targets missed by one table: found[name] and means[name] (None if none found all)
+    per condition, the set of the stasis trials' failure classes, and Welch's p for random vs
+    stasis+cyclic (None to skip that test)."""
     fails = []
-    if c["reactive"]["found_all"] != 0:
-        fails.append(f"reactive {c['reactive']['found_all']}/100")
+    if "reactive" in found and found["reactive"] != 0:
+        fails.append(f"reactive {found['reactive']}/100")
     for name in ("random", "stasis+noise", "stasis+cyclic"):
-        if c[name]["found_all"] < 97:
-            fails.append(f"{name} {c[name]['found_all']}/100")
-    st = c["stasis"]
-    if not 75 <= st["found_all"] <= 97:
-        fails.append(f"stasis {st['found_all']}/100")
-    classes = {r["failure"] for r in st["runs"] if not r["found_all"]}
-    if classes - {"cycle"}:
-        fails.append(f"stasis failures {sorted(classes)}")
-    m = {k: c[k]["mean_steps"] for k in PAPER}
-    if not (m["stasis+cyclic"] < m["stasis+noise"] < m["random"]):
+        if found[name] < 97:
+            fails.append(f"{name} {found[name]}/100")
+    if not 75 <= found["stasis"] <= 97:
+        fails.append(f"stasis {found['stasis']}/100")
+    if stasis_failures - {"cycle"}:
+        fails.append(f"stasis failures {sorted(stasis_failures)}")
+    m = means
+    if None in m.values() or not (m["stasis+cyclic"] < m["stasis+noise"] < m["random"]):
         fails.append("order s+c < s+n < random")
     for k, paper in PAPER.items():
         if m[k] is None or not paper / 1.5 <= m[k] <= paper * 1.5:
-            fails.append(f"{k} mean {m[k]:.0f}")
-    p = [x["p"] for x in res["comparisons"] if {x["a"], x["b"]} == {"random", "stasis+cyclic"}]
-    if not p or not p[0] < 0.05:
+            fails.append(f"{k} mean {'-' if m[k] is None else round(m[k])}")
+    if p_random_sc is not None and not p_random_sc < 0.05:
         fails.append("random vs s+c not significant")
+    return fails
+
+
+def check(res):
+    c = {x["name"]: x for x in res["conditions"]}
+    st = c["stasis"]
+    p = [x["p"] for x in res["comparisons"] if {x["a"], x["b"]} == {"random", "stasis+cyclic"}]
+    fails = targets({k: v["found_all"] for k, v in c.items()},
+                    {k: c[k]["mean_steps"] for k in PAPER},
+                    {r["failure"] for r in st["runs"] if not r["found_all"]},
+                    p[0] if p else 1.0)
     return c, fails
 
 

@@ -56,10 +56,10 @@ TEST_F(FiguresCli, ReproduceOfOneConditionDrawsOnlyItsPath) {
 // Workers re-run the drawn trials and encode the PNGs while one thread draws every figure in
 // order: the files are the same bytes for any --threads. (An SVG carries the surface numbers
 // Cairo counts over the whole process, so drawing out of order, or on several threads, would
-// show here.) Seed 37 draws four failed trials, stasis+cyclic's before the timeline.
+// show here.) Seed 24 draws four failed trials, stasis+cyclic's before the timeline.
 TEST_F(FiguresCli, ReproduceFiguresAreTheSameBytesForAnyThreadCount) {
   for (const std::string threads : {"1", "2", "3"}) {
-    const auto r = run_cli("reproduce --trials 3 --max-steps 20000 --seed 37 --threads " + threads +
+    const auto r = run_cli("reproduce --trials 3 --max-steps 20000 --seed 24 --threads " + threads +
                            " --out " + q("t" + threads));
     ASSERT_EQ(r.status, 0) << r.output;
   }

@@ -21,7 +21,7 @@ namespace unstuck {
 /// Stasis detector constants.
 struct StasisParams {
   double dt = 0.1;       ///< step duration Δt [s], > 0
-  double k1 = 0.1;       ///< decay rate of σ while input changes [1/s], >= 0
+  double k1 = 0.08;      ///< decay rate of σ while input changes [1/s], >= 0
   double k2 = 0.04;      ///< growth rate of σ while input is unchanging [1/s], >= 0
   double tau_s = 0.003;  ///< sensor-change threshold τ_s [sensor units/s], >= 0
   /// Throws InvalidInput naming the first invalid constant.
@@ -43,7 +43,7 @@ struct CycleParams {
 /// Gate constants: gate = w_max · min(1, base)^λ, base = c (+ (σ−τ_σ)/(1−τ_σ) once σ >= τ_σ).
 struct GateParams {
   double w_max = 8.0;      ///< largest synapse weight, >= 0
-  double tau_sigma = 0.5;  ///< stasis level at which stasis starts opening the gate, [0, 1)
+  double tau_sigma = 0.4;  ///< stasis level at which stasis starts opening the gate, [0, 1)
   double lambda = 2.0;     ///< exponent λ of the power law, > 0
   void validate() const;
   friend bool operator==(const GateParams&, const GateParams&) = default;
