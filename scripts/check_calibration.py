@@ -58,7 +58,7 @@ def check(res):
     fails = targets({k: v["found_all"] for k, v in c.items()},
                     {k: c[k]["mean_steps"] for k in PAPER},
                     {r["failure"] for r in st["runs"] if not r["found_all"]},
-                    p[0] if p else 1.0)
+                    p[0] if p and p[0] is not None else 1.0)  # null: too few found all
     return c, fails
 
 

@@ -16,7 +16,8 @@ limit, and no detector or gate constant reaches it (its gate is shut). Random vs
 Welch test uses the normal approximation to its t distribution (df is near 200 there).
 
   scripts/pool_pass_rate.py [--trials 10000] [--seed 777] [--scenario FILE] [--reactive]
-                            [--resamples 4000] [--out DIR] [--unstuck build/unstuck]
+                            [--max-steps 1000000] [--resamples 4000] [--out DIR]
+                            [--unstuck build/unstuck]
 
 With --out DIR the run's results.json is kept there and reused by a later call.
 """
@@ -54,12 +55,15 @@ class Table:
         elif cond == "stasis":
             self.classes.add(run["failure"])
 
-    def misses(self):
+    def fails(self):
+        """check_calibration.targets() on this table, Welch's p by the normal approximation."""
         means = {k: (self.sum[k] / self.n[k] if self.n[k] else None) for k in PAPER}
         p = welch_p(self.n["random"], self.sum["random"], self.sq["random"],
                     self.n["stasis+cyclic"], self.sum["stasis+cyclic"], self.sq["stasis+cyclic"])
-        fails = targets(self.n, means, self.classes, p)
-        return [label(f) for f in fails]
+        return targets(self.n, means, self.classes, p)
+
+    def misses(self):
+        return [label(f) for f in self.fails()]
 
 
 def label(fail):
@@ -90,6 +94,7 @@ def main():
     ap.add_argument("--seed", type=int, default=777)
     ap.add_argument("--scenario")
     ap.add_argument("--reactive", action="store_true", help="include the reactive condition")
+    ap.add_argument("--max-steps", type=int, default=1000000)
     ap.add_argument("--resamples", type=int, default=4000)
     ap.add_argument("--out", help="keep (or reuse) the run's results.json in this directory")
     ap.add_argument("--unstuck", default="build/unstuck")
@@ -102,15 +107,18 @@ def main():
         path = os.path.join(out, "results.json")
         if not os.path.exists(path):
             cmd = [args.unstuck, "reproduce", "--trials", str(args.trials), "--seed",
-                   str(args.seed), "--conditions", ",".join(conds), "--out", out]
+                   str(args.seed), "--conditions", ",".join(conds), "--out", out,
+                   "--max-steps", str(args.max_steps)]
             if args.scenario:
                 cmd += ["--scenario", args.scenario]
             subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         with open(path) as f:
             res = json.load(f)
     pool = {c["name"]: c["runs"] for c in res["conditions"]}
-    if set(pool) != set(conds) or any(len(r) != args.trials for r in pool.values()):
-        sys.exit(f"{path}: expected {args.trials} trials of {','.join(conds)}")
+    if (set(pool) != set(conds) or any(len(r) != args.trials for r in pool.values())
+            or res["seed"] != args.seed or res["max_steps"] != args.max_steps):
+        sys.exit(f"{path}: expected seed {args.seed}, step limit {args.max_steps} and "
+                 f"{args.trials} trials of {','.join(conds)}; remove it or give those options")
 
     for k in conds:
         runs = pool[k]

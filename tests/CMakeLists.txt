@@ -48,3 +48,13 @@ endforeach()
 
 # Golden results: per-trial results and final-state hashes pinned before the speed work (issue 4).
 unstuck_test(golden_test golden_test.cpp)
+
+# The calibration scripts behind docs/calibration.md's pass rates (scripts/*.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME CalibrationScripts
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/calibration_scripts_test.py
+                   --unstuck $<TARGET_FILE:unstuck>)
+else()
+  message(STATUS "python3 not found: the calibration scripts' test is left out")
+endif()

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Tests of the calibration scripts (scripts/check_calibration.py, scripts/pool_pass_rate.py),
+on which docs/calibration.md's pass rates rest.
+
+  python3 tests/calibration_scripts_test.py --unstuck build/unstuck
+"""
+import argparse, json, os, subprocess, sys, tempfile, unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import check_calibration  # noqa: E402
+import pool_pass_rate  # noqa: E402
+
+UNSTUCK = "build/unstuck"
+PAPER = check_calibration.PAPER
+
+
+def table(**over):
+    """A table meeting every target, with `over` replacing found or mean entries."""
+    found = {"reactive": 0, "random": 100, "stasis": 90, "stasis+noise": 100, "stasis+cyclic": 100}
+    means = {"random": 28000.0, "stasis": 14000.0, "stasis+noise": 17000.0, "stasis+cyclic": 13000.0}
+    for k, v in over.items():
+        name, _, what = k.rpartition("_")
+        name = name.replace("sn", "stasis+noise").replace("sc", "stasis+cyclic")
+        (found if what == "found" else means)[name] = v
+    return found, means
+
+
+class Targets(unittest.TestCase):
+    def misses(self, classes={"cycle"}, p=1e-9, **over):
+        found, means = table(**over)
+        return check_calibration.targets(found, means, classes, p)
+
+    def test_a_table_like_the_papers_meets_every_target(self):
+        self.assertEqual(self.misses(), [])
+
+    def test_each_target_is_checked(self):
+        self.assertEqual(self.misses(reactive_found=1), ["reactive 1/100"])
+        self.assertEqual(self.misses(sn_found=96), ["stasis+noise 96/100"])
+        self.assertEqual(self.misses(stasis_found=98), ["stasis 98/100"])
+        self.assertEqual(self.misses(stasis_found=74), ["stasis 74/100"])
+        self.assertEqual(self.misses(classes={"cycle", "other"}), ["stasis failures ['cycle', 'other']"])
+        self.assertEqual(self.misses(p=0.06), ["random vs s+c not significant"])
+
+    def test_order_and_bounds(self):
+        # stasis+noise level with stasis+cyclic: the order fails, the bounds hold.
+        self.assertEqual(self.misses(sn_mean=13000.0), ["order s+c < s+n < random"])
+        # Under 18,505 / 1.5 = 12,336.7: also the lower bound.
+        self.assertEqual(self.misses(sn_mean=12300.0, sc_mean=12000.0), ["stasis+noise mean 12300"])
+        self.assertEqual(self.misses(sn_mean=12340.0, sc_mean=12000.0), [])
+        self.assertEqual(self.misses(sc_mean=10291.0), ["stasis+cyclic mean 10291"])
+        # Slower than random and over 1.5 x the paper's.
+        self.assertEqual(self.misses(sn_mean=29000.0),
+                         ["order s+c < s+n < random", "stasis+noise mean 29000"])
+
+    def test_no_trial_found_all_is_a_miss_not_a_crash(self):
+        self.assertIn("stasis+cyclic mean -", self.misses(sc_found=0, sc_mean=None))
+
+    def test_pool_labels_drop_the_figures(self):
+        self.assertEqual([pool_pass_rate.label(f) for f in self.misses(sn_mean=29000.0, stasis_found=98)],
+                         ["stasis found all", "order", "stasis+noise mean"])
+
+
+class PoolAgainstCheck(unittest.TestCase):
+    """A pool of 100 trials at seed S is the table `unstuck reproduce --seed S` gives, so the pool
+    script's verdict on it must be check_calibration's."""
+
+    def test_one_table_gets_the_same_verdict(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            # At 5,000 steps many trials are cut off, and the stasis agent's are not all cycles.
+            for seed, max_steps in ((3, 100000), (24, 5000)):
+                out = os.path.join(tmp, str(seed))
+                cmd = [sys.executable, os.path.join(ROOT, "scripts", "pool_pass_rate.py"),
+                       "--unstuck", UNSTUCK, "--trials", "100", "--seed", str(seed), "--reactive",
+                       "--max-steps", str(max_steps), "--resamples", "50", "--out", out]
+                printed = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+                with open(os.path.join(out, "results.json")) as f:
+                    res = json.load(f)
+                _, fails = check_calibration.check(res)
+                t = pool_pass_rate.Table()
+                for c in res["conditions"]:
+                    for r in c["runs"]:
+                        t.add(c["name"], r)
+                self.assertEqual(t.fails(), fails)
+                if max_steps == 5000:
+                    self.assertIn("stasis failures", t.misses())
+                holds = "every target holds on " + ("1" if not fails else "0") + " of 1"
+                self.assertIn(holds, printed)
+
+    def test_a_kept_run_of_other_settings_is_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            base = [sys.executable, os.path.join(ROOT, "scripts", "pool_pass_rate.py"),
+                    "--unstuck", UNSTUCK, "--trials", "100", "--max-steps", "2000",
+                    "--resamples", "10", "--out", tmp]
+            subprocess.run(base + ["--seed", "5"], check=True, capture_output=True)
+            r = subprocess.run(base + ["--seed", "6"], capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("expected seed 6", r.stderr)
+            r = subprocess.run(base[:-2] + ["--trials", "150"], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--trials", r.stderr)
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--unstuck", default=UNSTUCK)
+    args, rest = ap.parse_known_args()
+    UNSTUCK = os.path.abspath(args.unstuck)
+    unittest.main(argv=[sys.argv[0]] + rest)
