@@ -19,15 +19,10 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_calibration import seeds  # noqa: E402
+
 CONDITIONS = ["stasis", "stasis+noise", "stasis+cyclic"]
-
-
-def seeds(text):
-    out = []
-    for part in text.split(","):
-        lo, _, hi = part.partition("-")
-        out += list(range(int(lo), int(hi or lo) + 1))
-    return out
 
 
 def mean_found(trials):

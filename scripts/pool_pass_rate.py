@@ -124,9 +124,12 @@ def main():
         runs = pool[k]
         done = [r["steps"] for r in runs if r["found_all"]]
         mean = f"{sum(done) / len(done):.0f}" if done else "-"
-        long = sum(1 for s in done if s > 60000)
+        short = [s for s in done if s <= 60000]
+        short_mean = f"{sum(short) / len(short):.0f}" if short else "-"
+        over = "/".join(str(sum(1 for s in done if s > lim)) for lim in (60000, 200000, 500000))
         print(f"{k:>14}: found all in {len(done) / len(runs) * 100:5.1f} % of {len(runs)} trials,"
-              f" mean {mean:>6} steps, {long} found all after over 60,000 steps")
+              f" mean {mean:>6} steps ({short_mean} over those of up to 60,000);"
+              f" found all after over 60k/200k/500k steps: {over}")
 
     chunks = []
     for i in range(args.trials // 100):
