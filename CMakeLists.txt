@@ -55,14 +55,19 @@ add_library(unstuck_core
   src/core/experiment.cpp
   src/core/forager.cpp
   src/core/forager_batch.cpp
-  src/core/forager_batch_avx2.cpp
-  src/core/forager_batch_avx512.cpp
   src/core/geometry.cpp
   src/core/paper_scenario.cpp
   src/core/stats.cpp
+  src/core/step_avx2.cpp
+  src/core/step_avx512.cpp
+  src/core/step_portable.cpp
+  src/core/step_scalar.cpp
   src/core/trial.cpp
 )
-target_include_directories(unstuck_core PUBLIC include)
+target_include_directories(unstuck_core PUBLIC include PRIVATE src/core)
+# The portable lanes pass 256- and 512-bit vectors between the always-inlined functions of one
+# file, compiled for the baseline instruction set; GCC notes that their ABI would differ with AVX.
+set_source_files_properties(src/core/step_portable.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 target_link_libraries(unstuck_core PUBLIC unstuck_options Threads::Threads)
 
 # Files in and out: scenario TOML, results JSON, CSV traces and sensor logs.

@@ -6,7 +6,7 @@ include(GoogleTest)
 function(unstuck_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE unstuck_io GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/core)
   target_compile_definitions(${name} PRIVATE
     UNSTUCK_BIN="$<TARGET_FILE:unstuck>"
     UNSTUCK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

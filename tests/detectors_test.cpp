@@ -433,9 +433,11 @@ TEST(Detectors, RepeatedObservationEqualsObservingOneByOne) {
 TEST(Detectors, RepeatedObservationRefusesBadSamplesLikeOne) {
   StasisDetector stasis(StasisParams{}, 3);
   CycleDetector cycle(CycleParams{}, 3);
-  EXPECT_THROW(stasis.observe_repeatedly({0.0, NAN, 0.0}, 0.0, 10), InvalidInput);
-  EXPECT_THROW(stasis.observe_repeatedly({0.0, 0.0, 0.0}, INFINITY, 10), InvalidInput);
-  EXPECT_THROW(cycle.observe_repeatedly({INFINITY, 0.0, 0.0}, 10), InvalidInput);
+  const std::array<double, 3> nan_sample{0.0, NAN, 0.0}, zeros{0.0, 0.0, 0.0},
+      inf_sample{INFINITY, 0.0, 0.0};
+  EXPECT_THROW(stasis.observe_repeatedly(nan_sample, 0.0, 10), InvalidInput);
+  EXPECT_THROW(stasis.observe_repeatedly(zeros, INFINITY, 10), InvalidInput);
+  EXPECT_THROW(cycle.observe_repeatedly(inf_sample, 10), InvalidInput);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // ForagerBatch: each lane must give the bits ForagerModel::step gives the same trial.
-#include "unstuck/forager_batch.hpp"
+#include "forager_batch.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,10 +21,19 @@ std::uint64_t bits(double x) {
   return std::bit_cast<std::uint64_t>(x);
 }
 
-// Every part of the state a later step can depend on, compared bit for bit; the detectors'
-// hidden parts (previous samples, event times) are compared through the steps that follow.
+// Every field of the state, compared bit for bit (the one list of them: for_each_field).
 void expect_same_state(const ForagerState& a, const ForagerState& b, const char* where) {
   SCOPED_TRACE(where);
+  ForagerState x = a, y = b;
+  ForagerState::for_each_field(
+      [](const char* name, const auto& u, const auto& v) {
+        using T = std::remove_cvref_t<decltype(u)>;
+        if constexpr (std::is_same_v<T, double>)
+          EXPECT_EQ(bits(u), bits(v)) << name;
+        else
+          EXPECT_EQ(u, v) << name;
+      },
+      x, y);
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(bits(a.position.x), bits(b.position.x));
   EXPECT_EQ(bits(a.position.y), bits(b.position.y));
@@ -40,7 +49,6 @@ void expect_same_state(const ForagerState& a, const ForagerState& b, const char*
     EXPECT_EQ(bits(a.network.v[i]), bits(b.network.v[i])) << "v " << i;
     EXPECT_EQ(bits(a.network.rate[i]), bits(b.network.rate[i])) << "rate " << i;
     EXPECT_EQ(bits(a.network.net[i]), bits(b.network.net[i])) << "net " << i;
-    EXPECT_EQ(bits(a.input[i]), bits(b.input[i])) << "input " << i;
   }
   EXPECT_EQ(bits(a.stasis.level()), bits(b.stasis.level()));
   EXPECT_EQ(bits(a.stasis.last_rate()), bits(b.stasis.last_rate()));
@@ -58,16 +66,27 @@ void expect_same_state(const ForagerState& a, const ForagerState& b, const char*
   EXPECT_EQ(a.fault_step, b.fault_step);
 }
 
-// Every test below runs for each batch width, on CPUs that have its instruction set.
-template <class Width>
+// A batch of W lanes running the native code (AVX2, AVX-512) or the portable one.
+template <int W, BatchCode C>
+struct BatchKind {
+  static constexpr int kLanes = W;
+  static constexpr BatchCode kCode = C;
+};
+
+// Every test below runs for each batch width: the portable code everywhere, the native code on
+// CPUs that have its instruction set.
+template <class Kind>
 class ForagerBatchTest : public ::testing::Test {
  protected:
-  static constexpr int kLanes = Width::value;
-  using Batch = ForagerBatch<kLanes>;
+  static constexpr int kLanes = Kind::kLanes;
+  static constexpr BatchCode kCode = Kind::kCode;
+  struct Batch : ForagerBatch<kLanes> {
+    explicit Batch(const ForagerModel& m) : ForagerBatch<kLanes>(m, kCode) {}
+  };
 
   void SetUp() override {
-    if (!Batch::supports(model_))
-      GTEST_SKIP() << "this build or CPU has no " << kLanes << "-lane SIMD batch";
+    if (kCode == BatchCode::native && !ForagerBatch<kLanes>::supports(model_))
+      GTEST_SKIP() << "this build or CPU has no native " << kLanes << "-lane SIMD batch";
   }
 
   // Steps `states` (one per lane, conditions[i]) in a batch and, beside it, copies of them with
@@ -99,7 +118,8 @@ class ForagerBatchTest : public ::testing::Test {
 
   ForagerModel model_{paper_scenario()};
 };
-using Widths = ::testing::Types<std::integral_constant<int, 4>, std::integral_constant<int, 8>>;
+using Widths = ::testing::Types<BatchKind<4, BatchCode::native>, BatchKind<8, BatchCode::native>,
+                                BatchKind<4, BatchCode::portable>, BatchKind<8, BatchCode::portable>>;
 TYPED_TEST_SUITE(ForagerBatchTest, Widths);
 
 TYPED_TEST(ForagerBatchTest, EveryLaneGivesTheScalarStepsBitsInEveryCondition) {
@@ -230,13 +250,6 @@ TYPED_TEST(ForagerBatchTest, StoodStillMeansPinnedWithASettledNetwork) {
   EXPECT_FALSE(batch.stood_still(1));
 }
 
-TEST(ForagerBatchSupport, OnlyThePortableArithmetic) {
-  Scenario s = paper_scenario();
-  s.math = MathLibrary::libm;
-  EXPECT_FALSE(ForagerBatch<4>::supports(ForagerModel(s)));
-  EXPECT_FALSE(ForagerBatch<8>::supports(ForagerModel(s)));
-}
-
 TEST(ForagerBatchSupport, BatchWidthIsTheWidestSupportedUpToTheRequest) {
   const ForagerModel model(paper_scenario());
   const bool has4 = ForagerBatch<4>::supports(model), has8 = ForagerBatch<8>::supports(model);
@@ -245,9 +258,6 @@ TEST(ForagerBatchSupport, BatchWidthIsTheWidestSupportedUpToTheRequest) {
   EXPECT_EQ(batch_width(8, model), widest);
   EXPECT_EQ(batch_width(4, model), has4 ? 4 : 1);
   EXPECT_EQ(batch_width(1, model), 1);
-  Scenario s = paper_scenario();
-  s.math = MathLibrary::libm;
-  EXPECT_EQ(batch_width(0, ForagerModel(s)), 1);
 }
 
 TEST(ForagerBatchExperiment, LanesGiveTheSameResultsAsOneTrialAtATime) {

@@ -98,19 +98,18 @@ TEST(Forager, SensorsAreLeftAndRightOfHeadingInYDownCoordinates) {
   EXPECT_GT(model.right_sensor(st).y, 30.0);
 }
 
-TEST(Forager, BothMathLibrariesPlaceTheSensorsAlike) {
-  // portable rotates the heading's direction by the sensor angle; libm takes sin and cos of
-  // heading ∓ angle: the same points up to rounding.
-  Scenario s = open_scenario();
-  s.math = MathLibrary::portable;
-  const ForagerModel portable(s);
-  s.math = MathLibrary::libm;
-  const ForagerModel libm(s);
+TEST(Forager, HeadingDirectionIsTheHeadingsPortableSineAndCosine) {
+  // The step reads the heading's direction from the state (one sine-cosine pair per step, for
+  // the new heading): make_state and every step must keep it portable_sin_cos(heading) exactly.
+  const ForagerModel model(open_scenario());
   for (double heading = -3.1; heading <= 3.1; heading += 0.05) {
-    const ForagerState a = portable.make_state({50, 30}, heading, 1);
-    const ForagerState b = libm.make_state({50, 30}, heading, 1);
-    EXPECT_LT(norm(portable.left_sensor(a) - libm.left_sensor(b)), 1e-13) << heading;
-    EXPECT_LT(norm(portable.right_sensor(a) - libm.right_sensor(b)), 1e-13) << heading;
+    ForagerState s = model.make_state({50, 30}, heading, 1);
+    for (int k = 0; k < 50; ++k) {
+      const SinCos sc = portable_sin_cos(s.heading);
+      ASSERT_EQ(s.heading_dir.x, sc.cos) << heading << " step " << k;
+      ASSERT_EQ(s.heading_dir.y, sc.sin) << heading << " step " << k;
+      model.step(Condition::stasis_cyclic, s);
+    }
   }
 }
 

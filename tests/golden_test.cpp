@@ -5,12 +5,10 @@
 // So must a hash of the bits of the whole final ForagerState (pose, heading, patches, network,
 // detectors, gate, random stream) of one trial per condition, computed on 1 and on 2 threads.
 //
-// The scenario runs twice, once per MathLibrary, each against its own pin:
-// - libm: tests/data/golden_results.txt, generated from the code before any optimisation, when
-//   the C library's sin, cos and log1p were the model's only ones;
-// - portable: tests/data/golden_results_portable.txt, generated when unstuck's own functions
-//   (portable_math.hpp) were added, before any optimisation that followed.
-// A pin is generated once, e.g. for the portable one:
+// The pin, tests/data/golden_results_portable.txt, was generated when unstuck's own sin, cos and
+// log1p (portable_math.hpp) were added, before any optimisation that followed. (The C library's
+// functions, and their pin, were retired when the step was written once for every lane width;
+// docs/model.md, "Portable maths".) A pin is generated once:
 //   UNSTUCK_GOLDEN_GENERATE=portable ./build/tests/golden_test
 // (the tests are then skipped). Never regenerate one to make an optimisation pass: a change of
 // any value means the optimisation changed what a trial does.
@@ -30,7 +28,7 @@
 #include "scenario_toml.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
-#include "unstuck/forager_batch.hpp"
+#include "forager_batch.hpp"
 #include "unstuck/trial.hpp"
 
 namespace unstuck {
@@ -41,9 +39,8 @@ constexpr int kTrials = 6;
 constexpr long long kMaxSteps = 30000;
 
 const std::string kScenarioPath = std::string(UNSTUCK_TEST_DATA) + "/golden_scenario.toml";
-std::string results_path(MathLibrary math) {
-  return std::string(UNSTUCK_TEST_DATA) +
-         (math == MathLibrary::libm ? "/golden_results.txt" : "/golden_results_portable.txt");
+std::string results_path() {
+  return std::string(UNSTUCK_TEST_DATA) + "/golden_results_portable.txt";
 }
 
 // FNV-1a over 64-bit words.
@@ -155,8 +152,8 @@ std::vector<std::string> golden_lines(const ExperimentResult& result,
   return lines;
 }
 
-std::vector<std::string> read_expected(MathLibrary math) {
-  std::ifstream in(results_path(math));
+std::vector<std::string> read_expected() {
+  std::ifstream in(results_path());
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
@@ -169,22 +166,18 @@ bool generating() {
   return std::getenv("UNSTUCK_GOLDEN_GENERATE") != nullptr;
 }
 
-class Golden : public ::testing::TestWithParam<MathLibrary> {
+class Golden : public ::testing::Test {
  protected:
-  void SetUp() override {
-    Scenario scenario = load_scenario(kScenarioPath);
-    scenario.math = GetParam();
-    model_ = std::make_unique<ForagerModel>(scenario);
-  }
+  void SetUp() override { model_ = std::make_unique<ForagerModel>(load_scenario(kScenarioPath)); }
   std::unique_ptr<ForagerModel> model_;
 };
 
-TEST_P(Golden, GenerateWhenAsked) {
+TEST_F(Golden, GenerateWhenAsked) {
   const char* which = std::getenv("UNSTUCK_GOLDEN_GENERATE");
-  if (which == nullptr || which != math_library_name(GetParam())) GTEST_SKIP() << "not generating";
+  if (which == nullptr || std::string(which) != "portable") GTEST_SKIP() << "not generating";
   const std::vector<std::string> lines =
       golden_lines(run_golden(*model_, 1, 1), final_state_hashes(*model_, 1));
-  std::ofstream out(results_path(GetParam()));
+  std::ofstream out(results_path());
   out << "# Golden results of tests/golden_test.cpp: seed " << kSeed << ", " << kTrials
       << " trials per condition, max_steps " << kMaxSteps
       << ", tests/data/golden_scenario.toml, math = " << which << ".\n"
@@ -196,17 +189,17 @@ TEST_P(Golden, GenerateWhenAsked) {
   ASSERT_TRUE(out.good());
 }
 
-TEST_P(Golden, ScenarioFileIsStable) {
+TEST_F(Golden, ScenarioFileIsStable) {
   // The scenario file reads back to itself, so the golden values do not depend on the defaults.
   const Scenario s = load_scenario(kScenarioPath);
   EXPECT_EQ(scenario_from_toml(scenario_to_toml(s), "round trip"), s);
 }
 
-TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
+TEST_F(Golden, PerTrialResultsOnOneAndTwoThreads) {
   if (generating()) GTEST_SKIP() << "generating";
-  const std::vector<std::string> expected = read_expected(GetParam());
+  const std::vector<std::string> expected = read_expected();
   ASSERT_EQ(expected.size(), kAllConditions.size() * (kTrials + 1))
-      << "missing or incomplete " << results_path(GetParam());
+      << "missing or incomplete " << results_path();
   const std::vector<std::uint64_t> hashes = final_state_hashes(*model_, 1);
   // lanes = 8 and 4 step the trials in ForagerBatch lanes of that width (where the build and CPU
   // have them), 1 with ForagerModel::step alone: all must give the pinned results.
@@ -226,10 +219,10 @@ TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
 // the lanes), each stepped until it ends as run_trial would end it; the stored states hash as
 // the scalar ones do.
 template <int W>
-void expect_batch_final_states(const ForagerModel& model) {
+void expect_batch_final_states(const ForagerModel& model, BatchCode code) {
   const std::vector<std::uint64_t> expected = final_state_hashes(model, 1);
   const auto condition = [](int lane) { return kAllConditions[lane % kAllConditions.size()]; };
-  ForagerBatch<W> batch(model);
+  ForagerBatch<W> batch(model, code);
   std::vector<ForagerState> states;
   for (int lane = 0; lane < W; ++lane)
     states.push_back(model.make_state(trial_seed(kSeed, condition(lane), 0)));
@@ -252,24 +245,32 @@ void expect_batch_final_states(const ForagerModel& model) {
   for (int lane = 0; lane < W; ++lane)
     EXPECT_EQ(state_hash(states[static_cast<std::size_t>(lane)]),
               expected[static_cast<std::size_t>(lane) % kAllConditions.size()])
-        << W << " lanes, lane " << lane << ", " << condition_name(condition(lane));
+        << W << " lanes (" << (code == BatchCode::native ? "native" : "portable") << "), lane "
+        << lane << ", " << condition_name(condition(lane));
 }
 
-TEST_P(Golden, FinalStateHashThroughBatchLanes) {
+TEST_F(Golden, FinalStateHashThroughPortableBatchLanes) {
+  // The portable lane code runs on every machine: the pin holds through it at 4 and 8 lanes.
+  if (generating()) GTEST_SKIP() << "generating";
+  expect_batch_final_states<4>(*model_, BatchCode::portable);
+  expect_batch_final_states<8>(*model_, BatchCode::portable);
+}
+
+TEST_F(Golden, FinalStateHashThroughNativeBatchLanes) {
   if (generating()) GTEST_SKIP() << "generating";
   bool ran = false;
   if (ForagerBatch<4>::supports(*model_)) {
-    expect_batch_final_states<4>(*model_);
+    expect_batch_final_states<4>(*model_, BatchCode::native);
     ran = true;
   }
   if (ForagerBatch<8>::supports(*model_)) {
-    expect_batch_final_states<8>(*model_);
+    expect_batch_final_states<8>(*model_, BatchCode::native);
     ran = true;
   }
-  if (!ran) GTEST_SKIP() << "no SIMD batch for this model or CPU";
+  if (!ran) GTEST_SKIP() << "no native SIMD batch for this build or CPU";
 }
 
-TEST_P(Golden, FinalStateHashIndependentOfThreads) {
+TEST_F(Golden, FinalStateHashIndependentOfThreads) {
   if (generating()) GTEST_SKIP() << "generating";
   const std::vector<std::uint64_t> one = final_state_hashes(*model_, 1);
   const std::vector<std::uint64_t> two = final_state_hashes(*model_, 2);
@@ -281,16 +282,6 @@ TEST_P(Golden, FinalStateHashIndependentOfThreads) {
     model_->step(c, by_hand);
   EXPECT_EQ(state_hash(by_hand), one[4]);
 }
-
-// The two libraries give different trials (else the portable pin would prove nothing new).
-TEST(GoldenPins, DifferBetweenMathLibraries) {
-  EXPECT_NE(read_expected(MathLibrary::libm), read_expected(MathLibrary::portable));
-}
-
-INSTANTIATE_TEST_SUITE_P(Math, Golden, ::testing::Values(MathLibrary::libm, MathLibrary::portable),
-                         [](const ::testing::TestParamInfo<MathLibrary>& info) {
-                           return std::string(math_library_name(info.param));
-                         });
 
 }  // namespace
 }  // namespace unstuck

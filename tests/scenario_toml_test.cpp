@@ -58,7 +58,6 @@ Scenario unusual_scenario() {
   s.detectors.gate = {3.25, 0.4, 1.5};
   s.conditions = {0.9, 3.3, 0.07};
   s.classify = {123456789012LL, 3.5, 45.0, 7.25, 987654321, 0.125, 0.3};
-  s.math = MathLibrary::libm;
   return s;
 }
 
@@ -158,18 +157,16 @@ TEST(ScenarioToml, WrongTypeNamesFileLineColumnAndKey) {
   EXPECT_NE(m.find("network.synapses[0].gated"), std::string::npos) << m;
 }
 
-TEST(ScenarioToml, MathLibraryIsReadAndChecked) {
-  EXPECT_EQ(paper_scenario().math, MathLibrary::portable);
-  EXPECT_EQ(scenario_from_toml("math = \"libm\"\n", "m.toml").math, MathLibrary::libm);
-  EXPECT_EQ(scenario_from_toml("math = \"portable\"\n", "m.toml").math, MathLibrary::portable);
-  Scenario libm = paper_scenario();
-  libm.math = MathLibrary::libm;
-  EXPECT_TRUE(scenario_from_toml(scenario_to_toml(libm), "m.toml") == libm);
-
-  const std::string m = read_error("dt = 0.1\nmath = \"fast\"\n");
-  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
-  EXPECT_NE(m.find("math"), std::string::npos) << m;
-  EXPECT_NE(m.find("\"portable\" or \"libm\""), std::string::npos) << m;
+TEST(ScenarioToml, RetiredMathLibraryIsRefusedByName) {
+  // Files written before the step was written once may say math = "portable": still read.
+  EXPECT_EQ(scenario_from_toml("math = \"portable\"\n", "m.toml"), paper_scenario());
+  EXPECT_EQ(scenario_to_toml(paper_scenario()).find("math"), std::string::npos);
+  for (const char* text : {"dt = 0.1\nmath = \"libm\"\n", "dt = 0.1\nmath = \"fast\"\n"}) {
+    const std::string m = read_error(text);
+    EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+    EXPECT_NE(m.find("math"), std::string::npos) << m;
+    EXPECT_NE(m.find("retired"), std::string::npos) << m;
+  }
 }
 
 TEST(ScenarioToml, SyntaxErrorNamesFileLineAndColumn) {

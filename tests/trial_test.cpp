@@ -2,6 +2,8 @@
 // (found all, step limit, stuck at a barrier, looping, numerical fault).
 #include "unstuck/trial.hpp"
 
+#include "fixed_point.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -353,7 +355,11 @@ TEST(RunTrial, FixedPointStretchesGiveTheStepByStepState) {
   EXPECT_EQ(r3, expected);
   EXPECT_EQ(r1.failure, Failure::stasis);
   // It did reach the fixed point, so the stretches were taken.
-  EXPECT_TRUE(model.at_reactive_fixed_point(Condition::reactive, stretched));
+  ForagerState probe = stretched;
+  FixedPointKey key;
+  key.take(probe);
+  model.step(Condition::reactive, probe);
+  EXPECT_TRUE(key.matches(probe));
   for (const ForagerState* s : {&stretched, &every_step, &sparse}) {
     EXPECT_EQ(s->step, by_hand.step);
     EXPECT_EQ(s->position, by_hand.position);

@@ -83,13 +83,7 @@ class Ctrnn {
 
   const NetworkDef& definition() const { return def_; }
 
- private:
-  NetworkDef def_;
-  std::vector<double> tau_inverse_;
-  std::vector<double> threshold_;
-  std::vector<double> bias_;
-  double dt_ = 0.0;                 // the dt given at construction (0: none)
-  std::vector<double> dt_tau_;      // dt_ * tau_inverse_[i], the Euler factor at dt_
+  // The compiled tables the step reads (the same for one network or a SIMD batch of them).
   // The synapses into neuron `to`: terms [begin, gated) are ungated, [gated, end) gated, each
   // group in definition order, so its input is summed in the same order as by adding its
   // synapses one by one, ungated first then gated. Only neurons with synapses have a row (the
@@ -101,10 +95,25 @@ class Ctrnn {
     unsigned from = 0;
     double weight = 0.0;
   };
+  std::span<const Row> rows() const { return rows_; }
+  std::span<const Term> terms() const { return terms_; }
+  std::span<const double> bias() const { return bias_; }
+  std::span<const double> threshold() const { return threshold_; }
+  std::span<const double> tau_inverse() const { return tau_inverse_; }
+  /// dt · (1 / T_i) at the construction's dt (empty if none was given).
+  std::span<const double> dt_over_tau() const { return dt_tau_; }
+  /// The dt given at construction (0: none).
+  double dt() const { return dt_; }
+
+ private:
+  NetworkDef def_;
+  std::vector<double> tau_inverse_;
+  std::vector<double> threshold_;
+  std::vector<double> bias_;
+  double dt_ = 0.0;                 // the dt given at construction (0: none)
+  std::vector<double> dt_tau_;      // dt_ * tau_inverse_[i], the Euler factor at dt_
   std::vector<Row> rows_;
   std::vector<Term> terms_;
-  template <int Width>
-  friend class ForagerBatch;  // steps several networks at once, with these very operations
 };
 
 }  // namespace unstuck

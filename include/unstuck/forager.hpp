@@ -32,19 +32,6 @@ inline constexpr std::array<Condition, 5> kAllConditions = {
 std::string_view condition_name(Condition c);
 std::optional<Condition> parse_condition(std::string_view name);
 
-/// Where the step's sines, cosines and logarithms come from.
-enum class MathLibrary {
-  /// unstuck's own (portable_math.hpp): the same bits on every machine and C library; one
-  /// sine-cosine pair per step, the sensor directions rotated from the heading's.
-  portable,
-  /// The C library's std::sin, std::cos and std::log1p, three sine-cosine pairs per step (the
-  /// model as first written; results can differ between C libraries in the last bit, and so
-  /// can trials).
-  libm,
-};
-std::string_view math_library_name(MathLibrary m);
-std::optional<MathLibrary> parse_math_library(std::string_view name);
-
 /// Axis-aligned rectangle [x0, x1] × [y0, y1] [length units].
 struct Rect {
   double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
@@ -112,7 +99,6 @@ struct ClassifyParams {
 /// Everything that defines an experiment's world and agent. paper_scenario() is the default.
 struct Scenario {
   double dt = 0.1;  ///< step duration Δt [s], > 0, <= every neuron time constant
-  MathLibrary math = MathLibrary::portable;  ///< transcendental functions of the step
   ArenaDef arena;
   FoodDef food;
   BodyDef body;
@@ -139,67 +125,137 @@ struct PatchState {
   friend bool operator==(const PatchState&, const PatchState&) = default;
 };
 
-/// Scratch of ForagerModel::step, not part of the model's state: the results of the step's
-/// pure computations (sensor and heading sines and cosines, the sensor logarithms, the
-/// collision move, and, while the agent is not moving, the field and the network update), kept
-/// with the exact bits of their inputs and reused when the same inputs come again, as they do
-/// every step for an agent pinned against a barrier. A reuse gives the very bits a
-/// recomputation would, so no result depends on it (tests/golden_test.cpp).
-///
-/// The fixed point: a reactive step (no random draws) that left every part of the state it
-/// reads unchanged (pose, patches, network v and rates, inputs, gate) is a fixed point of
-/// everything the step does but the detectors. Its state is kept (fixed_*); a reactive step
-/// from a state with the very bits of those parts writes the kept outputs (field, taste, turn,
-/// net inputs) and gives every part it reads the bits it already has, so it only does that, runs
-/// the detectors and counts itself.
-struct StepMemo {
-  std::uint64_t model = 0;  ///< id of the ForagerModel that filled it; 0: empty
-  bool pinned = false;      ///< the last step's move repeated the one before (same from, same d)
-  bool sense_ok = false, turn_ok = false, move_ok = false, field_ok = false, net_ok = false;
-  bool log_ok[2] = {false, false};
-  double sense_heading = 0.0;                   ///< heading of left_dir, right_dir
-  Vec2 left_dir, right_dir;                     ///< (cos, sin) of heading ∓ sensor angle
-  double turn_heading = 0.0;                    ///< heading of move_dir
-  Vec2 move_dir;                                ///< (cos, sin) of turn_heading
-  double log_x[2] = {0, 0}, log_y[2] = {0, 0};  ///< log1p(x) = y, left and right
-  Vec2 move_from, move_d, move_to;              ///< move_disc(from, d) = to
-  Vec2 field_at[2];                             ///< concentration at field_at = field
-  double field[2] = {0, 0};
-  std::vector<PatchState> field_patches;  ///< the patches field was computed with (sized)
-  double net_gate = 0.0;
-  bool net_fixed = false;       ///< net_out's v and rates equal net_key's
-  std::vector<double> net_key;  ///< v, rate, input before the step (3 n)
-  std::vector<double> net_out;  ///< v, rate, net after it (3 n)
-  bool fixed_ok = false;        ///< fixed_* hold a reactive fixed point
-  bool fixed_finite = false;    ///< its rates were finite (so the detectors run and set the gate)
-  bool fixed_fault = false;     ///< the numerical guard found it non-finite
-  Vec2 fixed_position;
-  double fixed_heading = 0.0, fixed_gate = 0.0, fixed_taste = 0.0, fixed_turn = 0.0;
-  double fixed_chem[2] = {0, 0};  ///< chem_left, chem_right
-  std::vector<PatchState> fixed_patches;
-  std::vector<double> fixed_net;  ///< v, rate, net, input (4 n)
+/// The lane types of one agent: the width-1 instance of the step works on plain doubles. The
+/// SIMD batches (src/core) instantiate the same templates with vectors of 4 or 8 lanes. Masks are
+/// integers with all bits set (−1) for true and 0 for false, as vector comparisons give them.
+struct ScalarLanes {
+  static constexpr int kWidth = 1;
+  using Real = double;
+  using Int = std::int64_t;
+  using Bits = std::uint64_t;
+  using Vec = Vec2;
+  using Patches = std::vector<PatchState>;
+  using Network = CtrnnState;
+  using Stream = Rng;
 };
 
-/// The whole mutable state of one forager trial. Copying it is a snapshot.
-struct ForagerState {
-  long long step = 0;  ///< steps taken
-  Vec2 position;
-  double heading = 0.0;  ///< [rad], in (−π, π]
-  std::vector<PatchState> patches;
-  int patches_left = 0;
-  CtrnnState network;
-  StasisDetector stasis{StasisParams{}, 3};
-  CycleDetector cycle{CycleParams{}, 3};
-  double gate = 0.0;        ///< weight of the gated synapses used at the next step
-  double taste = 0.0;       ///< taste sensor of the last step (1 feeding, 0 not)
-  double chem_left = 0.0;   ///< concentration at the left chemosensor, last step
-  double chem_right = 0.0;  ///< concentration at the right chemosensor, last step
-  double turn = 0.0;        ///< heading change of the last step [rad]
-  Rng rng;
-  long long fault_step = -1;  ///< first step whose state was not finite, or −1
-  std::vector<double> input;  ///< scratch: external currents of the network
-  StepMemo memo;              ///< scratch: see StepMemo
+/// The stasis detector's state for the forager's three watched sensors (LSI, RSI, TS): the
+/// spec's σ, the last normalised rate of change and the previous sample.
+template <class T>
+struct BasicStasisState {
+  typename T::Real previous[3]{};
+  typename T::Real sigma{};
+  typename T::Real rate{};
+  typename T::Int started{};  ///< all ones once a sample has been seen
+  typename T::Real level() const { return sigma; }
+  typename T::Real last_rate() const { return rate; }
 };
+
+/// The cycle detector's state for the three watched sensors: the adaptive thresholds, the times
+/// of each sensor's last two events (NaN: none yet), c, the clock and the last sample's hits.
+template <class T>
+struct BasicCycleState {
+  typename T::Real previous[3]{}, tau[3]{}, e0[3]{}, e1[3]{};
+  typename T::Real c{};
+  typename T::Int k{};     ///< index of the last sample (−1 before any)
+  typename T::Int hits{};  ///< similar-interval events of the last sample
+  typename T::Real level() const { return c; }
+  typename T::Real threshold(std::size_t i) const { return tau[i]; }
+  typename T::Int last_hits() const { return hits; }
+  typename T::Int samples() const { return k + 1; }
+  static constexpr std::size_t sensors() { return 3; }
+};
+
+/// The whole mutable state of forager trials, one per lane of T (ScalarLanes: one trial; a copy
+/// is a snapshot). Defined once for every width: for_each_field() lists its fields, and loading
+/// and storing SIMD lanes, the tests' comparisons and the fixed-point key all go through it.
+/// Parameters live in ForagerModel; scratch lives in the step.
+template <class T>
+struct BasicForagerState {
+  using Real = typename T::Real;
+  using Int = typename T::Int;
+  Int step{};  ///< steps taken
+  typename T::Vec position{};
+  Real heading{};                  ///< [rad], in (−π, π]
+  typename T::Vec heading_dir{};   ///< (cos, sin) of heading, portable_sin_cos's bits: the step
+                                   ///< computes one sine-cosine pair, for the new heading
+  typename T::Patches patches;
+  Int patches_left{};
+  typename T::Network network;  ///< v, rate and net (the last step's total input, for inspection)
+  BasicStasisState<T> stasis;
+  BasicCycleState<T> cycle;
+  Real gate{};        ///< weight of the gated synapses used at the next step
+  Real taste{};       ///< taste sensor of the last step (1 feeding, 0 not)
+  Real chem_left{};   ///< concentration at the left chemosensor, last step
+  Real chem_right{};  ///< concentration at the right chemosensor, last step
+  Real turn{};        ///< heading change of the last step [rad]
+  typename T::Stream rng;
+  Int fault_step = Int{} - 1;  ///< first step whose state was not finite, or −1
+
+  /// Calls f(name, field of s...) for every field of the states `s` (of this type or of another
+  /// width's BasicForagerState, with the same network and patch count), in one fixed order:
+  /// scalars, the patches' size, radius and eaten, then the network's v, rate and net, the
+  /// detectors and the stream's words. Patch and network fields are visited through
+  /// patch_size(), patch_radius(), patch_eaten(), network_v() ... of each state's type.
+  template <class F, class First, class... S>
+  static void for_each_field(F&& f, First& first, S&... s);
+};
+
+/// What one agent's state is: BasicForagerState of one lane.
+using ForagerState = BasicForagerState<ScalarLanes>;
+
+// The accessors for_each_field() and the step use, for one agent's state.
+inline std::size_t patch_count(const ForagerState& s) { return s.patches.size(); }
+inline std::size_t neuron_count(const ForagerState& s) { return s.network.v.size(); }
+inline double& patch_size(ForagerState& s, std::size_t p) { return s.patches[p].size; }
+inline double& patch_radius(ForagerState& s, std::size_t p) { return s.patches[p].radius; }
+inline bool& patch_eaten(ForagerState& s, std::size_t p) { return s.patches[p].eaten; }
+inline double& network_v(ForagerState& s, std::size_t i) { return s.network.v[i]; }
+inline double& network_rate(ForagerState& s, std::size_t i) { return s.network.rate[i]; }
+inline double& network_net(ForagerState& s, std::size_t i) { return s.network.net[i]; }
+inline std::uint64_t (&stream_words(ForagerState& s))[4] { return s.rng.words(); }
+
+template <class T>
+template <class F, class First, class... S>
+void BasicForagerState<T>::for_each_field(F&& f, First& first, S&... s) {
+  f("step", first.step, s.step...);
+  f("position.x", first.position.x, s.position.x...);
+  f("position.y", first.position.y, s.position.y...);
+  f("heading", first.heading, s.heading...);
+  f("heading_dir.x", first.heading_dir.x, s.heading_dir.x...);
+  f("heading_dir.y", first.heading_dir.y, s.heading_dir.y...);
+  f("patches_left", first.patches_left, s.patches_left...);
+  f("gate", first.gate, s.gate...);
+  f("taste", first.taste, s.taste...);
+  f("chem_left", first.chem_left, s.chem_left...);
+  f("chem_right", first.chem_right, s.chem_right...);
+  f("turn", first.turn, s.turn...);
+  f("fault_step", first.fault_step, s.fault_step...);
+  for (std::size_t p = 0; p < patch_count(first); ++p) {
+    f("patch.size", patch_size(first, p), patch_size(s, p)...);
+    f("patch.radius", patch_radius(first, p), patch_radius(s, p)...);
+    f("patch.eaten", patch_eaten(first, p), patch_eaten(s, p)...);
+  }
+  for (std::size_t i = 0; i < neuron_count(first); ++i) {
+    f("network.v", network_v(first, i), network_v(s, i)...);
+    f("network.rate", network_rate(first, i), network_rate(s, i)...);
+    f("network.net", network_net(first, i), network_net(s, i)...);
+  }
+  for (int i = 0; i < 3; ++i) {
+    f("stasis.previous", first.stasis.previous[i], s.stasis.previous[i]...);
+    f("cycle.previous", first.cycle.previous[i], s.cycle.previous[i]...);
+    f("cycle.tau", first.cycle.tau[i], s.cycle.tau[i]...);
+    f("cycle.e0", first.cycle.e0[i], s.cycle.e0[i]...);
+    f("cycle.e1", first.cycle.e1[i], s.cycle.e1[i]...);
+  }
+  f("stasis.sigma", first.stasis.sigma, s.stasis.sigma...);
+  f("stasis.rate", first.stasis.rate, s.stasis.rate...);
+  f("stasis.started", first.stasis.started, s.stasis.started...);
+  f("cycle.c", first.cycle.c, s.cycle.c...);
+  f("cycle.k", first.cycle.k, s.cycle.k...);
+  f("cycle.hits", first.cycle.hits, s.cycle.hits...);
+  for (int j = 0; j < 4; ++j) f("rng", stream_words(first)[j], stream_words(s)[j]...);
+}
 
 /// A validated scenario compiled for stepping. Immutable and shareable between threads.
 class ForagerModel {
@@ -221,30 +277,14 @@ class ForagerModel {
   /// A start at a given pose (must be free); the rng is seeded for the condition's noise.
   ForagerState make_state(Vec2 position, double heading, std::uint64_t seed) const;
 
-  /// One time step: sense and eat, network, detectors and gate, motion and collision.
-  /// Allocates nothing. Sets state.fault_step if the state becomes non-finite.
+  /// One time step: sense and eat, network, detectors and gate, motion and collision (the
+  /// width-1 instance of the step the SIMD batches run). Allocates nothing. Sets
+  /// state.fault_step if the state becomes non-finite.
   void step(Condition condition, ForagerState& state) const;
 
   /// Concentration Σ p_i / d_i² at a point over the live patches; inside a patch, d_i is
   /// taken as the patch's radius, so the field is finite everywhere.
   double concentration(const std::vector<PatchState>& patches, Vec2 at) const;
-
-  /// Whether a reactive step from `state` starts at the fixed point its memo holds (see
-  /// StepMemo): a state such a step leaves unchanged in every part it reads. That step, and so
-  /// every step after it while nothing else changes the state, only writes the fixed point's
-  /// outputs, runs the detectors and the gate, and counts itself.
-  bool at_reactive_fixed_point(Condition condition, const ForagerState& state) const;
-  /// step(Condition::reactive, state) for a state at_reactive_fixed_point(): the same bits,
-  /// without the check (undefined for any other state). run_trial takes the steps of a trial
-  /// that reached its fixed point with it.
-  void step_at_fixed_point(ForagerState& state) const;
-  /// `count` (>= 1) step_at_fixed_point() calls, for a fixed point whose numerical guard found
-  /// nothing: the outputs written once, then the detectors and the gate run `count` times and
-  /// the steps are counted. The same bits as those calls.
-  void repeat_fixed_point(ForagerState& state, long long count) const;
-  /// Whether the fixed point a state is at (at_reactive_fixed_point()) failed the numerical
-  /// guard, so that its next step ends the trial.
-  static bool fixed_point_faults(const ForagerState& state) { return state.memo.fixed_fault; }
 
   /// Whether a body centred at p overlaps no solid and no patch, with `margin` to spare.
   bool is_free(Vec2 p, double margin) const;
@@ -261,19 +301,18 @@ class ForagerModel {
   Vec2 left_sensor(const ForagerState& s) const;
   Vec2 right_sensor(const ForagerState& s) const;
 
- private:
-  // Step 3: the detectors on LSI, RSI and TS (reward = taste), and the gate for the next step.
-  void observe_and_gate(Condition condition, ForagerState& state) const;
-  template <int Width>
-  friend class ForagerBatch;
+  /// sin and cos of body.sensor_angle (portable maths).
+  SinCos sensor_angle() const { return sensor_angle_; }
+  /// solids() with their collision data computed once.
+  const PreparedSolids& prepared_solids() const { return prepared_solids_; }
 
+ private:
   Scenario scenario_;
   Ctrnn network_;
   std::vector<Segment> solids_;
   PreparedSolids prepared_solids_;  // solids_ with their collision data computed once
   Wiring wiring_{};
-  SinCos sensor_angle_;   // sin and cos of body.sensor_angle (portable maths)
-  std::uint64_t id_ = 0;  // distinct per constructed model: whose results a StepMemo holds
+  SinCos sensor_angle_;
 };
 
 }  // namespace unstuck

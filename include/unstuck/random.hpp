@@ -75,11 +75,14 @@ class Rng {
   /// Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
 
+  /// The generator's four state words, which the step advances with xoshiro256ss_next (one
+  /// stream per SIMD lane in a batch, lane by lane the same bits).
+  std::uint64_t (&words())[4] { return s_; }
+  const std::uint64_t (&words() const)[4] { return s_; }
+
   friend bool operator==(const Rng&, const Rng&) = default;
 
  private:
-  template <int Width>
-  friend class ForagerBatch;  // steps several streams at once, lane by lane the same bits
   std::uint64_t s_[4]{};
 };
 

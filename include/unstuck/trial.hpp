@@ -76,40 +76,42 @@ concept SparseObserver = requires {
   { std::remove_cvref_t<O>::kEvery } -> std::convertible_to<long long>;
 };
 
+/// An observer of a trial's states, type-erased: call(context, state) after a step; `every` as
+/// SparseObserver's kEvery (1: every step, 0: none).
+struct StepObserver {
+  long long every = 0;
+  void* context = nullptr;
+  void (*call)(void*, const ForagerState&) = nullptr;
+};
+
 /// Steps a trial on from `state` until all food is eaten, the state goes non-finite, or
 /// max_steps, feeding `classifier` the steps of the last ClassifyParams::window_steps before the
-/// limit. observe(const ForagerState&) is called after every step. run_trial's loop, for a
-/// trial whose first steps were taken elsewhere (e.g. in a ForagerBatch lane).
+/// limit and calling the observer after every step it looks at. A trial whose condition draws no
+/// random numbers and keeps its gate shut (reactive) that reaches a fixed point (a step that left
+/// every part of the state a step reads with the same bits: an agent pinned against a barrier
+/// whose network has settled) takes every later step as what it is, the detectors observing the
+/// same sample again, in stretches between the steps an observer or the classifier looks at: the
+/// same bits as stepping, which makes a pinned trial of 10^6 steps cheap.
+void advance_trial(const ForagerModel& model, Condition condition, ForagerState& state,
+                   long long max_steps, FailureClassifier& classifier, StepObserver observer);
+
+/// The same with any observer, observe(const ForagerState&).
 template <class Observer = NoObserver>
 void advance_trial(const ForagerModel& model, Condition condition, ForagerState& state,
                    long long max_steps, FailureClassifier& classifier, Observer&& observe = {}) {
-  const long long watch_from = max_steps - model.scenario().classify.window_steps;
-  while (state.step < max_steps && state.patches_left > 0 && state.fault_step < 0) {
-    if (model.at_reactive_fixed_point(condition, state)) {
-      // A reactive fixed point: every step from here leaves all that the step reads as it is,
-      // so it stays one (observe() sees the state only as const), and the check is not
-      // repeated. The steps are the same, detectors included.
-      while (state.step < max_steps && state.patches_left > 0 && state.fault_step < 0) {
-        if constexpr (SparseObserver<Observer>) {
-          // Up to the next step the observer or the classifier looks at, in one stretch.
-          long long until = std::min(max_steps, std::max(watch_from, state.step));
-          constexpr long long every = std::remove_cvref_t<Observer>::kEvery;
-          if constexpr (every > 0) until = std::min(until, (state.step / every + 1) * every - 1);
-          if (until > state.step && !ForagerModel::fixed_point_faults(state)) {
-            model.repeat_fixed_point(state, until - state.step);
-            continue;
-          }
-        }
-        model.step_at_fixed_point(state);
-        observe(static_cast<const ForagerState&>(state));
-        if (state.step > watch_from) classifier.observe(state.position, state.turn);
-      }
-      break;
-    }
-    model.step(condition, state);
-    observe(static_cast<const ForagerState&>(state));
-    if (state.step > watch_from) classifier.observe(state.position, state.turn);
+  using O = std::remove_cvref_t<Observer>;
+  StepObserver erased;
+  if constexpr (std::is_same_v<O, NoObserver>) {
+    erased.every = 0;
+  } else {
+    if constexpr (SparseObserver<Observer>)
+      erased.every = O::kEvery;
+    else
+      erased.every = 1;
+    erased.context = const_cast<void*>(static_cast<const void*>(&observe));
+    erased.call = [](void* c, const ForagerState& s) { (*static_cast<O*>(c))(s); };
   }
+  advance_trial(model, condition, state, max_steps, classifier, erased);
 }
 
 /// The result of a trial that started with `patches` patches and ended in `state`, its failure

@@ -75,10 +75,7 @@ std::string scenario_to_toml(const Scenario& s) {
   const ArenaDef& a = s.arena;
   o << "# unstuck scenario. Units: length u, time s. Coordinates: x right, y down.\n"
     << "# Keys left out take the built-in paper scenario's values; unknown keys are errors.\n\n"
-    << "dt = " << num(s.dt) << "  # step duration [s], <= every neuron time constant\n"
-    << "math = \"" << math_library_name(s.math)
-    << "\"  # sin, cos, log1p: \"portable\" (unstuck's own, the same bits everywhere) or "
-       "\"libm\"\n\n"
+    << "dt = " << num(s.dt) << "  # step duration [s], <= every neuron time constant\n\n"
     << "[arena]\n"
     << "width = " << num(a.width) << "  # [u]\n"
     << "height = " << num(a.height) << "  # [u]\n"
@@ -293,12 +290,14 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
   r.only(root, "", {"dt", "math", "arena", "food", "body", "network", "detectors", "conditions",
                     "classify"});
   r.number(root, "", "dt", s.dt);
-  std::string math(math_library_name(s.math));
+  // Files written before the step was written once name its functions; "portable" is the only
+  // kind there is now (docs/model.md, "Portable maths").
+  std::string math = "portable";
   r.text(root, "", "math", math);
-  if (const auto m = parse_math_library(math)) {
-    s.math = *m;
-  } else {
-    r.fail(root.get("math"), "math", "expected \"portable\" or \"libm\"");
+  if (math != "portable") {
+    r.fail(root.get("math"), "math",
+           "expected \"portable\" (\"libm\", the C library's sin, cos and log1p, was retired when "
+           "the step was written once for every SIMD lane width; remove the key)");
   }
   if (const toml::table* a = r.table(root, "", "arena")) {
     r.only(*a, "arena.", {"width", "height", "start_region", "barriers", "patches"});

@@ -1,22 +1,26 @@
 #include "unstuck/ctrnn.hpp"
 
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+
+#include "unstuck/portable_math.hpp"
+#include "unstuck/random.hpp"
 
 #include "unstuck/error.hpp"
 
 namespace unstuck {
 
-namespace {
-#if defined(__SSE2__)
-__m128d load2(const double* p) { return _mm_loadu_pd(p); }
-__m128d mul2(double a, __m128d b) { return _mm_mul_pd(_mm_set1_pd(a), b); }
-#else
-// Unused without SSE2 (the element-wise loops are scalar).
-double load2(const double* p) { return *p; }
-double mul2(double a, double b) { return a * b; }
-#endif
-}  // namespace
+namespace ctrnn_scalar {
+// The width-1 instance of the network update the forager's step runs on every lane width.
+#define UNSTUCK_LANES_ISA 0
+template <int W>
+struct LaneVectors;
+#include "lanes/ops.inl"
+#include "lanes/ctrnn.inl"
+#undef UNSTUCK_LANES_ISA
+}  // namespace ctrnn_scalar
 
 Ctrnn::Ctrnn(const NetworkDef& def, double dt) : def_(def) {
   if (def.neurons.empty()) throw InvalidInput("network.neurons: expected at least one neuron");
@@ -96,62 +100,18 @@ void Ctrnn::step(CtrnnState& state, std::span<const double> input, double gate,
   assert(state.v.size() == n && state.rate.size() == n && state.net.size() == n &&
          input.size() == n);
   double* net = state.net.data();
-  double* v = state.v.data();
-  double* rate = state.rate.data();
-  const double* in = input.data();
-  const double* bias = bias_.data();
-  // net_i = bias_i + I_i + sum of w f(v_j) over its ungated synapses, then (gate w) f(v_j) over
-  // its gated ones (the sums in definition order), all from the rates of the previous step.
-  // The element-wise parts go two neurons at a time where SSE2 is available: packed IEEE
-  // operations give each lane the bits of the scalar ones (and maxpd, minpd are fire()'s maxsd,
-  // minsd lane by lane).
-  std::size_t i = 0;
-#if defined(__SSE2__)
-  for (; i + 2 <= n; i += 2)
-    _mm_storeu_pd(net + i, _mm_add_pd(_mm_loadu_pd(bias + i), _mm_loadu_pd(in + i)));
-#endif
-  for (; i < n; ++i) net[i] = bias[i] + in[i];
-  // A row's sum is kept in a register (recomputing bias + I rather than reloading it, the same
-  // operation), so that successive terms do not wait on a store and a reload.
-  const Term* terms = terms_.data();
-  for (const Row& row : rows_) {
-    double acc = bias[row.to] + in[row.to];
-    const Term* t = terms + row.begin;
-    for (const Term* gated = terms + row.gated; t != gated; ++t) acc += t->weight * rate[t->from];
-    for (const Term* end = terms + row.end; t != end; ++t) acc += gate * t->weight * rate[t->from];
-    net[row.to] = acc;
-  }
-  // v += dt / T (net - v), then rate = f(v), with dt / T from the table when dt is the
-  // construction's dt (the same product dt * (1 / T) either way).
-  const double* threshold = threshold_.data();
-  const auto euler = [&](auto dt_over_tau, auto dt_over_tau2) {
-    std::size_t j = 0;
-#if defined(__SSE2__)
-    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
-    for (; j + 2 <= n; j += 2) {
-      const __m128d vj = _mm_loadu_pd(v + j);
-      const __m128d dv = _mm_mul_pd(dt_over_tau2(j), _mm_sub_pd(_mm_loadu_pd(net + j), vj));
-      const __m128d updated = _mm_add_pd(vj, dv);
-      _mm_storeu_pd(v + j, updated);
-      const __m128d x = _mm_sub_pd(updated, _mm_loadu_pd(threshold + j));
-      _mm_storeu_pd(rate + j, _mm_min_pd(one, _mm_max_pd(zero, x)));
-    }
-#else
-    (void)dt_over_tau2;
-#endif
-    for (; j < n; ++j) {
-      v[j] += dt_over_tau(j) * (net[j] - v[j]);
-      rate[j] = fire(v[j], threshold[j]);
-    }
-  };
+  for (std::size_t i = 0; i < n; ++i) net[i] = bias_[i] + input[i];
+  ctrnn_scalar::ctrnn_synapses<1>(*this, net, state.rate.data(), gate);
+  // dt / T from the table when dt is the construction's dt (the same product dt * (1 / T)).
   if (dt == dt_ && !dt_tau_.empty()) {
     const double* k = dt_tau_.data();
-    euler([k](std::size_t j) { return k[j]; },
-          [k](std::size_t j) { return load2(k + j); });
+    ctrnn_scalar::ctrnn_euler<1>(*this, state.v.data(), state.rate.data(), net,
+                                 [k](std::size_t j) { return k[j]; }, -1);
   } else {
     const double* tau_inverse = tau_inverse_.data();
-    euler([dt, tau_inverse](std::size_t j) { return dt * tau_inverse[j]; },
-          [dt, tau_inverse](std::size_t j) { return mul2(dt, load2(tau_inverse + j)); });
+    ctrnn_scalar::ctrnn_euler<1>(*this, state.v.data(), state.rate.data(), net,
+                                 [dt, tau_inverse](std::size_t j) { return dt * tau_inverse[j]; },
+                                 -1);
   }
 }
 

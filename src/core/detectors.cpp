@@ -1,18 +1,34 @@
 #include "unstuck/detectors.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <type_traits>
 
 #include "unstuck/error.hpp"
+#include "unstuck/portable_math.hpp"
+#include "unstuck/random.hpp"
+#include "unstuck/ctrnn.hpp"
 
 namespace unstuck {
+namespace detectors_scalar {
+// The width-1 instances of the detectors' templates, compiled for the baseline instruction set.
+#define UNSTUCK_LANES_ISA 0
+template <int W>
+struct LaneVectors;
+#include "lanes/ops.inl"
+#include "lanes/detectors.inl"
+#undef UNSTUCK_LANES_ISA
+}  // namespace detectors_scalar
 
 namespace {
 
-// Throws the error for a sample that failed the check below (kept out of line and cold: the
-// check runs every step of every trial, the message only once).
+using detectors_scalar::cycle_update;
+using detectors_scalar::stasis_update;
+
+// Throws the error for a sample that failed the check below (kept out of line and cold).
 [[noreturn, gnu::noinline, gnu::cold]] void bad_sample(std::span<const double> sensors,
                                                        std::size_t n) {
   if (sensors.size() != n) {
@@ -67,6 +83,10 @@ void GateParams::validate() const {
   require(std::isfinite(lambda) && lambda > 0.0, "lambda", "a finite value > 0", lambda);
 }
 
+double gate_weight(const GateParams& params, double sigma, double c) {
+  return detectors_scalar::gate_lanes<1>(params, sigma, c);
+}
+
 StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors)
     : params_(params), previous_(n_sensors, 0.0) {
   params.validate();
@@ -76,9 +96,29 @@ StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors
 double StasisDetector::observe(std::span<const double> sensors, double reward) {
   require_finite_samples(sensors, previous_.size());
   if (!std::isfinite(reward)) require(false, "reward", "a finite value", reward);
-  double sigma = 0.0;
-  with_count(previous_.size(), [&](auto count) { sigma = update(sensors.data(), reward, count); });
-  return sigma;
+  with_count(previous_.size(), [&](auto count) {
+    stasis_update<1>(params_, previous_.data(), sigma_, rate_, started_, sensors.data(), reward,
+                     -1, count);
+  });
+  return sigma_;
+}
+
+double StasisDetector::observe_repeatedly(std::span<const double> sensors, double reward,
+                                          long long times) {
+  observe(sensors, reward);  // checks the sample
+  for (long long k = 1; k < times; ++k) {
+    const double sigma = sigma_, rate = rate_;
+    with_count(previous_.size(), [&](auto count) {
+      stasis_update<1>(params_, previous_.data(), sigma_, rate_, started_, sensors.data(),
+                       reward, -1, count);
+    });
+    // A sample seen again gives σ a function of σ alone: once an update changes no bit, no
+    // later one does, so the rest are skipped (the same bits as running them).
+    if (std::bit_cast<std::uint64_t>(sigma) == std::bit_cast<std::uint64_t>(sigma_) &&
+        std::bit_cast<std::uint64_t>(rate) == std::bit_cast<std::uint64_t>(rate_))
+      break;
+  }
+  return sigma_;
 }
 
 CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors)
@@ -93,9 +133,31 @@ CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors)
 
 double CycleDetector::observe(std::span<const double> sensors) {
   require_finite_samples(sensors, previous_.size());
-  double c = 0.0;
-  with_count(previous_.size(), [&](auto count) { c = update(sensors.data(), count); });
-  return c;
+  with_count(previous_.size(), [&](auto count) {
+    cycle_update<1>(params_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_, hits_,
+                    sensors.data(), -1, count);
+  });
+  return c_;
+}
+
+double CycleDetector::observe_repeatedly(std::span<const double> sensors, long long times) {
+  observe(sensors);  // checks the sample
+  for (long long k = 1; k < times; ++k) {
+    const std::vector<double> tau = tau_;
+    const double c = c_;
+    with_count(previous_.size(), [&](auto count) {
+      cycle_update<1>(params_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_,
+                      hits_, sensors.data(), -1, count);
+    });
+    // A sample seen again cannot cross a threshold, so the update is τ's and c's, each a function
+    // of itself alone: once it changes no bit, no later one does but the clock.
+    if (std::memcmp(tau.data(), tau_.data(), tau.size() * sizeof(double)) == 0 &&
+        std::bit_cast<std::uint64_t>(c) == std::bit_cast<std::uint64_t>(c_)) {
+      k_ += times - 1 - k;
+      break;
+    }
+  }
+  return c_;
 }
 
 }  // namespace unstuck

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "unstuck/error.hpp"
-#include "unstuck/forager_batch.hpp"
+#include "forager_batch.hpp"
 #include "unstuck/random.hpp"
 
 namespace unstuck {

@@ -1,6 +1,11 @@
 #include "unstuck/trial.hpp"
 
+#include "fixed_point.hpp"
+
 #include <algorithm>
+#include <bit>
+#include <string_view>
+#include <type_traits>
 #include <cmath>
 #include <numbers>
 
@@ -85,6 +90,93 @@ TrialResult run_trial(const ForagerModel& model, Condition condition, std::uint6
   TrialResult r = run_trial(model, condition, state, max_steps);
   r.seed = seed;
   return r;
+}
+
+}  // namespace unstuck
+
+namespace unstuck {
+
+namespace {
+
+// Whether a field is one a step reads (see FixedPointKey).
+bool read_by_step(std::string_view name) {
+  static constexpr std::string_view kNot[] = {
+      "step",        "patches_left",    "taste",      "chem_left", "chem_right", "turn",
+      "fault_step",  "network.net",     "rng"};
+  for (std::string_view n : kNot)
+    if (name == n) return false;
+  return !name.starts_with("stasis.") && !name.starts_with("cycle.");
+}
+
+template <class T>
+std::uint64_t field_bits(const T& v) {
+  if constexpr (std::is_same_v<T, bool>)
+    return v ? 1 : 0;
+  else if constexpr (std::is_same_v<T, double>)
+    return std::bit_cast<std::uint64_t>(v);
+  else
+    return static_cast<std::uint64_t>(v);
+}
+
+}  // namespace
+
+void FixedPointKey::take(ForagerState& s) {
+  bits_.clear();
+  ForagerState::for_each_field(
+      [this](const char* name, const auto& v) {
+        if (read_by_step(name)) bits_.push_back(field_bits(v));
+      },
+      s);
+}
+
+bool FixedPointKey::matches(ForagerState& s) const {
+  std::size_t i = 0;
+  bool same = true;
+  ForagerState::for_each_field(
+      [&](const char* name, const auto& v) {
+        if (same && read_by_step(name)) same = i < bits_.size() && bits_[i++] == field_bits(v);
+      },
+      s);
+  return same && i == bits_.size();
+}
+
+void advance_trial(const ForagerModel& model, Condition condition, ForagerState& s,
+                   long long max_steps, FailureClassifier& classifier, StepObserver observer) {
+  const long long watch_from = max_steps - model.scenario().classify.window_steps;
+  const auto running = [&] { return s.step < max_steps && s.patches_left > 0 && s.fault_step < 0; };
+  const auto looked_at = [&] {
+    if (observer.call != nullptr) observer.call(observer.context, s);
+    if (s.step > watch_from) classifier.observe(s.position, s.turn);
+  };
+  // Only a condition with no random draws and a shut gate can reach a fixed point.
+  const bool may_fix = condition == Condition::reactive;
+  FixedPointKey key;
+  bool still = false;  // the last step left the pose with the same bits
+  while (running()) {
+    const bool check = may_fix && still;
+    if (check) key.take(s);
+    const Vec2 p0 = s.position;
+    const double h0 = s.heading;
+    model.step(condition, s);
+    looked_at();
+    if (check && running() && key.matches(s)) break;  // a fixed point: every step from here alike
+    still = std::bit_cast<std::uint64_t>(p0.x) == std::bit_cast<std::uint64_t>(s.position.x) &&
+            std::bit_cast<std::uint64_t>(p0.y) == std::bit_cast<std::uint64_t>(s.position.y) &&
+            std::bit_cast<std::uint64_t>(h0) == std::bit_cast<std::uint64_t>(s.heading);
+  }
+  // At the fixed point: the steps up to the next one the observer or the classifier looks at, in
+  // one stretch each.
+  while (running()) {
+    long long until = std::min<long long>(max_steps, std::max<long long>(watch_from, s.step));
+    if (observer.every > 0)
+      until = std::min<long long>(until, (s.step / observer.every + 1) * observer.every - 1);
+    if (until > s.step) {
+      repeat_fixed_point(model, s, until - s.step);
+      continue;
+    }
+    repeat_fixed_point(model, s, 1);
+    looked_at();
+  }
 }
 
 }  // namespace unstuck

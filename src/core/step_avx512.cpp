@@ -1,0 +1,36 @@
+// ForagerBatch<8>'s native step: lanes/step.inl in 512-bit AVX-512 vectors (F, DQ and VL; no
+// FMA, which is a separate extension never enabled here, so the operations stay the scalar
+// step's).
+#include "lanes/prelude.hpp"
+#if defined(UNSTUCK_NATIVE_LANES)
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512dq,avx512vl")
+#define UNSTUCK_LANES_ISA 3
+#else
+#define UNSTUCK_LANES_ISA 0
+#endif
+
+namespace unstuck::lanes_avx512 {
+#include "lanes/ops.inl"
+#include "lanes/detectors.inl"
+#include "lanes/ctrnn.inl"
+#include "lanes/motion.inl"
+#include "lanes/step.inl"
+
+void step(const ForagerModel& model, const ConditionLanes<8>& condition, LaneState<8>& state,
+          const LaneVectors<8>::Int* active, LaneVectors<8>::Int* still,
+          const LaneVectors<8>::Real* segment_fields) {
+  *still = step_lanes<8>(model, condition, state, *active, segment_fields);
+}
+}  // namespace unstuck::lanes_avx512
+
+#if defined(UNSTUCK_NATIVE_LANES)
+#pragma GCC pop_options
+#endif
+
+namespace unstuck::batch_step {
+template <>
+ForagerBatch<8>::StepFn native_step<8>() {
+  return &lanes_avx512::step;
+}
+}  // namespace unstuck::batch_step
