@@ -47,11 +47,41 @@ endif()
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# The public headers, installed with the package (below). The detectors' own headers are the
+# unstuck::detectors library's; every other public header belongs to unstuck::core.
+set(UNSTUCK_DETECTORS_HEADERS
+  include/unstuck/detectors.hpp
+  include/unstuck/error.hpp
+)
+set(UNSTUCK_CORE_HEADERS
+  include/unstuck/ctrnn.hpp
+  include/unstuck/experiment.hpp
+  include/unstuck/forager.hpp
+  include/unstuck/forager_batch.hpp
+  include/unstuck/geometry.hpp
+  include/unstuck/portable_math.hpp
+  include/unstuck/random.hpp
+  include/unstuck/stats.hpp
+  include/unstuck/trial.hpp
+)
+
+# The detectors and the gate alone, for any agent's sensor stream: no simulation, no SIMD
+# dispatch, no threads. unstuck_options (warnings, no FMA contraction) applies to the build tree
+# only; an installed consumer compiles with its own flags.
+add_library(unstuck_detectors
+  src/core/detectors.cpp
+  src/core/error.cpp
+)
+target_sources(unstuck_detectors PUBLIC FILE_SET HEADERS BASE_DIRS include
+               FILES ${UNSTUCK_DETECTORS_HEADERS})
+target_compile_features(unstuck_detectors PUBLIC cxx_std_20)
+target_link_libraries(unstuck_detectors PUBLIC $<BUILD_INTERFACE:unstuck_options>)
+set_target_properties(unstuck_detectors PROPERTIES EXPORT_NAME detectors)
+add_library(unstuck::detectors ALIAS unstuck_detectors)
+
 # The simulation core: no files, terminal or graphics.
 add_library(unstuck_core
   src/core/ctrnn.cpp
-  src/core/detectors.cpp
-  src/core/error.cpp
   src/core/experiment.cpp
   src/core/forager.cpp
   src/core/forager_batch.cpp
@@ -62,11 +92,15 @@ add_library(unstuck_core
   src/core/stats.cpp
   src/core/trial.cpp
 )
-target_include_directories(unstuck_core PUBLIC include)
-target_link_libraries(unstuck_core PUBLIC unstuck_options Threads::Threads)
+target_sources(unstuck_core PUBLIC FILE_SET HEADERS BASE_DIRS include
+               FILES ${UNSTUCK_CORE_HEADERS})
+target_link_libraries(unstuck_core PUBLIC unstuck_detectors $<BUILD_INTERFACE:unstuck_options>
+                                          Threads::Threads)
+set_target_properties(unstuck_core PROPERTIES EXPORT_NAME core)
+add_library(unstuck::core ALIAS unstuck_core)
 
-# Files in and out: scenario TOML, results JSON, CSV traces and sensor logs.
-add_library(unstuck_io
+# Files in and out (not installed: built into the executable, hence STATIC): scenario TOML, results JSON, CSV traces and sensor logs.
+add_library(unstuck_io STATIC
   src/app/atomic_file.cpp
   src/app/csv.cpp
   src/app/detect_log.cpp
@@ -84,7 +118,7 @@ target_link_libraries(unstuck_io PUBLIC unstuck_core tomlplusplus::tomlplusplus
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
-add_library(unstuck_render
+add_library(unstuck_render STATIC
   src/render/arena_figure.cpp
   src/render/figure.cpp
   src/render/figure_set.cpp
@@ -102,6 +136,29 @@ add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.c
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 target_sources(unstuck PRIVATE src/cli/figures.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_render)
+
+# The package: `cmake --install BUILD --prefix P` puts the headers, the two core libraries, the
+# `unstuck` program and unstuckConfig.cmake under P; `find_package(unstuck CONFIG)` then gives
+# unstuck::detectors and unstuck::core (README, "Using the detectors in your own agent").
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(UNSTUCK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/unstuck)
+install(TARGETS unstuck_detectors unstuck_core EXPORT unstuckTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS unstuck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT unstuckTargets NAMESPACE unstuck:: DESTINATION ${UNSTUCK_CMAKE_DIR})
+configure_package_config_file(cmake/unstuckConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/unstuckConfig.cmake
+                              INSTALL_DESTINATION ${UNSTUCK_CMAKE_DIR})
+# 0.x: a new minor version may change the API, so only the same minor version is compatible.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/unstuckConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/unstuckConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/unstuckConfigVersion.cmake
+        DESTINATION ${UNSTUCK_CMAKE_DIR})
 
 if(UNSTUCK_BUILD_TESTS)
   enable_testing()

@@ -58,3 +58,23 @@ if(Python3_Interpreter_FOUND)
 else()
   message(STATUS "python3 not found: the calibration scripts' test is left out")
 endif()
+
+# The CMake package (issue 14): install this build into a temporary prefix and build and run two
+# programs that find it with find_package(unstuck): one using unstuck::detectors alone, one
+# unstuck::core. The installed libraries carry none of the project's compile options, so a
+# sanitizer build hands its sanitizer flags to the consumers.
+set(consumer_flags "")
+if(UNSTUCK_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined -fno-sanitize-recover=all")
+endif()
+add_test(NAME InstalledPackage
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_package
+                 -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DBUILD_TYPE=$<IF:$<BOOL:$<CONFIG>>,$<CONFIG>,Release>
+                 "-DCXX_FLAGS=${consumer_flags}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_installed_package.cmake)
+set_tests_properties(InstalledPackage PROPERTIES TIMEOUT 300)
