@@ -1,44 +1,64 @@
 #!/usr/bin/env python3
 """One-at-a-time sensitivity runs of the built-in scenario, as used for docs/calibration.md.
 
-Each KEY=VALUE overrides one scalar of the scenario written by `unstuck scenario --write`:
-`section.key` for tables (body.k_theta=1.3, detectors.stasis.tau_s=0.002) or
-`neuron.NAME.field` for a neuron (neuron.LSI.time_constant=3), `synapse.FROM>TO.weight` for a
-synapse (synapse.LMI>RM.weight=0). Several overrides separated by
-spaces form one variant; give variants as separate arguments joined with '+' between overrides,
-e.g.  scripts/sweep.py body.k_theta=1.3 detectors.cycle.k3=0.01+detectors.cycle.alpha_tau=0.05
+Each variant is a set of overrides KEY=VALUE joined with '+', run as
+`unstuck reproduce --set KEY=VALUE ...`. KEY is a scenario key as `--set` takes it
+(body.k_theta=1.3, detectors.stasis.tau_s=0.002, arena.patches[0].size=2), or one of two
+shorthands for the network's lists: neuron.NAME.field for the neuron named NAME
+(neuron.LSI.time_constant=3) and synapse.FROM>TO.field for the synapses from FROM to TO
+(synapse.LMI>RM.weight=0). For example
+  scripts/sweep.py body.k_theta=1.3 detectors.cycle.k3=0.01+detectors.cycle.alpha_tau=0.05
 The baseline (no override) is always run first. Prints one line per variant.
-With --write FILE, writes the one variant given as a scenario file instead, e.g. for
+With --write FILE, writes the one variant given as a scenario file instead
+(`unstuck scenario --write FILE --set ...`), e.g. for
   scripts/check_calibration.py --seeds 21-40 --scenario FILE
 """
-import argparse, json, os, re, subprocess, sys, tempfile
+import argparse, json, os, subprocess, sys, tempfile, tomllib
 
-def patch(text, overrides):
-    lines, section, neuron, done = text.split("\n"), "", None, set()
-    source = target = None
-    for i, line in enumerate(lines):
-        m = re.match(r"^\[\[?([^\[\]]+)\]\]?", line)
-        if m:
-            section, neuron = m.group(1), None
-            continue
-        m = re.match(r"^(\w+) = (.*?)(\s+#.*)?$", line)
-        if not m:
-            continue
-        key, value = m.group(1), m.group(2)
-        if section == "network.neurons" and key == "name":
-            neuron = value.strip('"')
-        if section == "network.synapses" and key in ("from", "to"):
-            source, target = (value.strip('"'), None) if key == "from" else (source, value.strip('"'))
-        full = (f"neuron.{neuron}.{key}" if section == "network.neurons" else
-                f"synapse.{source}>{target}.{key}" if section == "network.synapses" else
-                f"{section}.{key}")
-        if full in overrides:
-            lines[i] = f"{key} = {overrides[full]}"
-            done.add(full)
-    missing = set(overrides) - done
-    if missing:
-        sys.exit(f"sweep.py: no such scenario key: {', '.join(sorted(missing))}")
-    return "\n".join(lines)
+
+def run(args, what):
+    """Runs unstuck; on failure, stops with its message (exit status 2 for bad input)."""
+    r = subprocess.run(args, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"sweep.py: {what}: {r.stderr.strip() or 'exit status ' + str(r.returncode)}")
+    return r.stdout
+
+
+def settings(variant, scenario):
+    """The --set arguments of a variant, its shorthands resolved against the scenario (a dict)."""
+    out = []
+    for kv in filter(None, variant.split("+")):
+        key, eq, value = kv.partition("=")
+        if not eq:
+            sys.exit(f"sweep.py: {kv}: expected KEY=VALUE")
+        head, _, rest = key.partition(".")
+        name, _, field = rest.rpartition(".")
+        if head == "neuron" and name:
+            found = [i for i, n in enumerate(scenario["network"]["neurons"]) if n["name"] == name]
+            if not found:
+                sys.exit(f"sweep.py: {kv}: no neuron named {name}")
+            keys = [f"network.neurons[{i}].{field}" for i in found]
+        elif head == "synapse" and ">" in name:
+            source, _, target = name.partition(">")
+            found = [i for i, s in enumerate(scenario["network"]["synapses"])
+                     if s["from"] == source and s["to"] == target]
+            if not found:
+                sys.exit(f"sweep.py: {kv}: no synapse from {source} to {target}")
+            keys = [f"network.synapses[{i}].{field}" for i in found]
+        else:
+            keys = [key]
+        for k in keys:
+            out += ["--set", f"{k}={value}"]
+    return out
+
+
+def cell(c):
+    """A condition of results.json as the sweep prints it: found all, mean steps, failures."""
+    mean = c["mean_steps"]
+    fails = ",".join(f"{n}{k[0]}" for k, n in c["failures"].items() if n)
+    return (f"{c['name']} {c['found_all']}/{c['trials']} "
+            f"{'-' if mean is None else round(mean)}{' (' + fails + ')' if fails else ''}")
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -54,30 +74,25 @@ def main():
     if args.write and len(args.variants) != 1:
         ap.error("--write takes exactly one variant")
     with tempfile.TemporaryDirectory() as tmp:
+        # The built-in scenario, read only to resolve the neuron and synapse names.
         base_path = os.path.join(tmp, "base.toml")
-        subprocess.run([args.unstuck, "scenario", "--write", base_path], check=True, capture_output=True)
-        base = open(base_path).read()
+        run([args.unstuck, "scenario", "--write", base_path], "unstuck scenario --write")
+        with open(base_path, "rb") as f:
+            base = tomllib.load(f)
         if args.write:
-            overrides = dict(kv.split("=", 1) for kv in args.variants[0].split("+") if kv)
-            open(args.write, "w").write(patch(base, overrides))
+            run([args.unstuck, "scenario", "--write", args.write] + settings(args.variants[0], base),
+                args.variants[0])
             return
         for variant in [""] + args.variants:
-            overrides = dict(kv.split("=", 1) for kv in variant.split("+") if kv)
-            path = os.path.join(tmp, "variant.toml")
-            open(path, "w").write(patch(base, overrides))
             out = os.path.join(tmp, "out")
-            subprocess.run([args.unstuck, "reproduce", "--scenario", path, "--conditions", args.conditions,
-                            "--trials", str(args.trials), "--seed", str(args.seed),
-                            "--max-steps", str(args.max_steps), "--out", out],
-                           check=True, capture_output=True)
-            doc = json.load(open(os.path.join(out, "results.json")))
-            cells = []
-            for c in doc["conditions"]:
-                mean = c["mean_steps"]
-                fails = ",".join(f"{n}{k[0]}" for k, n in c["failures"].items() if n)
-                cells.append(f"{c['name']} {c['found_all']}/{c['trials']} "
-                             f"{'-' if mean is None else round(mean)}{' (' + fails + ')' if fails else ''}")
-            print(f"{variant or 'baseline'}: " + " | ".join(cells), flush=True)
+            run([args.unstuck, "reproduce", "--conditions", args.conditions,
+                 "--trials", str(args.trials), "--seed", str(args.seed),
+                 "--max-steps", str(args.max_steps), "--out", out] + settings(variant, base),
+                variant or "baseline")
+            with open(os.path.join(out, "results.json")) as f:
+                doc = json.load(f)
+            print(f"{variant or 'baseline'}: " + " | ".join(map(cell, doc["conditions"])), flush=True)
+
 
 if __name__ == "__main__":
     main()

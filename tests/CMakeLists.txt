@@ -22,10 +22,12 @@ unstuck_test(detectors_test detectors_test.cpp)
 unstuck_test(forager_test forager_test.cpp)
 unstuck_test(forager_batch_test forager_batch_test.cpp)
 unstuck_test(cli_test cli_test.cpp)
+unstuck_test(cli_set_test cli_set_test.cpp)  # --set KEY=VALUE
 unstuck_test(stats_test stats_test.cpp)
 unstuck_test(trial_test trial_test.cpp)
 unstuck_test(experiment_test experiment_test.cpp)
 unstuck_test(scenario_toml_test scenario_toml_test.cpp)
+unstuck_test(scenario_settings_test scenario_settings_test.cpp)  # apply_settings: --set
 unstuck_test(csv_test csv_test.cpp)
 unstuck_test(results_json_test results_json_test.cpp)
 

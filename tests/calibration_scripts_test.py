@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
-"""Tests of the calibration scripts (scripts/check_calibration.py, scripts/pool_pass_rate.py),
-on which docs/calibration.md's pass rates rest.
+"""Tests of the calibration scripts (scripts/check_calibration.py, scripts/pool_pass_rate.py,
+scripts/sweep.py), on which docs/calibration.md's pass rates and sensitivity table rest.
 
   python3 tests/calibration_scripts_test.py --unstuck build/unstuck
 """
-import argparse, json, os, subprocess, sys, tempfile, unittest
+import argparse, json, os, subprocess, sys, tempfile, tomllib, unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import check_calibration  # noqa: E402
 import pool_pass_rate  # noqa: E402
+import sweep  # noqa: E402
 
 UNSTUCK = "build/unstuck"
 PAPER = check_calibration.PAPER
@@ -99,6 +100,68 @@ class PoolAgainstCheck(unittest.TestCase):
             r = subprocess.run(base[:-2] + ["--trials", "150"], capture_output=True, text=True)
             self.assertEqual(r.returncode, 2)
             self.assertIn("--trials", r.stderr)
+
+
+class Sweep(unittest.TestCase):
+    """sweep.py runs its variants through `unstuck --set`, its neuron and synapse shorthands
+    resolved to the items of the scenario's lists."""
+
+    SWEEP = os.path.join(ROOT, "scripts", "sweep.py")
+    VARIANT = "neuron.LSI.time_constant=3+synapse.LMI>RM.weight=0+body.k_theta=1.3"
+
+    def scenario(self, tmp, name, *sets):
+        path = os.path.join(tmp, name)
+        subprocess.run([UNSTUCK, "scenario", "--write", path] + [a for s in sets for a in ("--set", s)],
+                       check=True, capture_output=True)
+        with open(path, "rb") as f:
+            return path, tomllib.load(f)
+
+    def test_write_gives_the_scenario_with_the_overrides(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            _, expected = self.scenario(tmp, "base.toml")
+            [lsi] = [n for n in expected["network"]["neurons"] if n["name"] == "LSI"]
+            lsi["time_constant"] = 3.0
+            [syn] = [s for s in expected["network"]["synapses"] if (s["from"], s["to"]) == ("LMI", "RM")]
+            syn["weight"] = 0.0
+            expected["body"]["k_theta"] = 1.3
+            out = os.path.join(tmp, "variant.toml")
+            subprocess.run([sys.executable, self.SWEEP, "--unstuck", UNSTUCK, "--write", out, self.VARIANT],
+                           check=True, capture_output=True)
+            with open(out, "rb") as f:
+                self.assertEqual(tomllib.load(f), expected)
+
+    def test_a_variant_is_reproduce_of_the_scenario_with_the_overrides(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            _, base = self.scenario(tmp, "base.toml")
+            names = [n["name"] for n in base["network"]["neurons"]]
+            pairs = [(s["from"], s["to"]) for s in base["network"]["synapses"]]
+            path, _ = self.scenario(tmp, "variant.toml",
+                                    f"network.neurons[{names.index('LSI')}].time_constant=3",
+                                    f"network.synapses[{pairs.index(('LMI', 'RM'))}].weight=0",
+                                    "body.k_theta=1.3")
+            run = ["--trials", "3", "--seed", "4", "--max-steps", "20000", "--conditions", "stasis,stasis+cyclic"]
+            printed = subprocess.run([sys.executable, self.SWEEP, "--unstuck", UNSTUCK, self.VARIANT] + run,
+                                     check=True, capture_output=True, text=True).stdout.splitlines()
+            lines = {}
+            for name, scenario in (("baseline", []), (self.VARIANT, ["--scenario", path])):
+                out = os.path.join(tmp, "out-" + str(len(lines)))
+                subprocess.run([UNSTUCK, "reproduce", "--out", out] + run + scenario, check=True, capture_output=True)
+                with open(os.path.join(out, "results.json")) as f:
+                    lines[name] = f"{name}: " + " | ".join(map(sweep.cell, json.load(f)["conditions"]))
+            self.assertEqual(printed, [lines["baseline"], lines[self.VARIANT]])
+            self.assertNotEqual(printed[0].split(": ")[1], printed[1].split(": ")[1])
+
+    def test_a_bad_override_is_refused_naming_it(self):
+        for variant, needle in (("body.wingspan=2", "--set body.wingspan=2: body.wingspan: unknown key"),
+                                ("neuron.XX.bias=1", "no neuron named XX"),
+                                ("synapse.LM>XX.weight=1", "no synapse from LM to XX"),
+                                ("body.k_v=fast", "body.k_v: expected a number")):
+            with tempfile.TemporaryDirectory() as tmp:
+                r = subprocess.run([sys.executable, self.SWEEP, "--unstuck", UNSTUCK, "--write",
+                                    os.path.join(tmp, "v.toml"), variant], capture_output=True, text=True)
+                self.assertNotEqual(r.returncode, 0)
+                self.assertIn(needle, r.stderr)
+                self.assertFalse(os.path.exists(os.path.join(tmp, "v.toml")))
 
 
 if __name__ == "__main__":

@@ -252,7 +252,7 @@ void require_same_experiment(const JournalHeader& journal, const JournalHeader& 
     differ("--starts", "starts", std::string(starts_name(journal.starts)),
            std::string(starts_name(run.starts)));
   if (journal.scenario_hash != run.scenario_hash)
-    differ("--scenario", "a scenario of hash", hex64(journal.scenario_hash),
+    differ("--scenario/--set", "a scenario of hash", hex64(journal.scenario_hash),
            "a scenario of hash " + hex64(run.scenario_hash));
 }
 

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -165,17 +167,16 @@ namespace {
 // no field claims.
 class Reader {
  public:
-  Reader(const std::string& source, std::map<std::string, toml::source_position>& lines)
-      : source_(source), lines_(lines) {}
+  /// `locate` says where a message about `key` (at node `at`, if known) points: a file's
+  /// "source:line:column", or the --set that gave the key.
+  using Locate = std::function<std::string(const std::string& key, const toml::node* at)>;
+
+  Reader(Locate locate, std::map<std::string, toml::source_position>& lines)
+      : locate_(std::move(locate)), lines_(lines) {}
 
   [[noreturn]] void fail(const toml::node* at, const std::string& key,
                          const std::string& what) const {
-    std::string where = source_;
-    if (at != nullptr && at->source().begin.line > 0) {
-      where += ":" + std::to_string(at->source().begin.line) + ":" +
-               std::to_string(at->source().begin.column);
-    }
-    throw InvalidInput(where + ": " + key + ": " + what);
+    throw InvalidInput(locate_(key, at) + ": " + key + ": " + what);
   }
 
   void note(const std::string& key, const toml::node& node) { lines_[key] = node.source().begin; }
@@ -284,7 +285,7 @@ class Reader {
   }
 
  private:
-  const std::string& source_;
+  Locate locate_;
   std::map<std::string, toml::source_position>& lines_;
 };
 
@@ -441,6 +442,28 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
 
 }  // namespace
 
+namespace {
+
+// Reads a parsed scenario and validates it (by constructing a ForagerModel). A validation
+// message "key: ..." is located by `locate_key` given the key and where the reader saw it.
+Scenario read_and_check(
+    const toml::table& root, const Reader::Locate& locate,
+    const std::function<std::string(const std::string& message,
+                                    const std::map<std::string, toml::source_position>& lines)>&
+        locate_message) {
+  std::map<std::string, toml::source_position> lines;
+  Reader reader(locate, lines);
+  Scenario s = read_scenario(root, reader);
+  try {
+    ForagerModel check(s);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(locate_message(e.what(), lines) + ": " + e.what());
+  }
+  return s;
+}
+
+}  // namespace
+
 Scenario scenario_from_toml(std::string_view text, const std::string& source) {
   guard_toml_text(text, source);
   toml::table root;
@@ -451,14 +474,14 @@ Scenario scenario_from_toml(std::string_view text, const std::string& source) {
                        std::to_string(e.source().begin.column) + ": TOML syntax error: " +
                        std::string(e.description()));
   }
-  std::map<std::string, toml::source_position> lines;
-  Reader reader(source, lines);
-  Scenario s = read_scenario(root, reader);
-  try {
-    ForagerModel check(s);
-  } catch (const InvalidInput& e) {
-    // Point at the line of the longest key that the message starts with.
-    const std::string message = e.what();
+  const auto locate = [&source](const std::string&, const toml::node* at) {
+    if (at == nullptr || at->source().begin.line == 0) return source;
+    return source + ":" + std::to_string(at->source().begin.line) + ":" +
+           std::to_string(at->source().begin.column);
+  };
+  // Point at the line of the longest key that the message starts with.
+  const auto locate_message = [&source](const std::string& message,
+                                        const std::map<std::string, toml::source_position>& lines) {
     std::string where = source;
     std::size_t best = 0;
     for (const auto& [key, pos] : lines) {
@@ -467,9 +490,208 @@ Scenario scenario_from_toml(std::string_view text, const std::string& source) {
         where = source + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column);
       }
     }
-    throw InvalidInput(where + ": " + message);
-  }
+    return where;
+  };
+  return read_and_check(root, locate, locate_message);
+}
+
+namespace {
+
+// One "KEY=VALUE" setting: where messages point ("--set KEY=VALUE"), its key and its value text.
+struct Setting {
+  std::string label;
+  std::string key;
+  std::string value;
+};
+
+// One part of a dotted key: "patches[0]" is {"patches", 0}.
+struct KeyPart {
+  std::string name;
+  std::optional<std::size_t> index;
+};
+
+std::string trimmed(std::string_view text) {
+  const std::size_t begin = text.find_first_not_of(" \t");
+  if (begin == std::string_view::npos) return {};
+  const std::size_t end = text.find_last_not_of(" \t");
+  return std::string(text.substr(begin, end - begin + 1));
+}
+
+bool bare_key_char(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-';
+}
+
+Setting split_setting(const std::string& text, std::string_view flag) {
+  const std::string label = std::string(flag) + " " + text;
+  const std::size_t eq = text.find('=');
+  Setting s{label, eq == std::string::npos ? std::string() : trimmed(text.substr(0, eq)),
+            eq == std::string::npos ? std::string() : trimmed(text.substr(eq + 1))};
+  if (eq == std::string::npos || s.key.empty())
+    throw InvalidInput(label + ": expected KEY=VALUE with KEY a scenario key, e.g. body.k_v=1.2");
+  if (s.value.empty()) throw InvalidInput(label + ": " + s.key + ": expected a value after '='");
   return s;
+}
+
+// "arena.patches[0].size" -> arena, patches[0], size. Keys are TOML bare keys; an item of a list
+// of tables is named by its index from 0, as the reader's messages name it.
+std::vector<KeyPart> key_parts(const Setting& s) {
+  std::vector<KeyPart> parts;
+  std::size_t i = 0;
+  const std::string& k = s.key;
+  const auto bad = [&s]() {
+    throw InvalidInput(s.label + ": " + s.key +
+                       ": expected a dotted scenario key such as body.k_v or "
+                       "arena.patches[0].size");
+  };
+  for (;;) {
+    KeyPart part;
+    while (i < k.size() && bare_key_char(k[i])) part.name += k[i++];
+    if (part.name.empty()) bad();
+    if (i < k.size() && k[i] == '[') {
+      std::size_t index = 0;
+      const auto [end, ec] = std::from_chars(k.data() + i + 1, k.data() + k.size(), index);
+      if (ec != std::errc() || end == k.data() + i + 1 || end == k.data() + k.size() || *end != ']')
+        bad();
+      part.index = index;
+      i = static_cast<std::size_t>(end - k.data()) + 1;
+    }
+    parts.push_back(std::move(part));
+    if (i == k.size()) return parts;
+    if (k[i] != '.') bad();
+    ++i;
+  }
+}
+
+// A word that is taken as a string when it is not a TOML value: `math=libm`, not `math='"libm"'`.
+bool bare_word(const std::string& v) {
+  for (char c : v) {
+    if (!bare_key_char(c) && c != '.' && c != '+') return false;
+  }
+  return true;
+}
+
+// VALUE as a TOML value (number, true/false, "string", 'string', [list]); a bare word that is
+// none of these (libm, LSI) is a string. A table is refused: its keys left out would take the
+// built-in values rather than the base scenario's, so keys are set one at a time.
+toml::table parse_value(const Setting& s) {
+  toml::table t;
+  std::string why;
+  try {
+    const std::string text = "v = " + s.value;
+    guard_toml_text(text, s.label);
+    t = toml::parse(text, s.label);
+    if (t.size() != 1) why = "more than one value";
+  } catch (const toml::parse_error& e) {
+    why = std::string(e.description());
+  } catch (const InvalidInput& e) {  // the guard's "label:line:column: TOML syntax error: what"
+    const std::string message = e.what();
+    const std::string marker = "TOML syntax error: ";
+    const std::size_t at = message.find(marker);
+    why = at == std::string::npos ? message : message.substr(at + marker.size());
+  }
+  if (!why.empty()) {
+    if (!bare_word(s.value))
+      throw InvalidInput(s.label + ": " + s.key +
+                         ": expected a TOML value (a number, true or false, a \"string\" or a "
+                         "list [...]), got " + s.value + " (" + why + ")");
+    t.clear();
+    t.insert("v", s.value);
+  }
+  if (t.get("v")->is_table())
+    throw InvalidInput(s.label + ": " + s.key + ": expected a value, not a table (set its keys "
+                       "one at a time, e.g. " + s.key + ".KEY=VALUE)");
+  return t;
+}
+
+// Puts `value` at the setting's key in `root`. A key that the scenario does not have is added
+// (tables included) for the reader to refuse as unknown, with the list of keys it expected.
+void set_at_key(toml::table& root, const Setting& s, const toml::node& value) {
+  const std::vector<KeyPart> parts = key_parts(s);
+  toml::table* table = &root;
+  std::string path;
+  const auto fail = [&s, &path](const std::string& what) {
+    throw InvalidInput(s.label + ": " + path + ": " + what);
+  };
+  const auto put = [&value](auto&& into) {
+    value.visit([&into](const auto& v) { into(v); });
+  };
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const KeyPart& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    path += (path.empty() ? "" : ".") + part.name;
+    toml::node* child = table->get(part.name);
+    if (part.index) {
+      toml::array* list = child == nullptr ? nullptr : child->as_array();
+      if (list == nullptr) fail(child == nullptr ? "unknown list" : "not a list");
+      path += "[" + std::to_string(*part.index) + "]";
+      if (*part.index >= list->size())
+        fail("no such item (the list has " + std::to_string(list->size()) + ", from [0])");
+      if (last) {
+        put([&](const auto& v) { list->replace(list->cbegin() + *part.index, v); });
+        return;
+      }
+      table = (*list)[*part.index].as_table();
+      if (table == nullptr) fail("not a table");
+      continue;
+    }
+    if (last) {
+      put([&](const auto& v) { table->insert_or_assign(part.name, v); });
+      return;
+    }
+    if (child == nullptr) child = table->insert(part.name, toml::table{}).first->second.as_table();
+    if (toml::table* sub = child->as_table()) {
+      table = sub;
+    } else if (child->is_array()) {
+      fail("a list: name one of its items, e.g. " + path + "[0]");
+    } else {
+      fail("a value, not a table");
+    }
+  }
+}
+
+bool key_within(const std::string& key, const std::string& outer) {
+  return key.size() > outer.size() && key.compare(0, outer.size(), outer) == 0 &&
+         (key[outer.size()] == '.' || key[outer.size()] == '[');
+}
+
+// The settings a message about `key` is about: those that set it, a key inside it, or the table
+// or list it is in; all of them if none does (a check across keys, such as dt against the
+// neurons' time constants).
+std::string settings_label(const std::vector<Setting>& settings, const std::string& key) {
+  std::string label;
+  for (const Setting& s : settings) {
+    if (s.key == key || key_within(key, s.key) || key_within(s.key, key))
+      label += (label.empty() ? "" : ", ") + s.label;
+  }
+  if (!label.empty()) return label;
+  for (const Setting& s : settings) label += (label.empty() ? "" : ", ") + s.label;
+  return label;
+}
+
+}  // namespace
+
+Scenario apply_settings(const Scenario& base, std::span<const std::string> settings,
+                        std::string_view flag) {
+  if (settings.empty()) return base;
+  std::vector<Setting> parsed;
+  for (const std::string& text : settings) parsed.push_back(split_setting(text, flag));
+  const std::string base_text = scenario_to_toml(base);
+  guard_toml_text(base_text, "the scenario " + std::string(flag) + " applies to");
+  const std::string base_name = "scenario";
+  toml::table root = toml::parse(base_text, base_name);
+  for (const Setting& s : parsed) {
+    const toml::table value = parse_value(s);
+    set_at_key(root, s, *value.get("v"));
+  }
+  const auto locate = [&parsed](const std::string& key, const toml::node*) {
+    return settings_label(parsed, key);
+  };
+  const auto locate_message = [&parsed](const std::string& message,
+                                        const std::map<std::string, toml::source_position>&) {
+    return settings_label(parsed, message.substr(0, message.find(':')));
+  };
+  return read_and_check(root, locate, locate_message);
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,8 +27,34 @@ namespace unstuck::cli {
 
 namespace {
 
-Scenario scenario_or_default(const std::string& path) {
-  return path.empty() ? paper_scenario() : load_scenario(path);
+// The scenario file (or the built-in scenario) with the --set settings applied.
+Scenario scenario_or_default(const std::string& path, const std::vector<std::string>& settings) {
+  return apply_settings(path.empty() ? paper_scenario() : load_scenario(path), settings);
+}
+
+// An argument as the shell reads it back: quoted unless it is plain.
+std::string shell_word(const std::string& word) {
+  bool plain = !word.empty();
+  for (char c : word) {
+    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) ||
+                      std::string_view("_-+.,/:=@%").find(c) != std::string_view::npos);
+  }
+  if (plain) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// " --set K=V" for each setting, for a command line to print.
+std::string set_flags(const std::vector<std::string>& settings) {
+  std::string out;
+  for (const std::string& s : settings) out += " --set " + shell_word(s);
+  return out;
+}
+
+// What the run's scenario is, for the terminal and the report.
+std::string scenario_label(const std::string& path, const std::vector<std::string>& settings) {
+  return (path.empty() ? std::string("built-in (paper)") : path) + set_flags(settings);
 }
 
 Starts starts_or_throw(const std::string& name, const std::string& flag) {
@@ -107,7 +134,7 @@ int reproduce(const ReproduceOptions& options) {
   ReproduceOptions opt = options;
   std::optional<JournalContents> resumed;
   if (!opt.resume.empty()) resumed = adopt_journal_settings(opt);
-  const Scenario scenario = scenario_or_default(opt.scenario);
+  const Scenario scenario = scenario_or_default(opt.scenario, opt.settings);
   const ForagerModel model(scenario);
   ExperimentConfig config;
   config.trials = opt.trials;
@@ -129,7 +156,7 @@ int reproduce(const ReproduceOptions& options) {
   std::cout << "unstuck reproduce: " << config.conditions.size() << " conditions x "
             << config.trials << " trials, seed " << config.seed << ", step limit "
             << thousands(static_cast<double>(config.max_steps)) << ", scenario "
-            << (opt.scenario.empty() ? "built-in (paper)" : opt.scenario) << "\n";
+            << scenario_label(opt.scenario, opt.settings) << "\n";
   if (journal.finished_before() > 0)
     std::cout << "resuming: " << journal.finished_before() << " trials already journaled in "
               << journal.journal_path().string() << "\n";
@@ -138,7 +165,8 @@ int reproduce(const ReproduceOptions& options) {
   if (!result.complete) {
     return journal.report_interrupted(
         std::cerr, "unstuck reproduce --resume " + opt.out +
-                       (opt.scenario.empty() ? "" : " --scenario " + opt.scenario));
+                       (opt.scenario.empty() ? "" : " --scenario " + opt.scenario) +
+                       set_flags(opt.settings));
   }
   print_table(std::cout, result);
 
@@ -148,7 +176,7 @@ int reproduce(const ReproduceOptions& options) {
   write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
   journal.completed();
   write_figures_and_report(model, result, opt.out, opt.command_line,
-                           opt.scenario.empty() ? "built-in (paper)" : opt.scenario,
+                           scenario_label(opt.scenario, opt.settings),
                            config.threads);
   // Steps simulated by this process (a resumed run took the others from its journal).
   const double simulated = static_cast<double>(journal.steps_now());
@@ -164,7 +192,7 @@ int reproduce(const ReproduceOptions& options) {
 int run(const RunOptions& opt) {
   const Condition condition = condition_or_throw(opt.condition, "--condition");
   if (!opt.figure.empty()) check_figure_path(opt.figure, "--figure");
-  const Scenario scenario = scenario_or_default(opt.scenario);
+  const Scenario scenario = scenario_or_default(opt.scenario, opt.settings);
   const ForagerModel model(scenario);
   const Starts starts = starts_or_throw(opt.starts, "--starts");
   const std::uint64_t seed = trial_seed(opt.seed, condition, opt.trial);
@@ -296,8 +324,10 @@ int detect(const DetectOptions& opt) {
 
 int scenario(const ScenarioOptions& opt) {
   if (!opt.write.empty()) {
-    write_file_atomically(opt.write, scenario_to_toml(paper_scenario()));
-    std::cout << "wrote the built-in paper scenario to " << opt.write << "\n";
+    write_file_atomically(opt.write,
+                          scenario_to_toml(apply_settings(paper_scenario(), opt.settings)));
+    std::cout << "wrote the built-in paper scenario" << (opt.settings.empty() ? "" : " with")
+              << set_flags(opt.settings) << " to " << opt.write << "\n";
     return 0;
   }
   const Scenario s = load_scenario(opt.check);

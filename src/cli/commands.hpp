@@ -16,6 +16,7 @@ struct ReproduceOptions {
   int lanes = 0;  ///< ExperimentConfig::lanes: 0 (widest), 8, 4 or 1; the same results
   long long max_steps = 1'000'000;
   std::string scenario;  ///< empty: the built-in paper scenario
+  std::vector<std::string> settings;  ///< --set KEY=VALUE, applied on top of the scenario
   std::string out = "results";
   std::vector<std::string> conditions;  ///< empty: all five
   std::string starts = "independent";  ///< ExperimentConfig::starts: "independent" or "shared"
@@ -31,6 +32,7 @@ struct RunOptions {
   int trial = 0;
   std::string starts = "independent";  ///< as reproduce's, so that --seed --trial name its trial
   std::string scenario;
+  std::vector<std::string> settings;  ///< --set KEY=VALUE, applied on top of the scenario
   long long max_steps = 1'000'000;
   std::string trace;
   std::string figure;  ///< draw the path to this .svg or .png
@@ -49,6 +51,7 @@ int detect(const DetectOptions& options);
 struct ScenarioOptions {
   std::string write;
   std::string check;
+  std::vector<std::string> settings;  ///< --set KEY=VALUE, applied to what --write writes
 };
 int scenario(const ScenarioOptions& options);
 

@@ -25,6 +25,18 @@ std::vector<std::string> split_commas(const std::string& s) {
   return out;
 }
 
+// --set KEY=VALUE, repeatable; each occurrence takes exactly one argument.
+void add_set_option(CLI::App* command, std::vector<std::string>& settings, const char* base) {
+  command
+      ->add_option("--set", settings,
+                   std::string("Set one scenario constant, KEY=VALUE with KEY as in a scenario "
+                               "file (detectors.gate.tau_sigma=0.5, body.k_v=1.2, "
+                               "arena.patches[0].size=2, math=libm), on top of ") +
+                       base + "; repeatable")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,6 +64,7 @@ int main(int argc, char** argv) {
   reproduce_cmd->add_option("--max-steps", rep.max_steps, "Step limit per trial")
       ->check(CLI::Range(1LL, 1000000000000LL));
   reproduce_cmd->add_option("--scenario", rep.scenario, "Scenario TOML file (default: built-in)");
+  add_set_option(reproduce_cmd, rep.settings, "--scenario or the built-in scenario");
   reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
   reproduce_cmd->add_option("--conditions", rep_conditions,
                             "Comma-separated subset of: reactive,random,stasis,stasis+noise,"
@@ -79,6 +92,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"independent", "shared"}))
       ->capture_default_str();
   run_cmd->add_option("--scenario", run_opts.scenario, "Scenario TOML file");
+  add_set_option(run_cmd, run_opts.settings, "--scenario or the built-in scenario");
   run_cmd->add_option("--max-steps", run_opts.max_steps, "Step limit")
       ->check(CLI::Range(1LL, 1000000000000LL));
   run_cmd->add_option("--trace", run_opts.trace, "Write a per-step CSV trace to this file");
@@ -118,10 +132,15 @@ int main(int argc, char** argv) {
   ScenarioOptions sc;
   auto* scenario_cmd =
       app.add_subcommand("scenario", "Write the built-in scenario as TOML, or check a file");
-  auto* write_opt = scenario_cmd->add_option("--write", sc.write, "Write the paper scenario here");
-  auto* check_opt = scenario_cmd->add_option("--check", sc.check, "Validate a scenario file");
+  // One of --write and --check (a group, so that --set does not count as the one).
+  auto* scenario_mode = scenario_cmd->add_option_group("Mode", "Give one of --write and --check");
+  auto* write_opt = scenario_mode->add_option(
+      "--write", sc.write, "Write the built-in paper scenario here (with any --set applied)");
+  auto* check_opt = scenario_mode->add_option("--check", sc.check, "Validate a scenario file");
   write_opt->excludes(check_opt);
-  scenario_cmd->require_option(1);
+  scenario_mode->require_option(1);
+  add_set_option(scenario_cmd, sc.settings, "the built-in scenario");
+  scenario_cmd->get_option("--set")->needs(write_opt);
 
   try {
     app.parse(argc, argv);
