@@ -75,12 +75,11 @@ TEST_F(CliSet, ScenarioWriteRecordsTheSettings) {
 
 TEST_F(CliSet, RunWithSettingsIsRunWithTheEquivalentFile) {
   const std::string file = scenario_file("hand.toml", set_by_hand(paper_scenario()));
-  const std::vector<std::string> trial = {"run", "--condition", "stasis+cyclic", "--seed", "3",
-                                          "--trial", "2", "--max-steps", "20000"};
-  const CliResult by_set = ok(trial + kSettings + Args{
-                                           "--trace", path("set.csv").string()});
-  const CliResult by_file = ok(trial + Args{
-                                           "--scenario", file, "--trace", path("file.csv").string()});
+  const std::vector<std::string> trial = {"run",     "--condition", "stasis+cyclic", "--seed", "3",
+                                          "--trial", "2",           "--max-steps",   "20000"};
+  const CliResult by_set = ok(trial + kSettings + Args{"--trace", path("set.csv").string()});
+  const CliResult by_file =
+      ok(trial + Args{"--scenario", file, "--trace", path("file.csv").string()});
   const CliResult plain = ok(trial);
   EXPECT_EQ(by_set.out.substr(0, by_set.out.find("trace ")),
             by_file.out.substr(0, by_file.out.find("trace ")));
@@ -90,9 +89,10 @@ TEST_F(CliSet, RunWithSettingsIsRunWithTheEquivalentFile) {
 }
 
 TEST_F(CliSet, ReproduceWithSettingsIsReproduceWithTheEquivalentFile) {
-  const std::vector<std::string> experiment = {"reproduce", "--trials", "3", "--seed", "5",
-                                               "--max-steps", "20000", "--threads", "2",
-                                               "--conditions", "stasis,stasis+cyclic"};
+  const std::vector<std::string> experiment = {
+      "reproduce",           "--trials", "3",         "--seed", "5",
+      "--max-steps",         "20000",    "--threads", "2",      "--conditions",
+      "stasis,stasis+cyclic"};
   const auto results = [&](const std::string& out) {
     return json::parse(read_text(path(out) / "results.json"));
   };
@@ -115,11 +115,10 @@ TEST_F(CliSet, SettingsApplyOnTopOfAScenarioFile) {
   base.conditions.noise_amplitude = 0.08;
   const std::string base_file = scenario_file("base.toml", base);
   const std::string both_file = scenario_file("both.toml", set_by_hand(base));
-  const std::vector<std::string> experiment = {"reproduce", "--trials", "2", "--max-steps",
-                                               "10000", "--conditions", "stasis+noise"};
+  const std::vector<std::string> experiment = {
+      "reproduce", "--trials", "2", "--max-steps", "10000", "--conditions", "stasis+noise"};
   ok(experiment + Args{"--scenario", base_file, "--out", path("on_top").string()} + kSettings);
-  ok(experiment + Args{"--scenario", both_file, "--out",
-                                           path("both").string()});
+  ok(experiment + Args{"--scenario", both_file, "--out", path("both").string()});
   EXPECT_EQ(read_text(path("on_top") / "scenario.toml"), read_text(both_file));
   EXPECT_EQ(json::parse(read_text(path("on_top") / "results.json"))["conditions"],
             json::parse(read_text(path("both") / "results.json"))["conditions"]);
@@ -143,17 +142,16 @@ TEST_F(CliSet, BadSettingsExitTwoNamingTheKeyAndWriteNothing) {
     const std::string out = path("out").string(), trace = path("trace.csv").string(),
                       figure = path("path.svg").string(), written = path("written.toml").string();
     for (const auto& args : std::vector<std::vector<std::string>>{
-             {"reproduce", "--trials", "1", "--max-steps", "100", "--out", out, "--set",
-              b.setting},
+             {"reproduce", "--trials", "1", "--max-steps", "100", "--out", out, "--set", b.setting},
              {"run", "--condition", "stasis", "--max-steps", "100", "--trace", trace, "--figure",
               figure, "--set", b.setting},
-             {"run", "--condition", "stasis", "--scenario", scenario_file("p.toml", paper_scenario()),
-              "--max-steps", "100", "--set", b.setting},
+             {"run", "--condition", "stasis", "--scenario",
+              scenario_file("p.toml", paper_scenario()), "--max-steps", "100", "--set", b.setting},
              {"scenario", "--write", written, "--set", b.setting}}) {
       const CliResult r = run(args);
       EXPECT_EQ(r.status, 2) << args[0] << " --set " << b.setting << "\n" << r.err;
-      const std::string named = "unstuck: --set " + b.setting + ": " +
-                                (b.key.empty() ? "" : b.key + ": ");
+      const std::string named =
+          "unstuck: --set " + b.setting + ": " + (b.key.empty() ? "" : b.key + ": ");
       EXPECT_EQ(r.err.rfind(named, 0), 0) << args[0] << ": " << r.err;
       EXPECT_NE(r.err.find(b.what), std::string::npos) << args[0] << ": " << r.err;
       for (const std::string& p : {out, trace, figure, written})
@@ -163,8 +161,8 @@ TEST_F(CliSet, BadSettingsExitTwoNamingTheKeyAndWriteNothing) {
 }
 
 TEST_F(CliSet, EachSetTakesOneSettingAndScenarioCheckTakesNone) {
-  const CliResult two = run({"scenario", "--write", path("a.toml").string(), "--set",
-                             "body.k_v=1", "body.k_theta=2"});
+  const CliResult two = run(
+      {"scenario", "--write", path("a.toml").string(), "--set", "body.k_v=1", "body.k_theta=2"});
   EXPECT_EQ(two.status, 2);
   EXPECT_NE(two.err.find("body.k_theta=2"), std::string::npos) << two.err;
   EXPECT_FALSE(fs::exists(path("a.toml")));

@@ -61,13 +61,12 @@ TEST(ScenarioSettings, EachKindOfKeySetsItsField) {
   const std::size_t lsi = neuron_index(paper, "LSI");
   expected.network.neurons[lsi].time_constant = 3.0;
   expected.network.synapses[0].gated = true;
-  const Scenario got =
-      with(paper, {"dt=0.05", "math=libm", "body.k_v=1.25", "detectors.gate.tau_sigma=0.5",
-                   "conditions.random_weight=7", "classify.window_steps=1234",
-                   "arena.start_region.x0=41.5", "arena.patches[1].size=2.5",
-                   "arena.barriers[2].from=[81, 31]",
-                   "network.neurons[" + std::to_string(lsi) + "].time_constant=3",
-                   "network.synapses[0].gated=true"});
+  const Scenario got = with(paper, {"dt=0.05", "math=libm", "body.k_v=1.25",
+                                    "detectors.gate.tau_sigma=0.5", "conditions.random_weight=7",
+                                    "classify.window_steps=1234", "arena.start_region.x0=41.5",
+                                    "arena.patches[1].size=2.5", "arena.barriers[2].from=[81, 31]",
+                                    "network.neurons[" + std::to_string(lsi) + "].time_constant=3",
+                                    "network.synapses[0].gated=true"});
   EXPECT_TRUE(got == expected) << scenario_to_toml(got);
 }
 
@@ -172,8 +171,9 @@ TEST(ScenarioSettings, ABadKeyOrValueIsNamed) {
 }
 
 TEST(ScenarioSettings, TheFlagNamedInMessagesIsTheCallers) {
-  const std::string message = invalid_message(
-      [] { (void)apply_settings(paper_scenario(), std::vector<std::string>{"body.k_v=x"}, "set"); });
+  const std::string message = invalid_message([] {
+    (void)apply_settings(paper_scenario(), std::vector<std::string>{"body.k_v=x"}, "set");
+  });
   EXPECT_EQ(message, "set body.k_v=x: body.k_v: expected a number");
 }
 

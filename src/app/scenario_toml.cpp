@@ -594,13 +594,15 @@ toml::table parse_value(const Setting& s) {
     if (!bare_word(s.value))
       throw InvalidInput(s.label + ": " + s.key +
                          ": expected a TOML value (a number, true or false, a \"string\" or a "
-                         "list [...]), got " + s.value + " (" + why + ")");
+                         "list [...]), got " +
+                         s.value + " (" + why + ")");
     t.clear();
     t.insert("v", s.value);
   }
   if (t.get("v")->is_table())
-    throw InvalidInput(s.label + ": " + s.key + ": expected a value, not a table (set its keys "
-                       "one at a time, e.g. " + s.key + ".KEY=VALUE)");
+    throw InvalidInput(s.label + ": " + s.key +
+                       ": expected a value, not a table (set its keys one at a time, e.g. " +
+                       s.key + ".KEY=VALUE)");
   return t;
 }
 
@@ -613,9 +615,7 @@ void set_at_key(toml::table& root, const Setting& s, const toml::node& value) {
   const auto fail = [&s, &path](const std::string& what) {
     throw InvalidInput(s.label + ": " + path + ": " + what);
   };
-  const auto put = [&value](auto&& into) {
-    value.visit([&into](const auto& v) { into(v); });
-  };
+  const auto put = [&value](auto&& into) { value.visit([&into](const auto& v) { into(v); }); };
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const KeyPart& part = parts[i];
     const bool last = i + 1 == parts.size();

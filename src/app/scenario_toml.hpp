@@ -23,11 +23,12 @@ Scenario scenario_from_toml(std::string_view text, const std::string& source);
 /// key wins). KEY is a dotted key as in a scenario file: `dt`, `body.k_v`,
 /// `detectors.gate.tau_sigma`, or an item of a list of tables by its index from 0,
 /// `arena.patches[0].size`, `network.neurons[2].time_constant`. VALUE is a TOML value: a number,
-/// true or false, a quoted string, or a list (`arena.barriers=[]`, `arena.barriers[0].from=[1, 2]`);
-/// a bare word that is none of these (`math=libm`) is a string; a table is refused (set its keys
-/// one at a time). The result is read and checked by the same reader as a file, so a setting meets
-/// the same checks as the key in a file. Throws InvalidInput "FLAG KEY=VALUE: key: what was
-/// expected", FLAG being `flag`, with no file line (none was written).
+/// true or false, a quoted string, or a list (`arena.barriers=[]`,
+/// `arena.barriers[0].from=[1, 2]`); a bare word that is none of these (`math=libm`) is a
+/// string; a table is refused (set its keys one at a time). The result is read and checked by
+/// the same reader as a file, so a setting meets the same checks as the key in a file. Throws
+/// InvalidInput "FLAG KEY=VALUE: key: what was expected", FLAG being `flag`, with no file line
+/// (none was written).
 Scenario apply_settings(const Scenario& base, std::span<const std::string> settings,
                         std::string_view flag = "--set");
 

@@ -176,8 +176,7 @@ int reproduce(const ReproduceOptions& options) {
   write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
   journal.completed();
   write_figures_and_report(model, result, opt.out, opt.command_line,
-                           scenario_label(opt.scenario, opt.settings),
-                           config.threads);
+                           scenario_label(opt.scenario, opt.settings), config.threads);
   // Steps simulated by this process (a resumed run took the others from its journal).
   const double simulated = static_cast<double>(journal.steps_now());
   std::cout << "\n"

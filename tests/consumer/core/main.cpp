@@ -29,7 +29,8 @@ int main() {
     const bool sane = alone.steps >= 1 && alone.steps <= max_steps && alone.patches_eaten >= 0;
     if (!same || !sane) ++failures;
     std::printf("trial %d: %lld steps, %d patches eaten, %s%s\n", trial, alone.steps,
-                alone.patches_eaten, same ? "the same in the experiment" : "DIFFERS in the experiment",
+                alone.patches_eaten,
+                same ? "the same in the experiment" : "DIFFERS in the experiment",
                 sane ? "" : ", OUT OF RANGE");
   }
   std::printf("%s\n", failures == 0 ? "ok" : "FAILED");
