@@ -175,7 +175,11 @@ TEST_F(CliInterrupt, ResumeUsesTheJournalAndRefusesAnotherExperiment) {
       << e1;
   auto [s2, e2] = status_and_err({"reproduce", "--resume", d});  // built-in scenario
   EXPECT_EQ(s2, 2);
-  EXPECT_NE(e2.find("--scenario:"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("--scenario/--set:"), std::string::npos) << e2;
+  auto [s10, e10] = status_and_err({"reproduce", "--resume", d, "--scenario", f, "--set",
+                                    "body.k_v=1"});  // the file's scenario, changed
+  EXPECT_EQ(s10, 2);
+  EXPECT_NE(e10.find("--scenario/--set: the journal"), std::string::npos) << e10;
   auto [s3, e3] = status_and_err({"reproduce", "--resume", d, "--scenario", f, "--trials", "3"});
   EXPECT_EQ(s3, 2);
   EXPECT_NE(e3.find("--trials:"), std::string::npos) << e3;

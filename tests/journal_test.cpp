@@ -201,7 +201,7 @@ TEST(Journal, AnotherExperimentIsRefusedNamingTheFlag) {
   EXPECT_EQ(message(o).rfind("--conditions:", 0), 0u);
   o = h;
   o.scenario_hash = 1;
-  EXPECT_EQ(message(o).rfind("--scenario:", 0), 0u);
+  EXPECT_EQ(message(o).rfind("--scenario/--set:", 0), 0u);
   EXPECT_NE(message(o).find("0123456789abcdef"), std::string::npos);
   o = h;
   o.starts = Starts::shared;
