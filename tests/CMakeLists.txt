@@ -69,6 +69,9 @@ set(consumer_flags "")
 if(UNSTUCK_SANITIZE)
   set(consumer_flags "-fsanitize=address,undefined -fno-sanitize-recover=all")
 endif()
+if(UNSTUCK_BUILD_FUZZ)
+  set(consumer_flags "-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all")
+endif()
 add_test(NAME InstalledPackage
          COMMAND ${CMAKE_COMMAND}
                  -DBUILD_DIR=${CMAKE_BINARY_DIR}
