@@ -3,3 +3,4 @@
 find_package(benchmark REQUIRED)
 add_executable(unstuck_bench bench_main.cpp)
 target_link_libraries(unstuck_bench PRIVATE unstuck_core unstuck_options benchmark::benchmark)
+target_include_directories(unstuck_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/core)  # ForagerBatch

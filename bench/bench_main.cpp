@@ -20,7 +20,7 @@
 #include "unstuck/detectors.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
-#include "unstuck/forager_batch.hpp"
+#include "forager_batch.hpp"
 #include "unstuck/geometry.hpp"
 #include "unstuck/random.hpp"
 #include "unstuck/trial.hpp"
@@ -136,6 +136,7 @@ const Recording& recording() {
     const Condition c = Condition::stasis_cyclic;
     const auto& w = m.wiring();
     ForagerState s = m.make_state(trial_seed(kSeed, c, 0));
+    Rng injections(kSeed);
     while (s.patches_left > 0 && s.step < 200000) {
       r.sensor_points.push_back(m.left_sensor(s));
       r.sensor_points.push_back(m.right_sensor(s));
@@ -148,9 +149,16 @@ const Recording& recording() {
       r.from.push_back(from);
       r.displacement.push_back((speed * m.scenario().dt) *
                                Vec2{std::cos(s.heading), std::sin(s.heading)});
+      // The step's external currents: the sensors' as it computes them, the random ones drawn
+      // as the condition draws them (from a stream of their own).
+      const BodyDef& b = m.scenario().body;
+      const double a = m.scenario().conditions.injection_amplitude;
       std::array<double, 9> in{};
-      const std::size_t idx[9] = {w.lcs, w.rcs, w.ts, w.lm, w.rm, w.lsi, w.rsi, w.lmi, w.rmi};
-      for (int i = 0; i < 9; ++i) in[i] = s.input[idx[i]];
+      in[0] = b.chem_gain * portable_log1p(s.chem_left / b.chem_reference);
+      in[1] = b.chem_gain * portable_log1p(s.chem_right / b.chem_reference);
+      in[2] = s.taste;
+      in[7] = injections.uniform(-a, a);
+      in[8] = injections.uniform(-a, a);
       r.inputs.push_back(in);
       r.gates.push_back(gate);
       r.watched.push_back({s.network.rate[w.lsi], s.network.rate[w.rsi], s.network.rate[w.ts]});
