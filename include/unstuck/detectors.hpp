@@ -119,16 +119,4 @@ struct DetectorParams {
   friend bool operator==(const DetectorParams&, const DetectorParams&) = default;
 };
 
-namespace detail {
-/// Whether a and b have the same bits (so −0.0 and 0.0 differ, and a NaN matches only its own
-/// bits): the test for "this update changed nothing" that the fixed-point shortcuts rely on.
-inline bool same_bits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
-/// The same for n doubles.
-inline bool same_bits(const double* a, const double* b, std::size_t n) {
-  return std::memcmp(a, b, n * sizeof(double)) == 0;
-}
-}  // namespace detail
-
 }  // namespace unstuck
