@@ -49,6 +49,7 @@ find_package(CLI11 REQUIRED)
 
 # The simulation core: no files, terminal or graphics.
 add_library(unstuck_core
+  src/core/conditions.cpp
   src/core/ctrnn.cpp
   src/core/detectors.cpp
   src/core/error.cpp
@@ -86,6 +87,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(unstuck_render
   src/render/arena_figure.cpp
+  src/render/condition_text.cpp
   src/render/figure.cpp
   src/render/figure_set.cpp
   src/render/path_record.cpp

@@ -13,7 +13,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "unstuck/ctrnn.hpp"
@@ -34,6 +37,12 @@ const ForagerModel& model() {
 }
 
 constexpr std::uint64_t kSeed = 1;
+
+// A row of the condition table by name (the benchmarks below name the ones they time).
+Condition named(std::string_view name) {
+  if (const std::optional<Condition> c = parse_condition(name)) return *c;
+  throw std::invalid_argument("no condition named " + std::string(name));
+}
 // Longest stretch an agent-step benchmark runs one trial before restarting it: reactive trials
 // would otherwise spend all their time pressed against a barrier, which is also what they do in
 // `unstuck reproduce` (all 100 run to the 10^6-step cap).
@@ -58,13 +67,13 @@ void agent_step(benchmark::State& st, Condition c) {
 
 // BM_AgentStep_<condition>, e.g. BM_AgentStep_stasis_cyclic ("+" spelt "_").
 std::string benchmark_name(const char* prefix, Condition c) {
-  std::string name = prefix + std::string(condition_name(c));
+  std::string name = prefix + std::string(c.name());
   for (char& ch : name)
     if (ch == '+') ch = '_';
   return name;
 }
 const bool agent_steps_registered = [] {
-  for (const Condition c : kAllConditions)
+  for (const Condition c : all_conditions())
     benchmark::RegisterBenchmark(benchmark_name("BM_AgentStep_", c).c_str(),
                                  [c](benchmark::State& st) { agent_step(st, c); });
   return true;
@@ -108,7 +117,7 @@ void batch_agent_step(benchmark::State& st, Condition c) {
 
 // BM_BatchAgentStep_<condition><W>, e.g. BM_BatchAgentStep_stasis_cyclic<8>.
 const bool batch_agent_steps_registered = [] {
-  for (const Condition c : kAllConditions) {
+  for (const Condition c : all_conditions()) {
     benchmark::RegisterBenchmark((benchmark_name("BM_BatchAgentStep_", c) + "<4>").c_str(),
                                  [c](benchmark::State& st) { batch_agent_step<4>(st, c); });
     benchmark::RegisterBenchmark((benchmark_name("BM_BatchAgentStep_", c) + "<8>").c_str(),
@@ -133,7 +142,7 @@ const Recording& recording() {
   static const Recording rec = [] {
     Recording r;
     const ForagerModel& m = model();
-    const Condition c = Condition::stasis_cyclic;
+    const Condition c = named("stasis+cyclic");
     const auto& w = m.wiring();
     ForagerState s = m.make_state(trial_seed(kSeed, c, 0));
     while (s.patches_left > 0 && s.step < 200000) {
@@ -366,15 +375,15 @@ void whole_trial(benchmark::State& st, Condition c, long long max_steps) {
       static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 void BM_Trial_stasis_cyclic(benchmark::State& st) {
-  whole_trial(st, Condition::stasis_cyclic, 1'000'000);
+  whole_trial(st, named("stasis+cyclic"), 1'000'000);
 }
 void BM_Trial_reactive_100k(benchmark::State& st) {
-  whole_trial(st, Condition::reactive, 100'000);
+  whole_trial(st, named("reactive"), 100'000);
 }
 BENCHMARK(BM_Trial_stasis_cyclic)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Trial_reactive_100k)->Unit(benchmark::kMillisecond);
 
-// A small experiment (5 conditions x 10 trials, cap 100,000 steps) on 1 and 2 worker threads,
+// A small experiment (every condition x 10 trials, cap 100,000 steps) on 1 and 2 worker threads,
 // one trial at a time or in SIMD lanes (args: threads, lanes): the thread scaling of
 // run_experiment. Real (wall) time is what counts here.
 void BM_Experiment_threads(benchmark::State& st) {

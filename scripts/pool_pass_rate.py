@@ -24,7 +24,7 @@ With --out DIR the run's results.json is kept there and reused by a later call.
 import argparse, json, math, os, random, subprocess, sys, tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_calibration import PAPER, targets  # noqa: E402
+from check_calibration import paper_means, paper_rows, targets  # noqa: E402
 
 
 def welch_p(a_n, a_sum, a_sq, b_n, b_sum, b_sq):
@@ -39,9 +39,11 @@ def welch_p(a_n, a_sum, a_sq, b_n, b_sum, b_sq):
 
 
 class Table:
-    """One table of 100 trials per condition, accumulated trial by trial."""
+    """One table of 100 trials per condition, accumulated trial by trial; `paper` is the paper's
+    mean of each condition that has one (check_calibration.paper_means())."""
 
-    def __init__(self):
+    def __init__(self, paper):
+        self.paper = paper
         self.n, self.sum, self.sq, self.classes = {}, {}, {}, set()
 
     def add(self, cond, run):
@@ -57,10 +59,10 @@ class Table:
 
     def fails(self):
         """check_calibration.targets() on this table, Welch's p by the normal approximation."""
-        means = {k: (self.sum[k] / self.n[k] if self.n[k] else None) for k in PAPER}
+        means = {k: (self.sum[k] / self.n[k] if self.n[k] else None) for k in self.paper}
         p = welch_p(self.n["random"], self.sum["random"], self.sq["random"],
                     self.n["stasis+cyclic"], self.sum["stasis+cyclic"], self.sq["stasis+cyclic"])
-        return targets(self.n, means, self.classes, p)
+        return targets(self.n, means, self.classes, p, self.paper)
 
     def misses(self):
         return [label(f) for f in self.fails()]
@@ -101,7 +103,8 @@ def main():
     args = ap.parse_args()
     if args.trials < 100 or args.trials % 100:
         ap.error("--trials: expected a positive multiple of 100")
-    conds = (["reactive"] if args.reactive else []) + list(PAPER)
+    paper = paper_means(paper_rows(args.unstuck))
+    conds = (["reactive"] if args.reactive else []) + list(paper)
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or tmp
         path = os.path.join(out, "results.json")
@@ -133,7 +136,7 @@ def main():
 
     chunks = []
     for i in range(args.trials // 100):
-        t = Table()
+        t = Table(paper)
         for k in conds:
             for r in pool[k][i * 100:(i + 1) * 100]:
                 t.add(k, r)
@@ -145,7 +148,7 @@ def main():
     rng = random.Random(args.seed)
     boot = []
     for _ in range(args.resamples):
-        t = Table()
+        t = Table(paper)
         for k in conds:
             runs = pool[k]
             for _i in range(100):

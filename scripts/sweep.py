@@ -47,7 +47,7 @@ def main():
     ap.add_argument("--trials", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--max-steps", type=int, default=300000)
-    ap.add_argument("--conditions", default="reactive,random,stasis,stasis+noise,stasis+cyclic")
+    ap.add_argument("--conditions", help="unstuck reproduce --conditions (default: all)")
     ap.add_argument("--write", metavar="FILE",
                     help="write the one variant given as a scenario file (for --scenario) and stop")
     args = ap.parse_args()
@@ -66,9 +66,10 @@ def main():
             path = os.path.join(tmp, "variant.toml")
             open(path, "w").write(patch(base, overrides))
             out = os.path.join(tmp, "out")
-            subprocess.run([args.unstuck, "reproduce", "--scenario", path, "--conditions", args.conditions,
+            subprocess.run([args.unstuck, "reproduce", "--scenario", path,
                             "--trials", str(args.trials), "--seed", str(args.seed),
-                            "--max-steps", str(args.max_steps), "--out", out],
+                            "--max-steps", str(args.max_steps), "--out", out]
+                           + (["--conditions", args.conditions] if args.conditions else []),
                            check=True, capture_output=True)
             doc = json.load(open(os.path.join(out, "results.json")))
             cells = []

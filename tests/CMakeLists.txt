@@ -46,6 +46,10 @@ foreach(suite figure_test arena_figure_test path_record_test figure_set_test tim
   target_link_libraries(${suite} PRIVATE unstuck_render)
 endforeach()
 
+# The condition table, and a table with rows added run through every part (issue 14).
+unstuck_test(conditions_test conditions_test.cpp)
+target_link_libraries(conditions_test PRIVATE unstuck_render)
+
 # Golden results: per-trial results and final-state hashes pinned before the speed work (issue 4).
 unstuck_test(golden_test golden_test.cpp)
 

@@ -12,7 +12,12 @@ import check_calibration  # noqa: E402
 import pool_pass_rate  # noqa: E402
 
 UNSTUCK = "build/unstuck"
-PAPER = check_calibration.PAPER
+PAPER = None  # the paper's means, read from the binary's condition table by setUpModule
+
+
+def setUpModule():
+    global PAPER
+    PAPER = check_calibration.paper_means(check_calibration.paper_rows(UNSTUCK))
 
 
 def table(**over):
@@ -29,10 +34,20 @@ def table(**over):
 class Targets(unittest.TestCase):
     def misses(self, classes={"cycle"}, p=1e-9, **over):
         found, means = table(**over)
-        return check_calibration.targets(found, means, classes, p)
+        return check_calibration.targets(found, means, classes, p, PAPER)
 
     def test_a_table_like_the_papers_meets_every_target(self):
         self.assertEqual(self.misses(), [])
+
+    def test_the_paper_means_come_from_the_condition_table(self):
+        # `unstuck conditions --json` and results.json carry the same rows (the values are
+        # pinned by tests/conditions_test.cpp).
+        self.assertEqual(list(PAPER), ["random", "stasis", "stasis+noise", "stasis+cyclic"])
+        with tempfile.TemporaryDirectory() as tmp:
+            subprocess.run([UNSTUCK, "reproduce", "--trials", "2", "--max-steps", "50",
+                            "--out", tmp], check=True, capture_output=True)
+            with open(os.path.join(tmp, "results.json")) as f:
+                self.assertEqual(check_calibration.results_paper_means(json.load(f)), PAPER)
 
     def test_each_target_is_checked(self):
         self.assertEqual(self.misses(reactive_found=1), ["reactive 1/100"])
@@ -77,7 +92,7 @@ class PoolAgainstCheck(unittest.TestCase):
                 with open(os.path.join(out, "results.json")) as f:
                     res = json.load(f)
                 _, fails = check_calibration.check(res)
-                t = pool_pass_rate.Table()
+                t = pool_pass_rate.Table(check_calibration.results_paper_means(res))
                 for c in res["conditions"]:
                     for r in c["runs"]:
                         t.add(c["name"], r)

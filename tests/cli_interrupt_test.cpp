@@ -8,10 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_process.hpp"
+#include "condition_names.hpp"
 #include "journal.hpp"
+#include "results_json.hpp"
 #include "robust_scenarios.hpp"
 #include "scenario_toml.hpp"
-#include "results_json.hpp"
 
 namespace unstuck {
 namespace {
@@ -151,10 +152,10 @@ TEST_F(CliInterrupt, ResumeUsesTheJournalAndRefusesAnotherExperiment) {
   std::filesystem::create_directories(run_dir);
   const auto journal = run_dir / kJournalName;
   const Scenario s = load_scenario(scenario_);
-  JournalHeader h{11, 2, 300, {Condition::random}, scenario_hash(scenario_to_toml(s)),
+  JournalHeader h{11, 2, 300, {testing::condition("random")}, scenario_hash(scenario_to_toml(s)),
                   Starts::independent};
   TrialResult recorded;
-  recorded.seed = trial_seed(11, Condition::random, 0);
+  recorded.seed = trial_seed(11, testing::condition("random"), 0);
   recorded.steps = 123;  // not what the simulation gives (300): proves the journal is used
   recorded.failure = Failure::other;
   {
@@ -221,7 +222,7 @@ TEST_F(CliInterrupt, ResumeUsesTheJournalAndRefusesAnotherExperiment) {
   EXPECT_EQ(runs[0]["steps"], 123);
   EXPECT_EQ(runs[0]["failure"], "other");
   EXPECT_EQ(runs[1]["steps"], 300);
-  EXPECT_EQ(runs[1]["seed"], trial_seed(11, Condition::random, 1));
+  EXPECT_EQ(runs[1]["seed"], trial_seed(11, testing::condition("random"), 1));
   EXPECT_EQ(j["total_steps"], 423);
 }
 

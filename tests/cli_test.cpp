@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "results_json.hpp"
 #include "scenario_toml.hpp"
 #include "test_scenarios.hpp"
 #include "unstuck/detectors.hpp"
@@ -227,6 +228,28 @@ TEST_F(Cli, RunErrors) {
   expect_usage_error("fly", {"fly"});
 }
 
+// ---- conditions ----------------------------------------------------------------------------
+
+// The command, the help texts and the errors list the condition table, whatever it holds.
+TEST_F(Cli, ConditionsPrintsTheTable) {
+  const Outcome j = run("conditions --json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  EXPECT_EQ(json::parse(j.out), json::parse(conditions_to_json().dump()));
+  const Outcome t = run("conditions");
+  ASSERT_EQ(t.status, 0) << t.err;
+  std::string names;
+  for (const ConditionDef& d : condition_table()) {
+    EXPECT_NE(t.out.find("\n" + std::string(d.name) + " "), std::string::npos) << d.name;
+    names += (names.empty() ? "" : ",") + std::string(d.name);
+  }
+  const Outcome help = run("reproduce --help");
+  EXPECT_NE(help.out.find("subset of: " + names + " "), std::string::npos) << help.out;
+  const Outcome bad = run("run --condition sideways");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("(expected " + condition_choices() + ")"), std::string::npos) << bad.err;
+  expect_usage_error("conditions --yaml", {"--yaml"});
+}
+
 // ---- reproduce -----------------------------------------------------------------------------
 
 json load_json(const fs::path& p) {
@@ -245,18 +268,18 @@ void check_results_schema(const json& doc, int trials, long long max_steps, std:
   EXPECT_TRUE(doc["wall_seconds"].is_number());
   EXPECT_GE(doc["wall_seconds"].get<double>(), 0.0);
   ASSERT_TRUE(doc["conditions"].is_array());
-  ASSERT_EQ(doc["conditions"].size(), kAllConditions.size());
+  ASSERT_EQ(doc["conditions"].size(), all_conditions().size());
   ASSERT_TRUE(doc.contains("starts"));
   const std::optional<Starts> parsed_starts = parse_starts(doc["starts"].get<std::string>());
   ASSERT_TRUE(parsed_starts.has_value()) << doc["starts"];
   const Starts starts = *parsed_starts;
   long long total = 0;
-  for (std::size_t ci = 0; ci < kAllConditions.size(); ++ci) {
+  for (std::size_t ci = 0; ci < all_conditions().size(); ++ci) {
     const json& c = doc["conditions"][ci];
     for (const char* key : {"name", "trials", "found_all", "mean_steps", "sd_steps", "runs"})
       ASSERT_TRUE(c.contains(key)) << "condition lacks " << key;
-    const Condition cond = kAllConditions[ci];
-    EXPECT_EQ(c["name"].get<std::string>(), condition_name(cond));
+    const Condition cond = all_conditions()[ci];
+    EXPECT_EQ(c["name"].get<std::string>(), cond.name());
     EXPECT_EQ(c["trials"].get<int>(), trials);
     ASSERT_EQ(c["runs"].size(), static_cast<std::size_t>(trials));
     int found = 0;
@@ -297,7 +320,7 @@ void check_results_schema(const json& doc, int trials, long long max_steps, std:
     }
   }
   EXPECT_EQ(doc["total_steps"].get<long long>(), total);
-  const std::size_t n = kAllConditions.size();
+  const std::size_t n = all_conditions().size();
   ASSERT_EQ(doc["comparisons"].size(), n * (n - 1) / 2);
   std::set<std::pair<std::string, std::string>> pairs;
   for (const json& cmp : doc["comparisons"]) {
@@ -322,8 +345,8 @@ TEST_F(Cli, ReproduceWritesPinnedSchemaIndependentOfThreadCount) {
   ASSERT_EQ(one.status, 0) << one.err;
   EXPECT_NE(one.out.find("Table 1"), std::string::npos) << one.out;
   EXPECT_NE(one.out.find("steps per second"), std::string::npos) << one.out;
-  for (const Condition c : kAllConditions)
-    EXPECT_NE(one.out.find(std::string(condition_name(c))), std::string::npos);
+  for (const Condition c : all_conditions())
+    EXPECT_NE(one.out.find(std::string(c.name())), std::string::npos);
   const Outcome two = run("reproduce --trials 3 --max-steps 3000 --seed 5 --threads 2 --out two");
   ASSERT_EQ(two.status, 0) << two.err;
   // One trial at a time instead of SIMD lanes, and at most four lanes instead of the widest.

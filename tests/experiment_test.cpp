@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "condition_names.hpp"
 #include "test_scenarios.hpp"
 #include "unstuck/error.hpp"
 
@@ -38,12 +39,12 @@ TEST(Experiment, SameSeedSameResultsWithOneAndTwoThreads) {
   const ExperimentResult one = run_experiment(model, small_config(1));
   const ExperimentResult two = run_experiment(model, small_config(2));
   const ExperimentResult again = run_experiment(model, small_config(2));
-  ASSERT_EQ(one.conditions.size(), kAllConditions.size());
+  ASSERT_EQ(one.conditions.size(), all_conditions().size());
   ASSERT_EQ(two.conditions.size(), one.conditions.size());
   for (std::size_t c = 0; c < one.conditions.size(); ++c) {
-    EXPECT_EQ(one.conditions[c].condition, kAllConditions[c]);
+    EXPECT_EQ(one.conditions[c].condition, all_conditions()[c]);
     ASSERT_EQ(one.conditions[c].runs.size(), 4u);
-    EXPECT_EQ(one.conditions[c].runs, two.conditions[c].runs) << condition_name(kAllConditions[c]);
+    EXPECT_EQ(one.conditions[c].runs, two.conditions[c].runs) << all_conditions()[c].name();
     EXPECT_EQ(two.conditions[c].runs, again.conditions[c].runs);
   }
   EXPECT_EQ(one.total_steps, two.total_steps);
@@ -75,7 +76,7 @@ TEST(Experiment, RecordedSeedsAreTrialSeedsAndRunsAreReproducibleAlone) {
         }
       }
     }
-    EXPECT_EQ(seeds.size(), kAllConditions.size() * static_cast<std::size_t>(config.trials));
+    EXPECT_EQ(seeds.size(), all_conditions().size() * static_cast<std::size_t>(config.trials));
   }
 }
 
@@ -86,26 +87,27 @@ TEST(Experiment, SharedStartsGiveTrialKOfEveryConditionTheSamePose) {
   EXPECT_EQ(ExperimentConfig{}.starts, Starts::independent);
   std::set<std::pair<double, double>> trial_starts;
   for (int k = 0; k < 20; ++k) {
-    const ForagerState first = make_trial_state(model, 9, Condition::reactive, k, Starts::shared);
-    EXPECT_EQ(start_seed(9, Condition::reactive, k, Starts::shared), start_seed(9, k));
+    const ForagerState first =
+        make_trial_state(model, 9, testing::condition("reactive"), k, Starts::shared);
+    EXPECT_EQ(start_seed(9, testing::condition("reactive"), k, Starts::shared), start_seed(9, k));
     trial_starts.insert({first.position.x, first.heading});
     std::set<double> independent_x;
-    for (const Condition c : kAllConditions) {
+    for (const Condition c : all_conditions()) {
       const ForagerState s = make_trial_state(model, 9, c, k, Starts::shared);
-      EXPECT_EQ(s.position, first.position) << condition_name(c) << " trial " << k;
-      EXPECT_EQ(s.heading, first.heading) << condition_name(c) << " trial " << k;
+      EXPECT_EQ(s.position, first.position) << c.name() << " trial " << k;
+      EXPECT_EQ(s.heading, first.heading) << c.name() << " trial " << k;
       EXPECT_TRUE(s.rng == Rng(trial_seed(9, c, k))) << "its own stream, fresh";
       const ForagerState own = make_trial_state(model, 9, c, k, Starts::independent);
       EXPECT_EQ(start_seed(9, c, k, Starts::independent), trial_seed(9, c, k));
       independent_x.insert(own.position.x);
     }
-    EXPECT_EQ(independent_x.size(), kAllConditions.size()) << "trial " << k;
+    EXPECT_EQ(independent_x.size(), all_conditions().size()) << "trial " << k;
   }
   EXPECT_EQ(trial_starts.size(), 20u) << "each trial its own start";
-  EXPECT_NE(make_trial_state(model, 9, Condition::stasis, 0, Starts::shared).position,
-            make_trial_state(model, 10, Condition::stasis, 0, Starts::shared).position);
+  EXPECT_NE(make_trial_state(model, 9, testing::condition("stasis"), 0, Starts::shared).position,
+            make_trial_state(model, 10, testing::condition("stasis"), 0, Starts::shared).position);
   // The start stream is none of the trials' own streams.
-  for (const Condition c : kAllConditions) EXPECT_NE(start_seed(9, 3), trial_seed(9, c, 3));
+  for (const Condition c : all_conditions()) EXPECT_NE(start_seed(9, 3), trial_seed(9, c, 3));
 }
 
 TEST(Experiment, StartsNamesRoundTrip) {
@@ -117,27 +119,28 @@ TEST(Experiment, StartsNamesRoundTrip) {
 TEST(Experiment, TrialSeedDependsOnEveryPart) {
   std::set<std::uint64_t> seeds;
   for (const std::uint64_t seed : {1ull, 2ull, 1ull << 40}) {
-    for (const Condition c : kAllConditions) {
+    for (const Condition c : all_conditions()) {
       for (int t = 0; t < 50; ++t) seeds.insert(trial_seed(seed, c, t));
     }
   }
-  EXPECT_EQ(seeds.size(), 3u * kAllConditions.size() * 50u);
-  EXPECT_EQ(trial_seed(5, Condition::random, 3), trial_seed(5, Condition::random, 3));
+  EXPECT_EQ(seeds.size(), 3u * all_conditions().size() * 50u);
+  EXPECT_EQ(trial_seed(5, testing::condition("random"), 3),
+            trial_seed(5, testing::condition("random"), 3));
 }
 
 TEST(Experiment, SubsetOfConditionsGivesTheSameRuns) {
   const ForagerModel model(small_scenario());
   const ExperimentResult all = run_experiment(model, small_config(1));
   ExperimentConfig subset = small_config(2);
-  subset.conditions = {Condition::stasis_cyclic, Condition::random};
+  subset.conditions = {testing::condition("stasis+cyclic"), testing::condition("random")};
   const ExperimentResult some = run_experiment(model, subset);
   ASSERT_EQ(some.conditions.size(), 2u);
-  EXPECT_EQ(some.conditions[0].condition, Condition::stasis_cyclic);
+  EXPECT_EQ(some.conditions[0].condition, testing::condition("stasis+cyclic"));
   EXPECT_EQ(some.conditions[0].runs, all.conditions[4].runs);
   EXPECT_EQ(some.conditions[1].runs, all.conditions[1].runs);
   ASSERT_EQ(some.comparisons.size(), 1u);
-  EXPECT_EQ(some.comparisons[0].a, Condition::stasis_cyclic);
-  EXPECT_EQ(some.comparisons[0].b, Condition::random);
+  EXPECT_EQ(some.comparisons[0].a, testing::condition("stasis+cyclic"));
+  EXPECT_EQ(some.comparisons[0].b, testing::condition("random"));
 }
 
 TEST(Experiment, SummaryAndComparisonsAreConsistentWithRuns) {
@@ -201,8 +204,8 @@ TEST(Experiment, SummaryAndComparisonsAreConsistentWithRuns) {
 TEST(Experiment, SummarizeExperimentRecomputesFromRuns) {
   ExperimentResult r;
   ConditionResult a, b;
-  a.condition = Condition::random;
-  b.condition = Condition::stasis;
+  a.condition = testing::condition("random");
+  b.condition = testing::condition("stasis");
   a.runs = {{1, true, 100, 2, Failure::none, -1}, {2, true, 300, 2, Failure::none, -1},
             {3, false, 1000, 1, Failure::other, -1}};
   b.runs = {{4, true, 200, 2, Failure::none, -1}, {5, true, 220, 2, Failure::none, -1},
@@ -228,7 +231,7 @@ TEST(Experiment, SummarizeExperimentRecomputesFromRuns) {
 TEST(Experiment, HooksSeeEveryTrialAndKnownResultsAreNotRerun) {
   const ForagerModel model(small_scenario());
   ExperimentConfig config = small_config(2);
-  config.conditions = {Condition::reactive, Condition::stasis};
+  config.conditions = {testing::condition("reactive"), testing::condition("stasis")};
   const TrialResult fake{999, true, 5, 2, Failure::none, -1};
   std::vector<std::pair<std::size_t, int>> seen;
   ExperimentHooks hooks;

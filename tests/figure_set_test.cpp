@@ -7,6 +7,7 @@
 #include <set>
 
 #include "atomic_file.hpp"
+#include "condition_names.hpp"
 #include "figure.hpp"
 #include "render_fixtures.hpp"
 
@@ -82,7 +83,7 @@ TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
     const std::string name = id.substr(5, id.size() - 5 - 8);
     const auto c = parse_condition(name);
     ASSERT_TRUE(c) << id;
-    const auto& runs = result.conditions[static_cast<std::size_t>(*c)];
+    const auto& runs = result.conditions[c->index()];
     EXPECT_GT(runs.found_all, 0) << id;
     EXPECT_LT(runs.found_all, cfg.trials) << id;
   }
@@ -95,10 +96,11 @@ TEST(ExperimentFigures, PathCaptionNamesTheTypicalTrialAndItsSeed) {
   cfg.seed = 4;
   cfg.max_steps = 3000;
   cfg.threads = 1;
-  cfg.conditions = {Condition::stasis_cyclic};
+  cfg.conditions = {unstuck::testing::condition("stasis+cyclic")};
   const ExperimentResult result = run_experiment(model, cfg);
   const int trial = typical_trial(result.conditions[0]);
-  const std::string seed = std::to_string(trial_seed(4, Condition::stasis_cyclic, trial));
+  const std::string seed =
+      std::to_string(trial_seed(4, unstuck::testing::condition("stasis+cyclic"), trial));
   int paths = 0;
   for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
     if (f.id != "path-stasis+cyclic") return;
@@ -119,15 +121,14 @@ TEST(ExperimentFigures, SharedStartsAreNamedInThePathCaptions) {
     cfg.seed = 4;
     cfg.max_steps = 2000;
     cfg.threads = 1;
-    cfg.conditions = {Condition::stasis};
+    cfg.conditions = {unstuck::testing::condition("stasis")};
     cfg.starts = starts;
     const ExperimentResult result = run_experiment(model, cfg);
     int paths = 0;
     for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
       if (f.id == "arena") {
-        EXPECT_NE(f.caption.find("start seed " +
-                                 std::to_string(start_seed(4, Condition::stasis, 0, starts))),
-                  std::string::npos)
+        const std::uint64_t seed = start_seed(4, unstuck::testing::condition("stasis"), 0, starts);
+        EXPECT_NE(f.caption.find("start seed " + std::to_string(seed)), std::string::npos)
             << f.caption;
       }
       if (!f.id.starts_with("path-")) return;

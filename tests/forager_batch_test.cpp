@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "condition_names.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/trial.hpp"
@@ -89,7 +90,7 @@ class ForagerBatchTest : public ::testing::Test {
         const bool ended = twins[i].patches_left == 0 || twins[i].fault_step >= 0;
         if (ended || k % every == 0 || k == steps) {
           batch.store(i, out[i]);
-          expect_same_state(out[i], twins[i], condition_name(conditions[i]).data());
+          expect_same_state(out[i], twins[i], conditions[i].name().data());
           if (::testing::Test::HasFailure()) return;
         }
         if (ended) batch.release(i);
@@ -110,7 +111,8 @@ TYPED_TEST(ForagerBatchTest, EveryLaneGivesTheScalarStepsBitsInEveryCondition) {
     std::vector<ForagerState> states;
     std::vector<Condition> conditions;
     for (int lane = 0; lane < kLanes; ++lane) {
-      const Condition c = kAllConditions[static_cast<std::size_t>(group * kLanes + lane) % 5];
+      const Condition c = all_conditions()[static_cast<std::size_t>(group * kLanes + lane) %
+                                           all_conditions().size()];
       conditions.push_back(c);
       states.push_back(this->model_.make_state(trial_seed(7, c, group * kLanes + lane)));
     }
@@ -130,8 +132,8 @@ TYPED_TEST(ForagerBatchTest, LanesMatchWithAGateExponentAndNetworkOfAnotherShape
   s.network.synapses.push_back({"LCS", "EXTRA", 0.7, false});
   s.network.synapses.push_back({"EXTRA", "RM", -0.3, true});
   const ForagerModel model(s);
-  const Condition kinds[] = {Condition::stasis_cyclic, Condition::stasis, Condition::random,
-                             Condition::stasis_noise};
+  const Condition kinds[] = {testing::condition("stasis+cyclic"), testing::condition("stasis"),
+                             testing::condition("random"), testing::condition("stasis+noise")};
   std::vector<ForagerState> states;
   std::vector<Condition> conditions;
   for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
@@ -161,7 +163,8 @@ TYPED_TEST(ForagerBatchTest, LanesMatchInArenasWithFewerAndMoreSegments) {
     std::vector<ForagerState> states;
     std::vector<Condition> conditions;
     for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
-      conditions.push_back(kAllConditions[static_cast<std::size_t>(lane + 1) % 5]);
+      conditions.push_back(
+          all_conditions()[static_cast<std::size_t>(lane + 1) % all_conditions().size()]);
       states.push_back(model.make_state(trial_seed(13, conditions.back(), lane)));
     }
     this->expect_lanes_match_scalar(model, states, conditions, 20000, 1013);
@@ -173,7 +176,7 @@ TYPED_TEST(ForagerBatchTest, OddStatesTakeTheScalarFunctionsRarePathsAlike) {
   // A heading of 1e-30 (sin x = x), one beyond the reduction's range (the C library's sin and
   // cos), a NaN (the numerical guard), and an ordinary one, side by side.
   std::vector<ForagerState> states;
-  std::vector<Condition> conditions(TestFixture::kLanes, Condition::stasis_cyclic);
+  std::vector<Condition> conditions(TestFixture::kLanes, testing::condition("stasis+cyclic"));
   const double headings[] = {1e-30, 1e7, std::numeric_limits<double>::quiet_NaN(), 0.5};
   for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
     ForagerState st = this->model_.make_state(trial_seed(5, conditions[lane], lane));
@@ -185,12 +188,12 @@ TYPED_TEST(ForagerBatchTest, OddStatesTakeTheScalarFunctionsRarePathsAlike) {
 
 TYPED_TEST(ForagerBatchTest, StoreGivesBackWhatLoadTook) {
   const ForagerModel& model = this->model_;
-  ForagerState st = model.make_state(trial_seed(2, Condition::stasis_noise, 4));
-  for (int k = 0; k < 2500; ++k) model.step(Condition::stasis_noise, st);
+  ForagerState st = model.make_state(trial_seed(2, testing::condition("stasis+noise"), 4));
+  for (int k = 0; k < 2500; ++k) model.step(testing::condition("stasis+noise"), st);
   typename TestFixture::Batch batch(model);
   const int lane = TestFixture::kLanes - 1;
-  batch.load(lane, Condition::stasis_noise, st);
-  ForagerState back = model.make_state(trial_seed(9, Condition::reactive, 0));
+  batch.load(lane, testing::condition("stasis+noise"), st);
+  ForagerState back = model.make_state(trial_seed(9, testing::condition("reactive"), 0));
   batch.store(lane, back);
   expect_same_state(back, st, "round trip");
   EXPECT_EQ(batch.steps(lane), st.step);
@@ -201,11 +204,11 @@ TYPED_TEST(ForagerBatchTest, StoreGivesBackWhatLoadTook) {
 TYPED_TEST(ForagerBatchTest, OnlyBusyLanesAdvance) {
   typename TestFixture::Batch batch(this->model_);
   for (int lane = 0; lane < TestFixture::kLanes; ++lane) EXPECT_FALSE(batch.busy(lane));
-  const ForagerState st = this->model_.make_state(trial_seed(1, Condition::random, 0));
+  const ForagerState st = this->model_.make_state(trial_seed(1, testing::condition("random"), 0));
   const int last = TestFixture::kLanes - 1;
-  batch.load(0, Condition::random, st);
-  batch.load(2, Condition::random, st);
-  batch.load(last, Condition::random, st);
+  batch.load(0, testing::condition("random"), st);
+  batch.load(2, testing::condition("random"), st);
+  batch.load(last, testing::condition("random"), st);
   batch.release(2);
   for (int k = 0; k < 10; ++k) batch.step();
   EXPECT_TRUE(batch.busy(0));
@@ -219,12 +222,12 @@ TYPED_TEST(ForagerBatchTest, OnlyBusyLanesAdvance) {
 TYPED_TEST(ForagerBatchTest, StoodStillMeansPinnedWithASettledNetwork) {
   // A reactive agent pressed against a barrier for 20,000 steps has settled; a fresh one moves.
   const ForagerModel& model = this->model_;
-  ForagerState pinned = model.make_state(trial_seed(1, Condition::reactive, 0));
-  for (int k = 0; k < 20000; ++k) model.step(Condition::reactive, pinned);
-  const ForagerState fresh = model.make_state(trial_seed(1, Condition::reactive, 1));
+  ForagerState pinned = model.make_state(trial_seed(1, testing::condition("reactive"), 0));
+  for (int k = 0; k < 20000; ++k) model.step(testing::condition("reactive"), pinned);
+  const ForagerState fresh = model.make_state(trial_seed(1, testing::condition("reactive"), 1));
   typename TestFixture::Batch batch(model);
-  batch.load(0, Condition::reactive, pinned);
-  batch.load(1, Condition::reactive, fresh);
+  batch.load(0, testing::condition("reactive"), pinned);
+  batch.load(1, testing::condition("reactive"), fresh);
   batch.step();
   EXPECT_TRUE(batch.stood_still(0));
   EXPECT_FALSE(batch.stood_still(1));

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_process.hpp"
+#include "condition_names.hpp"
 #include "robust_scenarios.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/experiment.hpp"
@@ -40,7 +41,7 @@ bool finite_state(const ForagerState& st) {
 TEST(ForagerNumerical, OverflowStopsTheTrialAtTheFaultStep) {
   for (bool nan : {false, true}) {
     const ForagerModel model(blowing_scenario(nan));
-    for (Condition c : kAllConditions) {
+    for (Condition c : all_conditions()) {
       ForagerState state = model.make_state(trial_seed(3, c, 0));
       long long first_bad = -1;
       long long observed = 0;
@@ -48,7 +49,7 @@ TEST(ForagerNumerical, OverflowStopsTheTrialAtTheFaultStep) {
         ++observed;
         if (first_bad < 0 && !finite_state(st)) first_bad = st.step;
       });
-      SCOPED_TRACE(std::string(condition_name(c)) + (nan ? " nan" : " inf"));
+      SCOPED_TRACE(std::string(c.name()) + (nan ? " nan" : " inf"));
       ASSERT_GT(first_bad, 1) << "the fault must come some steps in";
       EXPECT_EQ(r.failure, Failure::numerical);
       EXPECT_EQ(r.fault_step, first_bad);
@@ -62,7 +63,7 @@ TEST(ForagerNumerical, OverflowStopsTheTrialAtTheFaultStep) {
 
 TEST(ForagerNumerical, AHealthyNetworkNeverFaults) {
   const ForagerModel model(testing::robust_scenario());
-  for (Condition c : kAllConditions) {
+  for (Condition c : all_conditions()) {
     const TrialResult r = run_trial(model, c, trial_seed(3, c, 0), 5000);
     EXPECT_NE(r.failure, Failure::numerical);
     EXPECT_EQ(r.fault_step, -1);
@@ -75,7 +76,8 @@ TEST(ForagerNumerical, CommandsReportTheFaultAsAResult) {
   testing::write_text(file, scenario_to_toml(blowing_scenario(false)));
   const ForagerModel model(blowing_scenario(false));
   const TrialResult expected =
-      run_trial(model, Condition::random, trial_seed(5, Condition::random, 1), 100000);
+      run_trial(model, testing::condition("random"), trial_seed(5, testing::condition("random"), 1),
+                100000);
   ASSERT_EQ(expected.failure, Failure::numerical);
 
   const auto run = testing::run_cli({"run", "--condition", "random", "--seed", "5", "--trial",

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "condition_names.hpp"
 #include "robust_scenarios.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/random.hpp"
@@ -70,7 +71,8 @@ TEST(ForagerStress, BodyNeverOverlapsASolidAndStateStaysFinite) {
     ++arenas;
     const double r = s.body.radius;
     const double tolerance = 1e-9 * (1.0 + r);
-    const Condition c = arenas % 2 == 0 ? Condition::random : Condition::stasis_noise;
+    const Condition c =
+        testing::condition(arenas % 2 == 0 ? "random" : "stasis+noise");
     ForagerState state = model->make_state(rng.next_u64());
     run_trial(*model, c, state, kSteps, [&](const ForagerState& st) {
       ++steps;

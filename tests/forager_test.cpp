@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "condition_names.hpp"
 #include "test_scenarios.hpp"
 #include "unstuck/error.hpp"
 
@@ -123,7 +124,7 @@ double turn_toward(Vec2 patch_center, double heading, int steps) {
   ForagerState st = model.make_state({50, 50}, heading, 1);
   double turn = 0.0;
   for (int k = 0; k < steps; ++k) {
-    model.step(Condition::reactive, st);
+    model.step(testing::condition("reactive"), st);
     turn += st.turn;
   }
   return turn;
@@ -154,13 +155,13 @@ TEST(Forager, TasteIsOneOnlyInContact) {
   const double touch = s.body.radius + s.food.radius_per_sqrt_size * std::sqrt(1.0);
   for (const double gap : {5.0, 0.5, 1e-6}) {
     ForagerState st = model.make_state(c - Vec2{0, touch + gap}, 0.0, 1);
-    model.step(Condition::reactive, st);
+    model.step(testing::condition("reactive"), st);
     EXPECT_EQ(st.taste, 0.0) << "gap " << gap;
     EXPECT_EQ(st.patches[0].size, 1.0);
   }
   for (const double overlap : {1e-6, 0.5, touch}) {
     ForagerState st = model.make_state(c - Vec2{0, touch - overlap}, 0.0, 1);
-    model.step(Condition::reactive, st);
+    model.step(testing::condition("reactive"), st);
     EXPECT_EQ(st.taste, 1.0) << "overlap " << overlap;
     EXPECT_LT(st.patches[0].size, 1.0);
   }
@@ -172,9 +173,9 @@ TEST(Forager, ShrinkingPatchLosesContactWithAStillAgent) {
   const Vec2 c = s.arena.patches[0].center;
   const double touch = s.body.radius + s.food.radius_per_sqrt_size;
   ForagerState st = model.make_state(c - Vec2{touch - 1e-6, 0}, 0.0, 1);
-  model.step(Condition::reactive, st);
+  model.step(testing::condition("reactive"), st);
   EXPECT_EQ(st.taste, 1.0);
-  model.step(Condition::reactive, st);
+  model.step(testing::condition("reactive"), st);
   EXPECT_EQ(st.taste, 0.0);  // the rim receded: the agent must re-approach
 }
 
@@ -187,7 +188,7 @@ TEST(Forager, EatingShrinksAtEatRateAndRemovesBelowFloor) {
   double previous = st.patches[0].size;
   long long consumed_at = -1;
   for (int k = 1; k <= 1000 && consumed_at < 0; ++k) {
-    model.step(Condition::reactive, st);
+    model.step(testing::condition("reactive"), st);
     ASSERT_EQ(st.taste, 1.0) << "step " << k;
     if (st.patches[0].eaten) {
       consumed_at = k;
@@ -210,7 +211,7 @@ TEST(Forager, EatingShrinksAtEatRateAndRemovesBelowFloor) {
   EXPECT_EQ(st.patches[0].size, 0.0);
   EXPECT_EQ(st.patches[0].radius, 0.0);
   EXPECT_EQ(model.concentration(st.patches, c + Vec2{20, 0}), 0.0);
-  model.step(Condition::reactive, st);
+  model.step(testing::condition("reactive"), st);
   EXPECT_EQ(st.taste, 0.0);  // gone: nothing left to touch
   EXPECT_EQ(st.patches_left, 0);
 }
@@ -220,7 +221,7 @@ TEST(Forager, OnlyTheNearestTouchedPatchIsEaten) {
   s.arena.patches = {{{40, 80}, 1.0}, {{47, 80}, 1.0}};
   const ForagerModel model(s);
   ForagerState st = model.make_state({43.0, 80.0}, 0.0, 1);  // touches both, nearer the first
-  model.step(Condition::reactive, st);
+  model.step(testing::condition("reactive"), st);
   EXPECT_EQ(st.taste, 1.0);
   EXPECT_LT(st.patches[0].size, 1.0);
   EXPECT_EQ(st.patches[1].size, 1.0);
@@ -232,10 +233,10 @@ TEST(Forager, StraightDriveSpeedIsKvTimesMeanMotorRate) {
   Scenario s = open_scenario(/*motor_bias=*/1.0, /*chemotaxis=*/false);
   const ForagerModel model(s);
   ForagerState st = model.make_state({20, 20}, 0.0, 1);
-  for (int k = 0; k < 50; ++k) model.step(Condition::reactive, st);
+  for (int k = 0; k < 50; ++k) model.step(testing::condition("reactive"), st);
   // Motors at rate 1 (bias 1, tau = dt), so speed = k_v, straight along +x.
   const Vec2 before = st.position;
-  model.step(Condition::reactive, st);
+  model.step(testing::condition("reactive"), st);
   EXPECT_NEAR(st.position.x - before.x, s.body.k_v * s.dt, 1e-12);
   EXPECT_NEAR(st.position.y, 20.0, 1e-12);
   EXPECT_EQ(st.turn, 0.0);
@@ -249,11 +250,11 @@ TEST(Forager, TurnRateIsKThetaTimesMotorDifference) {
   }
   const ForagerModel model(s);
   ForagerState st = model.make_state({50, 30}, 3.0, 1);
-  for (int k = 0; k < 20; ++k) model.step(Condition::reactive, st);
+  for (int k = 0; k < 20; ++k) model.step(testing::condition("reactive"), st);
   double x0 = st.position.x, x1 = x0, y0 = st.position.y, y1 = y0;
   for (int k = 0; k < 2000; ++k) {
     const Vec2 before = st.position;
-    model.step(Condition::reactive, st);
+    model.step(testing::condition("reactive"), st);
     // m_l - m_r = 0.4 (a right turn, dtheta > 0); speed k_v (0.7 + 0.3) / 2.
     ASSERT_NEAR(st.turn, s.body.k_theta * 0.4 * s.dt, 1e-12);
     ASSERT_NEAR(norm(st.position - before), s.body.k_v * 0.5 * s.dt, 1e-9);
@@ -275,7 +276,7 @@ void expect_never_crosses(const Scenario& s, Vec2 start, double heading, int ste
   const Segment barrier = s.arena.barriers.at(0);
   ForagerState st = model.make_state(start, heading, 3);
   for (int k = 0; k < steps; ++k) {
-    model.step(Condition::reactive, st);
+    model.step(testing::condition("reactive"), st);
     ASSERT_LE(st.position.y, barrier.a.y - r + 1e-9) << "step " << k;
     for (const Segment& solid : model.solids())
       ASSERT_GE(distance(solid, st.position), r - 1e-9) << "step " << k;
@@ -302,13 +303,14 @@ TEST(Forager, ReactiveChemotaxisStaysBehindBarrierFromRandomStarts) {
   const Scenario s = walled_scenario();
   const ForagerModel model(s);
   const double r = s.body.radius;
-  for (const Condition c : {Condition::reactive, Condition::random, Condition::stasis_cyclic}) {
+  for (const Condition c : {testing::condition("reactive"), testing::condition("random"),
+                            testing::condition("stasis+cyclic")}) {
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
       ForagerState st = model.make_state(seed);
       for (int k = 0; k < 3000; ++k) {
         model.step(c, st);
         ASSERT_LE(st.position.y, 50.0 - r + 1e-9)
-            << condition_name(c) << " seed " << seed << " step " << k;
+            << c.name() << " seed " << seed << " step " << k;
         ASSERT_GE(st.position.x, r - 1e-9);
         ASSERT_LE(st.position.x, s.arena.width - r + 1e-9);
         ASSERT_GE(st.position.y, r - 1e-9);
@@ -338,24 +340,17 @@ double max_abs_turn(Condition c, int steps, double* max_gate = nullptr) {
 
 TEST(Forager, ConditionsWireTheRandomCurrents) {
   double gate = -1.0;
-  EXPECT_EQ(max_abs_turn(Condition::reactive, 100, &gate), 0.0);
+  EXPECT_EQ(max_abs_turn(testing::condition("reactive"), 100, &gate), 0.0);
   EXPECT_EQ(gate, 0.0);
   // Stasis alone: gate shut while stasis is low, so the injection does not reach the motors.
-  EXPECT_EQ(max_abs_turn(Condition::stasis, 20, &gate), 0.0);
+  EXPECT_EQ(max_abs_turn(testing::condition("stasis"), 20, &gate), 0.0);
   EXPECT_EQ(gate, 0.0);
   // Motor noise reaches the motors even with the gate shut.
-  EXPECT_GT(max_abs_turn(Condition::stasis_noise, 20, &gate), 0.0);
+  EXPECT_GT(max_abs_turn(testing::condition("stasis+noise"), 20, &gate), 0.0);
   EXPECT_EQ(gate, 0.0);
   // Random: the synapses are fixed open.
-  EXPECT_GT(max_abs_turn(Condition::random, 20, &gate), 0.0);
+  EXPECT_GT(max_abs_turn(testing::condition("random"), 20, &gate), 0.0);
   EXPECT_EQ(gate, open_scenario().conditions.random_weight);
-}
-
-TEST(Forager, ConditionNamesRoundTrip) {
-  for (const Condition c : kAllConditions) EXPECT_EQ(parse_condition(condition_name(c)), c);
-  EXPECT_EQ(parse_condition("stasis+cyclic"), Condition::stasis_cyclic);
-  EXPECT_FALSE(parse_condition("Stasis"));
-  EXPECT_FALSE(parse_condition(""));
 }
 
 // ---- Starts and determinism ----------------------------------------------------------------
@@ -392,7 +387,7 @@ void expect_same_state(const ForagerState& a, const ForagerState& b) {
 
 TEST(Forager, SameSeedGivesIdenticalState) {
   const ForagerModel model(open_scenario());
-  for (const Condition c : kAllConditions) {
+  for (const Condition c : all_conditions()) {
     ForagerState a = model.make_state(42);
     ForagerState b = model.make_state(42);
     for (int k = 0; k < 1500; ++k) {
@@ -409,16 +404,16 @@ TEST(Forager, SameSeedGivesIdenticalState) {
 TEST(Forager, CopiesAreIndependentSnapshots) {
   const ForagerModel model(open_scenario());
   ForagerState a = model.make_state(7);
-  for (int k = 0; k < 300; ++k) model.step(Condition::stasis_noise, a);
+  for (int k = 0; k < 300; ++k) model.step(testing::condition("stasis+noise"), a);
   const ForagerState snapshot = a;
   ForagerState replay = a;
-  for (int k = 0; k < 300; ++k) model.step(Condition::stasis_noise, a);
+  for (int k = 0; k < 300; ++k) model.step(testing::condition("stasis+noise"), a);
   // The snapshot did not move with the original.
   EXPECT_EQ(snapshot.step, 300);
   EXPECT_EQ(a.step, 600);
   EXPECT_FALSE(snapshot.rng == a.rng);  // the noise stream moved on in the original only
   // Replaying from the snapshot reproduces the original exactly.
-  for (int k = 0; k < 300; ++k) model.step(Condition::stasis_noise, replay);
+  for (int k = 0; k < 300; ++k) model.step(testing::condition("stasis+noise"), replay);
   expect_same_state(a, replay);
 }
 

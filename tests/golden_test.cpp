@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "condition_names.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
@@ -100,23 +101,23 @@ std::string hex(std::uint64_t v) {
 
 std::string result_line(Condition c, int trial, const TrialResult& r) {
   std::ostringstream out;
-  out << "trial " << condition_name(c) << ' ' << trial << ' ' << r.seed << ' ' << r.steps << ' '
+  out << "trial " << c.name() << ' ' << trial << ' ' << r.seed << ' ' << r.steps << ' '
       << (r.found_all ? 1 : 0) << ' ' << r.patches_eaten << ' '
       << (r.failure == Failure::none ? "-" : std::string(failure_name(r.failure)));
   return out.str();
 }
 
 std::string hash_line(Condition c, std::uint64_t hash) {
-  return "state " + std::string(condition_name(c)) + " 0 " + hex(hash);
+  return "state " + std::string(c.name()) + " 0 " + hex(hash);
 }
 
 // Final-state hash of trial 0 of every condition, the trials shared among `threads` threads.
 std::vector<std::uint64_t> final_state_hashes(const ForagerModel& model, int threads) {
-  std::vector<std::uint64_t> hashes(kAllConditions.size());
+  std::vector<std::uint64_t> hashes(all_conditions().size());
   auto work = [&](int first) {
-    for (std::size_t i = static_cast<std::size_t>(first); i < kAllConditions.size();
+    for (std::size_t i = static_cast<std::size_t>(first); i < all_conditions().size();
          i += static_cast<std::size_t>(threads)) {
-      const Condition c = kAllConditions[i];
+      const Condition c = all_conditions()[i];
       ForagerState s = model.make_state(trial_seed(kSeed, c, 0));
       run_trial(model, c, s, kMaxSteps);
       hashes[i] = state_hash(s);
@@ -150,8 +151,8 @@ std::vector<std::string> golden_lines(const ExperimentResult& result,
     for (int t = 0; t < kTrials; ++t)
       lines.push_back(result_line(cr.condition, t, cr.runs[static_cast<std::size_t>(t)]));
   }
-  for (std::size_t i = 0; i < kAllConditions.size(); ++i)
-    lines.push_back(hash_line(kAllConditions[i], hashes[i]));
+  for (std::size_t i = 0; i < all_conditions().size(); ++i)
+    lines.push_back(hash_line(all_conditions()[i], hashes[i]));
   return lines;
 }
 
@@ -205,7 +206,7 @@ TEST_P(Golden, ScenarioFileIsStable) {
 TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
   if (generating()) GTEST_SKIP() << "generating";
   const std::vector<std::string> expected = read_expected(GetParam());
-  ASSERT_EQ(expected.size(), kAllConditions.size() * (kTrials + 1))
+  ASSERT_EQ(expected.size(), all_conditions().size() * (kTrials + 1))
       << "missing or incomplete " << results_path(GetParam());
   const std::vector<std::uint64_t> hashes = final_state_hashes(*model_, 1);
   // lanes = 8 and 4 step the trials in ForagerBatch lanes of that width (where the build and CPU
@@ -228,7 +229,7 @@ TEST_P(Golden, PerTrialResultsOnOneAndTwoThreads) {
 template <int W>
 void expect_batch_final_states(const ForagerModel& model) {
   const std::vector<std::uint64_t> expected = final_state_hashes(model, 1);
-  const auto condition = [](int lane) { return kAllConditions[lane % kAllConditions.size()]; };
+  const auto condition = [](int lane) { return all_conditions()[lane % all_conditions().size()]; };
   ForagerBatch<W> batch(model);
   std::vector<ForagerState> states;
   for (int lane = 0; lane < W; ++lane)
@@ -251,8 +252,8 @@ void expect_batch_final_states(const ForagerModel& model) {
   }
   for (int lane = 0; lane < W; ++lane)
     EXPECT_EQ(state_hash(states[static_cast<std::size_t>(lane)]),
-              expected[static_cast<std::size_t>(lane) % kAllConditions.size()])
-        << W << " lanes, lane " << lane << ", " << condition_name(condition(lane));
+              expected[static_cast<std::size_t>(lane) % all_conditions().size()])
+        << W << " lanes, lane " << lane << ", " << condition(lane).name();
 }
 
 TEST_P(Golden, FinalStateHashThroughBatchLanes) {
@@ -275,7 +276,7 @@ TEST_P(Golden, FinalStateHashIndependentOfThreads) {
   const std::vector<std::uint64_t> two = final_state_hashes(*model_, 2);
   EXPECT_EQ(one, two);
   // A run interrupted by nothing and one stepped by hand end in the same state.
-  const Condition c = Condition::stasis_cyclic;
+  const Condition c = testing::condition("stasis+cyclic");
   ForagerState by_hand = model_->make_state(trial_seed(kSeed, c, 0));
   while (by_hand.step < kMaxSteps && by_hand.patches_left > 0 && by_hand.fault_step < 0)
     model_->step(c, by_hand);

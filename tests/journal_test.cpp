@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_process.hpp"
+#include "condition_names.hpp"
 #include "unstuck/error.hpp"
 
 namespace unstuck {
@@ -15,7 +16,8 @@ using testing::scratch_dir;
 using testing::write_text;
 
 JournalHeader header() {
-  return {7, 3, 5000, {Condition::random, Condition::stasis_cyclic}, 0x0123456789abcdefull};
+  return {7, 3, 5000, {testing::condition("random"), testing::condition("stasis+cyclic")},
+          0x0123456789abcdefull};
 }
 
 TrialResult result_for(const JournalHeader& h, std::size_t ci, int trial, Failure f) {
@@ -135,7 +137,7 @@ TEST(Journal, MalformedLinesAreRefusedWithFileAndLine) {
     write_text(path, base + line + "\n");
     return error_of(path);
   };
-  const std::uint64_t s01 = trial_seed(7, Condition::random, 1);
+  const std::uint64_t s01 = trial_seed(7, testing::condition("random"), 1);
   const std::string seed01 = std::to_string(s01);
   EXPECT_NE(with_line("{\"condition\":\"random\",\"trial\":1,\"seed\":5,\"found_all\":true,"
                       "\"steps\":9,\"patches_eaten\":1,\"failure\":null,\"fault_step\":-1}")
@@ -197,7 +199,7 @@ TEST(Journal, AnotherExperimentIsRefusedNamingTheFlag) {
   o.max_steps = 1;
   EXPECT_EQ(message(o).rfind("--max-steps:", 0), 0u);
   o = h;
-  o.conditions = {Condition::stasis_cyclic, Condition::random};
+  o.conditions = {testing::condition("stasis+cyclic"), testing::condition("random")};
   EXPECT_EQ(message(o).rfind("--conditions:", 0), 0u);
   o = h;
   o.scenario_hash = 1;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "atomic_file.hpp"
+#include "condition_names.hpp"
 #include "figure_set.hpp"
 #include "render_fixtures.hpp"
 #include "scenario_toml.hpp"
@@ -33,7 +34,7 @@ TEST(PathRecorder, RecordsTheStartAndEveryStepAndWhenPatchesAreEaten) {
   const Vec2 start = state.position;
   PathRecorder recorder(model, state);
   std::vector<int> left_seen;
-  const TrialResult r = run_trial(model, Condition::stasis_cyclic, state, 20000,
+  const TrialResult r = run_trial(model, unstuck::testing::condition("stasis+cyclic"), state, 20000,
                                   [&](const ForagerState& s) {
                                     recorder(s);
                                     left_seen.push_back(s.patches_left);
@@ -72,8 +73,10 @@ TEST(ReadTrace, ReadsBackWhatRunTraceWrote) {
     ASSERT_EQ(cli.status, 0) << cli.output;
     const PathRecord read = read_trace(dir / "t.csv", s);
     const PathRecord live = record_trial(
-        model, Condition::stasis_cyclic,
-        make_trial_state(model, 5, Condition::stasis_cyclic, trial, Starts::independent), 20000);
+        model, unstuck::testing::condition("stasis+cyclic"),
+        make_trial_state(model, 5, unstuck::testing::condition("stasis+cyclic"), trial,
+                         Starts::independent),
+        20000);
     ASSERT_EQ(read.samples.size(), live.samples.size());
     for (std::size_t k = 0; k < live.samples.size(); k += 97) {
       EXPECT_FLOAT_EQ(read.samples[k].x, live.samples[k].x) << k;

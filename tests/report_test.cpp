@@ -7,6 +7,7 @@
 #include <regex>
 
 #include "atomic_file.hpp"
+#include "condition_names.hpp"
 #include "render_fixtures.hpp"
 #include "results_json.hpp"
 #include "scenario_toml.hpp"
@@ -36,9 +37,9 @@ TEST(ReportHtml, HasTable1BesideThePaperTheTestsAndEveryFigure) {
   r.config.seed = 77;
   r.config.trials = 2;
   r.config.max_steps = 1000;
-  for (Condition c : {Condition::random, Condition::stasis_cyclic}) {
+  for (const char* name : {"random", "stasis+cyclic"}) {
     ConditionResult cr;
-    cr.condition = c;
+    cr.condition = unstuck::testing::condition(name);
     for (long long steps : {400LL, 600LL}) cr.runs.push_back({1, true, steps, 4, Failure::none, -1});
     r.conditions.push_back(cr);
   }

@@ -9,6 +9,8 @@
 #include <limits>
 #include <string>
 
+#include "condition_names.hpp"
+
 namespace unstuck {
 namespace {
 
@@ -17,17 +19,18 @@ ExperimentResult hand_built() {
   r.config.trials = 3;
   r.config.seed = std::numeric_limits<std::uint64_t>::max();  // beyond 2^53: must stay exact
   r.config.max_steps = 1000;
-  r.config.conditions = {Condition::reactive, Condition::random, Condition::stasis_cyclic};
+  r.config.conditions = {testing::condition("reactive"), testing::condition("random"),
+                         testing::condition("stasis+cyclic")};
   ConditionResult reactive, random, cyclic;
-  reactive.condition = Condition::reactive;
+  reactive.condition = testing::condition("reactive");
   reactive.runs = {{11, false, 1000, 1, Failure::stasis, -1},
                    {12, false, 1000, 0, Failure::other, -1},
                    {13, false, 400, 0, Failure::numerical, 400}};
-  random.condition = Condition::random;
+  random.condition = testing::condition("random");
   random.runs = {{0xFFFFFFFFFFFFFFF1ull, true, 300, 2, Failure::none, -1},
                  {22, false, 1000, 1, Failure::cycle, -1},
                  {23, false, 1000, 1, Failure::cycle, -1}};
-  cyclic.condition = Condition::stasis_cyclic;
+  cyclic.condition = testing::condition("stasis+cyclic");
   cyclic.runs = {{31, true, 100, 2, Failure::none, -1},
                  {32, true, 200, 2, Failure::none, -1},
                  {33, true, 600, 2, Failure::none, -1}};
@@ -123,13 +126,16 @@ TEST(ResultsJson, ScenarioHashIsFnv1a64) {
   EXPECT_EQ(scenario_hash("foobar"), 0x85944171f73967e8ull);
 }
 
-TEST(ResultsJson, PaperRowsAreTheTable) {
-  EXPECT_EQ(paper_row(Condition::reactive).found_all, 0);
-  EXPECT_TRUE(std::isnan(paper_row(Condition::reactive).mean));
-  EXPECT_EQ(paper_row(Condition::random).mean, 25868);
-  EXPECT_EQ(paper_row(Condition::stasis).mean, 15074);
-  EXPECT_EQ(paper_row(Condition::stasis_noise).mean, 18505);
-  EXPECT_EQ(paper_row(Condition::stasis_cyclic).mean, 15438);
+// Each condition's "paper" is its row of the condition table; null for one the paper did not run.
+TEST(ResultsJson, PaperRowsComeFromTheConditionTable) {
+  const nlohmann::ordered_json doc = results_to_json(hand_built(), "unstuck reproduce", 0);
+  EXPECT_EQ(doc["conditions"][0]["paper"].dump(),
+            R"({"found_all":0,"mean_steps":null,"sd_steps":null})");
+  EXPECT_EQ(doc["conditions"][1]["paper"].dump(),
+            R"({"found_all":100,"mean_steps":25868.0,"sd_steps":12999.0})");
+  EXPECT_EQ(doc["conditions"][2]["paper"].dump(),
+            R"({"found_all":100,"mean_steps":15438.0,"sd_steps":8587.0})");
+  EXPECT_TRUE(paper_json(std::nullopt).is_null());
 }
 
 // Shared starts: a run's start seed is its trial's, whatever the condition.

@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 
+#include "condition_names.hpp"
 #include "test_scenarios.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/random.hpp"
@@ -218,7 +219,8 @@ TEST(RunTrial, ChemotaxisFindsAReachablePatch) {
   ForagerState st = model.make_state({50, 30}, std::numbers::pi / 2, 5);
   long long observed = 0;
   const TrialResult r =
-      run_trial(model, Condition::reactive, st, 20000, [&](const ForagerState&) { ++observed; });
+      run_trial(model, testing::condition("reactive"), st, 20000,
+                [&](const ForagerState&) { ++observed; });
   EXPECT_TRUE(r.found_all);
   EXPECT_EQ(r.failure, Failure::none);
   EXPECT_EQ(r.patches_eaten, 1);
@@ -231,7 +233,7 @@ TEST(RunTrial, ChemotaxisFindsAReachablePatch) {
 TEST(RunTrial, StepLimitEndsTheTrial) {
   const ForagerModel model(open_scenario());
   ForagerState st = model.make_state({50, 30}, std::numbers::pi / 2, 5);
-  const TrialResult r = run_trial(model, Condition::reactive, st, 10);
+  const TrialResult r = run_trial(model, testing::condition("reactive"), st, 10);
   EXPECT_FALSE(r.found_all);
   EXPECT_EQ(r.steps, 10);
   EXPECT_EQ(r.patches_eaten, 0);
@@ -242,7 +244,7 @@ TEST(RunTrial, StepLimitEndsTheTrial) {
 TEST(RunTrial, AgentPressedAgainstBarrierFailsByStasis) {
   const ForagerModel model(walled_scenario(1.0, false));
   ForagerState st = model.make_state({50, 30}, std::numbers::pi / 2, 5);
-  const TrialResult r = run_trial(model, Condition::reactive, st, 3000);
+  const TrialResult r = run_trial(model, testing::condition("reactive"), st, 3000);
   EXPECT_FALSE(r.found_all);
   EXPECT_EQ(r.steps, 3000);
   EXPECT_EQ(r.failure, Failure::stasis);
@@ -257,7 +259,7 @@ TEST(RunTrial, AgentTurningInCirclesFailsByCycle) {
   s.classify.window_steps = 2000;  // 200 s at 0.4 rad/s: about 12.7 turns
   const ForagerModel model(s);
   ForagerState st = model.make_state({50, 35}, 0.0, 5);
-  const TrialResult r = run_trial(model, Condition::reactive, st, 3000);
+  const TrialResult r = run_trial(model, testing::condition("reactive"), st, 3000);
   EXPECT_FALSE(r.found_all);
   EXPECT_EQ(r.failure, Failure::cycle);
 }
@@ -268,8 +270,8 @@ TEST(RunTrial, TheDefaultArenasWidestLoopIsACycle) {
   // default loop_extent must admit a loop that spans the compartment (it was 70 u, and this
   // trial was "other").
   const ForagerModel model(paper_scenario());
-  ForagerState st = model.make_state(trial_seed(34, Condition::stasis, 3));
-  const TrialResult r = run_trial(model, Condition::stasis, st, 1'000'000);
+  ForagerState st = model.make_state(trial_seed(34, testing::condition("stasis"), 3));
+  const TrialResult r = run_trial(model, testing::condition("stasis"), st, 1'000'000);
   EXPECT_FALSE(r.found_all);
   EXPECT_EQ(r.failure, Failure::cycle);
 }
@@ -284,7 +286,7 @@ TEST(RunTrial, NonFiniteStateIsANumericalFailure) {
   s.network.synapses.push_back({"LI", "RI", 1e308, false});
   const ForagerModel model(s);
   ForagerState st = model.make_state({50, 30}, 0.0, 5);
-  const TrialResult r = run_trial(model, Condition::reactive, st, 1000);
+  const TrialResult r = run_trial(model, testing::condition("reactive"), st, 1000);
   EXPECT_EQ(r.failure, Failure::numerical);
   EXPECT_FALSE(r.found_all);
   EXPECT_GE(r.fault_step, 1);
@@ -294,13 +296,13 @@ TEST(RunTrial, NonFiniteStateIsANumericalFailure) {
 
 TEST(RunTrial, SeededOverloadRecordsSeedAndMatchesExplicitStart) {
   const ForagerModel model(open_scenario());
-  for (const Condition c : kAllConditions) {
+  for (const Condition c : all_conditions()) {
     const TrialResult r = run_trial(model, c, 1234, 800);
     EXPECT_EQ(r.seed, 1234u);
     ForagerState st = model.make_state(1234);
     TrialResult manual = run_trial(model, c, st, 800);
     manual.seed = 1234;
-    EXPECT_EQ(r, manual) << condition_name(c);
+    EXPECT_EQ(r, manual) << c.name();
   }
 }
 
@@ -337,23 +339,23 @@ TEST(RunTrial, FixedPointStretchesGiveTheStepByStepState) {
   ForagerState stretched = by_hand, every_step = by_hand, sparse = by_hand;
   FailureClassifier classifier(sc.classify);
   while (by_hand.step < cap) {
-    model.step(Condition::reactive, by_hand);
+    model.step(testing::condition("reactive"), by_hand);
     if (by_hand.step > cap - sc.classify.window_steps)
       classifier.observe(by_hand.position, by_hand.turn);
   }
   const TrialResult expected = trial_result(by_hand, 1, classifier);
-  const TrialResult r1 = run_trial(model, Condition::reactive, stretched, cap);
+  const TrialResult r1 = run_trial(model, testing::condition("reactive"), stretched, cap);
   long long seen_all = 0, seen_sparse = 0, last = -1;
-  const TrialResult r2 =
-      run_trial(model, Condition::reactive, every_step, cap, EveryStepObserver{&seen_all});
-  const TrialResult r3 = run_trial(model, Condition::reactive, sparse, cap,
+  const TrialResult r2 = run_trial(model, testing::condition("reactive"), every_step, cap,
+                                   EveryStepObserver{&seen_all});
+  const TrialResult r3 = run_trial(model, testing::condition("reactive"), sparse, cap,
                                    CountingObserver<1000>{&seen_sparse, &last});
   EXPECT_EQ(r1, expected);
   EXPECT_EQ(r2, expected);
   EXPECT_EQ(r3, expected);
   EXPECT_EQ(r1.failure, Failure::stasis);
   // It did reach the fixed point, so the stretches were taken.
-  EXPECT_TRUE(model.at_reactive_fixed_point(Condition::reactive, stretched));
+  EXPECT_TRUE(model.at_reactive_fixed_point(testing::condition("reactive"), stretched));
   for (const ForagerState* s : {&stretched, &every_step, &sparse}) {
     EXPECT_EQ(s->step, by_hand.step);
     EXPECT_EQ(s->position, by_hand.position);

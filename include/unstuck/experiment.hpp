@@ -35,7 +35,7 @@ struct ExperimentConfig {
   std::uint64_t seed = 1;           ///< experiment seed
   int threads = 0;                  ///< worker threads; 0 = all hardware threads
   long long max_steps = 1'000'000;  ///< step limit per trial, >= 1
-  std::vector<Condition> conditions{kAllConditions.begin(), kAllConditions.end()};
+  std::vector<Condition> conditions = all_conditions();  ///< in the table's order by default
   /// Trials each worker steps at once, in ForagerBatch SIMD lanes: 0 for the widest batch the
   /// CPU and model support, 8 or 4 for at most that many, 1 for one trial at a time (see
   /// batch_width). The results are the same whatever the lanes.
@@ -45,15 +45,14 @@ struct ExperimentConfig {
 };
 
 struct ConditionResult {
-  Condition condition = Condition::reactive;
+  Condition condition;
   std::vector<TrialResult> runs;  ///< indexed by trial
   int found_all = 0;
   Summary steps;  ///< over the trials that found all food
 };
 
 struct Comparison {
-  Condition a = Condition::reactive;
-  Condition b = Condition::reactive;
+  Condition a, b;
   std::optional<WelchResult> test;  ///< nullopt if either side has < 2 successes
 };
 
@@ -73,7 +72,8 @@ struct ExperimentResult {
 int batch_width(int lanes, const ForagerModel& model);
 
 /// Seed of trial `trial` of condition `c` in an experiment with seed `seed`: the seed of the
-/// trial's own stream (and, with Starts::independent, of its start pose).
+/// trial's own stream (and, with Starts::independent, of its start pose), from the condition's
+/// stream slot (ConditionDef::stream).
 std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial);
 /// Seed of the stream that draws trial `trial`'s start pose under Starts::shared.
 std::uint64_t start_seed(std::uint64_t seed, int trial);

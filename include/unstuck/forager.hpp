@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "unstuck/conditions.hpp"
 #include "unstuck/ctrnn.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/geometry.hpp"
@@ -21,16 +22,6 @@
 #include "unstuck/random.hpp"
 
 namespace unstuck {
-
-/// The five experimental conditions of the paper's Table 1.
-enum class Condition { reactive, random, stasis, stasis_noise, stasis_cyclic };
-inline constexpr std::array<Condition, 5> kAllConditions = {
-    Condition::reactive, Condition::random, Condition::stasis, Condition::stasis_noise,
-    Condition::stasis_cyclic};
-
-/// "reactive", "random", "stasis", "stasis+noise", "stasis+cyclic".
-std::string_view condition_name(Condition c);
-std::optional<Condition> parse_condition(std::string_view name);
 
 /// Where the step's sines, cosines and logarithms come from.
 enum class MathLibrary {
@@ -234,7 +225,7 @@ class ForagerModel {
   /// every step after it while nothing else changes the state, only writes the fixed point's
   /// outputs, runs the detectors and the gate, and counts itself.
   bool at_reactive_fixed_point(Condition condition, const ForagerState& state) const;
-  /// step(Condition::reactive, state) for a state at_reactive_fixed_point(): the same bits,
+  /// step(condition, state) for a state at_reactive_fixed_point(condition): the same bits,
   /// without the check (undefined for any other state). run_trial takes the steps of a trial
   /// that reached its fixed point with it.
   void step_at_fixed_point(ForagerState& state) const;
@@ -263,7 +254,7 @@ class ForagerModel {
 
  private:
   // Step 3: the detectors on LSI, RSI and TS (reward = taste), and the gate for the next step.
-  void observe_and_gate(Condition condition, ForagerState& state) const;
+  void observe_and_gate(const ConditionDef& condition, ForagerState& state) const;
   template <int Width>
   friend class ForagerBatch;
 

@@ -90,7 +90,8 @@ class ForagerBatch {
   // 8 only, see LaneVectors), so that no load or store of one straddles two cache lines; the
   // heap arrays are allocated on the same boundary.
   static constexpr std::size_t kAlign = 8 * Width;
-  // Per-lane conditions, as masks (all ones where the lane's condition is the named one).
+  // Per-lane conditions, as masks (all ones where the lane's ConditionDef sets the flag:
+  // inject, motor_noise, gate_fixed, gate_stasis alone, gate_stasis with gate_cyclic).
   alignas(kAlign) Int injects_{};
   Int noisy_{}, random_{}, stasis_gate_{}, cyclic_gate_{};
   Int active_{};  // all ones where busy

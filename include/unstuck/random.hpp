@@ -16,8 +16,9 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-/// Seed of one trial's stream from the experiment seed, the condition index and the trial
-/// index. Independent of thread count and execution order by construction.
+/// Seed of one trial's stream from the experiment seed, the condition's stream slot
+/// (ConditionDef::stream) and the trial index. Independent of thread count and execution order
+/// by construction.
 constexpr std::uint64_t derive_seed(std::uint64_t experiment_seed, std::uint64_t condition,
                                     std::uint64_t trial) {
   return mix64(mix64(mix64(experiment_seed) ^ (condition + 1)) ^ (trial + 0x632BE59BD9B4E019ull));

@@ -31,7 +31,7 @@ std::string hex64(std::uint64_t v) {
 
 std::string conditions_text(const std::vector<Condition>& cs) {
   std::string out;
-  for (Condition c : cs) out += (out.empty() ? "" : ",") + std::string(condition_name(c));
+  for (Condition c : cs) out += (out.empty() ? "" : ",") + std::string(c.name());
   return out;
 }
 
@@ -114,7 +114,9 @@ JournalHeader parse_header(const json& j, const std::string& where) {
   if (!cs.is_array() || cs.empty()) r.fail("'conditions': expected a non-empty list of names");
   for (const json& c : cs) {
     const auto parsed = c.is_string() ? parse_condition(c.get<std::string>()) : std::nullopt;
-    if (!parsed) r.fail("'conditions': unknown condition " + c.dump());
+    if (!parsed)
+      r.fail("'conditions': unknown condition " + c.dump() + " (expected " + condition_choices() +
+             ")");
     h.conditions.push_back(*parsed);
   }
   const std::string hash = r.text("scenario_hash");
@@ -183,7 +185,7 @@ JournalContents read_journal(const std::filesystem::path& path) {
     const std::string cname = r.text("condition");
     std::size_t ci = h.conditions.size();
     for (std::size_t i = 0; i < h.conditions.size(); ++i) {
-      if (condition_name(h.conditions[i]) == cname) ci = i;
+      if (h.conditions[i].name() == cname) ci = i;
     }
     if (ci == h.conditions.size())
       r.fail("condition '" + cname + "' is not one of the header's (" +
@@ -284,7 +286,7 @@ JournalWriter JournalWriter::create(const std::filesystem::path& path, const Jou
   h["trials"] = header.trials;
   h["max_steps"] = header.max_steps;
   json cs = json::array();
-  for (Condition c : header.conditions) cs.push_back(std::string(condition_name(c)));
+  for (Condition c : header.conditions) cs.push_back(std::string(c.name()));
   h["conditions"] = cs;
   h["scenario_hash"] = hex64(header.scenario_hash);
   h["starts"] = std::string(starts_name(header.starts));
@@ -306,7 +308,7 @@ JournalWriter JournalWriter::append_to(const std::filesystem::path& path,
 
 void JournalWriter::append(std::size_t condition_index, int trial, const TrialResult& r) {
   json j;
-  j["condition"] = std::string(condition_name(header_.conditions.at(condition_index)));
+  j["condition"] = std::string(header_.conditions.at(condition_index).name());
   j["trial"] = trial;
   j["seed"] = r.seed;
   j["found_all"] = r.found_all;

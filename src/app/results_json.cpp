@@ -1,21 +1,8 @@
 #include "results_json.hpp"
 
-#include <cmath>
-#include <limits>
+#include <optional>
 
 namespace unstuck {
-
-PaperRow paper_row(Condition c) {
-  constexpr double none = std::numeric_limits<double>::quiet_NaN();
-  switch (c) {
-    case Condition::reactive: return {0, none, none};
-    case Condition::random: return {100, 25868, 12999};
-    case Condition::stasis: return {90, 15074, 9476};
-    case Condition::stasis_noise: return {100, 18505, 13869};
-    case Condition::stasis_cyclic: return {100, 15438, 8587};
-  }
-  return {0, none, none};
-}
 
 std::uint64_t scenario_hash(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -28,11 +15,53 @@ std::uint64_t scenario_hash(const std::string& text) {
 
 namespace {
 
-nlohmann::ordered_json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+nlohmann::ordered_json number_or_null(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+char hex_digit(unsigned v) {
+  return "0123456789abcdef"[v & 0xf];
 }
 
 }  // namespace
+
+nlohmann::ordered_json paper_json(const std::optional<PaperRow>& paper) {
+  if (!paper) return nullptr;
+  return {{"found_all", paper->found_all},
+          {"mean_steps", number_or_null(paper->mean)},
+          {"sd_steps", number_or_null(paper->sd)}};
+}
+
+nlohmann::ordered_json conditions_to_json() {
+  using json = nlohmann::ordered_json;
+  json rows = json::array();
+  for (const ConditionDef& d : condition_table()) {
+    json row;
+    row["name"] = std::string(d.name);
+    row["label"] = std::string(d.label);
+    std::string colour = "#";
+    for (int shift = 20; shift >= 0; shift -= 4) colour += hex_digit(d.colour >> shift);
+    row["colour"] = colour;
+    row["dashed"] = d.dashed;
+    json paper = paper_json(d.paper);
+    if (d.paper) {
+      paper["trials"] = d.paper->trials;
+      paper["note"] = d.paper->note.empty() ? json(nullptr) : json(std::string(d.paper->note));
+    }
+    row["paper"] = paper;
+    row["gate_fixed"] = d.gate_fixed;
+    row["gate_stasis"] = d.gate_stasis;
+    row["gate_cyclic"] = d.gate_cyclic;
+    row["inject"] = d.inject;
+    row["motor_noise"] = d.motor_noise;
+    row["strategy"] = std::string(strategy_name(d.strategy));
+    row["stream"] = d.stream;
+    row["timeline"] = d.timeline;
+    row["deterministic"] = d.deterministic();
+    rows.push_back(row);
+  }
+  return {{"conditions", rows}};
+}
 
 nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std::string& command,
                                        std::uint64_t scenario_hash) {
@@ -56,14 +85,14 @@ nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std
   doc["starts"] = std::string(starts_name(cfg.starts));
   doc["seed_derivation"] =
       cfg.starts == Starts::shared
-          ? "trial seed = derive_seed(seed, condition index, trial index); start pose from "
+          ? "trial seed = derive_seed(seed, condition stream, trial index); start pose from "
             "start_seed = derive_start_seed(seed, trial index), the same for every condition"
-          : "trial seed = derive_seed(seed, condition index, trial index); start pose from "
+          : "trial seed = derive_seed(seed, condition stream, trial index); start pose from "
             "start_seed = the trial seed";
   json conditions = json::array();
   for (const ConditionResult& cr : result.conditions) {
     json c;
-    c["name"] = std::string(condition_name(cr.condition));
+    c["name"] = std::string(cr.condition.name());
     c["trials"] = cr.runs.size();
     c["found_all"] = cr.found_all;
     c["mean_steps"] = cr.found_all > 0 ? json(cr.steps.mean) : json(nullptr);
@@ -75,10 +104,7 @@ nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std
       failures[std::string(failure_name(f))] = n;
     }
     c["failures"] = failures;
-    const PaperRow paper = paper_row(cr.condition);
-    c["paper"] = {{"found_all", paper.found_all},
-                  {"mean_steps", number_or_null(paper.mean)},
-                  {"sd_steps", number_or_null(paper.sd)}};
+    c["paper"] = paper_json(cr.condition.def().paper);
     json runs = json::array();
     for (std::size_t i = 0; i < cr.runs.size(); ++i) {
       const TrialResult& r = cr.runs[i];
@@ -101,8 +127,8 @@ nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std
   json comparisons = json::array();
   for (const Comparison& cmp : result.comparisons) {
     json c;
-    c["a"] = std::string(condition_name(cmp.a));
-    c["b"] = std::string(condition_name(cmp.b));
+    c["a"] = std::string(cmp.a.name());
+    c["b"] = std::string(cmp.b.name());
     c["t"] = cmp.test ? json(cmp.test->t) : json(nullptr);
     c["df"] = cmp.test ? json(cmp.test->df) : json(nullptr);
     c["p"] = cmp.test ? json(cmp.test->p) : json(nullptr);

@@ -8,13 +8,15 @@
 
 namespace unstuck {
 
-/// Paper's Table 1 for a condition, where the paper reports it.
-struct PaperRow {
-  int found_all;
-  double mean;  ///< NaN where the paper gives none
-  double sd;
-};
-PaperRow paper_row(Condition c);
+/// A condition's paper row as results.json records it: {found_all, mean_steps, sd_steps}, null
+/// for a condition the paper did not run.
+nlohmann::ordered_json paper_json(const std::optional<PaperRow>& paper);
+
+/// The condition table, as `unstuck conditions --json` prints it: {"conditions": [row, ...]},
+/// each row's ConditionDef fields by their names (colour as "#rrggbb", strategy by
+/// strategy_name), deterministic(), and paper (as paper_json, plus trials and note; null if
+/// none).
+nlohmann::ordered_json conditions_to_json();
 
 /// The results document. `command` is the command line that produced it.
 nlohmann::ordered_json results_to_json(const ExperimentResult& result, const std::string& command,

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "atomic_file.hpp"
@@ -37,8 +38,8 @@ Starts starts_or_throw(const std::string& name, const std::string& flag) {
 
 Condition condition_or_throw(const std::string& name, const std::string& flag) {
   if (auto c = parse_condition(name)) return *c;
-  throw InvalidInput(flag + ": unknown condition '" + name +
-                     "' (expected reactive, random, stasis, stasis+noise or stasis+cyclic)");
+  throw InvalidInput(flag + ": unknown condition '" + name + "' (expected " +
+                     condition_choices() + ")");
 }
 
 std::string thousands(double v) {
@@ -53,6 +54,10 @@ std::string thousands(double v) {
   return (n < 0 ? "-" : "") + out;
 }
 
+std::string thousands(const std::optional<double>& v) {
+  return v ? thousands(*v) : "-";
+}
+
 void print_table(std::ostream& o, const ExperimentResult& r) {
   char line[256];
   o << "Table 1: foraging time in steps, over the trials that found all food\n";
@@ -60,14 +65,16 @@ void print_table(std::ostream& o, const ExperimentResult& r) {
                 "found all", "mean", "sd", "found", "mean", "sd");
   o << line;
   for (const ConditionResult& cr : r.conditions) {
-    const PaperRow p = paper_row(cr.condition);
+    const std::optional<PaperRow>& p = cr.condition.def().paper;
     const std::string found =
         std::to_string(cr.found_all) + "/" + std::to_string(cr.runs.size());
-    std::snprintf(line, sizeof line, "  %-14s %10s %9s %9s   |        %5d %9s %9s\n",
-                  std::string(condition_name(cr.condition)).c_str(), found.c_str(),
+    std::snprintf(line, sizeof line, "  %-14s %10s %9s %9s   |        %5s %9s %9s\n",
+                  std::string(cr.condition.name()).c_str(), found.c_str(),
                   cr.found_all > 0 ? thousands(cr.steps.mean).c_str() : "-",
-                  cr.found_all > 1 ? thousands(cr.steps.sd).c_str() : "-", p.found_all,
-                  thousands(p.mean).c_str(), thousands(p.sd).c_str());
+                  cr.found_all > 1 ? thousands(cr.steps.sd).c_str() : "-",
+                  p ? std::to_string(p->found_all).c_str() : "-",
+                  thousands(p ? p->mean : std::nullopt).c_str(),
+                  thousands(p ? p->sd : std::nullopt).c_str());
     o << line;
   }
   o << "\nTrials that did not find all food, by failure (stasis: stuck in place; cycle: looping)\n";
@@ -80,15 +87,14 @@ void print_table(std::ostream& o, const ExperimentResult& r) {
     for (const auto& [f, n] : count)
       text += (text.empty() ? "" : ", ") + std::to_string(n) + " " + std::string(failure_name(f));
     std::snprintf(line, sizeof line, "  %-14s %s\n",
-                  std::string(condition_name(cr.condition)).c_str(),
-                  text.empty() ? "none" : text.c_str());
+                  std::string(cr.condition.name()).c_str(), text.empty() ? "none" : text.c_str());
     o << line;
   }
   o << "\nWelch's t-tests on the mean steps (two-sided; significant at alpha = 0.05)\n";
   std::snprintf(line, sizeof line, "  %-14s %-14s %9s %9s %11s\n", "a", "b", "t", "df", "p");
   o << line;
   for (const Comparison& c : r.comparisons) {
-    const std::string a(condition_name(c.a)), b(condition_name(c.b));
+    const std::string a(c.a.name()), b(c.b.name());
     if (!c.test) {
       std::snprintf(line, sizeof line, "  %-14s %-14s %9s %9s %11s  (too few trials found all)\n",
                     a.c_str(), b.c_str(), "-", "-", "-");
@@ -213,7 +219,7 @@ int run(const RunOptions& opt) {
     trace.commit();
   }
   result.seed = seed;
-  std::cout << "condition      " << condition_name(condition) << "\n"
+  std::cout << "condition      " << condition.name() << "\n"
             << "trial          " << opt.trial << " (experiment seed " << opt.seed
             << ", trial seed " << seed << ")\n"
             << "start          x " << start.x << ", y " << start.y << ", heading "
@@ -304,6 +310,39 @@ int scenario(const ScenarioOptions& opt) {
   std::cout << opt.check << ": valid scenario (" << s.arena.patches.size() << " patches, "
             << s.arena.barriers.size() << " barriers, " << s.network.neurons.size()
             << " neurons)\n";
+  return 0;
+}
+
+int conditions(const ConditionsOptions& opt) {
+  if (opt.json) {
+    std::cout << conditions_to_json().dump(2) << "\n";
+    return 0;
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "%-14s %-15s %-14s %-6s %-11s %6s %8s   | paper: %7s %9s %9s\n",
+                "condition", "strategy", "gate", "inject", "motor noise", "stream", "timeline",
+                "found", "mean", "sd");
+  std::cout << line;
+  for (const ConditionDef& d : condition_table()) {
+    const std::string gate = d.gate_fixed ? "fixed"
+                             : d.gate_stasis && d.gate_cyclic ? "stasis+cyclic"
+                             : d.gate_stasis                  ? "stasis"
+                                                              : "shut";
+    const std::string found =
+        d.paper ? std::to_string(d.paper->found_all) + "/" + std::to_string(d.paper->trials) : "-";
+    std::snprintf(line, sizeof line,
+                  "%-14s %-15s %-14s %-6s %-11s %6llu %8s   |        %7s %9s %9s\n",
+                  std::string(d.name).c_str(), std::string(strategy_name(d.strategy)).c_str(),
+                  gate.c_str(), d.inject ? "yes" : "no", d.motor_noise ? "yes" : "no",
+                  static_cast<unsigned long long>(d.stream), d.timeline ? "yes" : "no",
+                  found.c_str(), thousands(d.paper ? d.paper->mean : std::nullopt).c_str(),
+                  thousands(d.paper ? d.paper->sd : std::nullopt).c_str());
+    std::cout << line;
+  }
+  std::cout << "\ngate: what sets the weight of the injection synapses: fixed "
+               "(conditions.random_weight), gate_weight()\nof the stasis level (and the cyclic "
+               "level), or shut (0). stream: the trials' seed slot, derive_seed(seed,\nstream, "
+               "trial). paper: Table 1 of the paper, where it ran the condition.\n";
   return 0;
 }
 

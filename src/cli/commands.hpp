@@ -17,7 +17,7 @@ struct ReproduceOptions {
   long long max_steps = 1'000'000;
   std::string scenario;  ///< empty: the built-in paper scenario
   std::string out = "results";
-  std::vector<std::string> conditions;  ///< empty: all five
+  std::vector<std::string> conditions;  ///< empty: every condition of the table
   std::string starts = "independent";  ///< ExperimentConfig::starts: "independent" or "shared"
   std::string command_line;
   std::string resume;                    ///< --resume DIR: finish the run journaled there
@@ -51,5 +51,11 @@ struct ScenarioOptions {
   std::string check;
 };
 int scenario(const ScenarioOptions& options);
+
+struct ConditionsOptions {
+  bool json = false;  ///< the table as JSON (conditions_to_json) instead of text
+};
+/// Prints the condition table: what each condition does, its seed slot and the paper's row.
+int conditions(const ConditionsOptions& options);
 
 }  // namespace unstuck::cli

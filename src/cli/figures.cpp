@@ -114,6 +114,7 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
   render::ReportInputs report;
   report.command = command_line;
   report.scenario = scenario_label;
+  report.conditions = model.scenario().conditions;
   if (!result.complete)
     report.notes.push_back("The run was stopped early; the figures show the trials that ran.");
 
@@ -193,7 +194,7 @@ void write_trial_figure(const ForagerModel& model, Condition condition, std::uin
   render::PathRecorder recorder(model, state);
   TrialResult result = run_trial(model, condition, state, max_steps, recorder);
   const render::PathRecord record = recorder.take();
-  const std::string name(condition_name(condition));
+  const std::string name(condition.def().label);
   const std::string caption = name + " trial " + std::to_string(trial) + ", experiment seed " +
                               std::to_string(seed) + ", trial seed " + std::to_string(ts) +
                               ". " + render::outcome_text(record, result, max_steps);

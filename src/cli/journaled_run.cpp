@@ -41,7 +41,7 @@ JournalContents adopt_journal_settings(ReproduceOptions& o) {
   if (!given(o, "--starts")) o.starts = std::string(starts_name(h.starts));
   if (!given(o, "--conditions")) {
     o.conditions.clear();
-    for (Condition c : h.conditions) o.conditions.emplace_back(condition_name(c));
+    for (Condition c : h.conditions) o.conditions.emplace_back(c.name());
   }
   o.out = o.resume;
   return journal;

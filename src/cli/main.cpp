@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "figures.hpp"
 #include "flag_checks.hpp"
+#include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 
 namespace {
@@ -22,6 +23,14 @@ std::vector<std::string> split_commas(const std::string& s) {
     }
   }
   out.push_back(item);
+  return out;
+}
+
+// The condition table's names, comma-separated, for the help text.
+std::string condition_list() {
+  std::string out;
+  for (const unstuck::ConditionDef& d : unstuck::condition_table())
+    out += (out.empty() ? "" : ",") + std::string(d.name);
   return out;
 }
 
@@ -54,8 +63,8 @@ int main(int argc, char** argv) {
   reproduce_cmd->add_option("--scenario", rep.scenario, "Scenario TOML file (default: built-in)");
   reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
   reproduce_cmd->add_option("--conditions", rep_conditions,
-                            "Comma-separated subset of: reactive,random,stasis,stasis+noise,"
-                            "stasis+cyclic");
+                            "Comma-separated subset of: " + condition_list() +
+                                " (default: all; 'unstuck conditions' describes them)");
   reproduce_cmd
       ->add_option("--starts", rep.starts,
                    "Start poses: independent (each condition draws its own) or shared (trial "
@@ -68,7 +77,8 @@ int main(int argc, char** argv) {
 
   RunOptions run_opts;
   auto* run_cmd = app.add_subcommand("run", "Run one trial and print a summary");
-  run_cmd->add_option("--condition", run_opts.condition, "Condition name")->required();
+  run_cmd->add_option("--condition", run_opts.condition, "Condition: one of " + condition_list())
+      ->required();
   run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)")
       ->check(seed_validator());
   run_cmd->add_option("--trial", run_opts.trial, "Trial index: the trial reproduce runs")
@@ -123,6 +133,11 @@ int main(int argc, char** argv) {
   write_opt->excludes(check_opt);
   scenario_cmd->require_option(1);
 
+  ConditionsOptions cond_opts;
+  auto* conditions_cmd = app.add_subcommand(
+      "conditions", "Print the conditions: what each does, its seed slot and the paper's row");
+  conditions_cmd->add_flag("--json", cond_opts.json, "Print the table as JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -162,6 +177,7 @@ int main(int argc, char** argv) {
       return detect(det);
     }
     if (*scenario_cmd) return scenario(sc);
+    if (*conditions_cmd) return conditions(cond_opts);
   } catch (const unstuck::InvalidInput& e) {
     std::cerr << "unstuck: " << e.what() << "\n";
     return 2;

@@ -27,7 +27,7 @@ int batch_width(int lanes, const ForagerModel& model) {
 }
 
 std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial) {
-  return derive_seed(seed, static_cast<std::uint64_t>(c), static_cast<std::uint64_t>(trial));
+  return derive_seed(seed, c.def().stream, static_cast<std::uint64_t>(trial));
 }
 
 std::uint64_t start_seed(std::uint64_t seed, int trial) {
@@ -218,7 +218,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
           ended =
               step >= config.max_steps || batch.patches_left(li) == 0 || batch.fault_step(li) >= 0;
           lane.still = batch.stood_still(li) ? lane.still + 1 : 0;
-          if (!ended && !(lane.condition == Condition::reactive && lane.still >= 8)) continue;
+          if (!ended && !(lane.condition.deterministic() && lane.still >= 8)) continue;
         }
         batch.store(li, lane.state);
         if (!ended) {

@@ -13,29 +13,6 @@
 
 namespace unstuck {
 
-std::string_view condition_name(Condition c) {
-  switch (c) {
-    case Condition::reactive:
-      return "reactive";
-    case Condition::random:
-      return "random";
-    case Condition::stasis:
-      return "stasis";
-    case Condition::stasis_noise:
-      return "stasis+noise";
-    case Condition::stasis_cyclic:
-      return "stasis+cyclic";
-  }
-  return "?";
-}
-
-std::optional<Condition> parse_condition(std::string_view name) {
-  for (Condition c : kAllConditions) {
-    if (condition_name(c) == name) return c;
-  }
-  return std::nullopt;
-}
-
 std::string_view math_library_name(MathLibrary m) {
   return m == MathLibrary::libm ? "libm" : "portable";
 }
@@ -54,10 +31,6 @@ void require_positive(double value, const std::string& key, const std::string& u
 }
 void require_nonnegative(double value, const std::string& key) {
   require(std::isfinite(value) && value >= 0.0, key, "a finite value >= 0", value);
-}
-
-bool uses_injection(Condition c) {
-  return c != Condition::reactive;
 }
 
 // Euler integration of T dv/dt = ... is stable only for dt <= T: refuse a step longer than the
@@ -364,7 +337,7 @@ bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool fi
 }  // namespace
 
 // Inlined into both paths of step(), which call it every step.
-[[gnu::always_inline]] inline void ForagerModel::observe_and_gate(Condition condition,
+[[gnu::always_inline]] inline void ForagerModel::observe_and_gate(const ConditionDef& c,
                                                                   ForagerState& s) const {
   // Detectors on LSI, RSI and TS, reward = taste; the gate for the next step.
   const Wiring& w = wiring_;
@@ -373,26 +346,17 @@ bool keep_fixed_point(StepMemo& m, const ForagerState& s, std::size_t n, bool fi
   const double sigma = s.stasis.observe(watched, s.taste);
   const double cyc = s.cycle.observe(watched);
   const Scenario& sc = scenario_;
-  switch (condition) {
-    case Condition::reactive:
-      s.gate = 0.0;
-      break;
-    case Condition::random:
-      s.gate = sc.conditions.random_weight;
-      break;
-    case Condition::stasis:
-    case Condition::stasis_noise:
-      s.gate = gate_weight(sc.detectors.gate, sigma, 0.0);
-      break;
-    case Condition::stasis_cyclic:
-      s.gate = gate_weight(sc.detectors.gate, sigma, cyc);
-      break;
-  }
+  if (c.gate_fixed)
+    s.gate = sc.conditions.random_weight;
+  else if (c.gate_stasis || c.gate_cyclic)
+    s.gate = gate_weight(sc.detectors.gate, c.gate_stasis ? sigma : 0.0, c.gate_cyclic ? cyc : 0.0);
+  else
+    s.gate = 0.0;
 }
 
 bool ForagerModel::at_reactive_fixed_point(Condition condition, const ForagerState& s) const {
   const StepMemo& memo = s.memo;
-  return condition == Condition::reactive && memo.model == id_ && memo.fixed_ok &&
+  return condition.deterministic() && memo.model == id_ && memo.fixed_ok &&
          at_fixed_point(memo, s, network_.size());
 }
 
@@ -406,7 +370,10 @@ void ForagerModel::step_at_fixed_point(ForagerState& s) const {
   s.taste = memo.fixed_taste;
   s.turn = memo.fixed_turn;
   std::memcpy(s.network.net.data(), memo.fixed_net.data() + 2 * n, n * sizeof(double));
-  if (memo.fixed_finite) observe_and_gate(Condition::reactive, s);
+  // Only a deterministic condition has a fixed point, and its gate stays shut.
+  static constexpr ConditionDef kGateShut{};
+  static_assert(kGateShut.deterministic());
+  if (memo.fixed_finite) observe_and_gate(kGateShut, s);
   ++s.step;
   if (memo.fixed_fault && s.fault_step < 0) s.fault_step = s.step;
 }
@@ -440,7 +407,8 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
     memo.fixed_ok = false;
   }
   const std::size_t n = network_.size();
-  const bool reactive = condition == Condition::reactive;
+  const ConditionDef& cdef = condition.def();
+  const bool reactive = cdef.deterministic();
   if (reactive && memo.fixed_ok && at_fixed_point(memo, s, n)) {
     step_at_fixed_point(s);
     return;
@@ -542,12 +510,12 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   s.input[w.lcs] = lcs;
   s.input[w.rcs] = rcs;
   s.input[w.ts] = s.taste;
-  if (uses_injection(condition)) {
+  if (cdef.inject) {
     const double a = sc.conditions.injection_amplitude;
     s.input[w.lmi] = s.rng.uniform(-a, a);
     s.input[w.rmi] = s.rng.uniform(-a, a);
   }
-  if (condition == Condition::stasis_noise) {
+  if (cdef.motor_noise) {
     const double a = sc.conditions.noise_amplitude;
     s.input[w.lm] = s.rng.uniform(-a, a);
     s.input[w.rm] = s.rng.uniform(-a, a);
@@ -588,7 +556,7 @@ void ForagerModel::step(Condition condition, ForagerState& s) const {
   // 3. Detectors and gate.
   const bool finite_rates =
       std::isfinite(s.network.rate[w.lsi] + s.network.rate[w.rsi] + s.network.rate[w.ts]);
-  if (finite_rates) observe_and_gate(condition, s);
+  if (finite_rates) observe_and_gate(cdef, s);
 
   // 4. Differential drive, then collision with walls and barriers.
   const double ml = s.network.rate[w.lm], mr = s.network.rate[w.rm];

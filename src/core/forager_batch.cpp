@@ -78,11 +78,13 @@ void ForagerBatch<Width>::load(int lane, Condition c, const ForagerState& s) {
   active_[lane] = -1;
   still_[lane] = 0;
   const auto mask = [](bool b) -> std::int64_t { return b ? -1 : 0; };
-  injects_[lane] = mask(c != Condition::reactive);
-  noisy_[lane] = mask(c == Condition::stasis_noise);
-  random_[lane] = mask(c == Condition::random);
-  stasis_gate_[lane] = mask(c == Condition::stasis || c == Condition::stasis_noise);
-  cyclic_gate_[lane] = mask(c == Condition::stasis_cyclic);
+  // The row's behaviour as masks; the table allows no other gates (condition_table_error).
+  const ConditionDef& d = c.def();
+  injects_[lane] = mask(d.inject);
+  noisy_[lane] = mask(d.motor_noise);
+  random_[lane] = mask(d.gate_fixed);
+  stasis_gate_[lane] = mask(d.gate_stasis && !d.gate_cyclic);
+  cyclic_gate_[lane] = mask(d.gate_stasis && d.gate_cyclic);
   x_[lane] = s.position.x;
   y_[lane] = s.position.y;
   heading_[lane] = s.heading;

@@ -5,41 +5,12 @@
 #include <memory>
 
 #include "arena_figure.hpp"
+#include "condition_text.hpp"
 #include "timeline_figure.hpp"
 #include "times_figure.hpp"
 #include "unstuck/trial.hpp"
 
 namespace unstuck::render {
-
-namespace {
-
-std::string condition_note(const Scenario& s, Condition c) {
-  char buf[400];
-  switch (c) {
-    case Condition::reactive:
-      return "Chemotaxis only: no random current reaches the motors.";
-    case Condition::random:
-      std::snprintf(buf, sizeof buf,
-                    "Uniform random current in [-%g, %g] into LMI and RMI at every step, through "
-                    "synapses of fixed weight %g: the whole path is driven by injection.",
-                    s.conditions.injection_amplitude, s.conditions.injection_amplitude,
-                    s.conditions.random_weight);
-      return buf;
-    case Condition::stasis:
-      return "The stasis detector alone opens the gate on the random current.";
-    case Condition::stasis_noise:
-      std::snprintf(buf, sizeof buf,
-                    "The stasis detector opens the gate; in addition, motor noise in [-%g, %g] "
-                    "reaches the motors at every step (not shown by colour).",
-                    s.conditions.noise_amplitude, s.conditions.noise_amplitude);
-      return buf;
-    case Condition::stasis_cyclic:
-      return "The stasis and cycle detectors together open the gate.";
-  }
-  return "";
-}
-
-}  // namespace
 
 namespace {
 
@@ -113,7 +84,7 @@ std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result
       if (i < 0) continue;
       trials.push_back({c.condition, i, result.config.seed, result.config.starts,
                         c.runs[i].steps,
-                        i == chosen.typical && c.condition == Condition::stasis_cyclic});
+                        i == chosen.typical && c.condition.def().timeline});
     }
   }
   return trials;
@@ -183,8 +154,8 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
   const ExperimentConfig& cfg = result.config;
   std::size_t next_trial = 0;  // into experiment_figure_trials(result)
   {
-    const Condition first = result.conditions.empty() ? Condition::reactive
-                                                      : result.conditions.front().condition;
+    const Condition first =
+        result.conditions.empty() ? Condition() : result.conditions.front().condition;
     const std::uint64_t seed = start_seed(cfg.seed, first, 0, cfg.starts);
     const std::optional<ForagerState> agent =
         make_trial_state(model, cfg.seed, first, 0, cfg.starts);
@@ -195,7 +166,7 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
         std::string("The default arena, ") + size + ", drawn to scale. Barriers (black) block "
         "motion but not chemicals; each patch's radius grows with the square root of its size "
         "p; the shading is the chemical field (log scale) the chemosensors read. The agent is "
-        "drawn at the start of " + std::string(condition_name(first)) + " trial 0 (start seed " +
+        "drawn at the start of " + std::string(first.def().label) + " trial 0 (start seed " +
         std::to_string(seed) + "), with its heading and its two chemosensors.";
     const ArenaLayout layout = arena_layout(s, caption);
     emit({"arena", title, caption, layout.width, layout.height,
@@ -214,7 +185,8 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
     const std::uint64_t seed = trial_seed(cfg.seed, c.condition, trial);
     const RecordedFigureTrial typical = trials(next_trial++);
     const PathRecord& record = typical.record;
-    const std::string name(condition_name(c.condition));
+    const ConditionDef& def = c.condition.def();
+    const std::string name(def.name), label(def.label);
     const int n = static_cast<int>(c.runs.size());
     std::string why;
     if (c.runs[trial].found_all) {
@@ -227,13 +199,13 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
             " trials did not find all food; this is the first of the " + std::to_string(same) +
             " that failed by " + std::string(failure_name(c.runs[trial].failure));
     }
-    const std::string caption = "Typical " + name + " trial: trial " + std::to_string(trial) +
+    const std::string caption = "Typical " + label + " trial: trial " + std::to_string(trial) +
                                 " (" + why +
                                 "), experiment seed " + std::to_string(cfg.seed) +
                                 ", trial seed " + std::to_string(seed) + shared_note + ". " +
                                 outcome_text(record, c.runs[trial], cfg.max_steps) + " " +
-                                condition_note(s, c.condition);
-    emit(path_figure(model, typical.path, "path-" + name, "Path of a typical " + name + " trial",
+                                condition_note(def, s.conditions);
+    emit(path_figure(model, typical.path, "path-" + name, "Path of a typical " + label + " trial",
                      caption));
     // Where most trials found all food but some did not, the way they failed is shown too
     // (the paper's stasis agent looping round a patch for ever).
@@ -245,29 +217,34 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
       const std::uint64_t fseed = trial_seed(cfg.seed, c.condition, fail);
       const RecordedFigureTrial failed = trials(next_trial++);
       const std::string fcap =
-          "A failed " + name + " trial: trial " + std::to_string(fail) + ", the first of the " +
+          "A failed " + label + " trial: trial " + std::to_string(fail) + ", the first of the " +
           std::to_string(n - c.found_all) + " of " + std::to_string(n) +
           " that did not find all food (" + std::to_string(same) + " of them by " +
           std::string(failure_name(c.runs[fail].failure)) + "), experiment seed " +
           std::to_string(cfg.seed) + ", trial seed " + std::to_string(fseed) + shared_note + ". " +
           outcome_text(failed.record, c.runs[fail], cfg.max_steps) + " " +
-          condition_note(s, c.condition);
+          condition_note(def, s.conditions);
       emit(path_figure(model, failed.path, "path-" + name + "-failure",
-                       "Path of a failed " + name + " trial", fcap));
+                       "Path of a failed " + label + " trial", fcap));
     }
-    if (c.condition == Condition::stasis_cyclic) {
-      const std::string tcap =
-          "The internal state of the stasis+cyclic trial drawn in path-stasis+cyclic (trial " +
-          std::to_string(trial) + ", trial seed " + std::to_string(seed) +
-          "). When the sensory integrators stop changing and no food is tasted, the stasis "
-          "level rises; above the threshold it opens the gate and random current drives the "
-          "motors, until the chemical input changes again. When sensor events recur at "
-          "regular intervals (a loop), the cyclic level rises and opens the gate too. Numbers "
-          "mark the steps at which patches were eaten up.";
-      const std::string ttitle = "Detectors, gate and sensors over time (stasis+cyclic)";
+    if (def.timeline) {
+      // What the detectors that feed this condition's gate do, as the plot shows it.
+      std::string how;
+      if (def.gate_stasis)
+        how += " When the sensory integrators stop changing and no food is tasted, the stasis "
+               "level rises; above the threshold it opens the gate and random current drives the "
+               "motors, until the chemical input changes again.";
+      if (def.gate_cyclic)
+        how += " When sensor events recur at regular intervals (a loop), the cyclic level rises "
+               "and opens the gate too.";
+      const std::string tcap = "The internal state of the " + label + " trial drawn in path-" +
+                               name + " (trial " + std::to_string(trial) + ", trial seed " +
+                               std::to_string(seed) + ")." + how +
+                               " Numbers mark the steps at which patches were eaten up.";
+      const std::string ttitle = "Detectors, gate and sensors over time (" + label + ")";
       const GateParams gate = s.detectors.gate;
       const double dt = s.dt;
-      emit({"timeline-stasis+cyclic", ttitle, tcap, kTimelineWidth, kTimelineHeight,
+      emit({"timeline-" + name, ttitle, tcap, kTimelineWidth, kTimelineHeight,
             [&record, gate, dt, ttitle, tcap](cairo_t* cr, double w, double h) {
               draw_timeline_figure(cr, w, h, record, gate, dt, ttitle, tcap);
             }});

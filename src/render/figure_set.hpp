@@ -47,12 +47,12 @@ std::string outcome_text(const PathRecord& record, const TrialResult& result,
 
 /// A trial that the experiment's figures draw, run again from its seed.
 struct FigureTrial {
-  Condition condition = Condition::reactive;
+  Condition condition;
   int trial = 0;
   std::uint64_t experiment_seed = 0;  ///< with `starts`, what make_trial_state needs
   Starts starts = Starts::independent;
   long long steps = 0;    ///< its steps in the experiment: its record has steps + 1 samples
-  bool timeline = false;  ///< drawn against time too (timeline-stasis+cyclic), not only its path
+  bool timeline = false;  ///< drawn against time too (timeline-<name>), not only its path
 };
 
 /// The trials for_each_experiment_figure draws, in the order it needs them.
@@ -75,9 +75,10 @@ using FigureTrialSource = std::function<RecordedFigureTrial(std::size_t i)>;
 
 /// Calls emit for each figure of the experiment in turn: arena, a path per condition run (and,
 /// where the typical trial found all food but some trials did not, path-<name>-failure of the
-/// first that failed), timeline-stasis+cyclic (if that condition was run), times. Recorded trials
-/// come from `trials` as their figures need them and live only while those are emitted. All
-/// measuring of text (layouts) happens here, on the calling thread, before each emit.
+/// first that failed), timeline-<name> after the path of a condition whose row sets timeline,
+/// times. Recorded trials come from `trials` as their figures need them and live only while
+/// those are emitted. All measuring of text (layouts) happens here, on the calling thread,
+/// before each emit.
 void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
                                 const std::function<void(const FigureSpec&)>& emit,
                                 const FigureTrialSource& trials);

@@ -3,10 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <sstream>
 
+#include "condition_text.hpp"
 #include "plot.hpp"
-#include "results_json.hpp"
 
 namespace unstuck::render {
 
@@ -60,6 +61,9 @@ namespace {
 std::string steps_text(double v) {
   return std::isfinite(v) ? with_commas(std::llround(v)) : "&ndash;";
 }
+std::string steps_text(const std::optional<double>& v) {
+  return v ? steps_text(*v) : "&ndash;";
+}
 
 const char* kStyle = R"(
 body { font-family: "DejaVu Sans", Verdana, sans-serif; max-width: 1150px; margin: 2em auto;
@@ -93,10 +97,15 @@ std::string report_html(const ExperimentResult& r, const ReportInputs& in) {
     << "<style>" << kStyle << "</style>\n</head>\n<body>\n"
     << "<h1>Escaping static and cyclic behaviour: the experiment, redrawn</h1>\n"
     << "<p>A forager controlled by a chemotaxis CTRNN must find four food patches in an arena "
-       "with a barrier. Five conditions differ in how random current reaches its motors: never "
-       "(reactive), always (random), or gated by a stasis detector, with small motor noise, or by "
-       "stasis and cycle detectors together. This page was written by <code>unstuck "
-       "reproduce</code>; the numbers come from this run, beside the paper's.</p>\n";
+       "with a barrier. The conditions differ in how random current reaches its motors:</p>\n"
+    << "<ul>\n";
+  for (const ConditionResult& c : r.conditions) {
+    const ConditionDef& d = c.condition.def();
+    o << "<li><strong>" << html_escape(std::string(d.label)) << "</strong>: "
+      << html_escape(condition_note(d, in.conditions)) << "</li>\n";
+  }
+  o << "</ul>\n<p>This page was written by <code>unstuck reproduce</code>; the numbers come from "
+       "this run, beside the paper's.</p>\n";
 
   o << "<h2>Run</h2>\n<dl class=\"run\">\n"
     << "<dt>Command</dt><dd><code>" << html_escape(in.command) << "</code></dd>\n"
@@ -123,17 +132,27 @@ std::string report_html(const ExperimentResult& r, const ReportInputs& in) {
        "<th class=\"group\" colspan=\"3\">paper</th></tr>\n"
     << "<tr><th>found all</th><th>mean</th><th>sd</th><th>found all</th><th>mean</th>"
        "<th>sd</th></tr>\n";
+  std::string notes, not_run;
   for (const ConditionResult& c : r.conditions) {
-    const PaperRow p = paper_row(c.condition);
-    o << "<tr><td class=\"name\">" << html_escape(std::string(condition_name(c.condition)))
-      << "</td><td>" << c.found_all << " / " << c.runs.size() << "</td><td>"
+    const ConditionDef& d = c.condition.def();
+    const std::string label = html_escape(std::string(d.label));
+    o << "<tr><td class=\"name\">" << label << "</td><td>" << c.found_all << " / "
+      << c.runs.size() << "</td><td>"
       << (c.found_all > 0 ? steps_text(c.steps.mean) : "&ndash;") << "</td><td>"
-      << (c.found_all > 1 ? steps_text(c.steps.sd) : "&ndash;") << "</td><td>" << p.found_all
-      << " / 100</td><td>" << steps_text(p.mean) << "</td><td>" << steps_text(p.sd)
-      << "</td></tr>\n";
+      << (c.found_all > 1 ? steps_text(c.steps.sd) : "&ndash;") << "</td>";
+    if (const std::optional<PaperRow>& p = d.paper) {
+      o << "<td>" << p->found_all << " / " << p->trials << "</td><td>" << steps_text(p->mean)
+        << "</td><td>" << steps_text(p->sd) << "</td></tr>\n";
+      if (!p->note.empty())
+        notes += " The paper's " + label + " row is " + html_escape(std::string(p->note)) + ".";
+    } else {
+      o << "<td>&ndash;</td><td>&ndash;</td><td>&ndash;</td></tr>\n";
+      not_run += (not_run.empty() ? "" : ", ") + label;
+    }
   }
-  o << "</table>\n<p>The paper's reactive row is from its text (\"never able to find all four "
-       "patches\"); it reports no times for it.</p>\n";
+  if (!not_run.empty()) notes += " The paper did not run " + not_run + ".";
+  o << "</table>\n";
+  if (!notes.empty()) o << "<p>" << notes.substr(1) << "</p>\n";
 
   o << "<h3>Trials that did not find all food</h3>\n<p>Classified from each failed trial's "
        "last steps: <em>stasis</em> if the agent stayed in a small box (stuck in place), "
@@ -144,7 +163,7 @@ std::string report_html(const ExperimentResult& r, const ReportInputs& in) {
     std::map<Failure, int> n;
     for (const TrialResult& t : c.runs)
       if (t.failure != Failure::none && t.steps > 0) ++n[t.failure];
-    o << "<tr><td class=\"name\">" << html_escape(std::string(condition_name(c.condition)))
+    o << "<tr><td class=\"name\">" << html_escape(std::string(c.condition.def().label))
       << "</td><td>" << n[Failure::stasis] << "</td><td>" << n[Failure::cycle] << "</td><td>"
       << n[Failure::other] << "</td><td>" << n[Failure::numerical] << "</td></tr>\n";
   }
@@ -155,8 +174,8 @@ std::string report_html(const ExperimentResult& r, const ReportInputs& in) {
        "except stasis against stasis+cyclic.</p>\n<table>\n<tr><th class=\"name\">a</th>"
        "<th class=\"name\">b</th><th>t</th><th>df</th><th>p</th><th class=\"name\"></th></tr>\n";
   for (const Comparison& c : r.comparisons) {
-    o << "<tr><td class=\"name\">" << html_escape(std::string(condition_name(c.a)))
-      << "</td><td class=\"name\">" << html_escape(std::string(condition_name(c.b))) << "</td>";
+    o << "<tr><td class=\"name\">" << html_escape(std::string(c.a.def().label))
+      << "</td><td class=\"name\">" << html_escape(std::string(c.b.def().label)) << "</td>";
     if (!c.test) {
       o << "<td>&ndash;</td><td>&ndash;</td><td>&ndash;</td><td class=\"ns\">too few trials "
            "found all</td></tr>\n";

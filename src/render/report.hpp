@@ -21,6 +21,7 @@ struct ReportFigure {
 struct ReportInputs {
   std::string command;   ///< the command line that produced the run
   std::string scenario;  ///< which scenario ("built-in (paper)" or a file)
+  ConditionParams conditions;  ///< the scenario's, for the conditions' descriptions
   std::vector<ReportFigure> figures;
   std::vector<std::string> notes;  ///< plain-text remarks (e.g. figures left out and why)
 };

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-
-#include "results_json.hpp"
+#include <optional>
 
 namespace unstuck::render {
 
@@ -36,18 +35,11 @@ void stroke_dashed(cairo_t* cr, bool dashed) {
 }  // namespace
 
 Rgb condition_colour(Condition c) {
-  switch (c) {
-    case Condition::reactive: return okabe_ito::black;
-    case Condition::random: return okabe_ito::orange;
-    case Condition::stasis: return okabe_ito::sky_blue;
-    case Condition::stasis_noise: return okabe_ito::bluish_green;
-    case Condition::stasis_cyclic: return okabe_ito::vermillion;
-  }
-  return okabe_ito::black;
+  return Rgb::hex(c.def().colour);
 }
 
 bool condition_dashed(Condition c) {
-  return c == Condition::reactive || c == Condition::stasis || c == Condition::stasis_noise;
+  return c.def().dashed;
 }
 
 SurvivalCurve survival_curve(const std::vector<TrialResult>& runs) {
@@ -167,15 +159,15 @@ void draw_times_figure(cairo_t* cr, double width, double height, const Experimen
       draw_marker(cr, Marker::square, cx + half + 9, box.py(c.steps.mean), 9.0,
                   okabe_ito::black);
     }
-    const PaperRow p = paper_row(c.condition);
-    if (std::isfinite(p.mean)) {
+    const std::optional<PaperRow>& p = c.condition.def().paper;
+    if (p && p->mean) {
       set_colour(cr, okabe_ito::black);
       cairo_set_line_width(cr, 1.5);
-      draw_marker(cr, Marker::cross, cx - half - 8, box.py(p.mean), 9.0, okabe_ito::black, 1.6);
+      draw_marker(cr, Marker::cross, cx - half - 8, box.py(*p->mean), 9.0, okabe_ito::black, 1.6);
     }
     cairo_restore(cr);
     set_colour(cr, okabe_ito::black);
-    draw_text(cr, cx, box.bottom + 8, std::string(condition_name(c.condition)), kFont,
+    draw_text(cr, cx, box.bottom + 8, std::string(c.condition.def().label), kFont,
               HAlign::centre, VAlign::top);
     draw_text(cr, cx, box.bottom + 24,
               std::to_string(found.size()) + "/" + std::to_string(c.runs.size()) + " found all",
@@ -240,7 +232,7 @@ void draw_times_figure(cairo_t* cr, double width, double height, const Experimen
       cairo_stroke(cr);
     }
     cairo_restore(cr);
-    legend.push_back({std::string(condition_name(c.condition)), colour,
+    legend.push_back({std::string(c.condition.def().label), colour,
                       dashed ? Marker::dashed_line : Marker::line});
   }
   legend.push_back({"censored: cut off at the step limit", okabe_ito::black, Marker::plus});
