@@ -319,9 +319,10 @@ int conditions(const ConditionsOptions& opt) {
     return 0;
   }
   char line[256];
-  std::snprintf(line, sizeof line, "%-14s %-15s %-14s %-6s %-11s %6s %8s   | paper: %7s %9s %9s\n",
-                "condition", "strategy", "gate", "inject", "motor noise", "stream", "timeline",
-                "found", "mean", "sd");
+  // The paper's columns: found all of trials, mean and sd of the steps.
+  std::snprintf(line, sizeof line, "%-14s %-15s %-13s %-6s %-5s %6s %8s | %7s %7s %7s\n",
+                "condition", "strategy", "gate", "inject", "noise", "stream", "timeline", "paper",
+                "mean", "sd");
   std::cout << line;
   for (const ConditionDef& d : condition_table()) {
     const std::string gate = d.gate_fixed ? "fixed"
@@ -331,7 +332,7 @@ int conditions(const ConditionsOptions& opt) {
     const std::string found =
         d.paper ? std::to_string(d.paper->found_all) + "/" + std::to_string(d.paper->trials) : "-";
     std::snprintf(line, sizeof line,
-                  "%-14s %-15s %-14s %-6s %-11s %6llu %8s   |        %7s %9s %9s\n",
+                  "%-14s %-15s %-13s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
                   std::string(d.name).c_str(), std::string(strategy_name(d.strategy)).c_str(),
                   gate.c_str(), d.inject ? "yes" : "no", d.motor_noise ? "yes" : "no",
                   static_cast<unsigned long long>(d.stream), d.timeline ? "yes" : "no",
@@ -340,9 +341,9 @@ int conditions(const ConditionsOptions& opt) {
     std::cout << line;
   }
   std::cout << "\ngate: what sets the weight of the injection synapses: fixed "
-               "(conditions.random_weight), gate_weight()\nof the stasis level (and the cyclic "
-               "level), or shut (0). stream: the trials' seed slot, derive_seed(seed,\nstream, "
-               "trial). paper: Table 1 of the paper, where it ran the condition.\n";
+               "(conditions.random_weight),\ngate_weight() of the stasis level (and the cyclic "
+               "level), or shut (0). stream: the trials'\nseed slot, derive_seed(seed, stream, "
+               "trial). paper: the paper's Table 1, where it ran the condition.\n";
   return 0;
 }
 
