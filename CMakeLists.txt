@@ -54,6 +54,7 @@ set(UNSTUCK_DETECTORS_HEADERS
   include/unstuck/error.hpp
 )
 set(UNSTUCK_CORE_HEADERS
+  include/unstuck/conditions.hpp
   include/unstuck/ctrnn.hpp
   include/unstuck/experiment.hpp
   include/unstuck/forager.hpp
@@ -80,6 +81,7 @@ add_library(unstuck::detectors ALIAS unstuck_detectors)
 
 # The simulation core: no files, terminal or graphics.
 add_library(unstuck_core
+  src/core/conditions.cpp
   src/core/ctrnn.cpp
   src/core/experiment.cpp
   src/core/forager.cpp
@@ -125,6 +127,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(unstuck_render STATIC
   src/render/arena_figure.cpp
+  src/render/condition_text.cpp
   src/render/figure.cpp
   src/render/figure_set.cpp
   src/render/path_record.cpp

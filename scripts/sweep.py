@@ -67,7 +67,7 @@ def main():
     ap.add_argument("--trials", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--max-steps", type=int, default=300000)
-    ap.add_argument("--conditions", default="reactive,random,stasis,stasis+noise,stasis+cyclic")
+    ap.add_argument("--conditions", help="unstuck reproduce --conditions (default: all)")
     ap.add_argument("--write", metavar="FILE",
                     help="write the one variant given as a scenario file (for --scenario) and stop")
     args = ap.parse_args()
@@ -85,9 +85,11 @@ def main():
             return
         for variant in [""] + args.variants:
             out = os.path.join(tmp, "out")
-            run([args.unstuck, "reproduce", "--conditions", args.conditions,
+            run([args.unstuck, "reproduce",
                  "--trials", str(args.trials), "--seed", str(args.seed),
-                 "--max-steps", str(args.max_steps), "--out", out] + settings(variant, base),
+                 "--max-steps", str(args.max_steps), "--out", out]
+                + (["--conditions", args.conditions] if args.conditions else [])
+                + settings(variant, base),
                 variant or "baseline")
             with open(os.path.join(out, "results.json")) as f:
                 doc = json.load(f)

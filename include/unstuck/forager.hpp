@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "unstuck/conditions.hpp"
 #include "unstuck/ctrnn.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/geometry.hpp"
@@ -22,15 +23,6 @@
 
 namespace unstuck {
 
-/// The five experimental conditions of the paper's Table 1.
-enum class Condition { reactive, random, stasis, stasis_noise, stasis_cyclic };
-inline constexpr std::array<Condition, 5> kAllConditions = {
-    Condition::reactive, Condition::random, Condition::stasis, Condition::stasis_noise,
-    Condition::stasis_cyclic};
-
-/// "reactive", "random", "stasis", "stasis+noise", "stasis+cyclic".
-std::string_view condition_name(Condition c);
-std::optional<Condition> parse_condition(std::string_view name);
 
 /// Axis-aligned rectangle [x0, x1] × [y0, y1] [length units].
 struct Rect {

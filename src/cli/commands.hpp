@@ -18,7 +18,7 @@ struct ReproduceOptions {
   std::string scenario;  ///< empty: the built-in paper scenario
   std::vector<std::string> settings;  ///< --set KEY=VALUE, applied on top of the scenario
   std::string out = "results";
-  std::vector<std::string> conditions;  ///< empty: all five
+  std::vector<std::string> conditions;  ///< empty: every condition of the table
   std::string starts = "independent";  ///< ExperimentConfig::starts: "independent" or "shared"
   std::string command_line;
   std::string resume;                    ///< --resume DIR: finish the run journaled there
@@ -54,5 +54,11 @@ struct ScenarioOptions {
   std::vector<std::string> settings;  ///< --set KEY=VALUE, applied to what --write writes
 };
 int scenario(const ScenarioOptions& options);
+
+struct ConditionsOptions {
+  bool json = false;  ///< the table as JSON (conditions_to_json) instead of text
+};
+/// Prints the condition table: what each condition does, its seed slot and the paper's row.
+int conditions(const ConditionsOptions& options);
 
 }  // namespace unstuck::cli

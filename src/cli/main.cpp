@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "figures.hpp"
 #include "flag_checks.hpp"
+#include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 
 namespace {
@@ -31,10 +32,18 @@ void add_set_option(CLI::App* command, std::vector<std::string>& settings, const
       ->add_option("--set", settings,
                    std::string("Set one scenario constant, KEY=VALUE with KEY as in a scenario "
                                "file (detectors.gate.tau_sigma=0.5, body.k_v=1.2, "
-                               "arena.patches[0].size=2, math=libm), on top of ") +
+                               "arena.patches[0].size=2, conditions.random_weight=8), on top of ") +
                        base + "; repeatable")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
+}
+
+// The condition table's names, comma-separated, for the help text.
+std::string condition_list() {
+  std::string out;
+  for (const unstuck::ConditionDef& d : unstuck::condition_table())
+    out += (out.empty() ? "" : ",") + std::string(d.name);
+  return out;
 }
 
 }  // namespace
@@ -67,8 +76,8 @@ int main(int argc, char** argv) {
   add_set_option(reproduce_cmd, rep.settings, "--scenario or the built-in scenario");
   reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
   reproduce_cmd->add_option("--conditions", rep_conditions,
-                            "Comma-separated subset of: reactive,random,stasis,stasis+noise,"
-                            "stasis+cyclic");
+                            "Comma-separated subset of: " + condition_list() +
+                                " (default: all; 'unstuck conditions' describes them)");
   reproduce_cmd
       ->add_option("--starts", rep.starts,
                    "Start poses: independent (each condition draws its own) or shared (trial "
@@ -81,7 +90,8 @@ int main(int argc, char** argv) {
 
   RunOptions run_opts;
   auto* run_cmd = app.add_subcommand("run", "Run one trial and print a summary");
-  run_cmd->add_option("--condition", run_opts.condition, "Condition name")->required();
+  run_cmd->add_option("--condition", run_opts.condition, "Condition: one of " + condition_list())
+      ->required();
   run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)")
       ->check(seed_validator());
   run_cmd->add_option("--trial", run_opts.trial, "Trial index: the trial reproduce runs")
@@ -142,6 +152,11 @@ int main(int argc, char** argv) {
   add_set_option(scenario_cmd, sc.settings, "the built-in scenario");
   scenario_cmd->get_option("--set")->needs(write_opt);
 
+  ConditionsOptions cond_opts;
+  auto* conditions_cmd = app.add_subcommand(
+      "conditions", "Print the conditions: what each does, its seed slot and the paper's row");
+  conditions_cmd->add_flag("--json", cond_opts.json, "Print the table as JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -181,6 +196,7 @@ int main(int argc, char** argv) {
       return detect(det);
     }
     if (*scenario_cmd) return scenario(sc);
+    if (*conditions_cmd) return conditions(cond_opts);
   } catch (const unstuck::InvalidInput& e) {
     std::cerr << "unstuck: " << e.what() << "\n";
     return 2;

@@ -27,7 +27,7 @@ int batch_width(int lanes, const ForagerModel& model) {
 }
 
 std::uint64_t trial_seed(std::uint64_t seed, Condition c, int trial) {
-  return derive_seed(seed, static_cast<std::uint64_t>(c), static_cast<std::uint64_t>(trial));
+  return derive_seed(seed, c.def().stream, static_cast<std::uint64_t>(trial));
 }
 
 std::uint64_t start_seed(std::uint64_t seed, int trial) {
@@ -168,8 +168,9 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
     }
   };
   // kLanes trials at once, a lane taking the next job as soon as its trial ends.
-  // A reactive agent that stands still is handed to the scalar step, whose memo makes a pinned
-  // agent's steps cheap. Either way every trial's steps are those of ForagerModel::step.
+  // A deterministic (reactive) agent that stands still is handed to advance_trial, whose
+  // fixed-point wrapper makes a pinned agent's steps cheap. Either way every trial's steps are
+  // those of ForagerModel::step.
   auto batch_worker = [&]<int kLanes>() {
     struct Lane {
       std::size_t job;
@@ -218,7 +219,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
           ended =
               step >= config.max_steps || batch.patches_left(li) == 0 || batch.fault_step(li) >= 0;
           lane.still = batch.stood_still(li) ? lane.still + 1 : 0;
-          if (!ended && !(lane.condition == Condition::reactive && lane.still >= 8)) continue;
+          if (!ended && !(lane.condition.deterministic() && lane.still >= 8)) continue;
         }
         batch.store(li, lane.state);
         if (!ended) {

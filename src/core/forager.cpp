@@ -14,29 +14,6 @@
 
 namespace unstuck {
 
-std::string_view condition_name(Condition c) {
-  switch (c) {
-    case Condition::reactive:
-      return "reactive";
-    case Condition::random:
-      return "random";
-    case Condition::stasis:
-      return "stasis";
-    case Condition::stasis_noise:
-      return "stasis+noise";
-    case Condition::stasis_cyclic:
-      return "stasis+cyclic";
-  }
-  return "?";
-}
-
-std::optional<Condition> parse_condition(std::string_view name) {
-  for (Condition c : kAllConditions) {
-    if (condition_name(c) == name) return c;
-  }
-  return std::nullopt;
-}
-
 namespace {
 
 void require_positive(double value, const std::string& key, const std::string& unit) {
@@ -241,13 +218,13 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
 
 ConditionLanes<1> condition_lanes(Condition c) {
   const auto mask = [](bool b) -> std::int64_t { return b ? -1 : 0; };
+  const ConditionDef& d = c.def();
   ConditionLanes<1> m;
-  m.inject = mask(c != Condition::reactive);
-  m.motor_noise = mask(c == Condition::stasis_noise);
-  m.gate_fixed = mask(c == Condition::random);
-  m.gate_stasis = mask(c == Condition::stasis || c == Condition::stasis_noise ||
-                       c == Condition::stasis_cyclic);
-  m.gate_cyclic = mask(c == Condition::stasis_cyclic);
+  m.inject = mask(d.inject);
+  m.motor_noise = mask(d.motor_noise);
+  m.gate_fixed = mask(d.gate_fixed);
+  m.gate_stasis = mask(d.gate_stasis);
+  m.gate_cyclic = mask(d.gate_cyclic);
   return m;
 }
 

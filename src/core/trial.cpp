@@ -149,7 +149,7 @@ void advance_trial(const ForagerModel& model, Condition condition, ForagerState&
     if (s.step > watch_from) classifier.observe(s.position, s.turn);
   };
   // Only a condition with no random draws and a shut gate can reach a fixed point.
-  const bool may_fix = condition == Condition::reactive;
+  const bool may_fix = condition.deterministic();
   FixedPointKey key;
   bool still = false;  // the last step left the pose with the same bits
   while (running()) {

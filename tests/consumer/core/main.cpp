@@ -2,7 +2,9 @@
 // the same trial inside a two-thread experiment (where it may run in a SIMD lane). The two must
 // agree bit for bit, as they do in the build tree. Exit status 0 if they do, 1 otherwise.
 #include <cstdio>
+#include <optional>
 
+#include "unstuck/conditions.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
 #include "unstuck/trial.hpp"
@@ -10,7 +12,12 @@
 int main() {
   using namespace unstuck;
   const ForagerModel model(paper_scenario());
-  const Condition c = Condition::stasis_cyclic;
+  const std::optional<Condition> found = parse_condition("stasis+cyclic");
+  if (!found) {
+    std::printf("FAILED: no condition named stasis+cyclic\n");
+    return 1;
+  }
+  const Condition c = *found;
   const long long max_steps = 20'000;
 
   ExperimentConfig config;
