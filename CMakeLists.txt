@@ -59,6 +59,7 @@ add_library(unstuck_core
   src/core/forager_batch_avx512.cpp
   src/core/geometry.cpp
   src/core/paper_scenario.cpp
+  src/core/reachability.cpp
   src/core/stats.cpp
   src/core/trial.cpp
 )
