@@ -71,8 +71,11 @@ add_library(unstuck_io
   src/app/atomic_file.cpp
   src/app/csv.cpp
   src/app/detect_log.cpp
+  src/app/input_file.cpp
   src/app/journal.cpp
   src/app/results_json.cpp
+  src/app/run_lock.cpp
+  src/app/scenario_checks.cpp
   src/app/scenario_toml.cpp
   src/app/toml_guard.cpp
 )

@@ -2,11 +2,14 @@
 // gets exit status 2 and a message naming the file, line, column, key or flag and what was
 // expected.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cstdlib>
 #include <regex>
+#include <thread>
 
 #include "cli_process.hpp"
+#include "input_file.hpp"
 #include "robust_scenarios.hpp"
 #include "scenario_toml.hpp"
 
@@ -60,6 +63,32 @@ int line_of(const std::string& text, const std::string& prefix) {
 TEST_F(CliBadInput, ValidScenarioIsAccepted) {
   const CliResult r = check_scenario(testing::robust_scenario(true));
   EXPECT_EQ(r.status, 0) << r.err;
+}
+
+// Food sealed away from the start is allowed (the walled test arena relies on it) but warned
+// about, by every command that loads the scenario.
+TEST_F(CliBadInput, UnreachablePatchesAreWarnedAbout) {
+  const std::string warning =
+      "unstuck: warning: " + (dir_ / "s.toml").string() +
+      ": arena.patches[0] at (50.0, 80.0) cannot be reached from arena.start_region by a body of "
+      "radius 2.0 (walls and barriers close it off; flood fill on a 0.2 u grid): no trial can "
+      "find all food\n";
+  CliResult r = check_scenario(testing::robust_scenario(true));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, warning);
+  r = run_cli({"run", "--condition", "random", "--max-steps", "10", "--scenario", file_}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, warning);
+  // A doorway in the wall as wide as the body (4 u): no warning.
+  Scenario s = testing::robust_scenario(true);
+  s.arena.barriers = {{{0.0, 50.0}, {48.0, 50.0}}, {{52.0, 50.0}, {100.0, 50.0}}};
+  r = check_scenario(s);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  // Narrower than the body by 0.6 u, more than the grid's slack (2 sqrt(2) cells of 0.2 u):
+  // sealed.
+  s.arena.barriers = {{{0.0, 50.0}, {48.3, 50.0}}, {{51.7, 50.0}, {100.0, 50.0}}};
+  EXPECT_EQ(check_scenario(s).err, warning);
 }
 
 TEST_F(CliBadInput, ScenarioSyntaxErrorNamesFileLineAndColumn) {
@@ -134,8 +163,13 @@ TEST_F(CliBadInput, ScenarioStartRegionWithoutFreeSpace) {
   EXPECT_REFUSED(check_scenario(s), "arena.start_region: no free start point");
   s.arena.start_region = {150.0, 10.0, 190.0, 40.0};  // outside the walls
   EXPECT_REFUSED(check_scenario(s), "arena.start_region: expected x0 and x1 within the arena");
+  // Inverted: the message quotes the two coordinates as written.
   s.arena.start_region = {10.0, 40.0, 90.0, 10.0};
-  EXPECT_REFUSED(check_scenario(s), "arena.start_region: expected x0 <= x1 and y0 <= y1");
+  EXPECT_REFUSED(check_scenario(s),
+                 "arena.start_region: expected x0 <= x1 and y0 <= y1, got y0 = 40, y1 = 10");
+  s.arena.start_region = {60.0, 10.0, 20.5, 40.0};
+  EXPECT_REFUSED(check_scenario(s),
+                 "arena.start_region: expected x0 <= x1 and y0 <= y1, got x0 = 60, x1 = 20.5");
 }
 
 TEST_F(CliBadInput, ScenarioNonFiniteNumbers) {
@@ -163,7 +197,95 @@ TEST_F(CliBadInput, ScenarioErrorsAreTheSameForEveryCommand) {
     EXPECT_REFUSED(r, bad + ":2:10: body.radius: expected a finite value > 0");
   }
   EXPECT_REFUSED(run_cli({"scenario", "--check", (dir_ / "missing.toml").string()}, dir_),
-                 "missing.toml: cannot open scenario file");
+                 "missing.toml: cannot open scenario file: No such file or directory");
+}
+
+// Only what reads as a stream of bytes is a scenario; a directory or a read error is not an
+// empty (that is, the built-in) scenario.
+TEST_F(CliBadInput, ScenarioMustBeAFileAFifoOrStandardInput) {
+  const std::string dir = (dir_ / "a_directory").string();
+  std::filesystem::create_directories(dir);
+  EXPECT_REFUSED(run_cli({"scenario", "--check", dir}, dir_),
+                 dir +
+                     ": cannot read scenario file: expected a regular file, a FIFO or - for "
+                     "standard input, got a directory");
+  const CliResult r = run_cli(
+      {"reproduce", "--scenario", dir, "--trials", "1", "--out", (dir_ / "o").string()}, dir_);
+  EXPECT_REFUSED(r, "got a directory");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "o" / "results.json"));
+  // Reading /proc/self/mem fails (EIO at address 0): an error with the system's reason.
+  EXPECT_REFUSED(run_cli({"scenario", "--check", "/proc/self/mem"}, dir_),
+                 "/proc/self/mem: cannot read scenario file: Input/output error");
+  // A symbolic link loop says so.
+  std::filesystem::create_symlink("loop_b.toml", dir_ / "loop_a.toml");
+  std::filesystem::create_symlink("loop_a.toml", dir_ / "loop_b.toml");
+  EXPECT_REFUSED(run_cli({"scenario", "--check", (dir_ / "loop_a.toml").string()}, dir_),
+                 "cannot open scenario file: Too many levels of symbolic links");
+
+  // Standard input and a FIFO are read.
+  Scenario s = testing::robust_scenario();
+  s.arena.patches.push_back({{20.0, 80.0}, 1.0});  // not the built-in scenario
+  write_text(dir_ / "s.toml", scenario_to_toml(s));
+  const CliResult in = run_cli({"scenario", "--check", "-"}, dir_, 60, dir_ / "s.toml");
+  EXPECT_EQ(in.status, 0) << in.err;
+  EXPECT_NE(in.out.find("valid scenario (2 patches, 0 barriers, 9 neurons)"), std::string::npos)
+      << in.out;
+  const auto fifo = dir_ / "s.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { write_text(fifo, scenario_to_toml(s)); });
+  const CliResult f = run_cli({"scenario", "--check", fifo.string()}, dir_, 60);
+  writer.join();
+  EXPECT_EQ(f.status, 0) << f.err;
+  EXPECT_NE(f.out.find("(2 patches, 0 barriers, 9 neurons)"), std::string::npos) << f.out;
+}
+
+// A scenario file is read only up to kMaxScenarioBytes (named in the message), before parsing.
+TEST_F(CliBadInput, ScenarioSizeIsCappedBeforeParsing) {
+  // At the cap exactly: a comment of that length is a valid scenario (every key the default).
+  std::string text = "#" + std::string(kMaxScenarioBytes - 2, 'x') + "\n";
+  ASSERT_EQ(text.size(), kMaxScenarioBytes);
+  EXPECT_EQ(check_scenario(text).status, 0);
+  text += "\n";
+  EXPECT_REFUSED(check_scenario(text), file_ +
+                                           ": scenario file too large: expected at most "
+                                           "4194304 bytes (4 MiB), got 4194305 bytes");
+  // Through standard input the size is not known beforehand: reading stops past the cap.
+  EXPECT_REFUSED(run_cli({"scenario", "--check", "-"}, dir_, 60, file_),
+                 "<stdin>: scenario file too large: expected at most 4194304 bytes (4 MiB), got "
+                 "more");
+}
+
+TEST_F(CliBadInput, ConditionListsHoldEachConditionOnce) {
+  const std::string out = (dir_ / "o").string();
+  EXPECT_REFUSED(run_cli({"reproduce", "--out", out, "--conditions", "stasis,stasis"}, dir_),
+                 "--conditions: expected each condition once, got 'stasis' twice");
+  EXPECT_REFUSED(run_cli({"reproduce", "--out", out, "--conditions", "random,stasis,random"}, dir_),
+                 "got 'random' twice");
+  EXPECT_REFUSED(run_cli({"reproduce", "--out", out, "--conditions", ""}, dir_),
+                 "--conditions: expected a comma-separated list of condition names, got '' (an "
+                 "empty list)");
+  EXPECT_REFUSED(run_cli({"reproduce", "--out", out, "--conditions", "random,,stasis"}, dir_),
+                 "(an empty name)");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "o"));
+}
+
+// Exit status 2 also when the environment refuses what a flag names: an --out that is a file,
+// an output in a missing directory or that is a directory. Nothing is replaced.
+TEST_F(CliBadInput, PathsThatCannotBeWrittenAreExit2) {
+  write_text(dir_ / "a_file", "mine\n");
+  EXPECT_REFUSED(run_cli({"reproduce", "--out", (dir_ / "a_file").string(), "--trials", "1"}, dir_),
+                 "--out: " + (dir_ / "a_file").string() + " exists and is not a directory");
+  EXPECT_EQ(testing::read_text(dir_ / "a_file"), "mine\n");
+  write_text(dir_ / "log.csv", "a,reward\n1,0\n");
+  EXPECT_REFUSED(run_cli({"detect", (dir_ / "log.csv").string(), "--output",
+                          (dir_ / "no" / "such" / "out.csv").string()},
+                         dir_),
+                 "out.csv: cannot open for writing: No such file or directory");
+  std::filesystem::create_directories(dir_ / "d");
+  EXPECT_REFUSED(run_cli({"scenario", "--write", (dir_ / "d").string()}, dir_),
+                 "cannot write: expected a regular file, a FIFO, a character device or - for "
+                 "standard output, got a directory");
+  EXPECT_TRUE(std::filesystem::is_directory(dir_ / "d"));
 }
 
 class CliBadLog : public CliBadInput {
@@ -198,6 +320,47 @@ TEST_F(CliBadLog, NonNumericAndNonFiniteCellsNameRowAndColumn) {
   }
   EXPECT_REFUSED(detect("a,b,reward\n1,2,nan\n"), ":2: column 3 ('reward'): expected a finite");
   EXPECT_REFUSED(detect("a,b\n\"1,2\n"), ":2: unterminated quoted field");
+}
+
+// alpha_tau * dt <= 1 ties two flags: the one given is blamed, with the value given.
+TEST_F(CliBadLog, TheFlagGivenIsBlamedForAnOutOfRangeProduct) {
+  const std::string csv = "a,reward\n1,0\n2,0\n";
+  CliResult r = detect(csv, {"--dt", "1e308"});
+  EXPECT_REFUSED(r, "unstuck: --dt: expected a step with alpha_tau*dt <= 1 (alpha_tau is ");
+  EXPECT_REFUSED(r, "--alpha-tau sets it), got 1e+308\n");
+  EXPECT_REFUSED(detect(csv, {"--dt", "100", "--alpha-tau", "0.5"}),
+                 "unstuck: --alpha-tau, --dt: expected alpha_tau*dt <= 1, got --alpha-tau 0.5 "
+                 "and --dt 100.0\n");
+  EXPECT_REFUSED(detect(csv, {"--alpha-tau", "20"}),
+                 "unstuck: --alpha-tau: expected a value with 0 <= alpha_tau*dt <= 1, got 20\n");
+}
+
+// A NUL byte (or any control character) in a cell is written as \xNN, so the message is whole.
+TEST_F(CliBadLog, ControlCharactersInACellDoNotCutTheMessage) {
+  const std::string nul(1, '\0');
+  const CliResult r = detect("a,b,reward\n1,2,0\n1,x" + nul + "y\x01,0\n");
+  EXPECT_REFUSED(r, file_ + ":3: column 2 ('b'): expected a finite number, got 'x\\x00y\\x01'\n");
+  EXPECT_REFUSED(detect("a,b" + nul + "c,reward\n1,2,0\n1,z,0\n"),
+                 ":3: column 2 ('b\\x00c'): expected a finite number, got 'z'");
+}
+
+// The header is read in time linear in its width: a log of 100,000 columns (measured: under
+// 0.2 s, where a quadratic search took 8 s) is read whole, and a repeated name found.
+TEST_F(CliBadLog, AHeaderOfAHundredThousandColumns) {
+  const int n = 100'000;
+  std::string header, row;
+  for (int i = 0; i < n; ++i) {
+    header += (i ? ",s" : "s") + std::to_string(i);
+    row += (i ? ",0." : "0.") + std::to_string(i % 7);
+  }
+  CliResult r = detect(header + ",reward\n" + row + ",0\n" + row + ",1\n");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "step,stasis,cyclic,gate\n0,0.0,0.0,0.0\n1,0.0,0.0,0.0\n");
+  // The last sensor can be named, and a duplicate at the very end is found.
+  r = detect(header + ",reward\n" + row + ",0\n", {"--sensors", "s99999,s0"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_REFUSED(detect(header + ",s77777\n" + row + ",0\n"),
+                 ":1: column name 's77777' appears twice");
 }
 
 TEST_F(CliBadLog, MissingColumnsAndEmptyFiles) {

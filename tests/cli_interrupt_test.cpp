@@ -5,13 +5,15 @@
 #include <gtest/gtest.h>
 #include <pty.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli_process.hpp"
 #include "journal.hpp"
-#include "robust_scenarios.hpp"
-#include "scenario_toml.hpp"
 #include "results_json.hpp"
+#include "robust_scenarios.hpp"
+#include "run_lock.hpp"
+#include "scenario_toml.hpp"
 
 namespace unstuck {
 namespace {
@@ -223,6 +225,182 @@ TEST_F(CliInterrupt, ResumeUsesTheJournalAndRefusesAnotherExperiment) {
   EXPECT_EQ(runs[1]["steps"], 300);
   EXPECT_EQ(runs[1]["seed"], trial_seed(11, Condition::random, 1));
   EXPECT_EQ(j["total_steps"], 423);
+}
+
+// Every file under `dir` (but the journal and its lock) and its bytes.
+std::map<std::string, std::string> files_of(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::string name = std::filesystem::relative(e.path(), dir).string();
+    if (e.is_regular_file() && name != kJournalName && name != kRunLockName)
+      files[name] = read_text(e.path());
+  }
+  return files;
+}
+
+// A new run into a directory that holds a finished run leaves that run's results whole until
+// it has its own: interrupted, the old results are as they were (beside the new journal);
+// finished, only the new run's files are there.
+TEST_F(CliInterrupt, ANewRunKeepsTheFinishedResultsUntilItHasItsOwn) {
+  const auto out = dir_ / "out";
+  const auto first =
+      run_cli({"reproduce", "--scenario", scenario_.string(), "--trials", "2", "--max-steps", "500",
+               "--conditions", "random,stasis", "--seed", "5", "--out", out.string()},
+              dir_);
+  ASSERT_EQ(first.status, 0) << first.err;
+  const auto before = files_of(out);
+  ASSERT_TRUE(before.count("results.json") && before.count("report.html") &&
+              before.count("figures/path-stasis.svg"));
+
+  // The second run: another seed, one condition; stopped after a trial.
+  std::vector<std::string> second = reproduce(out);
+  second[std::find(second.begin(), second.end(), "random,stasis+cyclic") - second.begin()] =
+      "random";
+  {
+    Child child(second, dir_ / "out1", dir_ / "err1");
+    ASSERT_TRUE(wait_for_lines(child, out / kJournalName, 1 + 1)) << child.err();
+    child.signal(SIGINT);
+    EXPECT_EQ(child.wait(30), 130) << child.err();
+    EXPECT_NE(child.err().find("the results of the run before it in " + out.string() +
+                               " are as they were"),
+              std::string::npos)
+        << child.err();
+  }
+  EXPECT_EQ(files_of(out), before) << "the finished run's files must stay whole";
+  EXPECT_TRUE(std::filesystem::exists(out / kJournalName));
+  // A fresh run is still refused: the new run is unfinished.
+  const auto third = run_cli(second, dir_);
+  EXPECT_EQ(third.status, 2);
+  EXPECT_NE(third.err.find("holds the journal of an unfinished run"), std::string::npos);
+
+  // Finished: the new run's files only (no path of stasis, which it did not run).
+  const auto resumed = run_cli(
+      {"reproduce", "--resume", out.string(), "--scenario", scenario_.string(), "--threads", "2"},
+      dir_);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  const auto after = files_of(out);
+  EXPECT_EQ(after.count("figures/path-stasis.svg"), 0u);
+  EXPECT_EQ(after.count("figures/path-random.svg"), 1u);
+  EXPECT_EQ(nlohmann::json::parse(after.at("results.json"))["seed"], 11);
+  EXPECT_NE(after.at("report.html"), before.at("report.html"));
+  EXPECT_FALSE(std::filesystem::exists(out / kJournalName));
+  EXPECT_FALSE(std::filesystem::exists(out / kRunLockName));
+  // Exactly the files of the same run made into an empty directory.
+  second.back() = (dir_ / "clean").string();
+  ASSERT_EQ(run_cli(second, dir_).status, 0);
+  auto clean = files_of(dir_ / "clean");
+  EXPECT_EQ(after.size(), clean.size());
+  for (const auto& [name, bytes] : clean) EXPECT_EQ(after.count(name), 1u) << name;
+}
+
+// One process at a time per directory: while a run goes on, a --resume of it (or a fresh run
+// into it) is refused, naming the process that holds it; no trial is journaled twice.
+TEST_F(CliInterrupt, ARunStillGoingCannotBeResumedTwice) {
+  const auto out = dir_ / "out";
+  // Long enough (200 trials a condition) to outlast the refusals in any build; it is stopped.
+  std::vector<std::string> args = reproduce(out);
+  args[std::find(args.begin(), args.end(), kTrials) - args.begin()] = "200";
+  Child running(args, dir_ / "out1", dir_ / "err1");
+  ASSERT_TRUE(wait_for_lines(running, out / kJournalName, 1 + 1)) << running.err();
+  const std::string holder = "is in use by process " + std::to_string(running.pid());
+  const auto resume =
+      run_cli({"reproduce", "--resume", out.string(), "--scenario", scenario_.string()}, dir_);
+  EXPECT_EQ(resume.status, 2) << resume.err;
+  EXPECT_NE(resume.err.find("--resume: " + out.string() + " " + holder), std::string::npos)
+      << resume.err;
+  const auto fresh = run_cli(args, dir_);
+  EXPECT_EQ(fresh.status, 2) << fresh.err;
+  EXPECT_NE(fresh.err.find("--out: " + out.string() + " " + holder), std::string::npos)
+      << fresh.err;
+  ASSERT_TRUE(running.running()) << "the run ended before the refusals were tested";
+  running.signal(SIGINT);
+  EXPECT_EQ(running.wait(30), 130) << running.err();
+  // Every trial is journaled once; the lock went with its holder, and the run resumes.
+  EXPECT_FALSE(std::filesystem::exists(out / kRunLockName));
+  const JournalContents j = read_journal(out / kJournalName);
+  EXPECT_EQ(j.finished + 1, line_count(out / kJournalName)) << read_text(out / kJournalName);
+  Child resumed({"reproduce", "--resume", out.string(), "--scenario", scenario_.string(),
+                 "--threads", "2", "--lanes", "1"},
+                dir_ / "out2", dir_ / "err2");
+  ASSERT_TRUE(wait_for_lines(resumed, out / kJournalName, 1 + j.finished + 1)) << resumed.err();
+  resumed.signal(SIGINT);
+  EXPECT_EQ(resumed.wait(30), 130) << resumed.err();
+  EXPECT_NE(resumed.out().find("resuming: " + std::to_string(j.finished) + " trials"),
+            std::string::npos)
+      << resumed.out();
+}
+
+// The kernel drops a dead holder's lock: a run killed outright leaves a lock file that blocks
+// nothing.
+TEST_F(CliInterrupt, AKilledRunsLockBlocksNothing) {
+  const auto out = dir_ / "out";
+  {
+    Child child(reproduce(out), dir_ / "out1", dir_ / "err1");
+    ASSERT_TRUE(wait_for_lines(child, out / kJournalName, 1 + 1)) << child.err();
+    child.signal(SIGKILL);
+    EXPECT_EQ(child.wait(30), 128 + SIGKILL);
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / kRunLockName));
+  const auto r = run_cli(
+      {"reproduce", "--resume", out.string(), "--scenario", scenario_.string(), "--threads", "2"},
+      dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / kRunLockName));
+}
+
+// A journal whose header never reached the disk records no run: it does not block the
+// directory. A run that could not write its header (the file size limit stands in for a full
+// disk) leaves none behind and says why.
+TEST_F(CliInterrupt, AnEmptyJournalIsNoRun) {
+  const auto out = dir_ / "out";
+  std::vector<std::string> args = {
+      "reproduce", "--scenario",   scenario_.string(), "--trials", "2",         "--max-steps",
+      "300",       "--conditions", "random",           "--out",    out.string()};
+  const auto full = testing::run_cli_with_file_limit(args, 40);
+  EXPECT_EQ(full.status, 1) << full.err;
+  EXPECT_NE(full.err.find("journal write failed: File too large"), std::string::npos) << full.err;
+  EXPECT_FALSE(std::filesystem::exists(out / kJournalName)) << "no empty journal left behind";
+  // An empty journal and one cut in its header (as such a failure could leave them).
+  for (const std::string& text : {std::string(), std::string("{\"unstuck_journal\":2,\"se")}) {
+    write_text(out / kJournalName, text);
+    const auto resume = run_cli({"reproduce", "--resume", out.string()}, dir_);
+    EXPECT_EQ(resume.status, 2);
+    EXPECT_NE(resume.err.find("--resume: the journal " + (out / kJournalName).string() +
+                              " records no run"),
+              std::string::npos)
+        << resume.err;
+    const auto fresh = run_cli(args, dir_);
+    EXPECT_EQ(fresh.status, 0) << fresh.err;
+    EXPECT_TRUE(std::filesystem::exists(out / "results.json"));
+  }
+}
+
+// A failure during a run (the journal cannot grow: a full disk) says why, that the journal was
+// kept, and how to finish the run, which then finishes.
+TEST_F(CliInterrupt, AFailureDuringARunKeepsTheJournalAndSaysHowToResume) {
+  const auto out = dir_ / "out";
+  std::vector<std::string> args = reproduce(out);
+  // The header (about 200 bytes) and two or three trial lines (about 150 bytes each) fit.
+  const auto failed = testing::run_cli_with_file_limit(args, 600);
+  EXPECT_EQ(failed.status, 1) << failed.err;
+  EXPECT_NE(failed.err.find("journal write failed: File too large"), std::string::npos)
+      << failed.err;
+  EXPECT_NE(failed.err.find("the journal " + (out / kJournalName).string() + " was kept ("),
+            std::string::npos)
+      << failed.err;
+  EXPECT_NE(failed.err.find("finish the run with: unstuck reproduce --resume " + out.string() +
+                            " --scenario " + scenario_.string()),
+            std::string::npos)
+      << failed.err;
+  const JournalContents j = read_journal(out / kJournalName);
+  EXPECT_GE(j.finished, 1u);
+  const auto finished = run_cli(
+      {"reproduce", "--resume", out.string(), "--scenario", scenario_.string(), "--threads", "2"},
+      dir_);
+  EXPECT_EQ(finished.status, 0) << finished.err;
+  EXPECT_NE(finished.out.find("resuming: " + std::to_string(j.finished) + " trials"),
+            std::string::npos)
+      << finished.out;
 }
 
 TEST_F(CliInterrupt, ProgressLineAppearsOnATerminal) {

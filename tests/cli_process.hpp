@@ -37,14 +37,14 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
 class Child {
  public:
   Child(const std::vector<std::string>& args, const std::filesystem::path& out,
-        const std::filesystem::path& err)
+        const std::filesystem::path& err, const std::filesystem::path& in_path = "/dev/null")
       : out_(out), err_(err) {
     std::vector<std::string> argv_text = {UNSTUCK_BIN};
     argv_text.insert(argv_text.end(), args.begin(), args.end());
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
-      const int in = ::open("/dev/null", O_RDONLY);
+      const int in = ::open(in_path.c_str(), O_RDONLY);
       const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(in, 0);
@@ -121,13 +121,15 @@ struct CliResult {
   long max_rss_kib = 0;
 };
 
-/// Runs `unstuck args...` to completion (killed after timeout_seconds).
+/// Runs `unstuck args...` to completion (killed after timeout_seconds), its standard input
+/// read from `in`.
 inline CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& dir,
-                         double timeout_seconds = 300) {
+                         double timeout_seconds = 300,
+                         const std::filesystem::path& in = "/dev/null") {
   static int counter = 0;
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const auto out = dir / ("stdout_" + tag), err = dir / ("stderr_" + tag);
-  Child child(args, out, err);
+  Child child(args, out, err, in);
   CliResult r;
   r.status = child.wait(timeout_seconds);
   r.out = child.out();
@@ -135,6 +137,65 @@ inline CliResult run_cli(const std::vector<std::string>& args, const std::filesy
   r.max_rss_kib = child.max_rss_kib();
   std::filesystem::remove(out);
   std::filesystem::remove(err);
+  return r;
+}
+
+/// Runs `unstuck args...` to completion with RLIMIT_FSIZE at `max_file_bytes`: a write that
+/// would take any file past it fails with EFBIG ("File too large"), as on a full disk
+/// (SIGXFSZ is ignored, so the write fails rather than the process dying). Standard output and
+/// error go through pipes, which the limit does not touch.
+inline CliResult run_cli_with_file_limit(const std::vector<std::string>& args,
+                                         rlim_t max_file_bytes, double timeout_seconds = 300) {
+  int out_pipe[2], err_pipe[2];
+  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
+  std::vector<std::string> argv_text = {UNSTUCK_BIN};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    const int in = ::open("/dev/null", O_RDONLY);
+    ::dup2(in, 0);
+    ::dup2(out_pipe[1], 1);
+    ::dup2(err_pipe[1], 2);
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{max_file_bytes, max_file_bytes};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    std::vector<char*> argv;
+    for (std::string& a : argv_text) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  CliResult r;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
+  // Both pipes are drained as they fill, so the child never blocks on a full one.
+  const int fds[2] = {out_pipe[0], err_pipe[0]};
+  std::string* texts[2] = {&r.out, &r.err};
+  bool ended[2] = {false, false};
+  for (int fd : fds) ::fcntl(fd, F_SETFL, O_NONBLOCK);
+  while (!(ended[0] && ended[1])) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      break;
+    }
+    for (int k = 0; k < 2; ++k) {
+      char buffer[4096];
+      const ssize_t n = ended[k] ? 0 : ::read(fds[k], buffer, sizeof buffer);
+      if (n > 0) texts[k]->append(buffer, static_cast<std::size_t>(n));
+      if (n == 0) ended[k] = true;  // the end (n < 0: nothing yet)
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::close(fds[0]);
+  ::close(fds[1]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
 }
 

@@ -6,6 +6,7 @@
 
 #include "arena_figure.hpp"
 #include "atomic_file.hpp"
+#include "path_record.hpp"
 #include "render_fixtures.hpp"
 #include "scenario_toml.hpp"
 
@@ -129,6 +130,37 @@ TEST_F(FiguresCli, UnknownFigureFormatIsExit2NamingTheFlag) {
   EXPECT_EQ(t.status, 2) << t.output;
   EXPECT_NE(t.output.find("--timeline"), std::string::npos) << t.output;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "ok.png"));  // refused before drawing anything
+}
+
+// A trace drawn in a scenario it was not recorded in is refused, saying what differs.
+TEST_F(FiguresCli, RenderRefusesATraceOfAnotherScenario) {
+  const auto r = run_cli("run --condition random --seed 3 --max-steps 500" + scenario() +
+                         " --trace " + q("t.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  // The built-in scenario has four patches; the tiny one two.
+  const auto paper = run_cli("render " + q("t.csv") + " --figure " + q("p.svg"));
+  EXPECT_EQ(paper.status, 2) << paper.output;
+  EXPECT_NE(paper.output.find("t.csv: step 0: patches_left is 2 at the start, the scenario has 4 "
+                              "patches: the trace does not fit the scenario built-in (paper)"),
+            std::string::npos)
+      << paper.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "p.svg"));
+  // The tiny scenario with a barrier where the trace starts.
+  const PathRecord trace = read_trace(dir_ / "t.csv", testing::tiny_scenario());
+  Scenario other = testing::tiny_scenario();
+  const Vec2 start{trace.samples[0].x, trace.samples[0].y};
+  other.arena.barriers.push_back({{start.x - 0.5, start.y}, {start.x + 0.5, start.y}});
+  write_file_atomically(dir_ / "other.toml", scenario_to_toml(other));
+  const auto moved = run_cli("render " + q("t.csv") + " --figure " + q("o.svg") + " --scenario " +
+                             q("other.toml"));
+  EXPECT_EQ(moved.status, 2) << moved.output;
+  EXPECT_NE(moved.output.find("t.csv: step 0: the body at ("), std::string::npos) << moved.output;
+  EXPECT_NE(moved.output.find(") overlaps arena.barriers[1] (0 u from it, body radius 1)"),
+            std::string::npos)
+      << moved.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "o.svg"));
+  // In its own scenario it draws.
+  EXPECT_EQ(run_cli("render " + q("t.csv") + " --figure " + q("t.svg") + scenario()).status, 0);
 }
 
 TEST_F(FiguresCli, BadTraceIsExit2NamingFileAndLine) {

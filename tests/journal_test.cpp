@@ -166,10 +166,46 @@ TEST(Journal, MalformedLinesAreRefusedWithFileAndLine) {
                       "\"fault_step\":-1,\"extra\":0}")
                 .find("unknown key 'extra'"),
             std::string::npos);
-  // The line that is already in `base`, once more.
-  EXPECT_NE(with_line(base.substr(base.find('\n') + 1, base.size() - base.find('\n') - 2))
-                .find("journaled twice (first at line 2)"),
-            std::string::npos);
+  // The trial that is already in `base`, once more but with another result.
+  std::string again = base.substr(base.find('\n') + 1, base.size() - base.find('\n') - 2);
+  again.replace(again.find("\"steps\":"), 8, "\"steps\":1");
+  EXPECT_NE(with_line(again).find(":3: trial 0 of random is journaled twice with different results "
+                                  "(first at line 2)"),
+            std::string::npos)
+      << with_line(again);
+}
+
+// Two sessions that ran the same trial (each trial depends on its seed alone) wrote the same
+// line twice: the journal is read as if once.
+TEST(Journal, ATrialJournaledTwiceWithTheSameResultIsReadOnce) {
+  const auto dir = scratch_dir("journal_duplicate");
+  const auto path = dir / kJournalName;
+  const JournalHeader h = header();
+  {
+    JournalWriter w = JournalWriter::create(path, h);
+    w.append(0, 1, result_for(h, 0, 1, Failure::none));
+    w.append(1, 2, result_for(h, 1, 2, Failure::cycle));
+    w.append(0, 1, result_for(h, 0, 1, Failure::none));
+  }
+  const JournalContents j = read_journal(path);
+  EXPECT_EQ(j.finished, 2u);
+  EXPECT_EQ(j.at(0, 1), result_for(h, 0, 1, Failure::none));
+  EXPECT_EQ(j.at(1, 2), result_for(h, 1, 2, Failure::cycle));
+  EXPECT_EQ(j.valid_bytes, std::filesystem::file_size(path));
+}
+
+// An empty journal, or one whose header was cut short, records no run; a complete header does.
+TEST(Journal, AnEmptyJournalRecordsNoRun) {
+  const auto dir = scratch_dir("journal_empty");
+  const auto path = dir / kJournalName;
+  EXPECT_FALSE(journal_records_a_run(path));  // absent
+  write_text(path, "");
+  EXPECT_FALSE(journal_records_a_run(path));
+  { JournalWriter::create(path, header()); }
+  const std::string whole = read_text(path);
+  EXPECT_TRUE(journal_records_a_run(path));
+  write_text(path, whole.substr(0, whole.size() / 2));
+  EXPECT_FALSE(journal_records_a_run(path));
 }
 
 TEST(Journal, AnotherExperimentIsRefusedNamingTheFlag) {

@@ -71,6 +71,8 @@ TEST(ReadTrace, ReadsBackWhatRunTraceWrote) {
         (dir / "t.csv").string() + "'");
     ASSERT_EQ(cli.status, 0) << cli.output;
     const PathRecord read = read_trace(dir / "t.csv", s);
+    // A real trace fits the scenario it was recorded in (walls, barrier, eating).
+    EXPECT_NO_THROW(check_trace_fits(read, s, "t.csv", "tiny.toml"));
     const PathRecord live = record_trial(
         model, Condition::stasis_cyclic,
         make_trial_state(model, 5, Condition::stasis_cyclic, trial, Starts::independent), 20000);
@@ -142,6 +144,47 @@ TEST(ReadTrace, AssignsEachEatenPatchToTheNearestUneatenOne) {
   EXPECT_EQ(r.eaten[1].patch, 0);
   EXPECT_EQ(r.eaten[1].step, 2);
   EXPECT_TRUE(r.final_patches[0].eaten && r.final_patches[1].eaten);
+}
+
+// check_trace_fits on a trace in another world: the message says what differs.
+std::string misfit(const std::string& rows) {
+  TempDir dir;
+  write_file_atomically(dir / "t.csv", std::string(kHeader) + rows);
+  const PathRecord r = read_trace(dir / "t.csv", tiny_scenario());
+  try {
+    check_trace_fits(r, tiny_scenario(), "t.csv", "tiny.toml");
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CheckTraceFits, SaysWhatDiffersFromTheScenario) {
+  const std::string tail =
+      ": the trace does not fit the scenario tiny.toml (was it recorded in another? name that "
+      "one with --scenario)";
+  // Beside patch 0 (distance 6.3, touching at 7), eating it: fits.
+  EXPECT_EQ(misfit("0,16,12,0,0,0,0,2\n1,16,12,0,0,0,0,1\n"), "");
+  EXPECT_EQ(misfit("0,16,12,0,0,0,0,1\n"),
+            "t.csv: step 0: patches_left is 1 at the start, the scenario has 2 patches" + tail);
+  EXPECT_EQ(misfit("0,16,12,0,0,0,0,2\n1,0.5,12,0,0,0,0,2\n"),
+            "t.csv: step 1: the body at (0.5, 12) is not inside the arena (40 x 30, body radius "
+            "1)" +
+                tail);
+  EXPECT_EQ(misfit("0,16,29.5,0,0,0,0,2\n"),
+            "t.csv: step 0: the body at (16, 29.5) is not inside the arena (40 x 30, body radius "
+            "1)" +
+                tail);
+  EXPECT_EQ(misfit("0,30.5,15,0,0,0,0,2\n"),
+            "t.csv: step 0: the body at (30.5, 15) overlaps arena.barriers[0] (0.5 u from it, body "
+            "radius 1)" +
+                tail);
+  // Eating far from every patch: patch 1, the nearer, is 18.38 u from the body, 11.38 short of
+  // touching (radii 1 and 6).
+  EXPECT_EQ(misfit("0,35,5,0,0,0,0,2\n1,35,5,0,0,0,0,1\n"),
+            "t.csv: step 1: patches_left drops, but the body at (35, 5) is 11.3848 u short of "
+            "touching the nearest uneaten patch (arena.patches[1])" +
+                tail);
 }
 
 }  // namespace

@@ -75,4 +75,26 @@ std::optional<double> parse_finite(const std::string& cell) {
   return value;
 }
 
+std::string printable(std::string_view text, std::size_t max_chars) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i == max_chars) {
+      out += "...";
+      break;
+    }
+    const auto u = static_cast<unsigned char>(text[i]);
+    if (u < 0x20 || u == 0x7f) {
+      static const char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else if (u == '\\') {
+      out += "\\\\";
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
 }  // namespace unstuck

@@ -6,6 +6,7 @@
 #include <istream>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace unstuck {
@@ -31,5 +32,9 @@ class CsvReader {
 
 /// Parses a whole cell as a finite double; nullopt if it is not one.
 std::optional<double> parse_finite(const std::string& cell);
+
+/// A cell or name as quoted in a message: control characters (a NUL byte would cut the message
+/// short) written as \xNN, a backslash as \\, and text beyond `max_chars` bytes left out ("...").
+std::string printable(std::string_view text, std::size_t max_chars = 80);
 
 }  // namespace unstuck

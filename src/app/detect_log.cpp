@@ -1,6 +1,8 @@
 #include "detect_log.hpp"
 
 #include <optional>
+#include <string_view>
+#include <unordered_map>
 
 #include "csv.hpp"
 #include "scenario_toml.hpp"
@@ -14,26 +16,28 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
   CsvReader csv(in, source);
   std::vector<std::string> header;
   if (!csv.next(header)) throw InvalidInput(source + ": empty file (expected a header row)");
+  // Names to columns through a hash map: linear in the header's width (a log may have
+  // hundreds of thousands of columns).
+  std::unordered_map<std::string_view, std::size_t> index;
+  index.reserve(header.size());
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (header[i].empty())
       throw InvalidInput(source + ":" + std::to_string(csv.line()) + ": column " +
                          std::to_string(i + 1) + " has an empty name");
-    for (std::size_t j = 0; j < i; ++j) {
-      if (header[j] == header[i])
-        throw InvalidInput(source + ":" + std::to_string(csv.line()) + ": column name '" +
-                           header[i] + "' appears twice");
-    }
+    if (!index.emplace(header[i], i).second)
+      throw InvalidInput(source + ":" + std::to_string(csv.line()) + ": column name '" +
+                         printable(header[i]) + "' appears twice");
   }
   auto column = [&](const std::string& name) -> std::optional<std::size_t> {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    return std::nullopt;
+    const auto it = index.find(name);
+    if (it == index.end()) return std::nullopt;
+    return it->second;
   };
   const std::optional<std::size_t> reward_col = column(columns.reward);
   if (!reward_col) {
     if (columns.reward != "reward")
-      throw InvalidInput("--reward: no column named '" + columns.reward + "' in " + source);
+      throw InvalidInput("--reward: no column named '" + printable(columns.reward) + "' in " +
+                         source);
     notes << "unstuck: note: " << source
               << " has no 'reward' column; reward is 0 throughout\n";
   }
@@ -41,7 +45,8 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
   if (!columns.sensors.empty()) {
     for (const std::string& name : columns.sensors) {
       const auto c = column(name);
-      if (!c) throw InvalidInput("--sensors: no column named '" + name + "' in " + source);
+      if (!c)
+        throw InvalidInput("--sensors: no column named '" + printable(name) + "' in " + source);
       sensor_cols.push_back(*c);
     }
   } else {
@@ -70,8 +75,9 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
     auto value = [&](std::size_t col) {
       const auto v = parse_finite(cells[col]);
       if (!v) {
-        throw InvalidInput(where + ": column " + std::to_string(col + 1) + " ('" + header[col] +
-                           "'): expected a finite number, got '" + cells[col] + "'");
+        throw InvalidInput(where + ": column " + std::to_string(col + 1) + " ('" +
+                           printable(header[col]) + "'): expected a finite number, got '" +
+                           printable(cells[col]) + "'");
       }
       return *v;
     };

@@ -136,7 +136,7 @@ JournalHeader journal_header(const ExperimentConfig& config, std::uint64_t scena
 JournalContents read_journal(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(name + ": cannot open the journal");
+  if (!in) throw InvalidInput(name + ": cannot open the journal: " + std::strerror(errno));
   JournalContents out;
   std::string line;
   long long number = 0;
@@ -217,14 +217,20 @@ JournalContents read_journal(const std::filesystem::path& path) {
     if ((t.fault_step >= 0) != (t.failure == Failure::numerical))
       r.fail("'fault_step' must be >= 0 exactly when failure is \"numerical\"");
     const std::size_t slot = ci * static_cast<std::size_t>(h.trials) + static_cast<std::size_t>(trial);
-    if (out.results[slot])
-      r.fail("trial " + std::to_string(trial) + " of " + cname + " is journaled twice (first at line " +
-             std::to_string(first_line[slot]) + ")");
+    offset += line.size() + 1;
+    out.valid_bytes = offset;
+    // A trial run twice (by two sessions) gives the same result each time, since it depends on
+    // its seed alone: a repeat that agrees is harmless; one that disagrees is not this journal.
+    if (out.results[slot]) {
+      if (*out.results[slot] != t)
+        r.fail("trial " + std::to_string(trial) + " of " + cname +
+               " is journaled twice with different results (first at line " +
+               std::to_string(first_line[slot]) + ")");
+      continue;
+    }
     out.results[slot] = t;
     first_line[slot] = number;
     ++out.finished;
-    offset += line.size() + 1;
-    out.valid_bytes = offset;
   }
   if (!have_header) throw InvalidInput(name + ": empty journal (expected a header line)");
   return out;
@@ -273,11 +279,26 @@ JournalWriter::~JournalWriter() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+bool journal_records_a_run(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  return in && std::getline(in, first) && !in.eof();
+}
+
 JournalWriter JournalWriter::create(const std::filesystem::path& path, const JournalHeader& header) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0)
     throw std::runtime_error(path.string() + ": cannot create the journal: " + std::strerror(errno));
   JournalWriter w(path, header, fd);
+  // A journal whose header could not be written (a full disk) records no run: it goes, so
+  // that it does not stand in the way of the next attempt.
+  struct RemoveUnlessWritten {
+    const std::filesystem::path& path;
+    bool written = false;
+    ~RemoveUnlessWritten() {
+      if (!written) ::unlink(path.c_str());
+    }
+  } cleanup{path};
   json h;
   h["unstuck_journal"] = kFormat;
   h["seed"] = header.seed;
@@ -290,6 +311,7 @@ JournalWriter JournalWriter::create(const std::filesystem::path& path, const Jou
   h["starts"] = std::string(starts_name(header.starts));
   w.write_line(h.dump());
   w.sync();
+  cleanup.written = true;
   return w;
 }
 
@@ -339,7 +361,8 @@ void JournalWriter::write_line(const std::string& text) {
 
 void JournalWriter::sync() {
   if (fd_ < 0) return;
-  (void)::fsync(fd_);
+  if (::fsync(fd_) != 0 && errno != EINVAL)
+    throw std::runtime_error(path_.string() + ": journal sync failed: " + std::strerror(errno));
   ++syncs_;
   last_sync_ = std::chrono::steady_clock::now();
 }

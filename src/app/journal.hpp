@@ -46,8 +46,14 @@ struct JournalContents {
 
 /// Reads and checks a journal. A malformed line (other than a torn last one), a trial outside
 /// the header's experiment, a seed that is not the trial's derived seed, or a trial recorded
-/// twice throws InvalidInput "path:line: what".
+/// twice with different results throws InvalidInput "path:line: what". A trial recorded twice
+/// with the same result is read once.
 JournalContents read_journal(const std::filesystem::path& path);
+
+/// Whether the journal at `path` records a run: it has a complete header line. An empty file,
+/// or a header cut short (the disk was full, or the run was killed, as it started), records
+/// none, and a fresh run may replace it.
+bool journal_records_a_run(const std::filesystem::path& path);
 
 /// Throws InvalidInput naming the first setting in which `journal` and `run` differ, with the
 /// flag that sets it (e.g. "--seed: the journal path was written with seed 1, this run has 2").
@@ -57,7 +63,8 @@ void require_same_experiment(const JournalHeader& journal, const JournalHeader& 
 /// Appends trials to a journal. Not thread-safe: the experiment calls on_trial serialised.
 class JournalWriter {
  public:
-  /// Creates (or truncates) the journal at `path` and writes the header line.
+  /// Creates (or truncates) the journal at `path` and writes the header line; if that fails,
+  /// the file is removed and std::runtime_error says why.
   static JournalWriter create(const std::filesystem::path& path, const JournalHeader& header);
   /// Opens an existing journal for appending, first cutting it to `valid_bytes` (dropping a
   /// torn last line, so that appended lines start on a line of their own).
@@ -73,7 +80,7 @@ class JournalWriter {
   /// Every append survives a killed process; an append also fsyncs when the last fsync is at
   /// least sync_interval() old, so a power cut loses at most that much finished work.
   void append(std::size_t condition_index, int trial, const TrialResult& result);
-  /// fsync: what was appended reaches the disk.
+  /// fsync: what was appended reaches the disk; throws std::runtime_error if it cannot.
   void sync();
 
   /// Longest time between fsyncs while trials are appended [s] (default 1 s; 0: every append).

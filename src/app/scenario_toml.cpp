@@ -9,6 +9,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "input_file.hpp"
 #include "toml_guard.hpp"
 #include "unstuck/error.hpp"
 
@@ -473,11 +474,8 @@ Scenario scenario_from_toml(std::string_view text, const std::string& source) {
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(path.string() + ": cannot open scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return scenario_from_toml(text.str(), path.string());
+  const std::string text = read_input_file(path.string(), "scenario file", kMaxScenarioBytes);
+  return scenario_from_toml(text, path == "-" || path == "/dev/stdin" ? "<stdin>" : path.string());
 }
 
 }  // namespace unstuck

@@ -18,7 +18,8 @@ std::string scenario_to_toml(const Scenario& scenario);
 /// the text in messages. Throws InvalidInput "source:line:column: key: what was expected".
 Scenario scenario_from_toml(std::string_view text, const std::string& source);
 
-/// Reads a scenario file; throws InvalidInput naming the file.
+/// Reads a scenario file (`-`: standard input; input_file.hpp says what else is accepted) of at
+/// most kMaxScenarioBytes; throws InvalidInput naming the file.
 Scenario load_scenario(const std::filesystem::path& path);
 
 /// Shortest text that reads back as exactly the same double.

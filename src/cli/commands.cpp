@@ -11,10 +11,12 @@
 #include "atomic_file.hpp"
 #include "csv.hpp"
 #include "detect_log.hpp"
+#include "input_file.hpp"
 #include "interrupt.hpp"
 #include "figures.hpp"
 #include "journaled_run.hpp"
 #include "results_json.hpp"
+#include "scenario_checks.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
@@ -27,7 +29,10 @@ namespace unstuck::cli {
 namespace {
 
 Scenario scenario_or_default(const std::string& path) {
-  return path.empty() ? paper_scenario() : load_scenario(path);
+  if (path.empty()) return paper_scenario();
+  Scenario s = load_scenario(path);
+  warn_unreachable_patches(s, path, std::cerr);
+  return s;
 }
 
 Starts starts_or_throw(const std::string& name, const std::string& flag) {
@@ -101,12 +106,18 @@ void print_table(std::ostream& o, const ExperimentResult& r) {
   }
 }
 
+// reproduce() once its journal exists: the run, the table and the results.
+int finish_reproduce(const ReproduceOptions& opt, const ExperimentConfig& config,
+                     const ForagerModel& model, const std::string& toml, JournaledRun& journal,
+                     const std::string& resume_hint);
+
 }  // namespace
 
 int reproduce(const ReproduceOptions& options) {
   ReproduceOptions opt = options;
+  std::optional<RunLock> lock;  // held until the journal is gone (declared first, freed last)
   std::optional<JournalContents> resumed;
-  if (!opt.resume.empty()) resumed = adopt_journal_settings(opt);
+  if (!opt.resume.empty()) resumed = adopt_journal_settings(opt, lock);
   const Scenario scenario = scenario_or_default(opt.scenario);
   const ForagerModel model(scenario);
   ExperimentConfig config;
@@ -122,10 +133,27 @@ int reproduce(const ReproduceOptions& options) {
       config.conditions.push_back(condition_or_throw(name, "--conditions"));
   }
   config.validate();
-  std::filesystem::create_directories(opt.out);
+  make_output_directory(opt.out, "--out");
+  if (!lock) lock.emplace(opt.out, "--out");
   const std::string toml = scenario_to_toml(scenario);
   JournaledRun journal(opt.out, journal_header(config, scenario_hash(toml)), std::move(resumed));
+  const std::string resume_hint = "unstuck reproduce --resume " + opt.out +
+                                  (opt.scenario.empty() ? "" : " --scenario " + opt.scenario);
+  try {
+    return finish_reproduce(opt, config, model, toml, journal, resume_hint);
+  } catch (const std::exception& e) {
+    // The journal keeps the finished trials: say so, and how to carry on.
+    std::cerr << "unstuck: error: " << e.what() << "\n";
+    journal.report_kept(std::cerr, resume_hint);
+    return 1;
+  }
+}
 
+namespace {
+
+int finish_reproduce(const ReproduceOptions& opt, const ExperimentConfig& config,
+                     const ForagerModel& model, const std::string& toml, JournaledRun& journal,
+                     const std::string& resume_hint) {
   std::cout << "unstuck reproduce: " << config.conditions.size() << " conditions x "
             << config.trials << " trials, seed " << config.seed << ", step limit "
             << thousands(static_cast<double>(config.max_steps)) << ", scenario "
@@ -135,21 +163,20 @@ int reproduce(const ReproduceOptions& options) {
               << journal.journal_path().string() << "\n";
   std::cout << "\n" << std::flush;
   const ExperimentResult result = journal.run(model, config);
-  if (!result.complete) {
-    return journal.report_interrupted(
-        std::cerr, "unstuck reproduce --resume " + opt.out +
-                       (opt.scenario.empty() ? "" : " --scenario " + opt.scenario));
-  }
+  if (!result.complete) return journal.report_interrupted(std::cerr, resume_hint);
   print_table(std::cout, result);
 
-  const auto doc = results_to_json(result, opt.command_line, scenario_hash(toml));
-  const std::filesystem::path results = std::filesystem::path(opt.out) / "results.json";
-  write_file_atomically(results, doc.dump(2) + "\n");
+  // The previous run's results go only now, and results.json comes last: DIR holds one run's
+  // files, and holds results.json only when they are all there.
+  journal.replace_previous_results();
   write_file_atomically(std::filesystem::path(opt.out) / "scenario.toml", toml);
-  journal.completed();
   write_figures_and_report(model, result, opt.out, opt.command_line,
                            opt.scenario.empty() ? "built-in (paper)" : opt.scenario,
                            config.threads);
+  const auto doc = results_to_json(result, opt.command_line, scenario_hash(toml));
+  const std::filesystem::path results = std::filesystem::path(opt.out) / "results.json";
+  write_file_atomically(results, doc.dump(2) + "\n");
+  journal.completed();
   // Steps simulated by this process (a resumed run took the others from its journal).
   const double simulated = static_cast<double>(journal.steps_now());
   std::cout << "\n"
@@ -160,6 +187,8 @@ int reproduce(const ReproduceOptions& options) {
   std::cout << "\nresults: " << results.string() << "\n";
   return 0;
 }
+
+}  // namespace
 
 int run(const RunOptions& opt) {
   const Condition condition = condition_or_throw(opt.condition, "--condition");
@@ -175,6 +204,7 @@ int run(const RunOptions& opt) {
   TrialResult result;
   // run_trial's steps, with the classifier kept, so that the summary can say what it saw.
   FailureClassifier classifier(scenario.classify);
+  bool trace_on_stdout = false;  // then the summary goes to stderr, out of the trace's way
   if (opt.trace.empty()) {
     const int patches = state.patches_left;
     advance_trial(model, condition, state, opt.max_steps, classifier);
@@ -184,6 +214,7 @@ int run(const RunOptions& opt) {
     InterruptGuard interrupt;
     struct Stopped {};
     AtomicFile trace(opt.trace);
+    trace_on_stdout = trace.to_standard_output();
     std::ostream& o = trace.stream();
     o << "step,x,y,heading,stasis,cyclic,gate,patches_left,taste,lsi,rsi,ts,lm,rm,chem_left,"
          "chem_right\n";
@@ -207,39 +238,41 @@ int run(const RunOptions& opt) {
       result = trial_result(state, patches, classifier);
     } catch (const Stopped&) {
       std::cerr << "unstuck: interrupted by " << signal_label(interrupt.signal()) << " at step "
-                << state.step << "; no trace written (" << opt.trace << " is as it was)\n";
+                << state.step << "; "
+                << (trace.writes_through()
+                        ? "the trace written to " + opt.trace + " so far is incomplete\n"
+                        : "no trace written (" + opt.trace + " is as it was)\n");
       return kInterruptedStatus;
     }
     trace.commit();
   }
   result.seed = seed;
-  std::cout << "condition      " << condition_name(condition) << "\n"
-            << "trial          " << opt.trial << " (experiment seed " << opt.seed
-            << ", trial seed " << seed << ")\n"
-            << "start          x " << start.x << ", y " << start.y << ", heading "
-            << start_heading << " rad (" << starts_name(starts) << " starts, start seed "
-            << start_seed(opt.seed, condition, opt.trial, starts) << ")\n"
-            << "found all      " << (result.found_all ? "yes" : "no") << "\n"
-            << "steps          " << result.steps << "\n"
-            << "patches eaten  " << result.patches_eaten << " of " << state.patches.size()
-            << "\n";
+  std::ostream& out = trace_on_stdout ? std::cerr : std::cout;
+  out << "condition      " << condition_name(condition) << "\n"
+      << "trial          " << opt.trial << " (experiment seed " << opt.seed << ", trial seed "
+      << seed << ")\n"
+      << "start          x " << start.x << ", y " << start.y << ", heading " << start_heading
+      << " rad (" << starts_name(starts) << " starts, start seed "
+      << start_seed(opt.seed, condition, opt.trial, starts) << ")\n"
+      << "found all      " << (result.found_all ? "yes" : "no") << "\n"
+      << "steps          " << result.steps << "\n"
+      << "patches eaten  " << result.patches_eaten << " of " << state.patches.size() << "\n";
   if (!result.found_all) {
-    std::cout << "failure        " << failure_name(result.failure);
+    out << "failure        " << failure_name(result.failure);
     if (classifier.samples() > 0) {
-      std::cout << " (last " << classifier.samples() << " steps: within a " << classifier.extent()
-                << " u box, " << classifier.turns() << " net turns, " << classifier.returns()
-                << " returns to their first pose)";
+      out << " (last " << classifier.samples() << " steps: within a " << classifier.extent()
+          << " u box, " << classifier.turns() << " net turns, " << classifier.returns()
+          << " returns to their first pose)";
     }
-    std::cout << "\n";
+    out << "\n";
   }
-  if (result.failure == Failure::numerical)
-    std::cout << "fault step     " << result.fault_step << "\n";
-  std::cout << "end            x " << state.position.x << ", y " << state.position.y
-            << ", stasis " << state.stasis.level() << ", cyclic " << state.cycle.level()
-            << "\n";
-  if (!opt.trace.empty()) std::cout << "trace          " << opt.trace << "\n";
+  if (result.failure == Failure::numerical) out << "fault step     " << result.fault_step << "\n";
+  out << "end            x " << state.position.x << ", y " << state.position.y << ", stasis "
+      << state.stasis.level() << ", cyclic " << state.cycle.level() << "\n";
+  if (!opt.trace.empty()) out << "trace          " << opt.trace << "\n";
   if (!opt.figure.empty())
-    write_trial_figure(model, condition, opt.seed, opt.trial, starts, opt.max_steps, opt.figure);
+    write_trial_figure(model, condition, opt.seed, opt.trial, starts, opt.max_steps, opt.figure,
+                       out);
   return 0;
 }
 
@@ -252,6 +285,22 @@ namespace {
   std::string name = message.substr(0, colon);
   for (char& c : name) c = c == '_' ? '-' : c;
   throw InvalidInput("--" + name + message.substr(colon));
+}
+
+// alpha_tau * dt <= 1 ties --alpha-tau to --dt: blame the flag that was given (both if both
+// were), with the value the user wrote, rather than always --alpha-tau.
+void check_step_products(const CycleParams& c, const DetectOptions& opt) {
+  if (!(std::isfinite(c.dt) && c.dt > 0 && std::isfinite(c.alpha_tau) && c.alpha_tau >= 0) ||
+      c.alpha_tau * c.dt <= 1.0)
+    return;  // in range, or one of them is wrong alone: validate() names it
+  if (opt.dt && !opt.alpha_tau)
+    require(false, "--dt",
+            "a step with alpha_tau*dt <= 1 (alpha_tau is " + format_double(c.alpha_tau) +
+                " /s; --alpha-tau sets it)",
+            c.dt);
+  if (opt.dt && opt.alpha_tau)
+    throw InvalidInput("--alpha-tau, --dt: expected alpha_tau*dt <= 1, got --alpha-tau " +
+                       format_double(c.alpha_tau) + " and --dt " + format_double(c.dt));
 }
 
 }  // namespace
@@ -273,6 +322,7 @@ int detect(const DetectOptions& opt) {
   set(p.gate.w_max, opt.w_max);
   set(p.gate.tau_sigma, opt.tau_sigma);
   set(p.gate.lambda, opt.lambda);
+  check_step_products(p.cycle, opt);
   try {
     p.stasis.validate();
     p.cycle.validate();
@@ -281,26 +331,29 @@ int detect(const DetectOptions& opt) {
     rethrow_as_flag(e);
   }
 
-  std::ifstream in(opt.input, std::ios::binary);
-  if (!in) throw InvalidInput(opt.input + ": cannot open input file");
+  InputFile in(opt.input, "input file");
   std::unique_ptr<AtomicFile> file;
   auto open_output = [&]() -> std::ostream& {
     if (opt.output.empty()) return std::cout;
     file = std::make_unique<AtomicFile>(opt.output);
     return file->stream();
   };
-  detect_log(in, opt.input, {opt.sensors, opt.reward}, p, open_output, std::cerr);
+  detect_log(in.stream(), in.name(), {opt.sensors, opt.reward}, p, open_output, std::cerr);
   if (file) file->commit();
   return 0;
 }
 
 int scenario(const ScenarioOptions& opt) {
   if (!opt.write.empty()) {
-    write_file_atomically(opt.write, scenario_to_toml(paper_scenario()));
-    std::cout << "wrote the built-in paper scenario to " << opt.write << "\n";
+    AtomicFile file(opt.write);
+    file.stream() << scenario_to_toml(paper_scenario());
+    file.commit();
+    (file.to_standard_output() ? std::cerr : std::cout)
+        << "wrote the built-in paper scenario to " << opt.write << "\n";
     return 0;
   }
   const Scenario s = load_scenario(opt.check);
+  warn_unreachable_patches(s, opt.check, std::cerr);
   std::cout << opt.check << ": valid scenario (" << s.arena.patches.size() << " patches, "
             << s.arena.barriers.size() << " barriers, " << s.network.neurons.size()
             << " neurons)\n";

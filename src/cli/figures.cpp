@@ -187,7 +187,8 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
 }
 
 void write_trial_figure(const ForagerModel& model, Condition condition, std::uint64_t seed,
-                        int trial, Starts starts, long long max_steps, const std::string& path) {
+                        int trial, Starts starts, long long max_steps, const std::string& path,
+                        std::ostream& report) {
   const std::uint64_t ts = trial_seed(seed, condition, trial);
   ForagerState state = make_trial_state(model, seed, condition, trial, starts);
   render::PathRecorder recorder(model, state);
@@ -201,7 +202,7 @@ void write_trial_figure(const ForagerModel& model, Condition condition, std::uin
                                                               std::to_string(trial),
                                    caption),
                path);
-  std::cout << "figure         " << path << "\n";
+  report << "figure         " << path << "\n";
 }
 
 int render_trace(const RenderOptions& opt) {
@@ -210,6 +211,8 @@ int render_trace(const RenderOptions& opt) {
   const Scenario scenario = opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario);
   const ForagerModel model(scenario);
   const render::PathRecord record = render::read_trace(opt.trace, scenario);
+  render::check_trace_fits(record, scenario, opt.trace,
+                           opt.scenario.empty() ? "built-in (paper)" : opt.scenario);
   int eaten = 0;
   for (const PatchState& p : record.final_patches) eaten += p.eaten ? 1 : 0;
   const std::string caption =

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 #include "unstuck/experiment.hpp"
@@ -22,9 +23,10 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
 void check_figure_path(const std::string& path, const std::string& flag);
 
 /// Runs trial `trial` of `condition` (experiment seed `seed`, start poses `starts`) again,
-/// recording it, and draws its path to `path` (.svg or .png).
+/// recording it, and draws its path to `path` (.svg or .png); says so on `report`.
 void write_trial_figure(const ForagerModel& model, Condition condition, std::uint64_t seed,
-                        int trial, Starts starts, long long max_steps, const std::string& path);
+                        int trial, Starts starts, long long max_steps, const std::string& path,
+                        std::ostream& report);
 
 struct RenderOptions {
   std::string trace;     ///< CSV written by `unstuck run --trace`

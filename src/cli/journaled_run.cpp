@@ -3,6 +3,7 @@
 #include <iostream>
 #include <mutex>
 #include <stdexcept>
+#include <vector>
 
 #include "interrupt.hpp"
 #include "progress.hpp"
@@ -21,18 +22,25 @@ bool given(const ReproduceOptions& o, const std::string& flag) {
 
 }  // namespace
 
-JournalContents adopt_journal_settings(ReproduceOptions& o) {
+JournalContents adopt_journal_settings(ReproduceOptions& o, std::optional<RunLock>& lock) {
   const std::filesystem::path dir = o.resume;
   if (given(o, "--out") && std::filesystem::path(o.out) != dir)
     throw InvalidInput("--out: conflicts with --resume " + o.resume +
                        " (a resumed run writes its results to the journal's directory)");
   const std::filesystem::path path = dir / kJournalName;
-  if (!std::filesystem::exists(path)) {
+  auto no_journal = [&] {
     throw InvalidInput("--resume: no journal " + path.string() +
                        (std::filesystem::exists(dir / "results.json")
                             ? " (the run in that directory is complete)"
                             : " (expected the output directory of an interrupted reproduce)"));
-  }
+  };
+  if (!std::filesystem::is_directory(dir)) no_journal();
+  lock.emplace(dir, "--resume");
+  if (!std::filesystem::exists(path)) no_journal();
+  if (!journal_records_a_run(path))
+    throw InvalidInput("--resume: the journal " + path.string() +
+                       " records no run (it is empty: the run stopped as it started, e.g. on a "
+                       "full disk); start the run again without --resume");
   JournalContents journal = read_journal(path);
   const JournalHeader& h = journal.header;
   if (!given(o, "--seed")) o.seed = h.seed;
@@ -56,13 +64,23 @@ JournaledRun::JournaledRun(const std::filesystem::path& dir, const JournalHeader
     writer_.emplace(JournalWriter::append_to(path_, header_, resumed_->valid_bytes));
     return;
   }
-  if (std::filesystem::exists(path_)) {
+  if (std::filesystem::exists(path_) && journal_records_a_run(path_)) {
     throw InvalidInput("--out: " + dir.string() + " holds the journal of an unfinished run (" +
                        path_.string() + "); finish it with --resume " + dir.string() +
                        ", or delete the journal to start over");
   }
-  std::filesystem::remove(dir / "results.json");
   writer_.emplace(JournalWriter::create(path_, header_));
+}
+
+void make_output_directory(const std::filesystem::path& dir, const std::string& flag) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw InvalidInput(flag + ": " + dir.string() +
+                       " exists and is not a directory (expected an output directory)");
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw InvalidInput(flag + ": cannot make the output directory " + dir.string() + ": " +
+                       ec.message());
 }
 
 ExperimentResult JournaledRun::run(const ForagerModel& model, const ExperimentConfig& config) {
@@ -101,10 +119,36 @@ int JournaledRun::report_interrupted(std::ostream& err, const std::string& comma
   const long long total =
       static_cast<long long>(header_.conditions.size()) * static_cast<long long>(header_.trials);
   err << "unstuck: interrupted by " << signal_label(signal_) << ": "
-      << finished_before_ + finished_now_ << " of " << total << " trials done ("
-      << finished_now_ << " in this session), journaled in " << path_.string()
-      << "\nunstuck: no results.json was written; finish the run with: " << command_hint << "\n";
+      << finished_before_ + finished_now_ << " of " << total << " trials done (" << finished_now_
+      << " in this session), journaled in " << path_.string() << "\nunstuck: "
+      << (std::filesystem::exists(dir_ / "results.json")
+              ? "the results of the run before it in " + dir_.string() + " are as they were"
+              : std::string("no results.json was written"))
+      << "; finish the run with: " << command_hint << "\n";
   return kInterruptedStatus;
+}
+
+void JournaledRun::report_kept(std::ostream& err, const std::string& command_hint) const {
+  const long long total =
+      static_cast<long long>(header_.conditions.size()) * static_cast<long long>(header_.trials);
+  err << "unstuck: the journal " << path_.string() << " was kept ("
+      << finished_before_ + finished_now_ << " of " << total
+      << " trials done); once the cause is fixed, finish the run with: " << command_hint << "\n";
+}
+
+void JournaledRun::replace_previous_results() {
+  // results.json first: without it, DIR claims no complete run while the rest goes.
+  for (const char* name : {"results.json", "report.html", "scenario.toml"})
+    std::filesystem::remove(dir_ / name);
+  const std::filesystem::path figures = dir_ / "figures";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(figures, ec)) return;
+  std::vector<std::filesystem::path> drawn;
+  for (const auto& entry : std::filesystem::directory_iterator(figures)) {
+    const std::filesystem::path ext = entry.path().extension();
+    if ((ext == ".svg" || ext == ".png") && !entry.is_directory()) drawn.push_back(entry.path());
+  }
+  for (const std::filesystem::path& p : drawn) std::filesystem::remove(p);
 }
 
 void JournaledRun::completed() {

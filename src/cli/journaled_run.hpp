@@ -9,22 +9,30 @@
 
 #include "commands.hpp"
 #include "journal.hpp"
+#include "run_lock.hpp"
 #include "unstuck/experiment.hpp"
 
 namespace unstuck::cli {
 
-/// For `--resume DIR`: reads DIR/journal.jsonl; settings the command line left unset (seed,
-/// trials, max steps, conditions) are taken from its header, and the output directory becomes
-/// DIR. Throws InvalidInput if there is no journal, it is malformed, or --out names another
+/// For `--resume DIR`: takes DIR's lock into `lock` (so that no other process runs there while
+/// this one reads the journal and resumes), then reads DIR/journal.jsonl; settings the command
+/// line left unset (seed, trials, max steps, conditions) are taken from its header, and the
+/// output directory becomes DIR. Throws InvalidInput if another process holds the lock, there
+/// is no journal, it records no run (it is empty), it is malformed, or --out names another
 /// directory. Settings given on the command line are checked later, by JournaledRun.
-JournalContents adopt_journal_settings(ReproduceOptions& options);
+JournalContents adopt_journal_settings(ReproduceOptions& options, std::optional<RunLock>& lock);
+
+/// Makes the output directory `dir` of `flag` (and its parents). Exit 2 (InvalidInput) if it
+/// names an existing file or cannot be made, with the system's reason.
+void make_output_directory(const std::filesystem::path& dir, const std::string& flag);
 
 class JournaledRun {
  public:
-  /// A fresh run (resumed == nullopt) refuses a directory that holds an unfinished run's journal,
-  /// removes an earlier run's results.json (so that DIR never shows complete-looking results of
-  /// another run) and starts a new journal. A resumed run checks that the journal's experiment is
-  /// this one (exit 2 otherwise, naming the flag) and appends to it.
+  /// A fresh run (resumed == nullopt) refuses a directory that holds an unfinished run's journal
+  /// (an empty journal records no run and is replaced) and starts a new journal; an earlier
+  /// finished run's results stay as they are until this run replaces them
+  /// (replace_previous_results). A resumed run checks that the journal's experiment is this one
+  /// (exit 2 otherwise, naming the flag) and appends to it. The caller holds DIR's RunLock.
   JournaledRun(const std::filesystem::path& dir, const JournalHeader& header,
                std::optional<JournalContents> resumed);
 
@@ -35,6 +43,16 @@ class JournaledRun {
 
   /// After an incomplete run: says what was done and how to resume, on `err`. Returns 130.
   int report_interrupted(std::ostream& err, const std::string& command_hint) const;
+
+  /// After a failure once the journal exists: says that the journal was kept, with how many
+  /// trials, and how to finish the run once the cause is fixed.
+  void report_kept(std::ostream& err, const std::string& command_hint) const;
+
+  /// Before a complete run writes its results: removes the results of the run DIR held before
+  /// (results.json first, then report.html, scenario.toml and every .svg and .png of
+  /// DIR/figures), so that DIR never shows two runs' files side by side. Until results.json is
+  /// written again the journal stays, and --resume finishes the writing.
+  void replace_previous_results();
 
   /// After results.json is written: the journal has served its purpose and is removed.
   void completed();

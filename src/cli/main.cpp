@@ -25,6 +25,24 @@ std::vector<std::string> split_commas(const std::string& s) {
   return out;
 }
 
+// --conditions: at least one name, none empty, none twice (a condition tested against itself
+// says nothing). Whether each name is a condition, reproduce() checks.
+std::vector<std::string> condition_list(const std::string& text) {
+  const std::vector<std::string> names = split_commas(text);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].empty())
+      throw unstuck::InvalidInput(
+          "--conditions: expected a comma-separated list of condition names, got '" + text +
+          (text.empty() ? "' (an empty list)" : "' (an empty name)"));
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[j] == names[i])
+        throw unstuck::InvalidInput("--conditions: expected each condition once, got '" + names[i] +
+                                    "' twice in '" + text + "'");
+    }
+  }
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -147,7 +165,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*reproduce_cmd) {
-      if (!rep_conditions.empty()) rep.conditions = split_commas(rep_conditions);
+      if (reproduce_cmd->count("--conditions") > 0) rep.conditions = condition_list(rep_conditions);
       for (int i = 0; i < argc; ++i) rep.command_line += (i ? " " : "") + std::string(argv[i]);
       for (const char* flag :
            {"--seed", "--trials", "--max-steps", "--conditions", "--out", "--starts"}) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <bit>
 #include <cassert>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -160,7 +161,17 @@ ForagerModel::ForagerModel(const Scenario& s)
   const Rect& r = a.start_region;
   for (double v : {r.x0, r.y0, r.x1, r.y1})
     require(std::isfinite(v), "arena.start_region", "finite coordinates", v);
-  require(r.x0 <= r.x1 && r.y0 <= r.y1, "arena.start_region", "x0 <= x1 and y0 <= y1", r.x1 - r.x0);
+  if (!(r.x0 <= r.x1 && r.y0 <= r.y1)) {
+    // The two coordinates as written, not a difference the user never wrote.
+    auto text = [](double v) {
+      char buffer[32];
+      return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
+    };
+    const bool x = !(r.x0 <= r.x1);
+    throw InvalidInput("arena.start_region: expected x0 <= x1 and y0 <= y1, got " +
+                       (x ? "x0 = " + text(r.x0) + ", x1 = " + text(r.x1)
+                          : "y0 = " + text(r.y0) + ", y1 = " + text(r.y1)));
+  }
   // Outside the walls every point is far from them, so is_free() alone would accept it.
   require(r.x0 >= 0 && r.x1 <= w, "arena.start_region",
           "x0 and x1 within the arena [0, arena.width]", r.x0 < 0 ? r.x0 : r.x1);

@@ -1,11 +1,13 @@
 #include "path_record.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
 #include "csv.hpp"
+#include "input_file.hpp"
 #include "unstuck/error.hpp"
 
 namespace unstuck::render {
@@ -57,9 +59,8 @@ PathRecord PathRecorder::take() {
 
 PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenario) {
   const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(name + ": cannot open trace file");
-  CsvReader csv(in, name);
+  InputFile file(name, "trace file");
+  CsvReader csv(file.stream(), file.name());
   std::vector<std::string> header;
   if (!csv.next(header))
     throw InvalidInput(name + ": empty file (expected the header of `unstuck run --trace`)");
@@ -101,8 +102,8 @@ PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenari
     auto value = [&](std::size_t col) {
       const auto v = parse_finite(cells[col]);
       if (!v)
-        throw InvalidInput(where + ": column '" + header[col] + "': expected a finite number, got '" +
-                           cells[col] + "'");
+        throw InvalidInput(where + ": column '" + printable(header[col]) +
+                           "': expected a finite number, got '" + printable(cells[col]) + "'");
       return *v;
     };
     auto optional_value = [&](const std::optional<std::size_t>& col) {
@@ -155,6 +156,69 @@ PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenari
   }
   if (r.samples.empty()) throw InvalidInput(name + ": no data rows after the header");
   return r;
+}
+
+namespace {
+
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+}  // namespace
+
+void check_trace_fits(const PathRecord& record, const Scenario& scenario,
+                      const std::string& trace_name, const std::string& scenario_name) {
+  const ArenaDef& a = scenario.arena;
+  const double r = scenario.body.radius;
+  // The body keeps its radius from every solid but for the collision's skin (1e-9 (1 + r));
+  // the trace holds float positions (within 1e-7 relative of the double ones).
+  const double tol = 1e-3 * (1.0 + r) + 1e-6 * std::max(a.width, a.height);
+  auto fail = [&](long long step, const std::string& what) {
+    throw InvalidInput(trace_name + ": step " + std::to_string(step) + ": " + what +
+                       ": the trace does not fit the scenario " + scenario_name +
+                       " (was it recorded in another? name that one with --scenario)");
+  };
+  auto at = [](const PathSample& s) {
+    return "(" + short_number(s.x) + ", " + short_number(s.y) + ")";
+  };
+  const int n_patches = static_cast<int>(a.patches.size());
+  if (!record.samples.empty() && record.first_step == 0 &&
+      record.samples.front().patches_left != n_patches)
+    fail(0, "patches_left is " + std::to_string(record.samples.front().patches_left) +
+                " at the start, the scenario has " + std::to_string(n_patches) + " patches");
+  for (std::size_t k = 0; k < record.samples.size(); ++k) {
+    const PathSample& s = record.samples[k];
+    const long long step = record.first_step + static_cast<long long>(k);
+    const Vec2 p{s.x, s.y};
+    if (p.x < r - tol || p.x > a.width - r + tol || p.y < r - tol || p.y > a.height - r + tol)
+      fail(step, "the body at " + at(s) + " is not inside the arena (" + short_number(a.width) +
+                     " x " + short_number(a.height) + ", body radius " + short_number(r) + ")");
+    for (std::size_t j = 0; j < a.barriers.size(); ++j) {
+      const double d = distance(a.barriers[j], p);
+      if (d < r - tol)
+        fail(step, "the body at " + at(s) + " overlaps arena.barriers[" + std::to_string(j) +
+                       "] (" + short_number(d) + " u from it, body radius " + short_number(r) +
+                       ")");
+    }
+  }
+  // A patch is eaten while the body touches it, at the start of the step (the sample before).
+  for (const EatenEvent& e : record.eaten) {
+    const std::size_t k = static_cast<std::size_t>(e.step - record.first_step);
+    const PatchDef& patch = a.patches[static_cast<std::size_t>(e.patch)];
+    const double reach = r + scenario.food.radius_per_sqrt_size * std::sqrt(patch.size) + tol;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t q = k == 0 ? 0 : k - 1; q <= k; ++q) {
+      const PathSample& s = record.samples[q];
+      nearest = std::min(nearest, norm(Vec2{s.x, s.y} - patch.center));
+    }
+    if (nearest > reach)
+      fail(e.step, "patches_left drops, but the body at " + at(record.samples[k]) + " is " +
+                       short_number(nearest - reach + tol) +
+                       " u short of touching the nearest uneaten patch (arena.patches[" +
+                       std::to_string(e.patch) + "])");
+  }
 }
 
 }  // namespace unstuck::render

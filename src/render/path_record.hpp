@@ -70,4 +70,14 @@ class PathRecorder {
 /// patches_left that does not fit the scenario.
 PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenario);
 
+/// Checks that a trace read with read_trace() can have been recorded in `scenario`, as far as
+/// a trace shows it: a trace from step 0 starts with every patch; the body stays inside the
+/// arena and clear of every barrier (to within its radius, less a rounding tolerance of
+/// 10⁻³ (1 + radius)); and it touches the patch taken as eaten whenever patches_left drops.
+/// Throws InvalidInput "TRACE: step K: what differs: the trace does not fit the scenario NAME
+/// (...)". Another arena's walls, barriers, patches or body radius show this way once the path
+/// comes near them; a difference the path never shows (a network constant) cannot be seen.
+void check_trace_fits(const PathRecord& record, const Scenario& scenario,
+                      const std::string& trace_name, const std::string& scenario_name);
+
 }  // namespace unstuck::render
