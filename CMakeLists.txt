@@ -88,6 +88,7 @@ add_library(unstuck_core
   src/core/forager_batch.cpp
   src/core/geometry.cpp
   src/core/paper_scenario.cpp
+  src/core/reachability.cpp
   src/core/stats.cpp
   src/core/step_avx2.cpp
   src/core/step_avx512.cpp
@@ -111,8 +112,11 @@ add_library(unstuck_io STATIC
   src/app/atomic_file.cpp
   src/app/csv.cpp
   src/app/detect_log.cpp
+  src/app/input_file.cpp
   src/app/journal.cpp
   src/app/results_json.cpp
+  src/app/run_lock.cpp
+  src/app/scenario_checks.cpp
   src/app/scenario_toml.cpp
   src/app/toml_guard.cpp
 )

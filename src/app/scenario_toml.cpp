@@ -11,6 +11,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "input_file.hpp"
 #include "toml_guard.hpp"
 #include "unstuck/error.hpp"
 
@@ -694,11 +695,8 @@ Scenario apply_settings(const Scenario& base, std::span<const std::string> setti
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(path.string() + ": cannot open scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return scenario_from_toml(text.str(), path.string());
+  const std::string text = read_input_file(path.string(), "scenario file", kMaxScenarioBytes);
+  return scenario_from_toml(text, path == "-" || path == "/dev/stdin" ? "<stdin>" : path.string());
 }
 
 }  // namespace unstuck

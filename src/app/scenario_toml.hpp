@@ -32,7 +32,8 @@ Scenario scenario_from_toml(std::string_view text, const std::string& source);
 Scenario apply_settings(const Scenario& base, std::span<const std::string> settings,
                         std::string_view flag = "--set");
 
-/// Reads a scenario file; throws InvalidInput naming the file.
+/// Reads a scenario file (`-`: standard input; input_file.hpp says what else is accepted) of at
+/// most kMaxScenarioBytes; throws InvalidInput naming the file.
 Scenario load_scenario(const std::filesystem::path& path);
 
 /// Shortest text that reads back as exactly the same double.

@@ -39,11 +39,29 @@ void add_set_option(CLI::App* command, std::vector<std::string>& settings, const
 }
 
 // The condition table's names, comma-separated, for the help text.
-std::string condition_list() {
+std::string table_names() {
   std::string out;
   for (const unstuck::ConditionDef& d : unstuck::condition_table())
     out += (out.empty() ? "" : ",") + std::string(d.name);
   return out;
+}
+
+// --conditions: at least one name, none empty, none twice (a condition tested against itself
+// says nothing). Whether each name is a condition, reproduce() checks.
+std::vector<std::string> condition_list(const std::string& text) {
+  const std::vector<std::string> names = split_commas(text);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].empty())
+      throw unstuck::InvalidInput(
+          "--conditions: expected a comma-separated list of condition names, got '" + text +
+          (text.empty() ? "' (an empty list)" : "' (an empty name)"));
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[j] == names[i])
+        throw unstuck::InvalidInput("--conditions: expected each condition once, got '" + names[i] +
+                                    "' twice in '" + text + "'");
+    }
+  }
+  return names;
 }
 
 }  // namespace
@@ -76,7 +94,7 @@ int main(int argc, char** argv) {
   add_set_option(reproduce_cmd, rep.settings, "--scenario or the built-in scenario");
   reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
   reproduce_cmd->add_option("--conditions", rep_conditions,
-                            "Comma-separated subset of: " + condition_list() +
+                            "Comma-separated subset of: " + table_names() +
                                 " (default: all; 'unstuck conditions' describes them)");
   reproduce_cmd
       ->add_option("--starts", rep.starts,
@@ -90,7 +108,7 @@ int main(int argc, char** argv) {
 
   RunOptions run_opts;
   auto* run_cmd = app.add_subcommand("run", "Run one trial and print a summary");
-  run_cmd->add_option("--condition", run_opts.condition, "Condition: one of " + condition_list())
+  run_cmd->add_option("--condition", run_opts.condition, "Condition: one of " + table_names())
       ->required();
   run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)")
       ->check(seed_validator());
@@ -181,7 +199,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*reproduce_cmd) {
-      if (!rep_conditions.empty()) rep.conditions = split_commas(rep_conditions);
+      if (reproduce_cmd->count("--conditions") > 0) rep.conditions = condition_list(rep_conditions);
       for (int i = 0; i < argc; ++i) rep.command_line += (i ? " " : "") + std::string(argv[i]);
       for (const char* flag :
            {"--seed", "--trials", "--max-steps", "--conditions", "--out", "--starts"}) {
