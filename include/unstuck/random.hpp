@@ -38,7 +38,7 @@ template <class W>
 
 /// One step of xoshiro256** (Blackman & Vigna) on the state words s, returning its output.
 /// W is std::uint64_t, or a vector of them (ForagerBatch steps one stream per lane with it).
-/// Both are always inlined: the batch's AVX2 code must not pass its vectors to a function
+/// Both are always inlined: the batch's native code must not pass its vectors to a function
 /// compiled for another instruction set (in an unoptimised build, a call that is not inlined
 /// would get them with the wrong calling convention).
 template <class W>

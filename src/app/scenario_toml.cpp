@@ -291,8 +291,8 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
   r.only(root, "", {"dt", "math", "arena", "food", "body", "network", "detectors", "conditions",
                     "classify"});
   r.number(root, "", "dt", s.dt);
-  // Files written before the step was written once name its functions; "portable" is the only
-  // kind there is now (docs/model.md, "Portable maths").
+  // The step's sin, cos and log1p: "portable", unstuck's own, is the only kind; a file may
+  // still name it (docs/model.md, "Portable maths").
   std::string math = "portable";
   r.text(root, "", "math", math);
   if (math != "portable") {

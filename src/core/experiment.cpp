@@ -41,8 +41,8 @@ std::uint64_t start_seed(std::uint64_t seed, Condition c, int trial, Starts star
 ForagerState make_trial_state(const ForagerModel& model, std::uint64_t seed, Condition c,
                               int trial, Starts starts) {
   const std::uint64_t own = trial_seed(seed, c, trial);
-  // Independent starts keep the one-stream form (pose, then noise, from one seed): the trials
-  // are bit for bit those of unstuck before --starts existed.
+  // Independent starts draw the pose, then the noise, from the trial's one stream, as
+  // run_trial(model, condition, seed, ...) does: the trials the golden results pin.
   return starts == Starts::shared ? model.make_state(start_seed(seed, trial), own)
                                   : model.make_state(own);
 }
@@ -168,8 +168,9 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
     }
   };
   // kLanes trials at once, a lane taking the next job as soon as its trial ends.
-  // A reactive agent that stands still is handed to the scalar step, whose memo makes a pinned
-  // agent's steps cheap. Either way every trial's steps are those of ForagerModel::step.
+  // A reactive agent that stands still is handed to advance_trial, whose fixed-point shortcut
+  // makes a pinned agent's steps cheap. Either way every trial's steps are those of
+  // ForagerModel::step.
   auto batch_worker = [&]<int kLanes>() {
     struct Lane {
       std::size_t job;

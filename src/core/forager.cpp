@@ -166,7 +166,7 @@ ForagerModel::ForagerModel(const Scenario& s)
     }
   }
   sensor_angle_ = portable_sin_cos(b.sensor_angle);
-  // A start region without free space is an error now, not a hang later.
+  // A start region without free space is an error here, not a hang when a trial starts.
   (void)make_state(0);
 }
 

@@ -12,7 +12,7 @@ NetworkDef chemotaxis_circuit() {
   net.neurons = {
       {"LCS", 0.1, 0.0, 0.0},  // left chemosensor neuron
       {"RCS", 0.1, 0.0, 0.0},  // right chemosensor neuron
-      {"TS", 1.0, 0.0, 0.0},   // taste sensor neuron (slow: see docs/calibration.md)
+      {"TS", 1.0, 0.0, 0.0},   // taste sensor neuron (slow: see docs/model.md)
       {"LI", 0.2, 0.0, 0.0},   // left interneuron: right side stronger -> turn right
       {"RI", 0.2, 0.0, 0.0},   // right interneuron
       {"LM", 0.3, 0.0, 0.5},   // left motor neuron, tonic forward drive
