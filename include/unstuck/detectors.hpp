@@ -2,7 +2,7 @@
 // exactly as ../shared/spec/detectors.md pins their discrete-time arithmetic. They work on any
 // agent's sensor stream: a vector of n sensor values and a reward per step.
 //
-// Defaults are the constants the forager uses (see docs/calibration.md for why).
+// Defaults are the constants the forager uses (docs/model.md, "Detectors and gate", says why).
 #pragma once
 
 #include <algorithm>
