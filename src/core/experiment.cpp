@@ -41,8 +41,8 @@ std::uint64_t start_seed(std::uint64_t seed, Condition c, int trial, Starts star
 ForagerState make_trial_state(const ForagerModel& model, std::uint64_t seed, Condition c,
                               int trial, Starts starts) {
   const std::uint64_t own = trial_seed(seed, c, trial);
-  // Independent starts keep the one-stream form (pose, then noise, from one seed): the trials
-  // are bit for bit those of unstuck before --starts existed.
+  // Independent starts draw the pose, then the noise, from the trial's one stream, as
+  // run_trial(model, condition, seed, ...) does: the trials the golden results pin.
   return starts == Starts::shared ? model.make_state(start_seed(seed, trial), own)
                                   : model.make_state(own);
 }
