@@ -86,6 +86,7 @@ add_library(unstuck_core
   src/core/forager_batch.cpp
   src/core/geometry.cpp
   src/core/paper_scenario.cpp
+  src/core/reachability.cpp
   src/core/stats.cpp
   src/core/step_avx2.cpp
   src/core/step_avx512.cpp

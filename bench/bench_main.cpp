@@ -23,6 +23,7 @@
 #include "forager_batch.hpp"
 #include "unstuck/geometry.hpp"
 #include "unstuck/random.hpp"
+#include "unstuck/reachability.hpp"
 #include "unstuck/trial.hpp"
 
 namespace unstuck {
@@ -410,6 +411,16 @@ BENCHMARK(BM_Experiment_threads)
     ->Args({2, 8})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// Reachability of the patches (the flood fill at the body's radius that warns about sealed-off
+// food when a scenario is loaded): the paper arena at the default cell, 500 x 500 cells.
+void BM_Reachability_paper(benchmark::State& st) {
+  const Scenario s = paper_scenario();
+  for (auto _ : st) benchmark::DoNotOptimize(patch_reachability(s));
+  st.counters["cells"] =
+      static_cast<double>(patch_reachability(s).columns * patch_reachability(s).rows);
+}
+BENCHMARK(BM_Reachability_paper)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace unstuck

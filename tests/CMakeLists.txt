@@ -40,6 +40,7 @@ unstuck_test(forager_numerical_test forager_numerical_test.cpp)
 unstuck_test(forager_stress_test forager_stress_test.cpp)
 unstuck_test(cli_atomic_write_test cli_atomic_write_test.cpp)
 unstuck_test(toml_guard_test toml_guard_test.cpp)
+unstuck_test(reachability_test reachability_test.cpp)
 
 # Figures and report.html (issue 3).
 foreach(suite figure_test arena_figure_test path_record_test figure_set_test times_figure_test report_test
