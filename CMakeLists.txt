@@ -54,6 +54,7 @@ set(UNSTUCK_DETECTORS_HEADERS
   include/unstuck/error.hpp
 )
 set(UNSTUCK_CORE_HEADERS
+  include/unstuck/arena_families.hpp
   include/unstuck/ctrnn.hpp
   include/unstuck/experiment.hpp
   include/unstuck/forager.hpp
@@ -80,6 +81,7 @@ add_library(unstuck::detectors ALIAS unstuck_detectors)
 
 # The simulation core: no files, terminal or graphics.
 add_library(unstuck_core
+  src/core/arena_families.cpp
   src/core/ctrnn.cpp
   src/core/experiment.cpp
   src/core/forager.cpp

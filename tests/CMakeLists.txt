@@ -41,6 +41,8 @@ unstuck_test(forager_stress_test forager_stress_test.cpp)
 unstuck_test(cli_atomic_write_test cli_atomic_write_test.cpp)
 unstuck_test(toml_guard_test toml_guard_test.cpp)
 unstuck_test(reachability_test reachability_test.cpp)
+unstuck_test(arena_families_test arena_families_test.cpp)  # issue 15: arena families
+unstuck_test(cli_arena_test cli_arena_test.cpp)  # unstuck arena
 
 # Figures and report.html (issue 3).
 foreach(suite figure_test arena_figure_test path_record_test figure_set_test times_figure_test report_test

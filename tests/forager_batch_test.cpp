@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "unstuck/arena_families.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/trial.hpp"
@@ -185,6 +186,33 @@ TYPED_TEST(ForagerBatchTest, LanesMatchInArenasWithFewerAndMoreSegments) {
       states.push_back(model.make_state(trial_seed(13, conditions.back(), lane)));
     }
     this->expect_lanes_match_scalar(model, states, conditions, 20000, 1013);
+    if (this->HasFailure()) return;
+  }
+}
+
+TYPED_TEST(ForagerBatchTest, LanesMatchOnGeneratedArenasOfEveryFamily) {
+  // Generated arenas (include/unstuck/arena_families.hpp): canyons, a maze and rooms (9 to 64
+  // segments: listed), and clutter past 64 segments (every segment visited), each lane in its
+  // own condition, starting where the family puts its starts.
+  std::vector<Scenario> arenas = {generate_arena(ArenaFamily::box_canyon, 2),
+                                  generate_arena(ArenaFamily::maze, 4),
+                                  generate_arena(ArenaFamily::rooms, 6)};
+  for (std::uint64_t seed = 0; arenas.size() < 4; ++seed) {
+    ASSERT_LT(seed, 50u) << "no clutter arena with more than 64 segments";
+    Scenario s = generate_arena(ArenaFamily::clutter, seed);
+    if (s.arena.barriers.size() + 4 > 64) arenas.push_back(std::move(s));
+  }
+  for (const Scenario& s : arenas) {
+    const ForagerModel model(s);
+    SCOPED_TRACE(std::to_string(model.solids().size()) + " segments");
+    ASSERT_GT(model.solids().size(), 8u);
+    std::vector<ForagerState> states;
+    std::vector<Condition> conditions;
+    for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
+      conditions.push_back(kAllConditions[static_cast<std::size_t>(lane + 2) % 5]);
+      states.push_back(model.make_state(trial_seed(17, conditions.back(), lane)));
+    }
+    this->expect_lanes_match_scalar(model, states, conditions, 20000, 1019);
     if (this->HasFailure()) return;
   }
 }

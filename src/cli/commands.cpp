@@ -17,6 +17,7 @@
 #include "journaled_run.hpp"
 #include "results_json.hpp"
 #include "scenario_toml.hpp"
+#include "unstuck/arena_families.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
@@ -333,6 +334,30 @@ int scenario(const ScenarioOptions& opt) {
   std::cout << opt.check << ": valid scenario (" << s.arena.patches.size() << " patches, "
             << s.arena.barriers.size() << " barriers, " << s.network.neurons.size()
             << " neurons)\n";
+  return 0;
+}
+
+int arena(const ArenaOptions& opt) {
+  const std::optional<ArenaFamily> family = parse_arena_family(opt.family);
+  if (!family) {
+    std::string names;
+    for (ArenaFamily f : kAllArenaFamilies)
+      names += (names.empty() ? "" : ", ") + std::string(arena_family_name(f));
+    throw InvalidInput("--family: unknown arena family '" + opt.family + "' (expected one of " +
+                       names + ")");
+  }
+  // A failed check throws ArenaCheckFailed, a bug and not bad input: exit status 1.
+  const Scenario s = generate_arena(*family, opt.seed);
+  const std::string command = "unstuck arena --family " + opt.family +
+                              (*family == ArenaFamily::paper
+                                   ? std::string()
+                                   : " --seed " + std::to_string(opt.seed));
+  write_file_atomically(opt.write, "# Written by: " + command + "\n" + scenario_to_toml(s));
+  std::cout << "wrote arena family " << opt.family
+            << (*family == ArenaFamily::paper ? std::string(" (the built-in arena)")
+                                              : ", seed " + std::to_string(opt.seed))
+            << " (" << s.arena.barriers.size() << " barriers, " << s.arena.patches.size()
+            << " patches) to " << opt.write << "\n";
   return 0;
 }
 

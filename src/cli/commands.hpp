@@ -55,4 +55,12 @@ struct ScenarioOptions {
 };
 int scenario(const ScenarioOptions& options);
 
+struct ArenaOptions {
+  std::string family;  ///< an ArenaFamily's name
+  std::uint64_t seed = 1;
+  std::string write;
+};
+/// Writes the scenario of a generated arena (include/unstuck/arena_families.hpp).
+int arena(const ArenaOptions& options);
+
 }  // namespace unstuck::cli

@@ -142,6 +142,18 @@ int main(int argc, char** argv) {
   add_set_option(scenario_cmd, sc.settings, "the built-in scenario");
   scenario_cmd->get_option("--set")->needs(write_opt);
 
+  ArenaOptions arena_opts;
+  auto* arena_cmd = app.add_subcommand(
+      "arena", "Write a scenario whose arena is drawn from a family (docs/arenas.md)");
+  arena_cmd
+      ->add_option("--family", arena_opts.family,
+                   "paper (the built-in arena), box-canyon, maze, clutter or rooms")
+      ->required();
+  arena_cmd->add_option("--seed", arena_opts.seed, "Arena seed (ignored by paper)")
+      ->check(seed_validator())
+      ->capture_default_str();
+  arena_cmd->add_option("--write", arena_opts.write, "Scenario TOML file to write")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -181,6 +193,7 @@ int main(int argc, char** argv) {
       return detect(det);
     }
     if (*scenario_cmd) return scenario(sc);
+    if (*arena_cmd) return arena(arena_opts);
   } catch (const unstuck::InvalidInput& e) {
     std::cerr << "unstuck: " << e.what() << "\n";
     return 2;
