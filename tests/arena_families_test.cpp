@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <map>
 #include <numbers>
+#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -23,6 +24,12 @@
 #include "unstuck/reachability.hpp"
 
 namespace unstuck {
+
+// Test names and messages show a family by its name.
+void PrintTo(ArenaFamily f, std::ostream* os) {
+  *os << arena_family_name(f);
+}
+
 namespace {
 
 constexpr int kSeeds = 200;
@@ -324,11 +331,13 @@ TEST(ArenaFamilies, NamesRoundTrip) {
 // bytes again for the same seed, other bytes for other seeds.
 class EveryFamily : public ::testing::TestWithParam<ArenaFamily> {};
 
-TEST_P(EveryFamily, TwoHundredSeedsGiveArenasFitForTrialsTheSameForTheSameSeed) {
+TEST_P(EveryFamily, SeedsGiveArenasFitForTrialsTheSameForTheSameSeed) {
   const ArenaFamily family = GetParam();
   std::vector<std::string> files;
   std::size_t fewest = SIZE_MAX, most = 0;
-  for (int seed = 0; seed < kSeeds; ++seed) {
+  // The paper family ignores the seed: 20 of them show that.
+  const int seeds = family == ArenaFamily::paper ? 20 : kSeeds;
+  for (int seed = 0; seed < seeds; ++seed) {
     const auto k = static_cast<std::uint64_t>(seed);
     SCOPED_TRACE(label(family, k));
     const Scenario s = generate_arena(family, k);
@@ -358,7 +367,7 @@ TEST_P(EveryFamily, TwoHundredSeedsGiveArenasFitForTrialsTheSameForTheSameSeed) 
     if (HasFailure()) return;
   }
   // Every fourth seed again, after all the others and in another order: the same bytes.
-  for (int seed = kSeeds - 4; seed >= 0; seed -= 4) {
+  for (int seed = seeds - 4; seed >= 0; seed -= 4) {
     EXPECT_EQ(scenario_to_toml(generate_arena(family, static_cast<std::uint64_t>(seed))),
               files[static_cast<std::size_t>(seed)])
         << "seed " << seed;
