@@ -254,12 +254,12 @@ std::vector<int> tree_distances(const GridTree& t, int from) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// box-canyon: U-shaped traps, each with its closed end towards a patch and its mouth towards the
-// start, on the way from the start region to that patch: chemotaxis heading for the patch runs
-// into the U and presses into its closed end, where the pull of the food is normal to it (the
-// local minimum of gradient following that potential-field planners know; Koren and Borenstein,
-// "Potential field methods and their inherent limitations for mobile robot navigation", ICRA
-// 1991).
+// box-canyon: three to five U-shaped traps, each with its closed end towards a patch and its
+// mouth away from it, mostly on the way from the start region to that patch: chemotaxis heading for
+// the patch runs into the U and presses into its closed end, where the pull of the food is normal
+// to it (the local minimum of gradient following that potential-field planners know; Koren and
+// Borenstein, "Potential field methods and their inherent limitations for mobile robot navigation",
+// ICRA 1991).
 
 ArenaDef box_canyon(const Frame& f, Draws& draws) {
   constexpr int kLayouts = 20, kTriesPerCanyon = 400;
@@ -370,9 +370,9 @@ ArenaDef maze(const Frame& f, Draws& draws) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// clutter: 30 to 70 straight barriers of random length and orientation, every two (and every
-// barrier and wall) at least `gap` apart, so that the free space is one piece and every gap
-// passes the body.
+// clutter: 45 to 85 straight barriers asked for (as many kept as fit), 3 to 10 u long at random
+// orientations, every two (and every barrier and wall) at least 2.75 body radii apart, so that
+// the free space is one piece and every gap passes the body (and the check finds it open).
 
 ArenaDef clutter(const Frame& f, Draws& draws) {
   constexpr int kLayouts = 20;
