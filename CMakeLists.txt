@@ -55,6 +55,7 @@ set(UNSTUCK_DETECTORS_HEADERS
 )
 set(UNSTUCK_CORE_HEADERS
   include/unstuck/conditions.hpp
+  include/unstuck/arena_families.hpp
   include/unstuck/ctrnn.hpp
   include/unstuck/experiment.hpp
   include/unstuck/forager.hpp
@@ -82,6 +83,7 @@ add_library(unstuck::detectors ALIAS unstuck_detectors)
 # The simulation core: no files, terminal or graphics.
 add_library(unstuck_core
   src/core/conditions.cpp
+  src/core/arena_families.cpp
   src/core/ctrnn.cpp
   src/core/experiment.cpp
   src/core/forager.cpp

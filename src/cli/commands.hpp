@@ -60,5 +60,12 @@ struct ConditionsOptions {
 };
 /// Prints the condition table: what each condition does, its seed slot and the paper's row.
 int conditions(const ConditionsOptions& options);
+struct ArenaOptions {
+  std::string family;  ///< an ArenaFamily's name
+  std::uint64_t seed = 1;
+  std::string write;
+};
+/// Writes the scenario of a generated arena (include/unstuck/arena_families.hpp).
+int arena(const ArenaOptions& options);
 
 }  // namespace unstuck::cli

@@ -174,6 +174,17 @@ int main(int argc, char** argv) {
   auto* conditions_cmd = app.add_subcommand(
       "conditions", "Print the conditions: what each does, its seed slot and the paper's row");
   conditions_cmd->add_flag("--json", cond_opts.json, "Print the table as JSON");
+  ArenaOptions arena_opts;
+  auto* arena_cmd = app.add_subcommand(
+      "arena", "Write a scenario whose arena is drawn from a family (docs/arenas.md)");
+  arena_cmd
+      ->add_option("--family", arena_opts.family,
+                   "paper (the built-in arena), box-canyon, maze, clutter or rooms")
+      ->required();
+  arena_cmd->add_option("--seed", arena_opts.seed, "Arena seed (ignored by paper)")
+      ->check(seed_validator())
+      ->capture_default_str();
+  arena_cmd->add_option("--write", arena_opts.write, "Scenario TOML file to write")->required();
 
   try {
     app.parse(argc, argv);
@@ -215,6 +226,7 @@ int main(int argc, char** argv) {
     }
     if (*scenario_cmd) return scenario(sc);
     if (*conditions_cmd) return conditions(cond_opts);
+    if (*arena_cmd) return arena(arena_opts);
   } catch (const unstuck::InvalidInput& e) {
     std::cerr << "unstuck: " << e.what() << "\n";
     return 2;
