@@ -6,6 +6,13 @@ option(UNSTUCK_BUILD_BENCH "Build the Google Benchmark suite" OFF)
 option(UNSTUCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UNSTUCK_WERROR "Treat warnings as errors" OFF)
 option(UNSTUCK_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+# The command line with its file formats and figures (toml++, JSON, CLI11, Cairo). The Python
+# package (pyproject.toml) turns it off and UNSTUCK_BUILD_PYTHON on: its wheel needs none of them.
+option(UNSTUCK_BUILD_CLI "Build the unstuck command, its file formats and its figures" ON)
+option(UNSTUCK_BUILD_PYTHON "Build the Python extension of the unstuck package (src/python)" OFF)
+if(NOT UNSTUCK_BUILD_CLI AND (UNSTUCK_BUILD_TESTS OR UNSTUCK_BUILD_BENCH OR UNSTUCK_BUILD_FUZZ))
+  message(FATAL_ERROR "the tests, benchmarks and fuzzers need UNSTUCK_BUILD_CLI=ON")
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -34,6 +41,7 @@ if(UNSTUCK_SANITIZE)
 endif()
 
 find_package(Threads REQUIRED)
+if(UNSTUCK_BUILD_CLI)  # the command line's dependencies (not indented, to keep merges simple)
 find_package(tomlplusplus REQUIRED)
 if(UNSTUCK_BUILD_FUZZ)
   # Everything instrumented for coverage-guided fuzzing under ASan + UBSan; toml++ compiled from
@@ -46,10 +54,12 @@ if(UNSTUCK_BUILD_FUZZ)
 endif()
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+endif()
 
 # The public headers, installed with the package (below). The detectors' own headers are the
 # unstuck::detectors library's; every other public header belongs to unstuck::core.
 set(UNSTUCK_DETECTORS_HEADERS
+  include/unstuck/detector_bank.hpp
   include/unstuck/detectors.hpp
   include/unstuck/error.hpp
 )
@@ -66,10 +76,12 @@ set(UNSTUCK_CORE_HEADERS
   include/unstuck/trial.hpp
 )
 
-# The detectors and the gate alone, for any agent's sensor stream: no simulation, no SIMD
-# dispatch, no threads. unstuck_options (warnings, no FMA contraction) applies to the build tree
-# only; an installed consumer compiles with its own flags.
+# The detectors and the gate alone, for any agent's sensor stream, one agent or a bank of them
+# (DetectorBank, whose loops are compiled for several instruction sets, the CPU choosing at load
+# time): no simulation, no threads. unstuck_options (warnings, no FMA contraction) applies to the
+# build tree only; an installed consumer compiles with its own flags.
 add_library(unstuck_detectors
+  src/core/detector_bank.cpp
   src/core/detectors.cpp
   src/core/error.cpp
 )
@@ -108,6 +120,10 @@ target_link_libraries(unstuck_core PUBLIC unstuck_detectors $<BUILD_INTERFACE:un
                                           Threads::Threads)
 set_target_properties(unstuck_core PROPERTIES EXPORT_NAME core)
 add_library(unstuck::core ALIAS unstuck_core)
+
+# From here to the matching endif() the command line's libraries and program (not indented, to
+# keep merges simple).
+if(UNSTUCK_BUILD_CLI)
 
 # Files in and out (not installed: built into the executable, hence STATIC): scenario TOML, results JSON, CSV traces and sensor logs.
 add_library(unstuck_io STATIC
@@ -150,6 +166,7 @@ add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.c
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 target_sources(unstuck PRIVATE src/cli/figures.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_render)
+endif()  # UNSTUCK_BUILD_CLI
 
 # The package: `cmake --install BUILD --prefix P` puts the headers, the two core libraries, the
 # `unstuck` program and unstuckConfig.cmake under P; `find_package(unstuck CONFIG)` then gives
@@ -162,7 +179,9 @@ install(TARGETS unstuck_detectors unstuck_core EXPORT unstuckTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS unstuck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(UNSTUCK_BUILD_CLI)
+  install(TARGETS unstuck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(EXPORT unstuckTargets NAMESPACE unstuck:: DESTINATION ${UNSTUCK_CMAKE_DIR})
 configure_package_config_file(cmake/unstuckConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/unstuckConfig.cmake
@@ -174,6 +193,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/unstuckConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/unstuckConfigVersion.cmake
         DESTINATION ${UNSTUCK_CMAKE_DIR})
 
+if(UNSTUCK_BUILD_PYTHON)
+  add_subdirectory(src/python)
+endif()
 if(UNSTUCK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
