@@ -1,0 +1,28 @@
+"""unstuck: detect and escape static and cyclic behaviour in autonomous agents.
+
+The stasis detector, the cycle detector and the gate of the C++ library, on numpy arrays:
+
+>>> import numpy as np, unstuck
+>>> bank = unstuck.DetectorBank(4, 2, unstuck.DetectorParams(dt=1.0))
+>>> stasis, cyclic, gate = bank.observe(np.zeros((4, 2)), np.zeros(4))
+
+``unstuck.gym`` (with the ``gym`` extra) wraps any Gymnasium environment with them. See
+docs/python.md.
+"""
+
+from ._unstuck import (
+    CycleDetector,
+    DetectorBank,
+    DetectorParams,
+    StasisDetector,
+    gate_weight,
+)
+
+__all__ = [
+    "CycleDetector",
+    "DetectorBank",
+    "DetectorParams",
+    "StasisDetector",
+    "gate_weight",
+]
+__version__ = "0.1.0"

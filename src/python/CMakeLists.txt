@@ -1,0 +1,25 @@
+# The Python extension unstuck._unstuck (nanobind), installed into the wheel by scikit-build-core
+# (pyproject.toml) beside the pure-Python package in python/unstuck, with its typing stub.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+if(NOT nanobind_ROOT)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT
+                  RESULT_VARIABLE nanobind_found)
+  if(NOT nanobind_found EQUAL 0)
+    message(FATAL_ERROR "UNSTUCK_BUILD_PYTHON needs nanobind for ${Python_EXECUTABLE} "
+                        "(pip install nanobind, or build with pip install .)")
+  endif()
+endif()
+find_package(nanobind CONFIG REQUIRED)
+
+# The detectors are compiled into the extension position-independent (they are a static library
+# of the rest of the build).
+set_target_properties(unstuck_detectors PROPERTIES POSITION_INDEPENDENT_CODE ON)
+nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp)
+target_link_libraries(_unstuck PRIVATE unstuck_detectors)
+install(TARGETS _unstuck LIBRARY DESTINATION unstuck)
+
+# The .pyi stub from the compiled module's signatures and docstrings (nanobind's stubgen).
+nanobind_add_stub(_unstuck_stub MODULE _unstuck OUTPUT _unstuck.pyi
+                  PYTHON_PATH $<TARGET_FILE_DIR:_unstuck> DEPENDS _unstuck)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_unstuck.pyi DESTINATION unstuck)

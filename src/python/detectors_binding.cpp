@@ -1,0 +1,533 @@
+// The detectors for Python (unstuck._unstuck): DetectorParams, DetectorBank on numpy arrays,
+// and the one-agent StasisDetector, CycleDetector and gate_weight. Arrays are taken as they
+// are, never converted: float64 (bool for a mask), C-contiguous, of the expected shape, or a
+// TypeError / ValueError that names the argument and says what was expected.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "unstuck/detector_bank.hpp"
+#include "unstuck/detectors.hpp"
+#include "unstuck/error.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace unstuck::python {
+namespace {
+
+// ---- Arguments ---------------------------------------------------------------------------------
+
+std::string shape_text(const std::vector<std::size_t>& shape) {
+  std::string s = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    if (i) s += ", ";
+    s += std::to_string(shape[i]);
+  }
+  return s + (shape.size() == 1 ? ",)" : ")");
+}
+
+std::string type_of(nb::handle h) {
+  return nb::type_name(h.type()).c_str();
+}
+
+// str() of an object.
+std::string text_of(nb::handle h) {
+  return nb::steal<nb::str>(PyObject_Str(h.ptr())).c_str();
+}
+
+// The dtype ("float64", "float32", ">f8", ...) of an array-like object, or "" if it has none.
+std::string dtype_name(nb::handle h) {
+  if (!nb::hasattr(h, "dtype")) return "";
+  return text_of(h.attr("dtype"));
+}
+
+// Whether numpy's flag `name` of h is set (true if h has no such flag).
+bool flag(nb::handle h, const char* name) {
+  if (!nb::hasattr(h, "flags")) return true;
+  return nb::cast<bool>(h.attr("flags").attr(name));
+}
+
+// An array argument viewed without conversion: T (double or bool), C-contiguous, on the CPU,
+// with exactly `shape`. Throws TypeError for something that is not such an array (wrong type or
+// dtype) and ValueError for the wrong shape or layout, naming the argument.
+template <class T, class Array>
+Array array_arg(nb::handle h, const char* name, const std::vector<std::size_t>& shape) {
+  const char* dtype = std::is_same_v<std::remove_const_t<T>, bool> ? "bool" : "float64";
+  const std::string expected =
+      std::string("a C-contiguous numpy array of ") + dtype + " with shape " + shape_text(shape);
+  Array array;
+  if (!nb::try_cast(h, array, /*convert=*/false)) {
+    const std::string got = dtype_name(h);
+    if (got.empty())
+      throw nb::type_error(
+          (std::string(name) + ": expected " + expected + ", got " + type_of(h)).c_str());
+    if (got != dtype)
+      throw nb::type_error((std::string(name) + ": expected " + expected + ", got dtype " + got +
+                            " (convert it explicitly, e.g. numpy.asarray(x, dtype=numpy." + dtype +
+                            "))")
+                               .c_str());
+    if (!flag(h, "c_contiguous"))
+      throw nb::value_error((std::string(name) + ": expected " + expected +
+                             ", got an array that is not C-contiguous (numpy.ascontiguousarray "
+                             "makes one)")
+                                .c_str());
+    if (!std::is_const_v<T> && !flag(h, "writeable"))
+      throw nb::value_error(
+          (std::string(name) + ": expected a writable array, got a read-only one").c_str());
+    throw nb::type_error(
+        (std::string(name) + ": expected " + expected + ", got " + type_of(h) + " that is not one")
+            .c_str());
+  }
+  bool same = array.ndim() == shape.size();
+  for (std::size_t i = 0; same && i < shape.size(); ++i) same = array.shape(i) == shape[i];
+  if (!same) {
+    std::vector<std::size_t> got(array.ndim());
+    for (std::size_t i = 0; i < got.size(); ++i) got[i] = array.shape(i);
+    throw nb::value_error(
+        (std::string(name) + ": expected shape " + shape_text(shape) + ", got " + shape_text(got))
+            .c_str());
+  }
+  return array;
+}
+
+using InArray = nb::ndarray<const double, nb::c_contig, nb::device::cpu>;
+using OutArray = nb::ndarray<double, nb::c_contig, nb::device::cpu>;
+using MaskArray = nb::ndarray<const bool, nb::c_contig, nb::device::cpu>;
+using NumpyVector = nb::ndarray<nb::numpy, double, nb::ndim<1>>;
+
+// A new float64 numpy array of n values (its memory owned by the array).
+NumpyVector new_vector(std::size_t n, double*& data) {
+  auto owner = std::make_unique<double[]>(n);
+  data = owner.get();
+  nb::capsule capsule(owner.get(), [](void* p) noexcept { delete[] static_cast<double*>(p); });
+  owner.release();
+  return NumpyVector(data, {n}, capsule);
+}
+
+// One agent's sensor sample: a 1-D float64 array of n values, or a list or tuple of n numbers.
+std::vector<double> sample_arg(nb::handle h, std::size_t n) {
+  if (nb::isinstance<nb::list>(h) || nb::isinstance<nb::tuple>(h)) {
+    const std::size_t size = nb::len(h);
+    if (size != n)
+      throw nb::value_error(
+          ("sensors: expected " + std::to_string(n) + " values, got " + std::to_string(size))
+              .c_str());
+    std::vector<double> values(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      nb::handle item = h[i];
+      if (!nb::isinstance<nb::float_>(item) && !nb::isinstance<nb::int_>(item))
+        throw nb::type_error(
+            ("sensors[" + std::to_string(i) + "]: expected a number, got " + type_of(item))
+                .c_str());
+      values[i] = nb::cast<double>(item);
+    }
+    return values;
+  }
+  const InArray a = array_arg<const double, InArray>(h, "sensors", {n});
+  return std::vector<double>(a.data(), a.data() + n);
+}
+
+// ---- Parameters --------------------------------------------------------------------------------
+
+// "lambda: ..." from GateParams::validate() is "lam: ..." in Python (lambda is a keyword).
+[[noreturn]] void rethrow_params(const InvalidInput& e) {
+  std::string message = e.what();
+  if (message.rfind("lambda:", 0) == 0) message = "lam" + message.substr(6);
+  throw nb::value_error(message.c_str());
+}
+
+DetectorParams make_params(double dt, double k1, double k2, double tau_s, double alpha_tau,
+                           double k3, double k4, double window, double w_max, double tau_sigma,
+                           double lam) {
+  DetectorParams p;
+  p.stasis = {dt, k1, k2, tau_s};
+  p.cycle = {dt, alpha_tau, k3, k4, window};
+  p.gate = {w_max, tau_sigma, lam};
+  try {
+    p.stasis.validate();
+    p.cycle.validate();
+    p.gate.validate();
+  } catch (const InvalidInput& e) {
+    rethrow_params(e);
+  }
+  return p;
+}
+
+std::string repr_double(double x) {
+  return nb::repr(nb::float_(x)).c_str();
+}
+
+std::string params_repr(const DetectorParams& p) {
+  return "DetectorParams(dt=" + repr_double(p.stasis.dt) + ", k1=" + repr_double(p.stasis.k1) +
+         ", k2=" + repr_double(p.stasis.k2) + ", tau_s=" + repr_double(p.stasis.tau_s) +
+         ", alpha_tau=" + repr_double(p.cycle.alpha_tau) + ", k3=" + repr_double(p.cycle.k3) +
+         ", k4=" + repr_double(p.cycle.k4) + ", window=" + repr_double(p.cycle.window) +
+         ", w_max=" + repr_double(p.gate.w_max) + ", tau_sigma=" + repr_double(p.gate.tau_sigma) +
+         ", lam=" + repr_double(p.gate.lambda) + ")";
+}
+
+using ParamsTuple = std::tuple<double, double, double, double, double, double, double, double,
+                               double, double, double>;
+
+ParamsTuple params_tuple(const DetectorParams& p) {
+  return {p.stasis.dt,       p.stasis.k1,      p.stasis.k2,  p.stasis.tau_s,
+          p.cycle.alpha_tau, p.cycle.k3,       p.cycle.k4,   p.cycle.window,
+          p.gate.w_max,      p.gate.tau_sigma, p.gate.lambda};
+}
+
+// ---- The bank ----------------------------------------------------------------------------------
+
+// A DetectorBank with a lock: observe() runs without the GIL, so two Python threads could call
+// it on one bank at once.
+struct Bank {
+  Bank(std::size_t agents, std::size_t sensors, const DetectorParams& p)
+      : bank(p, agents, sensors) {}
+  DetectorBank bank;
+  std::mutex mutex;
+};
+
+void make_bank(Bank* self, long long agents, long long sensors,
+               const std::optional<DetectorParams>& params) {
+  if (agents < 1)
+    throw nb::value_error(
+        ("n_agents: expected at least 1 agent, got " + std::to_string(agents)).c_str());
+  if (sensors < 1)
+    throw nb::value_error(
+        ("n_sensors: expected at least 1 sensor, got " + std::to_string(sensors)).c_str());
+  try {
+    new (self) Bank(static_cast<std::size_t>(agents), static_cast<std::size_t>(sensors),
+                    params.value_or(DetectorParams{}));
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
+}
+
+nb::tuple observe(Bank& self, nb::handle sensors_arg, nb::handle reward_arg, nb::handle out) {
+  const std::size_t n = self.bank.agents(), m = self.bank.sensors();
+  const InArray sensors = array_arg<const double, InArray>(sensors_arg, "sensors", {n, m});
+  const InArray reward = array_arg<const double, InArray>(reward_arg, "reward", {n});
+  double *stasis = nullptr, *cyclic = nullptr, *gate = nullptr;
+  nb::object results[3];
+  if (out.is_none()) {
+    results[0] = nb::cast(new_vector(n, stasis));
+    results[1] = nb::cast(new_vector(n, cyclic));
+    results[2] = nb::cast(new_vector(n, gate));
+  } else {
+    if (!nb::isinstance<nb::tuple>(out) || nb::len(out) != 3)
+      throw nb::type_error(
+          ("out: expected a tuple of 3 arrays (stasis, cyclic, gate), got " + type_of(out))
+              .c_str());
+    const char* names[3] = {"out[0]", "out[1]", "out[2]"};
+    double** data[3] = {&stasis, &cyclic, &gate};
+    for (int i = 0; i < 3; ++i) {
+      nb::handle h = out[i];
+      OutArray a = array_arg<double, OutArray>(h, names[i], {n});
+      *data[i] = a.data();
+      results[i] = nb::borrow(h);
+    }
+    if (stasis == cyclic || stasis == gate || cyclic == gate)
+      throw nb::value_error("out: expected three distinct arrays");
+  }
+  try {
+    nb::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(self.mutex);
+    self.bank.observe(sensors.data(), reward.data(), stasis, cyclic, gate);
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
+  return nb::make_tuple(results[0], results[1], results[2]);
+}
+
+void reset(Bank& self, nb::handle mask_arg) {
+  if (mask_arg.is_none()) {
+    nb::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(self.mutex);
+    self.bank.reset(nullptr);
+    return;
+  }
+  const MaskArray mask = array_arg<const bool, MaskArray>(mask_arg, "mask", {self.bank.agents()});
+  nb::gil_scoped_release release;
+  std::lock_guard<std::mutex> lock(self.mutex);
+  self.bank.reset(mask.data());
+}
+
+// Copies of one state row per agent, as a new array.
+template <class Get>
+NumpyVector levels(const Bank& self, Get get) {
+  double* data = nullptr;
+  NumpyVector v = new_vector(self.bank.agents(), data);
+  for (std::size_t a = 0; a < self.bank.agents(); ++a) data[a] = get(a);
+  return v;
+}
+
+// ---- One agent ---------------------------------------------------------------------------------
+
+struct Stasis {
+  Stasis(std::size_t n, const DetectorParams& p) : params(p), detector(p.stasis, n) {}
+  DetectorParams params;
+  StasisDetector detector;
+};
+
+struct Cycle {
+  Cycle(std::size_t n, const DetectorParams& p) : params(p), detector(p.cycle, n) {}
+  DetectorParams params;
+  CycleDetector detector;
+};
+
+std::size_t sensor_count(long long n) {
+  if (n < 1)
+    throw nb::value_error(
+        ("n_sensors: expected at least 1 sensor, got " + std::to_string(n)).c_str());
+  return static_cast<std::size_t>(n);
+}
+
+double finite_arg(double x, const char* name) {
+  if (!std::isfinite(x))
+    throw nb::value_error(
+        (std::string(name) + ": expected a finite value, got " + repr_double(x)).c_str());
+  return x;
+}
+
+}  // namespace
+}  // namespace unstuck::python
+
+using namespace unstuck;
+using namespace unstuck::python;
+
+NB_MODULE(_unstuck, m) {
+  m.doc() = "The stasis detector, the cycle detector and the gate of unstuck, from its C++ core.";
+
+  const DetectorParams d;
+  nb::class_<DetectorParams>(
+      m, "DetectorParams",
+      "Constants of the stasis detector, the cycle detector and the gate (immutable).\n\n"
+      "Every field is keyword-only and optional; the defaults are the C++ library's (the\n"
+      "forager's, docs/calibration.md). Rates are per unit of time and dt is the duration of\n"
+      "one sample in the same unit, so the detectors work on any clock (seconds, env steps).\n"
+      "Invalid values raise ValueError naming the field.\n\n"
+      "dt: duration of one sample (> 0).\n"
+      "k1: decay rate of the stasis level while the sensors change (>= 0).\n"
+      "k2: growth rate of the stasis level while they do not (>= 0).\n"
+      "tau_s: sensor-change threshold, in sensor units per unit of time (>= 0).\n"
+      "alpha_tau: adaptation rate of the cycle detector's event thresholds (0 <= alpha_tau*dt "
+      "<= 1).\n"
+      "k3: decay rate of the cyclic level (>= 0).\n"
+      "k4: increase of the cyclic level per similar interval (>= 0).\n"
+      "window: largest difference of successive event intervals that counts as similar (> 0).\n"
+      "w_max: largest gate value (>= 0).\n"
+      "tau_sigma: stasis level at which stasis starts opening the gate, in [0, 1).\n"
+      "lam: exponent of the gate's power law (> 0).")
+      .def(
+          "__init__",
+          [](DetectorParams* self, double dt, double k1, double k2, double tau_s, double alpha_tau,
+             double k3, double k4, double window, double w_max, double tau_sigma, double lam) {
+            new (self) DetectorParams(
+                make_params(dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam));
+          },
+          nb::kw_only(), "dt"_a = d.stasis.dt, "k1"_a = d.stasis.k1, "k2"_a = d.stasis.k2,
+          "tau_s"_a = d.stasis.tau_s, "alpha_tau"_a = d.cycle.alpha_tau, "k3"_a = d.cycle.k3,
+          "k4"_a = d.cycle.k4, "window"_a = d.cycle.window, "w_max"_a = d.gate.w_max,
+          "tau_sigma"_a = d.gate.tau_sigma, "lam"_a = d.gate.lambda)
+      .def_prop_ro("dt", [](const DetectorParams& p) { return p.stasis.dt; })
+      .def_prop_ro("k1", [](const DetectorParams& p) { return p.stasis.k1; })
+      .def_prop_ro("k2", [](const DetectorParams& p) { return p.stasis.k2; })
+      .def_prop_ro("tau_s", [](const DetectorParams& p) { return p.stasis.tau_s; })
+      .def_prop_ro("alpha_tau", [](const DetectorParams& p) { return p.cycle.alpha_tau; })
+      .def_prop_ro("k3", [](const DetectorParams& p) { return p.cycle.k3; })
+      .def_prop_ro("k4", [](const DetectorParams& p) { return p.cycle.k4; })
+      .def_prop_ro("window", [](const DetectorParams& p) { return p.cycle.window; })
+      .def_prop_ro("w_max", [](const DetectorParams& p) { return p.gate.w_max; })
+      .def_prop_ro("tau_sigma", [](const DetectorParams& p) { return p.gate.tau_sigma; })
+      .def_prop_ro("lam", [](const DetectorParams& p) { return p.gate.lambda; })
+      .def("__repr__", &params_repr)
+      .def(
+          "__eq__", [](const DetectorParams& a, const DetectorParams& b) { return a == b; },
+          nb::is_operator())
+      .def("__hash__", [](const DetectorParams& p) { return nb::hash(nb::cast(params_tuple(p))); })
+      .def("__getstate__", &params_tuple)
+      .def("__setstate__", [](DetectorParams& p, const ParamsTuple& t) {
+        const auto [dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam] = t;
+        new (&p) DetectorParams(
+            make_params(dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam));
+      });
+
+  nb::class_<Bank>(
+      m, "DetectorBank",
+      "The detectors and the gate for n_agents independent agents of n_sensors sensors each.\n\n"
+      "Each agent's row gives exactly the bits of a StasisDetector, a CycleDetector and\n"
+      "gate_weight() fed the same stream (and of `unstuck detect`). The update runs in C++,\n"
+      "vectorised over agents, without the GIL.")
+      .def(
+          "__init__",
+          [](Bank* self, long long n_agents, long long n_sensors,
+             const std::optional<DetectorParams>& params) {
+            make_bank(self, n_agents, n_sensors, params);
+          },
+          "n_agents"_a, "n_sensors"_a, "params"_a = nb::none(),
+          nb::sig("def __init__(self, n_agents: int, n_sensors: int, params: DetectorParams | "
+                  "None = None) -> None"),
+          "params: DetectorParams (default: DetectorParams()).")
+      .def("observe", &observe, "sensors"_a, "reward"_a, nb::kw_only(), "out"_a = nb::none(),
+           nb::sig("def observe(self, sensors: numpy.typing.NDArray[numpy.float64], reward: "
+                   "numpy.typing.NDArray[numpy.float64], *, out: tuple[numpy.typing.NDArray["
+                   "numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray["
+                   "numpy.float64]] | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], "
+                   "numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]"),
+           "Feeds every agent its next sample; returns (stasis, cyclic, gate) after the update.\n\n"
+           "sensors: float64 array of shape (n_agents, n_sensors), C-contiguous.\n"
+           "reward: float64 array of shape (n_agents,); any non-zero reward resets that agent's\n"
+           "    stasis level.\n"
+           "out: optional tuple of three distinct, writable, C-contiguous float64 arrays of\n"
+           "    shape (n_agents,) to write the results into (no allocation); returned as given.\n"
+           "    Without it the results are three new arrays.\n\n"
+           "Arrays of another dtype or layout are refused (TypeError / ValueError), never\n"
+           "converted; a value that is not finite raises ValueError naming it, e.g.\n"
+           "'sensors[4, 2]: expected a finite value, got nan', and leaves the state unchanged.")
+      .def("reset", &reset, "mask"_a = nb::none(),
+           nb::sig("def reset(self, mask: numpy.typing.NDArray[numpy.bool_] | None = None) -> "
+                   "None"),
+           "Returns agents to their initial state (no sample seen): all of them, or those where\n"
+           "mask (a bool array of shape (n_agents,)) is True.")
+      .def_prop_ro("n_agents", [](const Bank& b) { return b.bank.agents(); })
+      .def_prop_ro("n_sensors", [](const Bank& b) { return b.bank.sensors(); })
+      .def_prop_ro("params", [](const Bank& b) { return b.bank.params(); })
+      .def_prop_ro(
+          "stasis",
+          [](const Bank& b) {
+            return levels(b, [&](std::size_t a) { return b.bank.stasis_level(a); });
+          },
+          nb::rv_policy::automatic, "Each agent's stasis level now (a new array).")
+      .def_prop_ro(
+          "cyclic",
+          [](const Bank& b) {
+            return levels(b, [&](std::size_t a) { return b.bank.cyclic_level(a); });
+          },
+          nb::rv_policy::automatic, "Each agent's cyclic level now (a new array).")
+      .def_prop_ro(
+          "samples",
+          [](const Bank& b) {
+            return levels(b, [&](std::size_t a) { return static_cast<double>(b.bank.samples(a)); });
+          },
+          nb::rv_policy::automatic,
+          "Samples each agent has observed since its last reset (a new float64 array).")
+      .def("__repr__", [](const Bank& b) {
+        return "DetectorBank(n_agents=" + std::to_string(b.bank.agents()) +
+               ", n_sensors=" + std::to_string(b.bank.sensors()) +
+               ", params=" + params_repr(b.bank.params()) + ")";
+      });
+
+  nb::class_<Stasis>(m, "StasisDetector",
+                     "Stasis level of one agent in [0, 1]: grows while its sensors are unchanging "
+                     "and no reward comes (uses dt, k1, k2, tau_s of params).")
+      .def(
+          "__init__",
+          [](Stasis* self, long long n_sensors, const std::optional<DetectorParams>& params) {
+            new (self) Stasis(sensor_count(n_sensors), params.value_or(DetectorParams{}));
+          },
+          "n_sensors"_a, "params"_a = nb::none(),
+          nb::sig("def __init__(self, n_sensors: int, params: DetectorParams | None = None) -> "
+                  "None"))
+      .def(
+          "observe",
+          [](Stasis& s, nb::handle sensors, double reward) {
+            const std::vector<double> sample = sample_arg(sensors, s.detector.sensors());
+            finite_arg(reward, "reward");
+            try {
+              return s.detector.observe(sample, reward);
+            } catch (const InvalidInput& e) {
+              throw nb::value_error(e.what());
+            }
+          },
+          "sensors"_a, "reward"_a,
+          nb::sig("def observe(self, sensors: numpy.typing.NDArray[numpy.float64] | "
+                  "collections.abc.Sequence[float], reward: float) -> float"),
+          "Feeds the next sample (a float64 array of n_sensors values, or a list or tuple of\n"
+          "numbers) and its reward; returns the stasis level after the update.")
+      .def(
+          "reset",
+          [](Stasis& s) { s.detector = StasisDetector(s.params.stasis, s.detector.sensors()); },
+          "Returns to the initial state (no sample seen).")
+      .def_prop_ro("level", [](const Stasis& s) { return s.detector.level(); })
+      .def_prop_ro(
+          "last_rate", [](const Stasis& s) { return s.detector.last_rate(); },
+          "Mean absolute rate of change of the last sample (0 before the second).")
+      .def_prop_ro("n_sensors", [](const Stasis& s) { return s.detector.sensors(); })
+      .def_prop_ro("params", [](const Stasis& s) { return s.params; });
+
+  nb::class_<Cycle>(m, "CycleDetector",
+                    "Cyclic level of one agent in [0, 1]: grows when sensor events (upward "
+                    "crossings of adaptive thresholds) recur at near-constant intervals (uses dt, "
+                    "alpha_tau, k3, k4, window of params).")
+      .def(
+          "__init__",
+          [](Cycle* self, long long n_sensors, const std::optional<DetectorParams>& params) {
+            new (self) Cycle(sensor_count(n_sensors), params.value_or(DetectorParams{}));
+          },
+          "n_sensors"_a, "params"_a = nb::none(),
+          nb::sig("def __init__(self, n_sensors: int, params: DetectorParams | None = None) -> "
+                  "None"))
+      .def(
+          "observe",
+          [](Cycle& c, nb::handle sensors) {
+            const std::vector<double> sample = sample_arg(sensors, c.detector.sensors());
+            try {
+              return c.detector.observe(sample);
+            } catch (const InvalidInput& e) {
+              throw nb::value_error(e.what());
+            }
+          },
+          "sensors"_a,
+          nb::sig("def observe(self, sensors: numpy.typing.NDArray[numpy.float64] | "
+                  "collections.abc.Sequence[float]) -> float"),
+          "Feeds the next sample (as StasisDetector.observe); returns the cyclic level after it.")
+      .def(
+          "reset",
+          [](Cycle& c) { c.detector = CycleDetector(c.params.cycle, c.detector.sensors()); },
+          "Returns to the initial state (no sample seen).")
+      .def_prop_ro("level", [](const Cycle& c) { return c.detector.level(); })
+      .def_prop_ro(
+          "last_hits", [](const Cycle& c) { return c.detector.last_hits(); },
+          "Similar-interval events of the last sample.")
+      .def_prop_ro(
+          "samples", [](const Cycle& c) { return c.detector.samples(); },
+          "Samples observed so far.")
+      .def_prop_ro(
+          "thresholds",
+          [](const Cycle& c) {
+            double* data = nullptr;
+            NumpyVector v = new_vector(c.detector.sensors(), data);
+            for (std::size_t i = 0; i < c.detector.sensors(); ++i)
+              data[i] = c.detector.threshold(i);
+            return v;
+          },
+          nb::rv_policy::automatic, "Each sensor's adaptive event threshold (a new array).")
+      .def_prop_ro("n_sensors", [](const Cycle& c) { return c.detector.sensors(); })
+      .def_prop_ro("params", [](const Cycle& c) { return c.params; });
+
+  m.def(
+      "gate_weight",
+      [](const DetectorParams& params, double sigma, double c) {
+        for (auto [x, name] : {std::pair{sigma, "sigma"}, std::pair{c, "c"}}) {
+          if (!(x >= 0.0 && x <= 1.0))
+            throw nb::value_error(
+                (std::string(name) + ": expected a value in [0, 1], got " + repr_double(x))
+                    .c_str());
+        }
+        return gate_weight(params.gate, sigma, c);
+      },
+      "params"_a, "sigma"_a, "c"_a,
+      "The gate for stasis level sigma and cyclic level c (both in [0, 1]):\n"
+      "w_max * min(1, base)**lam, base = c, plus (sigma - tau_sigma) / (1 - tau_sigma) once\n"
+      "sigma >= tau_sigma.");
+}

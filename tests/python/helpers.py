@@ -1,0 +1,31 @@
+"""Helpers of the Python tests: streams that reach every case of the detectors, and bits."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def streams(n_agents: int, n_sensors: int, steps: int, seed: int, tau_s: float = 0.003,
+            dt: float = 0.1):
+    """Samples and rewards that pass through every case of the detectors, per agent in turn:
+    held still (stasis grows), periodic (events at equal intervals: cyclic hits), a drift near
+    the change threshold, noise; now and then a reward, positive or negative."""
+    rng = np.random.default_rng(seed)
+    value = rng.uniform(-1, 1, (n_agents, n_sensors))
+    period = 12.0 + (np.arange(n_agents) % 5)
+    out = []
+    for k in range(steps):
+        regime = (k // 60 + np.arange(n_agents)) % 4
+        wave = np.sin(2 * np.pi * k / period[:, None] + np.arange(n_sensors)[None, :])
+        value = np.where((regime == 1)[:, None], wave, value)
+        drift = value + rng.uniform(0, 2, (n_agents, n_sensors)) * tau_s * dt
+        value = np.where((regime == 2)[:, None], drift, value)
+        value = np.where((regime == 3)[:, None], rng.uniform(-1, 1, (n_agents, n_sensors)), value)
+        u = rng.random(n_agents)
+        reward = np.where(u < 0.01, 1.0, np.where(u < 0.015, -0.5, 0.0))
+        out.append((np.ascontiguousarray(value), reward))
+    return out
+
+
+def bits(x) -> np.ndarray:
+    return np.ascontiguousarray(np.asarray(x, dtype=np.float64)).view(np.uint64)
