@@ -5,10 +5,30 @@ cd "$(dirname "$0")/.."
 # The figure tests also load report.html in a browser and check SVGs with xmllint; with
 # UNSTUCK_REQUIRE_CHROMIUM set they fail rather than skip if the browser is missing.
 # python3 runs the calibration scripts' test (tests/calibration_scripts_test.py).
-bash scripts/install-deps.sh chromium libxml2-utils python3
+# python3-venv and python3-dev build the Python package into a venv (below).
+bash scripts/install-deps.sh chromium libxml2-utils python3 python3-venv python3-dev
 export UNSTUCK_REQUIRE_CHROMIUM=1
 build="${UNSTUCK_BUILD_DIR:-build-test}"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUNSTUCK_WERROR=ON \
   -DUNSTUCK_BUILD_TESTS=ON "$@" >/dev/null
 cmake --build "$build"
 ctest --test-dir "$build" --output-on-failure -j2
+
+# The Python package (pyproject.toml, docs/python.md): built with pip into a venv kept in the
+# build directory (reused by later runs, its build incremental in $build/python; pip's cache
+# keeps what it fetched from PyPI), then tests/python with that venv's pytest. The bit-equality
+# tests run this build's CLI (UNSTUCK_BIN; with UNSTUCK_REQUIRE_BIN they fail rather than skip).
+venv="$build/venv"
+[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+mapfile -t build_requires < <("$venv/bin/python" -c \
+  'import tomllib; print("\n".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
+"$venv/bin/python" -m pip install -q --disable-pip-version-check "${build_requires[@]}"
+"$venv/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation \
+  -C build-dir="$build/python" ".[test]"
+status=0
+UNSTUCK_BIN="$(cd "$build" && pwd)/unstuck" UNSTUCK_REQUIRE_BIN=1 \
+  "$venv/bin/python" -m pytest tests/python -q -p no:cacheprovider || status=$?
+if ((status != 0)); then
+  echo "tests/python failed (pytest exit status $status)" >&2
+  exit "$status"
+fi

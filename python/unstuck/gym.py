@@ -68,7 +68,7 @@ def _levels(stasis: float, cyclic: float, gate: float) -> dict[str, float]:
     return {"stasis": float(stasis), "cyclic": float(cyclic), "gate": float(gate)}
 
 
-class UnstuckWrapper(gymnasium.Wrapper):
+class UnstuckWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
     """Watches one environment with the stasis and cycle detectors; optionally perturbs actions.
 
     Args:
@@ -100,7 +100,10 @@ class UnstuckWrapper(gymnasium.Wrapper):
         reward: RewardMap | None = None,
         hold: int = 1,
     ):
-        super().__init__(env)
+        gymnasium.utils.RecordConstructorArgs.__init__(
+            self, sensors=sensors, params=params, perturb=perturb, reward=reward, hold=hold
+        )
+        gymnasium.Wrapper.__init__(self, env)
         self._sensors = sensors
         self._params = params if params is not None else DetectorParams()
         if not isinstance(self._params, DetectorParams):
@@ -204,7 +207,8 @@ class UnstuckVectorWrapper(VectorWrapper):
         sensors: maps the batched observation to an array of shape (num_envs, n) (or anything
             that reshapes to it). Default: each copy's observation flattened, for a Box
             observation space; other spaces need a sensors function.
-        params, perturb, reward: as for `UnstuckWrapper` (``reward`` maps one copy's reward).
+        params, perturb, reward, hold: as for `UnstuckWrapper` (``reward`` maps one copy's
+            reward).
     """
 
     def __init__(
@@ -214,6 +218,7 @@ class UnstuckVectorWrapper(VectorWrapper):
         params: DetectorParams | None = None,
         perturb: float | bool = False,
         reward: RewardMap | None = None,
+        hold: int = 1,
     ):
         super().__init__(env)
         self._sensors = sensors
@@ -231,12 +236,15 @@ class UnstuckVectorWrapper(VectorWrapper):
         self._perturb = _perturb_amount(perturb)
         _check_perturbable(env.single_action_space, self._perturb)
         self._reward = np.vectorize(reward, otypes=[np.float64]) if reward is not None else None
+        self._hold = _hold_steps(hold)
         self._mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
         n = env.num_envs
         self._bank: DetectorBank | None = None
         self._gate = np.zeros(n)
         self._done = np.zeros(n, dtype=bool)  # copies that ended at the last step
         self._pending = np.zeros(n, dtype=bool)  # copies reset by a partial reset
+        self._held_for = np.zeros(n, dtype=np.int64)  # steps the held perturbation has left
+        self._held: np.ndarray | None = None
         self._rng, _ = seeding.np_random()
         self.last_perturbed = np.zeros(n, dtype=bool)
 
@@ -268,6 +276,8 @@ class UnstuckVectorWrapper(VectorWrapper):
         return {"stasis": stasis, "cyclic": cyclic, "gate": gate}
 
     def reset(self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None):
+        # Read before the vector env's reset, which may take the mask out of the options.
+        mask = None if options is None else options.get("reset_mask")
         obs, info = self.env.reset(seed=seed, options=options)
         if isinstance(seed, int):
             self._rng, _ = seeding.np_random(seed)
@@ -275,8 +285,8 @@ class UnstuckVectorWrapper(VectorWrapper):
             self._rng = np.random.default_rng(np.random.SeedSequence([int(x) for x in seed]))
         n = self.num_envs
         info = dict(info)
-        mask = None if options is None else options.get("reset_mask")
         self._done = np.zeros(n, dtype=bool)
+        self._held_for[:] = 0
         if mask is None:
             if self._bank is not None:
                 self._bank.reset()
@@ -300,23 +310,38 @@ class UnstuckVectorWrapper(VectorWrapper):
 
     def _perturbed(self, actions: Any) -> Any:
         n = self.num_envs
+        live = (self._gate > 0.0) & ~self._done  # a copy being autoreset ignores its action
+        self._held_for[~live] = 0
         self.last_perturbed = np.zeros(n, dtype=bool)
-        if self._perturb == 0.0 or not (self._gate > 0.0).any():
+        if self._perturb == 0.0 or not live.any():
             return actions
         space = self.env.single_action_space
-        live = (self._gate > 0.0) & ~self._done  # a copy being autoreset ignores its action
+        new = live & (self._held_for == 0)
         if isinstance(space, spaces.Box):
             a = np.array(actions, dtype=space.dtype, copy=True)
+            if self._held is None:
+                self._held = np.zeros(a.shape)
+            draw = self._rng.standard_normal(a.shape)  # one draw per copy, used where new
+            self._held[new] = draw[new]
+            self._held_for[new] = self._hold
             scale = (self._perturb * self._gate).reshape((n,) + (1,) * len(space.shape))
-            noise = self._rng.standard_normal(a.shape) * scale
-            a = np.where(live.reshape(scale.shape), a + noise, a)
+            a = np.where(live.reshape(scale.shape), a + self._held * scale, a)
+            self._held_for[live] -= 1
             self.last_perturbed = live
             return np.clip(a, space.low, space.high).astype(space.dtype)
+        a = np.array(actions, copy=True)
+        if self._held is None:
+            self._held = np.zeros(n, dtype=a.dtype)
         p = np.minimum(1.0, self._perturb * self._gate / self._params.w_max)
-        chosen = (self._rng.random(n) < p) & live
+        chosen = new & (self._rng.random(n) < p)
         drawn = space.start + self._rng.integers(space.n, size=n)
-        self.last_perturbed = chosen
-        return np.where(chosen, drawn, np.asarray(actions)).astype(np.asarray(actions).dtype)
+        self._held[chosen] = drawn[chosen]
+        self._held_for[chosen] = self._hold
+        holding = live & (self._held_for > 0)
+        a[holding] = self._held[holding]
+        self._held_for[holding] -= 1
+        self.last_perturbed = holding
+        return a
 
     def step(self, actions: Any):
         obs, reward, terminated, truncated, info = self.env.step(self._perturbed(actions))
