@@ -13,6 +13,7 @@ episodes that reached the goal with a Wilson 95 % interval and the steps of thos
     python examples/mountain_car.py                         # MountainCar-v0, 100 episodes
     python examples/mountain_car.py --env continuous        # MountainCarContinuous-v0
     python examples/mountain_car.py --episodes 20 --max-steps 200
+    python examples/mountain_car.py --measure               # the greedy oscillation itself
 
 Conditions: the greedy policy alone; under the wrapper with a new perturbation every step
 (hold 1); under the wrapper with perturbations held for `--hold` steps (about a quarter of the
@@ -105,6 +106,34 @@ class HeldRandom:
         return rng.uniform(space.low, space.high).astype(space.dtype)
 
 
+def measure(kind: str, seeds: int, steps: int = 1000) -> None:
+    """The greedy policy's oscillation, which the detector constants are chosen from: its period
+    (steps between upward crossings of the mean position), its position range and the mean
+    absolute change of the observation per step (the stasis detector's rate at dt = 1)."""
+    periods, lows, highs, rates = [], [], [], []
+    for seed in range(seeds):
+        env = gym.make(ENVS[kind], max_episode_steps=steps + 1)
+        obs, _ = env.reset(seed=seed)
+        xs, previous = [], np.asarray(obs, dtype=np.float64)
+        for _ in range(steps):
+            obs, *_ = env.step(greedy(kind))
+            now = np.asarray(obs, dtype=np.float64)
+            rates.append(np.abs(now - previous).mean())
+            xs.append(now[0])
+            previous = now
+        xs = np.array(xs[100:])  # past the first swing
+        up = np.flatnonzero((xs[:-1] < xs.mean()) & (xs[1:] >= xs.mean()))
+        periods += np.diff(up).tolist()
+        lows.append(xs.min())
+        highs.append(xs.max())
+    r = np.array(rates)
+    print(f"greedy on {ENVS[kind]}, seeds 0-{seeds - 1}, {steps} steps: period "
+          f"{min(periods)}-{max(periods)} steps (median {statistics.median(periods):.0f}); "
+          f"position from {min(lows):.2f}..{max(lows):.2f} to {min(highs):.2f}..{max(highs):.2f}; "
+          f"mean |change| per step: min {r.min():.1e}, 1st percentile {np.percentile(r, 1):.1e}, "
+          f"median {np.median(r):.1e}")
+
+
 def wilson(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
     """Wilson score interval for a binomial proportion (Wilson 1927, JASA 22:209)."""
     if n == 0:
@@ -143,9 +172,14 @@ def main(argv=None) -> int:
     ap.add_argument("--episodes", type=int, default=100, help="seeds 0 .. N-1 (default 100)")
     ap.add_argument("--max-steps", type=int, default=2000, help="episode step limit (2000)")
     ap.add_argument("--hold", type=int, default=20, help="steps a perturbation is held (20)")
+    ap.add_argument("--measure", action="store_true",
+                    help="only measure the greedy policy's oscillation (period, range, rate)")
     args = ap.parse_args(argv)
     if args.episodes < 1 or args.max_steps < 1 or args.hold < 1:
         ap.error("--episodes, --max-steps and --hold must be at least 1")
+    if args.measure:
+        measure(args.env, min(args.episodes, 20))
+        return 0
 
     print(f"{ENVS[args.env]}, {args.episodes} episodes (seeds 0-{args.episodes - 1}), "
           f"at most {args.max_steps} steps each; unstuck {unstuck.__version__}, "
