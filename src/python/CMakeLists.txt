@@ -1,15 +1,16 @@
 # The Python extension unstuck._unstuck (nanobind), installed into the wheel by scikit-build-core
 # (pyproject.toml) beside the pure-Python package in python/unstuck, with its typing stub.
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
-if(NOT nanobind_ROOT)
-  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
-                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT
-                  RESULT_VARIABLE nanobind_found)
-  if(NOT nanobind_found EQUAL 0)
-    message(FATAL_ERROR "UNSTUCK_BUILD_PYTHON needs nanobind for ${Python_EXECUTABLE} "
-                        "(pip install nanobind, or build with pip install .)")
-  endif()
+# nanobind of that interpreter (asked every time, so that a build directory reused with another
+# venv does not keep the first one's).
+execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_cmake_dir
+                RESULT_VARIABLE nanobind_found)
+if(NOT nanobind_found EQUAL 0)
+  message(FATAL_ERROR "UNSTUCK_BUILD_PYTHON needs nanobind for ${Python_EXECUTABLE} "
+                      "(pip install nanobind, or build with pip install .)")
 endif()
+set(nanobind_DIR "${nanobind_cmake_dir}" CACHE PATH "nanobind's CMake directory" FORCE)
 find_package(nanobind CONFIG REQUIRED)
 
 # The detectors are compiled into the extension position-independent (they are a static library
