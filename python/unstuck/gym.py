@@ -198,9 +198,10 @@ class UnstuckVectorWrapper(VectorWrapper):
     """`UnstuckWrapper` for a vector environment: one `DetectorBank` over all its copies.
 
     ``info["unstuck"]`` holds three float64 arrays of shape (num_envs,). Copies that the vector
-    environment resets (autoreset in NEXT_STEP or SAME_STEP mode, or ``reset(options=
-    {"reset_mask": m})``) have their detectors reset, so that the reset observation is their
-    first sample.
+    environment autoresets (NEXT_STEP or SAME_STEP mode) have their detectors reset, so that the
+    reset observation is their first sample. After ``reset(options={"reset_mask": m})`` (the
+    DISABLED mode's partial reset) the copies in m restart at their next step's observation:
+    the others have no new sample at that reset for the bank to observe.
 
     Args:
         env: a Gymnasium vector environment.
