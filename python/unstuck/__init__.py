@@ -6,8 +6,9 @@ The stasis detector, the cycle detector and the gate of the C++ library, on nump
 >>> bank = unstuck.DetectorBank(4, 2, unstuck.DetectorParams(dt=1.0))
 >>> stasis, cyclic, gate = bank.observe(np.zeros((4, 2)), np.zeros(4))
 
-``unstuck.gym`` (with the ``gym`` extra) wraps any Gymnasium environment with them. See
-docs/python.md.
+``unstuck.gym`` (with the ``gym`` extra) wraps any Gymnasium environment with them.
+``unstuck.run_trial`` and ``unstuck.run_experiment`` run the paper's forager on the built-in
+scenario. See docs/python.md.
 """
 
 from ._unstuck import (
@@ -16,6 +17,8 @@ from ._unstuck import (
     DetectorParams,
     StasisDetector,
     gate_weight,
+    run_experiment,
+    run_trial,
 )
 
 __all__ = [
@@ -24,5 +27,7 @@ __all__ = [
     "DetectorParams",
     "StasisDetector",
     "gate_weight",
+    "run_experiment",
+    "run_trial",
 ]
 __version__ = "0.1.0"

@@ -13,11 +13,11 @@ endif()
 set(nanobind_DIR "${nanobind_cmake_dir}" CACHE PATH "nanobind's CMake directory" FORCE)
 find_package(nanobind CONFIG REQUIRED)
 
-# The detectors are compiled into the extension position-independent (they are a static library
-# of the rest of the build).
-set_target_properties(unstuck_detectors PROPERTIES POSITION_INDEPENDENT_CODE ON)
-nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp)
-target_link_libraries(_unstuck PRIVATE unstuck_detectors)
+# The detectors and the simulation core are compiled into the extension position-independent
+# (they are static libraries of the rest of the build).
+set_target_properties(unstuck_detectors unstuck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp)
+target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core)
 install(TARGETS _unstuck LIBRARY DESTINATION unstuck)
 
 # The .pyi stub from the compiled module's signatures and docstrings (nanobind's stubgen).

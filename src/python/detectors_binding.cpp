@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "simulation_binding.hpp"
 #include "unstuck/detector_bank.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
@@ -530,4 +531,6 @@ NB_MODULE(_unstuck, m) {
       "The gate for stasis level sigma and cyclic level c (both in [0, 1]):\n"
       "w_max * min(1, base)**lam, base = c, plus (sigma - tau_sigma) / (1 - tau_sigma) once\n"
       "sigma >= tau_sigma.");
+
+  bind_simulation(m);
 }

@@ -410,3 +410,28 @@ def test_gate_weight_follows_the_spec():
 def test_import_unstuck_does_not_import_gymnasium():
     code = "import sys, unstuck; assert 'gymnasium' not in sys.modules, 'gymnasium imported'"
     subprocess.run([__import__("sys").executable, "-c", code], check=True, timeout=60)
+
+
+def test_typing_stub_matches_the_module():
+    import ast
+    import importlib.resources
+
+    root = importlib.resources.files("unstuck")
+    assert (root / "py.typed").is_file()
+    tree = ast.parse((root / "_unstuck.pyi").read_text())
+    stubbed = {node.name: node for node in tree.body
+               if isinstance(node, (ast.ClassDef, ast.FunctionDef))}
+    assert set(stubbed) == {"DetectorParams", "DetectorBank", "StasisDetector", "CycleDetector",
+                            "gate_weight", "run_trial", "run_experiment"}
+    for name, node in stubbed.items():
+        if isinstance(node, ast.ClassDef):
+            members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
+            public = {m for m in vars(getattr(unstuck, name)) if not m.startswith("_")}
+            assert public <= members, (name, public - members)
+    observe = next(n for n in stubbed["DetectorBank"].body
+                   if isinstance(n, ast.FunctionDef) and n.name == "observe")
+    assert [a.arg for a in observe.args.args] == ["self", "sensors", "reward"]
+    assert [a.arg for a in observe.args.kwonlyargs] == ["out"]
+    init = next(n for n in stubbed["DetectorParams"].body
+                if isinstance(n, ast.FunctionDef) and n.name == "__init__")
+    assert [a.arg for a in init.args.kwonlyargs] == FIELDS
