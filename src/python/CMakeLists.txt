@@ -1,5 +1,7 @@
 # The Python extension unstuck._unstuck (nanobind), installed into the wheel by scikit-build-core
-# (pyproject.toml) beside the pure-Python package in python/unstuck, with its typing stub.
+# (pyproject.toml) beside the pure-Python package in python/unstuck, with its typing stub: the
+# install component "python", the only one the wheel takes (not the C++ package's headers and
+# libraries).
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 # nanobind of that interpreter (asked every time, so that a build directory reused with another
 # venv does not keep the first one's).
@@ -18,9 +20,9 @@ find_package(nanobind CONFIG REQUIRED)
 set_target_properties(unstuck_detectors unstuck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp)
 target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core)
-install(TARGETS _unstuck LIBRARY DESTINATION unstuck)
+install(TARGETS _unstuck LIBRARY DESTINATION unstuck COMPONENT python)
 
 # The .pyi stub from the compiled module's signatures and docstrings (nanobind's stubgen).
 nanobind_add_stub(_unstuck_stub MODULE _unstuck OUTPUT _unstuck.pyi
                   PYTHON_PATH $<TARGET_FILE_DIR:_unstuck> DEPENDS _unstuck)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_unstuck.pyi DESTINATION unstuck)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_unstuck.pyi DESTINATION unstuck COMPONENT python)
