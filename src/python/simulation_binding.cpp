@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
@@ -29,9 +30,8 @@ namespace {
 
 Condition condition_arg(const std::string& name, const std::string& what) {
   if (auto c = parse_condition(name)) return *c;
-  throw nb::value_error((what + ": unknown condition '" + name +
-                         "' (expected reactive, random, stasis, stasis+noise or stasis+cyclic)")
-                            .c_str());
+  throw nb::value_error(
+      (what + ": unknown condition '" + name + "' (expected " + condition_choices() + ")").c_str());
 }
 
 Starts starts_arg(const std::string& name) {
@@ -108,7 +108,7 @@ nb::dict run_trial_py(const std::string& condition_name_arg, std::uint64_t seed,
     return r;
   });
   nb::dict d = run_dict(result, trial, start_seed(seed, condition, trial, starts));
-  d["condition"] = std::string(condition_name(condition));
+  d["condition"] = std::string(condition.name());
   return d;
 }
 
@@ -149,7 +149,7 @@ nb::dict run_experiment_py(int trials, std::uint64_t seed, long long max_steps,
   nb::list conds;
   for (const ConditionResult& cr : result.conditions) {
     nb::dict c;
-    c["name"] = std::string(condition_name(cr.condition));
+    c["name"] = std::string(cr.condition.name());
     c["trials"] = cr.runs.size();
     c["found_all"] = cr.found_all;
     c["mean_steps"] = cr.found_all > 0 ? nb::object(nb::float_(cr.steps.mean)) : nb::none();
@@ -167,8 +167,8 @@ nb::dict run_experiment_py(int trials, std::uint64_t seed, long long max_steps,
   nb::list comparisons;
   for (const Comparison& cmp : result.comparisons) {
     nb::dict c;
-    c["a"] = std::string(condition_name(cmp.a));
-    c["b"] = std::string(condition_name(cmp.b));
+    c["a"] = std::string(cmp.a.name());
+    c["b"] = std::string(cmp.b.name());
     c["t"] = cmp.test ? nb::object(nb::float_(cmp.test->t)) : nb::none();
     c["df"] = cmp.test ? nb::object(nb::float_(cmp.test->df)) : nb::none();
     c["p"] = cmp.test ? nb::object(nb::float_(cmp.test->p)) : nb::none();
@@ -185,7 +185,7 @@ void bind_simulation(nb::module_& m) {
         "max_steps"_a = 1'000'000, "starts"_a = "independent",
         "One trial of the paper's foraging task on the built-in scenario: exactly trial `trial`\n"
         "of `unstuck reproduce --seed SEED` for that condition (and of `unstuck run`).\n"
-        "condition: reactive, random, stasis, stasis+noise or stasis+cyclic; starts:\n"
+        "condition: a name of the condition table (unstuck conditions lists them); starts:\n"
         "independent or shared. Returns a dict with the keys of a run in results.json\n"
         "(trial, seed, start_seed, found_all, steps, patches_eaten, failure) and condition.\n"
         "Runs without the GIL; Ctrl-C stops it (KeyboardInterrupt).");
