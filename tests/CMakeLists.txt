@@ -19,6 +19,8 @@ unstuck_test(ctrnn_test ctrnn_test.cpp)
 unstuck_test(portable_math_test portable_math_test.cpp)
 unstuck_test(geometry_test geometry_test.cpp)
 unstuck_test(detectors_test detectors_test.cpp)
+unstuck_test(recurrence_test recurrence_test.cpp)  # docs/spec/recurrence.md, and its lanes
+set_source_files_properties(recurrence_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 unstuck_test(forager_test forager_test.cpp)
 unstuck_test(forager_batch_test forager_batch_test.cpp)
 unstuck_test(cli_test cli_test.cpp)

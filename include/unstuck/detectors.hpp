@@ -1,6 +1,7 @@
 // The stasis detector, the cycle detector and the gate on the random-injection synapses,
-// exactly as ../shared/spec/detectors.md pins their discrete-time arithmetic. They work on any
-// agent's sensor stream: a vector of n sensor values and a reward per step.
+// exactly as ../shared/spec/detectors.md pins their discrete-time arithmetic, and the recurrence
+// cycle detector of docs/spec/recurrence.md. They work on any agent's sensor stream: a vector of
+// n sensor values and a reward per step.
 //
 // Defaults are the constants the forager uses (see docs/calibration.md for why).
 #pragma once
@@ -38,6 +39,23 @@ struct CycleParams {
   double window = 1.0;  ///< w: largest difference of successive intervals that counts [s], > 0
   void validate() const;
   friend bool operator==(const CycleParams&, const CycleParams&) = default;
+};
+
+/// Recurrence detector constants (docs/spec/recurrence.md). Every `stride` samples a check
+/// compares the stream's path since the last check with the `slots` samples the ring keeps, one
+/// from each of the checks before: the ring remembers slots·stride·dt seconds.
+struct RecurrenceParams {
+  double dt = 0.1;            ///< step duration Δt [s], > 0
+  long long slots = 64;       ///< M: samples in the ring, in [1, 4096]
+  long long stride = 20;      ///< S: samples from one check to the next, in [1, 10^6]
+  double lag = 20.0;          ///< L: youngest age of a ring sample a return may be to [s], in [0, M·S·Δt)
+  double tolerance = 0.0005;  ///< ε: largest RMS distance over the sensors that is a return, > 0
+  double excursion = 0.01;    ///< η: RMS distance the stream must first go from a sample, >= ε
+  double growth = 0.01;       ///< rise of r per second of checks that find a return [1/s], >= 0
+  double decay = 0.01;        ///< fall of r per second of checks that find none [1/s], >= 0
+  /// Throws InvalidInput naming the first invalid constant.
+  void validate() const;
+  friend bool operator==(const RecurrenceParams&, const RecurrenceParams&) = default;
 };
 
 /// Gate constants: gate = w_max · min(1, base)^λ, base = c (+ (σ−τ_σ)/(1−τ_σ) once σ >= τ_σ).
@@ -108,6 +126,42 @@ class CycleDetector {
   std::int64_t hits_ = 0;
 };
 
+/// Recurrence level r in [0, 1]: grows while the sensors keep returning close to states they
+/// left some time ago, decays while they do not (docs/spec/recurrence.md). Unlike the cycle
+/// detector it needs no regular timing, so loops whose lap time varies are caught; a constant
+/// stream never leaves its state and so never returns to it (r stays 0: stasis is the stasis
+/// detector's). Memory and cost are bounded by the constants: a ring of `slots` samples, and
+/// once every `stride` samples a check against each of them.
+class RecurrenceDetector {
+ public:
+  /// n_sensors >= 1. Validates params.
+  RecurrenceDetector(const RecurrenceParams& params, std::size_t n_sensors);
+
+  /// Feeds sample k; returns r after the update. Throws as StasisDetector::observe does.
+  double observe(std::span<const double> sensors);
+
+  double level() const { return r_; }
+  /// Whether the last check found a return (false before the first check).
+  bool last_return() const { return last_return_ != 0; }
+  /// Checks so far: one at every stride-th sample.
+  long long checks() const { return checks_; }
+  std::size_t sensors() const { return last_.size(); }
+  const RecurrenceParams& params() const { return params_; }
+
+ private:
+  RecurrenceParams params_;
+  std::vector<double> last_;              // the last check's sample
+  std::vector<double> chord_;             // working space of observe()
+  std::vector<double> ring_;              // sensor-major: sensor i of slot j at i·slots + j
+  std::vector<std::int64_t> ring_check_;  // the check each slot's sample was taken at; −1 empty
+  std::vector<std::int64_t> ring_away_;   // all ones once the stream has gone beyond η from it
+  double r_ = 0.0;
+  std::int64_t phase_ = 0;   // samples since the last check
+  std::int64_t checks_ = 0;  // checks so far
+  std::int64_t pos_ = 0;     // the slot of the next check's sample: checks_ mod slots
+  std::int64_t last_return_ = 0;
+};
+
 /// Weight of the gated synapses for stasis level sigma and cyclic level c (both in [0, 1]).
 double gate_weight(const GateParams& params, double sigma, double c);
 
@@ -116,6 +170,7 @@ struct DetectorParams {
   StasisParams stasis;
   CycleParams cycle;
   GateParams gate;
+  RecurrenceParams recurrence;  ///< the recurrence detector's, for the conditions that use it
   friend bool operator==(const DetectorParams&, const DetectorParams&) = default;
 };
 

@@ -10,7 +10,7 @@ namespace unstuck {
 
 long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
                      const DetectorParams& params, const std::function<std::ostream&()>& open_output,
-                     std::ostream& notes) {
+                     std::ostream& notes, CycleDetectorKind cycle_kind) {
   CsvReader csv(in, source);
   std::vector<std::string> header;
   if (!csv.next(header)) throw InvalidInput(source + ": empty file (expected a header row)");
@@ -55,7 +55,13 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
     throw InvalidInput(source + ": no sensor columns (every column is step, time or reward)");
 
   StasisDetector stasis(params.stasis, sensor_cols.size());
-  CycleDetector cycle(params.cycle, sensor_cols.size());
+  // Only the detector asked for runs.
+  std::optional<CycleDetector> interval;
+  std::optional<RecurrenceDetector> recurrence;
+  if (cycle_kind == CycleDetectorKind::recurrence)
+    recurrence.emplace(params.recurrence, sensor_cols.size());
+  else
+    interval.emplace(params.cycle, sensor_cols.size());
   std::ostream& out = open_output();
   out << "step,stasis,cyclic,gate\n";
   std::vector<std::string> cells;
@@ -78,7 +84,7 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
     for (std::size_t i = 0; i < sensor_cols.size(); ++i) sample[i] = value(sensor_cols[i]);
     const double reward = reward_col ? value(*reward_col) : 0.0;
     const double sigma = stasis.observe(sample, reward);
-    const double c = cycle.observe(sample);
+    const double c = interval ? interval->observe(sample) : recurrence->observe(sample);
     out << k << ',' << format_double(sigma) << ',' << format_double(c) << ','
         << format_double(gate_weight(params.gate, sigma, c)) << '\n';
     ++k;

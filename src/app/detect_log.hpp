@@ -22,13 +22,20 @@ struct DetectColumns {
   std::string reward = "reward";
 };
 
+/// Which detector gives the `cyclic` column and feeds the gate with it.
+enum class CycleDetectorKind {
+  interval,    ///< the paper's cycle detector (CycleDetector), the default
+  recurrence,  ///< the recurrence detector (RecurrenceDetector, docs/spec/recurrence.md)
+};
+
 /// Reads the log from `in` (named `source` in messages), then calls open_output() once the
 /// header is valid and writes "step,stasis,cyclic,gate" and one row per input row to it, numbers
-/// in round-trip precision. Notes go to `notes`. Returns the number of rows. Bad input throws
+/// in round-trip precision; `cyclic` is the level of the `cycle` detector.
+/// Notes go to `notes`. Returns the number of rows. Bad input throws
 /// InvalidInput naming the source, line and column (or the --sensors/--reward flag).
 /// `params` must be valid.
 long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
                      const DetectorParams& params, const std::function<std::ostream&()>& open_output,
-                     std::ostream& notes);
+                     std::ostream& notes, CycleDetectorKind cycle = CycleDetectorKind::interval);
 
 }  // namespace unstuck

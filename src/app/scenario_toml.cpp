@@ -137,6 +137,15 @@ std::string scenario_to_toml(const Scenario& s) {
     << "w_max = " << num(d.gate.w_max) << "  # largest gated weight\n"
     << "tau_sigma = " << num(d.gate.tau_sigma) << "  # stasis level that starts opening the gate\n"
     << "lambda = " << num(d.gate.lambda) << "  # exponent of the gate's power law\n\n";
+  const RecurrenceParams& rc = d.recurrence;
+  o << "[detectors.recurrence]  # docs/spec/recurrence.md; the recurrence cycle detector\n"
+    << "slots = " << rc.slots << "  # samples in the ring\n"
+    << "stride = " << rc.stride << "  # samples between checks (memory slots*stride*dt [s])\n"
+    << "lag = " << num(rc.lag) << "  # youngest age of a ring sample a return may be to [s]\n"
+    << "tolerance = " << num(rc.tolerance) << "  # RMS distance over the sensors of a return\n"
+    << "excursion = " << num(rc.excursion) << "  # RMS distance to go away before a return\n"
+    << "growth = " << num(rc.growth) << "  # rise of the level per second of returns [1/s]\n"
+    << "decay = " << num(rc.decay) << "  # fall of the level per second without [1/s]\n\n";
   const ConditionParams& c = s.conditions;
   o << "[conditions]\n"
     << "injection_amplitude = " << num(c.injection_amplitude)
@@ -398,7 +407,7 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
     }
   }
   if (const toml::table* d = r.table(root, "", "detectors")) {
-    r.only(*d, "detectors.", {"stasis", "cycle", "gate"});
+    r.only(*d, "detectors.", {"stasis", "cycle", "gate", "recurrence"});
     if (const toml::table* t = r.table(*d, "detectors.", "stasis")) {
       r.only(*t, "detectors.stasis.", {"k1", "k2", "tau_s"});
       r.number(*t, "detectors.stasis.", "k1", s.detectors.stasis.k1);
@@ -417,6 +426,18 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
       r.number(*t, "detectors.gate.", "w_max", s.detectors.gate.w_max);
       r.number(*t, "detectors.gate.", "tau_sigma", s.detectors.gate.tau_sigma);
       r.number(*t, "detectors.gate.", "lambda", s.detectors.gate.lambda);
+    }
+    if (const toml::table* t = r.table(*d, "detectors.", "recurrence")) {
+      const std::string p = "detectors.recurrence.";
+      r.only(*t, p, {"slots", "stride", "lag", "tolerance", "excursion", "growth", "decay"});
+      RecurrenceParams& rc = s.detectors.recurrence;
+      r.integer(*t, p, "slots", rc.slots);
+      r.integer(*t, p, "stride", rc.stride);
+      r.number(*t, p, "lag", rc.lag);
+      r.number(*t, p, "tolerance", rc.tolerance);
+      r.number(*t, p, "excursion", rc.excursion);
+      r.number(*t, p, "growth", rc.growth);
+      r.number(*t, p, "decay", rc.decay);
     }
   }
   if (const toml::table* c = r.table(root, "", "conditions")) {

@@ -273,12 +273,13 @@ int run(const RunOptions& opt) {
 namespace {
 
 // "tau_s: expected ..." from a params validate() becomes "--tau-s: expected ...".
-[[noreturn]] void rethrow_as_flag(const InvalidInput& e) {
+// `prefix` goes before the name: "recurrence-" makes "lag: ..." "--recurrence-lag: ...".
+[[noreturn]] void rethrow_as_flag(const InvalidInput& e, const std::string& prefix = "") {
   std::string message = e.what();
   const std::size_t colon = message.find(':');
   std::string name = message.substr(0, colon);
   for (char& c : name) c = c == '_' ? '-' : c;
-  throw InvalidInput("--" + name + message.substr(colon));
+  throw InvalidInput("--" + (name == "dt" ? "" : prefix) + name + message.substr(colon));
 }
 
 }  // namespace
@@ -286,7 +287,7 @@ namespace {
 int detect(const DetectOptions& opt) {
   DetectorParams p = paper_scenario().detectors;
   const double scenario_dt = paper_scenario().dt;
-  p.stasis.dt = p.cycle.dt = opt.dt.value_or(scenario_dt);
+  p.stasis.dt = p.cycle.dt = p.recurrence.dt = opt.dt.value_or(scenario_dt);
   auto set = [](double& field, const std::optional<double>& v) {
     if (v) field = *v;
   };
@@ -300,12 +301,30 @@ int detect(const DetectOptions& opt) {
   set(p.gate.w_max, opt.w_max);
   set(p.gate.tau_sigma, opt.tau_sigma);
   set(p.gate.lambda, opt.lambda);
+  if (opt.recurrence_slots) p.recurrence.slots = *opt.recurrence_slots;
+  if (opt.recurrence_stride) p.recurrence.stride = *opt.recurrence_stride;
+  set(p.recurrence.lag, opt.recurrence_lag);
+  set(p.recurrence.tolerance, opt.recurrence_tolerance);
+  set(p.recurrence.excursion, opt.recurrence_excursion);
+  set(p.recurrence.growth, opt.recurrence_growth);
+  set(p.recurrence.decay, opt.recurrence_decay);
+  CycleDetectorKind cycle = CycleDetectorKind::interval;
+  if (opt.cycle_detector == "recurrence")
+    cycle = CycleDetectorKind::recurrence;
+  else if (opt.cycle_detector != "interval")
+    throw InvalidInput("--cycle-detector: expected interval or recurrence, got '" +
+                       opt.cycle_detector + "'");
   try {
     p.stasis.validate();
     p.cycle.validate();
     p.gate.validate();
   } catch (const InvalidInput& e) {
     rethrow_as_flag(e);
+  }
+  try {
+    p.recurrence.validate();
+  } catch (const InvalidInput& e) {
+    rethrow_as_flag(e, "recurrence-");
   }
 
   std::ifstream in(opt.input, std::ios::binary);
@@ -316,7 +335,7 @@ int detect(const DetectOptions& opt) {
     file = std::make_unique<AtomicFile>(opt.output);
     return file->stream();
   };
-  detect_log(in, opt.input, {opt.sensors, opt.reward}, p, open_output, std::cerr);
+  detect_log(in, opt.input, {opt.sensors, opt.reward}, p, open_output, std::cerr, cycle);
   if (file) file->commit();
   return 0;
 }

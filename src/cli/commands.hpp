@@ -45,6 +45,10 @@ struct DetectOptions {
   std::vector<std::string> sensors;
   std::string reward = "reward";
   std::optional<double> dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lambda;
+  std::string cycle_detector = "interval";  ///< "interval" or "recurrence"
+  std::optional<long long> recurrence_slots, recurrence_stride;
+  std::optional<double> recurrence_lag, recurrence_tolerance, recurrence_excursion,
+      recurrence_growth, recurrence_decay;
 };
 int detect(const DetectOptions& options);
 

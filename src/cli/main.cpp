@@ -128,6 +128,24 @@ int main(int argc, char** argv) {
   detect_cmd->add_option("--w-max", det.w_max, "Largest gated weight");
   detect_cmd->add_option("--tau-sigma", det.tau_sigma, "Stasis level that opens the gate");
   detect_cmd->add_option("--lambda", det.lambda, "Gate exponent");
+  detect_cmd
+      ->add_option("--cycle-detector", det.cycle_detector,
+                   "Detector behind the cyclic column: interval (the paper's) or recurrence")
+      ->capture_default_str();
+  detect_cmd->add_option("--recurrence-slots", det.recurrence_slots,
+                         "Recurrence: boxes in the ring");
+  detect_cmd->add_option("--recurrence-stride", det.recurrence_stride,
+                         "Recurrence: samples per box");
+  detect_cmd->add_option("--recurrence-lag", det.recurrence_lag,
+                         "Recurrence: youngest age of a box a return may be to [s]");
+  detect_cmd->add_option("--recurrence-tolerance", det.recurrence_tolerance,
+                         "Recurrence: largest distance to a box that is a return");
+  detect_cmd->add_option("--recurrence-excursion", det.recurrence_excursion,
+                         "Recurrence: distance to go from a box before a return to it counts");
+  detect_cmd->add_option("--recurrence-growth", det.recurrence_growth,
+                         "Recurrence: rise of the level per second of returns [1/s]");
+  detect_cmd->add_option("--recurrence-decay", det.recurrence_decay,
+                         "Recurrence: fall of the level per second without [1/s]");
 
   ScenarioOptions sc;
   auto* scenario_cmd =

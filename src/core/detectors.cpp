@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cstring>
 #include <cmath>
 #include <limits>
@@ -26,6 +27,7 @@ struct LaneVectors;
 namespace {
 
 using detectors_scalar::cycle_update;
+using detectors_scalar::recurrence_update;
 using detectors_scalar::stasis_update;
 
 // Throws the error for a sample that failed the check below (kept out of line and cold).
@@ -40,6 +42,13 @@ using detectors_scalar::stasis_update;
       require(false, "sensor " + std::to_string(i), "a finite value", sensors[i]);
   }
   throw InvalidInput("sensor sample: invalid");  // not reached
+}
+
+// The shortest text that reads back as the same double.
+std::string shortest_text(double value) {
+  char number[64];
+  const auto end = std::to_chars(number, number + sizeof number, value).ptr;
+  return std::string(number, end);
 }
 
 inline void require_finite_samples(std::span<const double> sensors, std::size_t n) {
@@ -74,6 +83,27 @@ void CycleParams::validate() const {
   require(std::isfinite(k3) && k3 >= 0.0, "k3", "a finite value >= 0", k3);
   require(std::isfinite(k4) && k4 >= 0.0, "k4", "a finite value >= 0", k4);
   require(std::isfinite(window) && window > 0.0, "window", "a finite value > 0", window);
+}
+
+void RecurrenceParams::validate() const {
+  require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
+  require(slots >= 1 && slots <= 4096, "slots", "an integer in [1, 4096]",
+          static_cast<double>(slots));
+  require(stride >= 1 && stride <= 1'000'000, "stride", "an integer in [1, 1000000]",
+          static_cast<double>(stride));
+  // The oldest ring sample at a check is slots checks old: a lag of that or more leaves nothing
+  // to return to.
+  const double memory = static_cast<double>(slots) * (static_cast<double>(stride) * dt);
+  require(std::isfinite(lag) && lag >= 0.0 && lag < memory, "lag",
+          "a value >= 0 and below the ring's memory slots*stride*dt = " +
+              shortest_text(memory) + " s",
+          lag);
+  require(std::isfinite(tolerance) && tolerance > 0.0, "tolerance", "a finite value > 0",
+          tolerance);
+  require(std::isfinite(excursion) && excursion >= tolerance, "excursion",
+          "a finite value >= tolerance (" + shortest_text(tolerance) + ")", excursion);
+  require(std::isfinite(growth) && growth >= 0.0, "growth", "a finite value >= 0", growth);
+  require(std::isfinite(decay) && decay >= 0.0, "decay", "a finite value >= 0", decay);
 }
 
 void GateParams::validate() const {
@@ -158,6 +188,28 @@ double CycleDetector::observe_repeatedly(std::span<const double> sensors, long l
     }
   }
   return c_;
+}
+
+RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size_t n_sensors)
+    : params_(params) {
+  params.validate();
+  require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
+  const auto slots = static_cast<std::size_t>(params.slots);
+  last_.assign(n_sensors, 0.0);
+  chord_.assign(n_sensors, 0.0);
+  ring_.assign(slots * n_sensors, 0.0);
+  ring_check_.assign(slots, -1);
+  ring_away_.assign(slots, 0);
+}
+
+double RecurrenceDetector::observe(std::span<const double> sensors) {
+  require_finite_samples(sensors, last_.size());
+  with_count(last_.size(), [&](auto count) {
+    recurrence_update<1>(params_, last_.data(), chord_.data(), ring_.data(), ring_check_.data(),
+                         ring_away_.data(), r_, phase_, checks_, pos_, last_return_,
+                         sensors.data(), -1, count);
+  });
+  return r_;
 }
 
 }  // namespace unstuck

@@ -102,7 +102,7 @@ ForagerModel::ForagerModel(const Scenario& s)
   require_positive(k.return_heading, "classify.return_heading", "rad");
 
   DetectorParams d = s.detectors;
-  d.stasis.dt = d.cycle.dt = s.dt;
+  d.stasis.dt = d.cycle.dt = d.recurrence.dt = s.dt;
   // Each section's errors carry its scenario key, e.g. "detectors.gate.tau_sigma".
   auto validate_section = [](const char* section, auto&& validate) {
     try {
@@ -114,6 +114,7 @@ ForagerModel::ForagerModel(const Scenario& s)
   validate_section("stasis", [&] { d.stasis.validate(); });
   validate_section("cycle", [&] { d.cycle.validate(); });
   validate_section("gate", [&] { d.gate.validate(); });
+  validate_section("recurrence", [&] { d.recurrence.validate(); });
   scenario_.detectors = d;
 
   const double w = a.width, h = a.height;
