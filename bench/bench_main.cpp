@@ -275,6 +275,32 @@ void BM_Detectors_observe_and_gate(benchmark::State& st) {
 }
 BENCHMARK(BM_Detectors_observe_and_gate);
 
+// The two cycle detectors alone, per observed sample (LSI, RSI, TS through the checked public
+// API): the paper's interval test and the recurrence detector (issue 16's budget: at most 2x).
+void BM_Detectors_cycle_interval(benchmark::State& st) {
+  const Recording& r = recording();
+  CycleDetector cycle(model().scenario().detectors.cycle, 3);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(cycle.observe(r.watched[i]));
+    if (++i == r.watched.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Detectors_cycle_interval);
+
+void BM_Detectors_cycle_recurrence(benchmark::State& st) {
+  const Recording& r = recording();
+  RecurrenceDetector recurrence(model().scenario().detectors.recurrence, 3);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(recurrence.observe(r.watched[i]));
+    if (++i == r.watched.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Detectors_cycle_recurrence);
+
 // Random draws: the two uniform currents a gated condition draws per step.
 void BM_Random_two_uniform(benchmark::State& st) {
   Rng rng(12345);

@@ -403,18 +403,19 @@ TEST(RecurrenceDetector, RefusesNonFiniteSamplesAndChangesNothing) {
 // The template's whole state, for one lane (plain values) or W (LaneArray: vector types are
 // never template arguments, see lanes/types.hpp). The class keeps the same, privately.
 struct OneState {
-  std::vector<double> last, chord, ring;
-  std::vector<std::int64_t> ring_check, ring_away;
+  std::vector<double> last, work, ring;
+  std::vector<std::int64_t> ring_ready, ring_away;
   double r = 0.0;
   std::int64_t phase = 0, checks = 0, pos = 0, last_return = 0;
   OneState(const RecurrenceParams& p, std::size_t n)
-      : last(n), chord(n), ring(static_cast<std::size_t>(p.slots) * n),
-        ring_check(static_cast<std::size_t>(p.slots), -1),
+      : last(n), work(n + static_cast<std::size_t>(p.slots)),
+        ring(static_cast<std::size_t>(p.slots) * n),
+        ring_ready(static_cast<std::size_t>(p.slots)),
         ring_away(static_cast<std::size_t>(p.slots)) {}
   template <class Count>
   void update(const RecurrenceParams& p, const double* in, Count count) {
-    recurrence_lanes::recurrence_update<1>(p, last.data(), chord.data(), ring.data(),
-                                           ring_check.data(), ring_away.data(), r, phase,
+    recurrence_lanes::recurrence_update<1>(p, last.data(), work.data(), ring.data(),
+                                           ring_ready.data(), ring_away.data(), r, phase,
                                            checks, pos, last_return, in, -1, count);
   }
 };
@@ -422,21 +423,19 @@ struct OneState {
 template <int W>
 struct LanesState {
   using O = recurrence_lanes::Ops<W>;
-  RealLanes<W> last, chord, ring;
-  IntLanes<W> ring_check, ring_away;
+  RealLanes<W> last, work, ring;
+  IntLanes<W> ring_ready, ring_away;
   typename O::Real r{};
   typename O::Int phase{}, checks{}, pos{}, last_return{};
   LanesState(const RecurrenceParams& p, std::size_t n)
-      : last(n), chord(n), ring(static_cast<std::size_t>(p.slots) * n),
-        ring_check(static_cast<std::size_t>(p.slots)),
-        ring_away(static_cast<std::size_t>(p.slots)) {
-    for (std::size_t j = 0; j < ring_check.size(); ++j) ring_check[j] = O::splat_int(-1);
-  }
+      : last(n), work(n + static_cast<std::size_t>(p.slots)),
+        ring(static_cast<std::size_t>(p.slots) * n), ring_ready(static_cast<std::size_t>(p.slots)),
+        ring_away(static_cast<std::size_t>(p.slots)) {}
   template <class Count>
   void update(const RecurrenceParams& p, const typename O::Real* in, typename O::Int on,
               Count count) {
-    recurrence_lanes::recurrence_update<W>(p, last.data(), chord.data(), ring.data(),
-                                           ring_check.data(), ring_away.data(), r, phase,
+    recurrence_lanes::recurrence_update<W>(p, last.data(), work.data(), ring.data(),
+                                           ring_ready.data(), ring_away.data(), r, phase,
                                            checks, pos, last_return, in, on, count);
   }
 };
@@ -503,8 +502,8 @@ void expect_lanes_match_width_one(const RecurrenceParams& p, std::size_t n, Coun
       if (k % 50 != 0) continue;  // the whole ring now and then
       for (std::size_t j = 0; j < o.ring.size(); ++j)
         ASSERT_EQ(bits(lanes.ring[j][l]), bits(o.ring[j])) << "lane " << l << " slot " << j;
-      for (std::size_t j = 0; j < o.ring_check.size(); ++j) {
-        ASSERT_EQ(lanes.ring_check[j][l], o.ring_check[j]) << "lane " << l << " slot " << j;
+      for (std::size_t j = 0; j < o.ring_ready.size(); ++j) {
+        ASSERT_EQ(lanes.ring_ready[j][l], o.ring_ready[j]) << "lane " << l << " slot " << j;
         ASSERT_EQ(lanes.ring_away[j][l], o.ring_away[j]) << "lane " << l << " slot " << j;
       }
     }

@@ -151,9 +151,9 @@ class RecurrenceDetector {
  private:
   RecurrenceParams params_;
   std::vector<double> last_;              // the last check's sample
-  std::vector<double> chord_;             // working space of observe()
+  std::vector<double> work_;              // working space of observe()
   std::vector<double> ring_;              // sensor-major: sensor i of slot j at i·slots + j
-  std::vector<std::int64_t> ring_check_;  // the check each slot's sample was taken at; −1 empty
+  std::vector<std::int64_t> ring_ready_;  // all ones once a slot's sample is old enough
   std::vector<std::int64_t> ring_away_;   // all ones once the stream has gone beyond η from it
   double r_ = 0.0;
   std::int64_t phase_ = 0;   // samples since the last check

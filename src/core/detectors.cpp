@@ -196,16 +196,16 @@ RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
   const auto slots = static_cast<std::size_t>(params.slots);
   last_.assign(n_sensors, 0.0);
-  chord_.assign(n_sensors, 0.0);
+  work_.assign(n_sensors + slots, 0.0);
   ring_.assign(slots * n_sensors, 0.0);
-  ring_check_.assign(slots, -1);
+  ring_ready_.assign(slots, 0);
   ring_away_.assign(slots, 0);
 }
 
 double RecurrenceDetector::observe(std::span<const double> sensors) {
   require_finite_samples(sensors, last_.size());
   with_count(last_.size(), [&](auto count) {
-    recurrence_update<1>(params_, last_.data(), chord_.data(), ring_.data(), ring_check_.data(),
+    recurrence_update<1>(params_, last_.data(), work_.data(), ring_.data(), ring_ready_.data(),
                          ring_away_.data(), r_, phase_, checks_, pos_, last_return_,
                          sensors.data(), -1, count);
   });

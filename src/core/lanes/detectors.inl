@@ -70,27 +70,66 @@ template <int W, class Count>
   c = O::select(update, clamped, c);
 }
 
-/// a: the fewest checks a ring sample must be older than the present check for a return to it to
-/// count, ⌈L / (S·Δt)⌉ (docs/spec/recurrence.md).
+/// a: how many checks old a ring sample must be for a return to it to count, ⌈L / (S·Δt)⌉
+/// (docs/spec/recurrence.md).
 inline std::int64_t recurrence_lag_checks(const RecurrenceParams& p) {
   return static_cast<std::int64_t>(std::ceil(p.lag / (static_cast<double>(p.stride) * p.dt)));
 }
 
+/// The squared distance d² from a ring sample q (q(i): sensor i, of R, a lane vector or a pair
+/// of slots) to the chord from `last` along `chord`, inv = 1 / |chord|² (0 for no chord): q − last
+/// projected on the chord, the projection's parameter t clamped to [0, 1], then the squared
+/// length of the rest.
+template <class R, class Sample, class Scalar, class Count>
+[[gnu::always_inline]] inline R recurrence_chord_distance2(Sample q, const Scalar* last,
+                                                           const Scalar* chord, Scalar inv,
+                                                           Count count) {
+  R dot{};
+  for (std::size_t i = 0; i < count; ++i) dot += (q(i) - last[i]) * chord[i];
+  R t = dot * inv;
+  t = 0.0 < t ? t : R{};        // max(0, t)
+  t = t < 1.0 ? t : R{} + 1.0;  // min(1, t)
+  R d2{};
+  for (std::size_t i = 0; i < count; ++i) {
+    const R rest = (q(i) - last[i]) - t * chord[i];
+    d2 += rest * rest;
+  }
+  return d2;
+}
+
+/// The test of one ring slot (or of two, or of W lanes' slots: M the mask type of D) at a check:
+/// a return if the slot is old enough (`ready`), the stream has been away from it and d² <= ε²·n;
+/// then away once d² > η²·n, no longer after a return. Returns the return mask.
+template <class M, class D>
+[[gnu::always_inline]] inline M recurrence_slot_test(D d2, double tol2, double exc2, M ready,
+                                                     M& away, M check) {
+  M near, far;
+  if constexpr (std::is_arithmetic_v<D>) {  // one slot: masks 0 or −1
+    near = -static_cast<M>(d2 <= tol2);
+    far = -static_cast<M>(d2 > exc2);
+  } else {  // vector comparisons give 0 or −1 per element
+    near = d2 <= tol2;
+    far = d2 > exc2;
+  }
+  const M returns = check & ready & away & near;
+  away = (check & ((away & ~returns) | far)) | (~check & away);
+  return returns;
+}
+
 /// r: one sample `in` of `count` sensors, where `on` is set. phase: samples since the last check
 /// (a check is every stride-th sample); checks: the checks so far; pos: the slot the next check's
-/// sample goes to (checks mod slots); last: the last check's sample; chord: room for `count`
-/// values (working space, no state). The ring's p.slots slots,
-/// sensor-major (slot j, sensor i at i·slots + j): ring the samples, ring_check the check each
-/// was taken at (−1: empty), ring_away all ones once the stream has been farther than η from it
-/// at a check. last_return: all ones if the last check found a return.
+/// sample goes to (checks mod slots); last: the last check's sample; work: room for
+/// count + slots values (working space, no state). The ring's p.slots slots, sensor-major (slot
+/// j, sensor i at i·slots + j): ring the samples, ring_ready all ones once a slot's sample is a
+/// checks old, ring_away all ones once the stream has been farther than η from it at a check.
+/// last_return: all ones if the last check found a return.
 template <int W, class Count>
 [[gnu::always_inline]] inline void recurrence_update(
-    const RecurrenceParams& p, typename Ops<W>::Real* last, typename Ops<W>::Real* chord,
-    typename Ops<W>::Real* ring,
-    typename Ops<W>::Int* ring_check, typename Ops<W>::Int* ring_away, typename Ops<W>::Real& r,
-    typename Ops<W>::Int& phase, typename Ops<W>::Int& checks, typename Ops<W>::Int& pos,
-    typename Ops<W>::Int& last_return, const typename Ops<W>::Real* in, typename Ops<W>::Int on,
-    Count count) {
+    const RecurrenceParams& p, typename Ops<W>::Real* last, typename Ops<W>::Real* work,
+    typename Ops<W>::Real* ring, typename Ops<W>::Int* ring_ready, typename Ops<W>::Int* ring_away,
+    typename Ops<W>::Real& r, typename Ops<W>::Int& phase, typename Ops<W>::Int& checks,
+    typename Ops<W>::Int& pos, typename Ops<W>::Int& last_return, const typename Ops<W>::Real* in,
+    typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -105,6 +144,19 @@ template <int W, class Count>
   const double tol2 = n * p.tolerance * p.tolerance;
   const double exc2 = n * p.excursion * p.excursion;
   const std::int64_t lag = recurrence_lag_checks(p);
+  // The sample taken `lag` checks ago (if any, and if still in the ring) becomes old enough.
+  if (lag >= 1 && lag <= p.slots) {
+    const Int back = pos - lag;
+    const Int index = O::select(O::mask(back < 0), back + p.slots, back);
+    const Int ready = check & O::mask(checks >= lag);
+    if constexpr (W == 1) {
+      if (ready != 0) ring_ready[static_cast<std::size_t>(index)] = -1;
+    } else {
+      for (std::size_t j = 0; j < slots; ++j)
+        ring_ready[j] |= ready & O::mask(index == static_cast<std::int64_t>(j));
+    }
+  }
+  Real* chord = work;
   Real vv = O::splat(0.0);
   for (std::size_t i = 0; i < count; ++i) {
     chord[i] = in[i] - last[i];
@@ -113,39 +165,47 @@ template <int W, class Count>
   const Int moved = O::mask(vv > 0.0);
   const Real inv = O::select(moved, 1.0 / O::select(moved, vv, O::splat(1.0)), O::splat(0.0));
   Int found = O::splat_int(0);
-  for (std::size_t j = 0; j < slots; ++j) {
-    // The squared distance d² from ring sample q to the chord: q − last projected on the chord,
-    // the projection's parameter t clamped to [0, 1], then the squared length of the rest.
-    Real dot = O::splat(0.0);
-    for (std::size_t i = 0; i < count; ++i) dot += (ring[i * slots + j] - last[i]) * chord[i];
-    Real t = dot * inv;
-    t = O::select(O::mask(0.0 < t), t, O::splat(0.0));
-    t = O::select(O::mask(t < 1.0), t, O::splat(1.0));
-    Real d2 = O::splat(0.0);
-    for (std::size_t i = 0; i < count; ++i) {
-      const Real rest = (ring[i * slots + j] - last[i]) - t * chord[i];
-      d2 += rest * rest;
-    }
-    const Int filled = O::mask(ring_check[j] >= 0);
-    const Int old_enough = O::mask(checks - ring_check[j] >= lag);
-    const Int returns = check & filled & old_enough & ring_away[j] & O::mask(d2 <= tol2);
-    found |= returns;
-    const Int away = (ring_away[j] & ~returns) | (filled & O::mask(d2 > exc2));
-    ring_away[j] = O::select(check, away, ring_away[j]);
-  }
-  // The present sample into the ring, over the oldest one.
+  std::size_t j = 0;
   if constexpr (W == 1) {
-    const auto j = static_cast<std::size_t>(pos);
-    for (std::size_t i = 0; i < count; ++i) ring[i * slots + j] = in[i];
-    ring_check[j] = checks;
-    ring_away[j] = 0;
+    // One lane takes the slots two at a time, in vectors of two: the same operations on each.
+    using Pair = double __attribute__((vector_size(16)));
+    using PairMask = std::int64_t __attribute__((vector_size(16)));
+    PairMask found2{};
+    for (; j + 2 <= slots; j += 2) {
+      const Pair d2 = recurrence_chord_distance2<Pair>(
+          [&](std::size_t i) {
+            Pair q;
+            std::memcpy(&q, ring + i * slots + j, sizeof q);
+            return q;
+          },
+          last, chord, inv, count);
+      PairMask ready, away;
+      std::memcpy(&ready, ring_ready + j, sizeof ready);
+      std::memcpy(&away, ring_away + j, sizeof away);
+      found2 |= recurrence_slot_test(d2, tol2, exc2, ready, away, PairMask{} - 1);
+      std::memcpy(ring_away + j, &away, sizeof away);
+    }
+    found = found2[0] | found2[1];
+  }
+  for (; j < slots; ++j) {
+    const Real d2 = recurrence_chord_distance2<Real>(
+        [&](std::size_t i) { return ring[i * slots + j]; }, last, chord, inv, count);
+    found |= recurrence_slot_test(d2, tol2, exc2, ring_ready[j], ring_away[j], check);
+  }
+  // The present sample into the ring, over the oldest one; old enough at once if a = 0.
+  const Int fresh = O::splat_int(lag <= 0 ? -1 : 0);
+  if constexpr (W == 1) {
+    const auto k = static_cast<std::size_t>(pos);
+    for (std::size_t i = 0; i < count; ++i) ring[i * slots + k] = in[i];
+    ring_ready[k] = fresh;
+    ring_away[k] = 0;
   } else {
-    for (std::size_t j = 0; j < slots; ++j) {
-      const Int write = check & O::mask(pos == static_cast<std::int64_t>(j));
+    for (std::size_t k = 0; k < slots; ++k) {
+      const Int write = check & O::mask(pos == static_cast<std::int64_t>(k));
       for (std::size_t i = 0; i < count; ++i)
-        ring[i * slots + j] = O::select(write, in[i], ring[i * slots + j]);
-      ring_check[j] = O::select(write, checks, ring_check[j]);
-      ring_away[j] = O::select(write, O::splat_int(0), ring_away[j]);
+        ring[i * slots + k] = O::select(write, in[i], ring[i * slots + k]);
+      ring_ready[k] = O::select(write, fresh, ring_ready[k]);
+      ring_away[k] = O::select(write, O::splat_int(0), ring_away[k]);
     }
   }
   for (std::size_t i = 0; i < count; ++i) last[i] = O::select(check, in[i], last[i]);
