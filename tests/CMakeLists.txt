@@ -25,6 +25,7 @@ unstuck_test(forager_test forager_test.cpp)
 unstuck_test(forager_batch_test forager_batch_test.cpp)
 unstuck_test(cli_test cli_test.cpp)
 unstuck_test(cli_set_test cli_set_test.cpp)  # --set KEY=VALUE
+unstuck_test(cli_recurrence_test cli_recurrence_test.cpp)  # detect --cycle-detector
 unstuck_test(stats_test stats_test.cpp)
 unstuck_test(trial_test trial_test.cpp)
 unstuck_test(experiment_test experiment_test.cpp)

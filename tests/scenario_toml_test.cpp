@@ -56,6 +56,7 @@ Scenario unusual_scenario() {
   s.detectors.stasis = {s.detectors.stasis.dt, 0.031, 0.047, 0.0125};
   s.detectors.cycle = {s.detectors.cycle.dt, 0.033, 0.0101, 1.7, 0.9};
   s.detectors.gate = {3.25, 0.4, 1.5};
+  s.detectors.recurrence = {s.detectors.recurrence.dt, 48, 7, 12.5, 0.00123, 0.0456, 0.031, 0.0072};
   s.conditions = {0.9, 3.3, 0.07};
   s.classify = {123456789012LL, 3.5, 45.0, 7.25, 987654321, 0.125, 0.3};
   return s;
@@ -216,6 +217,42 @@ TEST(ScenarioToml, DetectorErrorNamesTheSectionKeyAndItsLine) {
   m = read_error("[detectors.cycle]\nwindow = 0.0\n");
   EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
   EXPECT_NE(m.find("detectors.cycle.window"), std::string::npos) << m;
+}
+
+// The recurrence detector's section (docs/spec/recurrence.md): integers where it counts, and
+// its errors named with the key and line, the lag checked against the ring's memory.
+TEST(ScenarioToml, RecurrenceSectionReadsAndNamesItsKeys) {
+  const Scenario s = scenario_from_toml(
+      "[detectors.recurrence]\nslots = 32\nstride = 10\nlag = 12.5\ntolerance = 0.002\n"
+      "excursion = 0.03\ngrowth = 0.02\ndecay = 0.004\n",
+      "test.toml");
+  const RecurrenceParams& r = s.detectors.recurrence;
+  EXPECT_EQ(r.slots, 32);
+  EXPECT_EQ(r.stride, 10);
+  EXPECT_EQ(r.lag, 12.5);
+  EXPECT_EQ(r.tolerance, 0.002);
+  EXPECT_EQ(r.excursion, 0.03);
+  EXPECT_EQ(r.growth, 0.02);
+  EXPECT_EQ(r.decay, 0.004);
+  EXPECT_NE(scenario_to_toml(paper_scenario()).find("[detectors.recurrence]"), std::string::npos);
+
+  std::string m = read_error("[detectors.recurrence]\nslots = 2.5\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+  EXPECT_NE(m.find("detectors.recurrence.slots: expected an integer"), std::string::npos) << m;
+  // 32 slots · 10 samples · 0.1 s = 32 s of memory: a lag of 40 s is refused, named.
+  m = read_error("[detectors.recurrence]\nslots = 32\nstride = 10\nlag = 40.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 4)) << m;
+  EXPECT_NE(m.find("detectors.recurrence.lag: expected"), std::string::npos) << m;
+  EXPECT_NE(m.find("32 s"), std::string::npos) << m;
+  m = read_error("[detectors.recurrence]\n\ntolerance = 0.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
+  EXPECT_NE(m.find("detectors.recurrence.tolerance"), std::string::npos) << m;
+  m = read_error("[detectors.recurrence]\nwindow = 1.0\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+  EXPECT_NE(m.find("detectors.recurrence.window: unknown key"), std::string::npos) << m;
+  // The scenario's dt is the detector's: a shorter step shortens the memory.
+  m = read_error("dt = 0.01\n[detectors.recurrence]\nlag = 20.0\n");
+  EXPECT_NE(m.find("detectors.recurrence.lag"), std::string::npos) << m;
 }
 
 TEST(ScenarioToml, MissingFileIsNamed) {
