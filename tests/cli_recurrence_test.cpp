@@ -131,8 +131,8 @@ TEST_F(CliRecurrence, RecurrenceDetectorFillsTheCyclicColumnAndFeedsTheGate) {
     ASSERT_EQ(got[k], want[k]) << "row " << k;
     if (got[k][2] > got[top][2]) top = k;
   }
-  EXPECT_GT(got[top][2], 0.5);  // the loop is caught ...
-  EXPECT_GT(got[top][3], 0.0);  // ... and opens the gate
+  EXPECT_GT(got[top][2], 0.5);    // the loop is caught ...
+  EXPECT_GT(got[top][3], 0.0);    // ... and opens the gate
   EXPECT_EQ(got.back()[2], 0.0);  // held still, then drifting: the level falls back to 0
 }
 
@@ -163,11 +163,10 @@ TEST_F(CliRecurrence, IntervalIsTheDefaultAndItsOutputDoesNotChange) {
 }
 
 TEST_F(CliRecurrence, FlagsSetTheRecurrenceConstants) {
-  const CliResult r = detect({"--cycle-detector", "recurrence", "--dt", "0.2",
-                              "--recurrence-slots", "32", "--recurrence-stride", "8",
-                              "--recurrence-lag", "9.5", "--recurrence-tolerance", "0.002",
-                              "--recurrence-excursion", "0.015", "--recurrence-growth", "0.03",
-                              "--recurrence-decay", "0.004"});
+  const CliResult r = detect({"--cycle-detector", "recurrence", "--dt", "0.2", "--recurrence-slots",
+                              "32", "--recurrence-stride", "8", "--recurrence-lag", "9.5",
+                              "--recurrence-tolerance", "0.002", "--recurrence-excursion", "0.015",
+                              "--recurrence-growth", "0.03", "--recurrence-decay", "0.004"});
   ASSERT_EQ(r.status, 0) << r.err;
   DetectorParams p = forager_defaults();
   p.stasis.dt = p.cycle.dt = p.recurrence.dt = 0.2;
@@ -189,14 +188,16 @@ TEST_F(CliRecurrence, BadConstantsExitTwoNamingTheFlagAndWriteNothing) {
       {{"--recurrence-slots", "2.5"}, "--recurrence-slots"},
       {{"--recurrence-stride", "-3"}, "--recurrence-stride: expected an integer in [1, 1000000]"},
       // 64 slots · 20 samples · 0.1 s: the ring remembers 128 s.
-      {{"--recurrence-lag", "128"}, "--recurrence-lag: expected a value >= 0 and below the ring's "
-                                    "memory slots*stride*dt = 128 s, got 128"},
+      {{"--recurrence-lag", "128"},
+       "--recurrence-lag: expected a value >= 0 and below the ring's "
+       "memory slots*stride*dt = 128 s, got 128"},
       {{"--recurrence-slots", "10", "--recurrence-lag", "25"}, "--recurrence-lag"},
       {{"--recurrence-lag", "-1"}, "--recurrence-lag"},
       {{"--recurrence-tolerance", "0"}, "--recurrence-tolerance: expected a finite value > 0"},
       {{"--recurrence-tolerance", "nan"}, "--recurrence-tolerance"},
-      {{"--recurrence-excursion", "0.0001"}, "--recurrence-excursion: expected a finite value >= "
-                                             "tolerance"},
+      {{"--recurrence-excursion", "0.0001"},
+       "--recurrence-excursion: expected a finite value >= "
+       "tolerance"},
       {{"--recurrence-growth", "-1"}, "--recurrence-growth: expected a finite value >= 0"},
       {{"--recurrence-decay", "inf"}, "--recurrence-decay: expected a finite value >= 0"},
   };
@@ -204,12 +205,13 @@ TEST_F(CliRecurrence, BadConstantsExitTwoNamingTheFlagAndWriteNothing) {
   for (const Case& c : cases) {
     for (const char* detector : {"recurrence", "interval"}) {
       std::vector<std::string> flags = {"--output", out};
-      if (c.flags[0] != "--cycle-detector") flags.insert(flags.end(), {"--cycle-detector", detector});
+      if (c.flags[0] != "--cycle-detector")
+        flags.insert(flags.end(), {"--cycle-detector", detector});
       flags.insert(flags.end(), c.flags.begin(), c.flags.end());
       const CliResult r = detect(flags);
       EXPECT_EQ(r.status, 2) << c.flags[0] << " " << detector << "\n" << r.err;
-      EXPECT_NE(r.err.find(c.message), std::string::npos) << "expected '" << c.message
-                                                          << "' in: " << r.err;
+      EXPECT_NE(r.err.find(c.message), std::string::npos)
+          << "expected '" << c.message << "' in: " << r.err;
       EXPECT_FALSE(fs::exists(out)) << c.flags[0];
     }
   }
@@ -248,19 +250,18 @@ TEST_F(CliRecurrence, HugeLogIsStreamedInConstantMemory) {
 
 TEST_F(CliRecurrence, ScenarioSectionIsWrittenSetAndChecked) {
   const std::string written = (dir_ / "s.toml").string();
-  const CliResult w = run_cli({"scenario", "--write", written, "--set",
-                               "detectors.recurrence.lag=30", "--set",
-                               "detectors.recurrence.stride=25"},
-                              dir_);
+  const CliResult w =
+      run_cli({"scenario", "--write", written, "--set", "detectors.recurrence.lag=30", "--set",
+               "detectors.recurrence.stride=25"},
+              dir_);
   ASSERT_EQ(w.status, 0) << w.err;
   const Scenario s = load_scenario(written);
   EXPECT_EQ(s.detectors.recurrence.lag, 30.0);
   EXPECT_EQ(s.detectors.recurrence.stride, 25);
   EXPECT_EQ(run_cli({"scenario", "--check", written}, dir_).status, 0);
-  const CliResult bad =
-      run_cli({"scenario", "--write", (dir_ / "t.toml").string(), "--set",
-               "detectors.recurrence.lag=500"},
-              dir_);
+  const CliResult bad = run_cli(
+      {"scenario", "--write", (dir_ / "t.toml").string(), "--set", "detectors.recurrence.lag=500"},
+      dir_);
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--set detectors.recurrence.lag=500: detectors.recurrence.lag: expected"),
             std::string::npos)

@@ -2,8 +2,6 @@
 // issue-16 targets on synthetic streams (loops whose lap time varies by ±40 %, a multi-lap
 // figure, drifts that never return, a constant stream), its refusals, and its lane-width
 // instances (W = 4 and 8, portable vectors) against the width-1 one, bit for bit.
-#include "lanes/prelude.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -16,14 +14,19 @@
 #include <vector>
 
 #include "invalid_message.hpp"
+#include "lanes/prelude.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/random.hpp"
 
+// The templates with the portable lane operations, as src/core/step_portable.cpp has them
+// (ops.inl first: the order matters).
 #define UNSTUCK_LANES_ISA 0
 namespace unstuck::recurrence_lanes {
+// clang-format off
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
+// clang-format on
 }  // namespace unstuck::recurrence_lanes
 #undef UNSTUCK_LANES_ISA
 
@@ -38,15 +41,17 @@ RecurrenceParams small_params() {
   p.dt = 1.0;
   p.slots = 4;
   p.stride = 1;
-  p.lag = 2.0;         // a = ⌈2 / (1·1)⌉ = 2 checks
-  p.tolerance = 0.5;   // one sensor: a return is a squared distance <= 0.25
-  p.excursion = 1.0;   // away beyond a squared distance of 1
-  p.growth = 0.25;     // +0.25 per check with a return
-  p.decay = 0.125;     // −0.125 per check without
+  p.lag = 2.0;        // a = ⌈2 / (1·1)⌉ = 2 checks
+  p.tolerance = 0.5;  // one sensor: a return is a squared distance <= 0.25
+  p.excursion = 1.0;  // away beyond a squared distance of 1
+  p.growth = 0.25;    // +0.25 per check with a return
+  p.decay = 0.125;    // −0.125 per check without
   return p;
 }
 
-double observe1(RecurrenceDetector& d, double s) { return d.observe(std::vector<double>{s}); }
+double observe1(RecurrenceDetector& d, double s) {
+  return d.observe(std::vector<double>{s});
+}
 
 // ---- Hand-computed traces (dyadic values: every intermediate is exact) -----------------------
 
@@ -245,8 +250,8 @@ TEST(RecurrenceDetector, LoopWithLapTimeVaryingFortyPercentPassesHalfWithinThirt
   struct Case {
     double lap, radius;
   };
-  for (const Case c : {Case{20, 0.01}, Case{40, 0.02}, Case{60, 0.04}, Case{80, 0.04},
-                       Case{60, 0.1}}) {
+  for (const Case c :
+       {Case{20, 0.01}, Case{40, 0.02}, Case{60, 0.04}, Case{80, 0.04}, Case{60, 0.1}}) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       std::vector<long long> ends;
       const auto stream = varying_loop(c.lap, c.radius, 30, seed, &ends);
@@ -373,8 +378,8 @@ TEST(RecurrenceDetector, ValidationNamesTheConstant) {
   EXPECT_TRUE(starts(message([](auto& p) { p.excursion = 0.0001; }), "excursion"));
   EXPECT_EQ(message([](auto& p) { p.excursion = p.tolerance; }), "");
   EXPECT_TRUE(starts(message([](auto& p) { p.growth = -1; }), "growth"));
-  EXPECT_TRUE(starts(message([](auto& p) { p.decay = std::numeric_limits<double>::infinity(); }),
-                     "decay"));
+  EXPECT_TRUE(
+      starts(message([](auto& p) { p.decay = std::numeric_limits<double>::infinity(); }), "decay"));
   EXPECT_TRUE(starts(invalid_message([] { RecurrenceDetector d({}, 0); }), "sensors"));
 }
 
@@ -408,15 +413,16 @@ struct OneState {
   double r = 0.0;
   std::int64_t phase = 0, checks = 0, pos = 0, last_return = 0;
   OneState(const RecurrenceParams& p, std::size_t n)
-      : last(n), work(n + static_cast<std::size_t>(p.slots)),
+      : last(n),
+        work(n + static_cast<std::size_t>(p.slots)),
         ring(static_cast<std::size_t>(p.slots) * n),
         ring_ready(static_cast<std::size_t>(p.slots)),
         ring_away(static_cast<std::size_t>(p.slots)) {}
   template <class Count>
   void update(const RecurrenceParams& p, const double* in, Count count) {
     recurrence_lanes::recurrence_update<1>(p, last.data(), work.data(), ring.data(),
-                                           ring_ready.data(), ring_away.data(), r, phase,
-                                           checks, pos, last_return, in, -1, count);
+                                           ring_ready.data(), ring_away.data(), r, phase, checks,
+                                           pos, last_return, in, -1, count);
   }
 };
 
@@ -428,19 +434,23 @@ struct LanesState {
   typename O::Real r{};
   typename O::Int phase{}, checks{}, pos{}, last_return{};
   LanesState(const RecurrenceParams& p, std::size_t n)
-      : last(n), work(n + static_cast<std::size_t>(p.slots)),
-        ring(static_cast<std::size_t>(p.slots) * n), ring_ready(static_cast<std::size_t>(p.slots)),
+      : last(n),
+        work(n + static_cast<std::size_t>(p.slots)),
+        ring(static_cast<std::size_t>(p.slots) * n),
+        ring_ready(static_cast<std::size_t>(p.slots)),
         ring_away(static_cast<std::size_t>(p.slots)) {}
   template <class Count>
   void update(const RecurrenceParams& p, const typename O::Real* in, typename O::Int on,
               Count count) {
     recurrence_lanes::recurrence_update<W>(p, last.data(), work.data(), ring.data(),
-                                           ring_ready.data(), ring_away.data(), r, phase,
-                                           checks, pos, last_return, in, on, count);
+                                           ring_ready.data(), ring_away.data(), r, phase, checks,
+                                           pos, last_return, in, on, count);
   }
 };
 
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
+}
 
 // Lane l's sample k: a different stream per lane (loops of several sizes and lap times, a
 // drift, a constant, a loop of varying amplitude), `n` sensors. `slow` stretches time and
@@ -450,14 +460,19 @@ double lane_sample(int l, long long k, std::size_t i, std::size_t n, double slow
   const double a = 1.0 / slow;
   const double phase = 0.7 * static_cast<double>(i);
   switch (l % 6) {
-    case 0: return 0.4 + a * 0.05 * std::cos(2 * kPi * t / (9.0 + static_cast<double>(i)) + phase);
-    case 1: return 0.4 + a * 0.1 * std::sin(2 * kPi * t / (5.0 + std::sin(0.01 * t)) + phase);
-    case 2: return 0.1 + 0.001 * t * static_cast<double>(i + 1);
-    case 3: return 0.25 * static_cast<double>(i);
+    case 0:
+      return 0.4 + a * 0.05 * std::cos(2 * kPi * t / (9.0 + static_cast<double>(i)) + phase);
+    case 1:
+      return 0.4 + a * 0.1 * std::sin(2 * kPi * t / (5.0 + std::sin(0.01 * t)) + phase);
+    case 2:
+      return 0.1 + 0.001 * t * static_cast<double>(i + 1);
+    case 3:
+      return 0.25 * static_cast<double>(i);
     case 4:
       return 0.3 + a * 0.02 * std::sin(2 * kPi * t / (13.0 + 4.0 * std::sin(0.003 * t))) +
              a * 0.01 * std::cos(3.0 * t / static_cast<double>(n));
-    default: return 0.5 + a * 0.08 * std::cos(2 * kPi * t / 6.0 + phase) * std::sin(0.05 * t);
+    default:
+      return 0.5 + a * 0.08 * std::cos(2 * kPi * t / 6.0 + phase) * std::sin(0.05 * t);
   }
 }
 

@@ -45,10 +45,10 @@ struct CycleParams {
 /// compares the stream's path since the last check with the `slots` samples the ring keeps, one
 /// from each of the checks before: the ring remembers slots·stride·dt seconds.
 struct RecurrenceParams {
-  double dt = 0.1;            ///< step duration Δt [s], > 0
-  long long slots = 64;       ///< M: samples in the ring, in [1, 4096]
-  long long stride = 20;      ///< S: samples from one check to the next, in [1, 10^6]
-  double lag = 20.0;          ///< L: youngest age of a ring sample a return may be to [s], in [0, M·S·Δt)
+  double dt = 0.1;        ///< step duration Δt [s], > 0
+  long long slots = 64;   ///< M: samples in the ring, in [1, 4096]
+  long long stride = 20;  ///< S: samples from one check to the next, in [1, 10^6]
+  double lag = 20.0;  ///< L: youngest age of a ring sample a return may be to [s], in [0, M·S·Δt)
   double tolerance = 0.0005;  ///< ε: largest RMS distance over the sensors that is a return, > 0
   double excursion = 0.01;    ///< η: RMS distance the stream must first go from a sample, >= ε
   double growth = 0.01;       ///< rise of r per second of checks that find a return [1/s], >= 0
