@@ -159,6 +159,11 @@ add_library(unstuck_render STATIC
   src/render/times_figure.cpp
 )
 target_include_directories(unstuck_render PUBLIC src/render)
+if(UNSTUCK_SANITIZE)
+  # figure.cpp's LeakSanitizer suppressions (Fontconfig's process-lifetime caches) in every
+  # binary that links the renderer, whether or not it calls into figure.cpp itself.
+  target_link_options(unstuck_render INTERFACE -Wl,--undefined=__lsan_default_suppressions)
+endif()
 target_link_libraries(unstuck_render PUBLIC unstuck_io PkgConfig::CAIRO PRIVATE PkgConfig::PNG)
 
 add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.cpp
