@@ -584,7 +584,7 @@ std::vector<KeyPart> key_parts(const Setting& s) {
   }
 }
 
-// A word that is taken as a string when it is not a TOML value: `math=libm`, not `math='"libm"'`.
+// A word that is taken as a string when it is not a TOML value: `name=SPARE`, not `name='"SPARE"'`.
 bool bare_word(const std::string& v) {
   for (char c : v) {
     if (!bare_key_char(c) && c != '.' && c != '+') return false;

@@ -22,6 +22,9 @@ class FixedPointKey {
 
  private:
   std::vector<std::uint64_t> bits_;
+  // Per field of for_each_field's list: whether the step reads it (decided by name once per
+  // state shape, so that a take or a match is a pass over the fields with no string compare).
+  std::vector<char> read_;
 };
 
 /// `count` (>= 1) steps of a reactive trial at a fixed point (a state whose step left every

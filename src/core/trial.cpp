@@ -121,23 +121,33 @@ std::uint64_t field_bits(const T& v) {
 }  // namespace
 
 void FixedPointKey::take(ForagerState& s) {
-  bits_.clear();
+  std::size_t fields = 0;
+  ForagerState::for_each_field([&fields](const char*, const auto&) { ++fields; }, s);
+  if (read_.size() != fields) {
+    read_.clear();
+    ForagerState::for_each_field(
+        [this](const char* name, const auto&) { read_.push_back(read_by_step(name) ? 1 : 0); }, s);
+  }
+  bits_.clear();  // keeps its capacity: no allocation after the first take
+  std::size_t k = 0;
   ForagerState::for_each_field(
-      [this](const char* name, const auto& v) {
-        if (read_by_step(name)) bits_.push_back(field_bits(v));
+      [&](const char*, const auto& v) {
+        if (read_[k++] != 0) bits_.push_back(field_bits(v));
       },
       s);
 }
 
 bool FixedPointKey::matches(ForagerState& s) const {
-  std::size_t i = 0;
+  std::size_t k = 0, i = 0;  // fields visited, key words compared
   bool same = true;
   ForagerState::for_each_field(
-      [&](const char* name, const auto& v) {
-        if (same && read_by_step(name)) same = i < bits_.size() && bits_[i++] == field_bits(v);
+      [&](const char*, const auto& v) {
+        if (same && k < read_.size() && read_[k] != 0)
+          same = i < bits_.size() && bits_[i++] == field_bits(v);
+        ++k;
       },
       s);
-  return same && i == bits_.size();
+  return same && k == read_.size() && i == bits_.size();
 }
 
 void advance_trial(const ForagerModel& model, Condition condition, ForagerState& s,
