@@ -26,6 +26,7 @@ struct LaneVectors;
 
 namespace {
 
+using detectors_scalar::cycle_repeat;
 using detectors_scalar::cycle_update;
 using detectors_scalar::recurrence_update;
 using detectors_scalar::stasis_update;
@@ -171,22 +172,9 @@ double CycleDetector::observe(std::span<const double> sensors) {
 }
 
 double CycleDetector::observe_repeatedly(std::span<const double> sensors, long long times) {
-  observe(sensors);  // checks the sample
-  for (long long k = 1; k < times; ++k) {
-    const std::vector<double> tau = tau_;
-    const double c = c_;
-    with_count(previous_.size(), [&](auto count) {
-      cycle_update<1>(params_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_,
-                      hits_, sensors.data(), -1, count);
-    });
-    // A sample seen again cannot cross a threshold, so the update is τ's and c's, each a function
-    // of itself alone: once it changes no bit, no later one does but the clock.
-    if (std::memcmp(tau.data(), tau_.data(), tau.size() * sizeof(double)) == 0 &&
-        std::bit_cast<std::uint64_t>(c) == std::bit_cast<std::uint64_t>(c_)) {
-      k_ += times - 1 - k;
-      break;
-    }
-  }
+  observe(sensors);  // checks the sample, which is then the previous one
+  if (times > 1)
+    cycle_repeat(params_, previous_.data(), tau_.data(), c_, k_, hits_, previous_.size(), times - 1);
   return c_;
 }
 

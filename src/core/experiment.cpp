@@ -178,6 +178,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       ForagerState state;
       FailureClassifier classifier;
       int patches;
+      bool may_fix;  // condition.deterministic(), looked up once
       int still = 0;
     };
     const long long watch_from = config.max_steps - model.scenario().classify.window_steps;
@@ -189,7 +190,8 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       batch.release(li);
       if (const std::optional<std::size_t> job = take_job()) {
         lane.emplace(Lane{*job, condition_of(*job), state_of(*job),
-                          FailureClassifier(model.scenario().classify), 0});
+                          FailureClassifier(model.scenario().classify), 0,
+                          condition_of(*job).deterministic()});
         lane->patches = lane->state.patches_left;
         batch.load(li, lane->condition, lane->state);
       }
@@ -219,7 +221,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
           ended =
               step >= config.max_steps || batch.patches_left(li) == 0 || batch.fault_step(li) >= 0;
           lane.still = batch.stood_still(li) ? lane.still + 1 : 0;
-          if (!ended && !(lane.condition.deterministic() && lane.still >= 8)) continue;
+          if (!ended && !(lane.may_fix && lane.still >= 8)) continue;
         }
         batch.store(li, lane.state);
         if (!ended) {

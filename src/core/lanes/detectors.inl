@@ -70,6 +70,41 @@ template <int W, class Count>
   c = O::select(update, clamped, c);
 }
 
+/// `times` (>= 1) more updates of one agent's cycle detector with the sample it saw last
+/// (`previous` holds it, k_last >= 0): the bits of `times` cycle_update calls. A sample seen
+/// again crosses no threshold (no event, no hit), so each τ_i and c is a function of itself
+/// alone, and each runs on by itself until it changes no bit (after which no later update
+/// changes it either) or the updates are made. Stopping there matters beyond speed: a threshold
+/// decaying towards a zero input stalls among the subnormal numbers, where every further update
+/// is slow arithmetic.
+inline void cycle_repeat(const CycleParams& p, const double* previous, double* tau, double& c,
+                         std::int64_t& k_last, std::int64_t& last_hits, std::size_t count,
+                         long long times) {
+  const double adapt = p.alpha_tau * p.dt;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double s = previous[i];
+    double t = tau[i];
+    for (long long k = 0; k < times; ++k) {
+      const double next = t + adapt * (s - t);
+      if (std::bit_cast<std::uint64_t>(next) == std::bit_cast<std::uint64_t>(t)) break;
+      t = next;
+    }
+    tau[i] = t;
+  }
+  const double fall = p.dt * (-p.k3 + p.k4 * 0.0);  // cycle_update's step of c with no hit
+  double level = c;
+  for (long long k = 0; k < times; ++k) {
+    const double raised = level + fall;
+    const double at_least = raised < 0.0 ? 0.0 : raised;
+    const double next = 1.0 < at_least ? 1.0 : at_least;
+    if (std::bit_cast<std::uint64_t>(next) == std::bit_cast<std::uint64_t>(level)) break;
+    level = next;
+  }
+  c = level;
+  k_last += times;
+  last_hits = 0;
+}
+
 /// a: how many checks old a ring sample must be for a return to it to count, ⌈L / (S·Δt)⌉
 /// (docs/spec/recurrence.md).
 inline std::int64_t recurrence_lag_checks(const RecurrenceParams& p) {
