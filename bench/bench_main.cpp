@@ -272,8 +272,8 @@ BENCHMARK(BM_Network_step);
 void BM_Detectors_observe_and_gate(benchmark::State& st) {
   const Recording& r = recording();
   const DetectorParams& d = model().scenario().detectors;
-  StasisDetector stasis(d.stasis, 3);
-  CycleDetector cycle(d.cycle, 3);
+  StasisDetector stasis(d.stasis, 3, d.dt);
+  CycleDetector cycle(d.cycle, 3, d.dt);
   std::size_t i = 0;
   for (auto _ : st) {
     const double sigma = stasis.observe(r.watched[i], r.reward[i]);
@@ -289,7 +289,7 @@ BENCHMARK(BM_Detectors_observe_and_gate);
 // API): the paper's interval test and the recurrence detector (issue 16's budget: at most 2x).
 void BM_Detectors_cycle_interval(benchmark::State& st) {
   const Recording& r = recording();
-  CycleDetector cycle(model().scenario().detectors.cycle, 3);
+  CycleDetector cycle(model().scenario().detectors.cycle, 3, model().scenario().detectors.dt);
   std::size_t i = 0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(cycle.observe(r.watched[i]));

@@ -64,7 +64,7 @@ std::string csv_of(const std::vector<Row>& rows) {
 
 DetectorParams forager_defaults() {
   DetectorParams p = paper_scenario().detectors;
-  p.stasis.dt = p.cycle.dt = p.recurrence.dt = paper_scenario().dt;
+  p.dt = paper_scenario().dt;
   return p;
 }
 
@@ -72,8 +72,8 @@ DetectorParams forager_defaults() {
 // detector behind `cyclic`.
 std::vector<std::array<double, 4>> expected_rows(const std::vector<Row>& rows,
                                                  const DetectorParams& p) {
-  StasisDetector stasis(p.stasis, 2);
-  RecurrenceDetector recurrence(p.recurrence, 2);
+  StasisDetector stasis(p.stasis, 2, p.dt);
+  RecurrenceDetector recurrence(p.recurrence, 2, p.dt);
   std::vector<std::array<double, 4>> out;
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const std::vector<double> s = {rows[k].a, rows[k].b};
@@ -150,8 +150,8 @@ TEST_F(CliRecurrence, IntervalIsTheDefaultAndItsOutputDoesNotChange) {
   // The default is the library's CycleDetector.
   const auto got = parsed(by_default.out);
   const DetectorParams p = forager_defaults();
-  StasisDetector stasis(p.stasis, 2);
-  CycleDetector cycle(p.cycle, 2);
+  StasisDetector stasis(p.stasis, 2, p.dt);
+  CycleDetector cycle(p.cycle, 2, p.dt);
   const std::vector<Row> rows = looping_log();
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const std::vector<double> s = {rows[k].a, rows[k].b};
@@ -169,8 +169,8 @@ TEST_F(CliRecurrence, FlagsSetTheRecurrenceConstants) {
                               "--recurrence-growth", "0.03", "--recurrence-decay", "0.004"});
   ASSERT_EQ(r.status, 0) << r.err;
   DetectorParams p = forager_defaults();
-  p.stasis.dt = p.cycle.dt = p.recurrence.dt = 0.2;
-  p.recurrence = {0.2, 32, 8, 9.5, 0.002, 0.015, 0.03, 0.004};
+  p.dt = 0.2;
+  p.recurrence = {32, 8, 9.5, 0.002, 0.015, 0.03, 0.004};
   const auto want = expected_rows(looping_log(), p);
   EXPECT_EQ(parsed(r.out), want);
   // Not the defaults' output.

@@ -458,8 +458,8 @@ struct Expected {
 
 Expected detect_in_process(const std::vector<Sample>& rows, DetectorParams p, bool use_b,
                            bool use_reward) {
-  StasisDetector stasis(p.stasis, use_b ? 2 : 1);
-  CycleDetector cycle(p.cycle, use_b ? 2 : 1);
+  StasisDetector stasis(p.stasis, use_b ? 2 : 1, p.dt);
+  CycleDetector cycle(p.cycle, use_b ? 2 : 1, p.dt);
   Expected e;
   for (const Sample& s : rows) {
     std::vector<double> v{s.a};
@@ -473,7 +473,7 @@ Expected detect_in_process(const std::vector<Sample>& rows, DetectorParams p, bo
 
 DetectorParams forager_defaults() {
   DetectorParams p = paper_scenario().detectors;
-  p.stasis.dt = p.cycle.dt = paper_scenario().dt;
+  p.dt = paper_scenario().dt;
   return p;
 }
 
@@ -522,7 +522,7 @@ TEST_F(Cli, DetectSensorsRewardAndParameters) {
   expect_detect_output(o.out, detect_in_process(rows, forager_defaults(), false, true));
   // Parameters given on the command line replace the defaults.
   DetectorParams p = forager_defaults();
-  p.stasis.dt = p.cycle.dt = 0.2;
+  p.dt = 0.2;
   p.stasis.k2 = 0.5;
   p.stasis.tau_s = 0.02;
   p.cycle.window = 2.5;

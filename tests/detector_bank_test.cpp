@@ -55,7 +55,7 @@ class Streams {
                          static_cast<double>(i));
             break;
           case 2:  // drift at about the change threshold
-            v += rng_.uniform(0.0, 2.0) * params_.stasis.tau_s * params_.stasis.dt;
+            v += rng_.uniform(0.0, 2.0) * params_.stasis.tau_s * params_.dt;
             break;
           default:  // noise
             v = rng_.uniform(-1.0, 1.0);
@@ -77,7 +77,7 @@ class Streams {
 // One agent's reference detectors.
 struct Single {
   Single(const DetectorParams& p, std::size_t sensors)
-      : stasis(p.stasis, sensors), cycle(p.cycle, sensors) {}
+      : stasis(p.stasis, sensors, p.dt), cycle(p.cycle, sensors, p.dt) {}
   StasisDetector stasis;
   CycleDetector cycle;
 };
@@ -126,7 +126,7 @@ void compare(const DetectorParams& p, std::size_t agents, std::size_t sensors, l
 
 DetectorParams variant(double dt, double lambda) {
   DetectorParams p;
-  p.stasis.dt = p.cycle.dt = dt;
+  p.dt = dt;
   p.stasis.k2 = 0.5;  // saturates within a held segment
   p.gate.lambda = lambda;
   return p;

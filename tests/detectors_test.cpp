@@ -25,7 +25,7 @@ using unstuck::testing::invalid_message;
 
 TEST(StasisDetector, HandComputedTrace) {
   // dt 0.5, k1 0.2 (decrement 0.1), k2 0.4 (increment 0.2), tau_s 0.5, two sensors.
-  StasisDetector d({0.5, 0.2, 0.4, 0.5}, 2);
+  StasisDetector d({0.2, 0.4, 0.5}, 2, 0.5);
   struct Row {
     double a, b, reward, rate, sigma;
   };
@@ -50,13 +50,13 @@ TEST(StasisDetector, HandComputedTrace) {
 }
 
 TEST(StasisDetector, FirstSampleRewardIsIgnored) {
-  StasisDetector d({0.5, 0.2, 0.4, 0.5}, 1);
+  StasisDetector d({0.2, 0.4, 0.5}, 1, 0.5);
   EXPECT_EQ(d.observe(std::vector<double>{1.0}, 1.0), 0.0);
   EXPECT_NEAR(d.observe(std::vector<double>{1.0}, 0.0), 0.2, 1e-15);
 }
 
 TEST(StasisDetector, ClampsToUnitInterval) {
-  StasisDetector d({0.5, 0.2, 0.4, 0.5}, 1);
+  StasisDetector d({0.2, 0.4, 0.5}, 1, 0.5);
   d.observe(std::vector<double>{0.0}, 0.0);
   for (int k = 1; k <= 20; ++k) {
     const double sigma = d.observe(std::vector<double>{0.0}, 0.0);
@@ -75,7 +75,7 @@ TEST(StasisDetector, ClampsToUnitInterval) {
 
 TEST(StasisDetector, RateIsMeanAbsoluteChangePerSecond) {
   // Signs cancel in a plain sum but not in the sum of absolute values.
-  StasisDetector d({0.25, 0.0, 0.0, 0.0}, 4);
+  StasisDetector d({0.0, 0.0, 0.0}, 4, 0.25);
   d.observe(std::vector<double>{0, 0, 0, 0}, 0.0);
   d.observe(std::vector<double>{1, -1, 0.5, -0.5}, 0.0);
   EXPECT_NEAR(d.last_rate(), 3.0 / (4 * 0.25), 1e-15);
@@ -84,7 +84,7 @@ TEST(StasisDetector, RateIsMeanAbsoluteChangePerSecond) {
 // ---- Cycle: hand-computed traces ------------------------------------------------------------
 
 TEST(CycleDetector, FirstSampleSetsThresholds) {
-  CycleDetector d({0.1, 0.5, 0.01, 1.0, 1.0}, 3);
+  CycleDetector d({0.5, 0.01, 1.0, 1.0}, 3, 0.1);
   EXPECT_EQ(d.observe(std::vector<double>{0.3, -0.7, 2.5}), 0.0);
   EXPECT_EQ(d.threshold(0), 0.3);
   EXPECT_EQ(d.threshold(1), -0.7);
@@ -94,7 +94,7 @@ TEST(CycleDetector, FirstSampleSetsThresholds) {
 
 TEST(CycleDetector, ThresholdAdaptsAfterEachSample) {
   // alpha_tau·dt = 0.5: tau <- tau + 0.5 (s - tau).
-  CycleDetector d({1.0, 0.5, 0.0, 1.0, 1.0}, 1);
+  CycleDetector d({0.5, 0.0, 1.0, 1.0}, 1, 1.0);
   const double s[] = {0.0, 1.0, 0.0, 1.0, 0.0};
   const double tau[] = {0.0, 0.5, 0.25, 0.625, 0.3125};
   for (int k = 0; k < 5; ++k) {
@@ -106,7 +106,7 @@ TEST(CycleDetector, ThresholdAdaptsAfterEachSample) {
 TEST(CycleDetector, HandComputedTraceWithFixedThreshold) {
   // alpha_tau = 0 keeps tau at s_0 = 0.5; dt 1, k3 0.125 (decay 0.125/step), k4 0.5 (a hit adds
   // 0.5 - 0.125 = 0.375 net), w 1.5.
-  CycleDetector d({1.0, 0.0, 0.125, 0.5, 1.5}, 1);
+  CycleDetector d({0.0, 0.125, 0.5, 1.5}, 1, 1.0);
   struct Row {
     double s;
     int hits;
@@ -157,7 +157,7 @@ TEST(CycleDetector, HandComputedTraceWithFixedThreshold) {
 
 TEST(CycleDetector, IntervalDifferenceEqualToWindowIsNotSimilar) {
   // Events at 2, 4, 7: intervals 2 and 3 differ by exactly w = 1: not < w.
-  CycleDetector d({1.0, 0.0, 0.0, 0.5, 1.0}, 1);
+  CycleDetector d({0.0, 0.0, 0.5, 1.0}, 1, 1.0);
   const double s[] = {0.5, 0, 1, 0, 1, 0, 0, 1};
   for (double v : s) d.observe(std::vector<double>{v});
   EXPECT_EQ(d.last_hits(), 0);
@@ -166,7 +166,7 @@ TEST(CycleDetector, IntervalDifferenceEqualToWindowIsNotSimilar) {
 
 TEST(CycleDetector, HitsFromSeveralSensorsAddUpAndClampAtOne) {
   // Two sensors with the same square wave: each periodic event counts once per sensor.
-  CycleDetector d({1.0, 0.0, 0.125, 0.5, 1.5}, 2);
+  CycleDetector d({0.0, 0.125, 0.5, 1.5}, 2, 1.0);
   const double s[] = {0.5, 0, 1, 0, 1, 0, 1, 0, 1};
   const double expected_c[] = {0, 0, 0, 0, 0, 0, 0.875, 0.75, 1.0};  // 0.75 + 0.875 -> 1
   const int expected_hits[] = {0, 0, 0, 0, 0, 0, 2, 0, 2};
@@ -182,7 +182,7 @@ TEST(CycleDetector, ThresholdIsUpdatedAfterTheCrossingTest) {
   // With alpha_tau·dt = 1 the threshold becomes the last sample, so "previous < tau" never
   // holds and the spec's detector sees no event in any signal. Updating the threshold before
   // the test would instead see an event on every rise.
-  CycleDetector d({1.0, 1.0, 0.0, 1.0, 100.0}, 1);
+  CycleDetector d({1.0, 0.0, 1.0, 100.0}, 1, 1.0);
   for (int k = 0; k < 200; ++k) {
     // Dyadic values, so that tau + 1·(s − tau) is exactly s in floating point.
     d.observe(std::vector<double>{0.25 * (k % 5) - 0.5 * (k % 3)});
@@ -194,7 +194,7 @@ TEST(CycleDetector, ThresholdIsUpdatedAfterTheCrossingTest) {
 TEST(CycleDetector, EventTestUsesThresholdOfBeforeTheSample) {
   // Adaptive threshold (alpha_tau·dt = 0.5) tracking a square wave between -1 and -0.4: each
   // rise crosses the threshold as it stood before the sample, which then moves toward it.
-  CycleDetector d({1.0, 0.5, 0.0, 1.0, 10.0}, 1);
+  CycleDetector d({0.5, 0.0, 1.0, 10.0}, 1, 1.0);
   const double s[] = {0.0, -1.0, -0.4, -1.0, -0.4, -1.0, -0.4};
   // tau: 0, -0.5, -0.45, -0.725, -0.5625, -0.78125, -0.590625
   // events at k = 2 (prev -1 < -0.5 <= -0.4), 4 (-1 < -0.725 <= -0.4), 6 (-1 < -0.78125):
@@ -257,11 +257,12 @@ TEST(Gate, MonotoneInBothLevelsAndBounded) {
 TEST(Detectors, FixedPointRaisesStasisToOne) {
   const StasisParams sp;
   const CycleParams cp;
+  const double dt = DetectorParams{}.dt;
   ASSERT_GT(sp.k2, 0.0);
-  StasisDetector stasis(sp, 3);
-  CycleDetector cycle(cp, 3);
+  StasisDetector stasis(sp, 3, dt);
+  CycleDetector cycle(cp, 3, dt);
   const std::vector<double> s{0.2, 0.7, 0.0};
-  const long long to_full = static_cast<long long>(std::ceil(1.0 / (sp.k2 * sp.dt))) + 1;
+  const long long to_full = static_cast<long long>(std::ceil(1.0 / (sp.k2 * dt))) + 1;
   for (long long k = 0; k < 2 * to_full; ++k) {
     stasis.observe(s, 0.0);
     cycle.observe(s);
@@ -276,18 +277,19 @@ TEST(Detectors, FixedPointRaisesStasisToOne) {
 TEST(Detectors, LimitCycleRaisesCyclicLevel) {
   const StasisParams sp;
   const CycleParams cp;
+  const double dt = DetectorParams{}.dt;
   // A sinusoid whose period P is long against dt (so events are resolved) and short against
   // the threshold's time constant 1/alpha_tau; the gain per period k4·dt must beat the loss k3·P.
-  const double P = 40 * cp.dt;
+  const double P = 40 * dt;
   ASSERT_LT(P * cp.alpha_tau, 0.5) << "default alpha_tau too fast for this test's period";
-  ASSERT_LT(cp.k3 * P, cp.k4 * cp.dt) << "default k3/k4 cannot build up on a period of " << P;
-  ASSERT_LT(cp.dt, cp.window);
-  StasisDetector stasis(sp, 3);
-  CycleDetector cycle(cp, 3);
+  ASSERT_LT(cp.k3 * P, cp.k4 * dt) << "default k3/k4 cannot build up on a period of " << P;
+  ASSERT_LT(dt, cp.window);
+  StasisDetector stasis(sp, 3, dt);
+  CycleDetector cycle(cp, 3, dt);
   double max_sigma = 0.0;
   const int steps = 200 * 40;
   for (int k = 0; k < steps; ++k) {
-    const double t = k * cp.dt;
+    const double t = k * dt;
     const double w = 2 * std::numbers::pi / P;
     const std::vector<double> s{0.5 + 0.4 * std::sin(w * t), 0.5 + 0.4 * std::sin(w * t + 1.0),
                                 0.3 + 0.2 * std::sin(w * t + 2.0)};
@@ -306,18 +308,19 @@ TEST(Detectors, SmoothRandomWalkRaisesNeither) {
   const StasisParams sp;
   const CycleParams cp;
   const GateParams gp;
+  const double dt = DetectorParams{}.dt;
   const double a = 20.0 * std::max(sp.tau_s, 1e-3);
   double max_sigma = 0.0, max_c = 0.0, sum_c = 0.0;
   long long n = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Rng rng(seed);
-    StasisDetector stasis(sp, 3);
-    CycleDetector cycle(cp, 3);
+    StasisDetector stasis(sp, 3, dt);
+    CycleDetector cycle(cp, 3, dt);
     std::vector<double> s(3, 0.5), v(3, 0.0);
     for (int k = 0; k < 20000; ++k) {
       for (int i = 0; i < 3; ++i) {
         v[i] = 0.9 * v[i] + rng.uniform(-a, a);
-        s[i] += v[i] * sp.dt;
+        s[i] += v[i] * dt;
       }
       stasis.observe(s, 0.0);
       cycle.observe(s);
@@ -335,30 +338,32 @@ TEST(Detectors, SmoothRandomWalkRaisesNeither) {
 // ---- Validation ------------------------------------------------------------------------------
 
 TEST(Detectors, ValidationNamesTheParameter) {
-  auto stasis_error = [](StasisParams p) {
-    return invalid_message([&] { StasisDetector d(p, 1); });
+  auto stasis_error = [](double dt, StasisParams p) {
+    return invalid_message([&] { StasisDetector d(p, 1, dt); });
   };
-  auto cycle_error = [](CycleParams p) { return invalid_message([&] { CycleDetector d(p, 1); }); };
+  auto cycle_error = [](double dt, CycleParams p) {
+    return invalid_message([&] { CycleDetector d(p, 1, dt); });
+  };
   auto gate_error = [](GateParams p) { return invalid_message([&] { p.validate(); }); };
   auto starts_with = [](const std::string& m, const std::string& name) {
     return m.rfind(name + ":", 0) == 0;
   };
-  EXPECT_TRUE(starts_with(stasis_error({0.0, 0.1, 0.1, 0.1}), "dt"));
-  EXPECT_TRUE(starts_with(stasis_error({-0.1, 0.1, 0.1, 0.1}), "dt"));
-  EXPECT_TRUE(starts_with(stasis_error({0.1, -1.0, 0.1, 0.1}), "k1"));
-  EXPECT_TRUE(starts_with(stasis_error({0.1, 0.1, -1.0, 0.1}), "k2"));
-  EXPECT_TRUE(starts_with(stasis_error({0.1, 0.1, 0.1, -1.0}), "tau_s"));
-  EXPECT_TRUE(starts_with(stasis_error({0.1, std::nan(""), 0.1, 0.1}), "k1"));
-  EXPECT_TRUE(stasis_error({0.1, 0.0, 0.0, 0.0}).empty());  // zeros are valid
+  EXPECT_TRUE(starts_with(stasis_error(0.0, {0.1, 0.1, 0.1}), "dt"));
+  EXPECT_TRUE(starts_with(stasis_error(-0.1, {0.1, 0.1, 0.1}), "dt"));
+  EXPECT_TRUE(starts_with(stasis_error(0.1, {-1.0, 0.1, 0.1}), "k1"));
+  EXPECT_TRUE(starts_with(stasis_error(0.1, {0.1, -1.0, 0.1}), "k2"));
+  EXPECT_TRUE(starts_with(stasis_error(0.1, {0.1, 0.1, -1.0}), "tau_s"));
+  EXPECT_TRUE(starts_with(stasis_error(0.1, {std::nan(""), 0.1, 0.1}), "k1"));
+  EXPECT_TRUE(stasis_error(0.1, {0.0, 0.0, 0.0}).empty());  // zeros are valid
 
-  EXPECT_TRUE(starts_with(cycle_error({0.0, 0.1, 0.1, 0.1, 1.0}), "dt"));
-  EXPECT_TRUE(starts_with(cycle_error({0.1, -0.1, 0.1, 0.1, 1.0}), "alpha_tau"));
-  EXPECT_TRUE(starts_with(cycle_error({0.1, 10.5, 0.1, 0.1, 1.0}), "alpha_tau"));  // ·dt > 1
-  EXPECT_TRUE(cycle_error({0.1, 10.0, 0.1, 0.1, 1.0}).empty());                    // ·dt = 1
-  EXPECT_TRUE(starts_with(cycle_error({0.1, 0.1, -0.1, 0.1, 1.0}), "k3"));
-  EXPECT_TRUE(starts_with(cycle_error({0.1, 0.1, 0.1, -0.1, 1.0}), "k4"));
-  EXPECT_TRUE(starts_with(cycle_error({0.1, 0.1, 0.1, 0.1, 0.0}), "window"));
-  EXPECT_TRUE(starts_with(cycle_error({0.1, 0.1, 0.1, 0.1, INFINITY}), "window"));
+  EXPECT_TRUE(starts_with(cycle_error(0.0, {0.1, 0.1, 0.1, 1.0}), "dt"));
+  EXPECT_TRUE(starts_with(cycle_error(0.1, {-0.1, 0.1, 0.1, 1.0}), "alpha_tau"));
+  EXPECT_TRUE(starts_with(cycle_error(0.1, {10.5, 0.1, 0.1, 1.0}), "alpha_tau"));  // ·dt > 1
+  EXPECT_TRUE(cycle_error(0.1, {10.0, 0.1, 0.1, 1.0}).empty());                    // ·dt = 1
+  EXPECT_TRUE(starts_with(cycle_error(0.1, {0.1, -0.1, 0.1, 1.0}), "k3"));
+  EXPECT_TRUE(starts_with(cycle_error(0.1, {0.1, 0.1, -0.1, 1.0}), "k4"));
+  EXPECT_TRUE(starts_with(cycle_error(0.1, {0.1, 0.1, 0.1, 0.0}), "window"));
+  EXPECT_TRUE(starts_with(cycle_error(0.1, {0.1, 0.1, 0.1, INFINITY}), "window"));
 
   EXPECT_TRUE(starts_with(gate_error({-1.0, 0.5, 2.0}), "w_max"));
   EXPECT_TRUE(starts_with(gate_error({1.0, 1.0, 2.0}), "tau_sigma"));
@@ -366,15 +371,15 @@ TEST(Detectors, ValidationNamesTheParameter) {
   EXPECT_TRUE(starts_with(gate_error({1.0, 0.5, 0.0}), "lambda"));
   EXPECT_TRUE(gate_error({0.0, 0.0, 0.1}).empty());
 
-  EXPECT_NE(invalid_message([] { StasisDetector d(StasisParams{}, 0); }).find("sensors"),
+  EXPECT_NE(invalid_message([] { StasisDetector d(StasisParams{}, 0, 0.1); }).find("sensors"),
             std::string::npos);
-  EXPECT_NE(invalid_message([] { CycleDetector d(CycleParams{}, 0); }).find("sensors"),
+  EXPECT_NE(invalid_message([] { CycleDetector d(CycleParams{}, 0, 0.1); }).find("sensors"),
             std::string::npos);
 }
 
 TEST(Detectors, RefuseBadSamples) {
-  StasisDetector stasis(StasisParams{}, 2);
-  CycleDetector cycle(CycleParams{}, 2);
+  StasisDetector stasis(StasisParams{}, 2, 0.1);
+  CycleDetector cycle(CycleParams{}, 2, 0.1);
   EXPECT_NE(invalid_message([&] { stasis.observe(std::vector<double>{1.0}, 0.0); }).find("2"),
             std::string::npos);
   EXPECT_FALSE(invalid_message([&] { cycle.observe(std::vector<double>{1, 2, 3}); }).empty());
@@ -397,11 +402,11 @@ TEST(Detectors, RepeatedObservationEqualsObservingOneByOne) {
   for (const std::array<double, 3> held :
        {std::array<double, 3>{0.25, 0.75, 0.125}, std::array<double, 3>{0.25, 0.0, 0.125}})
     for (const long long times : {1LL, 2LL, 7LL, 5000LL, 400000LL}) {
-      StasisParams sp;
-      CycleParams cp;
-      sp.dt = cp.dt = 0.1;
-      StasisDetector s1(sp, 3), s2(sp, 3);
-      CycleDetector c1(cp, 3), c2(cp, 3);
+      const StasisParams sp;
+      const CycleParams cp;
+      const double dt = 0.1;
+      StasisDetector s1(sp, 3, dt), s2(sp, 3, dt);
+      CycleDetector c1(cp, 3, dt), c2(cp, 3, dt);
       for (int k = 0; k < 300; ++k) {
         const std::array<double, 3> x = {std::sin(0.3 * k), 0.5 + 0.4 * std::cos(0.11 * k),
                                          0.01 * k};
@@ -431,8 +436,8 @@ TEST(Detectors, RepeatedObservationEqualsObservingOneByOne) {
 }
 
 TEST(Detectors, RepeatedObservationRefusesBadSamplesLikeOne) {
-  StasisDetector stasis(StasisParams{}, 3);
-  CycleDetector cycle(CycleParams{}, 3);
+  StasisDetector stasis(StasisParams{}, 3, 0.1);
+  CycleDetector cycle(CycleParams{}, 3, 0.1);
   const std::array<double, 3> nan_sample{0.0, NAN, 0.0}, zeros{0.0, 0.0, 0.0},
       inf_sample{INFINITY, 0.0, 0.0};
   EXPECT_THROW(stasis.observe_repeatedly(nan_sample, 0.0, 10), InvalidInput);

@@ -35,10 +35,12 @@ namespace {
 
 using unstuck::testing::invalid_message;
 constexpr double kPi = std::numbers::pi;
+constexpr double kDt = DetectorParams{}.dt;  // the defaults' step
+constexpr double kSmallDt = 1.0;             // small_params()' step
 
+// Constants for hand-computed traces, at step kSmallDt.
 RecurrenceParams small_params() {
   RecurrenceParams p;
-  p.dt = 1.0;
   p.slots = 4;
   p.stride = 1;
   p.lag = 2.0;        // a = ⌈2 / (1·1)⌉ = 2 checks
@@ -57,7 +59,7 @@ double observe1(RecurrenceDetector& d, double s) {
 
 TEST(RecurrenceDetector, HandComputedTrace) {
   // The spec's arithmetic worked by hand, one sensor, a check at every sample (stride 1).
-  RecurrenceDetector d(small_params(), 1);
+  RecurrenceDetector d(small_params(), 1, kSmallDt);
   struct Row {
     double s;
     bool found;
@@ -104,7 +106,7 @@ TEST(RecurrenceDetector, ReturnAtExactlyTheToleranceCountsAwayAtExactlyTheExcurs
   p.lag = 0.0;  // a = 0: every filled slot is old enough
   {
     // 0; 1.5; 2 (chord 1.5→2 is 1.5 > η from 0: away); 0.5: chord 2→0.5 ends exactly ε from 0.
-    RecurrenceDetector d(p, 1);
+    RecurrenceDetector d(p, 1, kSmallDt);
     for (double s : {0.0, 1.5, 2.0}) observe1(d, s);
     EXPECT_FALSE(d.last_return());
     observe1(d, 0.5);
@@ -113,14 +115,14 @@ TEST(RecurrenceDetector, ReturnAtExactlyTheToleranceCountsAwayAtExactlyTheExcurs
   }
   {
     // 0; 1; 1 (chord 1→1 is exactly η from 0: not away); 0: no return to 0.
-    RecurrenceDetector d(p, 1);
+    RecurrenceDetector d(p, 1, kSmallDt);
     for (double s : {0.0, 1.0, 1.0, 0.0}) observe1(d, s);
     EXPECT_FALSE(d.last_return());
     EXPECT_EQ(d.level(), 0.0);
   }
   {
     // The same pausing at 1.5 instead (beyond η): the return counts.
-    RecurrenceDetector d(p, 1);
+    RecurrenceDetector d(p, 1, kSmallDt);
     for (double s : {0.0, 1.0, 1.5, 1.5, 0.0}) observe1(d, s);
     EXPECT_TRUE(d.last_return());
   }
@@ -133,7 +135,7 @@ TEST(RecurrenceDetector, DistanceIsTheRootMeanSquareOverTheSensors) {
   RecurrenceParams p = small_params();
   p.lag = 0.0;
   for (const auto& [end, found] : {std::pair{0.5, true}, std::pair{0.625, false}}) {
-    RecurrenceDetector d(p, 2);
+    RecurrenceDetector d(p, 2, kSmallDt);
     d.observe(std::vector<double>{0.0, 0.0});
     d.observe(std::vector<double>{2.0, 2.0});
     d.observe(std::vector<double>{2.5, 2.5});
@@ -146,7 +148,7 @@ TEST(RecurrenceDetector, ReturnToTheMiddleOfTheChordCounts) {
   // 1; 3; 3 (1 is away); then the chord 3 → −1 passes 1 at t = 1/2, though neither end is near.
   RecurrenceParams p = small_params();
   p.lag = 0.0;
-  RecurrenceDetector d(p, 1);
+  RecurrenceDetector d(p, 1, kSmallDt);
   for (double s : {1.0, 3.0, 3.0, -1.0}) observe1(d, s);
   EXPECT_TRUE(d.last_return());
 }
@@ -157,7 +159,7 @@ TEST(RecurrenceDetector, LagExcludesYoungSamples) {
   for (const auto& [lag, found] : {std::pair{3.5, false}, std::pair{3.0, true}}) {
     RecurrenceParams p = small_params();
     p.lag = lag;
-    RecurrenceDetector d(p, 1);
+    RecurrenceDetector d(p, 1, kSmallDt);
     for (double s : {0.0, 2.0, 2.0, 0.0}) observe1(d, s);
     EXPECT_EQ(d.last_return(), found) << lag;
   }
@@ -169,11 +171,11 @@ TEST(RecurrenceDetector, RingForgetsTheOldestSample) {
   RecurrenceParams p = small_params();
   p.slots = 2;
   p.lag = 0.0;
-  RecurrenceDetector d(p, 1);
+  RecurrenceDetector d(p, 1, kSmallDt);
   for (double s : {0.0, 2.0, 4.0, 0.0}) observe1(d, s);
   EXPECT_FALSE(d.last_return());
   p.slots = 3;
-  RecurrenceDetector e(p, 1);
+  RecurrenceDetector e(p, 1, kSmallDt);
   for (double s : {0.0, 2.0, 4.0, 0.0}) observe1(e, s);
   EXPECT_TRUE(e.last_return());
 }
@@ -184,7 +186,7 @@ TEST(RecurrenceDetector, LevelClampsToTheUnitInterval) {
   // −0.125 per check down to exactly 0.
   RecurrenceParams p = small_params();
   p.growth = 0.5;
-  RecurrenceDetector d(p, 1);
+  RecurrenceDetector d(p, 1, kSmallDt);
   std::vector<double> r;
   for (int k = 0; k < 16; ++k) r.push_back(observe1(d, std::array{0.0, 2.0, 4.0, 2.0}[k % 4]));
   const std::vector<double> expected = {0, 0,     0, 0,     0.5, 0.375, 0.875, 0.75,
@@ -205,8 +207,7 @@ TEST(RecurrenceDetector, OnlyEveryStrideThSampleIsChecked) {
   p3.excursion = 0.05;
   RecurrenceParams p1 = p3;
   p1.stride = 1;
-  p1.dt = 3 * p3.dt;
-  RecurrenceDetector d3(p3, 2), d1(p1, 2);
+  RecurrenceDetector d3(p3, 2, kDt), d1(p1, 2, 3 * kDt);
   for (int k = 0; k < 3000; ++k) {
     const double t = 0.1 * k;
     const std::vector<double> s = {0.4 + 0.1 * std::cos(2 * kPi * t / 7.0),
@@ -232,7 +233,7 @@ std::vector<std::array<double, 3>> varying_loop(double lap, double radius, int l
                                                 std::uint64_t seed, std::vector<long long>* ends) {
   Rng rng(seed);
   std::vector<std::array<double, 3>> out;
-  const double dt = RecurrenceParams{}.dt;
+  const double dt = kDt;
   for (int l = 0; l < laps; ++l) {
     const auto steps = static_cast<long long>(std::lround(lap * rng.uniform(0.6, 1.4) / dt));
     for (long long k = 0; k < steps; ++k) {
@@ -255,8 +256,8 @@ TEST(RecurrenceDetector, LoopWithLapTimeVaryingFortyPercentPassesHalfWithinThirt
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       std::vector<long long> ends;
       const auto stream = varying_loop(c.lap, c.radius, 30, seed, &ends);
-      RecurrenceDetector d({}, 3);
-      CycleDetector interval({}, 3);
+      RecurrenceDetector d({}, 3, kDt);
+      CycleDetector interval({}, 3, kDt);
       long long passed = -1;
       double c_max = 0.0;
       for (std::size_t k = 0; k < stream.size(); ++k) {
@@ -303,7 +304,7 @@ std::vector<std::array<double, 3>> three_loop_figure(int figures) {
 
 TEST(RecurrenceDetector, MultiLapFigureIsCaught) {
   const auto stream = three_loop_figure(20);  // 20 figures of 62.9 s
-  RecurrenceDetector recurrence({}, 3);
+  RecurrenceDetector recurrence({}, 3, kDt);
   long long passed = -1;
   for (std::size_t k = 0; k < stream.size(); ++k) {
     if (recurrence.observe(stream[k]) > 0.5 && passed < 0) passed = static_cast<long long>(k);
@@ -317,7 +318,7 @@ TEST(RecurrenceDetector, DriftThatNeverReturnsStaysBelowOneFifth) {
   // Drifts from very slow (0.0001 /s: 0.013 over the ring's memory, almost still) to fast,
   // with wiggles on top that do not undo the drift.
   for (double v : {0.0001, 0.001, 0.01}) {
-    RecurrenceDetector d({}, 3);
+    RecurrenceDetector d({}, 3, kDt);
     double r_max = 0.0;
     for (int k = 0; k < 50'000; ++k) {
       const double t = 0.1 * k;
@@ -334,8 +335,8 @@ TEST(RecurrenceDetector, ConstantStreamIsStasisNotALoop) {
   // A constant stream never leaves its state, so it never returns to it: r stays exactly 0 (the
   // stasis detector is the one that reads it, σ → 1). So does a stream that only trembles by
   // less than the excursion.
-  RecurrenceDetector constant({}, 3), trembling({}, 3);
-  StasisDetector stasis({}, 3);
+  RecurrenceDetector constant({}, 3, kDt), trembling({}, 3, kDt);
+  StasisDetector stasis({}, 3, kDt);
   Rng rng(5);
   for (int k = 0; k < 100'000; ++k) {
     const std::array<double, 3> s = {0.3, 0.5, 0.0};
@@ -356,12 +357,12 @@ TEST(RecurrenceDetector, ValidationNamesTheConstant) {
   auto message = [](auto change) {
     RecurrenceParams p;
     change(p);
-    return invalid_message([&] { RecurrenceDetector d(p, 3); });
+    return invalid_message([&] { RecurrenceDetector d(p, 3, kDt); });
   };
   auto starts = [](const std::string& m, const std::string& key) {
     return m.rfind(key + ": expected", 0) == 0;
   };
-  EXPECT_TRUE(starts(message([](auto& p) { p.dt = 0; }), "dt"));
+  EXPECT_TRUE(starts(invalid_message([] { RecurrenceDetector d({}, 3, 0.0); }), "dt"));
   EXPECT_TRUE(starts(message([](auto& p) { p.slots = 0; }), "slots"));
   EXPECT_TRUE(starts(message([](auto& p) { p.slots = 4097; }), "slots"));
   EXPECT_TRUE(starts(message([](auto& p) { p.stride = 0; }), "stride"));
@@ -380,11 +381,11 @@ TEST(RecurrenceDetector, ValidationNamesTheConstant) {
   EXPECT_TRUE(starts(message([](auto& p) { p.growth = -1; }), "growth"));
   EXPECT_TRUE(
       starts(message([](auto& p) { p.decay = std::numeric_limits<double>::infinity(); }), "decay"));
-  EXPECT_TRUE(starts(invalid_message([] { RecurrenceDetector d({}, 0); }), "sensors"));
+  EXPECT_TRUE(starts(invalid_message([] { RecurrenceDetector d({}, 0, kDt); }), "sensors"));
 }
 
 TEST(RecurrenceDetector, RefusesNonFiniteSamplesAndChangesNothing) {
-  RecurrenceDetector d({}, 3), reference({}, 3);
+  RecurrenceDetector d({}, 3, kDt), reference({}, 3, kDt);
   const auto stream = varying_loop(30, 0.02, 6, 3, nullptr);
   for (std::size_t k = 0; k < stream.size(); ++k) {
     if (k % 97 == 5) {
@@ -420,7 +421,7 @@ struct OneState {
         ring_away(static_cast<std::size_t>(p.slots)) {}
   template <class Count>
   void update(const RecurrenceParams& p, const double* in, Count count) {
-    recurrence_lanes::recurrence_update<1>(p, last.data(), work.data(), ring.data(),
+    recurrence_lanes::recurrence_update<1>(p, kDt, last.data(), work.data(), ring.data(),
                                            ring_ready.data(), ring_away.data(), r, phase, checks,
                                            pos, last_return, in, -1, count);
   }
@@ -442,7 +443,7 @@ struct LanesState {
   template <class Count>
   void update(const RecurrenceParams& p, const typename O::Real* in, typename O::Int on,
               Count count) {
-    recurrence_lanes::recurrence_update<W>(p, last.data(), work.data(), ring.data(),
+    recurrence_lanes::recurrence_update<W>(p, kDt, last.data(), work.data(), ring.data(),
                                            ring_ready.data(), ring_away.data(), r, phase, checks,
                                            pos, last_return, in, on, count);
   }
@@ -485,7 +486,7 @@ void expect_lanes_match_width_one(const RecurrenceParams& p, std::size_t n, Coun
   std::vector<RecurrenceDetector> classes;
   for (int l = 0; l < W; ++l) {
     ones.emplace_back(p, n);
-    classes.emplace_back(p, n);
+    classes.emplace_back(p, n, kDt);
   }
   RealLanes<W> in(n);
   std::vector<double> one(n), r_max(W, 0.0);

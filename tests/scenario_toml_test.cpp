@@ -53,10 +53,10 @@ Scenario unusual_scenario() {
   s.network.neurons.push_back({"odd \"name\" \\ here", 1.0, 0.0, 0.0});
   s.network.synapses.push_back({"LM", "odd \"name\" \\ here", -1.0 / 9.0, true});
   s.network.neurons.push_back({"tab\tnew\nline\x01", 1.0, 0.0, 0.0});  // control characters
-  s.detectors.stasis = {s.detectors.stasis.dt, 0.031, 0.047, 0.0125};
-  s.detectors.cycle = {s.detectors.cycle.dt, 0.033, 0.0101, 1.7, 0.9};
+  s.detectors.stasis = {0.031, 0.047, 0.0125};
+  s.detectors.cycle = {0.033, 0.0101, 1.7, 0.9};
   s.detectors.gate = {3.25, 0.4, 1.5};
-  s.detectors.recurrence = {s.detectors.recurrence.dt, 48, 7, 12.5, 0.00123, 0.0456, 0.031, 0.0072};
+  s.detectors.recurrence = {48, 7, 12.5, 0.00123, 0.0456, 0.031, 0.0072};
   s.conditions = {0.9, 3.3, 0.07};
   s.classify = {123456789012LL, 3.5, 45.0, 7.25, 987654321, 0.125, 0.3};
   return s;
@@ -75,8 +75,7 @@ TEST(ScenarioToml, UnusualScenarioRoundTripsExactly) {
   Scenario s = unusual_scenario();
   // The detectors' own dt is not a file key (Scenario::dt overrides it); it reads back as the
   // built-in scenario's.
-  s.detectors.stasis.dt = paper_scenario().detectors.stasis.dt;
-  s.detectors.cycle.dt = paper_scenario().detectors.cycle.dt;
+  s.detectors.dt = paper_scenario().detectors.dt;
   ASSERT_NO_THROW(ForagerModel{s});
   const Scenario back = scenario_from_toml(scenario_to_toml(s), "unusual.toml");
   EXPECT_TRUE(back == s);
@@ -92,8 +91,7 @@ TEST(ScenarioToml, FileRoundTrip) {
   const auto dir = testing::scratch_dir("scenario_toml");
   const auto path = dir / "s.toml";
   Scenario s = unusual_scenario();
-  s.detectors.stasis.dt = paper_scenario().detectors.stasis.dt;
-  s.detectors.cycle.dt = paper_scenario().detectors.cycle.dt;
+  s.detectors.dt = paper_scenario().detectors.dt;
   {
     std::ofstream out(path);
     out << scenario_to_toml(s);

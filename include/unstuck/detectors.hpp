@@ -4,6 +4,8 @@
 // n sensor values and a reward per step.
 //
 // Defaults are the constants the forager uses (docs/model.md, "Detectors and gate", says why).
+// The step duration Δt is the stream's, not a detector's: one DetectorParams::dt for all of
+// them, given to each detector with its sensor count.
 #pragma once
 
 #include <algorithm>
@@ -21,23 +23,22 @@ namespace unstuck {
 
 /// Stasis detector constants.
 struct StasisParams {
-  double dt = 0.1;       ///< step duration Δt [s], > 0
   double k1 = 0.08;      ///< decay rate of σ while input changes [1/s], >= 0
   double k2 = 0.04;      ///< growth rate of σ while input is unchanging [1/s], >= 0
   double tau_s = 0.003;  ///< sensor-change threshold τ_s [sensor units/s], >= 0
-  /// Throws InvalidInput naming the first invalid constant.
-  void validate() const;
+  /// Throws InvalidInput naming the first invalid constant at step duration dt ("dt" first).
+  void validate(double dt) const;
   friend bool operator==(const StasisParams&, const StasisParams&) = default;
 };
 
 /// Cycle detector constants.
 struct CycleParams {
-  double dt = 0.1;          ///< step duration Δt [s], > 0
   double alpha_tau = 0.02;  ///< adaptation rate α_τ of the event thresholds [1/s]; α_τ·Δt in [0, 1]
   double k3 = 0.001;        ///< decay rate of c [1/s], >= 0
   double k4 = 1.0;          ///< increase of c per similar interval [1/s per event], >= 0
   double window = 1.0;  ///< w: largest difference of successive intervals that counts [s], > 0
-  void validate() const;
+  /// As StasisParams::validate.
+  void validate(double dt) const;
   friend bool operator==(const CycleParams&, const CycleParams&) = default;
 };
 
@@ -45,7 +46,6 @@ struct CycleParams {
 /// compares the stream's path since the last check with the `slots` samples the ring keeps, one
 /// from each of the checks before: the ring remembers slots·stride·dt seconds.
 struct RecurrenceParams {
-  double dt = 0.1;        ///< step duration Δt [s], > 0
   long long slots = 64;   ///< M: samples in the ring, in [1, 4096]
   long long stride = 20;  ///< S: samples from one check to the next, in [1, 10^6]
   double lag = 20.0;  ///< L: youngest age of a ring sample a return may be to [s], in [0, M·S·Δt)
@@ -53,8 +53,8 @@ struct RecurrenceParams {
   double excursion = 0.01;    ///< η: RMS distance the stream must first go from a sample, >= ε
   double growth = 0.01;       ///< rise of r per second of checks that find a return [1/s], >= 0
   double decay = 0.01;        ///< fall of r per second of checks that find none [1/s], >= 0
-  /// Throws InvalidInput naming the first invalid constant.
-  void validate() const;
+  /// As StasisParams::validate.
+  void validate(double dt) const;
   friend bool operator==(const RecurrenceParams&, const RecurrenceParams&) = default;
 };
 
@@ -70,8 +70,9 @@ struct GateParams {
 /// Stasis level σ in [0, 1]: grows while the sensors are unchanging and no reward comes.
 class StasisDetector {
  public:
-  /// n_sensors >= 1. Validates params.
-  StasisDetector(const StasisParams& params, std::size_t n_sensors);
+  /// A stream of n_sensors (>= 1) values per sample, one sample every dt seconds. Validates
+  /// params and dt.
+  StasisDetector(const StasisParams& params, std::size_t n_sensors, double dt);
 
   /// Feeds sample k (n_sensors finite values) and its reward; returns σ after the update.
   /// Throws InvalidInput naming the sensor for a sample of another size or a non-finite value.
@@ -85,9 +86,11 @@ class StasisDetector {
   double last_rate() const { return rate_; }
   std::size_t sensors() const { return previous_.size(); }
   const StasisParams& params() const { return params_; }
+  double dt() const { return dt_; }
 
  private:
   StasisParams params_;
+  double dt_;
   std::vector<double> previous_;
   double sigma_ = 0.0;
   double rate_ = 0.0;
@@ -98,7 +101,8 @@ class StasisDetector {
 /// threshold) recur at near-constant intervals.
 class CycleDetector {
  public:
-  CycleDetector(const CycleParams& params, std::size_t n_sensors);
+  /// As StasisDetector's.
+  CycleDetector(const CycleParams& params, std::size_t n_sensors, double dt);
 
   /// Feeds sample k; returns c after the update. Throws as StasisDetector::observe does.
   double observe(std::span<const double> sensors);
@@ -114,9 +118,11 @@ class CycleDetector {
   long long samples() const { return k_ + 1; }
   std::size_t sensors() const { return previous_.size(); }
   const CycleParams& params() const { return params_; }
+  double dt() const { return dt_; }
 
  private:
   CycleParams params_;
+  double dt_;
   std::vector<double> previous_;
   std::vector<double> tau_;
   std::vector<double> e0_;  // time of the event before the last [s]; NaN = none yet
@@ -134,8 +140,8 @@ class CycleDetector {
 /// once every `stride` samples a check against each of them.
 class RecurrenceDetector {
  public:
-  /// n_sensors >= 1. Validates params.
-  RecurrenceDetector(const RecurrenceParams& params, std::size_t n_sensors);
+  /// As StasisDetector's.
+  RecurrenceDetector(const RecurrenceParams& params, std::size_t n_sensors, double dt);
 
   /// Feeds sample k; returns r after the update. Throws as StasisDetector::observe does.
   double observe(std::span<const double> sensors);
@@ -147,9 +153,11 @@ class RecurrenceDetector {
   long long checks() const { return checks_; }
   std::size_t sensors() const { return last_.size(); }
   const RecurrenceParams& params() const { return params_; }
+  double dt() const { return dt_; }
 
  private:
   RecurrenceParams params_;
+  double dt_;
   std::vector<double> last_;              // the last check's sample
   std::vector<double> work_;              // working space of observe()
   std::vector<double> ring_;              // sensor-major: sensor i of slot j at i·slots + j
@@ -167,6 +175,7 @@ double gate_weight(const GateParams& params, double sigma, double c);
 
 /// All detector constants together, as the forager and `unstuck detect` use them.
 struct DetectorParams {
+  double dt = 0.1;  ///< step duration Δt [s] of the sensor stream, > 0 (the forager: Scenario::dt)
   StasisParams stasis;
   CycleParams cycle;
   GateParams gate;

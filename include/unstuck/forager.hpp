@@ -95,7 +95,7 @@ struct Scenario {
   FoodDef food;
   BodyDef body;
   NetworkDef network;        ///< must contain LCS RCS TS LM RM LSI RSI LMI RMI
-  DetectorParams detectors;  ///< their dt is overridden by Scenario::dt
+  DetectorParams detectors;  ///< its dt is overridden by Scenario::dt
   ConditionParams conditions;
   ClassifyParams classify;
   friend bool operator==(const Scenario&, const Scenario&) = default;

@@ -59,14 +59,14 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
   if (sensor_cols.empty())
     throw InvalidInput(source + ": no sensor columns (every column is step, time or reward)");
 
-  StasisDetector stasis(params.stasis, sensor_cols.size());
+  StasisDetector stasis(params.stasis, sensor_cols.size(), params.dt);
   // Only the detector asked for runs.
   std::optional<CycleDetector> interval;
   std::optional<RecurrenceDetector> recurrence;
   if (cycle_kind == CycleDetectorKind::recurrence)
-    recurrence.emplace(params.recurrence, sensor_cols.size());
+    recurrence.emplace(params.recurrence, sensor_cols.size(), params.dt);
   else
-    interval.emplace(params.cycle, sensor_cols.size());
+    interval.emplace(params.cycle, sensor_cols.size(), params.dt);
   std::ostream& out = open_output();
   out << "step,stasis,cyclic,gate\n";
   std::vector<std::string> cells;

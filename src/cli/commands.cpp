@@ -323,18 +323,18 @@ namespace {
 
 // alpha_tau * dt <= 1 ties --alpha-tau to --dt: blame the flag that was given (both if both
 // were), with the value the user wrote, rather than always --alpha-tau.
-void check_step_products(const CycleParams& c, const DetectOptions& opt) {
-  if (!(std::isfinite(c.dt) && c.dt > 0 && std::isfinite(c.alpha_tau) && c.alpha_tau >= 0) ||
-      c.alpha_tau * c.dt <= 1.0)
+void check_step_products(const CycleParams& c, double dt, const DetectOptions& opt) {
+  if (!(std::isfinite(dt) && dt > 0 && std::isfinite(c.alpha_tau) && c.alpha_tau >= 0) ||
+      c.alpha_tau * dt <= 1.0)
     return;  // in range, or one of them is wrong alone: validate() names it
   if (opt.dt && !opt.alpha_tau)
     require(false, "--dt",
             "a step with alpha_tau*dt <= 1 (alpha_tau is " + format_double(c.alpha_tau) +
                 " /s; --alpha-tau sets it)",
-            c.dt);
+            dt);
   if (opt.dt && opt.alpha_tau)
     throw InvalidInput("--alpha-tau, --dt: expected alpha_tau*dt <= 1, got --alpha-tau " +
-                       format_double(c.alpha_tau) + " and --dt " + format_double(c.dt));
+                       format_double(c.alpha_tau) + " and --dt " + format_double(dt));
 }
 
 }  // namespace
@@ -342,7 +342,7 @@ void check_step_products(const CycleParams& c, const DetectOptions& opt) {
 int detect(const DetectOptions& opt) {
   DetectorParams p = paper_scenario().detectors;
   const double scenario_dt = paper_scenario().dt;
-  p.stasis.dt = p.cycle.dt = p.recurrence.dt = opt.dt.value_or(scenario_dt);
+  p.dt = opt.dt.value_or(scenario_dt);
   auto set = [](double& field, const std::optional<double>& v) {
     if (v) field = *v;
   };
@@ -356,7 +356,7 @@ int detect(const DetectOptions& opt) {
   set(p.gate.w_max, opt.w_max);
   set(p.gate.tau_sigma, opt.tau_sigma);
   set(p.gate.lambda, opt.lambda);
-  check_step_products(p.cycle, opt);
+  check_step_products(p.cycle, p.dt, opt);
   if (opt.recurrence_slots) p.recurrence.slots = *opt.recurrence_slots;
   if (opt.recurrence_stride) p.recurrence.stride = *opt.recurrence_stride;
   set(p.recurrence.lag, opt.recurrence_lag);
@@ -371,14 +371,14 @@ int detect(const DetectOptions& opt) {
     throw InvalidInput("--cycle-detector: expected interval or recurrence, got '" +
                        opt.cycle_detector + "'");
   try {
-    p.stasis.validate();
-    p.cycle.validate();
+    p.stasis.validate(p.dt);
+    p.cycle.validate(p.dt);
     p.gate.validate();
   } catch (const InvalidInput& e) {
     rethrow_as_flag(e);
   }
   try {
-    p.recurrence.validate();
+    p.recurrence.validate(p.dt);
   } catch (const InvalidInput& e) {
     rethrow_as_flag(e, "recurrence-");
   }

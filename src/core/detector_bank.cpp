@@ -172,8 +172,8 @@ UNSTUCK_BANK_CLONES void agent_pass(std::size_t n, const Constants& q,
 DetectorBank::DetectorBank(const DetectorParams& params, std::size_t n_agents,
                            std::size_t n_sensors)
     : params_(params), n_agents_(n_agents), n_sensors_(n_sensors) {
-  params.stasis.validate();
-  params.cycle.validate();
+  params.stasis.validate(params.dt);
+  params.cycle.validate(params.dt);
   params.gate.validate();
   require(n_agents >= 1, "agents", "at least 1 agent", static_cast<double>(n_agents));
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
@@ -230,12 +230,13 @@ void DetectorBank::observe(const double* sensors, const double* reward, double* 
   const StasisParams& sp = params_.stasis;
   const CycleParams& cp = params_.cycle;
   const GateParams& gp = params_.gate;
-  const Constants q{static_cast<double>(m) * sp.dt,
-                    sp.k2 * sp.dt,
-                    sp.k1 * sp.dt,
+  const double dt = params_.dt;
+  const Constants q{static_cast<double>(m) * dt,
+                    sp.k2 * dt,
+                    sp.k1 * dt,
                     sp.tau_s,
-                    cp.dt,
-                    cp.alpha_tau * cp.dt,
+                    dt,
+                    cp.alpha_tau * dt,
                     cp.window,
                     cp.k3,
                     cp.k4,

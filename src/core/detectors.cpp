@@ -69,14 +69,14 @@ inline void with_count(std::size_t n, Body&& body) {
 
 }  // namespace
 
-void StasisParams::validate() const {
+void StasisParams::validate(double dt) const {
   require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
   require(std::isfinite(k1) && k1 >= 0.0, "k1", "a finite value >= 0", k1);
   require(std::isfinite(k2) && k2 >= 0.0, "k2", "a finite value >= 0", k2);
   require(std::isfinite(tau_s) && tau_s >= 0.0, "tau_s", "a finite value >= 0", tau_s);
 }
 
-void CycleParams::validate() const {
+void CycleParams::validate(double dt) const {
   require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
   require(std::isfinite(alpha_tau) && alpha_tau >= 0.0 && alpha_tau * dt <= 1.0, "alpha_tau",
           "a value with 0 <= alpha_tau*dt <= 1", alpha_tau);
@@ -85,7 +85,7 @@ void CycleParams::validate() const {
   require(std::isfinite(window) && window > 0.0, "window", "a finite value > 0", window);
 }
 
-void RecurrenceParams::validate() const {
+void RecurrenceParams::validate(double dt) const {
   require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
   require(slots >= 1 && slots <= 4096, "slots", "an integer in [1, 4096]",
           static_cast<double>(slots));
@@ -117,9 +117,9 @@ double gate_weight(const GateParams& params, double sigma, double c) {
   return detectors_scalar::gate_lanes<1>(params, sigma, c);
 }
 
-StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors)
-    : params_(params), previous_(n_sensors, 0.0) {
-  params.validate();
+StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors, double dt)
+    : params_(params), dt_(dt), previous_(n_sensors, 0.0) {
+  params.validate(dt);
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
 }
 
@@ -127,8 +127,8 @@ double StasisDetector::observe(std::span<const double> sensors, double reward) {
   require_finite_samples(sensors, previous_.size());
   if (!std::isfinite(reward)) require(false, "reward", "a finite value", reward);
   with_count(previous_.size(), [&](auto count) {
-    stasis_update<1>(params_, previous_.data(), sigma_, rate_, started_, sensors.data(), reward,
-                     -1, count);
+    stasis_update<1>(params_, dt_, previous_.data(), sigma_, rate_, started_, sensors.data(),
+                     reward, -1, count);
   });
   return sigma_;
 }
@@ -139,7 +139,7 @@ double StasisDetector::observe_repeatedly(std::span<const double> sensors, doubl
   for (long long k = 1; k < times; ++k) {
     const double sigma = sigma_, rate = rate_;
     with_count(previous_.size(), [&](auto count) {
-      stasis_update<1>(params_, previous_.data(), sigma_, rate_, started_, sensors.data(),
+      stasis_update<1>(params_, dt_, previous_.data(), sigma_, rate_, started_, sensors.data(),
                        reward, -1, count);
     });
     // A sample seen again gives σ a function of σ alone: once an update changes no bit, no
@@ -151,21 +151,22 @@ double StasisDetector::observe_repeatedly(std::span<const double> sensors, doubl
   return sigma_;
 }
 
-CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors)
+CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors, double dt)
     : params_(params),
+      dt_(dt),
       previous_(n_sensors, 0.0),
       tau_(n_sensors, 0.0),
       e0_(n_sensors, std::numeric_limits<double>::quiet_NaN()),
       e1_(n_sensors, std::numeric_limits<double>::quiet_NaN()) {
-  params.validate();
+  params.validate(dt);
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
 }
 
 double CycleDetector::observe(std::span<const double> sensors) {
   require_finite_samples(sensors, previous_.size());
   with_count(previous_.size(), [&](auto count) {
-    cycle_update<1>(params_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_, hits_,
-                    sensors.data(), -1, count);
+    cycle_update<1>(params_, dt_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_,
+                    hits_, sensors.data(), -1, count);
   });
   return c_;
 }
@@ -176,7 +177,7 @@ double CycleDetector::observe_repeatedly(std::span<const double> sensors, long l
     const std::vector<double> tau = tau_;
     const double c = c_;
     with_count(previous_.size(), [&](auto count) {
-      cycle_update<1>(params_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_,
+      cycle_update<1>(params_, dt_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_,
                       hits_, sensors.data(), -1, count);
     });
     // A sample seen again cannot cross a threshold, so the update is τ's and c's, each a function
@@ -190,9 +191,10 @@ double CycleDetector::observe_repeatedly(std::span<const double> sensors, long l
   return c_;
 }
 
-RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size_t n_sensors)
-    : params_(params) {
-  params.validate();
+RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size_t n_sensors,
+                                       double dt)
+    : params_(params), dt_(dt) {
+  params.validate(dt);
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
   const auto slots = static_cast<std::size_t>(params.slots);
   last_.assign(n_sensors, 0.0);
@@ -205,9 +207,9 @@ RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size
 double RecurrenceDetector::observe(std::span<const double> sensors) {
   require_finite_samples(sensors, last_.size());
   with_count(last_.size(), [&](auto count) {
-    recurrence_update<1>(params_, last_.data(), work_.data(), ring_.data(), ring_ready_.data(),
-                         ring_away_.data(), r_, phase_, checks_, pos_, last_return_,
-                         sensors.data(), -1, count);
+    recurrence_update<1>(params_, dt_, last_.data(), work_.data(), ring_.data(), ring_ready_.data(),
+                         ring_away_.data(), r_, phase_, checks_, pos_, last_return_, sensors.data(),
+                         -1, count);
   });
   return r_;
 }

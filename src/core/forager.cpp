@@ -80,7 +80,7 @@ ForagerModel::ForagerModel(const Scenario& s)
   require_positive(k.return_heading, "classify.return_heading", "rad");
 
   DetectorParams d = s.detectors;
-  d.stasis.dt = d.cycle.dt = d.recurrence.dt = s.dt;
+  d.dt = s.dt;
   // Each section's errors carry its scenario key, e.g. "detectors.gate.tau_sigma".
   auto validate_section = [](const char* section, auto&& validate) {
     try {
@@ -89,10 +89,10 @@ ForagerModel::ForagerModel(const Scenario& s)
       throw InvalidInput(std::string("detectors.") + section + "." + e.what());
     }
   };
-  validate_section("stasis", [&] { d.stasis.validate(); });
-  validate_section("cycle", [&] { d.cycle.validate(); });
+  validate_section("stasis", [&] { d.stasis.validate(d.dt); });
+  validate_section("cycle", [&] { d.cycle.validate(d.dt); });
   validate_section("gate", [&] { d.gate.validate(); });
-  validate_section("recurrence", [&] { d.recurrence.validate(); });
+  validate_section("recurrence", [&] { d.recurrence.validate(d.dt); });
   scenario_.detectors = d;
 
   const double w = a.width, h = a.height;

@@ -38,8 +38,8 @@ void repeat_fixed_point(const ForagerModel& model, ForagerState& s, long long co
       const double sigma = s.stasis.sigma, rate = s.stasis.rate;
       const bool repeat = s.stasis.started != 0 &&
                           std::memcmp(s.stasis.previous, watched, sizeof watched) == 0;
-      lanes_scalar::stasis_update<1>(dp.stasis, s.stasis.previous, s.stasis.sigma, s.stasis.rate,
-                                     s.stasis.started, watched, s.taste, -1, three);
+      lanes_scalar::stasis_update<1>(dp.stasis, dp.dt, s.stasis.previous, s.stasis.sigma,
+                                     s.stasis.rate, s.stasis.started, watched, s.taste, -1, three);
       stasis_settled = repeat && std::bit_cast<std::uint64_t>(sigma) ==
                                      std::bit_cast<std::uint64_t>(s.stasis.sigma) &&
                        std::bit_cast<std::uint64_t>(rate) == std::bit_cast<std::uint64_t>(s.stasis.rate);
@@ -50,7 +50,7 @@ void repeat_fixed_point(const ForagerModel& model, ForagerState& s, long long co
       const double c = s.cycle.c;
       const bool repeat =
           s.cycle.k >= 0 && std::memcmp(s.cycle.previous, watched, sizeof watched) == 0;
-      lanes_scalar::cycle_update<1>(dp.cycle, s.cycle.previous, s.cycle.tau, s.cycle.e0,
+      lanes_scalar::cycle_update<1>(dp.cycle, dp.dt, s.cycle.previous, s.cycle.tau, s.cycle.e0,
                                     s.cycle.e1, s.cycle.c, s.cycle.k, s.cycle.hits, watched, -1,
                                     three);
       cycle_settled = repeat && std::memcmp(tau, s.cycle.tau, sizeof tau) == 0 &&

@@ -152,12 +152,13 @@ DetectorParams make_params(double dt, double k1, double k2, double tau_s, double
                            double k3, double k4, double window, double w_max, double tau_sigma,
                            double lam) {
   DetectorParams p;
-  p.stasis = {dt, k1, k2, tau_s};
-  p.cycle = {dt, alpha_tau, k3, k4, window};
+  p.dt = dt;
+  p.stasis = {k1, k2, tau_s};
+  p.cycle = {alpha_tau, k3, k4, window};
   p.gate = {w_max, tau_sigma, lam};
   try {
-    p.stasis.validate();
-    p.cycle.validate();
+    p.stasis.validate(dt);
+    p.cycle.validate(dt);
     p.gate.validate();
   } catch (const InvalidInput& e) {
     rethrow_params(e);
@@ -170,7 +171,7 @@ std::string repr_double(double x) {
 }
 
 std::string params_repr(const DetectorParams& p) {
-  return "DetectorParams(dt=" + repr_double(p.stasis.dt) + ", k1=" + repr_double(p.stasis.k1) +
+  return "DetectorParams(dt=" + repr_double(p.dt) + ", k1=" + repr_double(p.stasis.k1) +
          ", k2=" + repr_double(p.stasis.k2) + ", tau_s=" + repr_double(p.stasis.tau_s) +
          ", alpha_tau=" + repr_double(p.cycle.alpha_tau) + ", k3=" + repr_double(p.cycle.k3) +
          ", k4=" + repr_double(p.cycle.k4) + ", window=" + repr_double(p.cycle.window) +
@@ -182,9 +183,8 @@ using ParamsTuple = std::tuple<double, double, double, double, double, double, d
                                double, double, double>;
 
 ParamsTuple params_tuple(const DetectorParams& p) {
-  return {p.stasis.dt,       p.stasis.k1,      p.stasis.k2,  p.stasis.tau_s,
-          p.cycle.alpha_tau, p.cycle.k3,       p.cycle.k4,   p.cycle.window,
-          p.gate.w_max,      p.gate.tau_sigma, p.gate.lambda};
+  return {p.dt,       p.stasis.k1,    p.stasis.k2,  p.stasis.tau_s,   p.cycle.alpha_tau, p.cycle.k3,
+          p.cycle.k4, p.cycle.window, p.gate.w_max, p.gate.tau_sigma, p.gate.lambda};
 }
 
 // ---- The bank ----------------------------------------------------------------------------------
@@ -275,13 +275,13 @@ NumpyVector levels(const Bank& self, Get get) {
 // ---- One agent ---------------------------------------------------------------------------------
 
 struct Stasis {
-  Stasis(std::size_t n, const DetectorParams& p) : params(p), detector(p.stasis, n) {}
+  Stasis(std::size_t n, const DetectorParams& p) : params(p), detector(p.stasis, n, p.dt) {}
   DetectorParams params;
   StasisDetector detector;
 };
 
 struct Cycle {
-  Cycle(std::size_t n, const DetectorParams& p) : params(p), detector(p.cycle, n) {}
+  Cycle(std::size_t n, const DetectorParams& p) : params(p), detector(p.cycle, n, p.dt) {}
   DetectorParams params;
   CycleDetector detector;
 };
@@ -336,11 +336,11 @@ NB_MODULE(_unstuck, m) {
             new (self) DetectorParams(
                 make_params(dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam));
           },
-          nb::kw_only(), "dt"_a = d.stasis.dt, "k1"_a = d.stasis.k1, "k2"_a = d.stasis.k2,
+          nb::kw_only(), "dt"_a = d.dt, "k1"_a = d.stasis.k1, "k2"_a = d.stasis.k2,
           "tau_s"_a = d.stasis.tau_s, "alpha_tau"_a = d.cycle.alpha_tau, "k3"_a = d.cycle.k3,
           "k4"_a = d.cycle.k4, "window"_a = d.cycle.window, "w_max"_a = d.gate.w_max,
           "tau_sigma"_a = d.gate.tau_sigma, "lam"_a = d.gate.lambda)
-      .def_prop_ro("dt", [](const DetectorParams& p) { return p.stasis.dt; })
+      .def_prop_ro("dt", [](const DetectorParams& p) { return p.dt; })
       .def_prop_ro("k1", [](const DetectorParams& p) { return p.stasis.k1; })
       .def_prop_ro("k2", [](const DetectorParams& p) { return p.stasis.k2; })
       .def_prop_ro("tau_s", [](const DetectorParams& p) { return p.stasis.tau_s; })
@@ -457,7 +457,9 @@ NB_MODULE(_unstuck, m) {
           "numbers) and its reward; returns the stasis level after the update.")
       .def(
           "reset",
-          [](Stasis& s) { s.detector = StasisDetector(s.params.stasis, s.detector.sensors()); },
+          [](Stasis& s) {
+            s.detector = StasisDetector(s.params.stasis, s.detector.sensors(), s.params.dt);
+          },
           "Returns to the initial state (no sample seen).")
       .def_prop_ro("level", [](const Stasis& s) { return s.detector.level(); })
       .def_prop_ro(
@@ -494,7 +496,9 @@ NB_MODULE(_unstuck, m) {
           "Feeds the next sample (as StasisDetector.observe); returns the cyclic level after it.")
       .def(
           "reset",
-          [](Cycle& c) { c.detector = CycleDetector(c.params.cycle, c.detector.sensors()); },
+          [](Cycle& c) {
+            c.detector = CycleDetector(c.params.cycle, c.detector.sensors(), c.params.dt);
+          },
           "Returns to the initial state (no sample seen).")
       .def_prop_ro("level", [](const Cycle& c) { return c.detector.level(); })
       .def_prop_ro(

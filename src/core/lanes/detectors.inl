@@ -5,25 +5,21 @@
 // update applies where `on` is set and leaves the other lanes as they were. Included after
 // ops.inl, in the same namespace.
 
-/// σ: one sample `in` of `count` sensors and its reward, where `on` is set.
+/// σ: one sample `in` of `count` sensors and its reward, where `on` is set; dt is the step.
 template <int W, class Count>
-[[gnu::always_inline]] inline void stasis_update(const StasisParams& p,
-                                                 typename Ops<W>::Real* previous,
-                                                 typename Ops<W>::Real& sigma,
-                                                 typename Ops<W>::Real& rate,
-                                                 typename Ops<W>::Int& started,
-                                                 const typename Ops<W>::Real* in,
-                                                 typename Ops<W>::Real reward,
-                                                 typename Ops<W>::Int on, Count count) {
+[[gnu::always_inline]] inline void stasis_update(
+    const StasisParams& p, double dt, typename Ops<W>::Real* previous, typename Ops<W>::Real& sigma,
+    typename Ops<W>::Real& rate, typename Ops<W>::Int& started, const typename Ops<W>::Real* in,
+    typename Ops<W>::Real reward, typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
   const Int update = on & started;  // the first sample only becomes the previous one
   Real change = O::splat(0.0);
   for (std::size_t i = 0; i < count; ++i) change += O::vabs(in[i] - previous[i]);
-  const Real r = change / (static_cast<double>(count) * p.dt);
-  const Real up = sigma + p.k2 * p.dt;
-  const Real down = sigma - p.k1 * p.dt;
+  const Real r = change / (static_cast<double>(count) * dt);
+  const Real up = sigma + p.k2 * dt;
+  const Real down = sigma - p.k1 * dt;
   // reward ? 0 : rate < τ_s ? min(1, up) : max(0, down)
   Real s = O::select(O::mask(r < p.tau_s), O::select(O::mask(up < 1.0), up, O::splat(1.0)),
                      O::select(O::mask(0.0 < down), down, O::splat(0.0)));
@@ -35,10 +31,10 @@ template <int W, class Count>
 }
 
 /// c: one sample `in` of `count` sensors, where `on` is set. k is the index of the last sample
-/// (−1 before any); e0, e1 the times of each sensor's last two events (NaN: none).
+/// (−1 before any); e0, e1 the times of each sensor's last two events (NaN: none); dt the step.
 template <int W, class Count>
 [[gnu::always_inline]] inline void cycle_update(
-    const CycleParams& p, typename Ops<W>::Real* previous, typename Ops<W>::Real* tau,
+    const CycleParams& p, double dt, typename Ops<W>::Real* previous, typename Ops<W>::Real* tau,
     typename Ops<W>::Real* e0, typename Ops<W>::Real* e1, typename Ops<W>::Real& c,
     typename Ops<W>::Int& k_last, typename Ops<W>::Int& last_hits, const typename Ops<W>::Real* in,
     typename Ops<W>::Int on, Count count) {
@@ -49,8 +45,8 @@ template <int W, class Count>
   k_last = O::select(on, k, k_last);
   const Int first = on & O::mask(k == 0);
   const Int update = on & ~O::mask(k == 0);
-  const Real t = O::to_real(k) * p.dt;
-  const double adapt = p.alpha_tau * p.dt;
+  const Real t = O::to_real(k) * dt;
+  const double adapt = p.alpha_tau * dt;
   Int hits = O::splat_int(0);
   for (std::size_t i = 0; i < count; ++i) {
     const Real s = in[i];
@@ -64,7 +60,7 @@ template <int W, class Count>
   }
   last_hits = O::select(on, hits, last_hits);
   // clamp(c + dt (−k3 + k4 hits), 0, 1)
-  const Real raised = c + p.dt * (-p.k3 + p.k4 * O::to_real(hits));
+  const Real raised = c + dt * (-p.k3 + p.k4 * O::to_real(hits));
   const Real at_least = O::select(O::mask(raised < 0.0), O::splat(0.0), raised);
   const Real clamped = O::select(O::mask(1.0 < at_least), O::splat(1.0), at_least);
   c = O::select(update, clamped, c);
@@ -72,8 +68,8 @@ template <int W, class Count>
 
 /// a: how many checks old a ring sample must be for a return to it to count, ⌈L / (S·Δt)⌉
 /// (docs/spec/recurrence.md).
-inline std::int64_t recurrence_lag_checks(const RecurrenceParams& p) {
-  return static_cast<std::int64_t>(std::ceil(p.lag / (static_cast<double>(p.stride) * p.dt)));
+inline std::int64_t recurrence_lag_checks(const RecurrenceParams& p, double dt) {
+  return static_cast<std::int64_t>(std::ceil(p.lag / (static_cast<double>(p.stride) * dt)));
 }
 
 /// The squared distance d² from a ring sample q (q(i): sensor i, of R, a lane vector or a pair
@@ -122,10 +118,10 @@ template <class M, class D>
 /// count + slots values (working space, no state). The ring's p.slots slots, sensor-major (slot
 /// j, sensor i at i·slots + j): ring the samples, ring_ready all ones once a slot's sample is a
 /// checks old, ring_away all ones once the stream has been farther than η from it at a check.
-/// last_return: all ones if the last check found a return.
+/// last_return: all ones if the last check found a return. dt: the step.
 template <int W, class Count>
 [[gnu::always_inline]] inline void recurrence_update(
-    const RecurrenceParams& p, typename Ops<W>::Real* last, typename Ops<W>::Real* work,
+    const RecurrenceParams& p, double dt, typename Ops<W>::Real* last, typename Ops<W>::Real* work,
     typename Ops<W>::Real* ring, typename Ops<W>::Int* ring_ready, typename Ops<W>::Int* ring_away,
     typename Ops<W>::Real& r, typename Ops<W>::Int& phase, typename Ops<W>::Int& checks,
     typename Ops<W>::Int& pos, typename Ops<W>::Int& last_return, const typename Ops<W>::Real* in,
@@ -143,7 +139,7 @@ template <int W, class Count>
   const double n = static_cast<double>(count);
   const double tol2 = n * p.tolerance * p.tolerance;
   const double exc2 = n * p.excursion * p.excursion;
-  const std::int64_t lag = recurrence_lag_checks(p);
+  const std::int64_t lag = recurrence_lag_checks(p, dt);
   // The sample taken `lag` checks ago (if any, and if still in the ring) becomes old enough.
   if (lag >= 1 && lag <= p.slots) {
     const Int back = pos - lag;
@@ -210,7 +206,7 @@ template <int W, class Count>
   }
   for (std::size_t i = 0; i < count; ++i) last[i] = O::select(check, in[i], last[i]);
   // A return raises r by (S·Δt)·growth, none lowers it by (S·Δt)·decay, within [0, 1].
-  const double check_time = static_cast<double>(p.stride) * p.dt;
+  const double check_time = static_cast<double>(p.stride) * dt;
   const Real up = r + check_time * p.growth;
   const Real down = r - check_time * p.decay;
   const Real next = O::select(found, O::select(O::mask(up < 1.0), up, O::splat(1.0)),

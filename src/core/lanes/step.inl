@@ -129,9 +129,10 @@ template <int W>
   const Int finite_rates = O::finite(watched[0] + watched[1] + watched[2]);
   const Int observed = finite_rates & active;
   const DetectorParams& dp = sc.detectors;
-  stasis_update<W>(dp.stasis, s.stasis.previous, s.stasis.sigma, s.stasis.rate, s.stasis.started,
-                   watched, s.taste, observed, std::integral_constant<std::size_t, 3>{});
-  cycle_update<W>(dp.cycle, s.cycle.previous, s.cycle.tau, s.cycle.e0, s.cycle.e1, s.cycle.c,
+  stasis_update<W>(dp.stasis, dt, s.stasis.previous, s.stasis.sigma, s.stasis.rate,
+                   s.stasis.started, watched, s.taste, observed,
+                   std::integral_constant<std::size_t, 3>{});
+  cycle_update<W>(dp.cycle, dt, s.cycle.previous, s.cycle.tau, s.cycle.e0, s.cycle.e1, s.cycle.c,
                   s.cycle.k, s.cycle.hits, watched, observed,
                   std::integral_constant<std::size_t, 3>{});
   {

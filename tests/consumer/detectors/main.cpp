@@ -24,9 +24,9 @@ void check(bool ok, const char* what, double got, double expected) {
 
 int main() {
   const unstuck::DetectorParams p;  // the forager's constants
-  const double per_step = p.stasis.k2 * p.stasis.dt;
-  unstuck::StasisDetector stasis(p.stasis, 3);
-  unstuck::CycleDetector cycle(p.cycle, 3);
+  const double per_step = p.stasis.k2 * p.dt;
+  unstuck::StasisDetector stasis(p.stasis, 3, p.dt);
+  unstuck::CycleDetector cycle(p.cycle, 3, p.dt);
   const std::vector<double> sample = {0.25, -1.5, 3.0};
 
   // Before the clamp: after n samples, (n - 1) increments (the first sample only starts it).
@@ -58,7 +58,7 @@ int main() {
   bad.k2 = -1.0;
   bool refused = false;
   try {
-    unstuck::StasisDetector refuse(bad, 3);
+    unstuck::StasisDetector refuse(bad, 3, p.dt);
   } catch (const unstuck::InvalidInput& e) {
     refused = std::string(e.what()).find("k2") != std::string::npos;
   }
