@@ -95,9 +95,9 @@ void ForagerBatch<Width>::release(int lane) {
 }
 
 template <int Width>
-void ForagerBatch<Width>::step() {
+void ForagerBatch<Width>::step(const ActionLanes<Width>* action) {
   step_fn_(*model_, conditions_, state_, &active_, &still_,
-           segment_fields_.size() != 0 ? segment_fields_.data() : nullptr);
+           segment_fields_.size() != 0 ? segment_fields_.data() : nullptr, action);
 }
 
 template class ForagerBatch<4>;

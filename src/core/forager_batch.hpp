@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "lanes/action.hpp"
 #include "lanes/types.hpp"
 #include "unstuck/forager.hpp"
 
@@ -48,8 +49,12 @@ class ForagerBatch {
   void release(int lane);
   bool busy(int lane) const { return active_[lane] != 0; }
 
-  /// One ForagerModel::step of every busy lane's trial. Allocates nothing.
-  void step();
+  /// One ForagerModel::step of every busy lane's trial. Allocates nothing. `action`: a policy's
+  /// inputs to the step (lanes/action.hpp), or null for the paper's step.
+  void step(const ActionLanes<Width>* action = nullptr);
+  /// Every lane's trial, as after its last step (read only: the Gymnasium environments read
+  /// their observations and rewards from it in bulk).
+  const LaneState<Width>& lanes() const { return state_; }
 
   // The lane's trial, as after its last step.
   long long steps(int lane) const { return state_.step[lane]; }
@@ -65,7 +70,8 @@ class ForagerBatch {
   /// step_portable.cpp): advances the lanes of *active, sets *still to those that stood still.
   /// Vectors pass by pointer only: the caller is compiled for another instruction set.
   using StepFn = void (*)(const ForagerModel&, const ConditionLanes<Width>&, LaneState<Width>&,
-                          const Int* active, Int* still, const Real* segment_fields);
+                          const Int* active, Int* still, const Real* segment_fields,
+                          const ActionLanes<Width>* action);
 
  private:
   const ForagerModel* model_;

@@ -19,8 +19,8 @@ namespace unstuck::lanes_avx512 {
 
 void step(const ForagerModel& model, const ConditionLanes<8>& condition, LaneState<8>& state,
           const LaneVectors<8>::Int* active, LaneVectors<8>::Int* still,
-          const LaneVectors<8>::Real* segment_fields) {
-  *still = step_lanes<8>(model, condition, state, *active, segment_fields);
+          const LaneVectors<8>::Real* segment_fields, const ActionLanes<8>* action) {
+  *still = step_lanes<8>(model, condition, state, *active, segment_fields, action);
 }
 }  // namespace unstuck::lanes_avx512
 

@@ -14,8 +14,8 @@ namespace unstuck::lanes_portable {
 template <int W>
 void step(const ForagerModel& model, const ConditionLanes<W>& condition, LaneState<W>& state,
           const typename LaneVectors<W>::Int* active, typename LaneVectors<W>::Int* still,
-          const typename LaneVectors<W>::Real* segment_fields) {
-  *still = step_lanes<W>(model, condition, state, *active, segment_fields);
+          const typename LaneVectors<W>::Real* segment_fields, const ActionLanes<W>* action) {
+  *still = step_lanes<W>(model, condition, state, *active, segment_fields, action);
 }
 }  // namespace unstuck::lanes_portable
 

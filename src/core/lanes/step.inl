@@ -11,11 +11,12 @@
 /// One step of the lanes of `active`; returns the lanes whose step left their position, heading
 /// and every neuron's potential with the same bits (an agent pinned against a barrier whose
 /// network has settled). `segment_fields`: the model's segments gathered for
-/// move_discs_in_rounds, or null.
+/// move_discs_in_rounds, or null. `action`: a policy's inputs (lanes/action.hpp), or null.
 template <int W>
 [[gnu::always_inline]] inline typename Ops<W>::Int step_lanes(
     const ForagerModel& model, const ConditionLanes<W>& condition, LaneState<W>& s,
-    typename Ops<W>::Int active, const typename Ops<W>::Real* segment_fields) {
+    typename Ops<W>::Int active, const typename Ops<W>::Real* segment_fields,
+    const ActionLanes<W>* action = nullptr) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -117,6 +118,10 @@ template <int W>
     net[w.lm] = bias[w.lm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
     net[w.rm] = bias[w.rm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
   }
+  if (action != nullptr) {  // a policy's currents into LMI and RMI, in place of the random ones
+    net[w.lmi] = O::select(action->currents, bias[w.lmi] + action->current_left, net[w.lmi]);
+    net[w.rmi] = O::select(action->currents, bias[w.rmi] + action->current_right, net[w.rmi]);
+  }
   ctrnn_synapses<W>(network, net, rate, s.gate);
   assert(dt == network.dt() && network.dt_over_tau().size() == n);
   const double* dt_tau = network.dt_over_tau().data();
@@ -145,7 +150,11 @@ template <int W>
   }
 
   // 4. Differential drive, then collision with walls and barriers.
-  const Real ml = rate[w.lm], mr = rate[w.rm];
+  Real ml = rate[w.lm], mr = rate[w.rm];
+  if (action != nullptr) {  // a policy's motor rates, in place of LM's and RM's
+    ml = O::select(action->motors, action->motor_left, ml);
+    mr = O::select(action->motors, action->motor_right, mr);
+  }
   const Real speed = sc.body.k_v * 0.5 * (ml + mr);
   const Real turn = sc.body.k_theta * (ml - mr) * dt;
   Real heading = s.heading + turn;
