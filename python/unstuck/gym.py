@@ -5,6 +5,9 @@
 random injection, on any action space that is a ``Box`` or ``Discrete``. `UnstuckVectorWrapper`
 does the same for a vector environment with one `unstuck.DetectorBank` over all its copies.
 
+Importing this module also registers the paper's forager as ``unstuck/Forager-v0``
+(`unstuck.forager_env`: ``gymnasium.make`` and ``gymnasium.make_vec``).
+
 Needs Gymnasium (``pip install "unstuck[gym]"``); ``import unstuck`` alone does not.
 
 The order within one step: the action is perturbed by the gate of the last observation, the
@@ -359,3 +362,12 @@ class UnstuckVectorWrapper(VectorWrapper):
         self._done = done
         self._pending[:] = False
         return obs, reward, terminated, truncated, info
+
+
+# The paper's forager as an environment of its own (unstuck/forager_env.py).
+if "unstuck/Forager-v0" not in gymnasium.registry:
+    gymnasium.register(
+        id="unstuck/Forager-v0",
+        entry_point="unstuck.forager_env:ForagerEnv",
+        vector_entry_point="unstuck.forager_env:ForagerVectorEnv",
+    )

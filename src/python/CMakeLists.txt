@@ -18,11 +18,34 @@ find_package(nanobind CONFIG REQUIRED)
 # The detectors and the simulation core are compiled into the extension position-independent
 # (they are static libraries of the rest of the build).
 set_target_properties(unstuck_detectors unstuck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp)
+nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp
+                    gym_binding.cpp)
 target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core)
+# gym_binding.cpp steps ForagerBatch (src/core/forager_batch.hpp, internal to the core).
+target_include_directories(_unstuck PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 install(TARGETS _unstuck LIBRARY DESTINATION unstuck COMPONENT python)
 
 # The .pyi stub from the compiled module's signatures and docstrings (nanobind's stubgen).
 nanobind_add_stub(_unstuck_stub MODULE _unstuck OUTPUT _unstuck.pyi
                   PYTHON_PATH $<TARGET_FILE_DIR:_unstuck> DEPENDS _unstuck)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_unstuck.pyi DESTINATION unstuck COMPONENT python)
+
+# render_mode="rgb_array" of the forager's environments (gym_binding.cpp): the figures' arena and
+# path drawing (src/render), where Cairo is installed; without it the extension builds and its
+# environments do not render.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(UNSTUCK_PY_CAIRO QUIET IMPORTED_TARGET cairo)
+endif()
+if(UNSTUCK_PY_CAIRO_FOUND)
+  add_library(unstuck_py_render STATIC
+    ${PROJECT_SOURCE_DIR}/src/render/arena_figure.cpp ${PROJECT_SOURCE_DIR}/src/render/plot.cpp
+    ${PROJECT_SOURCE_DIR}/src/render/path_record.cpp ${PROJECT_SOURCE_DIR}/src/app/csv.cpp
+    ${PROJECT_SOURCE_DIR}/src/app/input_file.cpp)
+  set_target_properties(unstuck_py_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(unstuck_py_render PUBLIC ${PROJECT_SOURCE_DIR}/src/render
+                                                      ${PROJECT_SOURCE_DIR}/src/app)
+  target_link_libraries(unstuck_py_render PUBLIC unstuck_core PkgConfig::UNSTUCK_PY_CAIRO)
+  target_link_libraries(_unstuck PRIVATE unstuck_py_render)
+  target_compile_definitions(_unstuck PRIVATE UNSTUCK_PYTHON_RENDER=1)
+endif()

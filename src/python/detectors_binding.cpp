@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "gym_binding.hpp"
 #include "simulation_binding.hpp"
 #include "unstuck/detector_bank.hpp"
 #include "unstuck/detectors.hpp"
@@ -533,4 +534,5 @@ NB_MODULE(_unstuck, m) {
       "sigma >= tau_sigma.");
 
   bind_simulation(m);
+  bind_gym(m);
 }

@@ -1,0 +1,476 @@
+// The forager as Gymnasium environments, native part (unstuck._unstuck._ForagerEnvs): N copies
+// of the paper's forager stepped together on the SIMD lanes of ForagerBatch<W>, a policy's
+// action going into each step (lanes/action.hpp), with the observations, rewards, terminations,
+// truncations and the info's pose, patches and detector levels written into arrays this object
+// owns, which Python views without copying. python/unstuck/forager_env.py builds the single and
+// the vector environment on it; their docstrings say what each value is.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "forager_batch.hpp"
+#include "gym_binding.hpp"
+#include "unstuck/conditions.hpp"
+#include "unstuck/error.hpp"
+#include "unstuck/forager.hpp"
+#include "unstuck/random.hpp"
+#if defined(UNSTUCK_PYTHON_RENDER)
+#include <cairo.h>
+
+#include "arena_figure.hpp"
+#include "path_record.hpp"
+#endif
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace unstuck::python {
+namespace {
+
+// derive_seed's condition slot for the environments' episodes, apart from every condition's.
+constexpr std::uint64_t kEpisodeStream = 0x67796D00ull;  // "gym"
+
+enum class ActionMode { motors, circuit };
+
+// What the chemosensors and the taste sensor read with the lane's body where it is now: what
+// the lane's next step senses (lanes/step.inl, stage 1), in the same operations and order, so
+// the observation is the reading the circuit or the policy acts on in that step.
+struct Reading {
+  double chem_left, chem_right, taste;
+};
+template <int W>
+Reading read_lane(const ForagerModel& model, const LaneState<W>& s, int lane) {
+  const Scenario& sc = model.scenario();
+  const double hc = s.heading_dir.x[lane], hs = s.heading_dir.y[lane];
+  const double px = s.position.x[lane], py = s.position.y[lane];
+  const SinCos a = model.sensor_angle();
+  const double br = sc.body.radius;
+  const double left_dx = hc * a.cos + hs * a.sin, left_dy = hs * a.cos - hc * a.sin;
+  const double right_dx = hc * a.cos - hs * a.sin, right_dy = hs * a.cos + hc * a.sin;
+  const double left_x = px + br * left_dx, left_y = py + br * left_dy;
+  const double right_x = px + br * right_dx, right_y = py + br * right_dy;
+  const std::vector<PatchDef>& defs = sc.arena.patches;
+  double chem_l = 0.0, chem_r = 0.0;
+  bool touching = false;
+  for (std::size_t p = 0; p < defs.size(); ++p) {
+    if (s.patches.eaten[p][lane] != 0) continue;
+    const Vec2 c = defs[p].center;
+    const double radius = s.patches.radius[p][lane], size = s.patches.size[p][lane];
+    const double r2 = radius * radius;
+    const double dlx = left_x - c.x, dly = left_y - c.y;
+    const double dl2 = dlx * dlx + dly * dly;
+    const double drx = right_x - c.x, dry = right_y - c.y;
+    const double dr2 = drx * drx + dry * dry;
+    chem_l = chem_l + size / (dl2 < r2 ? r2 : dl2);
+    chem_r = chem_r + size / (dr2 < r2 ? r2 : dr2);
+    const double tx = px - c.x, ty = py - c.y;
+    const double reach = radius + br;
+    const double d2 = tx * tx + ty * ty;
+    if (!(d2 > 1.25 * (reach * reach)) && std::sqrt(d2) - radius - br <= 0.0) touching = true;
+  }
+  return {chem_l, chem_r, touching ? 1.0 : 0.0};
+}
+
+// The environments at one lane width.
+class EnvsBase {
+ public:
+  virtual ~EnvsBase() = default;
+  virtual void reset(std::size_t env, std::optional<std::uint64_t> seed) = 0;
+  virtual void step(const double* actions) = 0;
+  virtual int lanes() const = 0;
+  /// Env `env`'s trial as after its last step, every field (for the path of a rendering).
+  virtual void store(std::size_t env, ForagerState& state) const = 0;
+};
+
+// The output arrays, one row per environment.
+struct Outputs {
+  explicit Outputs(std::size_t n)
+      : obs(3 * n), reward(n), terminated(n), truncated(n), pose(3 * n), patches_left(n),
+        stasis(n), cyclic(n), gate(n), steps(n) {}
+  std::vector<double> obs;  // chem_left, chem_right, taste
+  std::vector<double> reward;
+  std::vector<std::uint8_t> terminated, truncated;
+  std::vector<double> pose;  // x, y, heading
+  std::vector<std::int64_t> patches_left;
+  std::vector<double> stasis, cyclic, gate;
+  std::vector<std::int64_t> steps;
+};
+
+template <int W>
+class Envs final : public EnvsBase {
+ public:
+  Envs(const ForagerModel& model, std::size_t n, ActionMode mode, Condition condition,
+       long long max_steps, BatchCode code, Outputs& out)
+      : model_(model), n_(n), mode_(mode), condition_(condition), max_steps_(max_steps),
+        out_(out), base_(n), episode_(n, -1), food_(n), pending_(n, 0) {
+    const std::size_t batches = (n + W - 1) / W;
+    for (std::size_t b = 0; b < batches; ++b)
+      batches_.push_back(std::make_unique<ForagerBatch<W>>(model, code));
+    actions_.resize(batches);
+    const double amp = model.scenario().conditions.injection_amplitude;
+    low_ = mode == ActionMode::motors ? 0.0 : -amp;
+    high_ = mode == ActionMode::motors ? 1.0 : amp;
+  }
+
+  int lanes() const override { return W; }
+  void store(std::size_t env, ForagerState& state) const override {
+    batches_[env / W]->store(static_cast<int>(env % W), state);
+  }
+
+  // A new episode of `env`: the first of seed `seed`, or the next of its seed.
+  void reset(std::size_t env, std::optional<std::uint64_t> seed) override {
+    if (seed) {
+      base_[env] = *seed;
+      episode_[env] = 0;
+    } else {
+      ++episode_[env];
+    }
+    const ForagerState state = model_.make_state(
+        derive_seed(base_[env], kEpisodeStream, static_cast<std::uint64_t>(episode_[env])));
+    ForagerBatch<W>& batch = *batches_[env / W];
+    const int lane = static_cast<int>(env % W);
+    batch.load(lane, condition_, state);
+    pending_[env] = 0;
+    out_.reward[env] = 0.0;
+    out_.terminated[env] = out_.truncated[env] = 0;
+    food_[env] = food(batch.lanes(), lane);
+    observe(env);
+  }
+
+  // One step of every environment: those whose episode ended at the last step start the next
+  // one instead (Gymnasium's next-step autoreset), ignoring their action.
+  void step(const double* actions) override {
+    for (std::size_t b = 0; b < batches_.size(); ++b) {
+      ActionLanes<W>& a = actions_[b];
+      for (int lane = 0; lane < W; ++lane) {
+        const std::size_t env = b * W + static_cast<std::size_t>(lane);
+        const bool given = env < n_ && pending_[env] == 0;
+        const double left = given ? std::clamp(actions[2 * env], low_, high_) : 0.0;
+        const double right = given ? std::clamp(actions[2 * env + 1], low_, high_) : 0.0;
+        const std::int64_t mask = given ? -1 : 0;
+        if (mode_ == ActionMode::motors) {
+          a.motors[lane] = mask;
+          a.motor_left[lane] = left;
+          a.motor_right[lane] = right;
+        } else {
+          a.currents[lane] = mask;
+          a.current_left[lane] = left;
+          a.current_right[lane] = right;
+        }
+      }
+      batches_[b]->step(&a);
+    }
+    for (std::size_t env = 0; env < n_; ++env) {
+      if (pending_[env] != 0) {
+        reset(env, std::nullopt);
+        continue;
+      }
+      const ForagerBatch<W>& batch = *batches_[env / W];
+      const int lane = static_cast<int>(env % W);
+      const double left = food(batch.lanes(), lane);
+      out_.reward[env] = food_[env] - left;
+      food_[env] = left;
+      const bool done = batch.patches_left(lane) == 0;
+      const bool cut = !done && (batch.steps(lane) >= max_steps_ || batch.fault_step(lane) >= 0);
+      out_.terminated[env] = done;
+      out_.truncated[env] = cut;
+      pending_[env] = done || cut;
+      observe(env);
+    }
+  }
+
+ private:
+  // The food left in the lane's patches, summed in patch order.
+  static double food(const LaneState<W>& s, int lane) {
+    double sum = 0.0;
+    for (std::size_t p = 0; p < s.patches.size.size(); ++p) sum += s.patches.size[p][lane];
+    return sum;
+  }
+
+  void observe(std::size_t env) {
+    const LaneState<W>& s = batches_[env / W]->lanes();
+    const int lane = static_cast<int>(env % W);
+    const Reading r = read_lane<W>(model_, s, lane);
+    out_.obs[3 * env] = r.chem_left;
+    out_.obs[3 * env + 1] = r.chem_right;
+    out_.obs[3 * env + 2] = r.taste;
+    out_.pose[3 * env] = s.position.x[lane];
+    out_.pose[3 * env + 1] = s.position.y[lane];
+    out_.pose[3 * env + 2] = s.heading[lane];
+    out_.patches_left[env] = s.patches_left[lane];
+    out_.stasis[env] = s.stasis.sigma[lane];
+    out_.cyclic[env] = s.cycle.c[lane];
+    out_.gate[env] = s.gate[lane];
+    out_.steps[env] = s.step[lane];
+  }
+
+  const ForagerModel& model_;
+  std::size_t n_;
+  ActionMode mode_;
+  Condition condition_;
+  long long max_steps_;
+  Outputs& out_;
+  double low_ = 0.0, high_ = 0.0;
+  std::vector<std::unique_ptr<ForagerBatch<W>>> batches_;
+  std::vector<ActionLanes<W>> actions_;
+  std::vector<std::uint64_t> base_;
+  std::vector<long long> episode_;
+  std::vector<double> food_;
+  std::vector<std::uint8_t> pending_;  // the episode ended at the last step
+};
+
+const ForagerModel& paper_model() {
+  static const ForagerModel model(paper_scenario());
+  return model;
+}
+
+class ForagerEnvs {
+ public:
+  ForagerEnvs(std::size_t n, const std::string& mode, const std::string& condition,
+              long long max_steps, int lanes, const std::string& code)
+      : n_(n), out_(n) {
+    if (n < 1) throw nb::value_error("num_envs: expected a value >= 1, got 0");
+    ActionMode m;
+    if (mode == "motors")
+      m = ActionMode::motors;
+    else if (mode == "circuit")
+      m = ActionMode::circuit;
+    else
+      throw nb::value_error(
+          ("action_mode: expected 'motors' or 'circuit', got '" + mode + "'").c_str());
+    const std::optional<Condition> c = parse_condition(condition);
+    if (!c)
+      throw nb::value_error(("condition: unknown condition '" + condition + "' (expected " +
+                             condition_choices() + ")")
+                                .c_str());
+    if (max_steps < 1)
+      throw nb::value_error(
+          ("max_steps: expected a value >= 1, got " + std::to_string(max_steps)).c_str());
+    BatchCode bc;
+    if (code == "native")
+      bc = BatchCode::native;
+    else if (code == "portable")
+      bc = BatchCode::portable;
+    else
+      throw nb::value_error(("code: expected 'native' or 'portable', got '" + code + "'").c_str());
+    const ForagerModel& model = paper_model();
+    if (lanes == 0) {  // the widest the CPU runs natively; the portable code's 8 lanes otherwise
+      if (bc == BatchCode::native && !ForagerBatch<8>::supports(model)) {
+        lanes = ForagerBatch<4>::supports(model) ? 4 : 8;
+        if (lanes == 8) bc = BatchCode::portable;
+      } else {
+        lanes = 8;
+      }
+    }
+    if (lanes != 4 && lanes != 8)
+      throw nb::value_error(
+          ("lanes: expected 0, 4 or 8, got " + std::to_string(lanes)).c_str());
+    if (bc == BatchCode::native &&
+        !(lanes == 4 ? ForagerBatch<4>::supports(model) : ForagerBatch<8>::supports(model)))
+      throw nb::value_error(("lanes: this CPU has no native code for " + std::to_string(lanes) +
+                             " lanes (code='portable' runs them)")
+                                .c_str());
+    if (lanes == 4)
+      impl_ = std::make_unique<Envs<4>>(model, n, m, *c, max_steps, bc, out_);
+    else
+      impl_ = std::make_unique<Envs<8>>(model, n, m, *c, max_steps, bc, out_);
+    code_ = bc == BatchCode::native ? "native" : "portable";
+  }
+
+  std::size_t size() const { return n_; }
+  int lanes() const { return impl_->lanes(); }
+  const std::string& code() const { return code_; }
+
+  void reset(std::size_t env, std::optional<std::uint64_t> seed) {
+    if (env >= n_)
+      throw nb::index_error(("env: expected an index below " + std::to_string(n_) + ", got " +
+                             std::to_string(env))
+                                .c_str());
+    try {
+      impl_->reset(env, seed);
+    } catch (const InvalidInput& e) {
+      throw nb::value_error(e.what());
+    }
+#if defined(UNSTUCK_PYTHON_RENDER)
+    if (record_ && env == 0) {
+      ForagerState& s = scratch();
+      impl_->store(0, s);
+      recorder_.emplace(paper_model(), s);
+    }
+#endif
+  }
+
+  // Whether env 0's path is recorded for render() (from its next reset on).
+  void set_record(bool on) {
+#if defined(UNSTUCK_PYTHON_RENDER)
+    record_ = on;
+    if (!on) recorder_.reset();
+#else
+    if (on) throw nb::value_error("render_mode: this build of unstuck has no renderer (Cairo)");
+#endif
+  }
+
+#if defined(UNSTUCK_PYTHON_RENDER)
+  // The arena and env 0's path since its last reset, drawn by the figures' renderer
+  // (render::draw_path_figure) `width` pixels wide: an (H, width, 3) uint8 RGB image.
+  nb::ndarray<nb::numpy, std::uint8_t, nb::ndim<3>> render(int width) {
+    if (!recorder_)
+      throw nb::value_error("render: no path recorded (render_mode='rgb_array', then reset())");
+    if (width < 64 || width > 8192)
+      throw nb::value_error(
+          ("width: expected 64 to 8192 pixels, got " + std::to_string(width)).c_str());
+    render::PathRecorder copy = *recorder_;
+    const render::PathRecord record = copy.take();
+    const ForagerModel& model = paper_model();
+    const render::ArenaLayout layout = render::arena_layout(model.scenario(), "", width);
+    const int w = width, h = static_cast<int>(std::ceil(layout.height));
+    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+    cairo_t* cr = cairo_create(surface);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    render::draw_path_figure(cr, layout, model, record, "", "");
+    cairo_destroy(cr);
+    cairo_surface_flush(surface);
+    const bool ok = cairo_surface_status(surface) == CAIRO_STATUS_SUCCESS;
+    auto pixels = std::make_unique<std::uint8_t[]>(static_cast<std::size_t>(w) * h * 3);
+    if (ok) {
+      const unsigned char* data = cairo_image_surface_get_data(surface);
+      const int stride = cairo_image_surface_get_stride(surface);
+      for (int y = 0; y < h; ++y) {
+        const auto* row = reinterpret_cast<const std::uint32_t*>(data + y * stride);
+        for (int x = 0; x < w; ++x) {
+          std::uint8_t* px = &pixels[(static_cast<std::size_t>(y) * w + x) * 3];
+          px[0] = static_cast<std::uint8_t>(row[x] >> 16);  // 0x00RRGGBB in native order
+          px[1] = static_cast<std::uint8_t>(row[x] >> 8);
+          px[2] = static_cast<std::uint8_t>(row[x]);
+        }
+      }
+    }
+    cairo_surface_destroy(surface);
+    if (!ok) throw std::runtime_error("render: Cairo could not draw the image");
+    std::uint8_t* data = pixels.release();
+    nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<std::uint8_t*>(p); });
+    return {data, {static_cast<std::size_t>(h), static_cast<std::size_t>(w), 3}, owner};
+  }
+#endif
+
+  void step(nb::ndarray<const double, nb::c_contig, nb::device::cpu, nb::ndim<2>> actions) {
+    if (actions.shape(0) != n_ || actions.shape(1) != 2)
+      throw nb::value_error(("actions: expected shape (" + std::to_string(n_) + ", 2), got (" +
+                             std::to_string(actions.shape(0)) + ", " +
+                             std::to_string(actions.shape(1)) + ")")
+                                .c_str());
+    const double* a = actions.data();
+    try {
+      nb::gil_scoped_release release;
+      impl_->step(a);
+    } catch (const InvalidInput& e) {
+      throw nb::value_error(e.what());
+    }
+#if defined(UNSTUCK_PYTHON_RENDER)
+    if (recorder_) {
+      ForagerState& s = scratch();
+      impl_->store(0, s);
+      (*recorder_)(s);
+    }
+#endif
+  }
+
+  // The largest reading of a chemosensor: a live patch adds size / max(d², r²) <= size / r² =
+  // 1 / radius_per_sqrt_size² (r = radius_per_sqrt_size · sqrt(size)); a millionth more for the
+  // rounding of r².
+  double chem_bound() const {
+    const Scenario& sc = paper_model().scenario();
+    const double k = sc.food.radius_per_sqrt_size;
+    return static_cast<double>(sc.arena.patches.size()) / (k * k) * (1.0 + 1e-6);
+  }
+
+  Outputs& out() { return out_; }
+
+ private:
+#if defined(UNSTUCK_PYTHON_RENDER)
+  ForagerState& scratch() {
+    if (!scratch_) scratch_ = paper_model().make_state(0);
+    return *scratch_;
+  }
+  bool record_ = false;
+  std::optional<render::PathRecorder> recorder_;
+  std::optional<ForagerState> scratch_;
+#endif
+  std::size_t n_;
+  Outputs out_;
+  std::unique_ptr<EnvsBase> impl_;
+  std::string code_;
+};
+
+// A numpy view of one of the outputs (rows, then `cols` values a row if cols > 1), kept alive
+// by the ForagerEnvs object `owner`.
+template <class T>
+nb::object view(std::vector<T>& v, std::size_t rows, std::size_t cols, nb::handle owner) {
+  if (cols == 1) return nb::cast(nb::ndarray<nb::numpy, T>(v.data(), {rows}, owner));
+  return nb::cast(nb::ndarray<nb::numpy, T>(v.data(), {rows, cols}, owner));
+}
+nb::object bool_view(std::vector<std::uint8_t>& v, std::size_t rows, nb::handle owner) {
+  return nb::cast(nb::ndarray<nb::numpy, bool>(reinterpret_cast<bool*>(v.data()), {rows}, owner));
+}
+
+}  // namespace
+
+void bind_gym(nb::module_& m) {
+  nb::class_<ForagerEnvs>(
+      m, "_ForagerEnvs",
+      "N copies of the forager stepped together on SIMD lanes (the native part of "
+      "unstuck.gym's environments; see unstuck.forager_env).")
+      .def(nb::init<std::size_t, const std::string&, const std::string&, long long, int,
+                    const std::string&>(),
+           "num_envs"_a, "action_mode"_a, "condition"_a, "max_steps"_a, "lanes"_a = 0,
+           "code"_a = "native")
+      .def_prop_ro("num_envs", &ForagerEnvs::size)
+      .def_prop_ro("lanes", &ForagerEnvs::lanes)
+      .def_prop_ro("code", &ForagerEnvs::code)
+      .def_prop_ro("chem_bound", &ForagerEnvs::chem_bound,
+                   "The largest value a chemosensor reads (the observation space's bound).")
+      .def("set_record", &ForagerEnvs::set_record, "on"_a,
+           "Records env 0's path for render() from its next reset on.")
+#if defined(UNSTUCK_PYTHON_RENDER)
+      .def("render", &ForagerEnvs::render, "width"_a = 480,
+           "The arena and env 0's path drawn by the figures' renderer: (H, width, 3) uint8 RGB.")
+#endif
+      .def("reset", &ForagerEnvs::reset, "env"_a, "seed"_a = nb::none(),
+           "Starts env's next episode (of `seed`'s if given: its first).")
+      .def("step", &ForagerEnvs::step, "actions"_a.noconvert(),
+           "One step of every env (float64 (num_envs, 2) actions); the GIL is released.")
+      .def(
+          "outputs",
+          [](nb::handle self) {
+            ForagerEnvs& e = nb::cast<ForagerEnvs&>(self);
+            Outputs& o = e.out();
+            const std::size_t n = e.size();
+            nb::dict d;
+            d["obs"] = view(o.obs, n, 3, self);
+            d["reward"] = view(o.reward, n, 1, self);
+            d["terminated"] = bool_view(o.terminated, n, self);
+            d["truncated"] = bool_view(o.truncated, n, self);
+            d["pose"] = view(o.pose, n, 3, self);
+            d["patches_left"] = view(o.patches_left, n, 1, self);
+            d["stasis"] = view(o.stasis, n, 1, self);
+            d["cyclic"] = view(o.cyclic, n, 1, self);
+            d["gate"] = view(o.gate, n, 1, self);
+            d["steps"] = view(o.steps, n, 1, self);
+            return d;
+          },
+          "Views (no copies) of the arrays every reset and step writes, by name.");
+}
+
+}  // namespace unstuck::python
