@@ -90,8 +90,9 @@ struct Coverage {
 // whose index satisfies reset_at(k, a) are reset in both. Compares the bits of every output.
 template <class ResetAt>
 void compare(const DetectorParams& p, std::size_t agents, std::size_t sensors, long long steps,
-             ResetAt reset_at, Coverage& cover) {
-  DetectorBank bank(p, agents, sensors);
+             ResetAt reset_at, Coverage& cover,
+             DetectorBank::Code code = DetectorBank::Code::native) {
+  DetectorBank bank(p, agents, sensors, code);
   std::vector<std::unique_ptr<Single>> single;
   for (std::size_t a = 0; a < agents; ++a) single.push_back(std::make_unique<Single>(p, sensors));
   Streams streams(agents, sensors, p, 7 + sensors);
@@ -137,16 +138,21 @@ bool never(long long, std::size_t) {
 }
 
 TEST(DetectorBank, EveryAgentMatchesItsOwnDetectorsBitForBit) {
-  for (const std::size_t sensors : {1u, 2u, 3u, 5u}) {
-    for (const double lambda : {2.0, 1.0, 1.5}) {
-      SCOPED_TRACE("sensors " + std::to_string(sensors) + " lambda " + std::to_string(lambda));
-      Coverage cover;
-      compare(variant(0.1, lambda), 37, sensors, 1500, never, cover);
-      // The streams reach every case, so the comparison is not vacuous.
-      EXPECT_GT(cover.saturated, 0);
-      EXPECT_GT(cover.hits, 0);
-      EXPECT_GT(cover.gated, 0);
-      EXPECT_GT(cover.reset_by_reward, 0);
+  // 37 agents: whole blocks of lanes and a part-filled last one; the native code (AVX-512 or
+  // AVX2 where the CPU has them) and the portable one.
+  for (const auto code : {DetectorBank::Code::native, DetectorBank::Code::portable}) {
+    for (const std::size_t sensors : {1u, 2u, 3u, 5u}) {
+      for (const double lambda : {2.0, 1.0, 1.5}) {
+        SCOPED_TRACE("sensors " + std::to_string(sensors) + " lambda " + std::to_string(lambda) +
+                     (code == DetectorBank::Code::native ? " native" : " portable"));
+        Coverage cover;
+        compare(variant(0.1, lambda), 37, sensors, 1500, never, cover, code);
+        // The streams reach every case, so the comparison is not vacuous.
+        EXPECT_GT(cover.saturated, 0);
+        EXPECT_GT(cover.hits, 0);
+        EXPECT_GT(cover.gated, 0);
+        EXPECT_GT(cover.reset_by_reward, 0);
+      }
     }
   }
 }

@@ -267,6 +267,46 @@ TYPED_TEST(ForagerBatchTest, OnlyBusyLanesAdvance) {
   EXPECT_EQ(batch.position(last), batch.position(0));
 }
 
+TYPED_TEST(ForagerBatchTest, AnActionMovesOnlyTheLanesItsMasksSelect) {
+  // A policy's action (lanes/action.hpp) on some lanes: motor rates on lane 0, currents into
+  // LMI and RMI on lane 1 (a gated condition, so that they reach the motors); every other lane
+  // steps with the bits of the step without an action, and the two driven lanes leave their
+  // twins' paths.
+  constexpr int kLanes = TestFixture::kLanes;
+  const ForagerModel& model = this->model_;
+  typename TestFixture::Batch batch(model);
+  std::vector<ForagerState> twins;
+  std::vector<Condition> conditions;
+  for (int lane = 0; lane < kLanes; ++lane) {
+    const Condition c = lane == 1 ? testing::condition("random")
+                                  : all_conditions()[static_cast<std::size_t>(lane) %
+                                                     all_conditions().size()];
+    conditions.push_back(c);
+    twins.push_back(model.make_state(trial_seed(5, c, lane)));
+    batch.load(lane, c, twins.back());
+  }
+  ActionLanes<kLanes> action;
+  action.motors[0] = -1;
+  action.motor_left[0] = 0.9;
+  action.motor_right[0] = 0.4;
+  action.currents[1] = -1;
+  action.current_left[1] = 1.0;
+  action.current_right[1] = -1.0;
+  ForagerState out = twins[0];
+  for (int k = 0; k < 3000; ++k) {
+    batch.step(&action);
+    for (int lane = 0; lane < kLanes; ++lane) model.step(conditions[lane], twins[lane]);
+  }
+  for (int lane = 0; lane < kLanes; ++lane) {
+    batch.store(lane, out);
+    if (lane < 2) {
+      EXPECT_NE(out.position, twins[lane].position) << "lane " << lane;
+    } else {
+      expect_same_state(out, twins[lane], conditions[lane].name().data());
+    }
+  }
+}
+
 TYPED_TEST(ForagerBatchTest, StoodStillMeansPinnedWithASettledNetwork) {
   // A reactive agent pressed against a barrier for 20,000 steps has settled; a fresh one moves.
   const ForagerModel& model = this->model_;
