@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -297,6 +298,7 @@ class ForagerEnvs {
       throw nb::index_error(("env: expected an index below " + std::to_string(n_) + ", got " +
                              std::to_string(env))
                                 .c_str());
+    const std::lock_guard<std::mutex> lock(mutex_);
     try {
       impl_->reset(env, seed);
     } catch (const InvalidInput& e) {
@@ -314,6 +316,7 @@ class ForagerEnvs {
   // Whether env 0's path is recorded for render() (from its next reset on).
   void set_record(bool on) {
 #if defined(UNSTUCK_PYTHON_RENDER)
+    const std::lock_guard<std::mutex> lock(mutex_);
     record_ = on;
     if (!on) recorder_.reset();
 #else
@@ -325,6 +328,7 @@ class ForagerEnvs {
   // The arena and env 0's path since its last reset, drawn by the figures' renderer
   // (render::draw_path_figure) `width` pixels wide: an (H, width, 3) uint8 RGB image.
   nb::ndarray<nb::numpy, std::uint8_t, nb::ndim<3>> render(int width) {
+    const std::lock_guard<std::mutex> lock(mutex_);
     if (!recorder_)
       throw nb::value_error("render: no path recorded (render_mode='rgb_array', then reset())");
     if (width < 64 || width > 8192)
@@ -374,17 +378,18 @@ class ForagerEnvs {
     const double* a = actions.data();
     try {
       nb::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
       impl_->step(a);
+#if defined(UNSTUCK_PYTHON_RENDER)
+      if (recorder_) {
+        ForagerState& s = scratch();
+        impl_->store(0, s);
+        (*recorder_)(s);
+      }
+#endif
     } catch (const InvalidInput& e) {
       throw nb::value_error(e.what());
     }
-#if defined(UNSTUCK_PYTHON_RENDER)
-    if (recorder_) {
-      ForagerState& s = scratch();
-      impl_->store(0, s);
-      (*recorder_)(s);
-    }
-#endif
   }
 
   // The largest reading of a chemosensor: a live patch adds size / max(d², r²) <= size / r² =
@@ -408,6 +413,7 @@ class ForagerEnvs {
   std::optional<render::PathRecorder> recorder_;
   std::optional<ForagerState> scratch_;
 #endif
+  std::mutex mutex_;  // keeps two threads' calls on one object whole (step runs without the GIL)
   std::size_t n_;
   Outputs out_;
   std::unique_ptr<EnvsBase> impl_;

@@ -4,6 +4,8 @@ and actions mean, the bad arguments, and render_mode="rgb_array"."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -31,8 +33,10 @@ def actions(mode: str, rng: np.random.Generator, shape) -> np.ndarray:
 
 @pytest.mark.parametrize("mode", MODES)
 def test_check_env(mode):
-    check_env(make(mode))
-    check_env(make(mode, render_mode="rgb_array"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # not even a warning (an unbounded space, a bad dtype)
+        check_env(make(mode))
+        check_env(make(mode, render_mode="rgb_array"))
 
 
 def episode(env, seed, steps, mode, action_seed):
