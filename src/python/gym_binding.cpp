@@ -4,6 +4,8 @@
 // truncations and the info's pose, patches and detector levels written into arrays this object
 // owns, which Python views without copying. python/unstuck/forager_env.py builds the single and
 // the vector environment on it; their docstrings say what each value is.
+#include "gym_binding.hpp"
+
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
@@ -21,7 +23,6 @@
 #include <vector>
 
 #include "forager_batch.hpp"
-#include "gym_binding.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/forager.hpp"
@@ -97,8 +98,16 @@ class EnvsBase {
 // The output arrays, one row per environment.
 struct Outputs {
   explicit Outputs(std::size_t n)
-      : obs(3 * n), reward(n), terminated(n), truncated(n), pose(3 * n), patches_left(n),
-        stasis(n), cyclic(n), gate(n), steps(n) {}
+      : obs(3 * n),
+        reward(n),
+        terminated(n),
+        truncated(n),
+        pose(3 * n),
+        patches_left(n),
+        stasis(n),
+        cyclic(n),
+        gate(n),
+        steps(n) {}
   std::vector<double> obs;  // chem_left, chem_right, taste
   std::vector<double> reward;
   std::vector<std::uint8_t> terminated, truncated;
@@ -113,8 +122,16 @@ class Envs final : public EnvsBase {
  public:
   Envs(const ForagerModel& model, std::size_t n, ActionMode mode, Condition condition,
        long long max_steps, BatchCode code, Outputs& out)
-      : model_(model), n_(n), mode_(mode), condition_(condition), max_steps_(max_steps),
-        out_(out), base_(n), episode_(n, -1), food_(n), pending_(n, 0) {
+      : model_(model),
+        n_(n),
+        mode_(mode),
+        condition_(condition),
+        max_steps_(max_steps),
+        out_(out),
+        base_(n),
+        episode_(n, -1),
+        food_(n),
+        pending_(n, 0) {
     const std::size_t batches = (n + W - 1) / W;
     for (std::size_t b = 0; b < batches; ++b)
       batches_.push_back(std::make_unique<ForagerBatch<W>>(model, code));
@@ -275,8 +292,7 @@ class ForagerEnvs {
       }
     }
     if (lanes != 4 && lanes != 8)
-      throw nb::value_error(
-          ("lanes: expected 0, 4 or 8, got " + std::to_string(lanes)).c_str());
+      throw nb::value_error(("lanes: expected 0, 4 or 8, got " + std::to_string(lanes)).c_str());
     if (bc == BatchCode::native &&
         !(lanes == 4 ? ForagerBatch<4>::supports(model) : ForagerBatch<8>::supports(model)))
       throw nb::value_error(("lanes: this CPU has no native code for " + std::to_string(lanes) +
@@ -295,9 +311,9 @@ class ForagerEnvs {
 
   void reset(std::size_t env, std::optional<std::uint64_t> seed) {
     if (env >= n_)
-      throw nb::index_error(("env: expected an index below " + std::to_string(n_) + ", got " +
-                             std::to_string(env))
-                                .c_str());
+      throw nb::index_error(
+          ("env: expected an index below " + std::to_string(n_) + ", got " + std::to_string(env))
+              .c_str());
     const std::lock_guard<std::mutex> lock(mutex_);
     try {
       impl_->reset(env, seed);
@@ -401,7 +417,9 @@ class ForagerEnvs {
     return static_cast<double>(sc.arena.patches.size()) / (k * k) * (1.0 + 1e-6);
   }
 
-  Outputs& out() { return out_; }
+  Outputs& out() {
+    return out_;
+  }
 
  private:
 #if defined(UNSTUCK_PYTHON_RENDER)
