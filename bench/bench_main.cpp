@@ -98,12 +98,31 @@ void batch_agent_step(benchmark::State& st, Condition c) {
   for (int lane = 0; lane < kLanes; ++lane)
     batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
   long long restarts = 0;
+  // As run_experiment does, a lane whose gate the recurrence detector feeds restarts on a batch
+  // step that is a multiple of the detector's stride (idle until then), so that the lanes check
+  // on the same steps.
+  const long long stride = c.def().gate_recurrence ? m.scenario().detectors.recurrence.stride : 1;
+  long long clock = 0;
+  std::array<bool, kLanes> waiting{};
   for (auto _ : st) {
-    batch.step();
-    for (int lane = 0; lane < kLanes; ++lane) {
-      if (batch.patches_left(lane) == 0 || batch.steps(lane) >= kTrialCap ||
-          batch.fault_step(lane) >= 0) {
+    if (clock % stride == 0) {
+      for (int lane = 0; lane < kLanes; ++lane) {
+        if (!waiting[static_cast<std::size_t>(lane)]) continue;
+        waiting[static_cast<std::size_t>(lane)] = false;
         batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
+      }
+    }
+    batch.step();
+    ++clock;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      if (batch.busy(lane) && (batch.patches_left(lane) == 0 || batch.steps(lane) >= kTrialCap ||
+                               batch.fault_step(lane) >= 0)) {
+        if (clock % stride == 0) {
+          batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
+        } else {
+          batch.release(lane);
+          waiting[static_cast<std::size_t>(lane)] = true;
+        }
         ++restarts;
       }
     }

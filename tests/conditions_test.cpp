@@ -32,11 +32,27 @@ std::vector<std::string> names() {
   return out;
 }
 
-TEST(Conditions, TheBuiltInTableIsThePapersFive) {
+// The built-in rows with a paper row: the paper's experiment, the table the other tests extend.
+std::vector<ConditionDef> paper_rows() {
+  std::vector<ConditionDef> out;
+  for (const ConditionDef& d : condition_table())
+    if (d.paper) out.push_back(d);
+  return out;
+}
+
+TEST(Conditions, TheBuiltInTableIsThePapersFiveAndStasisRecurrence) {
   EXPECT_EQ(names(), (std::vector<std::string>{"reactive", "random", "stasis", "stasis+noise",
-                                               "stasis+cyclic"}));
+                                               "stasis+cyclic", "stasis+recurrence"}));
   EXPECT_EQ(condition_table_error(condition_table()), "");
-  EXPECT_EQ(condition_choices(), "reactive, random, stasis, stasis+noise or stasis+cyclic");
+  EXPECT_EQ(condition_choices(),
+            "reactive, random, stasis, stasis+noise, stasis+cyclic or stasis+recurrence");
+  // The paper's experiment, what reproduce and ExperimentConfig run by default, is its five.
+  std::vector<std::string> paper;
+  for (const Condition c : paper_conditions()) paper.emplace_back(c.name());
+  EXPECT_EQ(paper, (std::vector<std::string>{"reactive", "random", "stasis", "stasis+noise",
+                                             "stasis+cyclic"}));
+  EXPECT_EQ(ExperimentConfig{}.conditions, paper_conditions());
+  EXPECT_FALSE(testing::condition("stasis+recurrence").def().paper);
   for (const ConditionDef& d : condition_table()) {
     EXPECT_EQ(d.label, d.name);
     EXPECT_EQ(d.strategy, Strategy::gated_injection) << d.name;
@@ -48,13 +64,17 @@ TEST(Conditions, TheBuiltInTableIsThePapersFive) {
 // The seed slots are the conditions' places in the paper's order, as they always were: every
 // trial keeps its seed (the golden files pin the trials themselves).
 TEST(Conditions, EachConditionKeepsItsSeedSlot) {
-  const std::vector<Condition> all = all_conditions();
+  const std::vector<Condition> all = paper_conditions();
   ASSERT_EQ(all.size(), 5u);
   for (std::size_t i = 0; i < all.size(); ++i) {
     EXPECT_EQ(all[i].index(), i);
     EXPECT_EQ(all[i].def().stream, i) << all[i].name();
     EXPECT_EQ(trial_seed(7, all[i], 3), derive_seed(7, i, 3)) << all[i].name();
   }
+  // Slot 5 is left to the tests' added rows.
+  const Condition recurrence = testing::condition("stasis+recurrence");
+  EXPECT_EQ(recurrence.index(), 5u);
+  EXPECT_EQ(trial_seed(7, recurrence, 3), derive_seed(7, 6, 3));
 }
 
 TEST(Conditions, BehaviourFlagsAreThePapers) {
@@ -73,6 +93,11 @@ TEST(Conditions, BehaviourFlagsAreThePapers) {
   const ConditionDef& cyclic = testing::condition("stasis+cyclic").def();
   EXPECT_TRUE(cyclic.gate_stasis && cyclic.gate_cyclic && cyclic.inject);
   EXPECT_FALSE(cyclic.gate_fixed || cyclic.motor_noise);
+  const ConditionDef& recurrence = testing::condition("stasis+recurrence").def();
+  EXPECT_TRUE(recurrence.gate_stasis && recurrence.gate_recurrence && recurrence.inject);
+  EXPECT_FALSE(recurrence.gate_fixed || recurrence.gate_cyclic || recurrence.motor_noise);
+  for (const ConditionDef& d : condition_table())
+    EXPECT_EQ(d.gate_recurrence, d.name == "stasis+recurrence") << d.name;
   // Only the reactive agent draws nothing and never opens its gate.
   for (const Condition c : all_conditions())
     EXPECT_EQ(c.deterministic(), c.name() == "reactive") << c.name();
@@ -80,6 +105,7 @@ TEST(Conditions, BehaviourFlagsAreThePapers) {
   EXPECT_FALSE(ConditionDef{.inject = true}.deterministic());
   EXPECT_FALSE(ConditionDef{.motor_noise = true}.deterministic());
   EXPECT_FALSE(ConditionDef{.gate_fixed = true}.deterministic());
+  EXPECT_FALSE(ConditionDef{.gate_recurrence = true}.deterministic());
 }
 
 // The paper's Table 1 (and its text for the reactive agent), the one copy in the sources.
@@ -111,13 +137,14 @@ TEST(Conditions, NamesParseToTheirRows) {
   EXPECT_FALSE(parse_condition("stasis_cyclic"));
   EXPECT_FALSE(parse_condition(""));
   EXPECT_EQ(Condition(), Condition::at(0));
-  EXPECT_THROW(Condition::at(5), std::out_of_range);
+  EXPECT_EQ(parse_condition("stasis+recurrence")->index(), 5u);
+  EXPECT_THROW(Condition::at(6), std::out_of_range);
 }
 
 // Each check names the row and the field.
 TEST(Conditions, TableChecksNameTheRowAndField) {
   const auto error_with = [](ConditionDef extra) {
-    std::vector<ConditionDef> table(condition_table().begin(), condition_table().end());
+    std::vector<ConditionDef> table = paper_rows();
     table.push_back(extra);
     return condition_table_error(table);
   };
@@ -150,6 +177,20 @@ TEST(Conditions, TableChecksNameTheRowAndField) {
   EXPECT_EQ(error_with(d), "condition table, row 5 (new): gate: the cyclic level feeds the gate "
                            "only with the stasis level");
   d = ok;
+  d.gate_recurrence = true;
+  EXPECT_EQ(error_with(d),
+            "condition table, row 5 (new): gate: the recurrence level feeds the "
+            "gate only with the stasis level");
+  d.gate_stasis = true;
+  EXPECT_EQ(error_with(d), "");
+  d.gate_cyclic = true;
+  EXPECT_EQ(error_with(d),
+            "condition table, row 5 (new): gate: the cyclic or the recurrence level, not both");
+  d.gate_cyclic = false;
+  d.gate_fixed = true;
+  EXPECT_EQ(error_with(d),
+            "condition table, row 5 (new): gate: fixed or from the detectors, not both");
+  d = ok;
   d.paper = PaperRow{.trials = 100, .found_all = 101};
   EXPECT_EQ(error_with(d),
             "condition table, row 5 (new): paper: expected 0 <= found_all <= trials, trials >= 1");
@@ -160,23 +201,24 @@ TEST(Conditions, AnOverrideIsCheckedAndUndone) {
   const std::vector<ConditionDef> bad = {ConditionDef{.name = "a", .label = "a"},
                                          ConditionDef{.name = "b", .label = "b"}};  // streams 0
   EXPECT_THROW(ConditionTableOverride{bad}, std::invalid_argument);
-  EXPECT_EQ(condition_table().size(), 5u);
+  EXPECT_EQ(condition_table().size(), 6u);
   const std::vector<ConditionDef> one = {ConditionDef{.name = "only", .label = "only"}};
   {
     const ConditionTableOverride scoped(one);
     EXPECT_EQ(names(), std::vector<std::string>{"only"});
     EXPECT_EQ(condition_choices(), "only");
   }
-  EXPECT_EQ(condition_table().size(), 5u);
+  EXPECT_EQ(condition_table().size(), 6u);
 }
 
-// The paper's five and two more rows, each added as one ConditionDef: a twin of stasis+cyclic
-// in a seed slot of its own, drawn against time too, and a combination no built-in row has
-// (both detectors and motor noise). Nothing else in unstuck is told about them.
+// The paper's five (the built-in rows with a paper row) and two more rows, each added as one
+// ConditionDef: a twin of stasis+cyclic in a seed slot of its own, drawn against time too, and a
+// combination no built-in row has (both detectors and motor noise). Nothing else in unstuck is
+// told about them.
 class AddedRows : public ::testing::Test {
  protected:
   static std::vector<ConditionDef> table() {
-    std::vector<ConditionDef> t(condition_table().begin(), condition_table().end());
+    std::vector<ConditionDef> t = paper_rows();
     t.push_back({.name = "twin", .label = "stasis+cyclic twin", .colour = 0x0072B2,
                  .gate_stasis = true, .gate_cyclic = true, .inject = true, .stream = 9,
                  .timeline = true});
@@ -186,7 +228,8 @@ class AddedRows : public ::testing::Test {
     return t;
   }
   static ExperimentConfig config(int lanes) {
-    ExperimentConfig c;  // every condition of the table, by default
+    ExperimentConfig c;
+    c.conditions = all_conditions();  // every condition of the table
     c.trials = 4;
     c.seed = 3;
     c.max_steps = 4000;
@@ -331,6 +374,8 @@ TEST(Conditions, NotesDescribeTheFlags) {
             "reaches the motors at every step (not shown by colour).");
   EXPECT_EQ(render::condition_note(testing::condition("stasis+cyclic").def(), p),
             "The stasis and cycle detectors together open the gate.");
+  EXPECT_EQ(render::condition_note(testing::condition("stasis+recurrence").def(), p),
+            "The stasis and recurrence detectors together open the gate.");
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +14,7 @@
 
 #include "condition_names.hpp"
 #include "unstuck/arena_families.hpp"
+#include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/trial.hpp"
@@ -140,6 +143,113 @@ TYPED_TEST(ForagerBatchTest, EveryLaneGivesTheScalarStepsBitsInEveryCondition) {
     this->expect_lanes_match_scalar(this->model_, states, conditions, 30000, 997);
     if (this->HasFailure()) return;
   }
+}
+
+// The paper scenario with a recurrence detector that checks every third sample and counts
+// coarser returns, so that its level moves within a test's few thousand steps.
+Scenario quick_recurrence_scenario() {
+  Scenario s = paper_scenario();
+  s.detectors.recurrence = {.slots = 16,
+                            .stride = 3,
+                            .lag = 2.0,
+                            .tolerance = 0.02,
+                            .excursion = 0.05,
+                            .growth = 0.05,
+                            .decay = 0.02};
+  return s;
+}
+
+TYPED_TEST(ForagerBatchTest, StasisRecurrenceLanesGiveTheScalarBitsWhereverTheirChecksFall) {
+  // Every lane stasis+recurrence, or every other one beside stasis+cyclic lanes (whose ring
+  // stays untouched); some lanes start at step 0 (their checks on the same steps), others
+  // stepped on alone first (checks on other steps). The paper's recurrence constants, and
+  // quicker ones whose level moves within the run.
+  const Condition recurrence = testing::condition("stasis+recurrence");
+  const Condition cyclic = testing::condition("stasis+cyclic");
+  for (const Scenario& sc : {paper_scenario(), quick_recurrence_scenario()}) {
+    const ForagerModel model(sc);
+    for (const bool mixed : {false, true}) {
+      std::vector<ForagerState> states;
+      std::vector<Condition> conditions;
+      for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
+        conditions.push_back(mixed && lane % 2 == 1 ? cyclic : recurrence);
+        ForagerState st = model.make_state(trial_seed(19, conditions.back(), lane));
+        for (int k = 0; k < (lane % 3) * 7; ++k) model.step(conditions.back(), st);
+        states.push_back(std::move(st));
+      }
+      this->expect_lanes_match_scalar(model, states, conditions, 20000, 1021);
+      if (this->HasFailure()) return;
+    }
+  }
+}
+
+// The recurrence stage of the step is the library's RecurrenceDetector on the watched sensors
+// (LSI, RSI, TS after the step), and the gate is gate_weight() of σ and r; a condition whose gate
+// it does not feed never runs it.
+TEST(ForagerRecurrence, AGatedAgentsLevelIsTheRecurrenceDetectorsOnItsSensors) {
+  const Condition c = testing::condition("stasis+recurrence");
+  double r_max = 0.0;
+  long long returns = 0;
+  for (const Scenario& sc : {paper_scenario(), quick_recurrence_scenario()}) {
+    const ForagerModel model(sc);
+    const ForagerModel::Wiring& w = model.wiring();
+    const DetectorParams& p = model.scenario().detectors;
+    for (int trial = 0; trial < 3; ++trial) {
+      ForagerState s = model.make_state(trial_seed(11, c, trial));
+      RecurrenceDetector recurrence(p.recurrence, 3, p.dt);
+      StasisDetector stasis(p.stasis, 3, p.dt);
+      for (int k = 0; k < 15000 && s.patches_left > 0; ++k) {
+        model.step(c, s);
+        const std::array<double, 3> x = {s.network.rate[w.lsi], s.network.rate[w.rsi],
+                                         s.network.rate[w.ts]};
+        const double r = recurrence.observe(x);
+        const double sigma = stasis.observe(x, s.taste);
+        ASSERT_EQ(bits(s.recurrence.level()), bits(r)) << "trial " << trial << " step " << k;
+        ASSERT_EQ(s.recurrence.checks, recurrence.checks()) << "step " << k;
+        ASSERT_EQ(s.recurrence.last_return != 0, recurrence.last_return()) << "step " << k;
+        ASSERT_EQ(bits(s.stasis.level()), bits(sigma)) << "step " << k;
+        ASSERT_EQ(bits(s.gate), bits(gate_weight(p.gate, sigma, r))) << "step " << k;
+        r_max = std::max(r_max, r);
+        returns += recurrence.last_return() && s.recurrence.phase == 0;
+      }
+    }
+  }
+  EXPECT_GT(r_max, 0.0);  // the streams exercise the level, not only its zero
+  EXPECT_GT(returns, 0);
+  // A stasis+cyclic agent's recurrence state stays as make_state left it.
+  const ForagerModel model(quick_recurrence_scenario());
+  ForagerState s = model.make_state(5);
+  for (int k = 0; k < 3000; ++k) model.step(testing::condition("stasis+cyclic"), s);
+  EXPECT_EQ(s.recurrence.checks, 0);
+  EXPECT_EQ(s.recurrence.phase, 0);
+  EXPECT_EQ(s.recurrence.r, 0.0);
+}
+
+// run_experiment's batches start stasis+recurrence trials on batch steps that are multiples of
+// the detector's stride (so that lanes check together); the results are those of one trial at a
+// time all the same. 2,990 steps is no multiple of the stride 20, so lanes refill off it.
+TEST(ForagerRecurrence, ExperimentsGiveTheSameRunsAtEveryLaneWidth) {
+  const ForagerModel model(paper_scenario());
+  ExperimentConfig config;
+  config.trials = 10;
+  config.seed = 23;
+  config.threads = 2;
+  config.max_steps = 2990;
+  config.conditions = {testing::condition("stasis+recurrence"), testing::condition("random"),
+                       testing::condition("stasis+cyclic")};
+  config.lanes = 1;
+  const ExperimentResult one = run_experiment(model, config);
+  for (const int lanes : {4, 8}) {
+    config.lanes = lanes;
+    const ExperimentResult wide = run_experiment(model, config);
+    ASSERT_TRUE(wide.complete);
+    for (std::size_t c = 0; c < config.conditions.size(); ++c)
+      EXPECT_EQ(wide.conditions[c].runs, one.conditions[c].runs)
+          << lanes << " lanes, " << config.conditions[c].name();
+  }
+  int found = 0;
+  for (const TrialResult& r : one.conditions[0].runs) found += r.found_all;
+  EXPECT_GT(found, 0);  // some trials end early, so lanes refill at other steps
 }
 
 TYPED_TEST(ForagerBatchTest, LanesMatchWithAGateExponentAndNetworkOfAnotherShape) {

@@ -47,6 +47,8 @@ struct ConditionDef {
   /// cyclic level c of the detectors flagged, or 0 if none is.
   bool gate_fixed = false;
   bool gate_stasis = false, gate_cyclic = false;
+  /// The recurrence detector's level r (docs/spec/recurrence.md) in the place of c, with σ.
+  bool gate_recurrence = false;
   /// Uniform [−a, a] into LMI and RMI each step, a = conditions.injection_amplitude.
   bool inject = false;
   /// Uniform [−a, a] into LM and RM each step, ungated, a = conditions.noise_amplitude.
@@ -61,7 +63,7 @@ struct ConditionDef {
   /// later step repeats (the reactive fixed-point shortcut applies).
   constexpr bool deterministic() const {
     return strategy == Strategy::gated_injection && !gate_fixed && !gate_stasis && !gate_cyclic &&
-           !inject && !motor_noise;
+           !gate_recurrence && !inject && !motor_noise;
   }
 };
 
@@ -89,14 +91,18 @@ class Condition {
 std::span<const ConditionDef> condition_table();
 /// Every condition of the table, in its order.
 std::vector<Condition> all_conditions();
+/// The rows with a paper row (the paper's experiment), in the table's order: what `reproduce`
+/// and ExperimentConfig run unless told which.
+std::vector<Condition> paper_conditions();
 std::optional<Condition> parse_condition(std::string_view name);
 /// The names, for messages: "reactive, random, stasis, stasis+noise or stasis+cyclic".
 std::string condition_choices();
 
 /// Why a table is not one the step and the outputs can run (empty if it is): at least one row
 /// and at most 256; names unique, of lower-case letters, digits, '+' and '-'; labels not empty;
-/// streams unique; a gate either fixed or from the detectors, the cyclic level only with the
-/// stasis level (the lane step's gate masks); colours 0xRRGGBB; a paper row's counts in range.
+/// streams unique; a gate either fixed or from the detectors, the cyclic or the recurrence level
+/// (not both) only with the stasis level (the lane step's gate masks); colours 0xRRGGBB; a paper
+/// row's counts in range.
 std::string condition_table_error(std::span<const ConditionDef> table);
 
 /// For tests: makes `table` the condition table while it lives (it must outlive this), after

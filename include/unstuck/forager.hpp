@@ -129,6 +129,8 @@ struct ScalarLanes {
   using Patches = std::vector<PatchState>;
   using Network = CtrnnState;
   using Stream = Rng;
+  using RealArray = std::vector<double>;  ///< a run-time number of Real
+  using IntArray = std::vector<std::int64_t>;
 };
 
 /// The stasis detector's state for the forager's three watched sensors (LSI, RSI, TS): the
@@ -158,6 +160,22 @@ struct BasicCycleState {
   static constexpr std::size_t sensors() { return 3; }
 };
 
+/// The recurrence detector's state (docs/spec/recurrence.md) for the three watched sensors, kept
+/// up by the conditions whose gate it feeds: the last check's sample, the ring of
+/// detectors.recurrence.slots samples (sensor-major: sensor i of slot j at i·slots + j) with each
+/// slot's flags (all ones once old enough; once the stream has been away from it), r, the samples
+/// since the last check, the checks so far, the next check's slot and whether the last check
+/// found a return.
+template <class T>
+struct BasicRecurrenceState {
+  typename T::Real last[3]{};
+  typename T::RealArray ring;
+  typename T::IntArray ring_ready, ring_away;
+  typename T::Real r{};
+  typename T::Int phase{}, checks{}, pos{}, last_return{};
+  typename T::Real level() const { return r; }
+};
+
 /// The whole mutable state of forager trials, one per lane of T (ScalarLanes: one trial; a copy
 /// is a snapshot). Defined once for every width: for_each_field() lists its fields, and loading
 /// and storing SIMD lanes, the tests' comparisons and the fixed-point key all go through it.
@@ -176,6 +194,7 @@ struct BasicForagerState {
   typename T::Network network;  ///< v, rate and net (the last step's total input, for inspection)
   BasicStasisState<T> stasis;
   BasicCycleState<T> cycle;
+  BasicRecurrenceState<T> recurrence;
   Real gate{};        ///< weight of the gated synapses used at the next step
   Real taste{};       ///< taste sensor of the last step (1 feeding, 0 not)
   Real chem_left{};   ///< concentration at the left chemosensor, last step
@@ -246,6 +265,19 @@ void BasicForagerState<T>::for_each_field(F&& f, First& first, S&... s) {
   f("cycle.c", first.cycle.c, s.cycle.c...);
   f("cycle.k", first.cycle.k, s.cycle.k...);
   f("cycle.hits", first.cycle.hits, s.cycle.hits...);
+  for (int i = 0; i < 3; ++i)
+    f("recurrence.last", first.recurrence.last[i], s.recurrence.last[i]...);
+  for (std::size_t j = 0; j < first.recurrence.ring.size(); ++j)
+    f("recurrence.ring", first.recurrence.ring[j], s.recurrence.ring[j]...);
+  for (std::size_t j = 0; j < first.recurrence.ring_ready.size(); ++j) {
+    f("recurrence.ring_ready", first.recurrence.ring_ready[j], s.recurrence.ring_ready[j]...);
+    f("recurrence.ring_away", first.recurrence.ring_away[j], s.recurrence.ring_away[j]...);
+  }
+  f("recurrence.r", first.recurrence.r, s.recurrence.r...);
+  f("recurrence.phase", first.recurrence.phase, s.recurrence.phase...);
+  f("recurrence.checks", first.recurrence.checks, s.recurrence.checks...);
+  f("recurrence.pos", first.recurrence.pos, s.recurrence.pos...);
+  f("recurrence.last_return", first.recurrence.last_return, s.recurrence.last_return...);
   for (int j = 0; j < 4; ++j) f("rng", stream_words(first)[j], stream_words(s)[j]...);
 }
 

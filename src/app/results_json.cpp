@@ -52,6 +52,7 @@ nlohmann::ordered_json conditions_to_json() {
     row["gate_fixed"] = d.gate_fixed;
     row["gate_stasis"] = d.gate_stasis;
     row["gate_cyclic"] = d.gate_cyclic;
+    row["gate_recurrence"] = d.gate_recurrence;
     row["inject"] = d.inject;
     row["motor_noise"] = d.motor_noise;
     row["strategy"] = std::string(strategy_name(d.strategy));

@@ -421,19 +421,19 @@ int conditions(const ConditionsOptions& opt) {
   }
   char line[256];
   // The paper's columns: found all of trials, mean and sd of the steps.
-  std::snprintf(line, sizeof line, "%-14s %-15s %-13s %-6s %-5s %6s %8s | %7s %7s %7s\n",
+  std::snprintf(line, sizeof line, "%-17s %-15s %-17s %-6s %-5s %6s %8s | %7s %7s %7s\n",
                 "condition", "strategy", "gate", "inject", "noise", "stream", "timeline", "paper",
                 "mean", "sd");
   std::cout << line;
   for (const ConditionDef& d : condition_table()) {
-    const std::string gate = d.gate_fixed ? "fixed"
-                             : d.gate_stasis && d.gate_cyclic ? "stasis+cyclic"
-                             : d.gate_stasis                  ? "stasis"
-                                                              : "shut";
+    const std::string gate = d.gate_fixed                         ? "fixed"
+                             : d.gate_stasis && d.gate_cyclic     ? "stasis+cyclic"
+                             : d.gate_stasis && d.gate_recurrence ? "stasis+recurrence"
+                             : d.gate_stasis                      ? "stasis"
+                                                                  : "shut";
     const std::string found =
         d.paper ? std::to_string(d.paper->found_all) + "/" + std::to_string(d.paper->trials) : "-";
-    std::snprintf(line, sizeof line,
-                  "%-14s %-15s %-13s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
+    std::snprintf(line, sizeof line, "%-17s %-15s %-17s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
                   std::string(d.name).c_str(), std::string(strategy_name(d.strategy)).c_str(),
                   gate.c_str(), d.inject ? "yes" : "no", d.motor_noise ? "yes" : "no",
                   static_cast<unsigned long long>(d.stream), d.timeline ? "yes" : "no",
@@ -443,8 +443,9 @@ int conditions(const ConditionsOptions& opt) {
   }
   std::cout << "\ngate: what sets the weight of the injection synapses: fixed "
                "(conditions.random_weight),\ngate_weight() of the stasis level (and the cyclic "
-               "level), or shut (0). stream: the trials'\nseed slot, derive_seed(seed, stream, "
-               "trial). paper: the paper's Table 1, where it ran the condition.\n";
+               "or the recurrence\nlevel), or shut (0). stream: the trials' seed slot, "
+               "derive_seed(seed, stream, trial).\npaper: the paper's Table 1, where it ran the "
+               "condition.\n";
   return 0;
 }
 

@@ -18,7 +18,7 @@ struct ReproduceOptions {
   std::string scenario;  ///< empty: the built-in paper scenario
   std::vector<std::string> settings;  ///< --set KEY=VALUE, applied on top of the scenario
   std::string out = "results";
-  std::vector<std::string> conditions;  ///< empty: every condition of the table
+  std::vector<std::string> conditions;  ///< empty: the rows with a paper row (paper_conditions)
   std::string starts = "independent";  ///< ExperimentConfig::starts: "independent" or "shared"
   std::string command_line;
   std::string resume;                    ///< --resume DIR: finish the run journaled there

@@ -95,7 +95,8 @@ int main(int argc, char** argv) {
   reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
   reproduce_cmd->add_option("--conditions", rep_conditions,
                             "Comma-separated subset of: " + table_names() +
-                                " (default: all; 'unstuck conditions' describes them)");
+                                " (default: the paper's, those with a Table 1 row; 'unstuck "
+                                "conditions' describes them)");
   reproduce_cmd
       ->add_option("--starts", rep.starts,
                    "Start poses: independent (each condition draws its own) or shared (trial "

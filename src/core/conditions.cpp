@@ -31,6 +31,10 @@ constexpr std::array kBuiltinTable = {
                  .paper = PaperRow{.trials = 100, .found_all = 100, .mean = 15438, .sd = 8587},
                  .gate_stasis = true, .gate_cyclic = true, .inject = true, .stream = 4,
                  .timeline = true},
+    // Not the paper's: stasis+cyclic with the recurrence detector (docs/spec/recurrence.md) in
+    // the cycle detector's place (issue 16).
+    ConditionDef{.name = "stasis+recurrence", .label = "stasis+recurrence", .colour = 0x0072B2,
+                 .gate_stasis = true, .gate_recurrence = true, .inject = true, .stream = 6},
 };
 
 // The first problem of a table, as (row, what); what == nullptr if there is none.
@@ -56,10 +60,14 @@ constexpr TableProblem table_problem(std::span<const ConditionDef> table) {
       return {i, "name: expected lower-case letters, digits, '+' and '-', not empty"};
     if (d.label.empty()) return {i, "label: expected text"};
     if (d.colour > 0xFFFFFF) return {i, "colour: expected 0xRRGGBB"};
-    if (d.gate_fixed && (d.gate_stasis || d.gate_cyclic))
+    if (d.gate_fixed && (d.gate_stasis || d.gate_cyclic || d.gate_recurrence))
       return {i, "gate: fixed or from the detectors, not both"};
     if (d.gate_cyclic && !d.gate_stasis)
       return {i, "gate: the cyclic level feeds the gate only with the stasis level"};
+    if (d.gate_recurrence && !d.gate_stasis)
+      return {i, "gate: the recurrence level feeds the gate only with the stasis level"};
+    if (d.gate_cyclic && d.gate_recurrence)
+      return {i, "gate: the cyclic or the recurrence level, not both"};
     if (d.paper && (d.paper->trials < 1 || d.paper->found_all < 0 ||
                     d.paper->found_all > d.paper->trials))
       return {i, "paper: expected 0 <= found_all <= trials, trials >= 1"};
@@ -104,6 +112,13 @@ std::vector<Condition> all_conditions() {
   std::vector<Condition> all;
   for (std::size_t i = 0; i < active_table.size(); ++i) all.push_back(Condition::at(i));
   return all;
+}
+
+std::vector<Condition> paper_conditions() {
+  std::vector<Condition> paper;
+  for (std::size_t i = 0; i < active_table.size(); ++i)
+    if (active_table[i].paper) paper.push_back(Condition::at(i));
+  return paper;
 }
 
 std::optional<Condition> parse_condition(std::string_view name) {

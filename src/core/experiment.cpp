@@ -179,10 +179,17 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       FailureClassifier classifier;
       int patches;
       int still = 0;
+      bool waiting = false;  // taken, not yet loaded (see `aligned` below)
     };
     const long long watch_from = config.max_steps - model.scenario().classify.window_steps;
     ForagerBatch<kLanes> batch(model);
     std::array<std::optional<Lane>, kLanes> lanes;
+    // A trial whose gate the recurrence detector feeds starts on a batch step that is a multiple
+    // of the detector's stride, so that all such lanes check on the same steps and the check's
+    // loop over the ring runs once for all of them. The trials' bits do not depend on it.
+    const long long stride = model.scenario().detectors.recurrence.stride;
+    long long clock = 0;  // batch steps so far
+    const auto aligned = [&] { return clock % stride == 0; };
     const auto fill = [&](int li) {
       std::optional<Lane>& lane = lanes[static_cast<std::size_t>(li)];
       lane.reset();
@@ -191,7 +198,8 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
         lane.emplace(Lane{*job, condition_of(*job), state_of(*job),
                           FailureClassifier(model.scenario().classify), 0});
         lane->patches = lane->state.patches_left;
-        batch.load(li, lane->condition, lane->state);
+        lane->waiting = lane->condition.def().gate_recurrence && !aligned();
+        if (!lane->waiting) batch.load(li, lane->condition, lane->state);
       }
     };
     for (int li = 0; li < kLanes; ++li) fill(li);
@@ -203,7 +211,17 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       // A batch step costs about the same however many lanes are busy: once the jobs have run
       // out, two or fewer trials go faster one after the other in the scalar step.
       const bool scalar_is_faster = busy <= 2 && next.load() >= n_jobs;
-      if (!scalar_is_faster) batch.step();
+      if (!scalar_is_faster) {
+        for (int li = 0; li < kLanes && aligned(); ++li) {
+          std::optional<Lane>& slot = lanes[static_cast<std::size_t>(li)];
+          if (slot && slot->waiting) {
+            slot->waiting = false;
+            batch.load(li, slot->condition, slot->state);
+          }
+        }
+        batch.step();
+        ++clock;
+      }
       if (--until_check == 0) {
         until_check = 4096;
         if (hooks.stop != nullptr && hooks.stop->load()) return;  // lanes' trials not done
@@ -213,6 +231,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
         if (!slot) continue;
         Lane& lane = *slot;
         bool ended = false;
+        if (lane.waiting && !scalar_is_faster) continue;
         if (!scalar_is_faster) {
           const long long step = batch.steps(li);
           if (step > watch_from) lane.classifier.observe(batch.position(li), batch.turn(li));
@@ -221,7 +240,7 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
           lane.still = batch.stood_still(li) ? lane.still + 1 : 0;
           if (!ended && !(lane.condition.deterministic() && lane.still >= 8)) continue;
         }
-        batch.store(li, lane.state);
+        if (!lane.waiting) batch.store(li, lane.state);
         if (!ended) {
           try {
             advance_trial(model, lane.condition, lane.state, config.max_steps, lane.classifier,

@@ -30,7 +30,8 @@ class FixedPointKey {
 /// `count` (>= 1) steps of a reactive trial at a fixed point (a state whose step left every
 /// field it reads with the same bits, so that every later step writes the same outputs): the
 /// detectors observe the same sample `count` times and the steps are counted. The same bits as
-/// stepping.
+/// stepping. (The recurrence detector runs only for conditions whose gate it feeds, none of them
+/// deterministic: its state stays as it is, as the step leaves it.)
 void repeat_fixed_point(const ForagerModel& model, ForagerState& state, long long count);
 
 }  // namespace unstuck

@@ -225,6 +225,10 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   const double none = std::numeric_limits<double>::quiet_NaN();  // no event yet
   for (int i = 0; i < 3; ++i) s.cycle.e0[i] = s.cycle.e1[i] = none;
   s.cycle.k = -1;
+  const auto slots = static_cast<std::size_t>(scenario_.detectors.recurrence.slots);
+  s.recurrence.ring.assign(3 * slots, 0.0);
+  s.recurrence.ring_ready.assign(slots, 0);
+  s.recurrence.ring_away.assign(slots, 0);
   return s;
 }
 
@@ -237,6 +241,7 @@ ConditionLanes<1> condition_lanes(Condition c) {
   m.gate_fixed = mask(d.gate_fixed);
   m.gate_stasis = mask(d.gate_stasis);
   m.gate_cyclic = mask(d.gate_cyclic);
+  m.gate_recurrence = mask(d.gate_recurrence);
   return m;
 }
 

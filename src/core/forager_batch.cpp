@@ -48,7 +48,9 @@ ForagerBatch<Width>::ForagerBatch(const ForagerModel& model, BatchCode code)
     : model_(&model),
       step_fn_(code == BatchCode::native ? batch_step::native_step<Width>()
                                          : batch_step::portable_step<Width>()),
-      state_(make_lane_state<Width>(model.network().size(), model.scenario().arena.patches.size())) {
+      state_(make_lane_state<Width>(
+          model.network().size(), model.scenario().arena.patches.size(),
+          static_cast<std::size_t>(model.scenario().detectors.recurrence.slots))) {
   assert(code == BatchCode::portable || supports(model));
   const std::span<const PreparedSolids::Item> items = model.prepared_solids().items();
   if (items.size() <= static_cast<std::size_t>(kLanes)) {
@@ -75,6 +77,7 @@ void ForagerBatch<Width>::load(int lane, Condition c, const ForagerState& s) {
   conditions_.gate_fixed[lane] = m.gate_fixed;
   conditions_.gate_stasis[lane] = m.gate_stasis;
   conditions_.gate_cyclic[lane] = m.gate_cyclic;
+  conditions_.gate_recurrence[lane] = m.gate_recurrence;
   ForagerState& from = const_cast<ForagerState&>(s);  // read only: for_each_field takes refs
   ForagerState::for_each_field([lane](const char*, const auto& one, auto& lanes) { put(lanes, lane, one); },
                                from, state_);

@@ -105,7 +105,8 @@ bool read_by_step(std::string_view name) {
       "fault_step",  "network.net",     "rng"};
   for (std::string_view n : kNot)
     if (name == n) return false;
-  return !name.starts_with("stasis.") && !name.starts_with("cycle.");
+  return !name.starts_with("stasis.") && !name.starts_with("cycle.") &&
+         !name.starts_with("recurrence.");
 }
 
 template <class T>

@@ -25,6 +25,8 @@ std::string condition_note(const ConditionDef& d, const ConditionParams& p) {
   }
   if (d.gate_stasis && d.gate_cyclic) {
     s = "The stasis and cycle detectors together open the gate";
+  } else if (d.gate_stasis && d.gate_recurrence) {
+    s = "The stasis and recurrence detectors together open the gate";
   } else if (d.gate_stasis) {
     s = d.motor_noise ? "The stasis detector opens the gate"
                       : "The stasis detector alone opens the gate on the random current";

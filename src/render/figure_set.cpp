@@ -237,6 +237,10 @@ void for_each_experiment_figure(const ForagerModel& model, const ExperimentResul
       if (def.gate_cyclic)
         how += " When sensor events recur at regular intervals (a loop), the cyclic level rises "
                "and opens the gate too.";
+      if (def.gate_recurrence)
+        how +=
+            " When the sensors keep returning to states they left some time ago (a loop, "
+            "regular or not), the recurrence level rises and opens the gate too.";
       const std::string tcap = "The internal state of the " + label + " trial drawn in path-" +
                                name + " (trial " + std::to_string(trial) + ", trial seed " +
                                std::to_string(seed) + ")." + how +

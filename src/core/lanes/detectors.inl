@@ -115,7 +115,7 @@ template <class M, class D>
 /// r: one sample `in` of `count` sensors, where `on` is set. phase: samples since the last check
 /// (a check is every stride-th sample); checks: the checks so far; pos: the slot the next check's
 /// sample goes to (checks mod slots); last: the last check's sample; work: room for
-/// count + slots values (working space, no state). The ring's p.slots slots, sensor-major (slot
+/// count values (working space, no state). The ring's p.slots slots, sensor-major (slot
 /// j, sensor i at i·slots + j): ring the samples, ring_ready all ones once a slot's sample is a
 /// checks old, ring_away all ones once the stream has been farther than η from it at a check.
 /// last_return: all ones if the last check found a return. dt: the step.

@@ -135,11 +135,20 @@ template <int W>
   cycle_update<W>(dp.cycle, dt, s.cycle.previous, s.cycle.tau, s.cycle.e0, s.cycle.e1, s.cycle.c,
                   s.cycle.k, s.cycle.hits, watched, observed,
                   std::integral_constant<std::size_t, 3>{});
+  // The recurrence detector, only where it feeds the gate (r in c's place).
+  if (const Int recurring = condition.gate_recurrence & observed; O::any(recurring)) {
+    BasicRecurrenceState<Lanes<W>>& rs = s.recurrence;
+    Real chord[3];
+    recurrence_update<W>(dp.recurrence, dt, rs.last, chord, rs.ring.data(), rs.ring_ready.data(),
+                         rs.ring_away.data(), rs.r, rs.phase, rs.checks, rs.pos, rs.last_return,
+                         watched, recurring, std::integral_constant<std::size_t, 3>{});
+  }
   {
     Real next = O::splat(0.0);
     next = O::select(condition.gate_fixed, O::splat(sc.conditions.random_weight), next);
     if (O::any(condition.gate_stasis & observed)) {
-      const Real c = O::select(condition.gate_cyclic, s.cycle.c, O::splat(0.0));
+      Real c = O::select(condition.gate_cyclic, s.cycle.c, O::splat(0.0));
+      c = O::select(condition.gate_recurrence, s.recurrence.r, c);
       next = O::select(condition.gate_stasis, gate_lanes<W>(dp.gate, s.stasis.sigma, c), next);
     }
     s.gate = O::select(observed, next, s.gate);

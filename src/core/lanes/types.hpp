@@ -128,6 +128,8 @@ struct VectorLanes {
   using Patches = LanePatches<W>;
   using Network = LaneNetwork<W>;
   using Stream = LaneStream<W>;
+  using RealArray = RealLanes<W>;
+  using IntArray = IntLanes<W>;
 };
 
 /// The lane types of width W: plain doubles for 1, vectors otherwise.
@@ -145,6 +147,7 @@ struct ConditionLanes {
   typename Lanes<W>::Int gate_fixed{};   ///< gate = conditions.random_weight
   typename Lanes<W>::Int gate_stasis{};  ///< gate from σ ...
   typename Lanes<W>::Int gate_cyclic{};  ///< ... and c
+  typename Lanes<W>::Int gate_recurrence{};  ///< ... and r in c's place (the recurrence stage)
 };
 
 /// The masks of one condition (all ones or zero).
@@ -188,10 +191,15 @@ auto& stream_words(BasicForagerState<VectorLanes<W>>& s) {
   return s.rng.words;
 }
 
-/// A batch state with room for `neurons` and `patches`, every lane zero.
+/// A batch state with room for `neurons`, `patches` and a recurrence ring of `slots`, every lane
+/// zero.
 template <int W>
-BasicForagerState<VectorLanes<W>> make_lane_state(std::size_t neurons, std::size_t patches) {
+BasicForagerState<VectorLanes<W>> make_lane_state(std::size_t neurons, std::size_t patches,
+                                                  std::size_t slots) {
   BasicForagerState<VectorLanes<W>> s;
+  s.recurrence.ring = RealLanes<W>(3 * slots);
+  s.recurrence.ring_ready = IntLanes<W>(slots);
+  s.recurrence.ring_away = IntLanes<W>(slots);
   s.patches.size = RealLanes<W>(patches);
   s.patches.radius = RealLanes<W>(patches);
   s.patches.eaten = IntLanes<W>(patches);
