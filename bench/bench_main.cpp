@@ -320,7 +320,8 @@ BENCHMARK(BM_Detectors_cycle_interval);
 
 void BM_Detectors_cycle_recurrence(benchmark::State& st) {
   const Recording& r = recording();
-  RecurrenceDetector recurrence(model().scenario().detectors.recurrence, 3);
+  RecurrenceDetector recurrence(model().scenario().detectors.recurrence, 3,
+                                model().scenario().detectors.dt);
   std::size_t i = 0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(recurrence.observe(r.watched[i]));
