@@ -130,6 +130,7 @@ add_library(unstuck_io STATIC
   src/app/atomic_file.cpp
   src/app/csv.cpp
   src/app/detect_log.cpp
+  src/app/evaluation.cpp
   src/app/input_file.cpp
   src/app/journal.cpp
   src/app/results_json.cpp
@@ -150,6 +151,7 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(unstuck_render STATIC
   src/render/arena_figure.cpp
   src/render/condition_text.cpp
+  src/render/evaluate_figure.cpp
   src/render/figure.cpp
   src/render/figure_set.cpp
   src/render/path_record.cpp
@@ -167,7 +169,7 @@ endif()
 target_link_libraries(unstuck_render PUBLIC unstuck_io PkgConfig::CAIRO PRIVATE PkgConfig::PNG)
 
 add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.cpp
-                       src/cli/journaled_run.cpp src/cli/progress.cpp)
+                       src/cli/journaled_run.cpp src/cli/progress.cpp src/cli/evaluate.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 target_sources(unstuck PRIVATE src/cli/figures.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_render)

@@ -60,6 +60,10 @@ endforeach()
 unstuck_test(conditions_test conditions_test.cpp)
 target_link_libraries(conditions_test PRIVATE unstuck_render)
 
+# unstuck evaluate: labels, detector sweeps, detectors.json and evaluate.html (issue 16).
+unstuck_test(evaluate_test evaluate_test.cpp)
+target_link_libraries(evaluate_test PRIVATE unstuck_render)
+
 # Golden results: per-trial results and final-state hashes pinned before the speed work (issue 4).
 unstuck_test(golden_test golden_test.cpp)
 

@@ -72,4 +72,20 @@ struct ArenaOptions {
 /// Writes the scenario of a generated arena (include/unstuck/arena_families.hpp).
 int arena(const ArenaOptions& options);
 
+struct EvaluateOptions {
+  int trials = 10;  ///< per condition
+  std::uint64_t seed = 1;
+  int threads = 0;
+  long long max_steps = 20000;
+  long long window = 1000;              ///< the labels' window [steps]
+  std::vector<std::string> conditions;  ///< empty: the paper's (paper_conditions)
+  std::string scenario;                 ///< empty: the built-in paper scenario
+  std::vector<std::string> settings;    ///< --set KEY=VALUE
+  std::string out = "evaluation";
+  std::string command_line;
+};
+/// Scores every detector on labelled traces (src/app/evaluation.hpp, docs/detectors.md): writes
+/// DIR/detectors.json and DIR/evaluate.html.
+int evaluate(const EvaluateOptions& options);
+
 }  // namespace unstuck::cli

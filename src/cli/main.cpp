@@ -205,6 +205,31 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   arena_cmd->add_option("--write", arena_opts.write, "Scenario TOML file to write")->required();
 
+  EvaluateOptions eval;
+  std::string eval_conditions;
+  auto* evaluate_cmd = app.add_subcommand(
+      "evaluate", "Score every stuck and loop detector on labelled traces (docs/detectors.md)");
+  evaluate_cmd->add_option("--trials", eval.trials, "Trials per condition")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  evaluate_cmd->add_option("--seed", eval.seed, "Seed")
+      ->check(seed_validator())
+      ->capture_default_str();
+  evaluate_cmd->add_option("--max-steps", eval.max_steps, "Steps per trace at most")
+      ->check(CLI::Range(1LL, 1000000000LL))
+      ->capture_default_str();
+  evaluate_cmd->add_option("--window", eval.window, "Steps of path each label looks at")
+      ->capture_default_str();
+  evaluate_cmd->add_option("--threads", eval.threads, "Worker threads (0: all)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  evaluate_cmd->add_option("--conditions", eval_conditions,
+                           "Comma-separated agents whose traces are scored, of: " + table_names() +
+                               " (default: the paper's)");
+  evaluate_cmd->add_option("--scenario", eval.scenario, "Scenario TOML file (default: built-in)");
+  add_set_option(evaluate_cmd, eval.settings, "--scenario or the built-in scenario");
+  evaluate_cmd->add_option("--out", eval.out, "Output directory")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -246,6 +271,12 @@ int main(int argc, char** argv) {
     if (*scenario_cmd) return scenario(sc);
     if (*conditions_cmd) return conditions(cond_opts);
     if (*arena_cmd) return arena(arena_opts);
+    if (*evaluate_cmd) {
+      if (evaluate_cmd->count("--conditions") > 0)
+        eval.conditions = condition_list(eval_conditions);
+      for (int i = 0; i < argc; ++i) eval.command_line += (i ? " " : "") + std::string(argv[i]);
+      return evaluate(eval);
+    }
   } catch (const unstuck::InvalidInput& e) {
     std::cerr << "unstuck: " << e.what() << "\n";
     return 2;

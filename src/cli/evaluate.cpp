@@ -1,0 +1,62 @@
+// `unstuck evaluate`: every detector as an observer on the same labelled forager traces
+// (src/app/evaluation.hpp), written as DIR/detectors.json and DIR/evaluate.html.
+#include <filesystem>
+#include <iostream>
+
+#include "atomic_file.hpp"
+#include "commands.hpp"
+#include "evaluate_figure.hpp"
+#include "evaluation.hpp"
+#include "figure.hpp"
+#include "journaled_run.hpp"
+#include "scenario_toml.hpp"
+#include "unstuck/error.hpp"
+
+namespace unstuck::cli {
+
+int evaluate(const EvaluateOptions& opt) {
+  require(opt.window >= 2, "--window", "at least 2 steps", static_cast<double>(opt.window));
+  require(opt.max_steps >= opt.window, "--max-steps",
+          "at least --window (" + std::to_string(opt.window) + " steps)",
+          static_cast<double>(opt.max_steps));
+  EvaluateConfig config;
+  config.trials = opt.trials;
+  config.seed = opt.seed;
+  config.max_steps = opt.max_steps;
+  config.threads = opt.threads;
+  config.labels.window = opt.window;
+  if (opt.conditions.empty()) {
+    config.conditions = paper_conditions();
+  } else {
+    for (const std::string& name : opt.conditions) {
+      const std::optional<Condition> c = parse_condition(name);
+      if (!c)
+        throw InvalidInput("--conditions: unknown condition '" + name + "' (expected " +
+                           condition_choices() + ")");
+      config.conditions.push_back(*c);
+    }
+  }
+  const Scenario scenario = apply_settings(
+      opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario), opt.settings);
+  const ForagerModel model(scenario);
+  make_output_directory(opt.out, "--out");
+  const EvaluationResult r = evaluate_detectors(model, config);
+  // Everything is computed before anything is written; each file appears whole or not at all.
+  const std::string png = render::render_png(
+      [&r](cairo_t* cr, double w, double h) { render::draw_evaluate_figure(cr, w, h, r); },
+      render::kEvaluateWidth, render::kEvaluateHeight, 2.0);
+  const std::filesystem::path dir = opt.out;
+  write_file_atomically(dir / "evaluate.png", png);
+  write_file_atomically(dir / "evaluate.html", render::evaluate_html(r, opt.command_line, png));
+  write_file_atomically(dir / "detectors.json",
+                        evaluation_to_json(r, opt.command_line).dump(2) + "\n");
+  std::cout << "evaluated " << r.detectors.size() << " detectors on " << r.traces
+            << " traces: " << r.stuck_episodes << " stuck and " << r.looping_episodes
+            << " looping episodes, " << r.productive_steps << " productive steps\n"
+            << "wrote " << (dir / "detectors.json").string() << ", "
+            << (dir / "evaluate.html").string() << " and " << (dir / "evaluate.png").string()
+            << "\n";
+  return 0;
+}
+
+}  // namespace unstuck::cli
