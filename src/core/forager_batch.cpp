@@ -69,6 +69,7 @@ template <int Width>
 void ForagerBatch<Width>::load(int lane, Condition c, const ForagerState& s) {
   assert(lane >= 0 && lane < kLanes);
   assert(s.patches.size() == patch_count(state_) && s.network.v.size() == neuron_count(state_));
+  assert(s.recurrence.ring.size() == state_.recurrence.ring.size());
   active_[lane] = -1;
   still_[lane] = 0;
   const ConditionLanes<1> m = condition_lanes(c);
