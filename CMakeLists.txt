@@ -41,6 +41,8 @@ if(UNSTUCK_SANITIZE)
 endif()
 
 find_package(Threads REQUIRED)
+# Boost.Math's distributions (header-only; Debian's libboost-dev) for the statistics' p-values.
+find_package(Boost 1.74 REQUIRED)
 if(UNSTUCK_BUILD_CLI)  # the command line's dependencies (not indented, to keep merges simple)
 find_package(tomlplusplus REQUIRED)
 if(UNSTUCK_BUILD_FUZZ)
@@ -118,6 +120,8 @@ target_sources(unstuck_core PUBLIC FILE_SET HEADERS BASE_DIRS include
                FILES ${UNSTUCK_CORE_HEADERS})
 target_link_libraries(unstuck_core PUBLIC unstuck_detectors $<BUILD_INTERFACE:unstuck_options>
                                           Threads::Threads)
+# Only stats.cpp includes Boost, so neither the installed headers nor a consumer need it.
+target_link_libraries(unstuck_core PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 set_target_properties(unstuck_core PROPERTIES EXPORT_NAME core)
 add_library(unstuck::core ALIAS unstuck_core)
 

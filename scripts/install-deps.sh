@@ -3,7 +3,8 @@
 # (or sudo) only when something is missing.
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config libgtest-dev libgmock-dev libbenchmark-dev
-          libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev libpng-dev fonts-dejavu-core)
+          libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev libpng-dev fonts-dejavu-core
+          libboost-dev)
 packages+=("$@")
 missing=()
 for p in "${packages[@]}"; do

@@ -159,3 +159,149 @@ TEST(Stats, IncompleteBetaIdentities) {
 
 }  // namespace
 }  // namespace unstuck
+
+namespace unstuck {
+namespace {
+
+TEST(Stats, TailsOfTheChiSquaredAndNormal) {
+  // df = 2: P(X >= x) = exp(-x/2), in closed form.
+  for (const double x : {0.1, 1.0, 5.991464547, 20.0})
+    EXPECT_NEAR(chi_squared_upper(x, 2), std::exp(-x / 2), 1e-14) << x;
+  EXPECT_NEAR(chi_squared_upper(3.841458821, 1), 0.05, 1e-9);  // the 5 % point of df 1
+  EXPECT_EQ(chi_squared_upper(0.0, 3), 1.0);
+  for (const double z : {0.0, 0.5, 1.959963985, 3.0})
+    EXPECT_NEAR(normal_two_sided(z), std::erfc(z / std::sqrt(2.0)), 1e-15) << z;
+  EXPECT_NEAR(normal_two_sided(-1.959963985), 0.05, 1e-9);
+}
+
+TEST(Stats, KaplanMeierByHand) {
+  // Events at 3, 7, 7, 11; censored at 5 and 9. At 3: 6 at risk, S = 5/6; at 7: 4 at risk
+  // (7, 7, 9, 11), two events, S = 5/6 · 2/4 = 5/12; at 11: one at risk, S = 0.
+  const std::vector<SurvivalObservation> s = {{7, true}, {3, true}, {9, false},
+                                              {11, true}, {5, false}, {7, true}};
+  const std::vector<SurvivalStep> km = kaplan_meier(s);
+  ASSERT_EQ(km.size(), 3u);
+  EXPECT_EQ(km[0].time, 3);
+  EXPECT_DOUBLE_EQ(km[0].survival, 5.0 / 6.0);
+  EXPECT_EQ(km[1].time, 7);
+  EXPECT_DOUBLE_EQ(km[1].survival, 5.0 / 12.0);
+  EXPECT_EQ(km[2].time, 11);
+  EXPECT_EQ(km[2].survival, 0.0);
+  EXPECT_EQ(kaplan_meier_median(s), 7.0);
+  // A subject censored at an event time is at risk at it: at 2, 3 at risk, S = 2/3.
+  const std::vector<SurvivalObservation> tie = {{2, false}, {2, true}, {4, true}};
+  EXPECT_DOUBLE_EQ(kaplan_meier(tie)[0].survival, 2.0 / 3.0);
+  EXPECT_EQ(kaplan_meier_median(tie), 4.0);
+  // Exactly one half at 2 (3/4 · 2/3): the median is 2.
+  const std::vector<SurvivalObservation> half = {{1, true}, {2, true}, {3, false}, {4, false}};
+  EXPECT_EQ(kaplan_meier_median(half), 2.0);
+  // Nine of ten censored at the step limit: S stays at 0.9, no median.
+  std::vector<SurvivalObservation> most(9, {10, false});
+  most.push_back({1, true});
+  EXPECT_DOUBLE_EQ(kaplan_meier(most).back().survival, 0.9);
+  EXPECT_FALSE(kaplan_meier_median(most));
+  EXPECT_TRUE(kaplan_meier(std::vector<SurvivalObservation>{}).empty());
+}
+
+TEST(Stats, AverageRanksShareTies) {
+  EXPECT_EQ(average_ranks(std::vector<double>{10, 20, 10, 30}),
+            (std::vector<double>{1.5, 3, 1.5, 4}));
+  EXPECT_EQ(average_ranks(std::vector<double>{5, 5, 5}), (std::vector<double>{2, 2, 2}));
+  EXPECT_EQ(average_ranks(std::vector<double>{3, 1, 2}), (std::vector<double>{3, 1, 2}));
+}
+
+TEST(Stats, FriedmanByHand) {
+  // Three blocks ranking three treatments alike: R = 3, 6, 9 and
+  // Q = 12/(3·3·4) (9 + 36 + 81) − 3·3·4 = 42 − 36 = 6; df 2, p = exp(−3).
+  const auto same = friedman_test({{1, 2, 3}, {10, 20, 30}, {0.1, 0.2, 0.3}});
+  ASSERT_TRUE(same);
+  EXPECT_NEAR(same->statistic, 6.0, 1e-12);
+  EXPECT_EQ(same->df, 2.0);
+  EXPECT_NEAR(same->p, std::exp(-3.0), 1e-14);
+  EXPECT_EQ(same->mean_ranks, (std::vector<double>{1, 2, 3}));
+  // A tie in the third block: ranks 1.5, 1.5, 3; R = 3.5, 5.5, 9; Σ(R − 6)² = 15.5;
+  // Σr² = 14 + 14 + 13.5 = 41.5, less n k (k + 1)²/4 = 36: Q = 2 · 15.5 / 5.5.
+  const auto tied = friedman_test({{1, 2, 3}, {1, 2, 3}, {1, 1, 3}});
+  ASSERT_TRUE(tied);
+  EXPECT_NEAR(tied->statistic, 31.0 / 5.5, 1e-12);
+  EXPECT_NEAR(tied->p, std::exp(-31.0 / 11.0), 1e-14);
+  // Four blocks alike, k = 4: R = 4, 8, 12, 16, Q = 12/(4·4·5) (16+64+144+256) − 3·4·5 = 12.
+  const auto four = friedman_test({{1, 2, 3, 4}, {1, 2, 3, 4}, {1, 2, 3, 4}, {1, 2, 3, 4}});
+  ASSERT_TRUE(four);
+  EXPECT_NEAR(four->statistic, 12.0, 1e-12);
+  EXPECT_NEAR(four->p, chi_squared_upper(12.0, 3), 1e-15);
+  // Every block tied throughout: nothing to test.
+  const auto flat = friedman_test({{1, 1}, {2, 2}});
+  ASSERT_TRUE(flat);
+  EXPECT_EQ(flat->statistic, 0.0);
+  EXPECT_EQ(flat->p, 1.0);
+  EXPECT_FALSE(friedman_test({{1, 2, 3}}));         // one block
+  EXPECT_FALSE(friedman_test({{1}, {2}}));          // one treatment
+  EXPECT_FALSE(friedman_test({{1, 2}, {1, 2, 3}}));  // ragged
+}
+
+TEST(Stats, WilcoxonExactByHand) {
+  // Five positive differences 1..5: W+ = 15, the largest of the 2^5 sums: p = 2/32.
+  const std::vector<double> x5{2, 4, 6, 8, 10}, y5{1, 2, 3, 4, 5};
+  const WilcoxonResult five = wilcoxon_signed_rank(x5, y5);
+  EXPECT_TRUE(five.exact);
+  EXPECT_EQ(five.n, 5);
+  EXPECT_EQ(five.w_plus, 15);
+  EXPECT_EQ(five.w_minus, 0);
+  EXPECT_DOUBLE_EQ(five.p, 2.0 / 32.0);
+  EXPECT_DOUBLE_EQ(wilcoxon_signed_rank(y5, x5).p, 2.0 / 32.0);  // symmetric
+  // Hollander and Wolfe's Hamilton depression scale (Nonparametric Statistical Methods,
+  // Example 3.1): y − x has T+ = 5 over n = 9; subsets of {1..9} summing to at most 5 number
+  // 1 + 1 + 1 + 2 + 2 + 3 = 10, so p = 2 · 10/512 (R's wilcox.test: 0.03906).
+  const std::vector<double> x{1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30};
+  const std::vector<double> y{0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29};
+  const WilcoxonResult hw = wilcoxon_signed_rank(y, x);
+  EXPECT_TRUE(hw.exact);
+  EXPECT_EQ(hw.w_plus, 5);
+  EXPECT_EQ(hw.w_minus, 40);
+  EXPECT_DOUBLE_EQ(hw.p, 20.0 / 512.0);
+  // Zero differences are dropped.
+  const std::vector<double> xz{2, 4, 6, 8, 10, 7}, yz{1, 2, 3, 4, 5, 7};
+  EXPECT_EQ(wilcoxon_signed_rank(xz, yz).n, 5);
+  EXPECT_DOUBLE_EQ(wilcoxon_signed_rank(xz, yz).p, 2.0 / 32.0);
+  const std::vector<double> none{1, 2};
+  EXPECT_EQ(wilcoxon_signed_rank(none, none).n, 0);
+  EXPECT_EQ(wilcoxon_signed_rank(none, none).p, 1.0);
+  EXPECT_THROW(wilcoxon_signed_rank(x5, none), std::invalid_argument);
+}
+
+TEST(Stats, WilcoxonNormalApproximationWithTies) {
+  // d = 1, 1, 1, −2: the three 1s share rank 2, the 2 has rank 4; W+ = 6, W− = 4. Variance
+  // 4·5·9/24 − (3³ − 3)/48 = 7.5 − 0.5 = 7; z = (6 − 5)/√7.
+  const std::vector<double> x{1, 1, 1, 0}, y{0, 0, 0, 2};
+  const WilcoxonResult r = wilcoxon_signed_rank(x, y);
+  EXPECT_FALSE(r.exact);
+  EXPECT_EQ(r.w_plus, 6);
+  EXPECT_EQ(r.w_minus, 4);
+  EXPECT_NEAR(r.z, 1.0 / std::sqrt(7.0), 1e-15);
+  EXPECT_NEAR(r.p, std::erfc(1.0 / std::sqrt(14.0)), 1e-15);
+}
+
+TEST(Stats, HolmByHand) {
+  // Sorted: 0.005·4 = 0.02, 0.01·3 = 0.03, 0.03·2 = 0.06, 0.04·1 = 0.04 → max(0.06, 0.04).
+  const std::vector<double> p{0.01, 0.04, 0.03, 0.005};
+  const std::vector<double> h = holm_adjust(p);
+  ASSERT_EQ(h.size(), 4u);
+  EXPECT_DOUBLE_EQ(h[0], 0.03);
+  EXPECT_DOUBLE_EQ(h[1], 0.06);
+  EXPECT_DOUBLE_EQ(h[2], 0.06);
+  EXPECT_DOUBLE_EQ(h[3], 0.02);
+  EXPECT_EQ(holm_adjust(std::vector<double>{0.5, 0.9}), (std::vector<double>{1.0, 1.0}));
+  EXPECT_EQ(holm_adjust(std::vector<double>{0.2}), (std::vector<double>{0.2}));
+}
+
+TEST(Stats, QuantileInterpolatesBetweenOrderStatistics) {
+  const std::vector<double> v{1, 2, 3, 4};
+  EXPECT_DOUBLE_EQ(quantile_sorted(v, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(quantile_sorted(v, 0.025), 1.075);  // h = 0.075
+  EXPECT_DOUBLE_EQ(quantile_sorted(v, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(quantile_sorted(v, 1.0), 4.0);
+}
+
+}  // namespace
+}  // namespace unstuck
