@@ -68,6 +68,7 @@ set(UNSTUCK_DETECTORS_HEADERS
 set(UNSTUCK_CORE_HEADERS
   include/unstuck/conditions.hpp
   include/unstuck/arena_families.hpp
+  include/unstuck/benchmark.hpp
   include/unstuck/ctrnn.hpp
   include/unstuck/experiment.hpp
   include/unstuck/forager.hpp
@@ -98,6 +99,7 @@ add_library(unstuck::detectors ALIAS unstuck_detectors)
 add_library(unstuck_core
   src/core/conditions.cpp
   src/core/arena_families.cpp
+  src/core/benchmark.cpp
   src/core/ctrnn.cpp
   src/core/experiment.cpp
   src/core/forager.cpp
@@ -132,6 +134,7 @@ if(UNSTUCK_BUILD_CLI)
 # Files in and out (not installed: built into the executable, hence STATIC): scenario TOML, results JSON, CSV traces and sensor logs.
 add_library(unstuck_io STATIC
   src/app/atomic_file.cpp
+  src/app/benchmark_json.cpp
   src/app/csv.cpp
   src/app/detect_log.cpp
   src/app/input_file.cpp
@@ -153,6 +156,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(unstuck_render STATIC
   src/render/arena_figure.cpp
+  src/render/benchmark_report.cpp
   src/render/condition_text.cpp
   src/render/figure.cpp
   src/render/figure_set.cpp
@@ -171,7 +175,7 @@ endif()
 target_link_libraries(unstuck_render PUBLIC unstuck_io PkgConfig::CAIRO PRIVATE PkgConfig::PNG)
 
 add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.cpp
-                       src/cli/journaled_run.cpp src/cli/progress.cpp)
+                       src/cli/journaled_run.cpp src/cli/progress.cpp src/cli/benchmark.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 target_sources(unstuck PRIVATE src/cli/figures.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_render)

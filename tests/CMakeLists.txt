@@ -48,6 +48,8 @@ unstuck_test(reachability_test reachability_test.cpp)
 target_link_libraries(cli_atomic_write_test PRIVATE util)
 unstuck_test(arena_families_test arena_families_test.cpp)  # issue 15: arena families
 unstuck_test(cli_arena_test cli_arena_test.cpp)  # unstuck arena
+unstuck_test(cli_benchmark_test cli_benchmark_test.cpp)  # unstuck benchmark
+unstuck_test(benchmark_test benchmark_test.cpp)  # its rows and summary
 
 # Figures and report.html (issue 3).
 foreach(suite figure_test arena_figure_test path_record_test figure_set_test times_figure_test report_test

@@ -72,4 +72,22 @@ struct ArenaOptions {
 /// Writes the scenario of a generated arena (include/unstuck/arena_families.hpp).
 int arena(const ArenaOptions& options);
 
+struct BenchmarkOptions {
+  std::vector<std::string> families = {"paper", "box-canyon", "maze", "clutter", "rooms"};
+  int arenas = 20;  ///< per family (the paper family, whose seed is ignored, gives one)
+  int trials = 100;
+  long long max_steps = 1'000'000;
+  std::uint64_t seed = 1;
+  std::vector<std::string> conditions;  ///< empty: every condition of the table
+  int threads = 0;
+  int lanes = 0;
+  std::vector<std::string> settings;  ///< --set KEY=VALUE on the paper scenario, the arenas' base
+  std::string out = "benchmark";
+  std::string resume;  ///< --resume DIR: finish the benchmark journaled there
+  std::string command_line;
+  std::vector<std::string> given_flags;  ///< flags given on the command line, e.g. "--seed"
+};
+/// Runs every condition on arenas drawn from families (src/cli/benchmark.cpp, docs/benchmark.md).
+int benchmark(const BenchmarkOptions& options);
+
 }  // namespace unstuck::cli

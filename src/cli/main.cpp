@@ -204,6 +204,45 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   arena_cmd->add_option("--write", arena_opts.write, "Scenario TOML file to write")->required();
 
+  BenchmarkOptions bench;
+  std::string bench_families, bench_conditions;
+  auto* benchmark_cmd = app.add_subcommand(
+      "benchmark", "Run every condition on arenas drawn from families (docs/benchmark.md)");
+  benchmark_cmd->add_option("--families", bench_families,
+                            "Comma-separated arena families: paper, box-canyon, maze, clutter, "
+                            "rooms (default: all)");
+  benchmark_cmd
+      ->add_option("--arenas", bench.arenas,
+                   "Arenas per family, seeds drawn from --seed (the paper family has one)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  benchmark_cmd->add_option("--trials", bench.trials, "Trials per arena and condition")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  benchmark_cmd->add_option("--max-steps", bench.max_steps, "Step limit per trial")
+      ->check(CLI::Range(1LL, 1000000000000LL))
+      ->capture_default_str();
+  benchmark_cmd
+      ->add_option("--seed", bench.seed,
+                   "Benchmark seed: the arenas' seeds and every trial's (as reproduce --seed)")
+      ->check(seed_validator())
+      ->capture_default_str();
+  benchmark_cmd->add_option("--conditions", bench_conditions,
+                            "Comma-separated subset of: " + table_names() + " (default: all)");
+  benchmark_cmd->add_option("--threads", bench.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  benchmark_cmd
+      ->add_option("--lanes", bench.lanes,
+                   "Trials each thread steps at once in SIMD lanes, as for reproduce")
+      ->check(CLI::IsMember({0, 1, 4, 8}))
+      ->capture_default_str();
+  add_set_option(benchmark_cmd, bench.settings,
+                 "the built-in scenario, before the arenas are drawn from it");
+  benchmark_cmd->add_option("--out", bench.out, "Output directory")->capture_default_str();
+  benchmark_cmd->add_option("--resume", bench.resume,
+                            "Finish the interrupted benchmark journaled in DIR (settings not "
+                            "given are taken from its journal)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -245,6 +284,25 @@ int main(int argc, char** argv) {
     if (*scenario_cmd) return scenario(sc);
     if (*conditions_cmd) return conditions(cond_opts);
     if (*arena_cmd) return arena(arena_opts);
+    if (*benchmark_cmd) {
+      if (benchmark_cmd->count("--families") > 0) {
+        bench.families = split_commas(bench_families);
+        for (const std::string& f : bench.families) {
+          if (f.empty())
+            throw unstuck::InvalidInput(
+                "--families: expected a comma-separated list of arena families, got '" +
+                bench_families + "'");
+        }
+      }
+      if (benchmark_cmd->count("--conditions") > 0)
+        bench.conditions = condition_list(bench_conditions);
+      for (int i = 0; i < argc; ++i) bench.command_line += (i ? " " : "") + std::string(argv[i]);
+      for (const char* flag : {"--seed", "--families", "--arenas", "--trials", "--max-steps",
+                               "--conditions", "--out", "--set"}) {
+        if (benchmark_cmd->count(flag) > 0) bench.given_flags.emplace_back(flag);
+      }
+      return benchmark(bench);
+    }
   } catch (const unstuck::InvalidInput& e) {
     std::cerr << "unstuck: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,125 @@
+#include "benchmark_json.hpp"
+
+#include <cstdio>
+#include <optional>
+
+namespace unstuck {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json number_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json condition_summary_json(const BenchmarkConditionSummary& s) {
+  return {{"condition", std::string(s.condition.name())},
+          {"arenas", s.arenas},
+          {"found_all_rate", s.found_all_rate},
+          {"interval", {s.interval.low, s.interval.high}},
+          {"mean_rank", s.mean_rank}};
+}
+
+}  // namespace
+
+std::string benchmark_arena_file(const BenchmarkArena& arena) {
+  const std::string family(arena_family_name(arena.family));
+  return arena.family == ArenaFamily::paper ? family + ".toml"
+                                            : family + "-" + std::to_string(arena.seed) + ".toml";
+}
+
+std::string benchmark_row_command(const BenchmarkOutcome& b, std::size_t condition,
+                                  const std::string& scenario_path) {
+  return "unstuck reproduce --scenario " + scenario_path + " --seed " + std::to_string(b.seed) +
+         " --trials " + std::to_string(b.trials) + " --max-steps " + std::to_string(b.max_steps) +
+         " --conditions " + std::string(b.conditions.at(condition).name());
+}
+
+std::string hex_hash(std::uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
+  json doc;
+  doc["unstuck_benchmark"] = 1;
+  doc["command"] = command;
+  doc["seed"] = b.seed;
+  json families = json::array();
+  for (ArenaFamily f : b.families) families.push_back(std::string(arena_family_name(f)));
+  doc["families"] = families;
+  doc["arenas_per_family"] = b.arenas_per_family;
+  doc["trials"] = b.trials;
+  doc["max_steps"] = b.max_steps;
+  json conditions = json::array();
+  for (Condition c : b.conditions) conditions.push_back(std::string(c.name()));
+  doc["conditions"] = conditions;
+  doc["total_steps"] = b.total_steps;
+  doc["wall_seconds"] = b.wall_seconds;
+  json arenas = json::array();
+  for (std::size_t a = 0; a < b.arenas.size(); ++a) {
+    arenas.push_back({{"family", std::string(arena_family_name(b.arenas[a].family))},
+                      {"arena_seed", b.arenas[a].seed},
+                      {"scenario", b.arena_files[a]},
+                      {"scenario_hash", hex_hash(b.scenario_hashes[a])}});
+  }
+  doc["arenas"] = arenas;
+  json rows = json::array();
+  for (std::size_t a = 0; a < b.rows.size(); ++a) {
+    for (std::size_t c = 0; c < b.rows[a].size(); ++c) {
+      const BenchmarkRow& r = b.rows[a][c];
+      rows.push_back({{"family", std::string(arena_family_name(r.arena.family))},
+                      {"arena_seed", r.arena.seed},
+                      {"condition", std::string(r.condition.name())},
+                      {"trials", r.trials},
+                      {"found_all", r.found_all},
+                      {"mean_steps", number_or_null(r.mean_steps)},
+                      {"median_steps", number_or_null(r.median_steps)},
+                      {"patches_eaten_mean", r.patches_eaten_mean},
+                      {"command", benchmark_row_command(b, c, b.arena_files[a])}});
+    }
+  }
+  doc["rows"] = rows;
+  json summary = json::array();
+  for (const BenchmarkConditionSummary& s : b.summary.overall) summary.push_back(condition_summary_json(s));
+  doc["summary"] = summary;
+  json by_family = json::array();
+  for (const BenchmarkFamilySummary& f : b.summary.families) {
+    json cs = json::array();
+    for (const BenchmarkConditionSummary& s : f.conditions) cs.push_back(condition_summary_json(s));
+    by_family.push_back({{"family", std::string(arena_family_name(f.family))}, {"summary", cs}});
+  }
+  doc["family_summary"] = by_family;
+  doc["bootstrap"] = {{"resamples", b.summary.bootstrap_resamples},
+                      {"seed", b.summary.bootstrap_seed},
+                      {"level", 0.95},
+                      {"resampled", "arenas, with replacement, within each family"}};
+  json tests;
+  if (b.summary.friedman) {
+    const FriedmanResult& f = *b.summary.friedman;
+    tests["friedman"] = {{"blocks", f.blocks},
+                         {"treatments", f.treatments},
+                         {"statistic", f.statistic},
+                         {"df", f.df},
+                         {"p", f.p}};
+  } else {
+    tests["friedman"] = nullptr;
+  }
+  json pairs = json::array();
+  for (const BenchmarkPairTest& t : b.summary.pairs) {
+    pairs.push_back({{"a", std::string(t.a.name())},
+                     {"b", std::string(t.b.name())},
+                     {"n", t.test.n},
+                     {"w_plus", t.test.w_plus},
+                     {"w_minus", t.test.w_minus},
+                     {"exact", t.test.exact},
+                     {"z", t.test.z},
+                     {"p", t.test.p},
+                     {"p_holm", t.p_holm}});
+  }
+  tests["wilcoxon"] = pairs;
+  doc["tests"] = tests;
+  return doc;
+}
+
+}  // namespace unstuck

@@ -1,0 +1,263 @@
+// `unstuck benchmark` through the real binary: every row is exactly the trials of the
+// `unstuck reproduce` command it records, on the very file `unstuck arena` writes; the results
+// do not depend on threads or lanes; SIGINT stops it with exit 130 and --resume finishes it
+// with the same benchmark.json; bad input exits 2 (1 for an arena that fails its own check)
+// with nothing written; benchmark.html loads in headless Chromium.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "chromium_check.hpp"
+#include "cli_process.hpp"
+#include "unstuck/stats.hpp"
+
+namespace unstuck {
+namespace {
+
+using nlohmann::json;
+using testing::Child;
+using testing::read_text;
+using testing::run_cli;
+using testing::scratch_dir;
+
+std::vector<std::string> words(const std::string& command) {
+  std::istringstream in(command);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+// benchmark.json without what differs between two runs of one benchmark.
+json comparable(const std::filesystem::path& p) {
+  json j = json::parse(read_text(p));
+  j.erase("wall_seconds");
+  j.erase("command");
+  return j;
+}
+
+class CliBenchmark : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
+  const auto out = dir_ / "bench";
+  const auto r = run_cli({"benchmark", "--families", "paper,maze", "--arenas", "2", "--trials",
+                          "3", "--max-steps", "30000", "--conditions", "random,stasis+cyclic",
+                          "--seed", "5", "--threads", "2", "--out", out.string()},
+                         dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json b = json::parse(read_text(out / "benchmark.json"));
+  EXPECT_FALSE(std::filesystem::exists(out / "journal")) << "a finished benchmark keeps no journal";
+  ASSERT_EQ(b["arenas"].size(), 3u) << "one paper arena (its seed is ignored), two mazes";
+  ASSERT_EQ(b["rows"].size(), 6u);
+  EXPECT_EQ(b["arenas"][0]["family"], "paper");
+  EXPECT_NE(b["arenas"][1]["arena_seed"], b["arenas"][2]["arena_seed"]);
+  for (const json& a : b["arenas"]) {
+    // The arena file is the one `unstuck arena` writes for that family and seed.
+    const std::string family = a["family"];
+    const auto written = dir_ / ("arena-" + family + ".toml");
+    const auto made = run_cli({"arena", "--family", family, "--seed",
+                               std::to_string(a["arena_seed"].get<std::uint64_t>()), "--write",
+                               written.string()},
+                              dir_);
+    ASSERT_EQ(made.status, 0) << made.err;
+    EXPECT_EQ(read_text(written), read_text(out / a["scenario"].get<std::string>())) << family;
+  }
+  for (const json& row : b["rows"]) {
+    // The row's own command, run from the output directory where its scenario path points.
+    std::vector<std::string> args = words(row["command"]);
+    ASSERT_EQ(args.front(), "unstuck");
+    args.erase(args.begin());
+    for (std::string& w : args) {
+      if (w.rfind("arenas/", 0) == 0) w = (out / w).string();
+    }
+    const auto rep_dir = dir_ / "reproduce";
+    args.insert(args.end(), {"--out", rep_dir.string(), "--threads", "1"});
+    const auto rep = run_cli(args, dir_);
+    ASSERT_EQ(rep.status, 0) << rep.err;
+    const json res = json::parse(read_text(rep_dir / "results.json"));
+    ASSERT_EQ(res["conditions"].size(), 1u);
+    const json& c = res["conditions"][0];
+    EXPECT_EQ(c["name"], row["condition"]);
+    std::vector<SurvivalObservation> times;
+    double eaten = 0, found_steps = 0;
+    int found = 0;
+    for (const json& run : c["runs"]) {
+      times.push_back({run["steps"].get<double>(), run["found_all"].get<bool>()});
+      eaten += run["patches_eaten"].get<double>();
+      if (run["found_all"]) {
+        ++found;
+        found_steps += run["steps"].get<double>();
+      }
+    }
+    const std::string what = row.dump();
+    EXPECT_EQ(row["trials"], c["runs"].size()) << what;
+    EXPECT_EQ(row["found_all"], found) << what;
+    EXPECT_EQ(row["found_all"], c["found_all"]) << what;
+    if (found > 0)
+      EXPECT_EQ(row["mean_steps"].get<double>(), found_steps / found) << what;
+    else
+      EXPECT_TRUE(row["mean_steps"].is_null()) << what;
+    EXPECT_EQ(row["patches_eaten_mean"].get<double>(), eaten / 3.0) << what;
+    const std::optional<double> median = kaplan_meier_median(times);
+    if (median)
+      EXPECT_EQ(row["median_steps"].get<double>(), *median) << what;
+    else
+      EXPECT_TRUE(row["median_steps"].is_null()) << what;
+    std::filesystem::remove_all(rep_dir);
+  }
+  // The summary: one entry per condition, rates within their intervals; the tests are there.
+  ASSERT_EQ(b["summary"].size(), 2u);
+  for (const json& s : b["summary"]) {
+    EXPECT_LE(s["interval"][0].get<double>(), s["found_all_rate"].get<double>());
+    EXPECT_GE(s["interval"][1].get<double>(), s["found_all_rate"].get<double>());
+  }
+  EXPECT_EQ(b["family_summary"].size(), 2u);
+  EXPECT_EQ(b["tests"]["friedman"]["blocks"], 3);
+  EXPECT_EQ(b["tests"]["wilcoxon"].size(), 1u);
+
+  // The same benchmark on one thread, one lane: the same bits.
+  const auto again = dir_ / "again";
+  const auto r2 = run_cli({"benchmark", "--families", "paper,maze", "--arenas", "2", "--trials",
+                           "3", "--max-steps", "30000", "--conditions", "random,stasis+cyclic",
+                           "--seed", "5", "--threads", "1", "--lanes", "1", "--out",
+                           again.string()},
+                          dir_);
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  EXPECT_EQ(comparable(out / "benchmark.json"), comparable(again / "benchmark.json"));
+}
+
+TEST_F(CliBenchmark, SigintStopsItAndResumeFinishesTheSameBenchmark) {
+  auto args = [](const std::filesystem::path& out) {
+    return std::vector<std::string>{"benchmark", "--families", "maze", "--arenas", "2",
+                                    "--trials", "8", "--max-steps", "1000000", "--conditions",
+                                    "random,stasis", "--seed", "3", "--threads", "2", "--lanes",
+                                    "1", "--out", out.string()};
+  };
+  const auto full = dir_ / "full", cut = dir_ / "cut";
+  const auto whole = run_cli(args(full), dir_);
+  ASSERT_EQ(whole.status, 0) << whole.err;
+
+  auto journaled = [&] {
+    std::size_t lines = 0;
+    for (const char* name : {"arena-0.jsonl", "arena-1.jsonl"}) {
+      const std::string text = read_text(cut / "journal" / name);
+      lines += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    }
+    return lines >= 2 ? lines - 2 : 0;  // less the two headers
+  };
+  {
+    Child child(args(cut), dir_ / "out1", dir_ / "err1");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (journaled() < 3 && child.running() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(child.running()) << "the benchmark ended before 3 trials were journaled";
+    child.signal(SIGINT);
+    EXPECT_EQ(child.wait(30), 130) << child.err();
+    EXPECT_NE(child.err().find("interrupted by SIGINT"), std::string::npos) << child.err();
+    EXPECT_NE(child.err().find("unstuck benchmark --resume " + cut.string()), std::string::npos)
+        << child.err();
+    EXPECT_FALSE(std::filesystem::exists(cut / "benchmark.json"));
+    EXPECT_FALSE(std::filesystem::exists(cut / "benchmark.html"));
+    EXPECT_TRUE(std::filesystem::exists(cut / "journal" / "benchmark.json"));
+  }
+  const std::size_t before = journaled();
+  EXPECT_GE(before, 3u);
+  EXPECT_LT(before, 32u);
+
+  // A fresh run into the directory is refused; so is a resume of another benchmark.
+  const auto fresh = run_cli(args(cut), dir_);
+  EXPECT_EQ(fresh.status, 2);
+  EXPECT_NE(fresh.err.find("--out: "), std::string::npos) << fresh.err;
+  const auto other = run_cli({"benchmark", "--resume", cut.string(), "--seed", "4"}, dir_);
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("--seed: the journal"), std::string::npos) << other.err;
+
+  const auto resumed = run_cli({"benchmark", "--resume", cut.string(), "--threads", "2"}, dir_);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("resuming: " + std::to_string(before) + " trials"), std::string::npos)
+      << resumed.out;
+  EXPECT_FALSE(std::filesystem::exists(cut / "journal"));
+  EXPECT_EQ(comparable(full / "benchmark.json"), comparable(cut / "benchmark.json"));
+  const auto done = run_cli({"benchmark", "--resume", cut.string()}, dir_);
+  EXPECT_EQ(done.status, 2);
+  EXPECT_NE(done.err.find("is complete"), std::string::npos) << done.err;
+}
+
+TEST_F(CliBenchmark, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
+  const auto out = dir_ / "never";
+  struct Case {
+    std::vector<std::string> args;
+    std::string flag;
+  };
+  const std::vector<Case> cases = {
+      {{"--families", "maze,swamp"}, "--families: unknown arena family 'swamp'"},
+      {{"--families", "maze,maze"}, "--families: expected each family once"},
+      {{"--families", "maze,"}, "--families: expected a comma-separated list"},
+      {{"--families", "maze", "--arenas", "0"}, "--arenas"},
+      {{"--families", "maze", "--trials", "0"}, "--trials"},
+      {{"--families", "maze", "--conditions", "random,dither"},
+       "--conditions: unknown condition 'dither'"},
+      {{"--families", "maze", "--set", "body.no_such_key=1"}, "--set body.no_such_key=1"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"benchmark", "--out", out.string()};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const auto r = run_cli(args, dir_);
+    EXPECT_EQ(r.status, 2) << c.flag << ": " << r.err;
+    EXPECT_NE(r.err.find(c.flag), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.flag;
+  }
+  const auto resume = run_cli({"benchmark", "--resume", out.string()}, dir_);
+  EXPECT_EQ(resume.status, 2) << resume.err;
+  EXPECT_NE(resume.err.find("--resume: no benchmark journal"), std::string::npos) << resume.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // A body three times the paper's does not pass the rooms' doorways: the generated arena fails
+  // its own check, a bug and not bad input (exit 1), named by family and seed; nothing written.
+  const auto r = run_cli({"benchmark", "--families", "rooms", "--arenas", "3", "--trials", "1",
+                          "--set", "body.radius=6", "--out", out.string()},
+                         dir_);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("arena family rooms, seed "), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST_F(CliBenchmark, TheHtmlLoadsInChromiumWithEveryFigure) {
+  const auto out = dir_ / "bench";
+  const auto r = run_cli({"benchmark", "--families", "box-canyon,clutter", "--arenas", "2",
+                          "--trials", "2", "--max-steps", "20000", "--conditions",
+                          "random,stasis,stasis+cyclic", "--threads", "2", "--out", out.string()},
+                         dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_text(out / "benchmark.html");
+  for (const char* id : {"found-all", "survival-box-canyon", "survival-clutter", "path-box-canyon",
+                         "path-clutter"}) {
+    EXPECT_NE(html.find(std::string("<figure id=\"") + id + "\""), std::string::npos) << id;
+    EXPECT_TRUE(std::filesystem::exists(out / "figures" / (std::string(id) + ".svg"))) << id;
+  }
+  EXPECT_NE(html.find("Friedman test over 4 arenas"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  const std::string binary = testing::chromium_binary();
+  if (binary.empty()) {
+    if (std::getenv("UNSTUCK_REQUIRE_CHROMIUM"))
+      FAIL() << "UNSTUCK_REQUIRE_CHROMIUM is set but no chromium is installed";
+    GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  }
+  std::string checked = html;
+  checked.insert(checked.find("<head>") + 6, testing::kChecker);
+  testing::write_text(dir_ / "checked.html", checked);
+  const testing::Check ok =
+      testing::check_page(testing::Chromium{binary}, dir_ / "checked.html", dir_ / "profile");
+  EXPECT_EQ(ok.images, 5);
+  EXPECT_EQ(ok.broken, 0);
+  EXPECT_EQ(ok.errors, 0);
+}
+
+}  // namespace
+}  // namespace unstuck
