@@ -9,10 +9,13 @@
 namespace unstuck {
 namespace {
 
-Condition named(const char* name) { return *parse_condition(name); }
+Condition named(const char* name) {
+  return *parse_condition(name);
+}
 
 TEST(Benchmark, ArenasPerFamilyFromTheSeed) {
-  const auto a = benchmark_arenas(7, {ArenaFamily::paper, ArenaFamily::maze, ArenaFamily::rooms}, 3);
+  const auto a =
+      benchmark_arenas(7, {ArenaFamily::paper, ArenaFamily::maze, ArenaFamily::rooms}, 3);
   ASSERT_EQ(a.size(), 7u) << "the paper family, whose seed is ignored, gives one arena";
   EXPECT_EQ(a[0], (BenchmarkArena{ArenaFamily::paper, 0}));
   std::set<std::uint64_t> seeds;
@@ -26,7 +29,8 @@ TEST(Benchmark, ArenasPerFamilyFromTheSeed) {
   EXPECT_EQ(b[1], a[5]);
   EXPECT_EQ(a[1].seed, benchmark_arena_seed(7, ArenaFamily::maze, 0));
   EXPECT_NE(benchmark_arenas(8, {ArenaFamily::rooms}, 1)[0], b[0]);
-  EXPECT_NE(benchmark_arena_seed(7, ArenaFamily::maze, 0), benchmark_arena_seed(7, ArenaFamily::rooms, 0));
+  EXPECT_NE(benchmark_arena_seed(7, ArenaFamily::maze, 0),
+            benchmark_arena_seed(7, ArenaFamily::rooms, 0));
 }
 
 TEST(Benchmark, RowFromTrialsByHand) {
@@ -64,10 +68,14 @@ BenchmarkRow row(ArenaFamily f, std::uint64_t seed, const char* condition, int f
 TEST(Benchmark, SummaryByHand) {
   // Two mazes and two rooms; stasis+cyclic finds more than random in every arena but one tie.
   const std::vector<std::vector<BenchmarkRow>> rows = {
-      {row(ArenaFamily::maze, 1, "random", 2, 10), row(ArenaFamily::maze, 1, "stasis+cyclic", 8, 10)},
-      {row(ArenaFamily::maze, 2, "random", 4, 10), row(ArenaFamily::maze, 2, "stasis+cyclic", 6, 10)},
-      {row(ArenaFamily::rooms, 3, "random", 5, 10), row(ArenaFamily::rooms, 3, "stasis+cyclic", 5, 10)},
-      {row(ArenaFamily::rooms, 4, "random", 1, 10), row(ArenaFamily::rooms, 4, "stasis+cyclic", 9, 10)}};
+      {row(ArenaFamily::maze, 1, "random", 2, 10),
+       row(ArenaFamily::maze, 1, "stasis+cyclic", 8, 10)},
+      {row(ArenaFamily::maze, 2, "random", 4, 10),
+       row(ArenaFamily::maze, 2, "stasis+cyclic", 6, 10)},
+      {row(ArenaFamily::rooms, 3, "random", 5, 10),
+       row(ArenaFamily::rooms, 3, "stasis+cyclic", 5, 10)},
+      {row(ArenaFamily::rooms, 4, "random", 1, 10),
+       row(ArenaFamily::rooms, 4, "stasis+cyclic", 9, 10)}};
   const BenchmarkSummary s = summarize_benchmark(rows, 11);
   ASSERT_EQ(s.overall.size(), 2u);
   EXPECT_DOUBLE_EQ(s.overall[0].found_all_rate, (0.2 + 0.4 + 0.5 + 0.1) / 4);

@@ -29,7 +29,8 @@ struct Chromium {
         " --headless --no-sandbox --disable-gpu --disable-background-networking "
         "--disable-component-update --disable-sync --no-first-run --disable-extensions "
         "--disable-dev-shm-usage --hide-scrollbars "
-        "--user-data-dir='" + profile.string() + "' " + args + " 2>/dev/null";
+        "--user-data-dir='" +
+        profile.string() + "' " + args + " 2>/dev/null";
     FILE* p = popen(cmd.c_str(), "r");
     std::string out;
     std::array<char, 4096> buf{};
@@ -64,12 +65,13 @@ struct Check {
   int images = -1, broken = -1, errors = -1;
 };
 inline Check check_page(const Chromium& chrome, const std::filesystem::path& page,
-                 const std::filesystem::path& profile) {
+                        const std::filesystem::path& profile) {
   const std::string dom =
       chrome.run("--virtual-time-budget=10000 --dump-dom 'file://" + page.string() + "'", profile);
   std::smatch m;
   Check c;
-  if (std::regex_search(dom, m, std::regex("UNSTUCK-CHECK images=(\\d+) broken=(\\d+) errors=(\\d+) END"))) {
+  if (std::regex_search(
+          dom, m, std::regex("UNSTUCK-CHECK images=(\\d+) broken=(\\d+) errors=(\\d+) END"))) {
     c.images = std::stoi(m[1]);
     c.broken = std::stoi(m[2]);
     c.errors = std::stoi(m[3]);

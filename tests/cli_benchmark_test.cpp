@@ -46,9 +46,9 @@ class CliBenchmark : public ::testing::Test {
 
 TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
   const auto out = dir_ / "bench";
-  const auto r = run_cli({"benchmark", "--families", "paper,maze", "--arenas", "2", "--trials",
-                          "3", "--max-steps", "30000", "--conditions", "random,stasis+cyclic",
-                          "--seed", "5", "--threads", "2", "--out", out.string()},
+  const auto r = run_cli({"benchmark", "--families", "paper,maze", "--arenas", "2", "--trials", "3",
+                          "--max-steps", "30000", "--conditions", "random,stasis+cyclic", "--seed",
+                          "5", "--threads", "2", "--out", out.string()},
                          dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   const json b = json::parse(read_text(out / "benchmark.json"));
@@ -61,10 +61,10 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
     // The arena file is the one `unstuck arena` writes for that family and seed.
     const std::string family = a["family"];
     const auto written = dir_ / ("arena-" + family + ".toml");
-    const auto made = run_cli({"arena", "--family", family, "--seed",
-                               std::to_string(a["arena_seed"].get<std::uint64_t>()), "--write",
-                               written.string()},
-                              dir_);
+    const auto made =
+        run_cli({"arena", "--family", family, "--seed",
+                 std::to_string(a["arena_seed"].get<std::uint64_t>()), "--write", written.string()},
+                dir_);
     ASSERT_EQ(made.status, 0) << made.err;
     EXPECT_EQ(read_text(written), read_text(out / a["scenario"].get<std::string>())) << family;
   }
@@ -123,21 +123,22 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
 
   // The same benchmark on one thread, one lane: the same bits.
   const auto again = dir_ / "again";
-  const auto r2 = run_cli({"benchmark", "--families", "paper,maze", "--arenas", "2", "--trials",
-                           "3", "--max-steps", "30000", "--conditions", "random,stasis+cyclic",
-                           "--seed", "5", "--threads", "1", "--lanes", "1", "--out",
-                           again.string()},
-                          dir_);
+  const auto r2 =
+      run_cli({"benchmark", "--families", "paper,maze", "--arenas", "2", "--trials", "3",
+               "--max-steps", "30000", "--conditions", "random,stasis+cyclic", "--seed", "5",
+               "--threads", "1", "--lanes", "1", "--out", again.string()},
+              dir_);
   ASSERT_EQ(r2.status, 0) << r2.err;
   EXPECT_EQ(comparable(out / "benchmark.json"), comparable(again / "benchmark.json"));
 }
 
 TEST_F(CliBenchmark, SigintStopsItAndResumeFinishesTheSameBenchmark) {
   auto args = [](const std::filesystem::path& out) {
-    return std::vector<std::string>{"benchmark", "--families", "maze", "--arenas", "2",
-                                    "--trials", "8", "--max-steps", "1000000", "--conditions",
-                                    "random,stasis", "--seed", "3", "--threads", "2", "--lanes",
-                                    "1", "--out", out.string()};
+    return std::vector<std::string>{
+        "benchmark",     "--families", "maze",        "--arenas",  "2",
+        "--trials",      "8",          "--max-steps", "1000000",   "--conditions",
+        "random,stasis", "--seed",     "3",           "--threads", "2",
+        "--lanes",       "1",          "--out",       out.string()};
   };
   const auto full = dir_ / "full", cut = dir_ / "cut";
   const auto whole = run_cli(args(full), dir_);

@@ -47,7 +47,9 @@ struct BenchmarkRow {
   /// Per trial, the steps to find all food (event) or the steps it ran without (censored): the
   /// sample of the Kaplan–Meier estimate, pooled over a family's arenas by the survival figure.
   std::vector<SurvivalObservation> times;
-  double found_all_rate() const { return trials > 0 ? static_cast<double>(found_all) / trials : 0.0; }
+  double found_all_rate() const {
+    return trials > 0 ? static_cast<double>(found_all) / trials : 0.0;
+  }
 };
 
 /// The row of one condition's trials. A trial that did not find all food is censored at the

@@ -66,11 +66,11 @@ std::optional<double> kaplan_meier_median(std::span<const SurvivalObservation> s
 std::vector<double> average_ranks(std::span<const double> values);
 
 struct FriedmanResult {
-  int blocks = 0;        ///< n
-  int treatments = 0;    ///< k
-  double statistic = 0;  ///< Friedman's chi-squared, corrected for ties
-  double df = 0;         ///< k − 1
-  double p = 1;          ///< upper chi-squared tail at df
+  int blocks = 0;                  ///< n
+  int treatments = 0;              ///< k
+  double statistic = 0;            ///< Friedman's chi-squared, corrected for ties
+  double df = 0;                   ///< k − 1
+  double p = 1;                    ///< upper chi-squared tail at df
   std::vector<double> mean_ranks;  ///< per treatment, rank 1 the smallest value of a block
 };
 /// The Friedman test (Friedman 1937) of `data[block][treatment]`: the values are ranked within
@@ -83,12 +83,12 @@ struct FriedmanResult {
 std::optional<FriedmanResult> friedman_test(const std::vector<std::vector<double>>& data);
 
 struct WilcoxonResult {
-  int n = 0;            ///< pairs with a non-zero difference (the others are dropped)
-  double w_plus = 0;    ///< sum of the ranks of |x − y| over the pairs with x > y
-  double w_minus = 0;   ///< over the pairs with x < y
-  bool exact = false;   ///< p from the exact null distribution (else the normal approximation)
-  double z = 0;         ///< (W+ − n(n + 1)/4) / sd, for the normal approximation (0 if exact)
-  double p = 1;         ///< two-sided
+  int n = 0;           ///< pairs with a non-zero difference (the others are dropped)
+  double w_plus = 0;   ///< sum of the ranks of |x − y| over the pairs with x > y
+  double w_minus = 0;  ///< over the pairs with x < y
+  bool exact = false;  ///< p from the exact null distribution (else the normal approximation)
+  double z = 0;        ///< (W+ − n(n + 1)/4) / sd, for the normal approximation (0 if exact)
+  double p = 1;        ///< two-sided
 };
 /// The Wilcoxon signed-rank test (Wilcoxon 1945) of the pairs (x[i], y[i]), two-sided. Zero
 /// differences are dropped (Wilcoxon's own treatment); the absolute differences are ranked with

@@ -9,7 +9,9 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json number_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json number_or_null(const std::optional<double>& v) {
+  return v ? json(*v) : json(nullptr);
+}
 
 json condition_summary_json(const BenchmarkConditionSummary& s) {
   return {{"condition", std::string(s.condition.name())},
@@ -81,7 +83,8 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
   }
   doc["rows"] = rows;
   json summary = json::array();
-  for (const BenchmarkConditionSummary& s : b.summary.overall) summary.push_back(condition_summary_json(s));
+  for (const BenchmarkConditionSummary& s : b.summary.overall)
+    summary.push_back(condition_summary_json(s));
   doc["summary"] = summary;
   json by_family = json::array();
   for (const BenchmarkFamilySummary& f : b.summary.families) {

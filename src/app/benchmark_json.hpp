@@ -20,8 +20,8 @@ struct BenchmarkOutcome {
   long long max_steps = 0;
   std::vector<Condition> conditions;
   std::vector<BenchmarkArena> arenas;
-  std::vector<std::string> arena_files;        ///< per arena, relative to the output directory
-  std::vector<std::uint64_t> scenario_hashes;  ///< per arena, scenario_hash of its scenario
+  std::vector<std::string> arena_files;         ///< per arena, relative to the output directory
+  std::vector<std::uint64_t> scenario_hashes;   ///< per arena, scenario_hash of its scenario
   std::vector<std::vector<BenchmarkRow>> rows;  ///< [arena][condition]
   BenchmarkSummary summary;
   long long total_steps = 0;

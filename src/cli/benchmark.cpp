@@ -6,6 +6,8 @@
 // beside DIR/journal/benchmark.json, the benchmark's settings; arenas run in parallel, one per
 // worker thread. Whole results (DIR/arenas/*.toml, DIR/benchmark.html, DIR/benchmark.json last)
 // appear only on completion, and the journal directory then goes.
+#include "unstuck/benchmark.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -31,7 +33,6 @@
 #include "run_lock.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/arena_families.hpp"
-#include "unstuck/benchmark.hpp"
 #include "unstuck/error.hpp"
 
 namespace unstuck::cli {
@@ -77,10 +78,14 @@ std::vector<ArenaFamily> families_or_throw(const std::vector<std::string>& names
 
 // The benchmark's settings as DIR/journal/benchmark.json records them.
 json header_json(const BenchmarkOptions& o) {
-  return {{"unstuck_benchmark_journal", 1}, {"seed", o.seed},
-          {"families", o.families},         {"arenas", o.arenas},
-          {"trials", o.trials},             {"max_steps", o.max_steps},
-          {"conditions", o.conditions},     {"settings", o.settings}};
+  return {{"unstuck_benchmark_journal", 1},
+          {"seed", o.seed},
+          {"families", o.families},
+          {"arenas", o.arenas},
+          {"trials", o.trials},
+          {"max_steps", o.max_steps},
+          {"conditions", o.conditions},
+          {"settings", o.settings}};
 }
 
 // --resume DIR: takes DIR's lock, reads the header and takes from it what the command line
@@ -194,8 +199,8 @@ void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
   char line[256];
   o << "Found all food, mean over arenas of found/trials (95 % bootstrap interval over arenas); "
        "mean rank (1 = best)\n";
-  std::snprintf(line, sizeof line, "  %-16s %9s %21s %9s\n", "condition", "found all",
-                "interval", "rank");
+  std::snprintf(line, sizeof line, "  %-16s %9s %21s %9s\n", "condition", "found all", "interval",
+                "rank");
   o << line;
   for (const BenchmarkConditionSummary& s : b.summary.overall) {
     const std::string interval = percent(s.interval.low) + " - " + percent(s.interval.high);
@@ -225,8 +230,8 @@ void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
   }
   if (!b.summary.pairs.empty()) {
     o << "Wilcoxon signed-rank tests on the arenas' found-all rates (two-sided, Holm-adjusted)\n";
-    std::snprintf(line, sizeof line, "  %-16s %-16s %4s %9s %9s %11s %11s\n", "a", "b", "n",
-                  "W+", "W-", "p", "p (Holm)");
+    std::snprintf(line, sizeof line, "  %-16s %-16s %4s %9s %9s %11s %11s\n", "a", "b", "n", "W+",
+                  "W-", "p", "p (Holm)");
     o << line;
     for (const BenchmarkPairTest& t : b.summary.pairs) {
       std::snprintf(line, sizeof line, "  %-16s %-16s %4d %9.1f %9.1f %11.3g %11.3g\n",
@@ -242,7 +247,8 @@ render::ReportFigure write_benchmark_figure(const render::FigureSpec& f,
                                             const std::filesystem::path& dir) {
   constexpr double kPngScale = 2.0;  // as the reproduce figures: sharp on HiDPI screens
   render::ReportFigure out{f.id, f.title, f.caption, {}, f.width};
-  write_file_atomically(dir / "figures" / (f.id + ".svg"), render::render_svg(f.draw, f.width, f.height));
+  write_file_atomically(dir / "figures" / (f.id + ".svg"),
+                        render::render_svg(f.draw, f.width, f.height));
   out.png = render::render_png(f.draw, f.width, f.height, kPngScale);
   write_file_atomically(dir / "figures" / (f.id + ".png"), out.png);
   std::cout << "figure " << (dir / "figures" / (f.id + ".svg")).string() << "\n";
@@ -270,8 +276,9 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     const TrialResult& t = cr.runs[static_cast<std::size_t>(trial)];
     const ForagerModel& model = *arenas[k].model;
     const render::PathRecord record = render::record_trial(
-        model, cr.condition, make_trial_state(model, b.seed, cr.condition, trial, Starts::independent),
-        b.max_steps, t.steps);
+        model, cr.condition,
+        make_trial_state(model, b.seed, cr.condition, trial, Starts::independent), b.max_steps,
+        t.steps);
     const std::string family(arena_family_name(f));
     const std::string name(cr.condition.def().label);
     const std::string caption =
@@ -330,9 +337,10 @@ int benchmark(const BenchmarkOptions& options) {
   const bool resumed = !opt.resume.empty();
   if (!resumed) {
     if (std::filesystem::exists(header_path))
-      throw InvalidInput("--out: " + dir.string() + " holds the journal of an unfinished benchmark (" +
-                         journal_dir.string() + "); finish it with --resume " + dir.string() +
-                         ", or delete " + journal_dir.string() + " to start over");
+      throw InvalidInput("--out: " + dir.string() +
+                         " holds the journal of an unfinished benchmark (" + journal_dir.string() +
+                         "); finish it with --resume " + dir.string() + ", or delete " +
+                         journal_dir.string() + " to start over");
     std::filesystem::remove_all(journal_dir);  // arena journals of no benchmark
     std::filesystem::create_directories(journal_dir);
     write_file_atomically(header_path, header_json(opt).dump(2) + "\n");
@@ -433,7 +441,8 @@ int benchmark(const BenchmarkOptions& options) {
     return 1;
   }
   bool complete = true;
-  for (const ExperimentResult& r : results) complete = complete && r.complete && !r.conditions.empty();
+  for (const ExperimentResult& r : results)
+    complete = complete && r.complete && !r.conditions.empty();
   if (!complete) {
     std::cerr << "unstuck: interrupted by " << signal_label(signal) << ": " << done << " of "
               << total << " trials done (" << finished_now << " in this session), journaled in "
@@ -484,12 +493,14 @@ int benchmark(const BenchmarkOptions& options) {
   std::filesystem::create_directories(dir / "arenas");
   for (const PreparedArena& a : arenas) write_file_atomically(dir / "arenas" / a.file, a.toml);
   write_benchmark_report(b, arenas, results, dir, opt.command_line);
-  write_file_atomically(dir / "benchmark.json", benchmark_to_json(b, opt.command_line).dump(2) + "\n");
+  write_file_atomically(dir / "benchmark.json",
+                        benchmark_to_json(b, opt.command_line).dump(2) + "\n");
   for (auto& w : writers) w.reset();
   std::error_code ignored;
   std::filesystem::remove_all(journal_dir, ignored);
-  std::cout << "\n" << b.total_steps << " steps (" << steps_now << " simulated in this session) in "
-            << wall << " s";
+  std::cout << "\n"
+            << b.total_steps << " steps (" << steps_now << " simulated in this session) in " << wall
+            << " s";
   if (before > 0) std::cout << " (" << before << " trials came from the journal)";
   std::cout << "\nresults: " << (dir / "benchmark.json").string() << ", "
             << (dir / "benchmark.html").string() << "\n";

@@ -93,11 +93,13 @@ std::vector<BenchmarkConditionSummary> summarize_arenas(
     std::vector<double> sum(k, 0.0);
     for (const auto& [family, arenas] : strata) {
       for (std::size_t draw = 0; draw < arenas.size(); ++draw) {
-        const auto pick = static_cast<std::size_t>(rng.uniform01() * static_cast<double>(arenas.size()));
+        const auto pick =
+            static_cast<std::size_t>(rng.uniform01() * static_cast<double>(arenas.size()));
         for (std::size_t c = 0; c < k; ++c) sum[c] += rows[arenas[pick]][c].found_all_rate();
       }
     }
-    for (std::size_t c = 0; c < k; ++c) means[c].push_back(sum[c] / static_cast<double>(members.size()));
+    for (std::size_t c = 0; c < k; ++c)
+      means[c].push_back(sum[c] / static_cast<double>(members.size()));
   }
   for (std::size_t c = 0; c < k; ++c) {
     std::sort(means[c].begin(), means[c].end());

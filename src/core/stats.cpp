@@ -159,7 +159,8 @@ WilcoxonResult wilcoxon_signed_rank(std::span<const double> x, std::span<const d
   out.n = static_cast<int>(magnitude.size());
   if (out.n == 0) return out;
   const std::vector<double> ranks = average_ranks(magnitude);
-  for (std::size_t i = 0; i < ranks.size(); ++i) (positive[i] ? out.w_plus : out.w_minus) += ranks[i];
+  for (std::size_t i = 0; i < ranks.size(); ++i)
+    (positive[i] ? out.w_plus : out.w_minus) += ranks[i];
   // Tie groups of |d|, for the exactness rule and the variance correction.
   std::vector<double> sorted = magnitude;
   std::sort(sorted.begin(), sorted.end());
@@ -180,7 +181,8 @@ WilcoxonResult wilcoxon_signed_rank(std::span<const double> x, std::span<const d
     std::vector<double> count(static_cast<std::size_t>(top) + 1, 0.0);
     count[0] = 1.0;
     for (int r = 1; r <= n; ++r) {
-      for (int s = top; s >= r; --s) count[static_cast<std::size_t>(s)] += count[static_cast<std::size_t>(s - r)];
+      for (int s = top; s >= r; --s)
+        count[static_cast<std::size_t>(s)] += count[static_cast<std::size_t>(s - r)];
     }
     const int w = static_cast<int>(std::lround(out.w_plus));
     double below = 0.0, above = 0.0;  // P(W+ <= w), P(W+ >= w), as counts
@@ -204,7 +206,8 @@ std::vector<double> holm_adjust(std::span<const double> p) {
   const std::size_t m = p.size();
   std::vector<std::size_t> order(m);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
   std::vector<double> adjusted(m);
   double running = 0.0;
   for (std::size_t i = 0; i < m; ++i) {

@@ -20,7 +20,9 @@ std::string percent(double rate) {
   return text;
 }
 
-std::string label(Condition c) { return std::string(c.def().label); }
+std::string label(Condition c) {
+  return std::string(c.def().label);
+}
 
 }  // namespace
 
@@ -49,7 +51,11 @@ FigureSpec benchmark_rates_figure(const BenchmarkOutcome& b) {
     groups.push_back("all arenas");
     data.push_back(&b.summary.overall);
     const double n = static_cast<double>(groups.size());
-    PlotArea area{80, 50, width - 30, height - 160, Axis{0.0, n, false, "arena family"},
+    PlotArea area{80,
+                  50,
+                  width - 30,
+                  height - 160,
+                  Axis{0.0, n, false, "arena family"},
                   Axis{0.0, 1.0, false, "found-all rate (mean over arenas)"}};
     set_colour(cr, okabe_ito::black);
     draw_text(cr, 80, 28, "Found-all rate by arena family and condition", 16.0, HAlign::left,
@@ -88,12 +94,13 @@ FigureSpec benchmark_rates_figure(const BenchmarkOutcome& b) {
       }
     }
     std::vector<LegendItem> legend;
-    for (Condition c : b.conditions) legend.push_back({label(c), condition_colour(c), Marker::disc});
+    for (Condition c : b.conditions)
+      legend.push_back({label(c), condition_colour(c), Marker::disc});
     const double legend_height =
         draw_legend(cr, area.left, area.bottom + 45, area.right - area.left, legend, kFont);
     set_colour(cr, okabe_ito::black);
-    draw_wrapped(cr, area.left, area.bottom + 70 + legend_height, area.right - area.left,
-                 caption, kFont);
+    draw_wrapped(cr, area.left, area.bottom + 70 + legend_height, area.right - area.left, caption,
+                 kFont);
   };
   return f;
 }
@@ -105,11 +112,13 @@ FigureSpec benchmark_survival_figure(const BenchmarkOutcome& b, ArenaFamily fami
   FigureSpec f;
   f.id = "survival-" + name;
   f.title = "Fraction still searching: " + name;
-  f.caption = "Kaplan-Meier estimate of the fraction of trials still searching for food against "
-              "steps, each condition's " + std::to_string(b.trials) + " trials in each of the " +
-              std::to_string(arenas) + " " + name + (arenas == 1 ? " arena" : " arenas") +
-              " pooled; a trial that did not find all food is censored at the step limit (" +
-              with_commas(b.max_steps) + ").";
+  f.caption =
+      "Kaplan-Meier estimate of the fraction of trials still searching for food against "
+      "steps, each condition's " +
+      std::to_string(b.trials) + " trials in each of the " + std::to_string(arenas) + " " + name +
+      (arenas == 1 ? " arena" : " arenas") +
+      " pooled; a trial that did not find all food is censored at the step limit (" +
+      with_commas(b.max_steps) + ").";
   f.width = 760;
   f.height = 480;
   f.draw = [b, family, name, caption = f.caption](cairo_t* cr, double width, double height) {
@@ -122,11 +131,15 @@ FigureSpec benchmark_survival_figure(const BenchmarkOutcome& b, ArenaFamily fami
     }
     lo = std::pow(10.0, std::floor(std::log10(lo)));
     const double hi = std::max(lo * 10.0, static_cast<double>(b.max_steps));
-    PlotArea area{80, 50, width - 50, height - 170, Axis{lo, hi, true, "steps (log scale)"},
+    PlotArea area{80,
+                  50,
+                  width - 50,
+                  height - 170,
+                  Axis{lo, hi, true, "steps (log scale)"},
                   Axis{0.0, 1.0, false, "fraction of trials still searching"}};
     set_colour(cr, okabe_ito::black);
-    draw_text(cr, 80, 28, "Fraction still searching: " + name, 16.0, HAlign::left,
-              VAlign::baseline, true);
+    draw_text(cr, 80, 28, "Fraction still searching: " + name, 16.0, HAlign::left, VAlign::baseline,
+              true);
     AxesStyle style;
     style.font = kFont;
     draw_axes(cr, area, style);
@@ -161,7 +174,8 @@ FigureSpec benchmark_survival_figure(const BenchmarkOutcome& b, ArenaFamily fami
       }
       cairo_stroke(cr);
       cairo_restore(cr);
-      legend.push_back({label(b.conditions[c]), colour, dashed ? Marker::dashed_line : Marker::line});
+      legend.push_back(
+          {label(b.conditions[c]), colour, dashed ? Marker::dashed_line : Marker::line});
     }
     const double legend_height =
         draw_legend(cr, area.left, area.bottom + 50, area.right - area.left, legend, kFont);
@@ -193,7 +207,8 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
     << " --conditions NAME</code> (the arena files are beside this page; "
        "<code>benchmark.json</code> has every row and its command).</p>\n";
   std::string families;
-  for (ArenaFamily f : b.families) families += (families.empty() ? "" : ", ") + std::string(arena_family_name(f));
+  for (ArenaFamily f : b.families)
+    families += (families.empty() ? "" : ", ") + std::string(arena_family_name(f));
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.1f", b.wall_seconds);
   o << "<h2>Run</h2>\n<table>\n"
@@ -206,8 +221,10 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
     << "<tr><td class=\"name\">trials</td><td class=\"name\">" << b.trials
     << " per arena and condition</td></tr>\n<tr><td class=\"name\">step limit</td><td "
        "class=\"name\">"
-    << with_commas(b.max_steps) << "</td></tr>\n<tr><td class=\"name\">steps</td><td class=\"name\">"
-    << with_commas(b.total_steps) << " (the last session took " << secs << " s)</td></tr>\n</table>\n";
+    << with_commas(b.max_steps)
+    << "</td></tr>\n<tr><td class=\"name\">steps</td><td class=\"name\">"
+    << with_commas(b.total_steps) << " (the last session took " << secs
+    << " s)</td></tr>\n</table>\n";
 
   auto summary_table = [&](const std::vector<BenchmarkConditionSummary>& rows) {
     o << "<table>\n<tr><th class=\"name\">condition</th><th>arenas</th><th>found all</th>"
@@ -249,14 +266,15 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
     o << "<p>Wilcoxon signed-rank tests of each pair of conditions over the arenas (two-sided; "
          "zero differences dropped; exact p without ties up to 50 arenas, else the normal "
          "approximation), Holm-adjusted over the "
-      << b.summary.pairs.size() << " pairs.</p>\n<table>\n<tr><th class=\"name\">a</th><th "
+      << b.summary.pairs.size()
+      << " pairs.</p>\n<table>\n<tr><th class=\"name\">a</th><th "
          "class=\"name\">b</th><th>n</th><th>W+</th><th>W&minus;</th><th>p</th><th>p "
          "(Holm)</th></tr>\n";
     for (const BenchmarkPairTest& t : b.summary.pairs) {
       char text[160];
-      std::snprintf(text, sizeof text, "<td>%d</td><td>%.1f</td><td>%.1f</td><td>%.3g%s</td><td>%.3g</td>",
-                    t.test.n, t.test.w_plus, t.test.w_minus, t.test.p, t.test.exact ? "" : " (z)",
-                    t.p_holm);
+      std::snprintf(text, sizeof text,
+                    "<td>%d</td><td>%.1f</td><td>%.1f</td><td>%.3g%s</td><td>%.3g</td>", t.test.n,
+                    t.test.w_plus, t.test.w_minus, t.test.p, t.test.exact ? "" : " (z)", t.p_holm);
       o << "<tr><td class=\"name\">" << html_escape(label(t.a)) << "</td><td class=\"name\">"
         << html_escape(label(t.b)) << "</td>" << text << "</tr>\n";
     }
@@ -266,10 +284,10 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
   o << "<h2>Figures</h2>\n";
   for (const ReportFigure& f : figures) {
     o << "<figure id=\"" << html_escape(f.id) << "\">\n<img alt=\"" << html_escape(f.title)
-      << "\" width=\"" << std::lround(f.width) << "\" src=\"data:image/png;base64,"
-      << base64(f.png) << "\">\n<figcaption><strong>" << html_escape(f.title)
-      << ".</strong> " << html_escape(f.caption) << " (Vector version: <code>figures/"
-      << html_escape(f.id) << ".svg</code>.)</figcaption>\n</figure>\n";
+      << "\" width=\"" << std::lround(f.width) << "\" src=\"data:image/png;base64," << base64(f.png)
+      << "\">\n<figcaption><strong>" << html_escape(f.title) << ".</strong> "
+      << html_escape(f.caption) << " (Vector version: <code>figures/" << html_escape(f.id)
+      << ".svg</code>.)</figcaption>\n</figure>\n";
   }
 
   o << "<h2>Rows</h2>\n<table>\n<tr><th class=\"name\">family</th><th>arena seed</th><th "
@@ -280,7 +298,8 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
       char eaten[32];
       std::snprintf(eaten, sizeof eaten, "%.2f", r.patches_eaten_mean);
       o << "<tr><td class=\"name\">" << arena_family_name(r.arena.family) << "</td><td>"
-        << (r.arena.family == ArenaFamily::paper ? std::string("&ndash;") : std::to_string(r.arena.seed))
+        << (r.arena.family == ArenaFamily::paper ? std::string("&ndash;")
+                                                 : std::to_string(r.arena.seed))
         << "</td><td class=\"name\">" << html_escape(label(r.condition)) << "</td><td>"
         << r.found_all << " / " << r.trials << "</td><td>"
         << (r.mean_steps ? with_commas(std::llround(*r.mean_steps)) : "&ndash;") << "</td><td>"
