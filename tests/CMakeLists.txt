@@ -49,6 +49,7 @@ target_link_libraries(cli_atomic_write_test PRIVATE util)
 unstuck_test(arena_families_test arena_families_test.cpp)  # issue 15: arena families
 unstuck_test(cli_arena_test cli_arena_test.cpp)  # unstuck arena
 unstuck_test(cli_benchmark_test cli_benchmark_test.cpp)  # unstuck benchmark
+target_link_libraries(cli_benchmark_test PRIVATE util)
 unstuck_test(benchmark_test benchmark_test.cpp)  # its rows and summary
 
 # Figures and report.html (issue 3).

@@ -4,6 +4,7 @@
 // with the same benchmark.json; bad input exits 2 (1 for an arena that fails its own check)
 // with nothing written; benchmark.html loads in headless Chromium.
 #include <gtest/gtest.h>
+#include <pty.h>
 
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -188,6 +189,47 @@ TEST_F(CliBenchmark, SigintStopsItAndResumeFinishesTheSameBenchmark) {
   const auto done = run_cli({"benchmark", "--resume", cut.string()}, dir_);
   EXPECT_EQ(done.status, 2);
   EXPECT_NE(done.err.find("is complete"), std::string::npos) << done.err;
+}
+
+TEST_F(CliBenchmark, ProgressLineOnATerminalOnly) {
+  std::vector<std::string> args = {UNSTUCK_BIN,    "benchmark",
+                                   "--families",   "maze",
+                                   "--arenas",     "2",
+                                   "--trials",     "3",
+                                   "--max-steps",  "30000",
+                                   "--conditions", "random,stasis+cyclic",
+                                   "--out",        (dir_ / "tty").string()};
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::setenv("UNSTUCK_PROGRESS_AFTER", "0", 1);  // the run may take less than a second
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  std::string seen;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(master, buffer, sizeof buffer);
+    if (n <= 0) break;  // EIO once the child has closed the terminal
+    seen.append(buffer, static_cast<std::size_t>(n));
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(master);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << seen;
+  EXPECT_NE(seen.find("/12 trials, "), std::string::npos) << seen;
+  EXPECT_NE(seen.find('\r'), std::string::npos) << seen;
+  // Standard error a file: no progress line.
+  std::vector<std::string> file_args(args.begin() + 1, args.end());
+  file_args.back() = (dir_ / "file").string();
+  const auto r = run_cli(file_args, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
 }
 
 TEST_F(CliBenchmark, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
