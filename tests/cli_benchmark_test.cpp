@@ -232,6 +232,37 @@ TEST_F(CliBenchmark, ProgressLineOnATerminalOnly) {
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
 }
 
+TEST_F(CliBenchmark, AFailureWritingTheOutputsKeepsTheJournalForResume) {
+  const auto out = dir_ / "bench";
+  std::filesystem::create_directories(out);
+  testing::write_text(out / "figures", "a file where the figures' directory goes");
+  const std::vector<std::string> args = {"benchmark",
+                                         "--families",
+                                         "maze",
+                                         "--arenas",
+                                         "2",
+                                         "--trials",
+                                         "3",
+                                         "--max-steps",
+                                         "30000",
+                                         "--conditions",
+                                         "random,stasis+cyclic",
+                                         "--out",
+                                         out.string()};
+  const auto failed = run_cli(args, dir_);
+  EXPECT_EQ(failed.status, 1) << failed.err;
+  EXPECT_NE(failed.err.find("12 of 12 trials done"), std::string::npos) << failed.err;
+  EXPECT_NE(failed.err.find("unstuck benchmark --resume " + out.string()), std::string::npos)
+      << failed.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "benchmark.json"));
+  std::filesystem::remove(out / "figures");
+  const auto resumed = run_cli({"benchmark", "--resume", out.string()}, dir_);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("resuming: 12 trials"), std::string::npos) << resumed.out;
+  EXPECT_TRUE(std::filesystem::exists(out / "benchmark.json"));
+  EXPECT_FALSE(std::filesystem::exists(out / "journal"));
+}
+
 TEST_F(CliBenchmark, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
   const auto out = dir_ / "never";
   struct Case {

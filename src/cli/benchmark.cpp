@@ -478,23 +478,33 @@ int benchmark(const BenchmarkOptions& options) {
 
   // The previous benchmark's results go only now, benchmark.json first and last back: DIR
   // holds one benchmark's files, and benchmark.json only when they are all there.
-  for (const char* name : {"benchmark.json", "benchmark.html"}) std::filesystem::remove(dir / name);
-  for (const char* sub : {"arenas", "figures"}) {
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir / sub, ec)) continue;
-    std::vector<std::filesystem::path> old;
-    for (const auto& entry : std::filesystem::directory_iterator(dir / sub)) {
-      const std::filesystem::path ext = entry.path().extension();
-      if ((ext == ".toml" || ext == ".svg" || ext == ".png") && !entry.is_directory())
-        old.push_back(entry.path());
+  try {
+    for (const char* name : {"benchmark.json", "benchmark.html"})
+      std::filesystem::remove(dir / name);
+    for (const char* sub : {"arenas", "figures"}) {
+      std::error_code ec;
+      if (!std::filesystem::is_directory(dir / sub, ec)) continue;
+      std::vector<std::filesystem::path> old;
+      for (const auto& entry : std::filesystem::directory_iterator(dir / sub)) {
+        const std::filesystem::path ext = entry.path().extension();
+        if ((ext == ".toml" || ext == ".svg" || ext == ".png") && !entry.is_directory())
+          old.push_back(entry.path());
+      }
+      for (const std::filesystem::path& p : old) std::filesystem::remove(p);
     }
-    for (const std::filesystem::path& p : old) std::filesystem::remove(p);
+    std::filesystem::create_directories(dir / "arenas");
+    for (const PreparedArena& a : arenas) write_file_atomically(dir / "arenas" / a.file, a.toml);
+    write_benchmark_report(b, arenas, results, dir, opt.command_line);
+    write_file_atomically(dir / "benchmark.json",
+                          benchmark_to_json(b, opt.command_line).dump(2) + "\n");
+  } catch (const std::exception& e) {
+    // Every trial is journaled: once the cause is fixed, --resume writes the outputs.
+    std::cerr << "unstuck: error: " << e.what() << "\nunstuck: the journal " << journal_dir.string()
+              << " was kept (" << done << " of " << total
+              << " trials done); once the cause is fixed, finish the benchmark with: "
+              << resume_hint << "\n";
+    return 1;
   }
-  std::filesystem::create_directories(dir / "arenas");
-  for (const PreparedArena& a : arenas) write_file_atomically(dir / "arenas" / a.file, a.toml);
-  write_benchmark_report(b, arenas, results, dir, opt.command_line);
-  write_file_atomically(dir / "benchmark.json",
-                        benchmark_to_json(b, opt.command_line).dump(2) + "\n");
   for (auto& w : writers) w.reset();
   std::error_code ignored;
   std::filesystem::remove_all(journal_dir, ignored);
