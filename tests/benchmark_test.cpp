@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 namespace unstuck {
@@ -111,6 +112,23 @@ TEST(Benchmark, SummaryByHand) {
   EXPECT_EQ(again.overall[0].interval.low, s.overall[0].interval.low);
   EXPECT_EQ(again.overall[1].interval.high, s.overall[1].interval.high);
   EXPECT_NE(summarize_benchmark(rows, 12).bootstrap_seed, s.bootstrap_seed);
+}
+
+TEST(Benchmark, EqualDifferencesOfRatesTieInTheSignedRankTest) {
+  // 0.6 − 0.4 and 0.5 − 0.3 are not the same double, but the same difference of 2 trials in 10:
+  // they share rank 1.5, so the test has ties (normal approximation), W− = 1.5 + 1.5 + 3.
+  const std::vector<std::vector<BenchmarkRow>> rows = {
+      {row(ArenaFamily::maze, 1, "random", 4, 10), row(ArenaFamily::maze, 1, "stasis", 6, 10)},
+      {row(ArenaFamily::maze, 2, "random", 3, 10), row(ArenaFamily::maze, 2, "stasis", 5, 10)},
+      {row(ArenaFamily::maze, 3, "random", 1, 10), row(ArenaFamily::maze, 3, "stasis", 9, 10)}};
+  ASSERT_NE(0.6 - 0.4, 0.5 - 0.3);
+  const BenchmarkSummary s = summarize_benchmark(rows, 1);
+  ASSERT_EQ(s.pairs.size(), 1u);
+  EXPECT_FALSE(s.pairs[0].test.exact);
+  EXPECT_EQ(s.pairs[0].test.w_minus, 6.0);
+  EXPECT_EQ(s.pairs[0].test.w_plus, 0.0);
+  // z = (0 − 3) / sqrt(3·4·7/24 − (2³ − 2)/48) = −3 / sqrt(3.375).
+  EXPECT_NEAR(s.pairs[0].test.z, -3.0 / std::sqrt(3.375), 1e-14);
 }
 
 }  // namespace

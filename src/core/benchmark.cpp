@@ -140,13 +140,25 @@ BenchmarkSummary summarize_benchmark(const std::vector<std::vector<BenchmarkRow>
   }
   s.friedman = friedman_test(blocks);
   const std::size_t k = rows.front().size();
+  // The signed-rank test ranks differences, which must tie when the rates' differences are
+  // equal: 6/10 − 4/10 and 5/10 − 3/10 differ in the last bit as doubles. With every row of the
+  // same trials (always, from the CLI) the counts found_all, whose differences are exact, give
+  // the same test as the rates; otherwise the rates.
+  bool same_trials = true;
+  for (const auto& arena_rows : rows) {
+    for (const BenchmarkRow& r : arena_rows)
+      same_trials = same_trials && r.trials == rows[0][0].trials;
+  }
+  auto measure = [same_trials](const BenchmarkRow& r) {
+    return same_trials ? static_cast<double>(r.found_all) : r.found_all_rate();
+  };
   std::vector<double> raw;
   for (std::size_t i = 0; i < k; ++i) {
     for (std::size_t j = i + 1; j < k; ++j) {
       std::vector<double> x, y;
       for (const auto& arena_rows : rows) {
-        x.push_back(arena_rows[i].found_all_rate());
-        y.push_back(arena_rows[j].found_all_rate());
+        x.push_back(measure(arena_rows[i]));
+        y.push_back(measure(arena_rows[j]));
       }
       BenchmarkPairTest t{rows.front()[i].condition, rows.front()[j].condition,
                           wilcoxon_signed_rank(x, y), 1.0};
