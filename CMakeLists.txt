@@ -41,6 +41,8 @@ if(UNSTUCK_SANITIZE)
 endif()
 
 find_package(Threads REQUIRED)
+# Boost.Math's distributions (header-only; Debian's libboost-dev) for the statistics' p-values.
+find_package(Boost 1.74 REQUIRED)
 if(UNSTUCK_BUILD_CLI)  # the command line's dependencies (not indented, to keep merges simple)
 find_package(tomlplusplus REQUIRED)
 if(UNSTUCK_BUILD_FUZZ)
@@ -66,6 +68,7 @@ set(UNSTUCK_DETECTORS_HEADERS
 set(UNSTUCK_CORE_HEADERS
   include/unstuck/conditions.hpp
   include/unstuck/arena_families.hpp
+  include/unstuck/benchmark.hpp
   include/unstuck/ctrnn.hpp
   include/unstuck/experiment.hpp
   include/unstuck/forager.hpp
@@ -96,6 +99,7 @@ add_library(unstuck::detectors ALIAS unstuck_detectors)
 add_library(unstuck_core
   src/core/conditions.cpp
   src/core/arena_families.cpp
+  src/core/benchmark.cpp
   src/core/ctrnn.cpp
   src/core/experiment.cpp
   src/core/forager.cpp
@@ -118,6 +122,8 @@ target_sources(unstuck_core PUBLIC FILE_SET HEADERS BASE_DIRS include
                FILES ${UNSTUCK_CORE_HEADERS})
 target_link_libraries(unstuck_core PUBLIC unstuck_detectors $<BUILD_INTERFACE:unstuck_options>
                                           Threads::Threads)
+# Only stats.cpp includes Boost, so neither the installed headers nor a consumer need it.
+target_link_libraries(unstuck_core PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 set_target_properties(unstuck_core PROPERTIES EXPORT_NAME core)
 add_library(unstuck::core ALIAS unstuck_core)
 
@@ -128,6 +134,7 @@ if(UNSTUCK_BUILD_CLI)
 # Files in and out (not installed: built into the executable, hence STATIC): scenario TOML, results JSON, CSV traces and sensor logs.
 add_library(unstuck_io STATIC
   src/app/atomic_file.cpp
+  src/app/benchmark_json.cpp
   src/app/csv.cpp
   src/app/detect_log.cpp
   src/app/evaluation.cpp
@@ -150,6 +157,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(unstuck_render STATIC
   src/render/arena_figure.cpp
+  src/render/benchmark_report.cpp
   src/render/condition_text.cpp
   src/render/evaluate_figure.cpp
   src/render/figure.cpp
@@ -169,7 +177,8 @@ endif()
 target_link_libraries(unstuck_render PUBLIC unstuck_io PkgConfig::CAIRO PRIVATE PkgConfig::PNG)
 
 add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.cpp
-                       src/cli/journaled_run.cpp src/cli/progress.cpp src/cli/evaluate.cpp)
+                       src/cli/journaled_run.cpp src/cli/progress.cpp src/cli/evaluate.cpp
+                       src/cli/benchmark.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 target_sources(unstuck PRIVATE src/cli/figures.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_render)
