@@ -24,8 +24,10 @@ unstuck_test(recurrence_test recurrence_test.cpp)  # docs/spec/recurrence.md, an
 set_source_files_properties(recurrence_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 unstuck_test(forager_test forager_test.cpp)
 unstuck_test(forager_batch_test forager_batch_test.cpp)
+unstuck_test(strategies_test strategies_test.cpp)  # docs/strategies.md
 unstuck_test(cli_test cli_test.cpp)
 unstuck_test(cli_set_test cli_set_test.cpp)  # --set KEY=VALUE
+unstuck_test(cli_strategies_test cli_strategies_test.cpp)  # [strategies.NAME], reproduce --conditions
 unstuck_test(cli_recurrence_test cli_recurrence_test.cpp)  # detect --cycle-detector
 unstuck_test(stats_test stats_test.cpp)
 unstuck_test(trial_test trial_test.cpp)

@@ -32,29 +32,61 @@ std::vector<std::string> names() {
   return out;
 }
 
-TEST(Conditions, TheBuiltInTableIsThePapersFive) {
+TEST(Conditions, TheBuiltInTableIsThePapersFiveThenTheEscapeStrategies) {
   EXPECT_EQ(names(), (std::vector<std::string>{"reactive", "random", "stasis", "stasis+noise",
-                                               "stasis+cyclic"}));
+                                               "stasis+cyclic", "progress+recovery",
+                                               "reward-timeout", "levy", "avoid-past"}));
   EXPECT_EQ(condition_table_error(condition_table()), "");
-  EXPECT_EQ(condition_choices(), "reactive, random, stasis, stasis+noise or stasis+cyclic");
+  EXPECT_EQ(condition_choices(), "reactive, random, stasis, stasis+noise, stasis+cyclic, "
+                                 "progress+recovery, reward-timeout, levy or avoid-past");
+  std::vector<std::string> paper;
+  for (const Condition c : paper_conditions()) paper.emplace_back(c.name());
+  EXPECT_EQ(paper, (std::vector<std::string>{"reactive", "random", "stasis", "stasis+noise",
+                                             "stasis+cyclic"}));
   for (const ConditionDef& d : condition_table()) {
-    EXPECT_EQ(d.label, d.name);
-    EXPECT_EQ(d.strategy, Strategy::gated_injection) << d.name;
+    // The paper's rows are its gated injection; the others each an escape strategy, run by name.
+    EXPECT_EQ(d.strategy == Strategy::gated_injection, d.paper.has_value()) << d.name;
+    if (d.paper) EXPECT_EQ(d.label, d.name);
     // Only the stasis+cyclic agent's trial is drawn against time.
     EXPECT_EQ(d.timeline, d.name == "stasis+cyclic") << d.name;
   }
+  EXPECT_EQ(testing::condition("progress+recovery").def().strategy, Strategy::progress_recovery);
+  EXPECT_EQ(testing::condition("reward-timeout").def().strategy, Strategy::reward_timeout);
+  EXPECT_TRUE(testing::condition("reward-timeout").def().inject);  // the gate it opens
+  EXPECT_EQ(testing::condition("levy").def().strategy, Strategy::levy);
+  EXPECT_EQ(testing::condition("avoid-past").def().strategy, Strategy::avoid_past);
+  // The one that is given position says so wherever its label is shown.
+  EXPECT_NE(testing::condition("avoid-past").def().label.find("given position"),
+            std::string::npos);
+  EXPECT_EQ(strategy_name(Strategy::progress_recovery), "progress-recovery");
+  EXPECT_EQ(strategy_name(Strategy::avoid_past), "avoid-past");
 }
 
-// The seed slots are the conditions' places in the paper's order, as they always were: every
-// trial keeps its seed (the golden files pin the trials themselves).
+// The seed slots are the conditions' places in the table, as they always were: every trial
+// keeps its seed (the golden files pin the paper's trials themselves).
 TEST(Conditions, EachConditionKeepsItsSeedSlot) {
   const std::vector<Condition> all = all_conditions();
-  ASSERT_EQ(all.size(), 5u);
+  ASSERT_EQ(all.size(), 9u);
   for (std::size_t i = 0; i < all.size(); ++i) {
     EXPECT_EQ(all[i].index(), i);
     EXPECT_EQ(all[i].def().stream, i) << all[i].name();
     EXPECT_EQ(trial_seed(7, all[i], 3), derive_seed(7, i, 3)) << all[i].name();
   }
+}
+
+TEST(Conditions, AStrategyWithAClockOrADrawIsNeverAFixedPoint) {
+  for (const Strategy st : {Strategy::progress_recovery, Strategy::reward_timeout, Strategy::levy,
+                            Strategy::avoid_past})
+    EXPECT_FALSE(ConditionDef{.strategy = st}.deterministic()) << strategy_name(st);
+  const auto error_with = [](ConditionDef extra) {
+    std::vector<ConditionDef> table(condition_table().begin(), condition_table().end());
+    table.push_back(extra);
+    return condition_table_error(table);
+  };
+  EXPECT_EQ(error_with({.name = "t", .label = "t", .strategy = Strategy::reward_timeout,
+                        .stream = 20}),
+            "condition table, row 9 (t): strategy: reward-timeout sets the gate of the row's "
+            "injection: expected inject and no gate_* flag");
 }
 
 TEST(Conditions, BehaviourFlagsAreThePapers) {
@@ -111,7 +143,7 @@ TEST(Conditions, NamesParseToTheirRows) {
   EXPECT_FALSE(parse_condition("stasis_cyclic"));
   EXPECT_FALSE(parse_condition(""));
   EXPECT_EQ(Condition(), Condition::at(0));
-  EXPECT_THROW(Condition::at(5), std::out_of_range);
+  EXPECT_THROW(Condition::at(9), std::out_of_range);
 }
 
 // Each check names the row and the field.
@@ -121,38 +153,38 @@ TEST(Conditions, TableChecksNameTheRowAndField) {
     table.push_back(extra);
     return condition_table_error(table);
   };
-  const ConditionDef ok{.name = "new", .label = "new", .stream = 5};
+  const ConditionDef ok{.name = "new", .label = "new", .stream = 20};
   EXPECT_EQ(error_with(ok), "");
   ConditionDef d = ok;
   d.name = "stasis";
-  EXPECT_EQ(error_with(d), "condition table, row 5 (stasis): name: already an earlier row's");
+  EXPECT_EQ(error_with(d), "condition table, row 9 (stasis): name: already an earlier row's");
   d = ok;
   d.stream = 4;
-  EXPECT_EQ(error_with(d), "condition table, row 5 (new): stream: already an earlier row's");
+  EXPECT_EQ(error_with(d), "condition table, row 9 (new): stream: already an earlier row's");
   for (const char* bad : {"", "New", "a,b", "a b", "a/b"}) {
     d = ok;
     d.name = bad;
-    EXPECT_NE(error_with(d).find("row 5"), std::string::npos) << bad;
+    EXPECT_NE(error_with(d).find("row 9"), std::string::npos) << bad;
     EXPECT_NE(error_with(d).find("name: expected lower-case letters"), std::string::npos) << bad;
   }
   d = ok;
   d.label = "";
-  EXPECT_EQ(error_with(d), "condition table, row 5 (new): label: expected text");
+  EXPECT_EQ(error_with(d), "condition table, row 9 (new): label: expected text");
   d = ok;
   d.colour = 0x1000000;
-  EXPECT_EQ(error_with(d), "condition table, row 5 (new): colour: expected 0xRRGGBB");
+  EXPECT_EQ(error_with(d), "condition table, row 9 (new): colour: expected 0xRRGGBB");
   d = ok;
   d.gate_fixed = d.gate_stasis = true;
   EXPECT_EQ(error_with(d),
-            "condition table, row 5 (new): gate: fixed or from the detectors, not both");
+            "condition table, row 9 (new): gate: fixed or from the detectors, not both");
   d = ok;
   d.gate_cyclic = true;
-  EXPECT_EQ(error_with(d), "condition table, row 5 (new): gate: the cyclic level feeds the gate "
+  EXPECT_EQ(error_with(d), "condition table, row 9 (new): gate: the cyclic level feeds the gate "
                            "only with the stasis level");
   d = ok;
   d.paper = PaperRow{.trials = 100, .found_all = 101};
   EXPECT_EQ(error_with(d),
-            "condition table, row 5 (new): paper: expected 0 <= found_all <= trials, trials >= 1");
+            "condition table, row 9 (new): paper: expected 0 <= found_all <= trials, trials >= 1");
   EXPECT_EQ(condition_table_error({}), "condition table, row 0: the table has no rows");
 }
 
@@ -160,23 +192,25 @@ TEST(Conditions, AnOverrideIsCheckedAndUndone) {
   const std::vector<ConditionDef> bad = {ConditionDef{.name = "a", .label = "a"},
                                          ConditionDef{.name = "b", .label = "b"}};  // streams 0
   EXPECT_THROW(ConditionTableOverride{bad}, std::invalid_argument);
-  EXPECT_EQ(condition_table().size(), 5u);
+  EXPECT_EQ(condition_table().size(), 9u);
   const std::vector<ConditionDef> one = {ConditionDef{.name = "only", .label = "only"}};
   {
     const ConditionTableOverride scoped(one);
     EXPECT_EQ(names(), std::vector<std::string>{"only"});
     EXPECT_EQ(condition_choices(), "only");
   }
-  EXPECT_EQ(condition_table().size(), 5u);
+  EXPECT_EQ(condition_table().size(), 9u);
 }
 
-// The paper's five and two more rows, each added as one ConditionDef: a twin of stasis+cyclic
+// The paper's five (the built-in table's rows with a paper row) and two more rows, each added as one ConditionDef: a twin of stasis+cyclic
 // in a seed slot of its own, drawn against time too, and a combination no built-in row has
 // (both detectors and motor noise). Nothing else in unstuck is told about them.
 class AddedRows : public ::testing::Test {
  protected:
   static std::vector<ConditionDef> table() {
-    std::vector<ConditionDef> t(condition_table().begin(), condition_table().end());
+    std::vector<ConditionDef> t;
+    for (const ConditionDef& d : condition_table())
+      if (d.paper) t.push_back(d);
     t.push_back({.name = "twin", .label = "stasis+cyclic twin", .colour = 0x0072B2,
                  .gate_stasis = true, .gate_cyclic = true, .inject = true, .stream = 9,
                  .timeline = true});
@@ -186,7 +220,8 @@ class AddedRows : public ::testing::Test {
     return t;
   }
   static ExperimentConfig config(int lanes) {
-    ExperimentConfig c;  // every condition of the table, by default
+    ExperimentConfig c;
+    c.conditions = all_conditions();  // the paper's and the added rows
     c.trials = 4;
     c.seed = 3;
     c.max_steps = 4000;
@@ -203,6 +238,7 @@ class AddedRows : public ::testing::Test {
 TEST_F(AddedRows, EveryListOfConditionsHasThem) {
   EXPECT_EQ(all_conditions().size(), 7u);
   EXPECT_EQ(config(1).conditions, all_conditions());
+  EXPECT_EQ(ExperimentConfig{}.conditions.size(), 5u);  // by default, the rows with a paper row
   ASSERT_TRUE(parse_condition("twin"));
   EXPECT_EQ(parse_condition("cyclic+noise")->index(), 6u);
   EXPECT_EQ(condition_choices(),

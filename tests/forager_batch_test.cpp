@@ -220,6 +220,46 @@ TYPED_TEST(ForagerBatchTest, LanesMatchOnGeneratedArenasOfEveryFamily) {
   }
 }
 
+TYPED_TEST(ForagerBatchTest, EscapeStrategiesGiveTheScalarStepsBitsOnPaperAndGeneratedArenas) {
+  // The strategies' rows (docs/strategies.md) beside stasis+cyclic in every lane position, on
+  // the paper arena with the defaults and with constants that make every strategy act often
+  // (short allowances, a strong steering current), and on an arena of each generated family.
+  std::vector<Condition> kinds;
+  for (const char* name : {"progress+recovery", "reward-timeout", "levy", "avoid-past",
+                           "stasis+cyclic"})
+    kinds.push_back(testing::condition(name));
+  Scenario eager = paper_scenario();
+  eager.strategies.progress_recovery.time = 2.0;
+  eager.strategies.progress_recovery.radius = 8.0;
+  eager.strategies.reward_timeout.time = 3.0;
+  eager.strategies.reward_timeout.duration = 2.0;
+  eager.strategies.levy.time = 1.0;
+  eager.strategies.levy.mu = 1.5;
+  eager.strategies.avoid_past.gain = 1.0;
+  eager.strategies.avoid_past.max_current = 0.6;
+  eager.strategies.avoid_past.cell = 3.0;
+  const std::vector<Scenario> arenas = {paper_scenario(),
+                                        eager,
+                                        generate_arena(ArenaFamily::box_canyon, 3),
+                                        generate_arena(ArenaFamily::maze, 5),
+                                        generate_arena(ArenaFamily::clutter, 7),
+                                        generate_arena(ArenaFamily::rooms, 8)};
+  for (std::size_t a = 0; a < arenas.size(); ++a) {
+    const ForagerModel model(arenas[a]);
+    SCOPED_TRACE("arena " + std::to_string(a));
+    for (int group = 0; group < 2; ++group) {
+      std::vector<ForagerState> states;
+      std::vector<Condition> conditions;
+      for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
+        conditions.push_back(kinds[static_cast<std::size_t>(lane + group) % kinds.size()]);
+        states.push_back(model.make_state(trial_seed(19 + a, conditions.back(), lane)));
+      }
+      this->expect_lanes_match_scalar(model, states, conditions, 12000, 499);
+      if (this->HasFailure()) return;
+    }
+  }
+}
+
 TYPED_TEST(ForagerBatchTest, OddStatesTakeTheScalarFunctionsRarePathsAlike) {
   // A heading of 1e-30 (sin x = x), one beyond the reduction's range (the C library's sin and
   // cos), a NaN (the numerical guard), and an ordinary one, side by side.
@@ -315,6 +355,38 @@ TEST(ForagerBatchExperiment, LanesGiveTheSameResultsAsOneTrialAtATime) {
   for (const TrialResult& t : runs[0]) found += t.found_all ? 1 : 0;
   EXPECT_GT(found, 0);
   EXPECT_LT(found, static_cast<int>(runs[0].size()));
+}
+
+TEST(ForagerBatchExperiment, TheEscapeStrategiesGiveTheSameResultsAtEveryWidth) {
+  // The strategies' rows, run by name (reproduce runs the paper's rows unless told), through
+  // the experiment's lanes and refills, at every width and on one and two threads.
+  const ForagerModel model(generate_arena(ArenaFamily::box_canyon, 1));
+  ExperimentConfig config;
+  config.trials = 6;
+  config.seed = 12;
+  config.max_steps = 20000;
+  config.conditions.clear();
+  for (const char* name : {"progress+recovery", "reward-timeout", "levy", "avoid-past"})
+    config.conditions.push_back(testing::condition(name));
+  std::vector<std::vector<TrialResult>> runs;
+  for (int lanes : {1, 4, 8}) {
+    for (int threads : {1, 2}) {
+      config.lanes = lanes;
+      config.threads = threads;
+      const ExperimentResult r = run_experiment(model, config);
+      std::vector<TrialResult> all;
+      for (const ConditionResult& c : r.conditions)
+        all.insert(all.end(), c.runs.begin(), c.runs.end());
+      runs.push_back(all);
+    }
+  }
+  for (std::size_t i = 1; i < runs.size(); ++i) EXPECT_EQ(runs[i], runs[0]) << "run " << i;
+}
+
+TEST(ForagerBatchExperiment, TheDefaultConditionsAreThePapers) {
+  const ExperimentConfig config;
+  ASSERT_EQ(config.conditions.size(), 5u);
+  for (const Condition c : config.conditions) EXPECT_TRUE(c.def().paper.has_value()) << c.name();
 }
 
 TEST(ForagerBatchExperiment, RefusesOtherLaneCounts) {

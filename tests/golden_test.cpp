@@ -44,6 +44,9 @@ std::string results_path() {
   return std::string(UNSTUCK_TEST_DATA) + "/golden_results_portable.txt";
 }
 
+// The pins are of the paper's conditions (the rows with a paper row); the escape strategies'
+// rows are checked lane against lane by forager_batch_test and conditions_test.
+
 // FNV-1a over 64-bit words.
 struct Hasher {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -110,11 +113,11 @@ std::string hash_line(Condition c, std::uint64_t hash) {
 
 // Final-state hash of trial 0 of every condition, the trials shared among `threads` threads.
 std::vector<std::uint64_t> final_state_hashes(const ForagerModel& model, int threads) {
-  std::vector<std::uint64_t> hashes(all_conditions().size());
+  std::vector<std::uint64_t> hashes(paper_conditions().size());
   auto work = [&](int first) {
-    for (std::size_t i = static_cast<std::size_t>(first); i < all_conditions().size();
+    for (std::size_t i = static_cast<std::size_t>(first); i < paper_conditions().size();
          i += static_cast<std::size_t>(threads)) {
-      const Condition c = all_conditions()[i];
+      const Condition c = paper_conditions()[i];
       ForagerState s = model.make_state(trial_seed(kSeed, c, 0));
       run_trial(model, c, s, kMaxSteps);
       hashes[i] = state_hash(s);
@@ -148,8 +151,8 @@ std::vector<std::string> golden_lines(const ExperimentResult& result,
     for (int t = 0; t < kTrials; ++t)
       lines.push_back(result_line(cr.condition, t, cr.runs[static_cast<std::size_t>(t)]));
   }
-  for (std::size_t i = 0; i < all_conditions().size(); ++i)
-    lines.push_back(hash_line(all_conditions()[i], hashes[i]));
+  for (std::size_t i = 0; i < paper_conditions().size(); ++i)
+    lines.push_back(hash_line(paper_conditions()[i], hashes[i]));
   return lines;
 }
 
@@ -199,7 +202,7 @@ TEST_F(Golden, ScenarioFileIsStable) {
 TEST_F(Golden, PerTrialResultsOnOneAndTwoThreads) {
   if (generating()) GTEST_SKIP() << "generating";
   const std::vector<std::string> expected = read_expected();
-  ASSERT_EQ(expected.size(), all_conditions().size() * (kTrials + 1))
+  ASSERT_EQ(expected.size(), paper_conditions().size() * (kTrials + 1))
       << "missing or incomplete " << results_path();
   const std::vector<std::uint64_t> hashes = final_state_hashes(*model_, 1);
   // lanes = 8 and 4 step the trials in ForagerBatch lanes of that width (where the build and CPU
@@ -222,7 +225,7 @@ TEST_F(Golden, PerTrialResultsOnOneAndTwoThreads) {
 template <int W>
 void expect_batch_final_states(const ForagerModel& model, BatchCode code) {
   const std::vector<std::uint64_t> expected = final_state_hashes(model, 1);
-  const auto condition = [](int lane) { return all_conditions()[lane % all_conditions().size()]; };
+  const auto condition = [](int lane) { return paper_conditions()[lane % paper_conditions().size()]; };
   ForagerBatch<W> batch(model, code);
   std::vector<ForagerState> states;
   for (int lane = 0; lane < W; ++lane)
@@ -245,7 +248,7 @@ void expect_batch_final_states(const ForagerModel& model, BatchCode code) {
   }
   for (int lane = 0; lane < W; ++lane)
     EXPECT_EQ(state_hash(states[static_cast<std::size_t>(lane)]),
-              expected[static_cast<std::size_t>(lane) % all_conditions().size()])
+              expected[static_cast<std::size_t>(lane) % paper_conditions().size()])
         << W << " lanes (" << (code == BatchCode::native ? "native" : "portable") << "), lane "
         << lane << ", " << condition(lane).name();
 }

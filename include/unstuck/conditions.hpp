@@ -20,8 +20,22 @@ enum class Strategy : std::uint8_t {
   /// LMI→LM and RMI→RM synapses whose weight is the gate; the row's gate_* flags say what sets
   /// the gate, motor_noise adds ungated noise into LM and RM.
   gated_injection,
+  // The escape strategies from the field (docs/strategies.md; constants in the scenario's
+  // [strategies.NAME], NAME = strategy_name()). Each keeps the chemotaxis circuit and its motors.
+  /// Nav2's SimpleProgressChecker and recovery ladder (spin, wait, back up): the body not having
+  /// moved strategies.progress-recovery.radius in .time seconds runs the next rung.
+  progress_recovery,
+  /// No reward for strategies.reward-timeout.time seconds opens the gate (the row's injection)
+  /// at .weight for .duration seconds or until a reward.
+  reward_timeout,
+  /// Lévy-walk reorientations (Viswanathan et al. 1999) while no reward has come for
+  /// strategies.levy.time seconds: a uniform new heading at power-law intervals.
+  levy,
+  /// Balch and Arkin's avoid-past: visit counts of the body's own position on a grid, and a
+  /// steering current into LM and RM down their gradient. Given position.
+  avoid_past,
 };
-std::string_view strategy_name(Strategy s);  ///< "gated-injection"
+std::string_view strategy_name(Strategy s);  ///< "gated-injection", "progress-recovery", ...
 
 /// A condition's row of the paper's Table 1 ("Escaping Static and Cyclic Behavior in Autonomous
 /// Agents"): trials run, how many found all food, and the mean and sd of their steps where the
@@ -89,6 +103,9 @@ class Condition {
 std::span<const ConditionDef> condition_table();
 /// Every condition of the table, in its order.
 std::vector<Condition> all_conditions();
+/// The conditions with a paper row (Table 1 or its text), in the table's order: what
+/// `unstuck reproduce` runs when no --conditions are named.
+std::vector<Condition> paper_conditions();
 std::optional<Condition> parse_condition(std::string_view name);
 /// The names, for messages: "reactive, random, stasis, stasis+noise or stasis+cyclic".
 std::string condition_choices();

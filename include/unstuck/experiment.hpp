@@ -35,7 +35,8 @@ struct ExperimentConfig {
   std::uint64_t seed = 1;           ///< experiment seed
   int threads = 0;                  ///< worker threads; 0 = all hardware threads
   long long max_steps = 1'000'000;  ///< step limit per trial, >= 1
-  std::vector<Condition> conditions = all_conditions();  ///< in the table's order by default
+  /// The paper's conditions in the table's order by default (the others are run by name).
+  std::vector<Condition> conditions = paper_conditions();
   /// Trials each worker steps at once, in ForagerBatch SIMD lanes: 0 for the widest batch the
   /// CPU and model support, 8 or 4 for at most that many, 1 for one trial at a time (see
   /// batch_width). The results are the same whatever the lanes.

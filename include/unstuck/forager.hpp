@@ -76,6 +76,52 @@ struct ConditionParams {
   friend bool operator==(const ConditionParams&, const ConditionParams&) = default;
 };
 
+/// The constants of the escape strategies from the field (docs/strategies.md, which gives their
+/// sources and how the defaults are scaled from them to the body: lengths by the body's radius
+/// against the robot's, 2 u to 0.2 m, times in seconds as they are). Scenario keys
+/// strategies.NAME.KEY, NAME the strategy's name (strategy_name()).
+struct StrategyParams {
+  /// Nav2's SimpleProgressChecker (0.5 m in 10 s) and its recovery ladder (Spin 1.57 rad at
+  /// 1 rad/s, Wait 5 s, BackUp 0.30 m at 0.15 m/s), one rung per failure, reset by progress.
+  struct ProgressRecovery {
+    double radius = 5.0;        ///< required movement radius [u], > 0
+    double time = 10.0;         ///< movement time allowance [s], >= dt
+    double spin_angle = 1.57;   ///< rung 1: turn in place by this [rad], > 0
+    double spin_rate = 1.0;     ///< ... at this rate [rad/s], > 0
+    double wait_time = 5.0;     ///< rung 2: stand still this long [s], >= dt
+    double backup_length = 3.0; ///< rung 3: back up this far [u], > 0
+    double backup_speed = 1.5;  ///< ... at this speed [u/s], > 0
+    friend bool operator==(const ProgressRecovery&, const ProgressRecovery&) = default;
+  } progress_recovery;
+  /// No reward for `time` opens the gate at `weight` for `duration` or until a reward.
+  struct RewardTimeout {
+    double time = 20.0;      ///< [s] without reward, >= dt
+    double duration = 10.0;  ///< [s] the gate stays open, >= dt
+    double weight = 8.0;     ///< the gate's weight while open (detectors.gate.w_max's default), >= 0
+    friend bool operator==(const RewardTimeout&, const RewardTimeout&) = default;
+  } reward_timeout;
+  /// Lévy walk: reorientations at intervals l / speed, l from P(l) ∝ l^−mu on [min_length, the
+  /// arena's larger side], while no reward has come for `time`.
+  struct Levy {
+    double time = 10.0;       ///< [s] without reward before the walk starts, >= dt
+    double mu = 2.0;          ///< the power law's exponent, in (1, 3]
+    double min_length = 2.0;  ///< the shortest flight [u], > 0, below the arena's larger side
+    double speed = 4.8;       ///< cruising speed, lengths into times [u/s], > 0: k_v × the
+                              ///< motors' tonic rate 0.5
+    friend bool operator==(const Levy&, const Levy&) = default;
+  } levy;
+  /// Avoid-past: visit counts (seconds spent) on a grid of `cell`-sized squares over the arena;
+  /// current gain · (the count gradient's component across the heading), clamped to ±max_current,
+  /// into LM and out of RM, turning the body down the gradient.
+  struct AvoidPast {
+    double cell = 5.0;         ///< grid cell side [u], > 0, at most 4096 cells over the arena
+    double gain = 0.1;         ///< current per unit gradient [per s/u], >= 0
+    double max_current = 0.25; ///< the steering current's bound, >= 0
+    friend bool operator==(const AvoidPast&, const AvoidPast&) = default;
+  } avoid_past;
+  friend bool operator==(const StrategyParams&, const StrategyParams&) = default;
+};
+
 /// How a trial that did not find all food is classified, from its last `window_steps` steps.
 struct ClassifyParams {
   long long window_steps = 20000;  ///< steps examined at the end of a failed trial, >= 1
@@ -97,6 +143,7 @@ struct Scenario {
   NetworkDef network;        ///< must contain LCS RCS TS LM RM LSI RSI LMI RMI
   DetectorParams detectors;  ///< their dt is overridden by Scenario::dt
   ConditionParams conditions;
+  StrategyParams strategies;
   ClassifyParams classify;
   friend bool operator==(const Scenario&, const Scenario&) = default;
 };
@@ -129,6 +176,7 @@ struct ScalarLanes {
   using Patches = std::vector<PatchState>;
   using Network = CtrnnState;
   using Stream = Rng;
+  using Counts = std::vector<double>;
 };
 
 /// The stasis detector's state for the forager's three watched sensors (LSI, RSI, TS): the
@@ -158,6 +206,25 @@ struct BasicCycleState {
   static constexpr std::size_t sensors() { return 3; }
 };
 
+/// The escape strategies' state (docs/strategies.md); a lane's fields are those of its
+/// condition's strategy, the others stay as make_state left them.
+template <class T>
+struct BasicStrategyState {
+  // progress-recovery: the baseline pose and its step (−1: take the next pose as the baseline),
+  // the next rung (0 spin, 1 wait, 2 back up), the action under way (0 none, else rung + 1) and
+  // its steps left.
+  typename T::Real base_x{}, base_y{};
+  typename T::Int base_step = typename T::Int{} - 1;
+  typename T::Int rung{}, action{}, action_left{};
+  // reward-timeout and levy: the step from which time without reward counts (a reward's next
+  // step; reward-timeout also restarts it when its window closes); reward-timeout's steps of
+  // open gate left; levy's step of the next reorientation (−1: not walking).
+  typename T::Int quiet_since{}, open_left{};
+  typename T::Int next_turn = typename T::Int{} - 1;
+  // avoid-past: seconds spent in each grid cell, row by row (ForagerModel::visit_grid()).
+  typename T::Counts visits;
+};
+
 /// The whole mutable state of forager trials, one per lane of T (ScalarLanes: one trial; a copy
 /// is a snapshot). Defined once for every width: for_each_field() lists its fields, and loading
 /// and storing SIMD lanes, the tests' comparisons and the fixed-point key all go through it.
@@ -176,6 +243,7 @@ struct BasicForagerState {
   typename T::Network network;  ///< v, rate and net (the last step's total input, for inspection)
   BasicStasisState<T> stasis;
   BasicCycleState<T> cycle;
+  BasicStrategyState<T> strategy;
   Real gate{};        ///< weight of the gated synapses used at the next step
   Real taste{};       ///< taste sensor of the last step (1 feeding, 0 not)
   Real chem_left{};   ///< concentration at the left chemosensor, last step
@@ -206,6 +274,8 @@ inline double& network_v(ForagerState& s, std::size_t i) { return s.network.v[i]
 inline double& network_rate(ForagerState& s, std::size_t i) { return s.network.rate[i]; }
 inline double& network_net(ForagerState& s, std::size_t i) { return s.network.net[i]; }
 inline std::uint64_t (&stream_words(ForagerState& s))[4] { return s.rng.words(); }
+inline std::size_t visit_cells(const ForagerState& s) { return s.strategy.visits.size(); }
+inline double& visit_count(ForagerState& s, std::size_t k) { return s.strategy.visits[k]; }
 
 template <class T>
 template <class F, class First, class... S>
@@ -246,6 +316,17 @@ void BasicForagerState<T>::for_each_field(F&& f, First& first, S&... s) {
   f("cycle.c", first.cycle.c, s.cycle.c...);
   f("cycle.k", first.cycle.k, s.cycle.k...);
   f("cycle.hits", first.cycle.hits, s.cycle.hits...);
+  f("strategy.base_x", first.strategy.base_x, s.strategy.base_x...);
+  f("strategy.base_y", first.strategy.base_y, s.strategy.base_y...);
+  f("strategy.base_step", first.strategy.base_step, s.strategy.base_step...);
+  f("strategy.rung", first.strategy.rung, s.strategy.rung...);
+  f("strategy.action", first.strategy.action, s.strategy.action...);
+  f("strategy.action_left", first.strategy.action_left, s.strategy.action_left...);
+  f("strategy.quiet_since", first.strategy.quiet_since, s.strategy.quiet_since...);
+  f("strategy.open_left", first.strategy.open_left, s.strategy.open_left...);
+  f("strategy.next_turn", first.strategy.next_turn, s.strategy.next_turn...);
+  for (std::size_t k = 0; k < visit_cells(first); ++k)
+    f("strategy.visits", visit_count(first, k), visit_count(s, k)...);
   for (int j = 0; j < 4; ++j) f("rng", stream_words(first)[j], stream_words(s)[j]...);
 }
 
@@ -293,6 +374,14 @@ class ForagerModel {
   Vec2 left_sensor(const ForagerState& s) const;
   Vec2 right_sensor(const ForagerState& s) const;
 
+  /// avoid-past's grid: `columns` × `rows` cells of side strategies.avoid-past.cell from the
+  /// arena's corner (0, 0), covering the arena.
+  struct VisitGrid {
+    std::int64_t columns = 0, rows = 0;
+    std::size_t cells() const { return static_cast<std::size_t>(columns * rows); }
+  };
+  const VisitGrid& visit_grid() const { return visit_grid_; }
+
   /// sin and cos of body.sensor_angle (portable maths).
   SinCos sensor_angle() const { return sensor_angle_; }
   /// solids() with their collision data computed once.
@@ -304,6 +393,7 @@ class ForagerModel {
   std::vector<Segment> solids_;
   PreparedSolids prepared_solids_;  // solids_ with their collision data computed once
   Wiring wiring_{};
+  VisitGrid visit_grid_;
   SinCos sensor_angle_;
 };
 

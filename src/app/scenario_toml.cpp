@@ -155,6 +155,34 @@ std::string scenario_to_toml(const Scenario& s) {
     << "  # 'random': fixed weight of LMI->LM and RMI->RM\n"
     << "noise_amplitude = " << num(c.noise_amplitude)
     << "  # 'stasis+noise': uniform [-a, a] into LM and RM each step\n\n";
+  const StrategyParams& st = s.strategies;
+  const StrategyParams::ProgressRecovery& pr = st.progress_recovery;
+  o << "# The escape strategies from the field (docs/strategies.md): lengths scaled from the\n"
+    << "# sources' robots to the body (0.2 m of robot radius = 2 u), times in seconds.\n"
+    << "[strategies.progress-recovery]  # Nav2 SimpleProgressChecker + recovery ladder\n"
+    << "radius = " << num(pr.radius) << "  # progress: moving this far from the baseline [u]\n"
+    << "time = " << num(pr.time) << "  # ... within this time [s], else the next rung\n"
+    << "spin_angle = " << num(pr.spin_angle) << "  # rung 1: turn in place by this [rad]\n"
+    << "spin_rate = " << num(pr.spin_rate) << "  # ... at this rate [rad/s]\n"
+    << "wait_time = " << num(pr.wait_time) << "  # rung 2: stand still this long [s]\n"
+    << "backup_length = " << num(pr.backup_length) << "  # rung 3: back up this far [u]\n"
+    << "backup_speed = " << num(pr.backup_speed) << "  # ... at this speed [u/s]\n\n";
+  const StrategyParams::RewardTimeout& rt = st.reward_timeout;
+  o << "[strategies.reward-timeout]  # no reward for `time` opens the gate\n"
+    << "time = " << num(rt.time) << "  # [s] without reward\n"
+    << "duration = " << num(rt.duration) << "  # [s] the gate stays open (or until a reward)\n"
+    << "weight = " << num(rt.weight) << "  # the gate's weight while open\n\n";
+  const StrategyParams::Levy& lv = st.levy;
+  o << "[strategies.levy]  # Levy-walk reorientations (Viswanathan et al. 1999)\n"
+    << "time = " << num(lv.time) << "  # [s] without reward before the walk starts\n"
+    << "mu = " << num(lv.mu) << "  # flight lengths P(l) ~ l^-mu, up to the arena's larger side\n"
+    << "min_length = " << num(lv.min_length) << "  # the shortest flight [u]\n"
+    << "speed = " << num(lv.speed) << "  # cruising speed, flight length to time [u/s]\n\n";
+  const StrategyParams::AvoidPast& ap = st.avoid_past;
+  o << "[strategies.avoid-past]  # Balch and Arkin 1993; given the body's position\n"
+    << "cell = " << num(ap.cell) << "  # side of a visit-count grid cell [u]\n"
+    << "gain = " << num(ap.gain) << "  # steering current per unit count gradient [per s/u]\n"
+    << "max_current = " << num(ap.max_current) << "  # bound of the steering current\n\n";
   const ClassifyParams& k = s.classify;
   o << "[classify]  # failure of a trial that did not find all food, from its last steps\n"
     << "window_steps = " << k.window_steps << "\n"
@@ -299,7 +327,7 @@ class Reader {
 Scenario read_scenario(const toml::table& root, Reader& r) {
   Scenario s = paper_scenario();
   r.only(root, "", {"dt", "math", "arena", "food", "body", "network", "detectors", "conditions",
-                    "classify"});
+                    "strategies", "classify"});
   r.number(root, "", "dt", s.dt);
   // The step's sin, cos and log1p: "portable", unstuck's own, is the only kind; a file may
   // still name it (docs/model.md, "Portable maths").
@@ -446,6 +474,44 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
     r.number(*c, "conditions.", "injection_amplitude", s.conditions.injection_amplitude);
     r.number(*c, "conditions.", "random_weight", s.conditions.random_weight);
     r.number(*c, "conditions.", "noise_amplitude", s.conditions.noise_amplitude);
+  }
+  if (const toml::table* st = r.table(root, "", "strategies")) {
+    r.only(*st, "strategies.", {"progress-recovery", "reward-timeout", "levy", "avoid-past"});
+    StrategyParams& sp = s.strategies;
+    if (const toml::table* t = r.table(*st, "strategies.", "progress-recovery")) {
+      const std::string p = "strategies.progress-recovery.";
+      r.only(*t, p, {"radius", "time", "spin_angle", "spin_rate", "wait_time", "backup_length",
+                     "backup_speed"});
+      r.number(*t, p, "radius", sp.progress_recovery.radius);
+      r.number(*t, p, "time", sp.progress_recovery.time);
+      r.number(*t, p, "spin_angle", sp.progress_recovery.spin_angle);
+      r.number(*t, p, "spin_rate", sp.progress_recovery.spin_rate);
+      r.number(*t, p, "wait_time", sp.progress_recovery.wait_time);
+      r.number(*t, p, "backup_length", sp.progress_recovery.backup_length);
+      r.number(*t, p, "backup_speed", sp.progress_recovery.backup_speed);
+    }
+    if (const toml::table* t = r.table(*st, "strategies.", "reward-timeout")) {
+      const std::string p = "strategies.reward-timeout.";
+      r.only(*t, p, {"time", "duration", "weight"});
+      r.number(*t, p, "time", sp.reward_timeout.time);
+      r.number(*t, p, "duration", sp.reward_timeout.duration);
+      r.number(*t, p, "weight", sp.reward_timeout.weight);
+    }
+    if (const toml::table* t = r.table(*st, "strategies.", "levy")) {
+      const std::string p = "strategies.levy.";
+      r.only(*t, p, {"time", "mu", "min_length", "speed"});
+      r.number(*t, p, "time", sp.levy.time);
+      r.number(*t, p, "mu", sp.levy.mu);
+      r.number(*t, p, "min_length", sp.levy.min_length);
+      r.number(*t, p, "speed", sp.levy.speed);
+    }
+    if (const toml::table* t = r.table(*st, "strategies.", "avoid-past")) {
+      const std::string p = "strategies.avoid-past.";
+      r.only(*t, p, {"cell", "gain", "max_current"});
+      r.number(*t, p, "cell", sp.avoid_past.cell);
+      r.number(*t, p, "gain", sp.avoid_past.gain);
+      r.number(*t, p, "max_current", sp.avoid_past.max_current);
+    }
   }
   if (const toml::table* k = r.table(root, "", "classify")) {
     r.only(*k, "classify.", {"window_steps", "stuck_extent", "loop_extent", "loop_turns",

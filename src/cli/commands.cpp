@@ -421,7 +421,7 @@ int conditions(const ConditionsOptions& opt) {
   }
   char line[256];
   // The paper's columns: found all of trials, mean and sd of the steps.
-  std::snprintf(line, sizeof line, "%-14s %-15s %-13s %-6s %-5s %6s %8s | %7s %7s %7s\n",
+  std::snprintf(line, sizeof line, "%-17s %-17s %-13s %-6s %-5s %6s %8s | %7s %7s %7s\n",
                 "condition", "strategy", "gate", "inject", "noise", "stream", "timeline", "paper",
                 "mean", "sd");
   std::cout << line;
@@ -429,11 +429,12 @@ int conditions(const ConditionsOptions& opt) {
     const std::string gate = d.gate_fixed ? "fixed"
                              : d.gate_stasis && d.gate_cyclic ? "stasis+cyclic"
                              : d.gate_stasis                  ? "stasis"
+                             : d.strategy == Strategy::reward_timeout ? "timeout"
                                                               : "shut";
     const std::string found =
         d.paper ? std::to_string(d.paper->found_all) + "/" + std::to_string(d.paper->trials) : "-";
     std::snprintf(line, sizeof line,
-                  "%-14s %-15s %-13s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
+                  "%-17s %-17s %-13s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
                   std::string(d.name).c_str(), std::string(strategy_name(d.strategy)).c_str(),
                   gate.c_str(), d.inject ? "yes" : "no", d.motor_noise ? "yes" : "no",
                   static_cast<unsigned long long>(d.stream), d.timeline ? "yes" : "no",

@@ -31,6 +31,17 @@ constexpr std::array kBuiltinTable = {
                  .paper = PaperRow{.trials = 100, .found_all = 100, .mean = 15438, .sd = 8587},
                  .gate_stasis = true, .gate_cyclic = true, .inject = true, .stream = 4,
                  .timeline = true},
+    // The escape strategies from the field (docs/strategies.md). No paper row: run by name.
+    ConditionDef{.name = "progress+recovery", .label = "progress+recovery", .colour = 0xCC79A7,
+                 .strategy = Strategy::progress_recovery, .stream = 5},
+    ConditionDef{.name = "reward-timeout", .label = "reward-timeout", .colour = 0x0072B2,
+                 .dashed = true, .inject = true, .strategy = Strategy::reward_timeout,
+                 .stream = 6},
+    ConditionDef{.name = "levy", .label = "levy", .colour = 0xF0E442,
+                 .strategy = Strategy::levy, .stream = 7},
+    ConditionDef{.name = "avoid-past", .label = "avoid-past (given position)",
+                 .colour = 0x999999, .dashed = true, .strategy = Strategy::avoid_past,
+                 .stream = 8},
 };
 
 // The first problem of a table, as (row, what); what == nullptr if there is none.
@@ -58,6 +69,9 @@ constexpr TableProblem table_problem(std::span<const ConditionDef> table) {
     if (d.colour > 0xFFFFFF) return {i, "colour: expected 0xRRGGBB"};
     if (d.gate_fixed && (d.gate_stasis || d.gate_cyclic))
       return {i, "gate: fixed or from the detectors, not both"};
+    if (d.strategy == Strategy::reward_timeout && (!d.inject || d.gate_fixed || d.gate_stasis))
+      return {i, "strategy: reward-timeout sets the gate of the row's injection: expected inject "
+                 "and no gate_* flag"};
     if (d.gate_cyclic && !d.gate_stasis)
       return {i, "gate: the cyclic level feeds the gate only with the stasis level"};
     if (d.paper && (d.paper->trials < 1 || d.paper->found_all < 0 ||
@@ -81,6 +95,14 @@ std::string_view strategy_name(Strategy s) {
   switch (s) {
     case Strategy::gated_injection:
       return "gated-injection";
+    case Strategy::progress_recovery:
+      return "progress-recovery";
+    case Strategy::reward_timeout:
+      return "reward-timeout";
+    case Strategy::levy:
+      return "levy";
+    case Strategy::avoid_past:
+      return "avoid-past";
   }
   return "?";
 }
@@ -104,6 +126,13 @@ std::vector<Condition> all_conditions() {
   std::vector<Condition> all;
   for (std::size_t i = 0; i < active_table.size(); ++i) all.push_back(Condition::at(i));
   return all;
+}
+
+std::vector<Condition> paper_conditions() {
+  std::vector<Condition> paper;
+  for (std::size_t i = 0; i < active_table.size(); ++i)
+    if (active_table[i].paper) paper.push_back(Condition::at(i));
+  return paper;
 }
 
 std::optional<Condition> parse_condition(std::string_view name) {

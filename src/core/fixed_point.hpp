@@ -11,7 +11,8 @@ namespace unstuck {
 
 /// The bits of every field a step reads (ForagerState::for_each_field's fields but the step
 /// count, the detectors, which feed a shut gate only, the stream, which a condition without
-/// random draws never advances, and the step's outputs: the field at the sensors, taste, turn,
+/// random draws never advances, the escape strategies' state, which only a row that is not
+/// deterministic() reads, and the step's outputs: the field at the sensors, taste, turn,
 /// net inputs, patches left, fault step).
 class FixedPointKey {
  public:

@@ -42,6 +42,45 @@ void check_dt(const Scenario& s) {
   require(s.dt <= fastest->time_constant, "dt", bound.str(), s.dt);
 }
 
+// The escape strategies' constants (docs/strategies.md), each error naming its key.
+void check_strategies(const Scenario& s) {
+  const StrategyParams& st = s.strategies;
+  const auto at_least_dt = [&s](double v, const std::string& key) {
+    require(std::isfinite(v) && v >= s.dt, key, "a finite time >= dt [s]", v);
+  };
+  const std::string pr = "strategies.progress-recovery.";
+  require_positive(st.progress_recovery.radius, pr + "radius", "u");
+  at_least_dt(st.progress_recovery.time, pr + "time");
+  require_positive(st.progress_recovery.spin_angle, pr + "spin_angle", "rad");
+  require_positive(st.progress_recovery.spin_rate, pr + "spin_rate", "rad/s");
+  at_least_dt(st.progress_recovery.wait_time, pr + "wait_time");
+  require_positive(st.progress_recovery.backup_length, pr + "backup_length", "u");
+  require_positive(st.progress_recovery.backup_speed, pr + "backup_speed", "u/s");
+  const std::string rt = "strategies.reward-timeout.";
+  at_least_dt(st.reward_timeout.time, rt + "time");
+  at_least_dt(st.reward_timeout.duration, rt + "duration");
+  require_nonnegative(st.reward_timeout.weight, rt + "weight");
+  const std::string lv = "strategies.levy.";
+  at_least_dt(st.levy.time, lv + "time");
+  require(std::isfinite(st.levy.mu) && st.levy.mu > 1.0 && st.levy.mu <= 3.0, lv + "mu",
+          "an exponent in (1, 3]", st.levy.mu);
+  const double longest = std::max(s.arena.width, s.arena.height);
+  require(std::isfinite(st.levy.min_length) && st.levy.min_length > 0.0 &&
+              st.levy.min_length < longest,
+          lv + "min_length", "a finite length > 0 [u] below the arena's larger side",
+          st.levy.min_length);
+  require_positive(st.levy.speed, lv + "speed", "u/s");
+  const std::string ap = "strategies.avoid-past.";
+  require_positive(st.avoid_past.cell, ap + "cell", "u");
+  const double columns = std::ceil(s.arena.width / st.avoid_past.cell);
+  const double rows = std::ceil(s.arena.height / st.avoid_past.cell);
+  require(columns >= 2 && rows >= 2 && columns * rows <= 4096.0, ap + "cell",
+          "a cell giving 2 to 4096 cells across and along the arena, at most 4096 in all [u]",
+          st.avoid_past.cell);
+  require_nonnegative(st.avoid_past.gain, ap + "gain");
+  require_nonnegative(st.avoid_past.max_current, ap + "max_current");
+}
+
 }  // namespace
 
 ForagerModel::ForagerModel(const Scenario& s)
@@ -68,6 +107,7 @@ ForagerModel::ForagerModel(const Scenario& s)
   require_nonnegative(c.injection_amplitude, "conditions.injection_amplitude");
   require_nonnegative(c.random_weight, "conditions.random_weight");
   require_nonnegative(c.noise_amplitude, "conditions.noise_amplitude");
+  check_strategies(s);
   const ClassifyParams& k = s.classify;
   require(k.window_steps >= 1, "classify.window_steps", "at least 1 step",
           static_cast<double>(k.window_steps));
@@ -105,6 +145,8 @@ ForagerModel::ForagerModel(const Scenario& s)
     solids_.push_back(seg);
   }
   prepared_solids_ = PreparedSolids(solids_);
+  visit_grid_.columns = static_cast<std::int64_t>(std::ceil(w / s.strategies.avoid_past.cell));
+  visit_grid_.rows = static_cast<std::int64_t>(std::ceil(h / s.strategies.avoid_past.cell));
   if (a.patches.empty()) throw InvalidInput("arena.patches: expected at least one food patch");
   for (std::size_t i = 0; i < a.patches.size(); ++i) {
     const PatchDef& p = a.patches[i];
@@ -225,6 +267,7 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   const double none = std::numeric_limits<double>::quiet_NaN();  // no event yet
   for (int i = 0; i < 3; ++i) s.cycle.e0[i] = s.cycle.e1[i] = none;
   s.cycle.k = -1;
+  s.strategy.visits.assign(visit_grid_.cells(), 0.0);
   return s;
 }
 
@@ -237,6 +280,10 @@ ConditionLanes<1> condition_lanes(Condition c) {
   m.gate_fixed = mask(d.gate_fixed);
   m.gate_stasis = mask(d.gate_stasis);
   m.gate_cyclic = mask(d.gate_cyclic);
+  m.progress_recovery = mask(d.strategy == Strategy::progress_recovery);
+  m.reward_timeout = mask(d.strategy == Strategy::reward_timeout);
+  m.levy = mask(d.strategy == Strategy::levy);
+  m.avoid_past = mask(d.strategy == Strategy::avoid_past);
   return m;
 }
 

@@ -48,7 +48,8 @@ ForagerBatch<Width>::ForagerBatch(const ForagerModel& model, BatchCode code)
     : model_(&model),
       step_fn_(code == BatchCode::native ? batch_step::native_step<Width>()
                                          : batch_step::portable_step<Width>()),
-      state_(make_lane_state<Width>(model.network().size(), model.scenario().arena.patches.size())) {
+      state_(make_lane_state<Width>(model.network().size(), model.scenario().arena.patches.size(),
+                                    model.visit_grid().cells())) {
   assert(code == BatchCode::portable || supports(model));
   const std::span<const PreparedSolids::Item> items = model.prepared_solids().items();
   if (items.size() <= static_cast<std::size_t>(kLanes)) {
@@ -66,7 +67,8 @@ ForagerBatch<Width>::ForagerBatch(const ForagerModel& model, BatchCode code)
 template <int Width>
 void ForagerBatch<Width>::load(int lane, Condition c, const ForagerState& s) {
   assert(lane >= 0 && lane < kLanes);
-  assert(s.patches.size() == patch_count(state_) && s.network.v.size() == neuron_count(state_));
+  assert(s.patches.size() == patch_count(state_) && s.network.v.size() == neuron_count(state_) &&
+         visit_cells(s) == visit_cells(state_));
   active_[lane] = -1;
   still_[lane] = 0;
   const ConditionLanes<1> m = condition_lanes(c);
@@ -75,6 +77,10 @@ void ForagerBatch<Width>::load(int lane, Condition c, const ForagerState& s) {
   conditions_.gate_fixed[lane] = m.gate_fixed;
   conditions_.gate_stasis[lane] = m.gate_stasis;
   conditions_.gate_cyclic[lane] = m.gate_cyclic;
+  conditions_.progress_recovery[lane] = m.progress_recovery;
+  conditions_.reward_timeout[lane] = m.reward_timeout;
+  conditions_.levy[lane] = m.levy;
+  conditions_.avoid_past[lane] = m.avoid_past;
   ForagerState& from = const_cast<ForagerState&>(s);  // read only: for_each_field takes refs
   ForagerState::for_each_field([lane](const char*, const auto& one, auto& lanes) { put(lanes, lane, one); },
                                from, state_);

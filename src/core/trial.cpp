@@ -105,7 +105,10 @@ bool read_by_step(std::string_view name) {
       "fault_step",  "network.net",     "rng"};
   for (std::string_view n : kNot)
     if (name == n) return false;
-  return !name.starts_with("stasis.") && !name.starts_with("cycle.");
+  // The strategies' state is read only in the lanes of a strategy's row, and such a row is
+  // never deterministic() (each has a clock or a random draw), so no key is taken of it.
+  return !name.starts_with("stasis.") && !name.starts_with("cycle.") &&
+         !name.starts_with("strategy.");
 }
 
 template <class T>

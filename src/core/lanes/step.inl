@@ -6,7 +6,10 @@
 // same IEEE operations in the same order, branches of one agent's step written as per-lane
 // selects, rare paths (a special argument to sin, cos or log1p, a gate exponent other than 1 or 2)
 // taken with the scalar code for the lanes that need them. Included after ops.inl, detectors.inl,
-// ctrnn.inl and motion.inl, in the same namespace.
+// ctrnn.inl and motion.inl, in the same namespace. The escape strategies' stage is
+// strategies.inl, called at the three places a strategy acts.
+
+#include "strategies.inl"
 
 /// One step of the lanes of `active`; returns the lanes whose step left their position, heading
 /// and every neuron's potential with the same bits (an agent pinned against a barrier whose
@@ -117,6 +120,7 @@ template <int W>
     net[w.lm] = bias[w.lm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
     net[w.rm] = bias[w.rm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
   }
+  strategy_currents<W>(model, condition, s, active, net);
   ctrnn_synapses<W>(network, net, rate, s.gate);
   assert(dt == network.dt() && network.dt_over_tau().size() == n);
   const double* dt_tau = network.dt_over_tau().data();
@@ -143,11 +147,13 @@ template <int W>
     }
     s.gate = O::select(observed, next, s.gate);
   }
+  strategy_gate<W>(model, condition, s, active);
 
   // 4. Differential drive, then collision with walls and barriers.
   const Real ml = rate[w.lm], mr = rate[w.rm];
-  const Real speed = sc.body.k_v * 0.5 * (ml + mr);
-  const Real turn = sc.body.k_theta * (ml - mr) * dt;
+  Real speed = sc.body.k_v * 0.5 * (ml + mr);
+  Real turn = sc.body.k_theta * (ml - mr) * dt;
+  strategy_drive<W>(model, condition, s, active, x0, y0, speed, turn);
   Real heading = s.heading + turn;
   constexpr double pi = std::numbers::pi;
   heading = O::select(O::mask(heading > pi), heading - 2 * pi, heading);

@@ -128,6 +128,7 @@ struct VectorLanes {
   using Patches = LanePatches<W>;
   using Network = LaneNetwork<W>;
   using Stream = LaneStream<W>;
+  using Counts = RealLanes<W>;
 };
 
 /// The lane types of width W: plain doubles for 1, vectors otherwise.
@@ -145,6 +146,8 @@ struct ConditionLanes {
   typename Lanes<W>::Int gate_fixed{};   ///< gate = conditions.random_weight
   typename Lanes<W>::Int gate_stasis{};  ///< gate from σ ...
   typename Lanes<W>::Int gate_cyclic{};  ///< ... and c
+  // The escape strategies (lanes/strategies.inl): all ones where the lane's row has it.
+  typename Lanes<W>::Int progress_recovery{}, reward_timeout{}, levy{}, avoid_past{};
 };
 
 /// The masks of one condition (all ones or zero).
@@ -188,10 +191,21 @@ auto& stream_words(BasicForagerState<VectorLanes<W>>& s) {
   return s.rng.words;
 }
 
-/// A batch state with room for `neurons` and `patches`, every lane zero.
 template <int W>
-BasicForagerState<VectorLanes<W>> make_lane_state(std::size_t neurons, std::size_t patches) {
+std::size_t visit_cells(const BasicForagerState<VectorLanes<W>>& s) {
+  return s.strategy.visits.size();
+}
+template <int W>
+auto& visit_count(BasicForagerState<VectorLanes<W>>& s, std::size_t k) {
+  return s.strategy.visits[k];
+}
+
+/// A batch state with room for `neurons`, `patches` and avoid-past's `cells`, every lane zero.
+template <int W>
+BasicForagerState<VectorLanes<W>> make_lane_state(std::size_t neurons, std::size_t patches,
+                                                  std::size_t cells) {
   BasicForagerState<VectorLanes<W>> s;
+  s.strategy.visits = RealLanes<W>(cells);
   s.patches.size = RealLanes<W>(patches);
   s.patches.radius = RealLanes<W>(patches);
   s.patches.eaten = IntLanes<W>(patches);
