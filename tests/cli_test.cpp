@@ -268,17 +268,17 @@ void check_results_schema(const json& doc, int trials, long long max_steps, std:
   EXPECT_TRUE(doc["wall_seconds"].is_number());
   EXPECT_GE(doc["wall_seconds"].get<double>(), 0.0);
   ASSERT_TRUE(doc["conditions"].is_array());
-  ASSERT_EQ(doc["conditions"].size(), all_conditions().size());
+  ASSERT_EQ(doc["conditions"].size(), paper_conditions().size());
   ASSERT_TRUE(doc.contains("starts"));
   const std::optional<Starts> parsed_starts = parse_starts(doc["starts"].get<std::string>());
   ASSERT_TRUE(parsed_starts.has_value()) << doc["starts"];
   const Starts starts = *parsed_starts;
   long long total = 0;
-  for (std::size_t ci = 0; ci < all_conditions().size(); ++ci) {
+  for (std::size_t ci = 0; ci < paper_conditions().size(); ++ci) {
     const json& c = doc["conditions"][ci];
     for (const char* key : {"name", "trials", "found_all", "mean_steps", "sd_steps", "runs"})
       ASSERT_TRUE(c.contains(key)) << "condition lacks " << key;
-    const Condition cond = all_conditions()[ci];
+    const Condition cond = paper_conditions()[ci];
     EXPECT_EQ(c["name"].get<std::string>(), cond.name());
     EXPECT_EQ(c["trials"].get<int>(), trials);
     ASSERT_EQ(c["runs"].size(), static_cast<std::size_t>(trials));
@@ -320,7 +320,7 @@ void check_results_schema(const json& doc, int trials, long long max_steps, std:
     }
   }
   EXPECT_EQ(doc["total_steps"].get<long long>(), total);
-  const std::size_t n = all_conditions().size();
+  const std::size_t n = paper_conditions().size();
   ASSERT_EQ(doc["comparisons"].size(), n * (n - 1) / 2);
   std::set<std::pair<std::string, std::string>> pairs;
   for (const json& cmp : doc["comparisons"]) {
@@ -345,7 +345,7 @@ TEST_F(Cli, ReproduceWritesPinnedSchemaIndependentOfThreadCount) {
   ASSERT_EQ(one.status, 0) << one.err;
   EXPECT_NE(one.out.find("Table 1"), std::string::npos) << one.out;
   EXPECT_NE(one.out.find("steps per second"), std::string::npos) << one.out;
-  for (const Condition c : all_conditions())
+  for (const Condition c : paper_conditions())
     EXPECT_NE(one.out.find(std::string(c.name())), std::string::npos);
   const Outcome two = run("reproduce --trials 3 --max-steps 3000 --seed 5 --threads 2 --out two");
   ASSERT_EQ(two.status, 0) << two.err;

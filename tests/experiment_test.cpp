@@ -39,12 +39,12 @@ TEST(Experiment, SameSeedSameResultsWithOneAndTwoThreads) {
   const ExperimentResult one = run_experiment(model, small_config(1));
   const ExperimentResult two = run_experiment(model, small_config(2));
   const ExperimentResult again = run_experiment(model, small_config(2));
-  ASSERT_EQ(one.conditions.size(), all_conditions().size());
+  ASSERT_EQ(one.conditions.size(), paper_conditions().size());
   ASSERT_EQ(two.conditions.size(), one.conditions.size());
   for (std::size_t c = 0; c < one.conditions.size(); ++c) {
-    EXPECT_EQ(one.conditions[c].condition, all_conditions()[c]);
+    EXPECT_EQ(one.conditions[c].condition, paper_conditions()[c]);
     ASSERT_EQ(one.conditions[c].runs.size(), 4u);
-    EXPECT_EQ(one.conditions[c].runs, two.conditions[c].runs) << all_conditions()[c].name();
+    EXPECT_EQ(one.conditions[c].runs, two.conditions[c].runs) << paper_conditions()[c].name();
     EXPECT_EQ(two.conditions[c].runs, again.conditions[c].runs);
   }
   EXPECT_EQ(one.total_steps, two.total_steps);
@@ -76,7 +76,7 @@ TEST(Experiment, RecordedSeedsAreTrialSeedsAndRunsAreReproducibleAlone) {
         }
       }
     }
-    EXPECT_EQ(seeds.size(), all_conditions().size() * static_cast<std::size_t>(config.trials));
+    EXPECT_EQ(seeds.size(), paper_conditions().size() * static_cast<std::size_t>(config.trials));
   }
 }
 
