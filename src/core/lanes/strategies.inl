@@ -26,6 +26,15 @@ template <int W, class V, class E>
   }
 }
 
+/// x rounded towards zero, lane by lane (x finite and in range).
+template <int W>
+[[gnu::always_inline]] inline typename Ops<W>::Int strategy_trunc(typename Ops<W>::Real x) {
+  if constexpr (W == 1)
+    return static_cast<std::int64_t>(x);
+  else
+    return __builtin_convertvector(x, typename Ops<W>::Int);
+}
+
 /// A time in steps (nearest, at least 1): the strategies' constants are in seconds.
 inline std::int64_t strategy_steps(double seconds, double dt) {
   return std::max<std::int64_t>(1, std::llround(seconds / dt));
@@ -37,8 +46,9 @@ inline std::int64_t strategy_steps(double seconds, double dt) {
 /// gain · g⊥, clamped to ±max_current, into LM and out of RM: g⊥ is the component across the
 /// heading of −∇count, the gradient of the counts interpolated bilinearly between the centres
 /// of the four cells around the body, so that the body's own cell, as its count grows, pushes it
-/// away; a positive current, a right turn (ml > mr), turns the body down the gradient. Per lane
-/// in scalar arithmetic (the lanes' cells differ), added to the net inputs of stage 2.
+/// away; a positive current, a right turn (ml > mr), turns the body down the gradient. The
+/// counts are gathered lane by lane (the lanes' cells differ), the rest in lane arithmetic;
+/// added to the net inputs of stage 2.
 template <int W>
 [[gnu::always_inline]] inline void strategy_currents(const ForagerModel& model,
                                                      const ConditionLanes<W>& condition,
@@ -46,54 +56,58 @@ template <int W>
                                                      typename Ops<W>::Real* net) {
   using O = Ops<W>;
   using Real = typename O::Real;
-  const typename O::Int avoid = condition.avoid_past & active;
+  using Int = typename O::Int;
+  const Int avoid = condition.avoid_past & active;
   if (!O::any(avoid)) return;
   const StrategyParams::AvoidPast& p = model.scenario().strategies.avoid_past;
   const ForagerModel::VisitGrid& grid = model.visit_grid();
   const ForagerModel::Wiring& w = model.wiring();
-  const double dt = model.scenario().dt;
-  // The cell of a coordinate in cell units, clamped to [0, n − 1] (NaN: 0; a faulty lane's step
-  // is discarded).
-  const auto cell_of = [](double f, std::int64_t n) {
-    if (!(f >= 0.0)) return std::int64_t{0};
-    return f < static_cast<double>(n) ? static_cast<std::int64_t>(f) : n - 1;
-  };
-  Real current = O::splat(0.0);
-  for (int i = 0; i < W; ++i) {
-    if (strategy_lane<W>(avoid, i) == 0) continue;
-    const double fx = strategy_lane<W>(s.position.x, i) / p.cell;
-    const double fy = strategy_lane<W>(s.position.y, i) / p.cell;
-    // The four cell centres around the body: columns x0c, x0c + 1, rows y0c, y0c + 1, and the
-    // body's place between them, t in [0, 1].
-    const std::int64_t x0c = cell_of(fx - 0.5, grid.columns - 1);
-    const std::int64_t y0c = cell_of(fy - 0.5, grid.rows - 1);
-    double tx = fx - 0.5 - static_cast<double>(x0c), ty = fy - 0.5 - static_cast<double>(y0c);
-    tx = tx < 0.0 ? 0.0 : (1.0 < tx ? 1.0 : tx);
-    ty = ty < 0.0 ? 0.0 : (1.0 < ty ? 1.0 : ty);
-    if (!(tx == tx)) tx = 0.0;
-    if (!(ty == ty)) ty = 0.0;
-    const auto count = [&](std::int64_t x, std::int64_t y) {
-      return strategy_lane<W>(s.strategy.visits[static_cast<std::size_t>(y * grid.columns + x)],
-                              i);
-    };
-    const double c00 = count(x0c, y0c), c10 = count(x0c + 1, y0c);
-    const double c01 = count(x0c, y0c + 1), c11 = count(x0c + 1, y0c + 1);
-    const double gx = ((1.0 - ty) * (c10 - c00) + ty * (c11 - c01)) / p.cell;
-    const double gy = ((1.0 - tx) * (c01 - c00) + tx * (c11 - c10)) / p.cell;
-    // −∇count · (−sin θ, cos θ), the heading's right-hand normal (y downward).
-    const double hc = strategy_lane<W>(s.heading_dir.x, i);
-    const double hs = strategy_lane<W>(s.heading_dir.y, i);
-    double c = p.gain * (gx * hs - gy * hc);
-    c = c < -p.max_current ? -p.max_current : c;
-    c = p.max_current < c ? p.max_current : c;
-    strategy_set_lane<W>(current, i, c);
-    // The visit: the body's own cell.
-    auto& cell = s.strategy.visits[static_cast<std::size_t>(cell_of(fy, grid.rows) * grid.columns +
-                                                            cell_of(fx, grid.columns))];
-    strategy_set_lane<W>(cell, i, strategy_lane<W>(cell, i) + dt);
+  const double dt = model.scenario().dt, per_cell = 1.0 / p.cell;
+  const double columns = static_cast<double>(grid.columns), rows = static_cast<double>(grid.rows);
+  const Real zero = O::splat(0.0);
+  // The position in cell units, clamped into the grid (a NaN to 0: a faulty lane's step is
+  // discarded).
+  Real fx = s.position.x * per_cell, fy = s.position.y * per_cell;
+  fx = O::select(O::mask(fx >= 0.0), fx, zero);
+  fy = O::select(O::mask(fy >= 0.0), fy, zero);
+  // The four cell centres around the body: columns x0, x0 + 1 and rows y0, y0 + 1, and the
+  // body's place between them, t in [0, 1].
+  Real ax = fx - 0.5, ay = fy - 0.5;
+  ax = O::select(O::mask(ax >= 0.0), ax, zero);
+  ay = O::select(O::mask(ay >= 0.0), ay, zero);
+  ax = O::select(O::mask(ax < columns - 1.0), ax, O::splat(columns - 1.0));
+  ay = O::select(O::mask(ay < rows - 1.0), ay, O::splat(rows - 1.0));
+  Int x0 = strategy_trunc<W>(ax), y0 = strategy_trunc<W>(ay);
+  x0 = O::select(O::mask(x0 > grid.columns - 2), O::splat_int(grid.columns - 2), x0);
+  y0 = O::select(O::mask(y0 > grid.rows - 2), O::splat_int(grid.rows - 2), y0);
+  const Real tx = ax - O::to_real(x0), ty = ay - O::to_real(y0);
+  // The body's own cell.
+  const Int own_x = strategy_trunc<W>(O::select(O::mask(fx < columns), fx, O::splat(columns - 1.0)));
+  const Int own_y = strategy_trunc<W>(O::select(O::mask(fy < rows), fy, O::splat(rows - 1.0)));
+  const Int corner = y0 * grid.columns + x0, own = own_y * grid.columns + own_x;
+  Real c00 = zero, c10 = zero, c01 = zero, c11 = zero;
+  for (int i = 0; i < W; ++i) {  // the lanes' cells differ: a gather
+    const auto k = static_cast<std::size_t>(strategy_lane<W>(corner, i));
+    const auto cols = static_cast<std::size_t>(grid.columns);
+    strategy_set_lane<W>(c00, i, strategy_lane<W>(s.strategy.visits[k], i));
+    strategy_set_lane<W>(c10, i, strategy_lane<W>(s.strategy.visits[k + 1], i));
+    strategy_set_lane<W>(c01, i, strategy_lane<W>(s.strategy.visits[k + cols], i));
+    strategy_set_lane<W>(c11, i, strategy_lane<W>(s.strategy.visits[k + cols + 1], i));
   }
+  const Real gx = ((1.0 - ty) * (c10 - c00) + ty * (c11 - c01)) * per_cell;
+  const Real gy = ((1.0 - tx) * (c01 - c00) + tx * (c11 - c10)) * per_cell;
+  // −∇count · (−sin θ, cos θ), the heading's right-hand normal (y downward), bounded.
+  Real current = p.gain * (gx * s.heading_dir.y - gy * s.heading_dir.x);
+  current = O::select(O::mask(current < -p.max_current), O::splat(-p.max_current), current);
+  current = O::select(O::mask(p.max_current < current), O::splat(p.max_current), current);
   net[w.lm] = O::select(avoid, net[w.lm] + current, net[w.lm]);
   net[w.rm] = O::select(avoid, net[w.rm] - current, net[w.rm]);
+  // The visit: dt more in the body's own cell.
+  for (int i = 0; i < W; ++i) {
+    if (strategy_lane<W>(avoid, i) == 0) continue;
+    auto& cell = s.strategy.visits[static_cast<std::size_t>(strategy_lane<W>(own, i))];
+    strategy_set_lane<W>(cell, i, strategy_lane<W>(cell, i) + dt);
+  }
 }
 
 /// Reward-timeout, the obvious baseline: no reward (taste) for `time` seconds opens the gate
@@ -214,9 +228,7 @@ template <int W>
       const double a = std::pow(p.min_length, 1.0 - p.mu), b = std::pow(longest, 1.0 - p.mu);
       const Real length = O::pow(a - u * (a - b), 1.0 / (1.0 - p.mu));
       const Real flight = length / (p.speed * sc.dt) + 0.5;  // steps, rounded below
-      Int steps = O::splat_int(0);
-      for (int i = 0; i < W; ++i)
-        strategy_set_lane<W>(steps, i, static_cast<std::int64_t>(strategy_lane<W>(flight, i)));
+      Int steps = strategy_trunc<W>(flight);
       steps = O::select(O::mask(steps < 1), O::splat_int(1), steps);
       turn = O::select(turning, turn + reorient, turn);
       st.next_turn = O::select(turning, k + steps, st.next_turn);
