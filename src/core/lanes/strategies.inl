@@ -35,6 +35,31 @@ template <int W>
     return __builtin_convertvector(x, typename Ops<W>::Int);
 }
 
+/// base[index] lane by lane: AVX-512's and AVX2's gathers, a loop elsewhere (exact loads).
+template <int W>
+[[gnu::always_inline]] inline typename Ops<W>::Real strategy_gather(const double* base,
+                                                                    typename Ops<W>::Int index) {
+  using O = Ops<W>;
+  if constexpr (W == 1) {
+    return base[index];
+  } else {
+#if UNSTUCK_LANES_ISA == 3
+    if constexpr (O::kAvx512)  // masked: GCC 12 warns on the plain one's undefined source
+      return (typename O::Real)_mm512_mask_i64gather_pd(_mm512_setzero_pd(), 0xff,
+                                                         (__m512i)index, base, 8);
+#endif
+#if UNSTUCK_LANES_ISA == 2
+    if constexpr (O::kAvx2)
+      return (typename O::Real)_mm256_mask_i64gather_pd(
+          _mm256_setzero_pd(), base, (__m256i)index,
+          _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+#endif
+    typename O::Real r{};
+    for (int i = 0; i < W; ++i) r[i] = base[index[i]];
+    return r;
+  }
+}
+
 /// A time in steps (nearest, at least 1): the strategies' constants are in seconds.
 inline std::int64_t strategy_steps(double seconds, double dt) {
   return std::max<std::int64_t>(1, std::llround(seconds / dt));
@@ -85,15 +110,15 @@ template <int W>
   const Int own_x = strategy_trunc<W>(O::select(O::mask(fx < columns), fx, O::splat(columns - 1.0)));
   const Int own_y = strategy_trunc<W>(O::select(O::mask(fy < rows), fy, O::splat(rows - 1.0)));
   const Int corner = y0 * grid.columns + x0, own = own_y * grid.columns + own_x;
-  Real c00 = zero, c10 = zero, c01 = zero, c11 = zero;
-  for (int i = 0; i < W; ++i) {  // the lanes' cells differ: a gather
-    const auto k = static_cast<std::size_t>(strategy_lane<W>(corner, i));
-    const auto cols = static_cast<std::size_t>(grid.columns);
-    strategy_set_lane<W>(c00, i, strategy_lane<W>(s.strategy.visits[k], i));
-    strategy_set_lane<W>(c10, i, strategy_lane<W>(s.strategy.visits[k + 1], i));
-    strategy_set_lane<W>(c01, i, strategy_lane<W>(s.strategy.visits[k + cols], i));
-    strategy_set_lane<W>(c11, i, strategy_lane<W>(s.strategy.visits[k + cols + 1], i));
-  }
+  // The lanes' cells differ: gathers, of lane i's count of cell k at k · W + i.
+  const double* counts = reinterpret_cast<const double*>(s.strategy.visits.data());
+  Int at = corner * W;
+  if constexpr (W > 1)
+    for (int i = 0; i < W; ++i) at[i] += i;
+  const Real c00 = strategy_gather<W>(counts, at);
+  const Real c10 = strategy_gather<W>(counts, at + W);
+  const Real c01 = strategy_gather<W>(counts, at + grid.columns * W);
+  const Real c11 = strategy_gather<W>(counts, at + (grid.columns + 1) * W);
   const Real gx = ((1.0 - ty) * (c10 - c00) + ty * (c11 - c01)) * per_cell;
   const Real gy = ((1.0 - tx) * (c01 - c00) + tx * (c11 - c10)) * per_cell;
   // −∇count · (−sin θ, cos θ), the heading's right-hand normal (y downward), bounded.
