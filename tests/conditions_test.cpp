@@ -46,7 +46,9 @@ TEST(Conditions, TheBuiltInTableIsThePapersFiveThenTheEscapeStrategies) {
   for (const ConditionDef& d : condition_table()) {
     // The paper's rows are its gated injection; the others each an escape strategy, run by name.
     EXPECT_EQ(d.strategy == Strategy::gated_injection, d.paper.has_value()) << d.name;
-    if (d.paper) EXPECT_EQ(d.label, d.name);
+    if (d.paper) {
+      EXPECT_EQ(d.label, d.name);
+    }
     // Only the stasis+cyclic agent's trial is drawn against time.
     EXPECT_EQ(d.timeline, d.name == "stasis+cyclic") << d.name;
   }
