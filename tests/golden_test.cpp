@@ -44,6 +44,9 @@ std::string results_path() {
   return std::string(UNSTUCK_TEST_DATA) + "/golden_results_portable.txt";
 }
 
+// The pins are of the paper's conditions (the rows with a paper row); the escape strategies'
+// rows are checked lane against lane by forager_batch_test and conditions_test.
+
 // FNV-1a over 64-bit words.
 struct Hasher {
   std::uint64_t h = 0xcbf29ce484222325ull;

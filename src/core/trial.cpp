@@ -105,8 +105,11 @@ bool read_by_step(std::string_view name) {
       "fault_step",  "network.net",     "rng"};
   for (std::string_view n : kNot)
     if (name == n) return false;
+  // The strategies' state is read only in the lanes of a strategy's row, and such a row is
+  // never deterministic() (each has a clock or a random draw), nor is a recurrence-gated one, so
+  // no key is taken of either.
   return !name.starts_with("stasis.") && !name.starts_with("cycle.") &&
-         !name.starts_with("recurrence.");
+         !name.starts_with("recurrence.") && !name.starts_with("strategy.");
 }
 
 template <class T>

@@ -6,7 +6,10 @@
 // same IEEE operations in the same order, branches of one agent's step written as per-lane
 // selects, rare paths (a special argument to sin, cos or log1p, a gate exponent other than 1 or 2)
 // taken with the scalar code for the lanes that need them. Included after ops.inl, detectors.inl,
-// ctrnn.inl and motion.inl, in the same namespace.
+// ctrnn.inl and motion.inl, in the same namespace. The escape strategies' stage is
+// strategies.inl, called at the three places a strategy acts.
+
+#include "strategies.inl"
 
 /// One step of the lanes of `active`; returns the lanes whose step left their position, heading
 /// and every neuron's potential with the same bits (an agent pinned against a barrier whose
@@ -118,6 +121,7 @@ template <int W>
     net[w.lm] = bias[w.lm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
     net[w.rm] = bias[w.rm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
   }
+  strategy_currents<W>(model, condition, s, active, net);
   if (action != nullptr) {  // a policy's currents into LMI and RMI, in place of the random ones
     net[w.lmi] = O::select(action->currents, bias[w.lmi] + action->current_left, net[w.lmi]);
     net[w.rmi] = O::select(action->currents, bias[w.rmi] + action->current_right, net[w.rmi]);
@@ -158,6 +162,7 @@ template <int W>
     }
     s.gate = O::select(observed, next, s.gate);
   }
+  strategy_gate<W>(model, condition, s, active);
 
   // 4. Differential drive, then collision with walls and barriers.
   Real ml = rate[w.lm], mr = rate[w.rm];
@@ -165,8 +170,9 @@ template <int W>
     ml = O::select(action->motors, action->motor_left, ml);
     mr = O::select(action->motors, action->motor_right, mr);
   }
-  const Real speed = sc.body.k_v * 0.5 * (ml + mr);
-  const Real turn = sc.body.k_theta * (ml - mr) * dt;
+  Real speed = sc.body.k_v * 0.5 * (ml + mr);
+  Real turn = sc.body.k_theta * (ml - mr) * dt;
+  strategy_drive<W>(model, condition, s, active, x0, y0, speed, turn);
   Real heading = s.heading + turn;
   constexpr double pi = std::numbers::pi;
   heading = O::select(O::mask(heading > pi), heading - 2 * pi, heading);

@@ -130,6 +130,7 @@ struct VectorLanes {
   using Stream = LaneStream<W>;
   using RealArray = RealLanes<W>;
   using IntArray = IntLanes<W>;
+  using Counts = RealLanes<W>;
 };
 
 /// The lane types of width W: plain doubles for 1, vectors otherwise.
@@ -148,6 +149,8 @@ struct ConditionLanes {
   typename Lanes<W>::Int gate_stasis{};  ///< gate from σ ...
   typename Lanes<W>::Int gate_cyclic{};  ///< ... and c
   typename Lanes<W>::Int gate_recurrence{};  ///< ... and r in c's place (the recurrence stage)
+  // The escape strategies (lanes/strategies.inl): all ones where the lane's row has it.
+  typename Lanes<W>::Int progress_recovery{}, reward_timeout{}, levy{}, avoid_past{};
 };
 
 /// The masks of one condition (all ones or zero).
@@ -191,15 +194,25 @@ auto& stream_words(BasicForagerState<VectorLanes<W>>& s) {
   return s.rng.words;
 }
 
-/// A batch state with room for `neurons`, `patches` and a recurrence ring of `slots`, every lane
-/// zero.
+template <int W>
+std::size_t visit_cells(const BasicForagerState<VectorLanes<W>>& s) {
+  return s.strategy.visits.size();
+}
+template <int W>
+auto& visit_count(BasicForagerState<VectorLanes<W>>& s, std::size_t k) {
+  return s.strategy.visits[k];
+}
+
+/// A batch state with room for `neurons`, `patches`, a recurrence ring of `slots` and
+/// avoid-past's `cells`, every lane zero.
 template <int W>
 BasicForagerState<VectorLanes<W>> make_lane_state(std::size_t neurons, std::size_t patches,
-                                                  std::size_t slots) {
+                                                  std::size_t slots, std::size_t cells) {
   BasicForagerState<VectorLanes<W>> s;
   s.recurrence.ring = RealLanes<W>(3 * slots);
   s.recurrence.ring_ready = IntLanes<W>(slots);
   s.recurrence.ring_away = IntLanes<W>(slots);
+  s.strategy.visits = RealLanes<W>(cells);
   s.patches.size = RealLanes<W>(patches);
   s.patches.radius = RealLanes<W>(patches);
   s.patches.eaten = IntLanes<W>(patches);
