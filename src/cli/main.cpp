@@ -314,6 +314,7 @@ int main(int argc, char** argv) {
         eval.conditions = condition_list(eval_conditions);
       for (int i = 0; i < argc; ++i) eval.command_line += (i ? " " : "") + std::string(argv[i]);
       return evaluate(eval);
+    }
     if (*benchmark_cmd) {
       if (benchmark_cmd->count("--families") > 0) {
         bench.families = split_commas(bench_families);
