@@ -7,8 +7,9 @@ The stasis detector, the cycle detector and the gate of the C++ library, on nump
 >>> stasis, cyclic, gate = bank.observe(np.zeros((4, 2)), np.zeros(4))
 
 ``unstuck.gym`` (with the ``gym`` extra) wraps any Gymnasium environment with them.
-``unstuck.run_trial`` and ``unstuck.run_experiment`` run the paper's forager on the built-in
-scenario. See docs/python.md.
+``unstuck.Scenario``, ``unstuck.run`` and ``unstuck.reproduce`` run the paper's forager (a trial
+with its trace; the experiment as results.json holds it). ``python -m unstuck.sweep`` runs sweeps
+of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.
 """
 
 from ._unstuck import (
@@ -16,18 +17,21 @@ from ._unstuck import (
     DetectorBank,
     DetectorParams,
     StasisDetector,
+    Scenario,
     gate_weight,
-    run_experiment,
-    run_trial,
+    run,
 )
+from .simulation import Results, reproduce
 
 __all__ = [
     "CycleDetector",
     "DetectorBank",
     "DetectorParams",
     "StasisDetector",
+    "Results",
+    "Scenario",
     "gate_weight",
-    "run_experiment",
-    "run_trial",
+    "reproduce",
+    "run",
 ]
 __version__ = "0.1.0"

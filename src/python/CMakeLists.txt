@@ -15,11 +15,26 @@ endif()
 set(nanobind_DIR "${nanobind_cmake_dir}" CACHE PATH "nanobind's CMake directory" FORCE)
 find_package(nanobind CONFIG REQUIRED)
 
+# Scenario files and --set (scenario_toml.cpp) and results.json (results_json.cpp) are the
+# command line's own code, compiled into the extension too; so it needs toml++ and nlohmann's
+# JSON (both header libraries here: the wheel then depends on no shared library of theirs).
+if(NOT UNSTUCK_BUILD_CLI)
+  find_package(tomlplusplus REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS -DTOML_HEADER_ONLY=1)
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_LINK_LIBRARIES "")
+endif()
+set(app_dir "${PROJECT_SOURCE_DIR}/src/app")
+
 # The detectors and the simulation core are compiled into the extension position-independent
 # (they are static libraries of the rest of the build).
 set_target_properties(unstuck_detectors unstuck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp)
-target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core)
+nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp
+                    ${app_dir}/input_file.cpp ${app_dir}/results_json.cpp
+                    ${app_dir}/scenario_toml.cpp ${app_dir}/toml_guard.cpp)
+target_include_directories(_unstuck PRIVATE ${app_dir})
+target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core
+                                       tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 install(TARGETS _unstuck LIBRARY DESTINATION unstuck COMPONENT python)
 
 # The .pyi stub from the compiled module's signatures and docstrings (nanobind's stubgen).

@@ -1,21 +1,30 @@
-// The forager's trials and experiment for Python, as the C++ core has them today (run_trial,
-// run_experiment) on the built-in paper scenario: unstuck.run_trial and unstuck.run_experiment.
-// Kept apart from the detectors' binding, since the simulation core is being reworked; the
-// scenario bindings (Scenario.load, set) are not here yet.
+// The forager's scenarios, trials and experiment for Python: unstuck.Scenario (paper, load, set:
+// the command line's scenario files and --set, src/app/scenario_toml.cpp), unstuck.run (one
+// trial with its trace, as `unstuck run --trace`) and the extension's _reproduce (the experiment,
+// as results.json of `unstuck reproduce`, written by src/app/results_json.cpp); the Python side
+// (python/unstuck/simulation.py) wraps _reproduce's JSON text as a dict.
 #include "simulation_binding.hpp"
 
+#include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <exception>
 #include <future>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
+#include "results_json.hpp"
+#include "scenario_toml.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
@@ -27,6 +36,14 @@ using namespace nb::literals;
 
 namespace unstuck::python {
 namespace {
+
+// A scenario with where it came from: the built-in paper scenario or a file, and the settings
+// applied to it since, in order (so that a command line can say how to make it again).
+struct PyScenario {
+  Scenario scenario;
+  std::string source;  // "" for the built-in scenario, else the file's path
+  std::vector<std::string> settings;
+};
 
 Condition condition_arg(const std::string& name, const std::string& what) {
   if (auto c = parse_condition(name)) return *c;
@@ -40,25 +57,60 @@ Starts starts_arg(const std::string& name) {
       ("starts: unknown start mode '" + name + "' (expected independent or shared)").c_str());
 }
 
-const ForagerModel& paper_model() {
-  static const ForagerModel model(paper_scenario());
-  return model;
+// The TOML text of a setting's value, as `--set KEY=VALUE` takes it: a str is that text (a
+// number, true, "a string", [1, 2], or a bare word read as a string); a bool, int or float is
+// written as TOML; a list or tuple of them as a TOML list.
+std::string toml_value(nb::handle value, const std::string& key) {
+  if (nb::isinstance<nb::str>(value)) return nb::cast<std::string>(value);
+  if (nb::isinstance<nb::bool_>(value)) return nb::cast<bool>(value) ? "true" : "false";
+  if (nb::isinstance<nb::int_>(value)) return nb::str(value).c_str();
+  if (nb::isinstance<nb::float_>(value)) {
+    const double v = nb::cast<double>(value);
+    if (!std::isfinite(v))
+      throw nb::value_error((key + ": expected a finite number, got " +
+                             std::string(nb::repr(value).c_str()))
+                                .c_str());
+    return format_double(v);
+  }
+  if (nb::isinstance<nb::list>(value) || nb::isinstance<nb::tuple>(value)) {
+    std::string out = "[";
+    bool first = true;
+    for (nb::handle item : value) {
+      out += (first ? "" : ", ") + toml_value(item, key);
+      first = false;
+    }
+    return out + "]";
+  }
+  throw nb::type_error((key + ": expected a str (TOML text), bool, int, float or a list of them, "
+                               "got " +
+                        std::string(nb::inst_name(value).c_str()))
+                           .c_str());
 }
 
-nb::dict run_dict(const TrialResult& r, int trial, std::uint64_t start) {
-  nb::dict d;
-  d["trial"] = trial;
-  d["seed"] = r.seed;
-  d["start_seed"] = start;
-  d["found_all"] = r.found_all;
-  d["steps"] = r.steps;
-  d["patches_eaten"] = r.patches_eaten;
-  if (r.failure == Failure::none)
-    d["failure"] = nb::none();
-  else
-    d["failure"] = std::string(failure_name(r.failure));
-  if (r.failure == Failure::numerical) d["fault_step"] = r.fault_step;
-  return d;
+void scenario_set(PyScenario& s, const std::string& key, nb::handle value) {
+  if (key.find('=') != std::string::npos)
+    throw nb::value_error(("key: expected a dotted scenario key, got '" + key + "'").c_str());
+  const std::string setting = key + "=" + toml_value(value, key);
+  try {
+    const std::vector<std::string> one{setting};
+    s.scenario = apply_settings(s.scenario, one, "set");
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
+  s.settings.push_back(setting);
+}
+
+PyScenario scenario_load(const std::string& path) {
+  try {
+    return PyScenario{load_scenario(path), path, {}};
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
+}
+
+const Scenario& scenario_or_paper(const PyScenario* s) {
+  static const Scenario paper = paper_scenario();
+  return s != nullptr ? s->scenario : paper;
 }
 
 // Runs work() on another thread while this one, holding the GIL only briefly, checks for
@@ -90,31 +142,137 @@ auto interruptible(std::atomic<bool>& stop, Work work) {
   }
 }
 
-nb::dict run_trial_py(const std::string& condition_name_arg, std::uint64_t seed, int trial,
-                      long long max_steps, const std::string& starts_name_arg) {
+// A column of the trace as a numpy array that owns its data.
+template <class T>
+nb::object column(std::vector<T>&& values) {
+  auto* owned = new std::vector<T>(std::move(values));
+  nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  const std::size_t shape[1] = {owned->size()};
+  return nb::cast(nb::ndarray<nb::numpy, T, nb::ndim<1>>(owned->data(), 1, shape, owner));
+}
+
+// The columns of `unstuck run --trace`, one row per step from the start (step 0).
+struct Trace {
+  std::vector<std::int64_t> step, patches_left;
+  std::vector<double> x, y, heading, stasis, cyclic, gate, taste, lsi, rsi, ts, lm, rm, chem_left,
+      chem_right;
+  void add(const ForagerState& s, const ForagerModel::Wiring& w) {
+    step.push_back(s.step);
+    x.push_back(s.position.x);
+    y.push_back(s.position.y);
+    heading.push_back(s.heading);
+    stasis.push_back(s.stasis.level());
+    cyclic.push_back(s.cycle.level());
+    gate.push_back(s.gate);
+    patches_left.push_back(s.patches_left);
+    taste.push_back(s.taste);
+    lsi.push_back(s.network.rate[w.lsi]);
+    rsi.push_back(s.network.rate[w.rsi]);
+    ts.push_back(s.network.rate[w.ts]);
+    lm.push_back(s.network.rate[w.lm]);
+    rm.push_back(s.network.rate[w.rm]);
+    chem_left.push_back(s.chem_left);
+    chem_right.push_back(s.chem_right);
+  }
+  nb::dict arrays() && {
+    nb::dict d;
+    d["step"] = column(std::move(step));
+    d["x"] = column(std::move(x));
+    d["y"] = column(std::move(y));
+    d["heading"] = column(std::move(heading));
+    d["stasis"] = column(std::move(stasis));
+    d["cyclic"] = column(std::move(cyclic));
+    d["gate"] = column(std::move(gate));
+    d["patches_left"] = column(std::move(patches_left));
+    d["taste"] = column(std::move(taste));
+    d["lsi"] = column(std::move(lsi));
+    d["rsi"] = column(std::move(rsi));
+    d["ts"] = column(std::move(ts));
+    d["lm"] = column(std::move(lm));
+    d["rm"] = column(std::move(rm));
+    d["chem_left"] = column(std::move(chem_left));
+    d["chem_right"] = column(std::move(chem_right));
+    return d;
+  }
+};
+
+nb::tuple run_py(const std::string& condition_name_arg, std::uint64_t seed, int trial,
+                 const PyScenario* scenario, long long max_steps, const std::string& starts_arg_,
+                 bool trace_on) {
   const Condition condition = condition_arg(condition_name_arg, "condition");
-  const Starts starts = starts_arg(starts_name_arg);
+  const Starts starts = starts_arg(starts_arg_);
   if (trial < 0)
     throw nb::value_error(("trial: expected a value >= 0, got " + std::to_string(trial)).c_str());
   if (max_steps < 1)
     throw nb::value_error(
         ("max_steps: expected a value >= 1, got " + std::to_string(max_steps)).c_str());
-  const ForagerModel& model = paper_model();
+  std::optional<ForagerModel> model;
+  try {
+    model.emplace(scenario_or_paper(scenario));
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(("scenario: " + std::string(e.what())).c_str());
+  }
+  struct Done {
+    TrialResult result;
+    ForagerState state;
+    Vec2 start;
+    double start_heading;
+  };
   std::atomic<bool> stop{false};
-  const TrialResult result = interruptible(stop, [&] {
-    ForagerState state = make_trial_state(model, seed, condition, trial, starts);
-    TrialResult r = run_trial(model, condition, state, max_steps);
+  Trace trace;
+  Done done = interruptible(stop, [&] {
+    struct Stopped {};
+    ForagerState state = make_trial_state(*model, seed, condition, trial, starts);
+    const Vec2 start = state.position;
+    const double start_heading = state.heading;
+    const int patches = state.patches_left;
+    FailureClassifier classifier(model->scenario().classify);
+    const auto& w = model->wiring();
+    try {
+      if (trace_on) {
+        trace.add(state, w);
+        advance_trial(*model, condition, state, max_steps, classifier,
+                      [&](const ForagerState& s) {
+                        if ((s.step & 0x3FF) == 0 && stop.load(std::memory_order_relaxed))
+                          throw Stopped{};
+                        trace.add(s, w);
+                      });
+      } else {
+        advance_trial(*model, condition, state, max_steps, classifier, [&](const ForagerState& s) {
+          if ((s.step & 0x3FF) == 0 && stop.load(std::memory_order_relaxed)) throw Stopped{};
+        });
+      }
+    } catch (const Stopped&) {
+    }
+    TrialResult r = trial_result(state, patches, classifier);
     r.seed = trial_seed(seed, condition, trial);
-    return r;
+    return Done{r, std::move(state), start, start_heading};
   });
-  nb::dict d = run_dict(result, trial, start_seed(seed, condition, trial, starts));
-  d["condition"] = std::string(condition.name());
-  return d;
+  const TrialResult& r = done.result;
+  nb::dict summary;
+  summary["condition"] = std::string(condition.name());
+  summary["trial"] = trial;
+  summary["seed"] = r.seed;
+  summary["start_seed"] = start_seed(seed, condition, trial, starts);
+  summary["found_all"] = r.found_all;
+  summary["steps"] = r.steps;
+  summary["patches_eaten"] = r.patches_eaten;
+  if (r.failure == Failure::none)
+    summary["failure"] = nb::none();
+  else
+    summary["failure"] = std::string(failure_name(r.failure));
+  if (r.failure == Failure::numerical) summary["fault_step"] = r.fault_step;
+  summary["start"] = nb::make_tuple(done.start.x, done.start.y, done.start_heading);
+  summary["end"] = nb::make_tuple(done.state.position.x, done.state.position.y, done.state.heading);
+  nb::object arrays = trace_on ? nb::object(std::move(trace).arrays()) : nb::object(nb::none());
+  return nb::make_tuple(arrays, summary);
 }
 
-nb::dict run_experiment_py(int trials, std::uint64_t seed, long long max_steps,
-                           const std::optional<std::vector<std::string>>& conditions, int threads,
-                           int lanes, const std::string& starts_name_arg) {
+// The experiment as results.json's text (src/app/results_json.cpp), for Python's json.loads.
+std::string reproduce_json(const std::optional<std::vector<std::string>>& conditions,
+                           std::uint64_t seed, int trials, long long max_steps,
+                           const PyScenario* scenario, int lanes, int threads,
+                           const std::string& starts_name_arg, const std::string& command) {
   ExperimentConfig config;
   config.trials = trials;
   config.seed = seed;
@@ -132,72 +290,105 @@ nb::dict run_experiment_py(int trials, std::uint64_t seed, long long max_steps,
   } catch (const InvalidInput& e) {
     throw nb::value_error(e.what());
   }
-  const ForagerModel& model = paper_model();
+  const Scenario& s = scenario_or_paper(scenario);
+  std::optional<ForagerModel> model;
+  try {
+    model.emplace(s);
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(("scenario: " + std::string(e.what())).c_str());
+  }
   std::atomic<bool> stop{false};
   ExperimentHooks hooks;
   hooks.stop = &stop;
-  const ExperimentResult result =
-      interruptible(stop, [&] { return run_experiment(model, config, hooks); });
-
-  nb::dict doc;
-  doc["seed"] = config.seed;
-  doc["trials"] = config.trials;
-  doc["max_steps"] = config.max_steps;
-  doc["starts"] = std::string(starts_name(config.starts));
-  doc["total_steps"] = result.total_steps;
-  doc["wall_seconds"] = result.wall_seconds;
-  nb::list conds;
-  for (const ConditionResult& cr : result.conditions) {
-    nb::dict c;
-    c["name"] = std::string(cr.condition.name());
-    c["trials"] = cr.runs.size();
-    c["found_all"] = cr.found_all;
-    c["mean_steps"] = cr.found_all > 0 ? nb::object(nb::float_(cr.steps.mean)) : nb::none();
-    c["sd_steps"] = cr.found_all > 1 ? nb::object(nb::float_(cr.steps.sd)) : nb::none();
-    nb::list runs;
-    for (std::size_t i = 0; i < cr.runs.size(); ++i) {
-      const int trial = static_cast<int>(i);
-      runs.append(
-          run_dict(cr.runs[i], trial, start_seed(config.seed, cr.condition, trial, config.starts)));
-    }
-    c["runs"] = runs;
-    conds.append(c);
-  }
-  doc["conditions"] = conds;
-  nb::list comparisons;
-  for (const Comparison& cmp : result.comparisons) {
-    nb::dict c;
-    c["a"] = std::string(cmp.a.name());
-    c["b"] = std::string(cmp.b.name());
-    c["t"] = cmp.test ? nb::object(nb::float_(cmp.test->t)) : nb::none();
-    c["df"] = cmp.test ? nb::object(nb::float_(cmp.test->df)) : nb::none();
-    c["p"] = cmp.test ? nb::object(nb::float_(cmp.test->p)) : nb::none();
-    comparisons.append(c);
-  }
-  doc["comparisons"] = comparisons;
-  return doc;
+  return interruptible(stop, [&] {
+    const ExperimentResult result = run_experiment(*model, config, hooks);
+    return results_to_json(result, command, scenario_hash(scenario_to_toml(s))).dump(2);
+  });
 }
 
 }  // namespace
 
 void bind_simulation(nb::module_& m) {
-  m.def("run_trial", &run_trial_py, "condition"_a, nb::kw_only(), "seed"_a = 1, "trial"_a = 0,
-        "max_steps"_a = 1'000'000, "starts"_a = "independent",
-        "One trial of the paper's foraging task on the built-in scenario: exactly trial `trial`\n"
-        "of `unstuck reproduce --seed SEED` for that condition (and of `unstuck run`).\n"
-        "condition: a name of the condition table (unstuck conditions lists them); starts:\n"
-        "independent or shared. Returns a dict with the keys of a run in results.json\n"
-        "(trial, seed, start_seed, found_all, steps, patches_eaten, failure) and condition.\n"
+  nb::class_<PyScenario>(
+      m, "Scenario",
+      "A world and forager: the arena, food, body, network, detectors and conditions of a\n"
+      "scenario file (docs/scenario.md). Scenario.paper() is the built-in one, Scenario.load(path)\n"
+      "reads a file, set(key, value) changes one key as `--set KEY=VALUE` does.")
+      .def_static(
+          "paper", [] { return PyScenario{paper_scenario(), "", {}}; },
+          "The built-in scenario, calibrated to the paper (`unstuck scenario --write`).")
+      .def_static("load", &scenario_load, "path"_a,
+                  "Reads a scenario file, as `--scenario PATH` does: keys left out take the paper\n"
+                  "scenario's values. An unreadable file, a syntax error or a bad key raises\n"
+                  "ValueError naming the file, line and key.")
+      .def(
+          "set",
+          [](PyScenario& s, const std::string& key, nb::handle value) -> PyScenario& {
+            scenario_set(s, key, value);
+            return s;
+          },
+          "key"_a, "value"_a, nb::rv_policy::reference_internal,
+          "Sets one key, as `--set KEY=VALUE`: the same dotted keys (dt, body.k_v,\n"
+          "detectors.gate.tau_sigma, arena.patches[0].size) and the same checks. value: a bool,\n"
+          "int or float (or a list of them), or a str holding the TOML text --set takes ('0.5',\n"
+          "'[]', '\"text\"'; a bare word is a string). An unknown key or a bad value raises\n"
+          "ValueError naming the key, with the scenario unchanged. Returns the scenario itself.")
+      .def("to_toml", [](const PyScenario& s) { return scenario_to_toml(s.scenario); },
+           "The scenario as a TOML file (what `unstuck scenario --write` writes).")
+      .def_prop_ro(
+          "source", [](const PyScenario& s) { return s.source.empty() ? nb::object(nb::none()) : nb::cast(s.source); },
+          "The file it was loaded from, or None for the built-in scenario.")
+      .def_prop_ro(
+          "settings", [](const PyScenario& s) { return s.settings; },
+          "The settings applied by set(), in order, as KEY=VALUE texts for --set.")
+      .def(
+          "copy", [](const PyScenario& s) { return s; }, "An independent copy.")
+      .def("__copy__", [](const PyScenario& s) { return s; })
+      .def("__deepcopy__", [](const PyScenario& s, nb::handle) { return s; }, "memo"_a)
+      .def("__eq__",
+           [](const PyScenario& a, nb::handle b) {
+             return nb::isinstance<PyScenario>(b) && a.scenario == nb::cast<const PyScenario&>(b).scenario;
+           })
+      .def("__getstate__",
+           [](const PyScenario& s) {
+             return nb::make_tuple(scenario_to_toml(s.scenario), s.source, s.settings);
+           })
+      .def("__setstate__",
+           [](PyScenario& s, const std::tuple<std::string, std::string, std::vector<std::string>>& st) {
+             new (&s) PyScenario{scenario_from_toml(std::get<0>(st), "pickled scenario"),
+                                 std::get<1>(st), std::get<2>(st)};
+           })
+      .def("__repr__", [](const PyScenario& s) {
+        std::string out = s.source.empty() ? "Scenario.paper()"
+                                           : "Scenario.load(" + std::string(nb::repr(nb::str(s.source.c_str())).c_str()) + ")";
+        for (const std::string& setting : s.settings) {
+          const std::size_t eq = setting.find('=');
+          out += ".set(" + std::string(nb::repr(nb::str(setting.substr(0, eq).c_str())).c_str()) +
+                 ", " + std::string(nb::repr(nb::str(setting.substr(eq + 1).c_str())).c_str()) + ")";
+        }
+        return out;
+      });
+  m.attr("Scenario").attr("__hash__") = nb::none();
+
+  m.def("run", &run_py, "condition"_a, nb::kw_only(), "seed"_a = 1, "trial"_a = 0,
+        "scenario"_a = nb::none(), "max_steps"_a = 1'000'000, "starts"_a = "independent",
+        "trace"_a = true,
+        "One trial of the foraging task: exactly trial `trial` of `unstuck reproduce --seed SEED`\n"
+        "for that condition, and `unstuck run` with the same arguments.\n"
+        "condition: a name of the condition table (unstuck conditions lists them); scenario: a\n"
+        "Scenario (default: the paper's); starts: independent or shared.\n"
+        "Returns (trace, summary). trace: a dict of numpy arrays, one entry per step from step 0,\n"
+        "with the columns of `unstuck run --trace` (step, x, y, heading, stasis, cyclic, gate,\n"
+        "patches_left, taste, lsi, rsi, ts, lm, rm, chem_left, chem_right); None with\n"
+        "trace=False. summary: a dict with the keys of a run in results.json (trial, seed,\n"
+        "start_seed, found_all, steps, patches_eaten, failure, and fault_step after a numerical\n"
+        "fault) and condition, start and end (x, y, heading).\n"
         "Runs without the GIL; Ctrl-C stops it (KeyboardInterrupt).");
-  m.def("run_experiment", &run_experiment_py, nb::kw_only(), "trials"_a = 100, "seed"_a = 1,
-        "max_steps"_a = 1'000'000, "conditions"_a = nb::none(), "threads"_a = 0, "lanes"_a = 0,
-        "starts"_a = "independent",
-        "The paper's experiment on the built-in scenario, as `unstuck reproduce` runs it (same\n"
-        "trials, same results whatever threads and lanes). conditions: a list of names\n"
-        "(default: all five). Returns a dict with the keys results.json has for them: seed,\n"
-        "trials, max_steps, starts, total_steps, wall_seconds, conditions (name, trials,\n"
-        "found_all, mean_steps, sd_steps, runs) and comparisons (a, b, t, df, p).\n"
-        "Runs without the GIL; Ctrl-C stops it (KeyboardInterrupt).");
+  m.def("_reproduce_json", &reproduce_json, nb::kw_only(), "conditions"_a = nb::none(),
+        "seed"_a = 1, "trials"_a = 100, "max_steps"_a = 1'000'000, "scenario"_a = nb::none(),
+        "lanes"_a = 0, "threads"_a = 0, "starts"_a = "independent", "command"_a = "",
+        "The experiment as the text of results.json (unstuck.reproduce parses it). Runs without\n"
+        "the GIL; Ctrl-C stops it (KeyboardInterrupt).");
 }
 
 }  // namespace unstuck::python

@@ -1,69 +1,200 @@
-"""unstuck.run_trial and unstuck.run_experiment against the CLI: `unstuck run` and the
-results.json of `unstuck reproduce` with the same settings."""
+"""unstuck.Scenario, unstuck.run and unstuck.reproduce against the CLI: `unstuck run --trace`,
+`unstuck scenario --write` and the results.json of `unstuck reproduce`, with the same --set
+settings."""
 
 from __future__ import annotations
 
+import copy
+import csv
 import json
+import pickle
 import re
+import shlex
 import subprocess
+import threading
+import time
 
+import numpy as np
 import pytest
 
 import unstuck
 
 RUN_KEYS = ["trial", "seed", "start_seed", "found_all", "steps", "patches_eaten", "failure"]
+# What differs between two runs of the same experiment: the clock, and how it was asked for.
+VOLATILE = {"wall_seconds", "steps_per_second", "threads", "command"}
 
 
-@pytest.mark.parametrize("condition, trial, starts",
-                         [("stasis+cyclic", 0, "independent"), ("reactive", 2, "shared"),
-                          ("stasis", 1, "independent")])
-def test_run_trial_is_unstuck_run(unstuck_bin, condition, trial, starts):
-    max_steps = 30_000
-    mine = unstuck.run_trial(condition, seed=5, trial=trial, max_steps=max_steps, starts=starts)
-    out = subprocess.run(
-        [str(unstuck_bin), "run", "--condition", condition, "--seed", "5", "--trial", str(trial),
-         "--max-steps", str(max_steps), "--starts", starts],
-        check=True, capture_output=True, text=True, timeout=120).stdout
-    assert mine["condition"] == condition and mine["trial"] == trial
-    assert f"trial seed {mine['seed']})" in out
-    assert f"start seed {mine['start_seed']})" in out
-    assert re.search(rf"^steps\s+{mine['steps']}$", out, re.M)
-    assert re.search(rf"^found all\s+{'yes' if mine['found_all'] else 'no'}", out, re.M)
-    assert re.search(rf"^patches eaten\s+{mine['patches_eaten']} of 4$", out, re.M)
+def cli(unstuck_bin, *args, timeout=300):
+    return subprocess.run([str(unstuck_bin), *args], check=True, capture_output=True, text=True,
+                          timeout=timeout).stdout
 
 
-def test_run_experiment_is_unstuck_reproduce(unstuck_bin, tmp_path):
-    settings = dict(trials=4, seed=9, max_steps=20_000, conditions=["reactive", "stasis+cyclic"])
-    mine = unstuck.run_experiment(**settings, threads=1, lanes=1)
-    subprocess.run(
-        [str(unstuck_bin), "reproduce", "--trials", "4", "--seed", "9", "--max-steps", "20000",
-         "--conditions", "reactive,stasis+cyclic", "--out", str(tmp_path / "out")],
-        check=True, capture_output=True, timeout=300)
+@pytest.mark.parametrize("condition, trial, starts, settings",
+                         [("stasis+cyclic", 0, "independent", []),
+                          ("reactive", 2, "shared", []),
+                          ("stasis", 1, "independent",
+                           [("detectors.stasis.k1", 0.12), ("body.k_v", "1.2")])])
+def test_run_is_unstuck_run_with_its_trace(unstuck_bin, tmp_path, condition, trial, starts,
+                                           settings):
+    max_steps = 20_000
+    scenario = unstuck.Scenario.paper()
+    for key, value in settings:
+        scenario.set(key, value)
+    trace, summary = unstuck.run(condition, seed=5, trial=trial, scenario=scenario,
+                                 max_steps=max_steps, starts=starts)
+    sets = [w for s in scenario.settings for w in ("--set", s)]
+    out = cli(unstuck_bin, "run", "--condition", condition, "--seed", "5", "--trial", str(trial),
+              "--max-steps", str(max_steps), "--starts", starts, *sets,
+              "--trace", str(tmp_path / "trace.csv"))
+    assert summary["condition"] == condition and summary["trial"] == trial
+    assert f"trial seed {summary['seed']})" in out
+    assert f"start seed {summary['start_seed']})" in out
+    assert re.search(rf"^steps\s+{summary['steps']}$", out, re.M)
+    assert re.search(rf"^found all\s+{'yes' if summary['found_all'] else 'no'}", out, re.M)
+    assert re.search(rf"^patches eaten\s+{summary['patches_eaten']} of 4$", out, re.M)
+    if not summary["found_all"]:
+        assert re.search(rf"^failure\s+{summary['failure']}\b", out, re.M)
+    with open(tmp_path / "trace.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    assert list(trace) == header
+    assert len(body) == summary["steps"] + 1 == len(trace["step"])
+    for i, name in enumerate(header):
+        # The CSV holds shortest round-trip decimals: parsing them gives the same bits.
+        theirs = np.array([float(r[i]) for r in body])
+        assert np.array_equal(trace[name].astype(np.float64), theirs), name
+    assert trace["step"].dtype == np.int64 and trace["x"].dtype == np.float64
+
+
+def test_run_without_trace_gives_the_same_summary():
+    trace, a = unstuck.run("stasis+cyclic", seed=3, max_steps=30_000)
+    none, b = unstuck.run("stasis+cyclic", seed=3, max_steps=30_000, trace=False)
+    assert none is None and a == b
+    assert trace["x"][0] == a["start"][0] and trace["heading"][-1] == a["end"][2]
+
+
+def test_reproduce_is_unstuck_reproduce_set(unstuck_bin, tmp_path):
+    scenario = unstuck.Scenario.paper().set("detectors.gate.tau_sigma", 0.3) \
+                                       .set("detectors.stasis.k1", "0.12")
+    mine = unstuck.reproduce(conditions=["reactive", "stasis+cyclic"], seed=9, trials=4,
+                             max_steps=20_000, scenario=scenario, threads=1, lanes=1)
+    # The command it records is the CLI's, and the CLI gives the same document.
+    words = shlex.split(mine["command"])
+    assert words[:2] == ["unstuck", "reproduce"]
+    assert "--set" in words and "detectors.gate.tau_sigma=0.3" in words
+    cli(unstuck_bin, *words[1:], "--out", str(tmp_path / "out"))
     theirs = json.loads((tmp_path / "out/results.json").read_text())
-    for key in ("seed", "trials", "max_steps", "starts", "total_steps"):
-        assert mine[key] == theirs[key], key
+    assert list(mine) == list(theirs)
+    assert {k: v for k, v in mine.items() if k not in VOLATILE} == \
+        {k: v for k, v in theirs.items() if k not in VOLATILE}
     assert [c["name"] for c in mine["conditions"]] == ["reactive", "stasis+cyclic"]
-    for a, b in zip(mine["conditions"], theirs["conditions"]):
-        for key in ("name", "trials", "found_all", "mean_steps", "sd_steps"):
-            assert a[key] == b[key], (a["name"], key)
-        assert [[r[k] for k in RUN_KEYS] for r in a["runs"]] == \
-            [[r[k] for k in RUN_KEYS] for r in b["runs"]]
-    for a, b in zip(mine["comparisons"], theirs["comparisons"]):
-        assert [a[k] for k in ("a", "b", "t", "df", "p")] == [b[k] for k in ("a", "b", "t", "df", "p")]
+    # The settings count: without them the trials differ.
+    plain = unstuck.reproduce(conditions=["stasis+cyclic"], seed=9, trials=4, max_steps=20_000)
+    assert plain["scenario_hash"] != mine["scenario_hash"]
+    assert [r["steps"] for r in plain["conditions"][0]["runs"]] != \
+        [r["steps"] for r in mine["conditions"][1]["runs"]]
     # Threads and lanes do not change the results.
-    again = unstuck.run_experiment(**settings, threads=2, lanes=0)
-    assert [c["runs"] for c in again["conditions"]] == [c["runs"] for c in mine["conditions"]]
+    again = unstuck.reproduce(conditions=["reactive", "stasis+cyclic"], seed=9, trials=4,
+                              max_steps=20_000, scenario=scenario, threads=2, lanes=0)
+    assert again["conditions"] == mine["conditions"]
+    assert again["comparisons"] == mine["comparisons"]
+
+
+def test_reproduce_runs_as_a_data_frame():
+    pandas = pytest.importorskip("pandas")
+    r = unstuck.reproduce(conditions=["stasis", "stasis+cyclic"], seed=2, trials=3,
+                          max_steps=15_000)
+    df = r.runs
+    assert isinstance(df, pandas.DataFrame) and len(df) == 6
+    assert list(df.columns) == ["condition", *RUN_KEYS]
+    for c in r["conditions"]:
+        part = df[df.condition == c["name"]]
+        assert part.steps.tolist() == [run["steps"] for run in c["runs"]]
+        assert int(part.found_all.sum()) == c["found_all"]
+
+
+def test_scenario_load_and_write_agree_with_the_cli(unstuck_bin, tmp_path):
+    path = tmp_path / "s.toml"
+    cli(unstuck_bin, "scenario", "--write", str(path), "--set", "body.k_v=1.3",
+        "--set", "arena.patches[1].size=2")
+    loaded = unstuck.Scenario.load(str(path))
+    assert loaded.source == str(path) and loaded.settings == []
+    made = unstuck.Scenario.paper().set("body.k_v", 1.3).set("arena.patches[1].size", 2)
+    assert loaded == made and loaded != unstuck.Scenario.paper()
+    assert made.to_toml() == path.read_text()
+    assert unstuck.Scenario.paper().to_toml() == cli(unstuck_bin, "scenario", "--write", "-")
+    for other in (pickle.loads(pickle.dumps(made)), copy.deepcopy(made), made.copy()):
+        assert other == made and other.settings == made.settings
+    c = made.copy().set("body.k_v", 1.0)
+    assert c != made  # copies are independent
+
+
+def test_scenario_load_errors_name_the_file_and_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("dt = 0.1\n[body]\nk_vv = 2\n")
+    with pytest.raises(ValueError, match=r"bad\.toml:3:.*k_vv"):
+        unstuck.Scenario.load(str(bad))
+    with pytest.raises(ValueError, match=r"missing\.toml"):
+        unstuck.Scenario.load(str(tmp_path / "missing.toml"))
+
+
+@pytest.mark.parametrize(
+    "key, value, message",
+    [("detectors.gate.nope", 1, r"detectors\.gate\.nope: unknown key"),
+     ("detectors.gate.tau_sigma", -1.0, r"detectors\.gate\.tau_sigma: expected a value in"),
+     ("detectors.stasis.k1", "abc[", r"detectors\.stasis\.k1: expected a TOML value"),
+     ("arena.patches[9].size", 1, r"arena\.patches\[9\]: no such item"),
+     ("body", 1, r"body"),
+     ("dt", float("nan"), r"^dt: expected a finite number"),
+     ("detectors.stasis.k1", [1, 2], r"detectors\.stasis\.k1")])
+def test_set_errors_name_the_key_and_leave_the_scenario(unstuck_bin, tmp_path, key, value,
+                                                         message):
+    s = unstuck.Scenario.paper()
+    with pytest.raises(ValueError, match=message):
+        s.set(key, value)
+    assert s == unstuck.Scenario.paper() and s.settings == []
+    if isinstance(value, (int, str)) and not isinstance(value, bool):
+        # The CLI refuses the same setting, naming the same key.
+        p = subprocess.run([str(unstuck_bin), "scenario", "--write", str(tmp_path / "x.toml"),
+                            "--set", f"{key}={value}"], capture_output=True, text=True)
+        assert p.returncode == 2 and key.split("[")[0] in p.stderr
+
+
+def test_set_refuses_other_types():
+    with pytest.raises(TypeError, match=r"^detectors\.stasis\.k1: expected a str"):
+        unstuck.Scenario.paper().set("detectors.stasis.k1", {"a": 1})
+
+
+def test_reproduce_releases_the_gil():
+    ticks = 0
+    done = threading.Event()
+
+    def work():
+        unstuck.reproduce(conditions=["stasis+cyclic"], seed=4, trials=16, max_steps=200_000,
+                          threads=1, lanes=1)
+        done.set()
+
+    t = threading.Thread(target=work)
+    start = time.perf_counter()
+    t.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    elapsed = time.perf_counter() - start
+    assert elapsed > 0.05, elapsed  # long enough to see the main thread run alongside it
+    assert ticks > 10, (ticks, elapsed)
 
 
 @pytest.mark.parametrize(
     "call, message",
-    [(lambda: unstuck.run_trial("lazy"), r"^condition: unknown condition 'lazy'"),
-     (lambda: unstuck.run_trial("stasis", starts="same"), r"^starts: unknown start mode 'same'"),
-     (lambda: unstuck.run_trial("stasis", trial=-1), r"^trial: expected a value >= 0, got -1$"),
-     (lambda: unstuck.run_trial("stasis", max_steps=0), r"^max_steps: expected a value >= 1"),
-     (lambda: unstuck.run_experiment(conditions=["stasis", "x"]),
+    [(lambda: unstuck.run("lazy"), r"^condition: unknown condition 'lazy'"),
+     (lambda: unstuck.run("stasis", starts="same"), r"^starts: unknown start mode 'same'"),
+     (lambda: unstuck.run("stasis", trial=-1), r"^trial: expected a value >= 0, got -1$"),
+     (lambda: unstuck.run("stasis", max_steps=0), r"^max_steps: expected a value >= 1"),
+     (lambda: unstuck.reproduce(conditions=["stasis", "x"]),
       r"^conditions: unknown condition 'x'"),
-     (lambda: unstuck.run_experiment(trials=0), r"trials")],
+     (lambda: unstuck.reproduce(trials=0), r"trials")],
 )
 def test_bad_arguments_are_value_errors_naming_them(call, message):
     with pytest.raises(ValueError, match=message):
