@@ -1,0 +1,212 @@
+"""Running a sweep's jobs on Dask and keeping their results: one Parquet shard per finished job
+(DIR/shards/JOB.parquet, written by this process as results arrive, so the workers need no
+shared file system), results.parquet assembled from the shards in the spec's order once all are
+there."""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import tempfile
+import time
+from typing import Any, Dict, List, Optional
+
+import unstuck
+
+from .spec import Spec, job_id, variants
+
+COLUMNS_AFTER_PARAMETERS = ["seed", "condition", "trials", "found_all", "mean_steps",
+                            "median_steps", "sd_steps"]
+
+
+def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
+    """One (variant, seed): exactly the trials of `unstuck reproduce --seed S --set K=V ...`
+    (one thread: a worker is one core). Returns its rows and how long the trials took."""
+    scenario = job["scenario"].copy()
+    for key, value in job["settings"]:
+        scenario.set(key, value)
+    start = time.perf_counter()
+    r = unstuck.reproduce(conditions=job["conditions"], seed=job["seed"], trials=job["trials"],
+                          max_steps=job["max_steps"], scenario=scenario, lanes=job["lanes"],
+                          threads=1, starts=job["starts"])
+    seconds = time.perf_counter() - start
+    rows = []
+    for c in r["conditions"]:
+        found = sorted(run["steps"] for run in c["runs"] if run["found_all"])
+        median = float("nan")
+        if found:
+            n = len(found)
+            median = float(found[n // 2]) if n % 2 else (found[n // 2 - 1] + found[n // 2]) / 2
+        rows.append({"seed": job["seed"], "condition": c["name"], "trials": c["trials"],
+                     "found_all": c["found_all"],
+                     "mean_steps": math.nan if c["mean_steps"] is None else c["mean_steps"],
+                     "median_steps": median,
+                     "sd_steps": math.nan if c["sd_steps"] is None else c["sd_steps"]})
+    return {"rows": rows, "seconds": seconds, "command": r["command"]}
+
+
+def jobs_of(spec: Spec) -> List[Dict[str, Any]]:
+    """Every job of the sweep, variant by variant, seed by seed."""
+    out = []
+    for v, variant in enumerate(variants(spec)):
+        for seed in spec.seeds:
+            out.append({"id": job_id(spec, variant, seed), "variant": v, "values": variant,
+                        "settings": list(variant.items()), "seed": seed,
+                        "scenario": spec.scenario, "conditions": spec.conditions,
+                        "trials": spec.trials, "max_steps": spec.max_steps,
+                        "starts": spec.starts, "lanes": spec.lanes})
+    return out
+
+
+def _table(spec: Spec, job: Dict[str, Any], rows: List[Dict[str, Any]]):
+    """A job's shard: its rows, with the job's id and its settings as columns. (Two variants
+    with the same settings, as a Morris design can draw, are one job: the variant number is
+    added when the shards are assembled.)"""
+    import pandas as pd
+    frame = pd.DataFrame([{"job": job["id"], **job["values"], **r} for r in rows])
+    keys = [p.key for p in spec.parameters]
+    frame = frame[["job", *keys, *COLUMNS_AFTER_PARAMETERS]]
+    frame["seed"] = frame["seed"].astype("uint64")
+    for c in ("trials", "found_all"):
+        frame[c] = frame[c].astype("int64")
+    for c in ("mean_steps", "median_steps", "sd_steps"):
+        frame[c] = frame[c].astype("float64")
+    return frame
+
+
+def write_atomically(path: str, write) -> None:
+    """write(temporary path), then rename it to `path`: a reader sees the whole file or none."""
+    d = os.path.dirname(path) or "."
+    fd, tmp = tempfile.mkstemp(dir=d, prefix="." + os.path.basename(path) + ".", suffix=".tmp")
+    os.close(fd)
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # as open() would make it, not mkstemp's 0600
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def shard_path(out: str, job: Dict[str, Any]) -> str:
+    return os.path.join(out, "shards", job["id"] + ".parquet")
+
+
+def write_shard(out: str, spec: Spec, job: Dict[str, Any], rows) -> None:
+    frame = _table(spec, job, rows)
+    write_atomically(shard_path(out, job), lambda p: frame.to_parquet(p, index=False))
+
+
+def assemble(out: str, spec: Spec, jobs: List[Dict[str, Any]]):
+    """results.parquet from the shards, in the jobs' order (so the same whatever ran them)."""
+    import pandas as pd
+    frames = []
+    for j in jobs:
+        part = pd.read_parquet(shard_path(out, j))
+        part.insert(0, "variant", pd.Series([j["variant"]] * len(part), dtype="int64"))
+        frames.append(part)
+    frame = pd.concat(frames, ignore_index=True)
+    write_atomically(os.path.join(out, "results.parquet"),
+                     lambda p: frame.to_parquet(p, index=False))
+    return frame
+
+
+class Progress:
+    """Jobs done, running and failed, and the time left, on one line of a terminal (a line
+    every 10 s elsewhere)."""
+
+    def __init__(self, total: int, done_before: int, stream=sys.stderr):
+        self.total, self.before, self.stream = total, done_before, stream
+        self.tty = stream.isatty()
+        self.start = time.monotonic()
+        self.last = 0.0
+
+    def show(self, done: int, running: int, failed: int, final: bool = False) -> None:
+        now = time.monotonic()
+        if not final and now - self.last < (0.2 if self.tty else 10.0):
+            return
+        self.last = now
+        elapsed = now - self.start
+        here = done - self.before
+        left = self.total - done - failed
+        eta = "-" if here == 0 else _clock(elapsed / here * left)
+        line = (f"jobs {done}/{self.total} done, {running} running, {failed} failed, "
+                f"{_clock(elapsed)} elapsed, {eta} left")
+        if self.tty:
+            self.stream.write("\r" + line + ("\n" if final else "\x1b[K"))
+        else:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+
+def _clock(seconds: float) -> str:
+    s = int(round(seconds))
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}"
+
+
+def connect(workers: Optional[int], scheduler: Optional[str]):
+    """A Dask client: of the cluster at `scheduler`, or of a new LocalCluster with `workers`
+    worker processes (default: one per core) of one thread each."""
+    import logging
+    from distributed import Client, LocalCluster
+    if scheduler:
+        return Client(scheduler, timeout="30s"), None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def run_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], client, progress: Progress,
+             log) -> Dict[str, Any]:
+    """Submits the jobs without a shard and writes each one's shard as it finishes. Returns
+    {"failed": [(job, error)], "seconds": total job seconds}. KeyboardInterrupt propagates
+    (the shards written stay)."""
+    from distributed import as_completed
+    unique = list({j["id"]: j for j in jobs}.values())
+    todo = [j for j in unique if not os.path.exists(shard_path(out, j))]
+    done = len(unique) - len(todo)
+    by_key = {}
+    futures = []
+    for j in todo:
+        # retries: a job whose worker died is rescheduled by the scheduler anyway; these cover
+        # errors raised in the job (a worker's lost connection, say).
+        f = client.submit(run_job, {k: v for k, v in j.items() if k != "values"},
+                          key="unstuck-sweep-" + j["id"], retries=2, pure=False)
+        by_key[f.key] = j
+        futures.append(f)
+    failed, seconds = [], 0.0
+    progress.show(done, _running(client), 0, final=False)
+    try:
+        for f in as_completed(futures):
+            j = by_key[f.key]
+            if f.status == "finished":
+                result = f.result()
+                write_shard(out, spec, j, result["rows"])
+                seconds += result["seconds"]
+                done += 1
+            else:
+                try:
+                    f.result()
+                except Exception as e:  # noqa: BLE001 (reported with the job's command)
+                    failed.append((j, f"{type(e).__name__}: {e}"))
+                    log(f"job {j['id']} (variant {j['variant']}, seed {j['seed']}) failed: "
+                        f"{type(e).__name__}: {e}")
+            f.release()
+            progress.show(done, _running(client), len(failed))
+    except BaseException:
+        client.cancel(futures)
+        raise
+    progress.show(done, 0, len(failed), final=True)
+    return {"failed": failed, "seconds": seconds}
+
+
+def _running(client) -> int:
+    try:
+        return sum(len(v) for v in client.processing().values())
+    except Exception:  # noqa: BLE001 (the count is only for the progress line)
+        return 0

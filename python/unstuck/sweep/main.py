@@ -1,0 +1,163 @@
+"""The command: python -m unstuck.sweep SPEC.toml --out DIR [--workers N] [--scheduler ADDRESS]
+[--resume]. Exit status 0 when every job finished and the outputs are written, 1 when a job
+failed (its error is printed; the finished jobs' shards stay for --resume), 2 for a bad spec or
+argument (nothing written), 130 after SIGINT (the finished jobs' shards stay)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shlex
+import signal
+import sys
+import time
+from typing import List, Optional
+
+from .spec import SpecError, load_spec
+
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+
+class _Usage(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise _Usage(message)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m unstuck.sweep",
+                description="Run a sweep of scenario settings (docs/sweeps.md).")
+    p.add_argument("spec", metavar="SPEC.toml", help="the sweep specification")
+    p.add_argument("--out", metavar="DIR", required=True,
+                   help="output directory: shards/, results.parquet, sensitivity.json, "
+                        "sweep.html")
+    p.add_argument("--workers", metavar="N", type=int, default=None,
+                   help="worker processes of the embedded Dask cluster (default: one per core)")
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run on the Dask cluster of this scheduler (tcp://host:8786) instead")
+    p.add_argument("--resume", action="store_true",
+                   help="complete the sweep in DIR: skip the jobs whose shard is there")
+    return p
+
+
+def _log(message: str) -> None:
+    print(f"unstuck.sweep: {message}", file=sys.stderr, flush=True)
+
+
+def sweep(spec_path: str, out: str, workers: Optional[int] = None,
+          scheduler: Optional[str] = None, resume: bool = False, command: str = "") -> int:
+    """Runs the sweep; returns the exit status (see the module's docstring)."""
+    try:
+        spec = load_spec(spec_path)
+    except SpecError as e:
+        _log(f"error: {e}")
+        return EXIT_BAD_INPUT
+    from . import analysis, engine
+    if workers is not None and workers < 1:
+        _log(f"error: --workers: expected a number >= 1, got {workers}")
+        return EXIT_BAD_INPUT
+    if workers is not None and scheduler:
+        _log("error: --workers: not with --scheduler (the cluster has its workers)")
+        return EXIT_BAD_INPUT
+    if os.path.exists(out) and not os.path.isdir(out):
+        _log(f"error: --out: {out} exists and is not a directory")
+        return EXIT_BAD_INPUT
+    shards = os.path.join(out, "shards")
+    if not resume and os.path.isdir(shards) and any(os.scandir(shards)):
+        _log(f"error: --out: {out} holds a sweep's shards; --resume to complete it, or another "
+             f"--out")
+        return EXIT_BAD_INPUT
+    jobs = engine.jobs_of(spec)
+    os.makedirs(shards, exist_ok=True)
+    # The outputs of an earlier, finished run of this DIR go: DIR holds one sweep's results.
+    for name in ("results.parquet", "sensitivity.json", "sweep.html"):
+        path = os.path.join(out, name)
+        if os.path.exists(path):
+            os.unlink(path)
+    engine.write_atomically(os.path.join(out, "spec.toml"),
+                            lambda p: open(p, "w").write(spec.text))
+    unique = list({j["id"]: j for j in jobs}.values())
+    done_before = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
+    n_variants = len({j["variant"] for j in jobs})
+    _log(f"{spec.design} design: {n_variants} variants x {len(spec.seeds)} seeds = {len(unique)} "
+         f"jobs of {len(spec.conditions)} conditions x {spec.trials} trials"
+         + (f" ({len(jobs) - len(unique)} variant-seed pairs repeat another's settings)"
+            if len(unique) < len(jobs) else "")
+         + (f"; {done_before} finished before" if done_before else ""))
+
+    # SIGINT: stop, keep the shards, exit 130 (also when it arrives inside Dask's own code).
+    interrupted = False
+    client = cluster = None
+    start = time.perf_counter()
+    try:
+        client, cluster = engine.connect(workers, scheduler)
+        n_workers = len(client.scheduler_info()["workers"])
+        _log(f"{'cluster ' + scheduler if scheduler else 'local cluster'}: {n_workers} workers")
+        progress = engine.Progress(len(unique), done_before)
+        outcome = engine.run_jobs(out, spec, jobs, client, progress, _log)
+    except KeyboardInterrupt:
+        interrupted = True
+    except OSError as e:
+        _log(f"error: {'--scheduler ' + scheduler if scheduler else 'local cluster'}: {e}")
+        return 1
+    finally:
+        _close(client, cluster)
+    wall = time.perf_counter() - start
+    kept = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
+    again = f"python -m unstuck.sweep {shlex.quote(spec_path)} --out {shlex.quote(out)} --resume"
+    if interrupted:
+        _log(f"interrupted: {kept} of {len(unique)} jobs finished, their shards kept in {shards}; "
+             f"{again} completes it")
+        return EXIT_INTERRUPTED
+    if outcome["failed"]:
+        _log(f"{len(outcome['failed'])} jobs failed; {kept} of {len(unique)} finished, kept in "
+             f"{shards}; {again} runs the rest")
+        return 1
+    frame = engine.assemble(out, spec, jobs)
+    command = command or f"python -m unstuck.sweep {shlex.quote(spec_path)} --out {shlex.quote(out)}"
+    sens = None
+    if spec.design in ("sobol", "morris"):
+        sens = analysis.sensitivity(spec, frame)
+        sens["command"] = command
+        text = json.dumps(sens, indent=2) + "\n"
+        engine.write_atomically(os.path.join(out, "sensitivity.json"),
+                                lambda p: open(p, "w").write(text))
+    page = analysis.page(spec, frame, sens, command)
+    engine.write_atomically(os.path.join(out, "sweep.html"), lambda p: open(p, "w").write(page))
+    timing = {"wall_seconds": wall, "job_seconds": outcome["seconds"],
+              "jobs_run": len(unique) - done_before, "workers": n_workers}
+    engine.write_atomically(os.path.join(out, "timing.json"),
+                            lambda p: open(p, "w").write(json.dumps(timing, indent=2) + "\n"))
+    _log(f"{len(unique) - done_before} jobs in {wall:.1f} s ({outcome['seconds']:.1f} s of trials "
+         f"on {n_workers} workers); results: {os.path.join(out, 'results.parquet')}")
+    return 0
+
+
+def _close(client, cluster) -> None:
+    # Closing must finish even if SIGINT comes again meanwhile.
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        if client is not None:
+            client.close(timeout=10)
+        if cluster is not None:
+            cluster.close(timeout=10)
+    except Exception:  # noqa: BLE001 (the sweep's outcome is decided; this is tidying up)
+        pass
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        args = _parser().parse_args(argv)
+    except _Usage as e:
+        _log(f"error: {e}")
+        return EXIT_BAD_INPUT
+    return sweep(args.spec, args.out, args.workers, args.scheduler, args.resume,
+                 command="python -m unstuck.sweep " + shlex.join(argv))

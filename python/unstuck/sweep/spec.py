@@ -1,0 +1,256 @@
+"""The sweep specification (a TOML file, docs/sweeps.md): read, checked in full before anything
+is written, and turned into its variants (one dict of scenario settings each)."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import os
+from typing import Any, Dict, List, Optional
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11
+    import tomli as tomllib
+
+import numpy as np
+
+import unstuck
+
+DESIGNS = ("grid", "random", "sobol", "morris")
+KEYS = ("design", "seeds", "trials", "max_steps", "conditions", "scenario", "samples",
+        "parameters", "starts", "lanes", "sample_seed", "levels")
+RANGE_KEYS = ("low", "high", "log")
+
+
+class SpecError(ValueError):
+    """A bad sweep specification: the message names the file and the key."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameter:
+    key: str                       # a dotted scenario key, as --set takes it
+    values: Optional[list] = None  # grid
+    low: Optional[float] = None    # sampled designs
+    high: Optional[float] = None
+    log: bool = False
+
+
+@dataclasses.dataclass
+class Spec:
+    path: str
+    design: str
+    seeds: List[int]
+    trials: int
+    max_steps: int
+    conditions: List[str]
+    scenario_name: str            # "paper" or the scenario file's path as written in the spec
+    scenario: "unstuck.Scenario"  # the base scenario the settings apply to
+    parameters: List[Parameter]
+    samples: Optional[int]
+    starts: str
+    lanes: int
+    sample_seed: int
+    levels: int
+    text: str                     # the spec file's text
+
+    def problem(self) -> Dict[str, Any]:
+        """SALib's problem: the parameters' names and bounds (log10 of them for log = true)."""
+        bounds = [[math.log10(p.low), math.log10(p.high)] if p.log else [p.low, p.high]
+                  for p in self.parameters]
+        return {"num_vars": len(self.parameters), "names": [p.key for p in self.parameters],
+                "bounds": bounds}
+
+
+def _fail(spec_path: str, where: str, what: str):
+    raise SpecError(f"{spec_path}: {where}: {what}")
+
+
+def _is_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def load_spec(path: str) -> Spec:
+    """Reads and checks a sweep spec; raises SpecError naming the file and key."""
+    try:
+        with open(path, "rb") as f:
+            raw = f.read()
+    except OSError as e:
+        raise SpecError(f"{path}: cannot read the sweep spec ({e.strerror})") from None
+    text = raw.decode("utf-8", errors="replace")
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise SpecError(f"{path}: TOML syntax error: {e}") from None
+    return parse_spec(doc, path, text)
+
+
+def parse_spec(doc: Dict[str, Any], path: str, text: str = "") -> Spec:
+    for key in doc:
+        if key not in KEYS:
+            _fail(path, key, f"unknown key (expected one of: {', '.join(KEYS)})")
+    design = doc.get("design")
+    if design is None:
+        _fail(path, "design", f"missing (expected one of: {', '.join(DESIGNS)})")
+    if design not in DESIGNS:
+        _fail(path, "design", f"unknown design {design!r} (expected one of: {', '.join(DESIGNS)})")
+
+    seeds = doc.get("seeds", [1])
+    if not isinstance(seeds, list) or not seeds:
+        _fail(path, "seeds", "expected a non-empty list of experiment seeds")
+    for s in seeds:
+        if not _is_int(s) or not 0 <= s < 2**64:
+            _fail(path, "seeds", f"expected integers in [0, 2^64), got {s!r}")
+    if len(set(seeds)) != len(seeds):
+        _fail(path, "seeds", "a seed is listed twice")
+
+    def integer(key, default, low, high=None):
+        v = doc.get(key, default)
+        if not _is_int(v) or v < low or (high is not None and v > high):
+            bound = f">= {low}" if high is None else f"in [{low}, {high}]"
+            _fail(path, key, f"expected an integer {bound}, got {v!r}")
+        return v
+
+    trials = integer("trials", 100, 1, 1_000_000)
+    max_steps = integer("max_steps", 1_000_000, 1, 10**12)
+    lanes = integer("lanes", 0, 0, 8)
+    if lanes not in (0, 1, 4, 8):
+        _fail(path, "lanes", f"expected 0, 1, 4 or 8, got {lanes}")
+    sample_seed = integer("sample_seed", 0, 0, 2**32 - 1)
+    levels = integer("levels", 4, 2, 1000)
+    if levels % 2:
+        _fail(path, "levels", f"expected an even number of Morris levels, got {levels}")
+    starts = doc.get("starts", "independent")
+    if starts not in ("independent", "shared"):
+        _fail(path, "starts", f"expected independent or shared, got {starts!r}")
+
+    conditions = doc.get("conditions", ["stasis+cyclic"])
+    if not isinstance(conditions, list) or not conditions or \
+            not all(isinstance(c, str) for c in conditions):
+        _fail(path, "conditions", "expected a non-empty list of condition names")
+    if len(set(conditions)) != len(conditions):
+        _fail(path, "conditions", "a condition is listed twice")
+    for c in conditions:
+        try:  # one step of one trial: the extension's own check of the name
+            unstuck.reproduce(conditions=[c], trials=1, max_steps=1, threads=1, lanes=1)
+        except ValueError as e:
+            _fail(path, "conditions", str(e).split(": ", 1)[-1])
+
+    scenario_name = doc.get("scenario", "paper")
+    if not isinstance(scenario_name, str) or not scenario_name:
+        _fail(path, "scenario", "expected \"paper\" or the path of a scenario file")
+    if scenario_name == "paper":
+        scenario = unstuck.Scenario.paper()
+    else:
+        file = scenario_name if os.path.isabs(scenario_name) else \
+            os.path.join(os.path.dirname(os.path.abspath(path)), scenario_name)
+        try:
+            scenario = unstuck.Scenario.load(file)
+        except ValueError as e:
+            _fail(path, "scenario", str(e))
+
+    sampled = design != "grid"
+    samples = None
+    if sampled:
+        samples = doc.get("samples")
+        if not _is_int(samples) or samples < 1:
+            _fail(path, "samples", f"expected an integer >= 1 for the {design} design, "
+                                   f"got {samples!r}")
+        if design == "sobol" and samples & (samples - 1):
+            _fail(path, "samples", f"expected a power of 2 for the sobol design (Sobol' "
+                                   f"sequences balance at 2^k points), got {samples}")
+
+    params_doc = doc.get("parameters")
+    if not isinstance(params_doc, dict) or not params_doc:
+        _fail(path, "parameters", "expected a table of at least one scenario key")
+    parameters = []
+    for key, v in params_doc.items():
+        where = f"parameters.{json.dumps(key)}"
+        if not sampled:
+            if isinstance(v, dict):
+                _fail(path, where, "the grid design takes a list of values, not a range")
+            if not isinstance(v, list):
+                _fail(path, where, f"expected a list of values, got {v!r}")
+            if not v:
+                _fail(path, where, "empty list of values: the grid would have no variants")
+            if len(set(map(repr, v))) != len(v):
+                _fail(path, where, "a value is listed twice")
+            values = v
+            parameters.append(Parameter(key, values=list(v)))
+        else:
+            if not isinstance(v, dict):
+                _fail(path, where, f"the {design} design takes a range "
+                                   f"{{ low = ..., high = ... }}, got {v!r}")
+            for k in v:
+                if k not in RANGE_KEYS:
+                    _fail(path, f"{where}.{k}", "unknown key (expected low, high, log)")
+            low, high, log = v.get("low"), v.get("high"), v.get("log", False)
+            for name, x in (("low", low), ("high", high)):
+                if not _is_number(x) or not math.isfinite(x):
+                    _fail(path, f"{where}.{name}", f"expected a finite number, got {x!r}")
+            if not isinstance(log, bool):
+                _fail(path, f"{where}.log", f"expected true or false, got {log!r}")
+            if low > high:
+                _fail(path, where, f"low > high ({low} > {high})")
+            if low == high:
+                _fail(path, where, f"low = high ({low}): an empty range")
+            if log and low <= 0:
+                _fail(path, where, f"log = true needs low > 0, got {low}")
+            values = [float(low), float(high)]
+            parameters.append(Parameter(key, low=float(low), high=float(high), log=log))
+        for value in values:  # the key and each value (or end of the range), as --set checks it
+            try:
+                scenario.copy().set(key, value)
+            except (ValueError, TypeError) as e:
+                _fail(path, where, str(e))
+    return Spec(path=path, design=design, seeds=list(seeds), trials=trials, max_steps=max_steps,
+                conditions=list(conditions), scenario_name=scenario_name, scenario=scenario,
+                parameters=parameters, samples=samples, starts=starts, lanes=lanes,
+                sample_seed=sample_seed, levels=levels, text=text)
+
+
+def sample_matrix(spec: Spec) -> np.ndarray:
+    """The sampled designs' points in SALib's space (log10 for log = true), one row each."""
+    problem = spec.problem()
+    if spec.design == "random":
+        rng = np.random.default_rng(spec.sample_seed)
+        lo = np.array([b[0] for b in problem["bounds"]])
+        hi = np.array([b[1] for b in problem["bounds"]])
+        return lo + (hi - lo) * rng.random((spec.samples, len(lo)))
+    if spec.design == "sobol":
+        from SALib.sample import sobol
+        return sobol.sample(problem, spec.samples, calc_second_order=False, scramble=True,
+                            seed=spec.sample_seed)
+    from SALib.sample import morris
+    return morris.sample(problem, spec.samples, num_levels=spec.levels, seed=spec.sample_seed)
+
+
+def variants(spec: Spec) -> List[Dict[str, Any]]:
+    """Every variant: {key: value} in the spec's key order."""
+    keys = [p.key for p in spec.parameters]
+    if spec.design == "grid":
+        import itertools
+        return [dict(zip(keys, combo))
+                for combo in itertools.product(*(p.values for p in spec.parameters))]
+    x = sample_matrix(spec)
+    out = []
+    for row in x:
+        out.append({p.key: float(10.0 ** v) if p.log else float(v)
+                    for p, v in zip(spec.parameters, row)})
+    return out
+
+
+def job_id(spec: Spec, variant: Dict[str, Any], seed: int) -> str:
+    """A job's id: a hash of everything its trials depend on (the base scenario, the variant's
+    settings, the seed and the run's settings), not of where it sits in the sweep."""
+    doc = {"scenario": spec.scenario.to_toml(), "settings": [[k, repr(v)] for k, v in
+                                                            variant.items()],
+           "seed": seed, "trials": spec.trials, "max_steps": spec.max_steps,
+           "conditions": spec.conditions, "starts": spec.starts}
+    return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:20]

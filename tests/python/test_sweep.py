@@ -1,0 +1,319 @@
+"""python -m unstuck.sweep (docs/sweeps.md): a 2x2 grid gives the same rows with 1 and 2 workers,
+with a worker process killed in the middle and after SIGINT plus --resume; a row is `unstuck
+reproduce --set`'s; bad specs exit 2 naming the key and write nothing; the sampled designs'
+sensitivity.json and sweep.html (loaded in headless Chromium)."""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+pd = pytest.importorskip("pandas")
+psutil = pytest.importorskip("psutil")
+pytest.importorskip("distributed")
+pytest.importorskip("SALib")
+
+# Jobs of about half a second each here (40 trials of two conditions), so that a kill or a
+# SIGINT lands while jobs are running.
+GRID = """\
+design = "grid"
+seeds = [3, 4]
+trials = 40
+max_steps = 300000
+conditions = ["stasis", "stasis+cyclic"]
+[parameters]
+"detectors.gate.tau_sigma" = [0.3, 0.5]
+"detectors.stasis.k1" = [0.06, 0.1]
+"""
+JOBS = 8
+
+
+def sweep_cmd(spec, out, *args):
+    return [sys.executable, "-m", "unstuck.sweep", str(spec), "--out", str(out), *args]
+
+
+def run_sweep(spec, out, *args, timeout=600):
+    return subprocess.run(sweep_cmd(spec, out, *args), capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def shards(out) -> list:
+    d = pathlib.Path(out) / "shards"
+    return sorted(p.name for p in d.glob("*.parquet")) if d.is_dir() else []
+
+
+def wait_for(predicate, proc, timeout=300):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        if proc.poll() is not None:
+            return False
+        time.sleep(0.05)
+    return False
+
+
+@pytest.fixture(scope="module")
+def grid_spec(tmp_path_factory):
+    d = tmp_path_factory.mktemp("grid")
+    (d / "grid.toml").write_text(GRID)
+    return d / "grid.toml"
+
+
+@pytest.fixture(scope="module")
+def baseline(grid_spec, tmp_path_factory):
+    out = tmp_path_factory.mktemp("one") / "out"
+    p = run_sweep(grid_spec, out, "--workers", "1")
+    assert p.returncode == 0, p.stderr
+    return pd.read_parquet(out / "results.parquet")
+
+
+def test_grid_has_every_row_and_column(baseline):
+    assert list(baseline.columns) == [
+        "variant", "job", "detectors.gate.tau_sigma", "detectors.stasis.k1", "seed",
+        "condition", "trials", "found_all", "mean_steps", "median_steps", "sd_steps"]
+    assert len(baseline) == 4 * 2 * 2
+    combos = set(zip(baseline["detectors.gate.tau_sigma"], baseline["detectors.stasis.k1"],
+                     baseline["seed"], baseline["condition"]))
+    assert len(combos) == 16
+    assert (baseline["trials"] == 40).all()
+    assert baseline["job"].nunique() == JOBS
+    # The settings matter: the variants' outcomes are not all alike.
+    assert baseline.groupby("variant")["mean_steps"].sum().nunique() == 4
+
+
+def test_two_workers_give_the_same_rows(grid_spec, baseline, tmp_path):
+    p = run_sweep(grid_spec, tmp_path / "out", "--workers", "2")
+    assert p.returncode == 0, p.stderr
+    assert "2 workers" in p.stderr
+    pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "out/results.parquet"), baseline)
+
+
+def test_a_row_is_unstuck_reproduce_set(unstuck_bin, baseline, tmp_path):
+    row = baseline[(baseline["variant"] == 2) & (baseline["seed"] == 4)]
+    tau = float(row["detectors.gate.tau_sigma"].iloc[0])
+    k1 = float(row["detectors.stasis.k1"].iloc[0])
+    subprocess.run([str(unstuck_bin), "reproduce", "--seed", "4", "--trials", "40",
+                    "--max-steps", "300000", "--conditions", "stasis,stasis+cyclic",
+                    "--set", f"detectors.gate.tau_sigma={tau!r}",
+                    "--set", f"detectors.stasis.k1={k1!r}", "--out", str(tmp_path / "r")],
+                   check=True, capture_output=True, timeout=600)
+    doc = json.loads((tmp_path / "r/results.json").read_text())
+    for c in doc["conditions"]:
+        mine = row[row["condition"] == c["name"]].iloc[0]
+        assert mine["found_all"] == c["found_all"] and mine["trials"] == c["trials"]
+        assert mine["mean_steps"] == c["mean_steps"] and mine["sd_steps"] == c["sd_steps"]
+        steps = sorted(r["steps"] for r in c["runs"] if r["found_all"])
+        n = len(steps)
+        median = steps[n // 2] if n % 2 else (steps[n // 2 - 1] + steps[n // 2]) / 2
+        assert mine["median_steps"] == median
+
+
+def worker_processes(pid):
+    return [c for c in psutil.Process(pid).children(recursive=True)
+            if "spawn_main" in " ".join(c.cmdline())]
+
+
+def test_a_worker_killed_mid_run_loses_nothing(grid_spec, baseline, tmp_path):
+    out = tmp_path / "out"
+    proc = subprocess.Popen(sweep_cmd(grid_spec, out, "--workers", "2"),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert wait_for(lambda: len(shards(out)) >= 1, proc), "no job finished"
+        workers = worker_processes(proc.pid)
+        assert len(workers) == 2
+        assert len(shards(out)) < JOBS, "the sweep finished before the kill"
+        workers[0].kill()
+        _, stderr = proc.communicate(timeout=600)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, stderr
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "results.parquet"), baseline)
+
+
+def test_sigint_keeps_finished_shards_and_resume_completes(grid_spec, baseline, tmp_path):
+    out = tmp_path / "out"
+    proc = subprocess.Popen(sweep_cmd(grid_spec, out, "--workers", "2"),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert wait_for(lambda: len(shards(out)) >= 2, proc), "no job finished"
+        proc.send_signal(signal.SIGINT)
+        _, stderr = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, stderr
+    kept = shards(out)
+    assert 2 <= len(kept) < JOBS, kept
+    assert not (out / "results.parquet").exists()
+    assert "--resume" in stderr
+    # Nothing but whole shards: each reads back with its job's rows.
+    for name in kept:
+        part = pd.read_parquet(out / "shards" / name)
+        assert len(part) == 2 and (part["job"] + ".parquet" == name).all()
+    # Without --resume the directory is refused; with it the sweep completes.
+    p = run_sweep(grid_spec, out, "--workers", "2")
+    assert p.returncode == 2 and "--resume" in p.stderr
+    p = run_sweep(grid_spec, out, "--workers", "2", "--resume")
+    assert p.returncode == 0, p.stderr
+    assert f"{len(kept)} finished before" in p.stderr
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "results.parquet"), baseline)
+
+
+BAD = [
+    ('design = "grid"\nfrobnicate = 1\n[parameters]\n"dt" = [0.1]\n',
+     r"frobnicate: unknown key"),
+    ('design = "grid"\n[parameters]\n"detectors.gate.tau_sigma" = []\n',
+     r'parameters\."detectors\.gate\.tau_sigma": empty list'),
+    ('design = "sobol"\nsamples = 8\n[parameters]\n'
+     '"detectors.stasis.k1" = { low = 0.2, high = 0.1 }\n',
+     r'parameters\."detectors\.stasis\.k1": low > high'),
+    ('design = "latin"\n[parameters]\n"dt" = [0.1]\n', r"design: unknown design 'latin'"),
+    ('design = "grid"\n[parameters]\n"detectors.gate.nope" = [1]\n',
+     r'parameters\."detectors\.gate\.nope": .*unknown key'),
+    ('design = "grid"\n[parameters]\n"detectors.gate.tau_sigma" = [0.3, 2.0]\n',
+     r'parameters\."detectors\.gate\.tau_sigma": .*expected a value in'),
+    ('design = "grid"\nconditions = ["lazy"]\n[parameters]\n"dt" = [0.1]\n',
+     r"conditions: unknown condition 'lazy'"),
+    ('design = "random"\n[parameters]\n"dt" = { low = 0.05, high = 0.1 }\n',
+     r"samples: expected an integer >= 1"),
+    ('design = "grid"\nseeds = []\n[parameters]\n"dt" = [0.1]\n', r"seeds: expected a non-empty"),
+    ('design = "grid"\n[parameters\n', r"TOML syntax error"),
+]
+
+
+@pytest.mark.parametrize("text, message", BAD)
+def test_a_bad_spec_exits_2_naming_it_and_writes_nothing(tmp_path, text, message):
+    spec = tmp_path / "bad.toml"
+    spec.write_text(text)
+    p = run_sweep(spec, tmp_path / "out", timeout=120)
+    assert p.returncode == 2, p.stderr
+    assert re.search(r"bad\.toml: " + message, p.stderr), p.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_bad_arguments_exit_2(grid_spec, tmp_path):
+    p = run_sweep(grid_spec, tmp_path / "out", "--workers", "0", timeout=120)
+    assert p.returncode == 2 and "--workers" in p.stderr
+    p = subprocess.run([sys.executable, "-m", "unstuck.sweep", str(grid_spec)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "--out" in p.stderr
+    assert not (tmp_path / "out").exists()
+
+
+SOBOL = """\
+design = "{design}"
+seeds = [1]
+trials = 3
+max_steps = 20000
+conditions = ["stasis+cyclic"]
+samples = 4
+[parameters]
+"detectors.gate.tau_sigma" = {{ low = 0.2, high = 0.6 }}
+"detectors.stasis.k1" = {{ low = 0.04, high = 0.16, log = true }}
+"detectors.gate.w_max" = {{ low = 4.0, high = 12.0 }}
+"""
+
+CHECKER = """<script>
+window.__errors = [];
+window.addEventListener('error', function (e) {
+  window.__errors.push(String(e.message || 'error'));
+}, true);
+window.addEventListener('load', function () {
+  var d = document.createElement('pre');
+  d.textContent = 'UNSTUCK-CHECK bars=' + document.querySelectorAll('svg rect.bar').length +
+    ' drawn=' + Array.prototype.filter.call(document.querySelectorAll('svg rect.bar'),
+      function (r) { return r.getBBox().width > 0; }).length +
+    ' intervals=' + document.querySelectorAll('svg path.interval').length +
+    ' effects=' + document.querySelectorAll('svg.effect').length +
+    ' errors=' + window.__errors.length + ' END';
+  document.body.appendChild(d);
+});
+</script>"""
+
+
+def chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return name
+    if os.environ.get("UNSTUCK_REQUIRE_CHROMIUM"):
+        pytest.fail("UNSTUCK_REQUIRE_CHROMIUM is set but no chromium is installed")
+    pytest.skip("chromium is not installed (scripts/test.sh installs it)")
+
+
+def check_page(browser, page: pathlib.Path, profile: pathlib.Path):
+    dom = subprocess.run(
+        ["timeout", "60", browser, "--headless", "--no-sandbox", "--disable-gpu",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--no-first-run", "--disable-extensions", "--disable-dev-shm-usage",
+         f"--user-data-dir={profile}", "--virtual-time-budget=10000", "--dump-dom",
+         page.as_uri()], capture_output=True, text=True).stdout
+    m = re.search(r"UNSTUCK-CHECK bars=(\d+) drawn=(\d+) intervals=(\d+) effects=(\d+) "
+                  r"errors=(\d+) END", dom)
+    assert m, dom[:500]
+    return dict(zip(["bars", "drawn", "intervals", "effects", "errors"], map(int, m.groups())))
+
+
+def test_sobol_sensitivity_and_page(tmp_path):
+    spec = tmp_path / "sobol.toml"
+    spec.write_text(SOBOL.format(design="sobol"))
+    p = run_sweep(spec, tmp_path / "out", "--workers", "2")
+    assert p.returncode == 0, p.stderr
+    frame = pd.read_parquet(tmp_path / "out/results.parquet")
+    assert frame["variant"].nunique() == 4 * (3 + 2)  # Saltelli: N (D + 2) without 2nd order
+    lo, hi = frame["detectors.stasis.k1"].min(), frame["detectors.stasis.k1"].max()
+    assert 0.04 <= lo < hi <= 0.16
+    sens = json.loads((tmp_path / "out/sensitivity.json").read_text())
+    assert sens["design"] == "sobol" and sens["variants"] == 20
+    for metric in ("found_all_rate", "mean_steps"):
+        entry = sens["conditions"]["stasis+cyclic"][metric]
+        if entry["parameters"]:
+            assert set(entry["parameters"]) == {"detectors.gate.tau_sigma",
+                                                "detectors.stasis.k1", "detectors.gate.w_max"}
+            for v in entry["parameters"].values():
+                assert set(v) == {"S1", "S1_conf", "ST", "ST_conf"}
+                assert v["ST_conf"] is not None and v["ST_conf"] >= 0
+    assert sens["conditions"]["stasis+cyclic"]["mean_steps"]["parameters"]
+
+    html = (tmp_path / "out/sweep.html").read_text()
+    assert "http://" not in html.replace('xmlns="http://www.w3.org/2000/svg"', "")
+    assert "https://" not in html and "<script" not in html
+    browser = chromium()
+    checked = html.replace("<head>", "<head>" + CHECKER, 1)
+    (tmp_path / "checked.html").write_text(checked)
+    ok = check_page(browser, tmp_path / "checked.html", tmp_path / "profile1")
+    bars = 2 * 3 * sum(bool(sens["conditions"]["stasis+cyclic"][m]["parameters"])
+                       for m in ("found_all_rate", "mean_steps"))
+    assert ok["errors"] == 0 and ok["bars"] == bars and ok["drawn"] == bars
+    assert ok["intervals"] == bars
+    assert ok["effects"] == 3 * 2
+    # The check can fail: a script error and a page without its figures are both caught.
+    bad = checked.replace("</body>", "<script>undefined_function();</script></body>")
+    bad = re.sub(r'<svg class="bars".*?</svg>', "", bad, count=1, flags=re.S)
+    (tmp_path / "bad.html").write_text(bad)
+    b = check_page(browser, tmp_path / "bad.html", tmp_path / "profile2")
+    assert b["errors"] >= 1 and b["bars"] < bars
+
+
+def test_morris_sensitivity(tmp_path):
+    spec = tmp_path / "morris.toml"
+    spec.write_text(SOBOL.format(design="morris"))
+    p = run_sweep(spec, tmp_path / "out", "--workers", "2")
+    assert p.returncode == 0, p.stderr
+    sens = json.loads((tmp_path / "out/sensitivity.json").read_text())
+    assert sens["design"] == "morris" and sens["variants"] == 4 * (3 + 1)
+    entry = sens["conditions"]["stasis+cyclic"]["mean_steps"]["parameters"]
+    assert set(next(iter(entry.values()))) == {"mu_star", "mu_star_conf", "mu", "sigma"}
+    assert all(v["mu_star"] >= 0 for v in entry.values())
+    # Each Morris trajectory moves one parameter at a time by the same step.
+    frame = pd.read_parquet(tmp_path / "out/results.parquet").drop_duplicates("variant")
+    k1 = frame["detectors.stasis.k1"].to_numpy()
+    assert len(set(k1.round(12))) <= 4  # four levels (in log space)
