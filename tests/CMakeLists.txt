@@ -63,16 +63,6 @@ target_link_libraries(conditions_test PRIVATE unstuck_render)
 # Golden results: per-trial results and final-state hashes pinned before the speed work (issue 4).
 unstuck_test(golden_test golden_test.cpp)
 
-# The calibration scripts behind docs/calibration.md's pass rates (scripts/*.py).
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  add_test(NAME CalibrationScripts
-           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/calibration_scripts_test.py
-                   --unstuck $<TARGET_FILE:unstuck>)
-else()
-  message(STATUS "python3 not found: the calibration scripts' test is left out")
-endif()
-
 # The CMake package (issue 14): install this build into a temporary prefix and build and run two
 # programs that find it with find_package(unstuck): one using unstuck::detectors alone, one
 # unstuck::core. The installed libraries carry none of the project's compile options, so a

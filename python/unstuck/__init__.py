@@ -21,7 +21,7 @@ from ._unstuck import (
     gate_weight,
     run,
 )
-from .simulation import Results, reproduce
+from .simulation import Results, conditions, reproduce
 
 __all__ = [
     "CycleDetector",
@@ -30,6 +30,7 @@ __all__ = [
     "StasisDetector",
     "Results",
     "Scenario",
+    "conditions",
     "gate_weight",
     "reproduce",
     "run",

@@ -8,7 +8,7 @@ import json
 import shlex
 from typing import Any, Optional, Sequence
 
-from ._unstuck import Scenario, _reproduce_json
+from ._unstuck import Scenario, _conditions_json, _reproduce_json
 
 
 class Results(dict):
@@ -32,6 +32,14 @@ class Results(dict):
 
 
 _RUN_KEYS = ["trial", "seed", "start_seed", "found_all", "steps", "patches_eaten", "failure"]
+
+
+def conditions() -> list:
+    """The condition table, as ``unstuck conditions --json`` prints it: one dict per condition
+    (name, label, colour, dashed, paper, gate_fixed, gate_stasis, gate_cyclic, inject,
+    motor_noise, strategy, stream, timeline, deterministic); ``paper`` is the paper's row
+    (found_all, mean_steps, sd_steps, trials, note) or None."""
+    return json.loads(_conditions_json())["conditions"]
 
 
 def command_line(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, trials: int = 100,
@@ -73,4 +81,4 @@ def reproduce(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, tria
     return Results(json.loads(text))
 
 
-__all__ = ["Results", "reproduce", "command_line"]
+__all__ = ["Results", "command_line", "conditions", "reproduce"]

@@ -29,12 +29,12 @@ set(app_dir "${PROJECT_SOURCE_DIR}/src/app")
 # The detectors and the simulation core are compiled into the extension position-independent
 # (they are static libraries of the rest of the build).
 set_target_properties(unstuck_detectors unstuck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp
-                    ${app_dir}/input_file.cpp ${app_dir}/results_json.cpp
-                    ${app_dir}/scenario_toml.cpp ${app_dir}/toml_guard.cpp)
+nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp)
+target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core)
+target_sources(_unstuck PRIVATE ${app_dir}/input_file.cpp ${app_dir}/results_json.cpp
+                                ${app_dir}/scenario_toml.cpp ${app_dir}/toml_guard.cpp)
 target_include_directories(_unstuck PRIVATE ${app_dir})
-target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core
-                                       tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(_unstuck PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 install(TARGETS _unstuck LIBRARY DESTINATION unstuck COMPONENT python)
 
 # The .pyi stub from the compiled module's signatures and docstrings (nanobind's stubgen).

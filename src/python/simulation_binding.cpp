@@ -384,6 +384,10 @@ void bind_simulation(nb::module_& m) {
         "start_seed, found_all, steps, patches_eaten, failure, and fault_step after a numerical\n"
         "fault) and condition, start and end (x, y, heading).\n"
         "Runs without the GIL; Ctrl-C stops it (KeyboardInterrupt).");
+  m.def(
+      "_conditions_json", [] { return conditions_to_json().dump(); },
+      "The condition table as `unstuck conditions --json` prints it (unstuck.conditions parses\n"
+      "it).");
   m.def("_reproduce_json", &reproduce_json, nb::kw_only(), "conditions"_a = nb::none(),
         "seed"_a = 1, "trials"_a = 100, "max_steps"_a = 1'000'000, "scenario"_a = nb::none(),
         "lanes"_a = 0, "threads"_a = 0, "starts"_a = "independent", "command"_a = "",

@@ -283,6 +283,17 @@ def test_sobol_sensitivity_and_page(tmp_path):
                 assert v["ST_conf"] is not None and v["ST_conf"] >= 0
     assert sens["conditions"]["stasis+cyclic"]["mean_steps"]["parameters"]
 
+    # The bars as standalone SVG files too, one per condition and metric with indices.
+    import xml.etree.ElementTree as ET
+    svgs = sorted((tmp_path / "out/figures").glob("*.svg"))
+    assert [p.name for p in svgs] == sorted(
+        f"sensitivity-stasis+cyclic-{m}.svg" for m in ("found_all_rate", "mean_steps")
+        if sens["conditions"]["stasis+cyclic"][m]["parameters"])
+    for p in svgs:
+        root = ET.parse(p).getroot()
+        assert root.tag == "{http://www.w3.org/2000/svg}svg"
+        assert len(root.findall(".//{http://www.w3.org/2000/svg}rect[@class='bar']")) == 6
+
     html = (tmp_path / "out/sweep.html").read_text()
     assert "http://" not in html.replace('xmlns="http://www.w3.org/2000/svg"', "")
     assert "https://" not in html and "<script" not in html

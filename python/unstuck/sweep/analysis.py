@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import html
 import math
+import warnings
 from typing import Any, Dict, List
 
 import numpy as np
@@ -79,8 +80,12 @@ def sensitivity(spec: Spec, frame) -> Dict[str, Any]:
                 entry["note"] = "the outcome is the same in every variant: no index to compute"
                 entry["parameters"] = {}
             elif spec.design == "sobol":
-                s = sobol.analyze(problem, y, calc_second_order=False, conf_level=CONF_LEVEL,
-                                  num_resamples=RESAMPLES, seed=spec.sample_seed)
+                with warnings.catch_warnings():
+                    # SALib warns when a resample's outcomes are all alike (a found-all rate
+                    # of 1 in every one, say): the intervals then say how little is known.
+                    warnings.simplefilter("ignore", UserWarning)
+                    s = sobol.analyze(problem, y, calc_second_order=False, conf_level=CONF_LEVEL,
+                                      num_resamples=RESAMPLES, seed=spec.sample_seed)
                 entry["parameters"] = {
                     p.key: {"S1": s["S1"][i], "S1_conf": s["S1_conf"][i], "ST": s["ST"][i],
                             "ST_conf": s["ST_conf"][i]}
@@ -222,6 +227,21 @@ def _effect(xs: np.ndarray, ys: np.ndarray, key: str, metric: str, log: bool) ->
                f'{y_lo:.3g}</text><text x="{m - 4}" y="{py(y_hi) + 8:.1f}" font-size="10" '
                f'text-anchor="end">{y_hi:.3g}</text></svg>')
     return "".join(out)
+
+
+def figures(spec: Spec, sens: Dict[str, Any]) -> Dict[str, str]:
+    """The sensitivity bars as standalone SVG files, by name:
+    sensitivity-CONDITION-METRIC.svg (the same drawings as in sweep.html)."""
+    out = {}
+    for cond, metrics in sens["conditions"].items():
+        for metric, entry in metrics.items():
+            if entry.get("parameters"):
+                svg = _bars(entry, spec.design)
+                out[f"sensitivity-{cond}-{metric}.svg"] = \
+                    '<?xml version="1.0" encoding="UTF-8"?>\n' + svg.replace(
+                        'role="img">', 'role="img"><rect width="100%" height="100%" '
+                        'fill="#fff"/><style>text{font-family:sans-serif}</style>', 1) + "\n"
+    return out
 
 
 def page(spec: Spec, frame, sens: Dict[str, Any] | None, command: str) -> str:

@@ -92,6 +92,13 @@ def write_atomically(path: str, write) -> None:
         raise
 
 
+def write_text_atomically(path: str, text: str) -> None:
+    def write(tmp):
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+    write_atomically(path, write)
+
+
 def shard_path(out: str, job: Dict[str, Any]) -> str:
     return os.path.join(out, "shards", job["id"] + ".parquet")
 
@@ -152,13 +159,40 @@ def connect(workers: Optional[int], scheduler: Optional[str]):
     """A Dask client: of the cluster at `scheduler`, or of a new LocalCluster with `workers`
     worker processes (default: one per core) of one thread each."""
     import logging
+
+    import dask
     from distributed import Client, LocalCluster
     if scheduler:
         return Client(scheduler, timeout="30s"), None
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    # One job per worker at a time (not Dask's default 1.1): then the jobs a worker holds are
+    # those it runs, and the progress line's "running" says so.
+    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=":0", silence_logs=logging.ERROR)
     return Client(cluster), cluster
+
+
+def worker_version() -> Dict[str, Any]:
+    """What a worker runs: the package's version and the paper scenario's text hash."""
+    import hashlib
+    return {"version": unstuck.__version__,
+            "scenario": hashlib.sha256(unstuck.Scenario.paper().to_toml().encode()).hexdigest()}
+
+
+def check_workers(client) -> Optional[str]:
+    """None if every worker runs the same unstuck as this process, else what differs."""
+    mine = worker_version()
+    try:
+        theirs = client.run(worker_version)
+    except Exception as e:  # noqa: BLE001 (e.g. unstuck missing on a worker)
+        return f"the workers cannot run unstuck ({type(e).__name__}: {e})"
+    for address, v in theirs.items():
+        if v != mine:
+            return (f"worker {address} runs unstuck {v['version']} (paper scenario "
+                    f"{v['scenario'][:12]}), this process {mine['version']} "
+                    f"({mine['scenario'][:12]}): install the same build on every worker")
+    return None
 
 
 def run_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], client, progress: Progress,

@@ -9,6 +9,7 @@ import argparse
 import json
 import os
 import shlex
+import shutil
 import signal
 import sys
 import time
@@ -75,12 +76,13 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
     jobs = engine.jobs_of(spec)
     os.makedirs(shards, exist_ok=True)
     # The outputs of an earlier, finished run of this DIR go: DIR holds one sweep's results.
-    for name in ("results.parquet", "sensitivity.json", "sweep.html"):
+    for name in ("results.parquet", "sensitivity.json", "sweep.html", "timing.json"):
         path = os.path.join(out, name)
         if os.path.exists(path):
             os.unlink(path)
-    engine.write_atomically(os.path.join(out, "spec.toml"),
-                            lambda p: open(p, "w").write(spec.text))
+    if os.path.isdir(os.path.join(out, "figures")):
+        shutil.rmtree(os.path.join(out, "figures"))
+    engine.write_text_atomically(os.path.join(out, "spec.toml"), spec.text)
     unique = list({j["id"]: j for j in jobs}.values())
     done_before = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
     n_variants = len({j["variant"] for j in jobs})
@@ -95,11 +97,21 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
     client = cluster = None
     start = time.perf_counter()
     try:
-        client, cluster = engine.connect(workers, scheduler)
-        n_workers = len(client.scheduler_info()["workers"])
-        _log(f"{'cluster ' + scheduler if scheduler else 'local cluster'}: {n_workers} workers")
-        progress = engine.Progress(len(unique), done_before)
-        outcome = engine.run_jobs(out, spec, jobs, client, progress, _log)
+        if done_before < len(unique):
+            client, cluster = engine.connect(workers, scheduler)
+            n_workers = len(client.scheduler_info()["workers"])
+            _log(f"{'cluster ' + scheduler if scheduler else 'local cluster'}: "
+                 f"{n_workers} workers")
+            problem = engine.check_workers(client)
+            if problem:
+                _log(f"error: {problem}")
+                return 1
+            progress = engine.Progress(len(unique), done_before)
+            jobs_start = time.perf_counter()
+            outcome = engine.run_jobs(out, spec, jobs, client, progress, _log)
+            outcome["wall"] = time.perf_counter() - jobs_start
+        else:
+            n_workers, outcome = 0, {"failed": [], "seconds": 0.0, "wall": 0.0}
     except KeyboardInterrupt:
         interrupted = True
     except OSError as e:
@@ -125,14 +137,19 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
         sens = analysis.sensitivity(spec, frame)
         sens["command"] = command
         text = json.dumps(sens, indent=2) + "\n"
-        engine.write_atomically(os.path.join(out, "sensitivity.json"),
-                                lambda p: open(p, "w").write(text))
+        engine.write_text_atomically(os.path.join(out, "sensitivity.json"), text)
+        os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+        for name, svg in analysis.figures(spec, sens).items():
+            engine.write_text_atomically(os.path.join(out, "figures", name), svg)
     page = analysis.page(spec, frame, sens, command)
-    engine.write_atomically(os.path.join(out, "sweep.html"), lambda p: open(p, "w").write(page))
-    timing = {"wall_seconds": wall, "job_seconds": outcome["seconds"],
+    engine.write_text_atomically(os.path.join(out, "sweep.html"), page)
+    # wall_seconds: the whole sweep, cluster start included; jobs_wall_seconds: from the first
+    # job submitted to the last result; job_seconds: the jobs' own time in unstuck.reproduce.
+    timing = {"wall_seconds": wall, "jobs_wall_seconds": outcome["wall"],
+              "job_seconds": outcome["seconds"],
               "jobs_run": len(unique) - done_before, "workers": n_workers}
-    engine.write_atomically(os.path.join(out, "timing.json"),
-                            lambda p: open(p, "w").write(json.dumps(timing, indent=2) + "\n"))
+    engine.write_text_atomically(os.path.join(out, "timing.json"),
+                                 json.dumps(timing, indent=2) + "\n")
     _log(f"{len(unique) - done_before} jobs in {wall:.1f} s ({outcome['seconds']:.1f} s of trials "
          f"on {n_workers} workers); results: {os.path.join(out, 'results.parquet')}")
     return 0
