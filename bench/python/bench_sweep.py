@@ -14,7 +14,11 @@ The overhead is the one-worker sweep's time from the first job submitted to the 
 over the in-process time, minus 1; the speed-up the one-worker over the two-worker time (the
 same span). Cluster start-up (a few seconds, once per sweep) is reported apart. The load
 average is printed before and after: on a shared machine it says what the figures were
-measured under.
+measured under. Since wall times mean little on a machine whose cores are taken by others,
+the CPU time is counted too (getrusage: this process for the in-process jobs; the sweep's whole
+process tree, client, scheduler and workers, for a sweep), less that of a sweep of one
+one-step job (cluster start-up, imports, output): the CPU the sweep spends beyond the
+simulation, which no load on the machine changes much.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -39,14 +44,26 @@ def spec_text(jobs: int, trials: int) -> str:
             f'"detectors.gate.tau_sigma" = [{values}]\n')
 
 
+def children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def self_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
 def sweep(spec: str, out: str, workers: int) -> dict:
     start = time.perf_counter()
+    cpu = children_cpu()
     subprocess.run([sys.executable, "-m", "unstuck.sweep", spec, "--out", out, "--workers",
                     str(workers)], check=True, capture_output=True)
     total = time.perf_counter() - start
     with open(os.path.join(out, "timing.json")) as f:
         t = json.load(f)
     t["process_seconds"] = total
+    t["cpu_seconds"] = children_cpu() - cpu
     return t
 
 
@@ -65,10 +82,16 @@ def main() -> int:
             f.write(spec_text(args.jobs, args.trials))
         spec = load_spec(path)
         jobs = engine.jobs_of(spec)
+        tiny = os.path.join(tmp, "tiny.toml")
+        with open(tiny, "w") as f:
+            f.write(spec_text(1, 1).replace("max_steps = 1000000", "max_steps = 1"))
+        fixed, inproc_cpu = [], []
         for r in range(args.rounds):
-            start = time.perf_counter()
+            fixed.append(sweep(tiny, os.path.join(tmp, f"tiny{r}"), 1)["cpu_seconds"])
+            start, cpu = time.perf_counter(), self_cpu()
             seconds = [engine.run_job(j)["seconds"] for j in jobs]
             inproc.append(time.perf_counter() - start)
+            inproc_cpu.append(self_cpu() - cpu)
             one.append(sweep(path, os.path.join(tmp, f"one{r}"), 1))
             two.append(sweep(path, os.path.join(tmp, f"two{r}"), 2))
             print(f"round {r + 1}: in-process {inproc[-1]:.2f} s (jobs {min(seconds):.2f}-"
@@ -82,6 +105,12 @@ def main() -> int:
           f"in-process {a:.2f} s, 1 worker {b:.2f} s, 2 workers {c:.2f} s")
     print(f"scheduling overhead (1 worker / in-process - 1): {(b / a - 1) * 100:+.1f} %")
     print(f"speed-up, 2 workers over 1: {b / c:.2f}x")
+    f = statistics.median(fixed)
+    ic = statistics.median(inproc_cpu)
+    for name, runs in (("1 worker", one), ("2 workers", two)):
+        sc = statistics.median(t["cpu_seconds"] for t in runs)
+        print(f"CPU: {name} sweep {sc:.2f} s - fixed cost {f:.2f} s (a one-step sweep) against "
+              f"{ic:.2f} s in-process: overhead {((sc - f) / ic - 1) * 100:+.1f} %")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0
 

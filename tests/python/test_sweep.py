@@ -168,6 +168,41 @@ def test_sigint_keeps_finished_shards_and_resume_completes(grid_spec, baseline, 
     pd.testing.assert_frame_equal(pd.read_parquet(out / "results.parquet"), baseline)
 
 
+def test_an_existing_cluster_gives_the_same_rows(grid_spec, baseline, tmp_path):
+    # A scheduler and two single-threaded workers started by hand, as docs/sweeps.md shows; the
+    # workers share nothing with the sweep but the package.
+    py = [sys.executable, "-m"]
+    file = tmp_path / "scheduler.json"
+    procs = [subprocess.Popen([*py, "distributed.cli.dask_scheduler", "--port", "0",
+                               "--no-dashboard", "--scheduler-file", str(file)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              cwd=tmp_path)]
+    try:
+        deadline = time.monotonic() + 60
+        while not file.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        address = json.loads(file.read_text())["address"]
+        procs.append(subprocess.Popen([*py, "distributed.cli.dask_worker", address,
+                                       "--nworkers", "2", "--nthreads", "1", "--no-dashboard"],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                      cwd=tmp_path))
+        p = run_sweep(grid_spec, tmp_path / "out", "--scheduler", address)
+        assert p.returncode == 0, p.stderr
+        assert f"cluster {address}" in p.stderr
+        pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "out/results.parquet"),
+                                      baseline)
+        p = run_sweep(grid_spec, tmp_path / "other", "--scheduler", address, "--workers", "2")
+        assert p.returncode == 2 and "--workers" in p.stderr
+    finally:
+        for proc in reversed(procs):
+            proc.terminate()
+        for proc in procs:
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
 BAD = [
     ('design = "grid"\nfrobnicate = 1\n[parameters]\n"dt" = [0.1]\n',
      r"frobnicate: unknown key"),

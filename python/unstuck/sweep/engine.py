@@ -155,6 +155,22 @@ def _clock(seconds: float) -> str:
     return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}"
 
 
+# Dask settings of the embedded cluster (the workers get them from their nanny). One job per
+# worker at a time (not Dask's default 1.1): then the jobs a worker holds are those it runs, and
+# the progress line's "running" says so. The rest stops periodic work that long single-threaded
+# jobs do not need and that costs CPU beside them: work stealing (every 100 ms; with one job per
+# worker there is nothing to steal), the statistical profiler (every 10 ms), the event-loop
+# watchdog (20 ms), the memory and system monitors (docs/sweeps.md, "Overhead and speed-up").
+QUIET = {
+    "distributed.scheduler.worker-saturation": 1.0,
+    "distributed.scheduler.work-stealing": False,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "2s",
+}
+
+
 def connect(workers: Optional[int], scheduler: Optional[str]):
     """A Dask client: of the cluster at `scheduler`, or of a new LocalCluster with `workers`
     worker processes (default: one per core) of one thread each."""
@@ -165,9 +181,7 @@ def connect(workers: Optional[int], scheduler: Optional[str]):
     if scheduler:
         return Client(scheduler, timeout="30s"), None
     n = workers or os.cpu_count() or 1
-    # One job per worker at a time (not Dask's default 1.1): then the jobs a worker holds are
-    # those it runs, and the progress line's "running" says so.
-    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+    with dask.config.set(QUIET):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=logging.ERROR)
     return Client(cluster), cluster
