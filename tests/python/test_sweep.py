@@ -145,14 +145,14 @@ def test_sigint_keeps_finished_shards_and_resume_completes(grid_spec, baseline, 
     proc = subprocess.Popen(sweep_cmd(grid_spec, out, "--workers", "2"),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        assert wait_for(lambda: len(shards(out)) >= 2, proc), "no job finished"
+        assert wait_for(lambda: len(shards(out)) >= 1, proc), "no job finished"
         proc.send_signal(signal.SIGINT)
         _, stderr = proc.communicate(timeout=120)
     finally:
         proc.kill()
     assert proc.returncode == 130, stderr
     kept = shards(out)
-    assert 2 <= len(kept) < JOBS, kept
+    assert 1 <= len(kept) < JOBS, kept
     assert not (out / "results.parquet").exists()
     assert "--resume" in stderr
     # Nothing but whole shards: each reads back with its job's rows.

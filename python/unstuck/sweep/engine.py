@@ -232,18 +232,18 @@ def run_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], client, progress:
     try:
         for f in as_completed(futures):
             j = by_key[f.key]
-            if f.status == "finished":
+            # Not by f.status: a result that lived on a worker which died since is recomputed
+            # elsewhere, and result() waits for it.
+            try:
                 result = f.result()
+            except Exception as e:  # noqa: BLE001 (reported with the job's command)
+                failed.append((j, f"{type(e).__name__}: {e}"))
+                log(f"job {j['id']} (variant {j['variant']}, seed {j['seed']}) failed: "
+                    f"{type(e).__name__}: {e}")
+            else:
                 write_shard(out, spec, j, result["rows"])
                 seconds += result["seconds"]
                 done += 1
-            else:
-                try:
-                    f.result()
-                except Exception as e:  # noqa: BLE001 (reported with the job's command)
-                    failed.append((j, f"{type(e).__name__}: {e}"))
-                    log(f"job {j['id']} (variant {j['variant']}, seed {j['seed']}) failed: "
-                        f"{type(e).__name__}: {e}")
             f.release()
             progress.show(done, _running(client), len(failed))
     except BaseException:

@@ -92,10 +92,20 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
             if len(unique) < len(jobs) else "")
          + (f"; {done_before} finished before" if done_before else ""))
 
-    # SIGINT: stop, keep the shards, exit 130 (also when it arrives inside Dask's own code).
+    # SIGINT: stop, keep the shards, exit 130. The first one raises KeyboardInterrupt in the
+    # main thread; one that comes while the cluster is being closed (after the last job, say) is
+    # remembered, and then too the sweep stops without assembling its results.
     interrupted = False
     client = cluster = None
     start = time.perf_counter()
+    signals = {"count": 0, "raise": True}
+
+    def on_sigint(signum, frame):
+        signals["count"] += 1
+        if signals["raise"] and signals["count"] == 1:
+            raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
     try:
         if done_before < len(unique):
             client, cluster = engine.connect(workers, scheduler)
@@ -118,7 +128,10 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
         _log(f"error: {'--scheduler ' + scheduler if scheduler else 'local cluster'}: {e}")
         return 1
     finally:
+        signals["raise"] = False
         _close(client, cluster)
+        signal.signal(signal.SIGINT, previous)
+    interrupted = interrupted or signals["count"] > 0
     wall = time.perf_counter() - start
     kept = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
     again = f"python -m unstuck.sweep {shlex.quote(spec_path)} --out {shlex.quote(out)} --resume"
@@ -156,8 +169,7 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
 
 
 def _close(client, cluster) -> None:
-    # Closing must finish even if SIGINT comes again meanwhile.
-    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # SIGINT meanwhile is only counted (sweep()'s handler): closing always finishes.
     try:
         if client is not None:
             client.close(timeout=10)
@@ -165,8 +177,6 @@ def _close(client, cluster) -> None:
             cluster.close(timeout=10)
     except Exception:  # noqa: BLE001 (the sweep's outcome is decided; this is tidying up)
         pass
-    finally:
-        signal.signal(signal.SIGINT, old)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -176,5 +186,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     except _Usage as e:
         _log(f"error: {e}")
         return EXIT_BAD_INPUT
-    return sweep(args.spec, args.out, args.workers, args.scheduler, args.resume,
-                 command="python -m unstuck.sweep " + shlex.join(argv))
+    try:
+        return sweep(args.spec, args.out, args.workers, args.scheduler, args.resume,
+                     command="python -m unstuck.sweep " + shlex.join(argv))
+    except KeyboardInterrupt:  # outside the jobs (reading the spec, assembling: atomic writes)
+        _log("interrupted")
+        return EXIT_INTERRUPTED
