@@ -188,7 +188,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         return EXIT_BAD_INPUT
     try:
         return sweep(args.spec, args.out, args.workers, args.scheduler, args.resume,
-                     command="python -m unstuck.sweep " + shlex.join(argv))
+                     # The command that makes these results: a resumed sweep's are an
+                     # uninterrupted one's.
+                     command="python -m unstuck.sweep " + shlex.join(
+                         [a for a in argv if a != "--resume"]))
     except KeyboardInterrupt:  # outside the jobs (reading the spec, assembling: atomic writes)
         _log("interrupted")
         return EXIT_INTERRUPTED
