@@ -98,12 +98,31 @@ void batch_agent_step(benchmark::State& st, Condition c) {
   for (int lane = 0; lane < kLanes; ++lane)
     batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
   long long restarts = 0;
+  // As run_experiment does, a lane whose gate the recurrence detector feeds restarts on a batch
+  // step that is a multiple of the detector's stride (idle until then), so that the lanes check
+  // on the same steps.
+  const long long stride = c.def().gate_recurrence ? m.scenario().detectors.recurrence.stride : 1;
+  long long clock = 0;
+  std::array<bool, kLanes> waiting{};
   for (auto _ : st) {
-    batch.step();
-    for (int lane = 0; lane < kLanes; ++lane) {
-      if (batch.patches_left(lane) == 0 || batch.steps(lane) >= kTrialCap ||
-          batch.fault_step(lane) >= 0) {
+    if (clock % stride == 0) {
+      for (int lane = 0; lane < kLanes; ++lane) {
+        if (!waiting[static_cast<std::size_t>(lane)]) continue;
+        waiting[static_cast<std::size_t>(lane)] = false;
         batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
+      }
+    }
+    batch.step();
+    ++clock;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      if (batch.busy(lane) && (batch.patches_left(lane) == 0 || batch.steps(lane) >= kTrialCap ||
+                               batch.fault_step(lane) >= 0)) {
+        if (clock % stride == 0) {
+          batch.load(lane, c, start[static_cast<std::size_t>(lane)]);
+        } else {
+          batch.release(lane);
+          waiting[static_cast<std::size_t>(lane)] = true;
+        }
         ++restarts;
       }
     }
@@ -272,8 +291,8 @@ BENCHMARK(BM_Network_step);
 void BM_Detectors_observe_and_gate(benchmark::State& st) {
   const Recording& r = recording();
   const DetectorParams& d = model().scenario().detectors;
-  StasisDetector stasis(d.stasis, 3);
-  CycleDetector cycle(d.cycle, 3);
+  StasisDetector stasis(d.stasis, 3, d.dt);
+  CycleDetector cycle(d.cycle, 3, d.dt);
   std::size_t i = 0;
   for (auto _ : st) {
     const double sigma = stasis.observe(r.watched[i], r.reward[i]);
@@ -289,7 +308,7 @@ BENCHMARK(BM_Detectors_observe_and_gate);
 // API): the paper's interval test and the recurrence detector (issue 16's budget: at most 2x).
 void BM_Detectors_cycle_interval(benchmark::State& st) {
   const Recording& r = recording();
-  CycleDetector cycle(model().scenario().detectors.cycle, 3);
+  CycleDetector cycle(model().scenario().detectors.cycle, 3, model().scenario().detectors.dt);
   std::size_t i = 0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(cycle.observe(r.watched[i]));
@@ -301,7 +320,8 @@ BENCHMARK(BM_Detectors_cycle_interval);
 
 void BM_Detectors_cycle_recurrence(benchmark::State& st) {
   const Recording& r = recording();
-  RecurrenceDetector recurrence(model().scenario().detectors.recurrence, 3);
+  RecurrenceDetector recurrence(model().scenario().detectors.recurrence, 3,
+                                model().scenario().detectors.dt);
   std::size_t i = 0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(recurrence.observe(r.watched[i]));

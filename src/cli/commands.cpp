@@ -323,18 +323,18 @@ namespace {
 
 // alpha_tau * dt <= 1 ties --alpha-tau to --dt: blame the flag that was given (both if both
 // were), with the value the user wrote, rather than always --alpha-tau.
-void check_step_products(const CycleParams& c, const DetectOptions& opt) {
-  if (!(std::isfinite(c.dt) && c.dt > 0 && std::isfinite(c.alpha_tau) && c.alpha_tau >= 0) ||
-      c.alpha_tau * c.dt <= 1.0)
+void check_step_products(const CycleParams& c, double dt, const DetectOptions& opt) {
+  if (!(std::isfinite(dt) && dt > 0 && std::isfinite(c.alpha_tau) && c.alpha_tau >= 0) ||
+      c.alpha_tau * dt <= 1.0)
     return;  // in range, or one of them is wrong alone: validate() names it
   if (opt.dt && !opt.alpha_tau)
     require(false, "--dt",
             "a step with alpha_tau*dt <= 1 (alpha_tau is " + format_double(c.alpha_tau) +
                 " /s; --alpha-tau sets it)",
-            c.dt);
+            dt);
   if (opt.dt && opt.alpha_tau)
     throw InvalidInput("--alpha-tau, --dt: expected alpha_tau*dt <= 1, got --alpha-tau " +
-                       format_double(c.alpha_tau) + " and --dt " + format_double(c.dt));
+                       format_double(c.alpha_tau) + " and --dt " + format_double(dt));
 }
 
 }  // namespace
@@ -342,7 +342,7 @@ void check_step_products(const CycleParams& c, const DetectOptions& opt) {
 int detect(const DetectOptions& opt) {
   DetectorParams p = paper_scenario().detectors;
   const double scenario_dt = paper_scenario().dt;
-  p.stasis.dt = p.cycle.dt = p.recurrence.dt = opt.dt.value_or(scenario_dt);
+  p.dt = opt.dt.value_or(scenario_dt);
   auto set = [](double& field, const std::optional<double>& v) {
     if (v) field = *v;
   };
@@ -356,7 +356,7 @@ int detect(const DetectOptions& opt) {
   set(p.gate.w_max, opt.w_max);
   set(p.gate.tau_sigma, opt.tau_sigma);
   set(p.gate.lambda, opt.lambda);
-  check_step_products(p.cycle, opt);
+  check_step_products(p.cycle, p.dt, opt);
   if (opt.recurrence_slots) p.recurrence.slots = *opt.recurrence_slots;
   if (opt.recurrence_stride) p.recurrence.stride = *opt.recurrence_stride;
   set(p.recurrence.lag, opt.recurrence_lag);
@@ -371,14 +371,14 @@ int detect(const DetectOptions& opt) {
     throw InvalidInput("--cycle-detector: expected interval or recurrence, got '" +
                        opt.cycle_detector + "'");
   try {
-    p.stasis.validate();
-    p.cycle.validate();
+    p.stasis.validate(p.dt);
+    p.cycle.validate(p.dt);
     p.gate.validate();
   } catch (const InvalidInput& e) {
     rethrow_as_flag(e);
   }
   try {
-    p.recurrence.validate();
+    p.recurrence.validate(p.dt);
   } catch (const InvalidInput& e) {
     rethrow_as_flag(e, "recurrence-");
   }
@@ -421,19 +421,19 @@ int conditions(const ConditionsOptions& opt) {
   }
   char line[256];
   // The paper's columns: found all of trials, mean and sd of the steps.
-  std::snprintf(line, sizeof line, "%-14s %-15s %-13s %-6s %-5s %6s %8s | %7s %7s %7s\n",
+  std::snprintf(line, sizeof line, "%-17s %-15s %-17s %-6s %-5s %6s %8s | %7s %7s %7s\n",
                 "condition", "strategy", "gate", "inject", "noise", "stream", "timeline", "paper",
                 "mean", "sd");
   std::cout << line;
   for (const ConditionDef& d : condition_table()) {
-    const std::string gate = d.gate_fixed ? "fixed"
-                             : d.gate_stasis && d.gate_cyclic ? "stasis+cyclic"
-                             : d.gate_stasis                  ? "stasis"
-                                                              : "shut";
+    const std::string gate = d.gate_fixed                         ? "fixed"
+                             : d.gate_stasis && d.gate_cyclic     ? "stasis+cyclic"
+                             : d.gate_stasis && d.gate_recurrence ? "stasis+recurrence"
+                             : d.gate_stasis                      ? "stasis"
+                                                                  : "shut";
     const std::string found =
         d.paper ? std::to_string(d.paper->found_all) + "/" + std::to_string(d.paper->trials) : "-";
-    std::snprintf(line, sizeof line,
-                  "%-14s %-15s %-13s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
+    std::snprintf(line, sizeof line, "%-17s %-15s %-17s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
                   std::string(d.name).c_str(), std::string(strategy_name(d.strategy)).c_str(),
                   gate.c_str(), d.inject ? "yes" : "no", d.motor_noise ? "yes" : "no",
                   static_cast<unsigned long long>(d.stream), d.timeline ? "yes" : "no",
@@ -443,8 +443,9 @@ int conditions(const ConditionsOptions& opt) {
   }
   std::cout << "\ngate: what sets the weight of the injection synapses: fixed "
                "(conditions.random_weight),\ngate_weight() of the stasis level (and the cyclic "
-               "level), or shut (0). stream: the trials'\nseed slot, derive_seed(seed, stream, "
-               "trial). paper: the paper's Table 1, where it ran the condition.\n";
+               "or the recurrence\nlevel), or shut (0). stream: the trials' seed slot, "
+               "derive_seed(seed, stream, trial).\npaper: the paper's Table 1, where it ran the "
+               "condition.\n";
   return 0;
 }
 

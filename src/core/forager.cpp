@@ -80,7 +80,7 @@ ForagerModel::ForagerModel(const Scenario& s)
   require_positive(k.return_heading, "classify.return_heading", "rad");
 
   DetectorParams d = s.detectors;
-  d.stasis.dt = d.cycle.dt = d.recurrence.dt = s.dt;
+  d.dt = s.dt;
   // Each section's errors carry its scenario key, e.g. "detectors.gate.tau_sigma".
   auto validate_section = [](const char* section, auto&& validate) {
     try {
@@ -89,10 +89,10 @@ ForagerModel::ForagerModel(const Scenario& s)
       throw InvalidInput(std::string("detectors.") + section + "." + e.what());
     }
   };
-  validate_section("stasis", [&] { d.stasis.validate(); });
-  validate_section("cycle", [&] { d.cycle.validate(); });
+  validate_section("stasis", [&] { d.stasis.validate(d.dt); });
+  validate_section("cycle", [&] { d.cycle.validate(d.dt); });
   validate_section("gate", [&] { d.gate.validate(); });
-  validate_section("recurrence", [&] { d.recurrence.validate(); });
+  validate_section("recurrence", [&] { d.recurrence.validate(d.dt); });
   scenario_.detectors = d;
 
   const double w = a.width, h = a.height;
@@ -225,6 +225,10 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   const double none = std::numeric_limits<double>::quiet_NaN();  // no event yet
   for (int i = 0; i < 3; ++i) s.cycle.e0[i] = s.cycle.e1[i] = none;
   s.cycle.k = -1;
+  const auto slots = static_cast<std::size_t>(scenario_.detectors.recurrence.slots);
+  s.recurrence.ring.assign(3 * slots, 0.0);
+  s.recurrence.ring_ready.assign(slots, 0);
+  s.recurrence.ring_away.assign(slots, 0);
   return s;
 }
 
@@ -237,6 +241,7 @@ ConditionLanes<1> condition_lanes(Condition c) {
   m.gate_fixed = mask(d.gate_fixed);
   m.gate_stasis = mask(d.gate_stasis);
   m.gate_cyclic = mask(d.gate_cyclic);
+  m.gate_recurrence = mask(d.gate_recurrence);
   return m;
 }
 
