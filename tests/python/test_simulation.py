@@ -170,7 +170,7 @@ def test_reproduce_releases_the_gil():
     done = threading.Event()
 
     def work():
-        unstuck.reproduce(conditions=["stasis+cyclic"], seed=4, trials=16, max_steps=200_000,
+        unstuck.reproduce(conditions=["stasis+cyclic"], seed=4, trials=96, max_steps=1_000_000,
                           threads=1, lanes=1)
         done.set()
 
