@@ -222,6 +222,8 @@ struct BasicRecurrenceState {
   typename T::Real r{};
   typename T::Int phase{}, checks{}, pos{}, last_return{};
   typename T::Real level() const { return r; }
+};
+
 /// The escape strategies' state (docs/strategies.md); a lane's fields are those of its
 /// condition's strategy, the others stay as make_state left them.
 template <class T>
