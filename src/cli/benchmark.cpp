@@ -312,6 +312,7 @@ int benchmark(const BenchmarkOptions& options) {
   config.threads = 1;
   config.lanes = opt.lanes;
   config.max_steps = opt.max_steps;
+  config.conditions = all_conditions();  // a benchmark compares every row unless told which
   if (!opt.conditions.empty()) {
     config.conditions.clear();
     for (const std::string& name : opt.conditions) {
