@@ -57,8 +57,10 @@ TEST(Conditions, TheBuiltInTableIsThePapersFiveThenStasisRecurrenceAndTheEscapeS
   EXPECT_EQ(ExperimentConfig{}.conditions, paper_conditions());
   EXPECT_FALSE(testing::condition("stasis+recurrence").def().paper);
   for (const ConditionDef& d : condition_table()) {
-    // The paper's rows are its gated injection; the others each an escape strategy, run by name.
-    EXPECT_EQ(d.strategy == Strategy::gated_injection, d.paper.has_value()) << d.name;
+    // The paper's rows are its gated injection; the others stasis+recurrence (gated injection
+    // with the recurrence detector) or an escape strategy, each run by name.
+    EXPECT_EQ(d.strategy == Strategy::gated_injection, d.paper.has_value() || d.gate_recurrence)
+        << d.name;
     if (d.paper) {
       EXPECT_EQ(d.label, d.name);
     }
@@ -87,10 +89,13 @@ TEST(Conditions, EachConditionKeepsItsSeedSlot) {
     EXPECT_EQ(all[i].def().stream, i) << all[i].name();
     EXPECT_EQ(trial_seed(7, all[i], 3), derive_seed(7, i, 3)) << all[i].name();
   }
-  // Slot 5 is left to the tests' added rows.
+  // The rows added after them keep theirs too: stasis+recurrence slot 9, the escape strategies
+  // 5 to 8 (the tests' added rows, on the paper's five alone, take 5 and up).
   const Condition recurrence = testing::condition("stasis+recurrence");
   EXPECT_EQ(recurrence.index(), 5u);
-  EXPECT_EQ(trial_seed(7, recurrence, 3), derive_seed(7, 6, 3));
+  EXPECT_EQ(trial_seed(7, recurrence, 3), derive_seed(7, 9, 3));
+  EXPECT_EQ(trial_seed(7, testing::condition("progress+recovery"), 3), derive_seed(7, 5, 3));
+  EXPECT_EQ(trial_seed(7, testing::condition("avoid-past"), 3), derive_seed(7, 8, 3));
 }
 
 TEST(Conditions, AStrategyWithAClockOrADrawIsNeverAFixedPoint) {
@@ -104,7 +109,7 @@ TEST(Conditions, AStrategyWithAClockOrADrawIsNeverAFixedPoint) {
   };
   EXPECT_EQ(error_with({.name = "t", .label = "t", .strategy = Strategy::reward_timeout,
                         .stream = 20}),
-            "condition table, row 9 (t): strategy: reward-timeout sets the gate of the row's "
+            "condition table, row 10 (t): strategy: reward-timeout sets the gate of the row's "
             "injection: expected inject and no gate_* flag");
 }
 
@@ -183,29 +188,29 @@ TEST(Conditions, TableChecksNameTheRowAndField) {
   EXPECT_EQ(error_with(ok), "");
   ConditionDef d = ok;
   d.name = "stasis";
-  EXPECT_EQ(error_with(d), "condition table, row 9 (stasis): name: already an earlier row's");
+  EXPECT_EQ(error_with(d), "condition table, row 5 (stasis): name: already an earlier row's");
   d = ok;
   d.stream = 4;
-  EXPECT_EQ(error_with(d), "condition table, row 9 (new): stream: already an earlier row's");
+  EXPECT_EQ(error_with(d), "condition table, row 5 (new): stream: already an earlier row's");
   for (const char* bad : {"", "New", "a,b", "a b", "a/b"}) {
     d = ok;
     d.name = bad;
-    EXPECT_NE(error_with(d).find("row 9"), std::string::npos) << bad;
+    EXPECT_NE(error_with(d).find("row 5"), std::string::npos) << bad;
     EXPECT_NE(error_with(d).find("name: expected lower-case letters"), std::string::npos) << bad;
   }
   d = ok;
   d.label = "";
-  EXPECT_EQ(error_with(d), "condition table, row 9 (new): label: expected text");
+  EXPECT_EQ(error_with(d), "condition table, row 5 (new): label: expected text");
   d = ok;
   d.colour = 0x1000000;
-  EXPECT_EQ(error_with(d), "condition table, row 9 (new): colour: expected 0xRRGGBB");
+  EXPECT_EQ(error_with(d), "condition table, row 5 (new): colour: expected 0xRRGGBB");
   d = ok;
   d.gate_fixed = d.gate_stasis = true;
   EXPECT_EQ(error_with(d),
-            "condition table, row 9 (new): gate: fixed or from the detectors, not both");
+            "condition table, row 5 (new): gate: fixed or from the detectors, not both");
   d = ok;
   d.gate_cyclic = true;
-  EXPECT_EQ(error_with(d), "condition table, row 9 (new): gate: the cyclic level feeds the gate "
+  EXPECT_EQ(error_with(d), "condition table, row 5 (new): gate: the cyclic level feeds the gate "
                            "only with the stasis level");
   d = ok;
   d.gate_recurrence = true;
@@ -224,7 +229,7 @@ TEST(Conditions, TableChecksNameTheRowAndField) {
   d = ok;
   d.paper = PaperRow{.trials = 100, .found_all = 101};
   EXPECT_EQ(error_with(d),
-            "condition table, row 9 (new): paper: expected 0 <= found_all <= trials, trials >= 1");
+            "condition table, row 5 (new): paper: expected 0 <= found_all <= trials, trials >= 1");
   EXPECT_EQ(condition_table_error({}), "condition table, row 0: the table has no rows");
 }
 

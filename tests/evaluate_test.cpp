@@ -7,8 +7,8 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <regex>
 
+#include "chromium_check.hpp"
 #include "evaluation.hpp"
 #include "render_fixtures.hpp"
 #include "report.hpp"
@@ -213,36 +213,8 @@ TEST(EvaluateCommand, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
   }
 }
 
-std::string chromium_binary() {
-  for (const char* name : {"chromium", "chromium-browser", "google-chrome"}) {
-    const std::string cmd = std::string("command -v ") + name + " >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return name;
-  }
-  return "";
-}
-
-// As report_test's check: every error event recorded; once loaded, how many images decoded.
-const char* kChecker = R"(<script>
-window.__errors = [];
-window.addEventListener('error', function (e) {
-  window.__errors.push(String(e.message || (e.target && e.target.tagName) || 'error'));
-}, true);
-window.addEventListener('load', function () {
-  var n = 0, broken = 0;
-  for (var i = 0; i < document.images.length; ++i) {
-    var im = document.images[i];
-    ++n;
-    if (!im.complete || im.naturalWidth === 0) ++broken;
-  }
-  var d = document.createElement('pre');
-  d.textContent = 'UNSTUCK-CHECK images=' + n + ' broken=' + broken + ' errors=' +
-                  window.__errors.length + ' END';
-  document.body.appendChild(d);
-});
-</script>)";
-
 TEST(EvaluateInChromium, ThePageLoadsWithoutErrorsAndItsFigureDecodes) {
-  const std::string binary = chromium_binary();
+  const std::string binary = testing::chromium_binary();
   if (binary.empty()) {
     if (std::getenv("UNSTUCK_REQUIRE_CHROMIUM"))
       FAIL() << "UNSTUCK_REQUIRE_CHROMIUM is set but no chromium is installed";
@@ -257,7 +229,7 @@ TEST(EvaluateInChromium, ThePageLoadsWithoutErrorsAndItsFigureDecodes) {
   std::string html = read_bytes(dir / "out" / "evaluate.html");
   for (const bool corrupt : {false, true}) {
     std::string page = html;
-    page.insert(page.find("<head>") + 6, kChecker);
+    page.insert(page.find("<head>") + 6, testing::kChecker);
     if (corrupt) {
       const std::size_t at = page.find("base64,iVBOR");
       ASSERT_NE(at, std::string::npos);
@@ -268,28 +240,14 @@ TEST(EvaluateInChromium, ThePageLoadsWithoutErrorsAndItsFigureDecodes) {
       std::ofstream o(file);
       o << page;
     }
-    const std::string cmd =
-        "timeout 60 " + binary +
-        " --headless --no-sandbox --disable-gpu --disable-background-networking "
-        "--disable-component-update --disable-sync --no-first-run --disable-extensions "
-        "--disable-dev-shm-usage --user-data-dir='" +
-        (dir / (corrupt ? "p2" : "p1")).string() +
-        "' --virtual-time-budget=10000 --dump-dom 'file://" + file.string() + "' 2>/dev/null";
-    std::string dom;
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    while (p && fgets(buf.data(), buf.size(), p)) dom += buf.data();
-    if (p) pclose(p);
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(
-        dom, m, std::regex("UNSTUCK-CHECK images=(\\d+) broken=(\\d+) errors=(\\d+) END")))
-        << dom.substr(0, 400);
-    EXPECT_EQ(std::stoi(m[1]), 1);
-    EXPECT_EQ(std::stoi(m[2]), corrupt ? 1 : 0);  // the check can fail
+    const testing::Check c =
+        testing::check_page(testing::Chromium{binary}, file, dir / (corrupt ? "p2" : "p1"));
+    EXPECT_EQ(c.images, 1);
+    EXPECT_EQ(c.broken, corrupt ? 1 : 0);  // the check can fail
     if (corrupt)
-      EXPECT_GE(std::stoi(m[3]), 1);
+      EXPECT_GE(c.errors, 1);
     else
-      EXPECT_EQ(std::stoi(m[3]), 0);
+      EXPECT_EQ(c.errors, 0);
   }
 }
 

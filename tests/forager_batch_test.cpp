@@ -227,14 +227,14 @@ TEST(ForagerRecurrence, AGatedAgentsLevelIsTheRecurrenceDetectorsOnItsSensors) {
 
 // run_experiment's batches start stasis+recurrence trials on batch steps that are multiples of
 // the detector's stride (so that lanes check together); the results are those of one trial at a
-// time all the same. 2,990 steps is no multiple of the stride 20, so lanes refill off it.
+// time all the same. 5,990 steps is no multiple of the stride 20, so lanes refill off it.
 TEST(ForagerRecurrence, ExperimentsGiveTheSameRunsAtEveryLaneWidth) {
   const ForagerModel model(paper_scenario());
   ExperimentConfig config;
   config.trials = 10;
   config.seed = 23;
   config.threads = 2;
-  config.max_steps = 2990;
+  config.max_steps = 5990;
   config.conditions = {testing::condition("stasis+recurrence"), testing::condition("random"),
                        testing::condition("stasis+cyclic")};
   config.lanes = 1;

@@ -315,13 +315,8 @@ int benchmark(const BenchmarkOptions& options) {
   config.conditions = all_conditions();  // a benchmark compares every row unless told which
   if (!opt.conditions.empty()) {
     config.conditions.clear();
-    for (const std::string& name : opt.conditions) {
-      const std::optional<Condition> c = parse_condition(name);
-      if (!c)
-        throw InvalidInput("--conditions: unknown condition '" + name + "' (expected " +
-                           condition_choices() + ")");
-      config.conditions.push_back(*c);
-    }
+    for (const std::string& name : opt.conditions)
+      config.conditions.push_back(condition_or_throw(name, "--conditions"));
   }
   opt.conditions.clear();
   for (Condition c : config.conditions) opt.conditions.emplace_back(c.name());

@@ -68,12 +68,6 @@ Starts starts_or_throw(const std::string& name, const std::string& flag) {
   throw InvalidInput(flag + ": unknown start mode '" + name + "' (expected independent or shared)");
 }
 
-Condition condition_or_throw(const std::string& name, const std::string& flag) {
-  if (auto c = parse_condition(name)) return *c;
-  throw InvalidInput(flag + ": unknown condition '" + name + "' (expected " +
-                     condition_choices() + ")");
-}
-
 std::string thousands(double v) {
   if (!std::isfinite(v)) return "-";
   const long long n = std::llround(v);
@@ -145,6 +139,13 @@ int finish_reproduce(const ReproduceOptions& opt, const ExperimentConfig& config
                      const std::string& resume_hint);
 
 }  // namespace
+
+Condition condition_or_throw(const std::string& name, const std::string& flag) {
+  if (auto c = parse_condition(name)) return *c;
+  throw InvalidInput(flag + ": unknown condition '" + name + "' (expected " +
+                     condition_choices() + ")");
+}
+
 
 int reproduce(const ReproduceOptions& options) {
   ReproduceOptions opt = options;

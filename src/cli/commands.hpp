@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "unstuck/conditions.hpp"
+
 namespace unstuck::cli {
 
 struct ReproduceOptions {
@@ -25,6 +27,9 @@ struct ReproduceOptions {
   std::vector<std::string> given_flags;  ///< flags given on the command line, e.g. "--seed"
 };
 int reproduce(const ReproduceOptions& options);
+
+/// The condition of the table named `name`; InvalidInput naming `flag` and the choices if none.
+Condition condition_or_throw(const std::string& name, const std::string& flag);
 
 struct RunOptions {
   std::string condition;

@@ -28,13 +28,8 @@ int evaluate(const EvaluateOptions& opt) {
   if (opt.conditions.empty()) {
     config.conditions = paper_conditions();
   } else {
-    for (const std::string& name : opt.conditions) {
-      const std::optional<Condition> c = parse_condition(name);
-      if (!c)
-        throw InvalidInput("--conditions: unknown condition '" + name + "' (expected " +
-                           condition_choices() + ")");
-      config.conditions.push_back(*c);
-    }
+    for (const std::string& name : opt.conditions)
+      config.conditions.push_back(condition_or_throw(name, "--conditions"));
   }
   const Scenario scenario = apply_settings(
       opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario), opt.settings);
