@@ -164,7 +164,8 @@ template <int W, class Count>
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
-  const Int check = on & O::mask(phase == p.stride - 1);
+  const std::int64_t last_phase = p.stride - 1, slot_count = p.slots;  // int64_t, as Int's lanes
+  const Int check = on & O::mask(phase == last_phase);
   phase = O::select(on, O::select(check, O::splat_int(0), phase + 1), phase);
   if (!O::any(check)) return;
 
@@ -178,7 +179,7 @@ template <int W, class Count>
   // The sample taken `lag` checks ago (if any, and if still in the ring) becomes old enough.
   if (lag >= 1 && lag <= p.slots) {
     const Int back = pos - lag;
-    const Int index = O::select(O::mask(back < 0), back + p.slots, back);
+    const Int index = O::select(O::mask(back < 0), back + slot_count, back);
     const Int ready = check & O::mask(checks >= lag);
     if constexpr (W == 1) {
       if (ready != 0) ring_ready[static_cast<std::size_t>(index)] = -1;
@@ -250,7 +251,7 @@ template <int W, class Count>
   last_return = O::select(check, found, last_return);
   checks = O::select(check, checks + 1, checks);
   const Int next_pos = pos + 1;
-  pos = O::select(check, O::select(O::mask(next_pos == p.slots), O::splat_int(0), next_pos), pos);
+  pos = O::select(check, O::select(O::mask(next_pos == slot_count), O::splat_int(0), next_pos), pos);
 }
 
 /// The gate: w_max · min(1, base)^λ, base = c (+ (σ−τ_σ)/(1−τ_σ) once σ >= τ_σ); 0 for base <= 0.
