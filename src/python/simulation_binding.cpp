@@ -25,6 +25,7 @@
 
 #include "results_json.hpp"
 #include "scenario_toml.hpp"
+#include "unstuck/arena_families.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
@@ -43,6 +44,8 @@ struct PyScenario {
   Scenario scenario;
   std::string source;  // "" for the built-in scenario, else the file's path
   std::vector<std::string> settings;
+  std::string family;  // a generated arena's family ("" for none) and seed
+  std::uint64_t arena_seed = 0;
 };
 
 Condition condition_arg(const std::string& name, const std::string& what) {
@@ -106,6 +109,19 @@ PyScenario scenario_load(const std::string& path) {
   } catch (const InvalidInput& e) {
     throw nb::value_error(e.what());
   }
+}
+
+// The paper scenario with an arena of a family, as `unstuck arena --family F --seed S` writes.
+PyScenario scenario_arena(const std::string& family, std::uint64_t seed) {
+  const std::optional<ArenaFamily> f = parse_arena_family(family);
+  if (!f) {
+    std::string names;
+    for (ArenaFamily each : kAllArenaFamilies)
+      names += (names.empty() ? "" : ", ") + std::string(arena_family_name(each));
+    throw nb::value_error(
+        ("family: unknown arena family '" + family + "' (expected " + names + ")").c_str());
+  }
+  return PyScenario{generate_arena(*f, seed), "", {}, family, *f == ArenaFamily::paper ? 0 : seed};
 }
 
 const Scenario& scenario_or_paper(const PyScenario* s) {
@@ -317,6 +333,11 @@ void bind_simulation(nb::module_& m) {
       .def_static(
           "paper", [] { return PyScenario{paper_scenario(), "", {}}; },
           "The built-in scenario, calibrated to the paper (`unstuck scenario --write`).")
+      .def_static("arena", &scenario_arena, "family"_a, nb::kw_only(), "seed"_a = 1,
+                  "The paper scenario with an arena drawn from a family (docs/arenas.md):\n"
+                  "'paper', 'box-canyon', 'maze', 'clutter' or 'rooms', from `seed` (ignored by\n"
+                  "'paper'): what `unstuck arena --family FAMILY --seed SEED` writes. An unknown\n"
+                  "family raises ValueError naming it.")
       .def_static("load", &scenario_load, "path"_a,
                   "Reads a scenario file, as `--scenario PATH` does: keys left out take the paper\n"
                   "scenario's values. An unreadable file, a syntax error or a bad key raises\n"
@@ -339,6 +360,18 @@ void bind_simulation(nb::module_& m) {
           "source", [](const PyScenario& s) { return s.source.empty() ? nb::object(nb::none()) : nb::cast(s.source); },
           "The file it was loaded from, or None for the built-in scenario.")
       .def_prop_ro(
+          "family",
+          [](const PyScenario& s) -> nb::object {
+            return s.family.empty() ? nb::object(nb::none()) : nb::cast(s.family);
+          },
+          "The arena family of a scenario made by Scenario.arena(), else None.")
+      .def_prop_ro(
+          "arena_seed",
+          [](const PyScenario& s) -> nb::object {
+            return s.family.empty() ? nb::object(nb::none()) : nb::cast(s.arena_seed);
+          },
+          "The arena seed of a scenario made by Scenario.arena() (0 for 'paper'), else None.")
+      .def_prop_ro(
           "settings", [](const PyScenario& s) { return s.settings; },
           "The settings applied by set(), in order, as KEY=VALUE texts for --set.")
       .def(
@@ -351,16 +384,24 @@ void bind_simulation(nb::module_& m) {
            })
       .def("__getstate__",
            [](const PyScenario& s) {
-             return nb::make_tuple(scenario_to_toml(s.scenario), s.source, s.settings);
+             return nb::make_tuple(scenario_to_toml(s.scenario), s.source, s.settings, s.family,
+                                   s.arena_seed);
            })
       .def("__setstate__",
-           [](PyScenario& s, const std::tuple<std::string, std::string, std::vector<std::string>>& st) {
+           [](PyScenario& s, const std::tuple<std::string, std::string, std::vector<std::string>,
+                                              std::string, std::uint64_t>& st) {
              new (&s) PyScenario{scenario_from_toml(std::get<0>(st), "pickled scenario"),
-                                 std::get<1>(st), std::get<2>(st)};
+                                 std::get<1>(st), std::get<2>(st), std::get<3>(st),
+                                 std::get<4>(st)};
            })
       .def("__repr__", [](const PyScenario& s) {
-        std::string out = s.source.empty() ? "Scenario.paper()"
-                                           : "Scenario.load(" + std::string(nb::repr(nb::str(s.source.c_str())).c_str()) + ")";
+        std::string out =
+            !s.family.empty()
+                ? "Scenario.arena(" + std::string(nb::repr(nb::str(s.family.c_str())).c_str()) +
+                      ", seed=" + std::to_string(s.arena_seed) + ")"
+            : s.source.empty()
+                ? "Scenario.paper()"
+                : "Scenario.load(" + std::string(nb::repr(nb::str(s.source.c_str())).c_str()) + ")";
         for (const std::string& setting : s.settings) {
           const std::size_t eq = setting.find('=');
           out += ".set(" + std::string(nb::repr(nb::str(setting.substr(0, eq).c_str())).c_str()) +

@@ -129,6 +129,39 @@ def test_scenario_load_and_write_agree_with_the_cli(unstuck_bin, tmp_path):
     assert c != made  # copies are independent
 
 
+@pytest.mark.parametrize("family, seed", [("maze", 7), ("box-canyon", 2), ("rooms", 11)])
+def test_scenario_arena_is_unstuck_arena(unstuck_bin, tmp_path, family, seed):
+    path = tmp_path / "a.toml"
+    cli(unstuck_bin, "arena", "--family", family, "--seed", str(seed), "--write", str(path))
+    made = unstuck.Scenario.arena(family, seed=seed)
+    # The file is the scenario's TOML under a line saying what wrote it.
+    assert path.read_text() == (f"# Written by: unstuck arena --family {family} --seed {seed}\n"
+                                + made.to_toml())
+    assert made == unstuck.Scenario.load(str(path))
+    assert (made.family, made.arena_seed, made.source) == (family, seed, None)
+    assert made != unstuck.Scenario.arena(family, seed=seed + 1)
+    assert repr(made) == f"Scenario.arena({family!r}, seed={seed})"
+    other = pickle.loads(pickle.dumps(made.copy().set("body.k_v", 1.3)))
+    assert (other.family, other.arena_seed) == (family, seed)
+    assert other == made.copy().set("body.k_v", 1.3) and other != made
+    # A trial in it is the CLI's in the file.
+    _, mine = unstuck.run("stasis+cyclic", seed=3, trial=1, scenario=made, max_steps=20000,
+                          trace=False)
+    out = cli(unstuck_bin, "run", "--scenario", str(path), "--condition", "stasis+cyclic",
+              "--seed", "3", "--trial", "1", "--max-steps", "20000")
+    assert re.search(rf"^steps\s+{mine['steps']}$", out, re.M)
+    assert re.search(rf"^end\s+x {mine['end'][0]:.6g}, y {mine['end'][1]:.6g}", out, re.M)
+
+
+def test_scenario_arena_of_the_paper_family_is_the_paper_scenario():
+    assert unstuck.Scenario.arena("paper", seed=9) == unstuck.Scenario.paper()
+    assert unstuck.Scenario.arena("paper", seed=9).arena_seed == 0
+    assert unstuck.Scenario.paper().family is None
+    with pytest.raises(ValueError, match=r"family: unknown arena family 'mazes' \(expected "
+                                         r"paper, box-canyon, maze"):
+        unstuck.Scenario.arena("mazes")
+
+
 def test_scenario_load_errors_name_the_file_and_line(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("dt = 0.1\n[body]\nk_vv = 2\n")

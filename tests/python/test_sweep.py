@@ -118,6 +118,48 @@ def test_a_row_is_unstuck_reproduce_set(unstuck_bin, baseline, tmp_path):
         assert mine["median_steps"] == median
 
 
+FAMILY = """\
+design = "grid"
+seeds = [3]
+trials = 12
+max_steps = 200000
+conditions = ["stasis+cyclic"]
+scenario = { family = "box-canyon", seeds = [5, 8] }
+[parameters]
+"detectors.gate.tau_sigma" = [0.3, 0.5]
+"""
+
+
+def test_a_family_sweep_runs_each_variant_on_each_arena(unstuck_bin, tmp_path):
+    (tmp_path / "family.toml").write_text(FAMILY)
+    p = run_sweep(tmp_path / "family.toml", tmp_path / "out", "--workers", "2")
+    assert p.returncode == 0, p.stderr
+    assert "2 variants x 2 box-canyon arenas x 1 seeds = 4 jobs" in p.stderr
+    frame = pd.read_parquet(tmp_path / "out/results.parquet")
+    assert list(frame.columns) == [
+        "variant", "job", "detectors.gate.tau_sigma", "arena", "seed", "condition", "trials",
+        "found_all", "mean_steps", "median_steps", "sd_steps"]
+    assert frame["arena"].tolist() == [5, 8, 5, 8] and frame["variant"].tolist() == [0, 0, 1, 1]
+    assert frame["arena"].dtype == "uint64"
+    # The arenas differ, and so do their outcomes.
+    assert frame.groupby("arena")["mean_steps"].sum().nunique() == 2
+    # A row: the arena `unstuck arena` writes, then `unstuck reproduce` in it.
+    row = frame.iloc[3]
+    tau = float(row["detectors.gate.tau_sigma"])
+    arena = tmp_path / "arena.toml"
+    subprocess.run([str(unstuck_bin), "arena", "--family", "box-canyon", "--seed", "8",
+                    "--write", str(arena)], check=True, capture_output=True)
+    subprocess.run([str(unstuck_bin), "reproduce", "--scenario", str(arena), "--seed", "3",
+                    "--trials", "12", "--max-steps", "200000", "--conditions", "stasis+cyclic",
+                    "--set", f"detectors.gate.tau_sigma={tau!r}",
+                    "--out", str(tmp_path / "r")], check=True, capture_output=True, timeout=600)
+    c = json.loads((tmp_path / "r/results.json").read_text())["conditions"][0]
+    assert (row["found_all"], row["trials"]) == (c["found_all"], c["trials"])
+    assert (row["mean_steps"], row["sd_steps"]) == (c["mean_steps"], c["sd_steps"])
+    page = (tmp_path / "out/sweep.html").read_text()
+    assert "box-canyon arenas 5, 8" in page and "unstuck arena --family" in page
+
+
 def worker_processes(pid):
     return [c for c in psutil.Process(pid).children(recursive=True)
             if "spawn_main" in " ".join(c.cmdline())]
@@ -222,6 +264,16 @@ BAD = [
      r"samples: expected an integer >= 1"),
     ('design = "grid"\nseeds = []\n[parameters]\n"dt" = [0.1]\n', r"seeds: expected a non-empty"),
     ('design = "grid"\n[parameters\n', r"TOML syntax error"),
+    ('design = "grid"\nscenario = { family = "mazes", seeds = [1] }\n[parameters]\n'
+     '"dt" = [0.1]\n', r"scenario\.family: unknown arena family 'mazes'"),
+    ('design = "grid"\nscenario = { family = "maze", seeds = [] }\n[parameters]\n'
+     '"dt" = [0.1]\n', r"scenario\.seeds: expected a non-empty list"),
+    ('design = "grid"\nscenario = { family = "maze", seeds = [1, 1] }\n[parameters]\n'
+     '"dt" = [0.1]\n', r"scenario\.seeds: an arena seed is listed twice"),
+    ('design = "grid"\nscenario = { family = "maze", seed = 1 }\n[parameters]\n'
+     '"dt" = [0.1]\n', r"scenario\.seed: unknown key"),
+    ('design = "grid"\nscenario = { family = "paper", seeds = [1] }\n[parameters]\n'
+     '"dt" = [0.1]\n', r"scenario\.family: the paper family has one arena"),
 ]
 
 

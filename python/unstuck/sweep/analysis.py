@@ -20,9 +20,9 @@ RESAMPLES = 1000
 
 
 def outcomes(spec: Spec, frame) -> Dict[str, Dict[str, np.ndarray]]:
-    """Per condition and metric, one value per variant, pooled over the seeds: the found-all
-    rate (trials that found all / trials) and the mean steps over the trials that found all
-    (NaN where none did)."""
+    """Per condition and metric, one value per variant, pooled over the seeds (and a family's
+    arenas): the found-all rate (trials that found all / trials) and the mean steps over the
+    trials that found all (NaN where none did)."""
     out: Dict[str, Dict[str, np.ndarray]] = {}
     n = int(frame["variant"].max()) + 1
     for cond in spec.conditions:
@@ -65,6 +65,7 @@ def sensitivity(spec: Spec, frame) -> Dict[str, Any]:
     result: Dict[str, Any] = {
         "design": spec.design, "samples": spec.samples, "variants": int(x.shape[0]),
         "seeds": spec.seeds, "trials": spec.trials, "max_steps": spec.max_steps,
+        "scenario": spec.scenario_name,
         "conf_level": CONF_LEVEL, "resamples": RESAMPLES,
         "parameters": [{"key": p.key, "low": p.low, "high": p.high, "log": p.log}
                        for p in spec.parameters],
@@ -255,11 +256,16 @@ def page(spec: Spec, frame, sens: Dict[str, Any] | None, command: str) -> str:
              "right}th{background:#f4f4f4}.effects{display:flex;flex-wrap:wrap;gap:8px}"
              "code{background:#f4f4f4;padding:1px 3px}</style></head><body>",
              f"<h1>Sweep: {_esc(spec.path)}</h1>",
-             f"<p>{_esc(spec.design)} design, {len(values)} variants x {len(spec.seeds)} seeds "
-             f"({', '.join(map(str, spec.seeds))}) x {spec.trials} trials, step limit "
-             f"{spec.max_steps:,}; scenario {_esc(spec.scenario_name)}. Command: "
-             f"<code>{_esc(command)}</code>. Each row of results.parquet is "
-             f"<code>unstuck reproduce --seed S --set KEY=VALUE ...</code> for its variant.</p>"]
+             f"<p>{_esc(spec.design)} design, {len(values)} variants x "
+             + (f"{len(spec.arenas)} arenas x " if spec.arenas else "")
+             + f"{len(spec.seeds)} seeds ({', '.join(map(str, spec.seeds))}) x {spec.trials} "
+             f"trials, step limit {spec.max_steps:,}; scenario {_esc(spec.scenario_name)}. "
+             f"Command: <code>{_esc(command)}</code>. Each row of results.parquet is "
+             + ("<code>unstuck arena --family F --seed A --write a.toml</code> then "
+                "<code>unstuck reproduce --scenario a.toml --seed S --set KEY=VALUE ...</code>"
+                " for its arena and variant" if spec.arenas else
+                "<code>unstuck reproduce --seed S --set KEY=VALUE ...</code> for its variant")
+             + ".</p>"]
     for cond in spec.conditions:
         parts.append(f"<h2>{_esc(cond)}</h2>")
         for metric, label in METRICS.items():

@@ -47,27 +47,33 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
 
 
 def jobs_of(spec: Spec) -> List[Dict[str, Any]]:
-    """Every job of the sweep, variant by variant, seed by seed."""
+    """Every job of the sweep, variant by variant, arena by arena (a family's), seed by seed."""
     out = []
+    bases = spec.bases()
     for v, variant in enumerate(variants(spec)):
-        for seed in spec.seeds:
-            out.append({"id": job_id(spec, variant, seed), "variant": v, "values": variant,
-                        "settings": list(variant.items()), "seed": seed,
-                        "scenario": spec.scenario, "conditions": spec.conditions,
-                        "trials": spec.trials, "max_steps": spec.max_steps,
-                        "starts": spec.starts, "lanes": spec.lanes})
+        for arena, scenario in bases:
+            for seed in spec.seeds:
+                out.append({"id": job_id(spec, variant, seed, scenario), "variant": v,
+                            "values": variant, "settings": list(variant.items()), "seed": seed,
+                            "arena": arena, "scenario": scenario,
+                            "conditions": spec.conditions, "trials": spec.trials,
+                            "max_steps": spec.max_steps, "starts": spec.starts,
+                            "lanes": spec.lanes})
     return out
 
 
 def _table(spec: Spec, job: Dict[str, Any], rows: List[Dict[str, Any]]):
-    """A job's shard: its rows, with the job's id and its settings as columns. (Two variants
-    with the same settings, as a Morris design can draw, are one job: the variant number is
-    added when the shards are assembled.)"""
+    """A job's shard: its rows, with the job's id and its settings as columns, and for an arena
+    family the arena's seed. (Two variants with the same settings, as a Morris design can draw,
+    are one job: the variant number is added when the shards are assembled.)"""
     import pandas as pd
-    frame = pd.DataFrame([{"job": job["id"], **job["values"], **r} for r in rows])
+    arena = {} if spec.family is None else {"arena": job["arena"]}
+    frame = pd.DataFrame([{"job": job["id"], **job["values"], **arena, **r} for r in rows])
     keys = [p.key for p in spec.parameters]
-    frame = frame[["job", *keys, *COLUMNS_AFTER_PARAMETERS]]
+    frame = frame[["job", *keys, *arena, *COLUMNS_AFTER_PARAMETERS]]
     frame["seed"] = frame["seed"].astype("uint64")
+    if arena:
+        frame["arena"] = frame["arena"].astype("uint64")
     for c in ("trials", "found_all"):
         frame[c] = frame[c].astype("int64")
     for c in ("mean_steps", "median_steps", "sd_steps"):

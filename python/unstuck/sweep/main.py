@@ -86,7 +86,9 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
     unique = list({j["id"]: j for j in jobs}.values())
     done_before = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
     n_variants = len({j["variant"] for j in jobs})
-    _log(f"{spec.design} design: {n_variants} variants x {len(spec.seeds)} seeds = {len(unique)} "
+    arenas = f"{len(spec.arenas)} {spec.family} arenas x " if spec.arenas else ""
+    _log(f"{spec.design} design: {n_variants} variants x {arenas}{len(spec.seeds)} seeds = "
+         f"{len(unique)} "
          f"jobs of {len(spec.conditions)} conditions x {spec.trials} trials"
          + (f" ({len(jobs) - len(unique)} variant-seed pairs repeat another's settings)"
             if len(unique) < len(jobs) else "")

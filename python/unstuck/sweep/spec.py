@@ -8,7 +8,7 @@ import hashlib
 import json
 import math
 import os
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 try:
     import tomllib
@@ -23,6 +23,7 @@ DESIGNS = ("grid", "random", "sobol", "morris")
 KEYS = ("design", "seeds", "trials", "max_steps", "conditions", "scenario", "samples",
         "parameters", "starts", "lanes", "sample_seed", "levels")
 RANGE_KEYS = ("low", "high", "log")
+FAMILY_KEYS = ("family", "seeds")
 
 
 class SpecError(ValueError):
@@ -46,8 +47,9 @@ class Spec:
     trials: int
     max_steps: int
     conditions: List[str]
-    scenario_name: str            # "paper" or the scenario file's path as written in the spec
-    scenario: "unstuck.Scenario"  # the base scenario the settings apply to
+    scenario_name: str            # "paper", the scenario file's path as written in the spec, or
+                                  # "FAMILY arenas A, B, ..." for an arena family
+    scenario: "unstuck.Scenario"  # the base scenario the settings apply to (a family's first arena)
     parameters: List[Parameter]
     samples: Optional[int]
     starts: str
@@ -55,6 +57,15 @@ class Spec:
     sample_seed: int
     levels: int
     text: str                     # the spec file's text
+    # An arena family's arenas: (arena seed, its scenario), as `unstuck arena --family F --seed
+    # A` writes it; every variant runs on each. None for a single scenario.
+    family: Optional[str] = None
+    arenas: Optional[List[Tuple[int, "unstuck.Scenario"]]] = None
+
+    def bases(self) -> List[Tuple[Optional[int], "unstuck.Scenario"]]:
+        """The scenarios every variant runs on: the arenas (arena seed, scenario) of a family,
+        or the one scenario with no arena seed."""
+        return list(self.arenas) if self.arenas is not None else [(None, self.scenario)]
 
     def problem(self) -> Dict[str, Any]:
         """SALib's problem: the parameters' names and bounds (log10 of them for log = true)."""
@@ -142,18 +153,26 @@ def parse_spec(doc: Dict[str, Any], path: str, text: str = "") -> Spec:
         except ValueError as e:
             _fail(path, "conditions", str(e).split(": ", 1)[-1])
 
-    scenario_name = doc.get("scenario", "paper")
-    if not isinstance(scenario_name, str) or not scenario_name:
-        _fail(path, "scenario", "expected \"paper\" or the path of a scenario file")
-    if scenario_name == "paper":
-        scenario = unstuck.Scenario.paper()
+    family, arenas = None, None
+    scenario_doc = doc.get("scenario", "paper")
+    if isinstance(scenario_doc, dict):
+        family, arenas = _family(path, scenario_doc)
+        scenario = arenas[0][1]
+        scenario_name = f"{family} arenas {', '.join(str(a) for a, _ in arenas)}"
+    elif not isinstance(scenario_doc, str) or not scenario_doc:
+        _fail(path, "scenario", "expected \"paper\", the path of a scenario file or an arena "
+                                "family { family = \"maze\", seeds = [1, 2] }")
+    elif scenario_doc == "paper":
+        scenario_name, scenario = scenario_doc, unstuck.Scenario.paper()
     else:
-        file = scenario_name if os.path.isabs(scenario_name) else \
-            os.path.join(os.path.dirname(os.path.abspath(path)), scenario_name)
+        scenario_name = scenario_doc
+        file = scenario_doc if os.path.isabs(scenario_doc) else \
+            os.path.join(os.path.dirname(os.path.abspath(path)), scenario_doc)
         try:
             scenario = unstuck.Scenario.load(file)
         except ValueError as e:
             _fail(path, "scenario", str(e))
+    bases = [s for _, s in arenas] if arenas is not None else [scenario]
 
     sampled = design != "grid"
     samples = None
@@ -205,14 +224,45 @@ def parse_spec(doc: Dict[str, Any], path: str, text: str = "") -> Spec:
             values = [float(low), float(high)]
             parameters.append(Parameter(key, low=float(low), high=float(high), log=log))
         for value in values:  # the key and each value (or end of the range), as --set checks it
-            try:
-                scenario.copy().set(key, value)
-            except (ValueError, TypeError) as e:
-                _fail(path, where, str(e))
+            for base in bases:
+                try:
+                    base.copy().set(key, value)
+                except (ValueError, TypeError) as e:
+                    _fail(path, where, str(e) + (f" (in {family} arena {base.arena_seed})"
+                                                 if family else ""))
     return Spec(path=path, design=design, seeds=list(seeds), trials=trials, max_steps=max_steps,
                 conditions=list(conditions), scenario_name=scenario_name, scenario=scenario,
                 parameters=parameters, samples=samples, starts=starts, lanes=lanes,
-                sample_seed=sample_seed, levels=levels, text=text)
+                sample_seed=sample_seed, levels=levels, text=text, family=family,
+                arenas=arenas)
+
+
+def _family(path: str, doc: Dict[str, Any]) -> Tuple[str, List[Tuple[int, "unstuck.Scenario"]]]:
+    """scenario = { family = "maze", seeds = [1, 2] }: the family's arenas of those seeds."""
+    for key in doc:
+        if key not in FAMILY_KEYS:
+            _fail(path, f"scenario.{key}", f"unknown key (expected {', '.join(FAMILY_KEYS)})")
+    family = doc.get("family")
+    if not isinstance(family, str):
+        _fail(path, "scenario.family", f"expected an arena family's name, got {family!r}")
+    if family == "paper":
+        _fail(path, "scenario.family", "the paper family has one arena: write "
+                                       "scenario = \"paper\"")
+    seeds = doc.get("seeds")
+    if not isinstance(seeds, list) or not seeds:
+        _fail(path, "scenario.seeds", "expected a non-empty list of arena seeds")
+    for a in seeds:
+        if not _is_int(a) or not 0 <= a < 2**64:
+            _fail(path, "scenario.seeds", f"expected integers in [0, 2^64), got {a!r}")
+    if len(set(seeds)) != len(seeds):
+        _fail(path, "scenario.seeds", "an arena seed is listed twice")
+    arenas = []
+    for a in seeds:
+        try:
+            arenas.append((a, unstuck.Scenario.arena(family, seed=a)))
+        except ValueError as e:
+            _fail(path, "scenario.family", str(e).split(": ", 1)[-1])
+    return family, arenas
 
 
 def sample_matrix(spec: Spec) -> np.ndarray:
@@ -246,10 +296,13 @@ def variants(spec: Spec) -> List[Dict[str, Any]]:
     return out
 
 
-def job_id(spec: Spec, variant: Dict[str, Any], seed: int) -> str:
-    """A job's id: a hash of everything its trials depend on (the base scenario, the variant's
-    settings, the seed and the run's settings), not of where it sits in the sweep."""
-    doc = {"scenario": spec.scenario.to_toml(), "settings": [[k, repr(v)] for k, v in
+def job_id(spec: Spec, variant: Dict[str, Any], seed: int,
+           scenario: Optional["unstuck.Scenario"] = None) -> str:
+    """A job's id: a hash of everything its trials depend on (the base scenario, or the arena's
+    for a family, the variant's settings, the seed and the run's settings), not of where it sits
+    in the sweep."""
+    scenario = spec.scenario if scenario is None else scenario
+    doc = {"scenario": scenario.to_toml(), "settings": [[k, repr(v)] for k, v in
                                                             variant.items()],
            "seed": seed, "trials": spec.trials, "max_steps": spec.max_steps,
            "conditions": spec.conditions, "starts": spec.starts}
