@@ -4,8 +4,10 @@ registers it).
 `ForagerEnv` is one forager, `ForagerVectorEnv` (``gymnasium.make_vec(...,
 vectorization_mode="vector_entry_point")``) N of them stepped in one C++ call on the SIMD lanes
 of the core's batch step, the GIL released. Both run the built-in paper scenario (the arena of
-four food patches, the chemotaxis circuit, the stasis and cycle detectors) and give the same
-bits: copy i of a vector env reset with seed s is a `ForagerEnv` reset with seed s + i.
+four food patches, the chemotaxis circuit, the stasis and cycle detectors) unless given another
+(``scenario=unstuck.Scenario.arena("maze", seed=3)``, a scenario file's ``Scenario.load``, any
+``set``), and give the same bits: copy i of a vector env reset with seed s is a `ForagerEnv`
+reset with seed s + i.
 
 Observation (``Box`` of 3 float64, the readings the coming step's circuit senses at the body's
 current pose): the concentration at the left and the right chemosensor (>= 0, the paper's
@@ -18,14 +20,16 @@ Actions (``action_mode``, a ``Box`` of 2 float64; values outside it are clipped)
 - ``"motors"``: the firing rates of the left and right motor, in [0, 1], drive the body in
   place of the circuit's LM and RM (the circuit still runs and the detectors watch it).
 - ``"circuit"``: the paper's circuit drives the body and the policy sets the currents injected
-  into LMI and RMI, in [-a, a] (a = the scenario's injection amplitude, 1), in place of the
+  into LMI and RMI, in [-a, a] (a = the scenario's injection amplitude, 1 in the paper's), in
+  place of the
   condition's random ones: a learner deciding when and how to perturb. They reach the motors
   through the gated LMI->LM and RMI->RM synapses, so the gate comes from ``condition``:
   ``"random"`` (the default) holds it at the random weight (9); ``"stasis"``,
   ``"stasis+noise"`` and ``"stasis+cyclic"`` open it by the detectors as in the paper.
 
 Reward: the food eaten in the step (the patches' sizes summed; a patch smaller than the
-consumed threshold is gone, its rest counted). Terminated: all four patches eaten. Truncated:
+consumed threshold is gone, its rest counted). Terminated: every patch eaten (four in the
+paper's arena). Truncated:
 ``max_steps`` steps taken (or, never seen, a non-finite state). ``info``: ``pose`` (x, y,
 heading), ``patches_left``, ``steps`` and the detector levels ``stasis`` (sigma), ``cyclic``
 (c) and ``gate`` (the weight of the gated synapses at the next step).
@@ -45,12 +49,11 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ._unstuck import _ForagerEnvs
+from ._unstuck import Scenario, _ForagerEnvs
 
 __all__ = ["ForagerEnv", "ForagerVectorEnv"]
 
 _ACTION_MODES = ("motors", "circuit")
-_INJECTION_AMPLITUDE = 1.0  # the paper scenario's conditions.injection_amplitude
 _CONDITION_GATE = ("random", "stasis", "stasis+noise", "stasis+cyclic")
 _DEFAULT_MAX_STEPS = 10_000  # 1,000 s of the paper's 0.1 s steps
 
@@ -86,7 +89,19 @@ def _check_options(action_mode: Any, condition: Any, max_steps: Any, render_mode
     return condition
 
 
-def _spaces(action_mode: str, chem_bound: float) -> tuple[spaces.Box, spaces.Box]:
+def _scenario_toml(scenario: Any) -> str:
+    """The TOML text the native envs read: "" for the built-in paper scenario."""
+    if scenario is None:
+        return ""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(
+            f"scenario: expected an unstuck.Scenario or None, got {type(scenario).__name__}"
+        )
+    return scenario.to_toml()
+
+
+def _spaces(envs: _ForagerEnvs, action_mode: str) -> tuple[spaces.Box, spaces.Box]:
+    chem_bound = envs.chem_bound
     # A live patch adds at most 1 / radius_per_sqrt_size**2 to a chemosensor's reading.
     observation = spaces.Box(
         low=np.zeros(3), high=np.array([chem_bound, chem_bound, 1.0]), dtype=np.float64
@@ -94,7 +109,7 @@ def _spaces(action_mode: str, chem_bound: float) -> tuple[spaces.Box, spaces.Box
     if action_mode == "motors":
         action = spaces.Box(low=0.0, high=1.0, shape=(2,), dtype=np.float64)
     else:
-        a = _INJECTION_AMPLITUDE
+        a = envs.injection_amplitude
         action = spaces.Box(low=-a, high=a, shape=(2,), dtype=np.float64)
     return observation, action
 
@@ -136,6 +151,7 @@ class ForagerEnv(gymnasium.Env):
             takes ``"reactive"`` only (its default).
         max_steps: the step limit that truncates an episode (default 10,000: 1,000 s).
         render_mode: None or ``"rgb_array"``.
+        scenario: an `unstuck.Scenario` (default None: the built-in paper scenario).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
@@ -146,15 +162,18 @@ class ForagerEnv(gymnasium.Env):
         condition: str | None = None,
         max_steps: int = _DEFAULT_MAX_STEPS,
         render_mode: str | None = None,
+        scenario: Scenario | None = None,
     ):
         self.condition = _check_options(action_mode, condition, max_steps, render_mode)
         self.action_mode = action_mode
         self.max_steps = int(max_steps)
         self.render_mode = render_mode
-        self._envs = _ForagerEnvs(1, action_mode, self.condition, self.max_steps)
+        self._envs = _ForagerEnvs(
+            1, action_mode, self.condition, self.max_steps, scenario_toml=_scenario_toml(scenario)
+        )
         self._envs.set_record(render_mode == "rgb_array")
         self._out = self._envs.outputs()
-        self.observation_space, self.action_space = _spaces(action_mode, self._envs.chem_bound)
+        self.observation_space, self.action_space = _spaces(self._envs, action_mode)
         self._started = False
         self._seeded = False
 
@@ -225,6 +244,7 @@ class ForagerVectorEnv(VectorEnv):
         lanes: 0 (default: 8 with AVX-512, else 4 with AVX2, else the portable 8), 4 or 8.
         code: ``"native"`` (default) or ``"portable"`` (the lane code compiled for no
             particular instruction set; same bits).
+        scenario: as for `ForagerEnv`.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -239,6 +259,7 @@ class ForagerVectorEnv(VectorEnv):
         copy: bool = True,
         lanes: int = 0,
         code: str = "native",
+        scenario: Scenario | None = None,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise TypeError(f"num_envs: expected an int, got {type(num_envs).__name__}")
@@ -259,12 +280,18 @@ class ForagerVectorEnv(VectorEnv):
         self.render_mode = None
         self.copy = copy
         self._envs = _ForagerEnvs(
-            self.num_envs, action_mode, self.condition, self.max_steps, int(lanes), code
+            self.num_envs,
+            action_mode,
+            self.condition,
+            self.max_steps,
+            int(lanes),
+            code,
+            _scenario_toml(scenario),
         )
         self.lanes, self.code = self._envs.lanes, self._envs.code
         self._out = self._envs.outputs()
         self.single_observation_space, self.single_action_space = _spaces(
-            action_mode, self._envs.chem_bound
+            self._envs, action_mode
         )
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)

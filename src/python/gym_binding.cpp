@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "forager_batch.hpp"
+#include "scenario_toml.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/forager.hpp"
@@ -248,16 +249,24 @@ class Envs final : public EnvsBase {
   std::vector<std::uint8_t> pending_;  // the episode ended at the last step
 };
 
-const ForagerModel& paper_model() {
-  static const ForagerModel model(paper_scenario());
-  return model;
+// The world of the envs: the paper's (shared by every env object), or a scenario given as the
+// TOML text of unstuck.Scenario.to_toml().
+std::shared_ptr<const ForagerModel> model_of(const std::string& scenario_toml) {
+  static const auto paper = std::make_shared<const ForagerModel>(paper_scenario());
+  if (scenario_toml.empty()) return paper;
+  try {
+    return std::make_shared<const ForagerModel>(scenario_from_toml(scenario_toml, "scenario"));
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
 }
 
 class ForagerEnvs {
  public:
   ForagerEnvs(std::size_t n, const std::string& mode, const std::string& condition,
-              long long max_steps, int lanes, const std::string& code)
-      : n_(n), out_(n) {
+              long long max_steps, int lanes, const std::string& code,
+              const std::string& scenario_toml)
+      : model_(model_of(scenario_toml)), n_(n), out_(n) {
     if (n < 1) throw nb::value_error("num_envs: expected a value >= 1, got 0");
     ActionMode m;
     if (mode == "motors")
@@ -282,7 +291,7 @@ class ForagerEnvs {
       bc = BatchCode::portable;
     else
       throw nb::value_error(("code: expected 'native' or 'portable', got '" + code + "'").c_str());
-    const ForagerModel& model = paper_model();
+    const ForagerModel& model = *model_;
     if (lanes == 0) {  // the widest the CPU runs natively; the portable code's 8 lanes otherwise
       if (bc == BatchCode::native && !ForagerBatch<8>::supports(model)) {
         lanes = ForagerBatch<4>::supports(model) ? 4 : 8;
@@ -324,7 +333,7 @@ class ForagerEnvs {
     if (record_ && env == 0) {
       ForagerState& s = scratch();
       impl_->store(0, s);
-      recorder_.emplace(paper_model(), s);
+      recorder_.emplace(*model_, s);
     }
 #endif
   }
@@ -352,7 +361,7 @@ class ForagerEnvs {
           ("width: expected 64 to 8192 pixels, got " + std::to_string(width)).c_str());
     render::PathRecorder copy = *recorder_;
     const render::PathRecord record = copy.take();
-    const ForagerModel& model = paper_model();
+    const ForagerModel& model = *model_;
     const render::ArenaLayout layout = render::arena_layout(model.scenario(), "", width);
     const int w = width, h = static_cast<int>(std::ceil(layout.height));
     cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
@@ -412,9 +421,13 @@ class ForagerEnvs {
   // 1 / radius_per_sqrt_size² (r = radius_per_sqrt_size · sqrt(size)); a millionth more for the
   // rounding of r².
   double chem_bound() const {
-    const Scenario& sc = paper_model().scenario();
+    const Scenario& sc = model_->scenario();
     const double k = sc.food.radius_per_sqrt_size;
     return static_cast<double>(sc.arena.patches.size()) / (k * k) * (1.0 + 1e-6);
+  }
+
+  double injection_amplitude() const {
+    return model_->scenario().conditions.injection_amplitude;
   }
 
   Outputs& out() {
@@ -424,7 +437,7 @@ class ForagerEnvs {
  private:
 #if defined(UNSTUCK_PYTHON_RENDER)
   ForagerState& scratch() {
-    if (!scratch_) scratch_ = paper_model().make_state(0);
+    if (!scratch_) scratch_ = model_->make_state(0);
     return *scratch_;
   }
   bool record_ = false;
@@ -432,6 +445,7 @@ class ForagerEnvs {
   std::optional<ForagerState> scratch_;
 #endif
   std::mutex mutex_;  // keeps two threads' calls on one object whole (step runs without the GIL)
+  std::shared_ptr<const ForagerModel> model_;  // outlives impl_, whose envs refer to it
   std::size_t n_;
   Outputs out_;
   std::unique_ptr<EnvsBase> impl_;
@@ -457,12 +471,14 @@ void bind_gym(nb::module_& m) {
       "N copies of the forager stepped together on SIMD lanes (the native part of "
       "unstuck.gym's environments; see unstuck.forager_env).")
       .def(nb::init<std::size_t, const std::string&, const std::string&, long long, int,
-                    const std::string&>(),
+                    const std::string&, const std::string&>(),
            "num_envs"_a, "action_mode"_a, "condition"_a, "max_steps"_a, "lanes"_a = 0,
-           "code"_a = "native")
+           "code"_a = "native", "scenario_toml"_a = "")
       .def_prop_ro("num_envs", &ForagerEnvs::size)
       .def_prop_ro("lanes", &ForagerEnvs::lanes)
       .def_prop_ro("code", &ForagerEnvs::code)
+      .def_prop_ro("injection_amplitude", &ForagerEnvs::injection_amplitude,
+                   "The scenario's conditions.injection_amplitude (the circuit mode's bound).")
       .def_prop_ro("chem_bound", &ForagerEnvs::chem_bound,
                    "The largest value a chemosensor reads (the observation space's bound).")
       .def("set_record", &ForagerEnvs::set_record, "on"_a,

@@ -12,6 +12,7 @@ import pytest
 gym = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
+import unstuck  # noqa: E402
 import unstuck.gym  # noqa: E402,F401  (registers unstuck/Forager-v0)
 from unstuck._unstuck import _ForagerEnvs  # noqa: E402
 from unstuck.forager_env import ForagerEnv, ForagerVectorEnv  # noqa: E402
@@ -266,3 +267,60 @@ def test_render_rgb_array_draws_the_path():
     near = lambda img: int((np.abs(img.astype(int) - blue).sum(axis=2) < 40).sum())  # noqa: E731
     assert near(drawn) > near(start) + 100
     assert ForagerEnv().render() is None
+
+
+MAZE = unstuck.Scenario.arena("maze", seed=3)
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_a_scenario_gives_its_world(mode):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(make(mode, scenario=MAZE))
+    a = episode(make(mode, scenario=MAZE), 7, 400, mode, 1)
+    assert same(a, episode(make(mode, scenario=MAZE), 7, 400, mode, 1))
+    # Another arena, another start and path from the same seed and actions.
+    assert not same(a, episode(make(mode), 7, 400, mode, 1))
+    # The built-in scenario given is the default.
+    assert same(episode(make(mode, scenario=unstuck.Scenario.paper()), 7, 400, mode, 1),
+                episode(make(mode), 7, 400, mode, 1))
+
+
+def test_a_scenario_vector_env_is_its_single_envs():
+    n, mode = 5, "circuit"
+    vec = ForagerVectorEnv(n, action_mode=mode, scenario=MAZE)
+    singles = [make(mode, scenario=MAZE) for _ in range(n)]
+    obs, _ = vec.reset(seed=40)
+    assert all(np.array_equal(bits(obs[i]), bits(e.reset(seed=40 + i)[0]))
+               for i, e in enumerate(singles))
+    rng = np.random.default_rng(2)
+    for _ in range(200):
+        a = actions(mode, rng, (n, 2))
+        obs, rew, *_ , info = vec.step(a)
+        for i, env in enumerate(singles):
+            o, r, *_ , inf = env.step(a[i])
+            assert np.array_equal(bits(obs[i]), bits(o)) and bits(rew[i]) == bits(r)
+            assert np.array_equal(bits(info["pose"][i]), bits(inf["pose"]))
+
+
+def test_the_spaces_follow_the_scenario():
+    env = make("circuit", scenario=unstuck.Scenario.paper().set(
+        "conditions.injection_amplitude", 0.5))
+    assert np.array_equal(env.action_space.high, [0.5, 0.5])
+    assert np.array_equal(env.action_space.low, [-0.5, -0.5])
+    wide = make("motors", scenario=unstuck.Scenario.paper().set(
+        "food.radius_per_sqrt_size", 10.0))
+    assert wide.observation_space.high[0] < make("motors").observation_space.high[0]
+    with pytest.raises(TypeError, match="scenario: expected an unstuck.Scenario"):
+        ForagerEnv(scenario="maze")
+    with pytest.raises(TypeError, match="scenario"):
+        ForagerVectorEnv(2, scenario=MAZE.to_toml())
+
+
+def test_render_draws_the_scenarios_barriers():
+    dark = lambda img: int((img.astype(int).sum(axis=2) < 200).sum())  # noqa: E731
+    paper = make("motors", render_mode="rgb_array")
+    paper.reset(seed=5)
+    maze = make("motors", render_mode="rgb_array", scenario=MAZE)
+    maze.reset(seed=5)
+    assert dark(maze.render()) > dark(paper.render()) + 1000
