@@ -160,6 +160,19 @@ def test_a_family_sweep_runs_each_variant_on_each_arena(unstuck_bin, tmp_path):
     assert "box-canyon arenas 5, 8" in page and "unstuck arena --family" in page
 
 
+def test_a_grid_of_ints_and_floats_has_one_column_type(tmp_path):
+    # Each shard holds one value; the column's type is the grid's, not the value's.
+    (tmp_path / "mixed.toml").write_text(
+        'design = "grid"\ntrials = 2\nmax_steps = 2000\n[parameters]\n'
+        '"body.k_v" = [1, 1.5]\n"arena.patches[0].size" = [2, 3]\n')
+    p = run_sweep(tmp_path / "mixed.toml", tmp_path / "out", "--workers", "1")
+    assert p.returncode == 0, p.stderr
+    frame = pd.read_parquet(tmp_path / "out/results.parquet")
+    assert frame["body.k_v"].dtype == "float64" and frame["body.k_v"].tolist() == [1, 1, 1.5, 1.5]
+    assert frame["arena.patches[0].size"].dtype == "int64"
+    assert frame["arena.patches[0].size"].tolist() == [2, 3, 2, 3]
+
+
 def worker_processes(pid):
     return [c for c in psutil.Process(pid).children(recursive=True)
             if "spawn_main" in " ".join(c.cmdline())]

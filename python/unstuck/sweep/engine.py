@@ -62,23 +62,30 @@ def jobs_of(spec: Spec) -> List[Dict[str, Any]]:
     return out
 
 
+def _parameter_type(p):
+    """A parameter's column type, the same in every shard: what pyarrow makes of all of a grid's
+    values together (ints and floats: double), double for a sampled range."""
+    import pyarrow as pa
+    return pa.float64() if p.values is None else pa.array(p.values).type
+
+
 def _table(spec: Spec, job: Dict[str, Any], rows: List[Dict[str, Any]]):
-    """A job's shard: its rows, with the job's id and its settings as columns, and for an arena
-    family the arena's seed. (Two variants with the same settings, as a Morris design can draw,
-    are one job: the variant number is added when the shards are assembled.)"""
-    import pandas as pd
-    arena = {} if spec.family is None else {"arena": job["arena"]}
-    frame = pd.DataFrame([{"job": job["id"], **job["values"], **arena, **r} for r in rows])
-    keys = [p.key for p in spec.parameters]
-    frame = frame[["job", *keys, *arena, *COLUMNS_AFTER_PARAMETERS]]
-    frame["seed"] = frame["seed"].astype("uint64")
-    if arena:
-        frame["arena"] = frame["arena"].astype("uint64")
-    for c in ("trials", "found_all"):
-        frame[c] = frame[c].astype("int64")
-    for c in ("mean_steps", "median_steps", "sd_steps"):
-        frame[c] = frame[c].astype("float64")
-    return frame
+    """A job's shard, a pyarrow Table: its rows, with the job's id and its settings as columns,
+    and for an arena family the arena's seed. (Two variants with the same settings, as a Morris
+    design can draw, are one job: the variant number is added when the shards are assembled.)"""
+    import pyarrow as pa
+    n = len(rows)
+    columns = {"job": pa.array([job["id"]] * n, pa.string())}
+    for p in spec.parameters:
+        columns[p.key] = pa.array([job["values"][p.key]] * n, _parameter_type(p))
+    if spec.family is not None:
+        columns["arena"] = pa.array([job["arena"]] * n, pa.uint64())
+    types = {"seed": pa.uint64(), "condition": pa.string(), "trials": pa.int64(),
+             "found_all": pa.int64(), "mean_steps": pa.float64(), "median_steps": pa.float64(),
+             "sd_steps": pa.float64()}
+    for c in COLUMNS_AFTER_PARAMETERS:
+        columns[c] = pa.array([r[c] for r in rows], types[c])
+    return pa.table(columns)
 
 
 def write_atomically(path: str, write) -> None:
@@ -110,22 +117,27 @@ def shard_path(out: str, job: Dict[str, Any]) -> str:
 
 
 def write_shard(out: str, spec: Spec, job: Dict[str, Any], rows) -> None:
-    frame = _table(spec, job, rows)
-    write_atomically(shard_path(out, job), lambda p: frame.to_parquet(p, index=False))
+    import pyarrow.parquet as pq
+    table = _table(spec, job, rows)
+    write_atomically(shard_path(out, job), lambda p: pq.write_table(table, p))
 
 
 def assemble(out: str, spec: Spec, jobs: List[Dict[str, Any]]):
-    """results.parquet from the shards, in the jobs' order (so the same whatever ran them)."""
-    import pandas as pd
-    frames = []
+    """results.parquet from the shards, in the jobs' order (so the same whatever ran them);
+    returns it as a pandas DataFrame."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    shards: Dict[str, Any] = {}
+    parts = []
     for j in jobs:
-        part = pd.read_parquet(shard_path(out, j))
-        part.insert(0, "variant", pd.Series([j["variant"]] * len(part), dtype="int64"))
-        frames.append(part)
-    frame = pd.concat(frames, ignore_index=True)
-    write_atomically(os.path.join(out, "results.parquet"),
-                     lambda p: frame.to_parquet(p, index=False))
-    return frame
+        if j["id"] not in shards:  # a job two variants share is read once
+            shards[j["id"]] = pq.read_table(shard_path(out, j))
+        part = shards[j["id"]]
+        parts.append(part.add_column(0, "variant", pa.array([j["variant"]] * part.num_rows,
+                                                            pa.int64())))
+    table = pa.concat_tables(parts)
+    write_atomically(os.path.join(out, "results.parquet"), lambda p: pq.write_table(table, p))
+    return table.to_pandas()
 
 
 class Progress:
@@ -138,11 +150,14 @@ class Progress:
         self.start = time.monotonic()
         self.last = 0.0
 
-    def show(self, done: int, running: int, failed: int, final: bool = False) -> None:
+    def show(self, done: int, running, failed: int, final: bool = False) -> None:
+        """running: the count, or a function that gives it (asked only when the line is
+        written)."""
         now = time.monotonic()
         if not final and now - self.last < (0.2 if self.tty else 10.0):
             return
         self.last = now
+        running = running() if callable(running) else running
         elapsed = now - self.start
         here = done - self.before
         left = self.total - done - failed
@@ -234,24 +249,25 @@ def run_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], client, progress:
         by_key[f.key] = j
         futures.append(f)
     failed, seconds = [], 0.0
-    progress.show(done, _running(client), 0, final=False)
+    running = lambda: _running(client)  # noqa: E731 (a scheduler round trip: only when shown)
+    progress.show(done, running, 0, final=False)
     try:
-        for f in as_completed(futures):
+        # with_results: the client's event loop fetches each result as its job finishes (a
+        # result that lived on a worker which died since is recomputed elsewhere and waited
+        # for), so this thread only writes shards.
+        for f, result in as_completed(futures, with_results=True, raise_errors=False):
             j = by_key[f.key]
-            # Not by f.status: a result that lived on a worker which died since is recomputed
-            # elsewhere, and result() waits for it.
-            try:
-                result = f.result()
-            except Exception as e:  # noqa: BLE001 (reported with the job's command)
-                failed.append((j, f"{type(e).__name__}: {e}"))
-                log(f"job {j['id']} (variant {j['variant']}, seed {j['seed']}) failed: "
-                    f"{type(e).__name__}: {e}")
+            if f.status != "finished":
+                e = f.exception() if f.status == "error" else None
+                what = f"{type(e).__name__}: {e}" if e is not None else f"job {f.status}"
+                failed.append((j, what))
+                log(f"job {j['id']} (variant {j['variant']}, seed {j['seed']}) failed: {what}")
             else:
                 write_shard(out, spec, j, result["rows"])
                 seconds += result["seconds"]
                 done += 1
             f.release()
-            progress.show(done, _running(client), len(failed))
+            progress.show(done, running, len(failed))
     except BaseException:
         client.cancel(futures)
         raise
