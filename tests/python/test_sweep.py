@@ -282,7 +282,7 @@ BAD = [
     ('design = "grid"\nscenario = { family = "maze", seeds = [] }\n[parameters]\n'
      '"dt" = [0.1]\n', r"scenario\.seeds: expected a non-empty list"),
     ('design = "grid"\nscenario = { family = "maze", seeds = [1, 1] }\n[parameters]\n'
-     '"dt" = [0.1]\n', r"scenario\.seeds: an arena seed is listed twice"),
+     '"dt" = [0.1]\n', r"scenario\.seeds: a seed is listed twice"),
     ('design = "grid"\nscenario = { family = "maze", seed = 1 }\n[parameters]\n'
      '"dt" = [0.1]\n', r"scenario\.seed: unknown key"),
     ('design = "grid"\nscenario = { family = "paper", seeds = [1] }\n[parameters]\n'

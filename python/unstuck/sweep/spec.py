@@ -87,6 +87,18 @@ def _is_number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def _seeds(path: str, key: str, seeds: Any, what: str) -> List[int]:
+    """A non-empty list of distinct seeds in [0, 2^64)."""
+    if not isinstance(seeds, list) or not seeds:
+        _fail(path, key, f"expected a non-empty list of {what}")
+    for s in seeds:
+        if not _is_int(s) or not 0 <= s < 2**64:
+            _fail(path, key, f"expected integers in [0, 2^64), got {s!r}")
+    if len(set(seeds)) != len(seeds):
+        _fail(path, key, "a seed is listed twice")
+    return list(seeds)
+
+
 def load_spec(path: str) -> Spec:
     """Reads and checks a sweep spec; raises SpecError naming the file and key."""
     try:
@@ -112,14 +124,7 @@ def parse_spec(doc: Dict[str, Any], path: str, text: str = "") -> Spec:
     if design not in DESIGNS:
         _fail(path, "design", f"unknown design {design!r} (expected one of: {', '.join(DESIGNS)})")
 
-    seeds = doc.get("seeds", [1])
-    if not isinstance(seeds, list) or not seeds:
-        _fail(path, "seeds", "expected a non-empty list of experiment seeds")
-    for s in seeds:
-        if not _is_int(s) or not 0 <= s < 2**64:
-            _fail(path, "seeds", f"expected integers in [0, 2^64), got {s!r}")
-    if len(set(seeds)) != len(seeds):
-        _fail(path, "seeds", "a seed is listed twice")
+    seeds = _seeds(path, "seeds", doc.get("seeds", [1]), "experiment seeds")
 
     def integer(key, default, low, high=None):
         v = doc.get(key, default)
@@ -248,14 +253,7 @@ def _family(path: str, doc: Dict[str, Any]) -> Tuple[str, List[Tuple[int, "unstu
     if family == "paper":
         _fail(path, "scenario.family", "the paper family has one arena: write "
                                        "scenario = \"paper\"")
-    seeds = doc.get("seeds")
-    if not isinstance(seeds, list) or not seeds:
-        _fail(path, "scenario.seeds", "expected a non-empty list of arena seeds")
-    for a in seeds:
-        if not _is_int(a) or not 0 <= a < 2**64:
-            _fail(path, "scenario.seeds", f"expected integers in [0, 2^64), got {a!r}")
-    if len(set(seeds)) != len(seeds):
-        _fail(path, "scenario.seeds", "an arena seed is listed twice")
+    seeds = _seeds(path, "scenario.seeds", doc.get("seeds"), "arena seeds")
     arenas = []
     for a in seeds:
         try:
