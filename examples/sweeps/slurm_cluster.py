@@ -7,14 +7,16 @@ running while the sweep runs:
 
     python examples/sweeps/slurm_cluster.py --jobs 8 --cores 32 --memory 64GB \\
         --walltime 02:00:00 --queue compute --python /shared/venv/bin/python \\
-        --prologue "module load gcc" --wait-for 32 --address-file cluster.address
+        --prologue "module load gcc" --wait-for 256 --address-file cluster.address
 
-It starts a dask-jobqueue SLURMCluster (the scheduler in this process), submits `--jobs` batch
-jobs of `--processes` single-threaded workers each (`--processes` defaults to `--cores`: a sweep
-job is one thread), prints the scheduler's address on stdout (and writes it to
-`--address-file`) once `--wait-for` workers have joined, then keeps the cluster up until stdin
-closes or a line is read from it, or until SIGINT, SIGTERM or SIGHUP; closing it cancels the
-jobs. Progress (jobs submitted, workers joined) goes to stderr.
+It checks the job script with `sbatch --test-only` (a partition, account, time or memory that
+SLURM refuses: exit status 2 with sbatch's message, nothing submitted), starts a dask-jobqueue
+SLURMCluster (the scheduler in this process), submits `--jobs` batch jobs of `--processes`
+single-threaded workers each (`--processes` defaults to `--cores`: a sweep job is one thread),
+prints the scheduler's address on stdout (and writes it to `--address-file`) once `--wait-for`
+workers have joined, then keeps the cluster up until stdin closes or a line is read from it, or
+until SIGINT, SIGTERM or SIGHUP; closing it cancels the jobs. Progress (jobs submitted, workers
+joined) goes to stderr.
 
 Every `--check-every` seconds it scales the cluster to `--jobs` again: a job that SLURM cancelled,
 pre-empted or timed out after its workers had joined is then replaced by a new one (15 s after
@@ -32,10 +34,12 @@ from __future__ import annotations
 import argparse
 import os
 import signal
+import subprocess
 import sys
+import tempfile
 import threading
 import time
-from typing import Dict, List
+from typing import Dict, List, Optional
 
 import dask
 from dask_jobqueue import SLURMCluster
@@ -129,6 +133,22 @@ def worker_environment(settings: Dict[str, object]) -> List[str]:
             for key, value in settings.items()]
 
 
+def check_job_script(cluster) -> Optional[str]:
+    """None if SLURM would accept the cluster's job script (`sbatch --test-only`: nothing is
+    submitted), else sbatch's complaint."""
+    with tempfile.NamedTemporaryFile("w", suffix=".sh", delete=False) as f:
+        f.write(cluster.job_script())
+    try:
+        p = subprocess.run(["sbatch", "--test-only", f.name], capture_output=True, text=True)
+    except OSError as e:
+        return f"cannot run sbatch ({e})"
+    finally:
+        os.remove(f.name)
+    if p.returncode != 0:
+        return " ".join((p.stderr + p.stdout).split()) or f"sbatch exit status {p.returncode}"
+    return None
+
+
 def _write_atomically(path: str, text: str) -> None:
     tmp = f"{path}.tmp{os.getpid()}"
     with open(tmp, "w") as f:
@@ -160,6 +180,11 @@ def main(argv: List[str]) -> int:
             job_script_prologue=[*args.prologue, *worker_environment(QUIET)])
     wrote_address = False
     try:
+        problem = check_job_script(cluster)
+        if problem:
+            _log(f"error: sbatch --test-only refuses the job script (see --queue, --account, "
+                 f"--walltime, --memory, --cores, --directive): {problem}")
+            return 2
         _log(f"scheduler {cluster.scheduler_address}; {args.jobs} jobs of {args.processes} "
              f"workers")
         jobs: Dict[str, str] = {}
@@ -194,7 +219,7 @@ def main(argv: List[str]) -> int:
             check()
         return 0
     finally:
-        _log("stopping: cancelling the jobs")
+        _log("stopping the cluster (scancel of its jobs)")
         if wrote_address:
             try:
                 os.remove(args.address_file)

@@ -77,9 +77,26 @@ def test_bad_arguments_exit_2():
         assert p.returncode == 2 and message in p.stderr, (args, p.stderr)
 
 
-def test_a_sweep_on_slurm_jobs_survives_scancel(tmp_path):
+def need_slurm():
     if shutil.which("sbatch") is None or shutil.which("squeue") is None:
         pytest.skip("no SLURM here (sbatch, squeue)")
+
+
+def test_a_job_script_slurm_refuses_exits_2_and_submits_nothing(tmp_path):
+    need_slurm()
+    name = f"unstuck-test-{os.getpid()}-refused"
+    p = subprocess.run([sys.executable, str(EXAMPLE), "--queue", "no-such-partition",
+                        "--job-name", name, "--address-file", str(tmp_path / "address")],
+                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2, p.stderr
+    assert "sbatch --test-only refuses the job script" in p.stderr
+    assert "no-such-partition" in p.stderr
+    assert p.stdout == "" and not (tmp_path / "address").exists()
+    assert not slurm_jobs(name)
+
+
+def test_a_sweep_on_slurm_jobs_survives_scancel(tmp_path):
+    need_slurm()
     spec = tmp_path / "grid.toml"
     spec.write_text(GRID)
     p = subprocess.run(sweep_cmd(spec, tmp_path / "local", "--workers", "2"),
