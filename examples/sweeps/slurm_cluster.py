@@ -41,10 +41,15 @@ import threading
 import time
 from typing import Dict, List, Optional
 
-import dask
-from dask_jobqueue import SLURMCluster
+try:
+    import dask
+    import dask.utils
+    from dask_jobqueue import SLURMCluster
 
-from unstuck.sweep.engine import QUIET
+    from unstuck.sweep.engine import QUIET
+except ImportError as e:
+    sys.exit(f"slurm_cluster: error: {e}: install the package with its slurm extra, "
+             f"pip install \".[slurm]\" (docs/sweeps.md)")
 
 
 def _log(message: str) -> None:
@@ -123,6 +128,14 @@ def parse_args(argv: List[str]) -> argparse.Namespace:
         args.processes = args.cores
     if args.cores % args.processes:
         p.error(f"--processes: {args.processes} does not divide --cores {args.cores}")
+    if args.wait_for > args.jobs * args.processes:
+        p.error(f"--wait-for: {args.wait_for} is more than the {args.jobs * args.processes} "
+                f"workers of --jobs {args.jobs} x --processes {args.processes}")
+    try:
+        if dask.utils.parse_bytes(args.memory) <= 0:
+            raise ValueError
+    except (ValueError, TypeError):
+        p.error(f"--memory: expected a size like 2GB, got {args.memory!r}")
     return args
 
 

@@ -71,7 +71,10 @@ def test_bad_arguments_exit_2():
     for args, message in [(["--jobs", "0"], "--jobs: expected an integer >= 1"),
                           (["--cores", "4", "--processes", "3"],
                            "--processes: 3 does not divide --cores 4"),
-                          (["--check-every", "-1"], "--check-every: expected seconds > 0")]:
+                          (["--check-every", "-1"], "--check-every: expected seconds > 0"),
+                          (["--jobs", "2", "--wait-for", "3"],
+                           "--wait-for: 3 is more than the 2 workers"),
+                          (["--memory", "lots"], "--memory: expected a size like 2GB")]:
         p = subprocess.run([sys.executable, str(EXAMPLE), *args], capture_output=True, text=True,
                            timeout=60)
         assert p.returncode == 2 and message in p.stderr, (args, p.stderr)
