@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -46,7 +47,7 @@ try:
     import dask.utils
     from dask_jobqueue import SLURMCluster
 
-    from unstuck.sweep.engine import QUIET
+    from unstuck.sweep.engine import QUIET, dask_environment
 except ImportError as e:
     sys.exit(f"slurm_cluster: error: {e}: install the package with its slurm extra, "
              f"pip install \".[slurm]\" (docs/sweeps.md)")
@@ -139,13 +140,6 @@ def parse_args(argv: List[str]) -> argparse.Namespace:
     return args
 
 
-def worker_environment(settings: Dict[str, object]) -> List[str]:
-    """`export` lines that give a worker the Dask settings `settings` (Dask reads DASK_A__B_C as
-    a.b-c)."""
-    return [f"export DASK_{key.upper().replace('.', '__').replace('-', '_')}={value}"
-            for key, value in settings.items()]
-
-
 def check_job_script(cluster) -> Optional[str]:
     """None if SLURM would accept the cluster's job script (`sbatch --test-only`: nothing is
     submitted), else sbatch's complaint."""
@@ -190,7 +184,8 @@ def main(argv: List[str]) -> int:
             walltime=args.walltime, queue=args.queue, account=args.account,
             python=args.python, interface=args.interface, job_name=args.job_name,
             log_directory=args.log_directory, job_extra_directives=args.directive,
-            job_script_prologue=[*args.prologue, *worker_environment(QUIET)])
+            job_script_prologue=[*args.prologue, *(f"export {k}={shlex.quote(v)}" for k, v in
+                                                   dask_environment().items())])
     wrote_address = False
     try:
         problem = check_job_script(cluster)

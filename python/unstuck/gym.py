@@ -30,7 +30,7 @@ has a generator of its own, seeded by its ``reset(seed=...)``.
 
 from __future__ import annotations
 
-from typing import Any, Callable, SupportsFloat
+from typing import Any, Callable
 
 import gymnasium
 import numpy as np

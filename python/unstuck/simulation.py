@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 import shlex
-from typing import Any, Optional, Sequence
+from typing import Optional, Sequence
 
 from ._unstuck import Scenario, _conditions_json, _reproduce_json
 

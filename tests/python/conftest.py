@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 import pathlib
 
-import numpy as np
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]

@@ -9,6 +9,7 @@ import json
 import os
 import pathlib
 import re
+import shlex
 import shutil
 import signal
 import subprocess
@@ -223,39 +224,123 @@ def test_sigint_keeps_finished_shards_and_resume_completes(grid_spec, baseline, 
     pd.testing.assert_frame_equal(pd.read_parquet(out / "results.parquet"), baseline)
 
 
-def test_an_existing_cluster_gives_the_same_rows(grid_spec, baseline, tmp_path):
-    # A scheduler and two single-threaded workers started by hand, as docs/sweeps.md shows; the
-    # workers share nothing with the sweep but the package.
-    py = [sys.executable, "-m"]
-    file = tmp_path / "scheduler.json"
-    procs = [subprocess.Popen([*py, "distributed.cli.dask_scheduler", "--port", "0",
-                               "--no-dashboard", "--scheduler-file", str(file)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                              cwd=tmp_path)]
-    try:
+def dask_env() -> dict:
+    """The environment of a Dask process started by hand with `--dask-env`'s settings."""
+    out = subprocess.run([sys.executable, "-m", "unstuck.sweep", "--dask-env"], check=True,
+                         capture_output=True, text=True, timeout=120).stdout
+    env = dict(os.environ)
+    for line in out.splitlines():
+        name, value = line.removeprefix("export ").split("=", 1)
+        env[name] = shlex.split(value)[0]
+    return env
+
+
+class HandCluster:
+    """A scheduler started by hand, as docs/sweeps.md shows, and workers added to it later; they
+    share nothing with the sweep but the package."""
+
+    def __init__(self, tmp_path, env):
+        self.tmp, self.env, self.procs = tmp_path, env, []
+        file = tmp_path / "scheduler.json"
+        self._start(["distributed.cli.dask_scheduler", "--port", "0", "--no-dashboard",
+                     "--scheduler-file", str(file)], env)
         deadline = time.monotonic() + 60
         while not file.exists() and time.monotonic() < deadline:
             time.sleep(0.1)
-        address = json.loads(file.read_text())["address"]
-        procs.append(subprocess.Popen([*py, "distributed.cli.dask_worker", address,
-                                       "--nworkers", "2", "--nthreads", "1", "--no-dashboard"],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                      cwd=tmp_path))
-        p = run_sweep(grid_spec, tmp_path / "out", "--scheduler", address)
-        assert p.returncode == 0, p.stderr
-        assert f"cluster {address}" in p.stderr
-        pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "out/results.parquet"),
-                                      baseline)
-        p = run_sweep(grid_spec, tmp_path / "other", "--scheduler", address, "--workers", "2")
-        assert p.returncode == 2 and "--workers" in p.stderr
-    finally:
-        for proc in reversed(procs):
+        self.address = json.loads(file.read_text())["address"]
+
+    def _start(self, args, env):
+        self.procs.append(subprocess.Popen([sys.executable, "-m", *args], env=env,
+                                           stdout=subprocess.DEVNULL,
+                                           stderr=subprocess.DEVNULL, cwd=self.tmp))
+
+    def add_workers(self, n, env=None):
+        self._start(["distributed.cli.dask_worker", self.address, "--nworkers", str(n),
+                     "--nthreads", "1", "--no-dashboard"], env or self.env)
+
+    def close(self):
+        for proc in reversed(self.procs):
             proc.terminate()
-        for proc in procs:
+        for proc in self.procs:
             try:
                 proc.wait(timeout=30)
             except subprocess.TimeoutExpired:
                 proc.kill()
+
+
+def start_sweep(spec, out, log, *args):
+    return subprocess.Popen(sweep_cmd(spec, out, *args), stdout=subprocess.DEVNULL,
+                            stderr=open(log, "w"), text=True)
+
+
+def test_an_existing_cluster_gives_the_same_rows(grid_spec, baseline, tmp_path):
+    # The sweep starts before any worker has joined, waits for them (saying so), then runs.
+    cluster = HandCluster(tmp_path, dask_env())
+    try:
+        log = tmp_path / "sweep.log"
+        proc = start_sweep(grid_spec, tmp_path / "out", log, "--scheduler", cluster.address)
+        assert wait_for(lambda: "waiting for workers to join" in log.read_text(), proc, 120), \
+            log.read_text()
+        assert "no workers yet" in log.read_text()
+        cluster.add_workers(2)
+        assert proc.wait(timeout=600) == 0, log.read_text()
+        assert f"cluster {cluster.address}: 0 workers" in log.read_text()
+        pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "out/results.parquet"),
+                                      baseline)
+        assert json.loads((tmp_path / "out/timing.json").read_text())["workers"] == 2
+        # --dask-env gave the scheduler and the workers the embedded cluster's settings.
+        from distributed import Client
+
+        import dask
+        from unstuck.sweep.engine import QUIET
+        get = lambda: {k: dask.config.get(k) for k in QUIET}  # noqa: E731
+        with Client(cluster.address, timeout="30s") as client:
+            assert client.run_on_scheduler(get) == QUIET
+            assert list(client.run(get).values()) == [QUIET, QUIET]
+        p = run_sweep(grid_spec, tmp_path / "other", "--scheduler", cluster.address,
+                      "--workers", "2")
+        assert p.returncode == 2 and "--workers" in p.stderr
+    finally:
+        cluster.close()
+
+
+def test_a_worker_of_another_build_is_refused(grid_spec, tmp_path):
+    # A worker that joins mid-sweep runs a copy of the package that says it is another version:
+    # its jobs refuse to run, naming it, and the sweep fails without results.
+    import unstuck
+    other = tmp_path / "other"
+    shutil.copytree(pathlib.Path(unstuck.__file__).parent, other / "unstuck")
+    init = other / "unstuck" / "__init__.py"
+    init.write_text(init.read_text().replace(f'__version__ = "{unstuck.__version__}"',
+                                             '__version__ = "0.0.0+other"'))
+    env = dask_env()
+    cluster = HandCluster(tmp_path, env)
+    try:
+        log = tmp_path / "sweep.log"
+        proc = start_sweep(grid_spec, tmp_path / "out", log, "--scheduler", cluster.address)
+        assert wait_for(lambda: "no workers yet" in log.read_text(), proc, 120), log.read_text()
+        cluster.add_workers(1, env={**env, "PYTHONPATH": str(other)})
+        assert proc.wait(timeout=600) == 1, log.read_text()
+        text = log.read_text()
+        assert re.search(r"WorkerMismatch: the worker on \S+ \(pid \d+\) runs unstuck "
+                         r"0\.0\.0\+other .*, the sweep " + re.escape(unstuck.__version__) +
+                         r" .*install the same build on every worker", text), text
+        assert "8 jobs failed" in text
+        assert not (tmp_path / "out/results.parquet").exists() and shards(tmp_path / "out") == []
+    finally:
+        cluster.close()
+
+
+def test_dask_env_prints_the_settings(tmp_path):
+    env = dask_env()
+    from unstuck.sweep.engine import QUIET
+    assert len([k for k in env if k.startswith("DASK_") and k not in os.environ]) >= len(QUIET)
+    assert env["DASK_DISTRIBUTED__SCHEDULER__WORK_STEALING"] == "False"
+    p = run_sweep("spec.toml", tmp_path / "out", "--dask-env", timeout=120)
+    assert p.returncode == 2 and "--dask-env: takes no spec" in p.stderr
+    p = subprocess.run([sys.executable, "-m", "unstuck.sweep"], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 2 and "SPEC.toml" in p.stderr
 
 
 BAD = [

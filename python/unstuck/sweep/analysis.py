@@ -8,7 +8,7 @@ from __future__ import annotations
 import html
 import math
 import warnings
-from typing import Any, Dict, List
+from typing import Any, Dict
 
 import numpy as np
 

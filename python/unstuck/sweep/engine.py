@@ -9,6 +9,7 @@ import math
 import os
 import sys
 import tempfile
+import threading
 import time
 from typing import Any, Dict, List, Optional
 
@@ -20,9 +21,23 @@ COLUMNS_AFTER_PARAMETERS = ["seed", "condition", "trials", "found_all", "mean_st
                             "median_steps", "sd_steps"]
 
 
+class WorkerMismatch(RuntimeError):
+    """A worker runs another build of unstuck than the sweep's client."""
+
+
 def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
     """One (variant, seed): exactly the trials of `unstuck reproduce --seed S --set K=V ...`
-    (one thread: a worker is one core). Returns its rows and how long the trials took."""
+    (one thread: a worker is one core). Returns its rows and how long the trials took. With
+    job["build"] (the client's worker_version()), a worker of another build refuses the job:
+    a worker that joins mid-sweep is checked too."""
+    if "build" in job and job["build"] != worker_version():
+        import socket
+        mine = worker_version()
+        raise WorkerMismatch(
+            f"the worker on {socket.gethostname()} (pid {os.getpid()}) runs unstuck "
+            f"{mine['version']} (paper scenario {mine['scenario'][:12]}), the sweep "
+            f"{job['build']['version']} ({job['build']['scenario'][:12]}): install the same "
+            f"build on every worker")
     scenario = job["scenario"].copy()
     for key, value in job["settings"]:
         scenario.set(key, value)
@@ -149,21 +164,29 @@ class Progress:
         self.tty = stream.isatty()
         self.start = time.monotonic()
         self.last = 0.0
+        self.lock = threading.Lock()
 
     def show(self, done: int, running, failed: int, final: bool = False) -> None:
-        """running: the count, or a function that gives it (asked only when the line is
-        written)."""
-        now = time.monotonic()
-        if not final and now - self.last < (0.2 if self.tty else 10.0):
-            return
-        self.last = now
-        running = running() if callable(running) else running
-        elapsed = now - self.start
-        here = done - self.before
-        left = self.total - done - failed
-        eta = "-" if here == 0 else _clock(elapsed / here * left)
-        line = (f"jobs {done}/{self.total} done, {running} running, {failed} failed, "
-                f"{_clock(elapsed)} elapsed, {eta} left")
+        """running: the count, or a function that gives (running, workers), asked only when
+        the line is written; with no worker the line says it waits for them."""
+        with self.lock:
+            now = time.monotonic()
+            if not final and now - self.last < (0.2 if self.tty else 10.0):
+                return
+            self.last = now
+            workers = None
+            if callable(running):
+                running, workers = running()
+            elapsed = now - self.start
+            here = done - self.before
+            left = self.total - done - failed
+            eta = "-" if here == 0 else _clock(elapsed / here * left)
+            line = (f"jobs {done}/{self.total} done, {running} running, {failed} failed, "
+                    f"{_clock(elapsed)} elapsed, {eta} left"
+                    + (", waiting for workers to join" if workers == 0 else ""))
+            self._write(line, final)
+
+    def _write(self, line: str, final: bool) -> None:
         if self.tty:
             self.stream.write("\r" + line + ("\n" if final else "\x1b[K"))
         else:
@@ -208,11 +231,26 @@ def connect(workers: Optional[int], scheduler: Optional[str]):
     return Client(cluster), cluster
 
 
+_BUILD: Dict[str, Any] = {}
+
+
 def worker_version() -> Dict[str, Any]:
-    """What a worker runs: the package's version and the paper scenario's text hash."""
-    import hashlib
-    return {"version": unstuck.__version__,
-            "scenario": hashlib.sha256(unstuck.Scenario.paper().to_toml().encode()).hexdigest()}
+    """What a worker runs: the package's version and the paper scenario's text hash (computed
+    once a process)."""
+    if not _BUILD:
+        import hashlib
+        _BUILD.update(version=unstuck.__version__, scenario=hashlib.sha256(
+            unstuck.Scenario.paper().to_toml().encode()).hexdigest())
+    return dict(_BUILD)
+
+
+def dask_environment(settings: Optional[Dict[str, Any]] = None) -> Dict[str, str]:
+    """The environment variables that give a Dask process the sweep's settings (QUIET by
+    default; Dask reads DASK_A__B_C as a.b-c): for a scheduler and workers started by hand or
+    by a batch system."""
+    settings = QUIET if settings is None else settings
+    return {"DASK_" + key.upper().replace(".", "__").replace("-", "_"): str(value)
+            for key, value in settings.items()}
 
 
 def check_workers(client) -> Optional[str]:
@@ -241,15 +279,33 @@ def run_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], client, progress:
     done = len(unique) - len(todo)
     by_key = {}
     futures = []
+    build = worker_version()
     for j in todo:
         # retries: a job whose worker died is rescheduled by the scheduler anyway; these cover
         # errors raised in the job (a worker's lost connection, say).
-        f = client.submit(run_job, {k: v for k, v in j.items() if k != "values"},
+        f = client.submit(run_job, {**{k: v for k, v in j.items() if k != "values"},
+                                    "build": build},
                           key="unstuck-sweep-" + j["id"], retries=2, pure=False)
         by_key[f.key] = j
         futures.append(f)
     failed, seconds = [], 0.0
-    running = lambda: _running(client)  # noqa: E731 (a scheduler round trip: only when shown)
+    workers_seen = [0]
+
+    def running():  # a scheduler round trip: only when the line is written
+        r, w = _running(client)
+        workers_seen[0] = max(workers_seen[0], w)
+        return r, w
+
+    # The line is written while no job finishes too (no workers yet, long jobs), every 10 s
+    # (on a terminal, every second).
+    ticking = threading.Event()
+
+    def tick():
+        while not ticking.wait(1.0 if progress.tty else 10.0):
+            progress.show(done, running, len(failed))
+
+    ticker = threading.Thread(target=tick, daemon=True)
+    ticker.start()
     progress.show(done, running, 0, final=False)
     try:
         # with_results: the client's event loop fetches each result as its job finishes (a
@@ -271,12 +327,18 @@ def run_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], client, progress:
     except BaseException:
         client.cancel(futures)
         raise
+    finally:
+        ticking.set()
+        ticker.join()
+    running()  # the workers there at the end count too
     progress.show(done, 0, len(failed), final=True)
-    return {"failed": failed, "seconds": seconds}
+    return {"failed": failed, "seconds": seconds, "workers": workers_seen[0]}
 
 
-def _running(client) -> int:
+def _running(client) -> tuple:
+    """(jobs running, workers) from the scheduler."""
     try:
-        return sum(len(v) for v in client.processing().values())
-    except Exception:  # noqa: BLE001 (the count is only for the progress line)
-        return 0
+        processing = client.processing()
+        return sum(len(v) for v in processing.values()), len(processing)
+    except Exception:  # noqa: BLE001 (the counts are only for the progress line)
+        return 0, -1

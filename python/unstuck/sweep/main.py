@@ -1,5 +1,5 @@
 """The command: python -m unstuck.sweep SPEC.toml --out DIR [--workers N] [--scheduler ADDRESS]
-[--resume]. Exit status 0 when every job finished and the outputs are written, 1 when a job
+[--resume] (or --dask-env alone: the Dask settings for a cluster started by hand). Exit status 0 when every job finished and the outputs are written, 1 when a job
 failed (its error is printed; the finished jobs' shards stay for --resume), 2 for a bad spec or
 argument (nothing written), 130 after SIGINT (the finished jobs' shards stay)."""
 
@@ -33,16 +33,20 @@ class _Parser(argparse.ArgumentParser):
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python -m unstuck.sweep",
                 description="Run a sweep of scenario settings (docs/sweeps.md).")
-    p.add_argument("spec", metavar="SPEC.toml", help="the sweep specification")
-    p.add_argument("--out", metavar="DIR", required=True,
+    p.add_argument("spec", metavar="SPEC.toml", nargs="?", help="the sweep specification")
+    p.add_argument("--out", metavar="DIR",
                    help="output directory: shards/, results.parquet, sensitivity.json, "
-                        "sweep.html")
+                        "sweep.html (required)")
     p.add_argument("--workers", metavar="N", type=int, default=None,
                    help="worker processes of the embedded Dask cluster (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run on the Dask cluster of this scheduler (tcp://host:8786) instead")
     p.add_argument("--resume", action="store_true",
                    help="complete the sweep in DIR: skip the jobs whose shard is there")
+    p.add_argument("--dask-env", action="store_true",
+                   help="print the `export DASK_...=...` lines that give a scheduler and "
+                        "workers started by hand the embedded cluster's Dask settings, and "
+                        "exit (docs/sweeps.md)")
     return p
 
 
@@ -118,10 +122,14 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
             if problem:
                 _log(f"error: {problem}")
                 return 1
+            if n_workers == 0:
+                _log("no workers yet: the jobs wait for them to join (each worker's build is "
+                     "checked by its first job)")
             progress = engine.Progress(len(unique), done_before)
             jobs_start = time.perf_counter()
             outcome = engine.run_jobs(out, spec, jobs, client, progress, _log)
             outcome["wall"] = time.perf_counter() - jobs_start
+            n_workers = max(n_workers, outcome["workers"])
         else:
             n_workers, outcome = 0, {"failed": [], "seconds": 0.0, "wall": 0.0}
     except KeyboardInterrupt:
@@ -185,9 +193,21 @@ def main(argv: Optional[List[str]] = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     try:
         args = _parser().parse_args(argv)
+        if args.dask_env:
+            if args.spec or args.out or args.workers or args.scheduler or args.resume:
+                raise _Usage("--dask-env: takes no spec and no other option")
+        elif not args.spec:
+            raise _Usage("the following arguments are required: SPEC.toml")
+        elif not args.out:
+            raise _Usage("the following arguments are required: --out")
     except _Usage as e:
         _log(f"error: {e}")
         return EXIT_BAD_INPUT
+    if args.dask_env:
+        from . import engine
+        for name, value in engine.dask_environment().items():
+            print(f"export {name}={shlex.quote(value)}")
+        return 0
     try:
         return sweep(args.spec, args.out, args.workers, args.scheduler, args.resume,
                      # The command that makes these results: a resumed sweep's are an
