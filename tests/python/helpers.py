@@ -1,6 +1,10 @@
-"""Helpers of the Python tests: streams that reach every case of the detectors, and bits."""
+"""Helpers of the Python tests: streams that reach every case of the detectors, bits, and the
+sweeps' grid and command."""
 
 from __future__ import annotations
+
+import pathlib
+import sys
 
 import numpy as np
 
@@ -29,3 +33,27 @@ def streams(n_agents: int, n_sensors: int, steps: int, seed: int, tau_s: float =
 
 def bits(x) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(x, dtype=np.float64)).view(np.uint64)
+
+
+def grid_spec_text(trials: int, max_steps: int = 300000) -> str:
+    """The sweep tests' 2x2 grid of two seeds and two conditions: 8 jobs of `trials` trials."""
+    return f"""\
+design = "grid"
+seeds = [3, 4]
+trials = {trials}
+max_steps = {max_steps}
+conditions = ["stasis", "stasis+cyclic"]
+[parameters]
+"detectors.gate.tau_sigma" = [0.3, 0.5]
+"detectors.stasis.k1" = [0.06, 0.1]
+"""
+
+
+def sweep_cmd(spec, out, *args) -> list:
+    return [sys.executable, "-m", "unstuck.sweep", str(spec), "--out", str(out), *args]
+
+
+def shards(out) -> list:
+    """The names of the shards a sweep has written in `out`."""
+    d = pathlib.Path(out) / "shards"
+    return sorted(p.name for p in d.glob("*.parquet")) if d.is_dir() else []

@@ -22,31 +22,15 @@ pd = pytest.importorskip("pandas")
 pytest.importorskip("distributed")
 pytest.importorskip("dask_jobqueue")
 
+from helpers import grid_spec_text, shards, sweep_cmd  # noqa: E402
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples/sweeps/slurm_cluster.py"
 
 # Jobs of one to two seconds each here (400 trials of two conditions), so that a scancel lands
 # while jobs are running.
-GRID = """\
-design = "grid"
-seeds = [3, 4]
-trials = 400
-max_steps = 300000
-conditions = ["stasis", "stasis+cyclic"]
-[parameters]
-"detectors.gate.tau_sigma" = [0.3, 0.5]
-"detectors.stasis.k1" = [0.06, 0.1]
-"""
+GRID = grid_spec_text(trials=400)
 JOBS = 8
-
-
-def sweep_cmd(spec, out, *args):
-    return [sys.executable, "-m", "unstuck.sweep", str(spec), "--out", str(out), *args]
-
-
-def shards(out) -> list:
-    d = pathlib.Path(out) / "shards"
-    return sorted(p.name for p in d.glob("*.parquet")) if d.is_dir() else []
 
 
 def slurm_jobs(name: str) -> dict:

@@ -23,33 +23,17 @@ psutil = pytest.importorskip("psutil")
 pytest.importorskip("distributed")
 pytest.importorskip("SALib")
 
+from helpers import grid_spec_text, shards, sweep_cmd  # noqa: E402
+
 # Jobs of about half a second each here (40 trials of two conditions), so that a kill or a
 # SIGINT lands while jobs are running.
-GRID = """\
-design = "grid"
-seeds = [3, 4]
-trials = 40
-max_steps = 300000
-conditions = ["stasis", "stasis+cyclic"]
-[parameters]
-"detectors.gate.tau_sigma" = [0.3, 0.5]
-"detectors.stasis.k1" = [0.06, 0.1]
-"""
+GRID = grid_spec_text(trials=40)
 JOBS = 8
-
-
-def sweep_cmd(spec, out, *args):
-    return [sys.executable, "-m", "unstuck.sweep", str(spec), "--out", str(out), *args]
 
 
 def run_sweep(spec, out, *args, timeout=600):
     return subprocess.run(sweep_cmd(spec, out, *args), capture_output=True, text=True,
                           timeout=timeout)
-
-
-def shards(out) -> list:
-    d = pathlib.Path(out) / "shards"
-    return sorted(p.name for p in d.glob("*.parquet")) if d.is_dir() else []
 
 
 def wait_for(predicate, proc, timeout=300):
