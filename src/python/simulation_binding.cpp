@@ -357,18 +357,24 @@ void bind_simulation(nb::module_& m) {
       .def("to_toml", [](const PyScenario& s) { return scenario_to_toml(s.scenario); },
            "The scenario as a TOML file (what `unstuck scenario --write` writes).")
       .def_prop_ro(
-          "source", [](const PyScenario& s) { return s.source.empty() ? nb::object(nb::none()) : nb::cast(s.source); },
+          "source",
+          [](const PyScenario& s) -> std::optional<std::string> {
+            if (s.source.empty()) return std::nullopt;
+            return s.source;
+          },
           "The file it was loaded from, or None for the built-in scenario.")
       .def_prop_ro(
           "family",
-          [](const PyScenario& s) -> nb::object {
-            return s.family.empty() ? nb::object(nb::none()) : nb::cast(s.family);
+          [](const PyScenario& s) -> std::optional<std::string> {
+            if (s.family.empty()) return std::nullopt;
+            return s.family;
           },
           "The arena family of a scenario made by Scenario.arena(), else None.")
       .def_prop_ro(
           "arena_seed",
-          [](const PyScenario& s) -> nb::object {
-            return s.family.empty() ? nb::object(nb::none()) : nb::cast(s.arena_seed);
+          [](const PyScenario& s) -> std::optional<std::uint64_t> {
+            if (s.family.empty()) return std::nullopt;
+            return s.arena_seed;
           },
           "The arena seed of a scenario made by Scenario.arena() (0 for 'paper'), else None.")
       .def_prop_ro(
