@@ -25,6 +25,8 @@ inline constexpr std::array<ArenaFamily, 5> kAllArenaFamilies = {
 /// "paper", "box-canyon", "maze", "clutter", "rooms".
 std::string_view arena_family_name(ArenaFamily family);
 std::optional<ArenaFamily> parse_arena_family(std::string_view name);
+/// "paper, box-canyon, maze, clutter, rooms": the names, for messages that list them.
+std::string arena_family_choices();
 
 /// A generated arena failed its own check (arena_problems()): a bug in the generator, not bad
 /// input. The message names the family and the seed.

@@ -54,20 +54,13 @@ std::string joined(const std::vector<std::string>& items) {
   return out;
 }
 
-std::string family_choices() {
-  std::string names;
-  for (ArenaFamily f : kAllArenaFamilies)
-    names += (names.empty() ? "" : ", ") + std::string(arena_family_name(f));
-  return names;
-}
-
 std::vector<ArenaFamily> families_or_throw(const std::vector<std::string>& names) {
   std::vector<ArenaFamily> out;
   for (const std::string& name : names) {
     const std::optional<ArenaFamily> f = parse_arena_family(name);
     if (!f)
       throw InvalidInput("--families: unknown arena family '" + name + "' (expected " +
-                         family_choices() + ")");
+                         arena_family_choices() + ")");
     if (std::find(out.begin(), out.end(), *f) != out.end())
       throw InvalidInput("--families: expected each family once, got '" + name + "' twice");
     out.push_back(*f);

@@ -453,13 +453,9 @@ int conditions(const ConditionsOptions& opt) {
 
 int arena(const ArenaOptions& opt) {
   const std::optional<ArenaFamily> family = parse_arena_family(opt.family);
-  if (!family) {
-    std::string names;
-    for (ArenaFamily f : kAllArenaFamilies)
-      names += (names.empty() ? "" : ", ") + std::string(arena_family_name(f));
+  if (!family)
     throw InvalidInput("--family: unknown arena family '" + opt.family + "' (expected one of " +
-                       names + ")");
-  }
+                       arena_family_choices() + ")");
   // A failed check throws ArenaCheckFailed, a bug and not bad input: exit status 1.
   const Scenario s = generate_arena(*family, opt.seed);
   const std::string command = "unstuck arena --family " + opt.family +

@@ -29,6 +29,13 @@ std::string_view arena_family_name(ArenaFamily family) {
   return "?";
 }
 
+std::string arena_family_choices() {
+  std::string names;
+  for (ArenaFamily f : kAllArenaFamilies)
+    names += (names.empty() ? "" : ", ") + std::string(arena_family_name(f));
+  return names;
+}
+
 std::optional<ArenaFamily> parse_arena_family(std::string_view name) {
   for (ArenaFamily f : kAllArenaFamilies) {
     if (arena_family_name(f) == name) return f;

@@ -114,13 +114,10 @@ PyScenario scenario_load(const std::string& path) {
 // The paper scenario with an arena of a family, as `unstuck arena --family F --seed S` writes.
 PyScenario scenario_arena(const std::string& family, std::uint64_t seed) {
   const std::optional<ArenaFamily> f = parse_arena_family(family);
-  if (!f) {
-    std::string names;
-    for (ArenaFamily each : kAllArenaFamilies)
-      names += (names.empty() ? "" : ", ") + std::string(arena_family_name(each));
-    throw nb::value_error(
-        ("family: unknown arena family '" + family + "' (expected " + names + ")").c_str());
-  }
+  if (!f)
+    throw nb::value_error(("family: unknown arena family '" + family + "' (expected " +
+                           arena_family_choices() + ")")
+                              .c_str());
   return PyScenario{generate_arena(*f, seed), "", {}, family, *f == ArenaFamily::paper ? 0 : seed};
 }
 

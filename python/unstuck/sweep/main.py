@@ -1,7 +1,8 @@
 """The command: python -m unstuck.sweep SPEC.toml --out DIR [--workers N] [--scheduler ADDRESS]
-[--resume] (or --dask-env alone: the Dask settings for a cluster started by hand). Exit status 0 when every job finished and the outputs are written, 1 when a job
-failed (its error is printed; the finished jobs' shards stay for --resume), 2 for a bad spec or
-argument (nothing written), 130 after SIGINT (the finished jobs' shards stay)."""
+[--resume], or --dask-env alone (the Dask settings for a cluster started by hand). Exit status 0
+when every job finished and the outputs are written, 1 when a job failed (its error is printed;
+the finished jobs' shards stay for --resume), 2 for a bad spec or argument (nothing written),
+130 after SIGINT (the finished jobs' shards stay)."""
 
 from __future__ import annotations
 

@@ -49,7 +49,8 @@ class Spec:
     conditions: List[str]
     scenario_name: str            # "paper", the scenario file's path as written in the spec, or
                                   # "FAMILY arenas A, B, ..." for an arena family
-    scenario: "unstuck.Scenario"  # the base scenario the settings apply to (a family's first arena)
+    scenario: "unstuck.Scenario"  # the base scenario the settings apply to (for a family: its
+                                  # first arena; bases() gives them all)
     parameters: List[Parameter]
     samples: Optional[int]
     starts: str
