@@ -442,6 +442,11 @@ def test_sobol_sensitivity_and_page(tmp_path):
     assert 0.04 <= lo < hi <= 0.16
     sens = json.loads((tmp_path / "out/sensitivity.json").read_text())
     assert sens["design"] == "sobol" and sens["variants"] == 20
+    # The indices and their bootstrap intervals are the same every time (sample_seed 0 too).
+    from unstuck.sweep import analysis
+    from unstuck.sweep.spec import load_spec
+    again = json.loads(json.dumps(analysis.sensitivity(load_spec(spec), frame)))
+    assert again == {k: v for k, v in sens.items() if k != "command"}
     for metric in ("found_all_rate", "mean_steps"):
         entry = sens["conditions"]["stasis+cyclic"][metric]
         if entry["parameters"]:

@@ -85,8 +85,11 @@ def sensitivity(spec: Spec, frame) -> Dict[str, Any]:
                     # SALib warns when a resample's outcomes are all alike (a found-all rate
                     # of 1 in every one, say): the intervals then say how little is known.
                     warnings.simplefilter("ignore", UserWarning)
+                    # A Generator, not the int: SALib's sobol.analyze leaves its bootstrap
+                    # unseeded for seed 0 (`if seed:`), the spec's default.
                     s = sobol.analyze(problem, y, calc_second_order=False, conf_level=CONF_LEVEL,
-                                      num_resamples=RESAMPLES, seed=spec.sample_seed)
+                                      num_resamples=RESAMPLES,
+                                      seed=np.random.default_rng(spec.sample_seed))
                 entry["parameters"] = {
                     p.key: {"S1": s["S1"][i], "S1_conf": s["S1_conf"][i], "ST": s["ST"][i],
                             "ST_conf": s["ST_conf"][i]}
