@@ -447,6 +447,14 @@ def test_sobol_sensitivity_and_page(tmp_path):
     from unstuck.sweep.spec import load_spec
     again = json.loads(json.dumps(analysis.sensitivity(load_spec(spec), frame)))
     assert again == {k: v for k, v in sens.items() if k != "command"}
+    # sensitivity.md's cross-checks on the same directory.
+    script = pathlib.Path(__file__).resolve().parents[2] / "examples/sweeps/analyse_sensitivity.py"
+    out = subprocess.run([sys.executable, str(script), str(tmp_path / "out")], check=True,
+                         capture_output=True, text=True, timeout=300).stdout
+    assert out.startswith(f"20 variants, {int(frame['trials'].sum())} trials, "
+                          f"{int(frame['found_all'].sum())} found all")
+    for key in ("detectors.gate.tau_sigma", "detectors.stasis.k1", "detectors.gate.w_max"):
+        assert re.search(re.escape(key) + r"\s+SRC [+-]\d\.\d\d ± \d\.\d\d; quartile means", out)
     for metric in ("found_all_rate", "mean_steps"):
         entry = sens["conditions"]["stasis+cyclic"][metric]
         if entry["parameters"]:
