@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "cli_fixture.hpp"
 #include "cli_process.hpp"
 #include "condition_names.hpp"
 #include "scenario_toml.hpp"
-#include "scratch_dir.hpp"
 #include "unstuck/arena_families.hpp"
 #include "unstuck/experiment.hpp"
 
@@ -26,19 +26,9 @@ using testing::CliResult;
 using testing::read_text;
 using testing::write_text;
 
-class CliArena : public ::testing::Test {
+class CliArena : public testing::CliDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = testing::scratch_dir(std::string("cli_arena_") + info->name());
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  fs::path path(const std::string& name) const { return dir_ / name; }
-  CliResult run(const std::vector<std::string>& args) const {
-    return testing::run_cli(args, dir_, 120);
-  }
+  CliArena() : CliDirTest("cli_arena_", 120) {}
   // Writes family's arena for seed to NAME and returns its path.
   std::string write(const std::string& family, const std::string& seed, const std::string& name) {
     const CliResult r =
@@ -54,7 +44,6 @@ class CliArena : public ::testing::Test {
     EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
     EXPECT_TRUE(fs::is_empty(dir_)) << "something was written";
   }
-  fs::path dir_;
 };
 
 TEST_F(CliArena, EveryFamilyWritesAScenarioThatChecksAndReadsBackAsGenerated) {

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "cli_fixture.hpp"
 #include "cli_process.hpp"
 #include "scenario_toml.hpp"
-#include "scratch_dir.hpp"
 #include "unstuck/forager.hpp"
 
 namespace unstuck {
@@ -24,20 +24,9 @@ using testing::CliResult;
 using testing::read_text;
 using testing::write_text;
 
-class CliSet : public ::testing::Test {
+class CliSet : public testing::CliDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = testing::scratch_dir(std::string("cli_set_") + info->name());
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  fs::path path(const std::string& name) const { return dir_ / name; }
-
-  CliResult run(const std::vector<std::string>& args) const {
-    return testing::run_cli(args, dir_, 120);
-  }
+  CliSet() : CliDirTest("cli_set_", 120) {}
   CliResult ok(const std::vector<std::string>& args) const {
     CliResult r = run(args);
     EXPECT_EQ(r.status, 0) << r.err;
@@ -49,8 +38,6 @@ class CliSet : public ::testing::Test {
     write_text(path(name), scenario_to_toml(s));
     return path(name).string();
   }
-
-  fs::path dir_;
 };
 
 // The settings the tests make, and the scenario they describe.

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "cli_fixture.hpp"
 #include "cli_process.hpp"
 #include "scenario_toml.hpp"
-#include "scratch_dir.hpp"
 #include "unstuck/forager.hpp"
 
 namespace unstuck {
@@ -22,26 +22,15 @@ using testing::CliResult;
 using testing::read_text;
 using testing::write_text;
 
-class CliStrategies : public ::testing::Test {
+class CliStrategies : public testing::CliDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = testing::scratch_dir(std::string("cli_strategies_") + info->name());
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  fs::path path(const std::string& name) const { return dir_ / name; }
-  CliResult run(const std::vector<std::string>& args) const {
-    return testing::run_cli(args, dir_, 300);
-  }
-  fs::path dir_;
+  CliStrategies() : CliDirTest("cli_strategies_", 300) {}
 };
 
 TEST_F(CliStrategies, SetChangesAStrategyConstantAsTheFileDoes) {
-  const CliResult r = run({"scenario", "--write", path("s.toml").string(), "--set",
-                           "strategies.levy.mu=2.5", "--set",
-                           "strategies.progress-recovery.radius=7"});
+  const CliResult r =
+      run({"scenario", "--write", path("s.toml").string(), "--set", "strategies.levy.mu=2.5",
+           "--set", "strategies.progress-recovery.radius=7"});
   ASSERT_EQ(r.status, 0) << r.err;
   Scenario expected = paper_scenario();
   expected.strategies.levy.mu = 2.5;
@@ -51,8 +40,9 @@ TEST_F(CliStrategies, SetChangesAStrategyConstantAsTheFileDoes) {
   EXPECT_NE(text.find("[strategies.levy]"), std::string::npos);
   EXPECT_NE(text.find("mu = 2.5"), std::string::npos);
   // A file saying the same: `scenario --check` takes it.
-  write_text(path("hand.toml"), "[strategies.levy]\nmu = 2.5\n[strategies.progress-recovery]\n"
-                                "radius = 7\n");
+  write_text(path("hand.toml"),
+             "[strategies.levy]\nmu = 2.5\n[strategies.progress-recovery]\n"
+             "radius = 7\n");
   const CliResult check = run({"scenario", "--check", path("hand.toml").string()});
   EXPECT_EQ(check.status, 0) << check.err;
 }
@@ -109,16 +99,16 @@ TEST_F(CliStrategies, ReproduceRunsThePapersConditionsUnlessOthersAreNamed) {
   const CliResult plain = run({"reproduce", "--trials", "1", "--max-steps", "300", "--out",
                                path("plain").string(), "--lanes", "1", "--threads", "1"});
   ASSERT_EQ(plain.status, 0) << plain.err;
-  EXPECT_EQ(condition_names(path("plain") / "results.json"),
-            (std::vector<std::string>{"reactive", "random", "stasis", "stasis+noise",
-                                      "stasis+cyclic"}));
+  EXPECT_EQ(
+      condition_names(path("plain") / "results.json"),
+      (std::vector<std::string>{"reactive", "random", "stasis", "stasis+noise", "stasis+cyclic"}));
   const CliResult named =
       run({"reproduce", "--trials", "2", "--max-steps", "300", "--out", path("named").string(),
            "--conditions", "progress+recovery,levy,avoid-past,reward-timeout"});
   ASSERT_EQ(named.status, 0) << named.err;
-  EXPECT_EQ(condition_names(path("named") / "results.json"),
-            (std::vector<std::string>{"progress+recovery", "levy", "avoid-past",
-                                      "reward-timeout"}));
+  EXPECT_EQ(
+      condition_names(path("named") / "results.json"),
+      (std::vector<std::string>{"progress+recovery", "levy", "avoid-past", "reward-timeout"}));
   EXPECT_NE(read_text(path("named") / "report.html").find("avoid-past (given position)"),
             std::string::npos);
 }
