@@ -64,6 +64,7 @@ set(UNSTUCK_DETECTORS_HEADERS
   include/unstuck/detector_bank.hpp
   include/unstuck/detectors.hpp
   include/unstuck/error.hpp
+  include/unstuck/fit.hpp
 )
 set(UNSTUCK_CORE_HEADERS
   include/unstuck/conditions.hpp
@@ -87,6 +88,7 @@ add_library(unstuck_detectors
   src/core/detector_bank.cpp
   src/core/detectors.cpp
   src/core/error.cpp
+  src/core/fit.cpp
 )
 target_sources(unstuck_detectors PUBLIC FILE_SET HEADERS BASE_DIRS include
                FILES ${UNSTUCK_DETECTORS_HEADERS})

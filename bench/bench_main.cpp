@@ -22,6 +22,7 @@
 #include "unstuck/ctrnn.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/experiment.hpp"
+#include "unstuck/fit.hpp"
 #include "unstuck/forager.hpp"
 #include "forager_batch.hpp"
 #include "unstuck/geometry.hpp"
@@ -476,6 +477,23 @@ void BM_Reachability_paper(benchmark::State& st) {
       static_cast<double>(patch_reachability(s).columns * patch_reachability(s).rows);
 }
 BENCHMARK(BM_Reachability_paper)->Unit(benchmark::kMillisecond);
+
+// fit_detectors on 10^6 steps of 8 sensors (a random walk each, dt 0.1 s, detection time 60 s):
+// the whole fit, held-out check included (target: under 2 s, docs/spec/fitting.md).
+void BM_FitDetectors_1e6x8(benchmark::State& st) {
+  constexpr std::size_t steps = 1'000'000, n = 8;
+  std::vector<double> v(steps * n);
+  Rng rng(7);
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = 0.0;
+    for (std::size_t k = 0; k < steps; ++k) v[k * n + i] = x += 0.01 * (rng.uniform01() - 0.5);
+  }
+  FitOptions o;
+  o.detection_time = 60.0;
+  const Recording r{v, {}};
+  for (auto _ : st) benchmark::DoNotOptimize(fit_detectors({&r, 1}, n, 0.1, o));
+}
+BENCHMARK(BM_FitDetectors_1e6x8)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace unstuck

@@ -21,6 +21,7 @@ unstuck_test(geometry_test geometry_test.cpp)
 unstuck_test(detectors_test detectors_test.cpp)
 unstuck_test(detector_bank_test detector_bank_test.cpp)
 unstuck_test(recurrence_test recurrence_test.cpp)  # docs/spec/recurrence.md, and its lanes
+unstuck_test(fit_test fit_test.cpp)  # docs/spec/fitting.md
 set_source_files_properties(recurrence_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 unstuck_test(forager_test forager_test.cpp)
 unstuck_test(forager_batch_test forager_batch_test.cpp)
@@ -29,6 +30,7 @@ unstuck_test(cli_test cli_test.cpp)
 unstuck_test(cli_set_test cli_set_test.cpp)  # --set KEY=VALUE
 unstuck_test(cli_strategies_test cli_strategies_test.cpp)  # [strategies.NAME], reproduce --conditions
 unstuck_test(cli_recurrence_test cli_recurrence_test.cpp)  # detect --cycle-detector
+unstuck_test(cli_fit_test cli_fit_test.cpp)  # detect --fit
 unstuck_test(stats_test stats_test.cpp)
 unstuck_test(trial_test trial_test.cpp)
 unstuck_test(experiment_test experiment_test.cpp)

@@ -10,11 +10,20 @@
 
 namespace unstuck {
 
-long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
-                     const DetectorParams& params, const std::function<std::ostream&()>& open_output,
-                     std::ostream& notes, CycleDetectorKind cycle_kind) {
-  CsvReader csv(in, source);
+namespace {
+
+// The header of a sensor log read and its columns chosen: the sensor columns in order, and the
+// reward column if there is one. Throws InvalidInput as detect_log says.
+struct LogColumns {
   std::vector<std::string> header;
+  std::vector<std::size_t> sensors;
+  std::optional<std::size_t> reward;
+};
+
+LogColumns read_header(CsvReader& csv, const std::string& source, const DetectColumns& columns,
+                       std::ostream& notes) {
+  LogColumns cols;
+  std::vector<std::string>& header = cols.header;
   if (!csv.next(header)) throw InvalidInput(source + ": empty file (expected a header row)");
   // Names to columns through a hash map: linear in the header's width (a log may have
   // hundreds of thousands of columns).
@@ -34,6 +43,7 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
     return it->second;
   };
   const std::optional<std::size_t> reward_col = column(columns.reward);
+  cols.reward = reward_col;
   if (!reward_col) {
     if (columns.reward != "reward")
       throw InvalidInput("--reward: no column named '" + printable(columns.reward) + "' in " +
@@ -41,7 +51,7 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
     notes << "unstuck: note: " << source
               << " has no 'reward' column; reward is 0 throughout\n";
   }
-  std::vector<std::size_t> sensor_cols;
+  std::vector<std::size_t>& sensor_cols = cols.sensors;
   if (!columns.sensors.empty()) {
     for (const std::string& name : columns.sensors) {
       const auto c = column(name);
@@ -58,37 +68,75 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
   }
   if (sensor_cols.empty())
     throw InvalidInput(source + ": no sensor columns (every column is step, time or reward)");
+  return cols;
+}
 
-  StasisDetector stasis(params.stasis, sensor_cols.size(), params.dt);
+// Reads the next row's sensor values into sample and returns its reward; false at the end.
+bool read_row(CsvReader& csv, const std::string& source, const LogColumns& cols,
+              std::vector<std::string>& cells, std::vector<double>& sample, double& reward) {
+  if (!csv.next(cells)) return false;
+  const std::vector<std::string>& header = cols.header;
+  const std::string where = source + ":" + std::to_string(csv.line());
+  if (cells.size() != header.size()) {
+    throw InvalidInput(where + ": expected " + std::to_string(header.size()) +
+                       " columns as in the header, got " + std::to_string(cells.size()));
+  }
+  auto value = [&](std::size_t col) {
+    const auto v = parse_finite(cells[col]);
+    if (!v) {
+      throw InvalidInput(where + ": column " + std::to_string(col + 1) + " ('" +
+                         printable(header[col]) + "'): expected a finite number, got '" +
+                         printable(cells[col]) + "'");
+    }
+    return *v;
+  };
+  sample.resize(cols.sensors.size());
+  for (std::size_t i = 0; i < cols.sensors.size(); ++i) sample[i] = value(cols.sensors[i]);
+  reward = cols.reward ? value(*cols.reward) : 0.0;
+  return true;
+}
+
+}  // namespace
+
+SensorLog read_sensor_log(std::istream& in, const std::string& source,
+                          const DetectColumns& columns, std::ostream& notes) {
+  CsvReader csv(in, source);
+  const LogColumns cols = read_header(csv, source, columns, notes);
+  SensorLog log;
+  for (const std::size_t c : cols.sensors) log.sensors.push_back(cols.header[c]);
+  std::vector<std::string> cells;
+  std::vector<double> sample;
+  double reward = 0.0;
+  while (read_row(csv, source, cols, cells, sample, reward)) {
+    log.values.insert(log.values.end(), sample.begin(), sample.end());
+    log.reward.push_back(reward);
+  }
+  if (log.reward.empty()) throw InvalidInput(source + ": no data rows after the header");
+  return log;
+}
+
+long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
+                     const DetectorParams& params, const std::function<std::ostream&()>& open_output,
+                     std::ostream& notes, CycleDetectorKind cycle_kind) {
+  CsvReader csv(in, source);
+  const LogColumns cols = read_header(csv, source, columns, notes);
+  const std::size_t n = cols.sensors.size();
+
+  StasisDetector stasis(params.stasis, n, params.dt);
   // Only the detector asked for runs.
   std::optional<CycleDetector> interval;
   std::optional<RecurrenceDetector> recurrence;
   if (cycle_kind == CycleDetectorKind::recurrence)
-    recurrence.emplace(params.recurrence, sensor_cols.size(), params.dt);
+    recurrence.emplace(params.recurrence, n, params.dt);
   else
-    interval.emplace(params.cycle, sensor_cols.size(), params.dt);
+    interval.emplace(params.cycle, n, params.dt);
   std::ostream& out = open_output();
   out << "step,stasis,cyclic,gate\n";
   std::vector<std::string> cells;
-  std::vector<double> sample(sensor_cols.size());
+  std::vector<double> sample(n);
+  double reward = 0.0;
   long long k = 0;
-  while (csv.next(cells)) {
-    const std::string where = source + ":" + std::to_string(csv.line());
-    if (cells.size() != header.size()) {
-      throw InvalidInput(where + ": expected " + std::to_string(header.size()) +
-                         " columns as in the header, got " + std::to_string(cells.size()));
-    }
-    auto value = [&](std::size_t col) {
-      const auto v = parse_finite(cells[col]);
-      if (!v) {
-        throw InvalidInput(where + ": column " + std::to_string(col + 1) + " ('" +
-                           printable(header[col]) + "'): expected a finite number, got '" +
-                           printable(cells[col]) + "'");
-      }
-      return *v;
-    };
-    for (std::size_t i = 0; i < sensor_cols.size(); ++i) sample[i] = value(sensor_cols[i]);
-    const double reward = reward_col ? value(*reward_col) : 0.0;
+  while (read_row(csv, source, cols, cells, sample, reward)) {
     const double sigma = stasis.observe(sample, reward);
     const double c = interval ? interval->observe(sample) : recurrence->observe(sample);
     out << k << ',' << format_double(sigma) << ',' << format_double(c) << ','

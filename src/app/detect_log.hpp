@@ -34,6 +34,19 @@ enum class CycleDetectorKind {
 /// Notes go to `notes`. Returns the number of rows. Bad input throws
 /// InvalidInput naming the source, line and column (or the --sensors/--reward flag).
 /// `params` must be valid.
+/// A whole sensor log in memory (for fitting): the chosen sensor columns' names, their values
+/// row-major (row k's sensor i at values[k * sensors.size() + i]) and each row's reward (0 when
+/// the file has no reward column).
+struct SensorLog {
+  std::vector<std::string> sensors;
+  std::vector<double> values;
+  std::vector<double> reward;
+};
+
+/// Reads a log with the same columns, checks and messages as detect_log.
+SensorLog read_sensor_log(std::istream& in, const std::string& source,
+                          const DetectColumns& columns, std::ostream& notes);
+
 long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
                      const DetectorParams& params, const std::function<std::ostream&()>& open_output,
                      std::ostream& notes, CycleDetectorKind cycle = CycleDetectorKind::interval);

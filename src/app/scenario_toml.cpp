@@ -73,6 +73,33 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
+std::string detectors_to_toml(const DetectorParams& d) {
+  std::ostringstream o;
+  o << "[detectors.stasis]  # ../shared/spec/detectors.md\n"
+    << "k1 = " << num(d.stasis.k1) << "  # decay of stasis while input changes [1/s]\n"
+    << "k2 = " << num(d.stasis.k2) << "  # growth of stasis while input is unchanging [1/s]\n"
+    << "tau_s = " << num(d.stasis.tau_s) << "  # sensor-change threshold [1/s]\n\n"
+    << "[detectors.cycle]\n"
+    << "alpha_tau = " << num(d.cycle.alpha_tau) << "  # event-threshold adaptation rate [1/s]\n"
+    << "k3 = " << num(d.cycle.k3) << "  # decay of the cyclic level [1/s]\n"
+    << "k4 = " << num(d.cycle.k4) << "  # increase per similar interval\n"
+    << "window = " << num(d.cycle.window) << "  # w: interval similarity [s]\n\n"
+    << "[detectors.gate]\n"
+    << "w_max = " << num(d.gate.w_max) << "  # largest gated weight\n"
+    << "tau_sigma = " << num(d.gate.tau_sigma) << "  # stasis level that starts opening the gate\n"
+    << "lambda = " << num(d.gate.lambda) << "  # exponent of the gate's power law\n\n";
+  const RecurrenceParams& rc = d.recurrence;
+  o << "[detectors.recurrence]  # docs/spec/recurrence.md; the recurrence cycle detector\n"
+    << "slots = " << rc.slots << "  # samples in the ring\n"
+    << "stride = " << rc.stride << "  # samples between checks (memory slots*stride*dt [s])\n"
+    << "lag = " << num(rc.lag) << "  # youngest age of a ring sample a return may be to [s]\n"
+    << "tolerance = " << num(rc.tolerance) << "  # RMS distance over the sensors of a return\n"
+    << "excursion = " << num(rc.excursion) << "  # RMS distance to go away before a return\n"
+    << "growth = " << num(rc.growth) << "  # rise of the level per second of returns [1/s]\n"
+    << "decay = " << num(rc.decay) << "  # fall of the level per second without [1/s]\n\n";
+  return o.str();
+}
+
 std::string scenario_to_toml(const Scenario& s) {
   std::ostringstream o;
   const ArenaDef& a = s.arena;
@@ -124,29 +151,7 @@ std::string scenario_to_toml(const Scenario& s) {
       << "\nweight = " << num(syn.weight) << "\ngated = " << (syn.gated ? "true" : "false")
       << "\n\n";
   }
-  const DetectorParams& d = s.detectors;
-  o << "[detectors.stasis]  # ../shared/spec/detectors.md\n"
-    << "k1 = " << num(d.stasis.k1) << "  # decay of stasis while input changes [1/s]\n"
-    << "k2 = " << num(d.stasis.k2) << "  # growth of stasis while input is unchanging [1/s]\n"
-    << "tau_s = " << num(d.stasis.tau_s) << "  # sensor-change threshold [1/s]\n\n"
-    << "[detectors.cycle]\n"
-    << "alpha_tau = " << num(d.cycle.alpha_tau) << "  # event-threshold adaptation rate [1/s]\n"
-    << "k3 = " << num(d.cycle.k3) << "  # decay of the cyclic level [1/s]\n"
-    << "k4 = " << num(d.cycle.k4) << "  # increase per similar interval\n"
-    << "window = " << num(d.cycle.window) << "  # w: interval similarity [s]\n\n"
-    << "[detectors.gate]\n"
-    << "w_max = " << num(d.gate.w_max) << "  # largest gated weight\n"
-    << "tau_sigma = " << num(d.gate.tau_sigma) << "  # stasis level that starts opening the gate\n"
-    << "lambda = " << num(d.gate.lambda) << "  # exponent of the gate's power law\n\n";
-  const RecurrenceParams& rc = d.recurrence;
-  o << "[detectors.recurrence]  # docs/spec/recurrence.md; the recurrence cycle detector\n"
-    << "slots = " << rc.slots << "  # samples in the ring\n"
-    << "stride = " << rc.stride << "  # samples between checks (memory slots*stride*dt [s])\n"
-    << "lag = " << num(rc.lag) << "  # youngest age of a ring sample a return may be to [s]\n"
-    << "tolerance = " << num(rc.tolerance) << "  # RMS distance over the sensors of a return\n"
-    << "excursion = " << num(rc.excursion) << "  # RMS distance to go away before a return\n"
-    << "growth = " << num(rc.growth) << "  # rise of the level per second of returns [1/s]\n"
-    << "decay = " << num(rc.decay) << "  # fall of the level per second without [1/s]\n\n";
+  o << detectors_to_toml(s.detectors);
   const ConditionParams& c = s.conditions;
   o << "[conditions]\n"
     << "injection_amplitude = " << num(c.injection_amplitude)

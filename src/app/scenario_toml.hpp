@@ -15,6 +15,10 @@ namespace unstuck {
 /// The scenario as a commented TOML document; numbers in shortest round-trip form.
 std::string scenario_to_toml(const Scenario& scenario);
 
+/// The scenario's [detectors.stasis], [detectors.cycle], [detectors.gate] and
+/// [detectors.recurrence] tables, as scenario_to_toml writes them.
+std::string detectors_to_toml(const DetectorParams& detectors);
+
 /// Parses and validates a scenario (validation = constructing a ForagerModel). `source` names
 /// the text in messages. Throws InvalidInput "source:line:column: key: what was expected".
 Scenario scenario_from_toml(std::string_view text, const std::string& source);

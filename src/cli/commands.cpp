@@ -23,6 +23,7 @@
 #include "unstuck/arena_families.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/fit.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
 #include "unstuck/trial.hpp"
@@ -338,6 +339,73 @@ void check_step_products(const CycleParams& c, double dt, const DetectOptions& o
                        format_double(c.alpha_tau) + " and --dt " + format_double(dt));
 }
 
+
+// --fit: the detectors fitted to the normal-running log (the input's columns), the report on
+// standard error, the fitted tables to --write-detectors (or to standard output when there is
+// no input to run them on).
+DetectorParams fit_for_detect(const DetectOptions& opt, double dt) {
+  if (!opt.detection_time)
+    throw InvalidInput("--detection-time: expected a time in seconds with --fit (how soon a "
+                       "stream that stops changing must be flagged)");
+  FitOptions fo;
+  fo.detection_time = *opt.detection_time;
+  fo.false_alarm_rate = opt.false_alarm_rate;
+  try {
+    fo.validate(dt);
+  } catch (const InvalidInput& e) {
+    std::string m = e.what();
+    for (const auto& [key, flag] : {std::pair{"detection_time", "--detection-time"},
+                                    std::pair{"false_alarm_rate", "--false-alarm-rate"},
+                                    std::pair{"dt", "--dt"}}) {
+      if (m.rfind(std::string(key) + ":", 0) == 0)
+        throw InvalidInput(flag + m.substr(std::string(key).size()));
+    }
+    throw;
+  }
+  SensorLog log;
+  {
+    InputFile in(opt.fit, "--fit file");
+    log = read_sensor_log(in.stream(), in.name(), {opt.sensors, opt.reward}, std::cerr);
+  }
+  const std::size_t n = log.sensors.size();
+  const Recording r{log.values, log.reward};
+  FitResult f;
+  try {
+    f = fit_detectors({&r, 1}, n, dt, fo);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(opt.fit + ": " + e.what());
+  }
+  const FitReport& rep = f.report;
+  auto pct = [](double share) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g %%", 100.0 * share);
+    return std::string(b);
+  };
+  std::ostringstream summary;
+  summary << "fitted to " << r.reward.size() << " steps of " << n << " sensors in " << opt.fit
+          << " (dt " << format_double(dt) << " s, detection time "
+          << format_double(fo.detection_time) << " s); held-out false alarms "
+          << pct(rep.held_out.any.rate) << " (95 % interval " << pct(rep.held_out.any.low)
+          << " to " << pct(rep.held_out.any.high) << ") of " << rep.held_out.any.steps
+          << " steps, budget " << pct(rep.budget) << "; longest lap the interval detector "
+          << "sees " << format_double(rep.longest_cycle) << " s";
+  std::cerr << "unstuck: " << summary.str() << "\n";
+  if (!rep.reached)
+    std::cerr << "unstuck: warning: the fit misses its budget: " << rep.message << "\n";
+  std::string table = "# unstuck detect --fit: " + summary.str() + "\n";
+  if (!rep.reached) table += "# WARNING, the fit misses its budget: " + rep.message + "\n";
+  table += "dt = " + format_double(dt) + "  # the stream's step [s] the constants fit\n\n";
+  table += detectors_to_toml(f.params);
+  if (!opt.write_detectors.empty()) {
+    AtomicFile file(opt.write_detectors);
+    file.stream() << table;
+    file.commit();
+  } else if (opt.input.empty()) {
+    std::cout << table;
+  }
+  return f.params;
+}
+
 }  // namespace
 
 int detect(const DetectOptions& opt) {
@@ -347,6 +415,17 @@ int detect(const DetectOptions& opt) {
   auto set = [](double& field, const std::optional<double>& v) {
     if (v) field = *v;
   };
+  if (!opt.fit.empty()) {
+    p = fit_for_detect(opt, p.dt);
+  } else {
+    for (const auto& [given, flag] :
+         {std::pair{opt.detection_time.has_value(), "--detection-time"},
+          std::pair{!opt.write_detectors.empty(), "--write-detectors"}}) {
+      if (given) throw InvalidInput(std::string(flag) + ": expected --fit NORMAL.csv with it");
+    }
+  }
+  if (opt.input.empty() && opt.fit.empty())
+    throw InvalidInput("input: expected a sensor log CSV (or --fit NORMAL.csv)");
   set(p.stasis.k1, opt.k1);
   set(p.stasis.k2, opt.k2);
   set(p.stasis.tau_s, opt.tau_s);
@@ -384,6 +463,7 @@ int detect(const DetectOptions& opt) {
     rethrow_as_flag(e, "recurrence-");
   }
 
+  if (opt.input.empty()) return 0;
   InputFile in(opt.input, "input file");
   std::unique_ptr<AtomicFile> file;
   auto open_output = [&]() -> std::ostream& {

@@ -54,6 +54,10 @@ struct DetectOptions {
   std::optional<long long> recurrence_slots, recurrence_stride;
   std::optional<double> recurrence_lag, recurrence_tolerance, recurrence_excursion,
       recurrence_growth, recurrence_decay;
+  std::string fit;                        ///< --fit NORMAL.csv: fit the detectors to it first
+  std::optional<double> detection_time;   ///< --detection-time [s], required with --fit
+  double false_alarm_rate = 0.01;         ///< --false-alarm-rate: the fit's budget
+  std::string write_detectors;            ///< --write-detectors FILE: the fitted TOML tables
 };
 int detect(const DetectOptions& options);
 

@@ -141,8 +141,8 @@ int main(int argc, char** argv) {
   std::string det_sensors;
   auto* detect_cmd = app.add_subcommand(
       "detect", "Run the stasis and cycle detectors and the gate over a logged sensor CSV");
-  detect_cmd->add_option("input", det.input, "CSV with a header and one row per step")
-      ->required();
+  detect_cmd->add_option("input", det.input,
+                         "CSV with a header and one row per step (optional with --fit)");
   detect_cmd->add_option("--output", det.output, "Output CSV (default: stdout)");
   detect_cmd->add_option("--sensors", det_sensors, "Comma-separated sensor columns");
   detect_cmd->add_option("--reward", det.reward, "Reward column name")->capture_default_str();
@@ -175,6 +175,17 @@ int main(int argc, char** argv) {
                          "Recurrence: rise of the level per second of returns [1/s]");
   detect_cmd->add_option("--recurrence-decay", det.recurrence_decay,
                          "Recurrence: fall of the level per second without [1/s]");
+  detect_cmd->add_option("--fit", det.fit,
+                         "Fit the detectors to this CSV of normal running first "
+                         "(docs/spec/fitting.md); same columns as the input");
+  detect_cmd->add_option("--detection-time", det.detection_time,
+                         "With --fit: time [s] within which a stream that stops is flagged");
+  detect_cmd->add_option("--false-alarm-rate", det.false_alarm_rate,
+                         "With --fit: largest share of normal steps flagged")
+      ->capture_default_str();
+  detect_cmd->add_option("--write-detectors", det.write_detectors,
+                         "With --fit: write the fitted constants as scenario [detectors] tables "
+                         "(default: stdout when there is no input)");
 
   ScenarioOptions sc;
   auto* scenario_cmd =

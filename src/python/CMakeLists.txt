@@ -30,7 +30,7 @@ set(app_dir "${PROJECT_SOURCE_DIR}/src/app")
 # (they are static libraries of the rest of the build).
 set_target_properties(unstuck_detectors unstuck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp
-                    gym_binding.cpp)
+                    gym_binding.cpp fit_binding.cpp)
 target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core)
 target_sources(_unstuck PRIVATE ${app_dir}/input_file.cpp ${app_dir}/results_json.cpp
                                 ${app_dir}/scenario_toml.cpp ${app_dir}/toml_guard.cpp)

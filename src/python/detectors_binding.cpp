@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "fit_binding.hpp"
 #include "gym_binding.hpp"
 #include "simulation_binding.hpp"
 #include "unstuck/detector_bank.hpp"
@@ -539,4 +540,5 @@ NB_MODULE(_unstuck, m) {
 
   bind_simulation(m);
   bind_gym(m);
+  bind_fit(m);
 }
