@@ -18,6 +18,7 @@ namespace unstuck {
 namespace {
 
 using testing::CliDirTest;
+using testing::CliResult;
 
 class CliFitTest : public CliDirTest {
  protected:
