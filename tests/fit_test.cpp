@@ -131,7 +131,7 @@ TEST_P(FitKnownAnswers, NormalRunningStaysWithinTheBudgetOnUnseenRecordings) {
   const Recording r{fresh, {}};
   const FlagRates rates = flag_rates(f.params, {&r, 1}, kSensors, 0.5, kDetection);
   EXPECT_LE(rates.any.rate, kBudget) << name_of(GetParam());
-  // The unfitted defaults (the forager's) on the same stream, for contrast: the alarm
+  // The unfitted defaults (the forager's) on the same stream, for contrast: an alarm
   // that never stops on noise and walks.
   if (GetParam() != Kind::smooth) {
     DetectorParams defaults;

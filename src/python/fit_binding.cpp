@@ -6,11 +6,13 @@
 #include "fit_binding.hpp"
 
 #include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -76,8 +78,9 @@ struct PyFitReport {
   RecurrenceParams recurrence;
 };
 
-nb::tuple fit(nb::handle sensors, nb::handle reward, double dt, nb::handle detection_time,
-              double false_alarm_rate, double flag_level, double holdout, double margin) {
+nb::tuple fit(nb::handle sensors, nb::handle reward, double dt,
+              std::optional<double> detection_time, double false_alarm_rate, double flag_level,
+              double holdout, double margin) {
   // One recording or a list (or tuple) of them; rewards None, one array, or one per recording.
   std::vector<nb::handle> items;
   const bool many = nb::isinstance<nb::list>(sensors) || nb::isinstance<nb::tuple>(sensors);
@@ -125,12 +128,12 @@ nb::tuple fit(nb::handle sensors, nb::handle reward, double dt, nb::handle detec
     }
     recordings.push_back(r);
   }
-  if (detection_time.is_none())
+  if (!detection_time)
     throw nb::type_error(
         "detection_time: expected a time in seconds (how soon a stream that stops changing "
         "must be flagged); the fit has no default for it");
   FitOptions o;
-  o.detection_time = nb::cast<double>(detection_time);
+  o.detection_time = *detection_time;
   o.false_alarm_rate = false_alarm_rate;
   o.flag_level = flag_level;
   o.holdout = holdout;

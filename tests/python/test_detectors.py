@@ -422,7 +422,8 @@ def test_typing_stub_matches_the_module():
     stubbed = {node.name: node for node in tree.body
                if isinstance(node, (ast.ClassDef, ast.FunctionDef))}
     assert set(stubbed) == {"DetectorParams", "DetectorBank", "StasisDetector", "CycleDetector",
-                            "gate_weight", "Scenario", "run"}
+                            "gate_weight", "Scenario", "run", "FitReport", "fit_detectors",
+                            "detector_levels"}
     for name, node in stubbed.items():
         if isinstance(node, ast.ClassDef):
             members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
