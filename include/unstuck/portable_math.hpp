@@ -6,7 +6,7 @@
 // mispredicted quadrant or range tests) and about as fast as glibc's (bench/bench_main.cpp,
 // BM_Math_portable_* against BM_Math_libm_*).
 //
-// Accuracy (tests/portable_math_test.cpp, against long-double references): sin and cos within
+// Accuracy (tests/core/portable_math_test.cpp, against long-double references): sin and cos within
 // 1.5 ulp on [−π, π] and 3 ulp for |x| <= kPortableTrigLimit; log1p within 1 ulp for every
 // x > −1. Beyond kPortableTrigLimit the trig functions fall back to the C library's (never the
 // case for the forager, whose heading stays in (−π, π]).

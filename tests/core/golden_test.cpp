@@ -182,7 +182,7 @@ TEST_F(Golden, GenerateWhenAsked) {
   const std::vector<std::string> lines =
       golden_lines(run_golden(*model_, 1, 1), final_state_hashes(*model_, 1));
   std::ofstream out(results_path());
-  out << "# Golden results of tests/golden_test.cpp: seed " << kSeed << ", " << kTrials
+  out << "# Golden results of tests/core/golden_test.cpp: seed " << kSeed << ", " << kTrials
       << " trials per condition, max_steps " << kMaxSteps
       << ", tests/data/golden_scenario.toml, math = " << which << ".\n"
       << "# trial CONDITION TRIAL SEED STEPS FOUND_ALL PATCHES_EATEN FAILURE\n"
