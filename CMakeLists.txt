@@ -169,6 +169,8 @@ add_library(unstuck_render STATIC
   src/render/times_figure.cpp
 )
 target_include_directories(unstuck_render PUBLIC src/render)
+# Replays (unstuck view): the page writer and its inline player script.
+target_sources(unstuck_render PRIVATE src/render/replay.cpp src/render/replay_player.cpp)
 if(UNSTUCK_SANITIZE)
   # figure.cpp's LeakSanitizer suppressions (Fontconfig's process-lifetime caches) in every
   # binary that links the renderer, whether or not it calls into figure.cpp itself.
@@ -181,6 +183,7 @@ add_executable(unstuck src/cli/main.cpp src/cli/commands.cpp src/cli/interrupt.c
                        src/cli/benchmark.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 target_sources(unstuck PRIVATE src/cli/figures.cpp)
+target_sources(unstuck PRIVATE src/cli/view.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_render)
 endif()  # UNSTUCK_BUILD_CLI
 

@@ -61,6 +61,11 @@ foreach(suite figure_test arena_figure_test path_record_test figure_set_test tim
   target_link_libraries(${suite} PRIVATE unstuck_render)
 endforeach()
 
+# unstuck view: the replay page and its command (docs/viewer.md).
+unstuck_test(replay_test replay_test.cpp)
+target_link_libraries(replay_test PRIVATE unstuck_render)
+unstuck_test(cli_view_test cli_view_test.cpp)
+
 # The condition table, and a table with rows added run through every part (issue 14).
 unstuck_test(conditions_test conditions_test.cpp)
 target_link_libraries(conditions_test PRIVATE unstuck_render)

@@ -8,6 +8,7 @@
 #include "flag_checks.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
+#include "view.hpp"
 
 namespace {
 
@@ -48,16 +49,17 @@ std::string table_names() {
 
 // --conditions: at least one name, none empty, none twice (a condition tested against itself
 // says nothing). Whether each name is a condition, reproduce() checks.
-std::vector<std::string> condition_list(const std::string& text) {
+std::vector<std::string> condition_list(const std::string& text,
+                                        const std::string& flag = "--conditions") {
   const std::vector<std::string> names = split_commas(text);
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i].empty())
       throw unstuck::InvalidInput(
-          "--conditions: expected a comma-separated list of condition names, got '" + text +
+          flag + ": expected a comma-separated list of condition names, got '" + text +
           (text.empty() ? "' (an empty list)" : "' (an empty name)"));
     for (std::size_t j = 0; j < i; ++j) {
       if (names[j] == names[i])
-        throw unstuck::InvalidInput("--conditions: expected each condition once, got '" + names[i] +
+        throw unstuck::InvalidInput(flag + ": expected each condition once, got '" + names[i] +
                                     "' twice in '" + text + "'");
     }
   }
@@ -268,6 +270,33 @@ int main(int argc, char** argv) {
                             "Finish the interrupted benchmark journaled in DIR (settings not "
                             "given are taken from its journal)");
 
+  ViewOptions view_opts;
+  std::string view_compare;
+  auto* view_cmd = app.add_subcommand(
+      "view",
+      "Write an animated replay of a trial, a trace or several conditions side by side "
+      "as one self-contained HTML page (docs/viewer.md)");
+  view_cmd->add_option("trace", view_opts.trace, "Trace CSV written by 'unstuck run --trace'");
+  view_cmd->add_option("--condition", view_opts.condition, "Condition: one of " + table_names());
+  view_cmd->add_option("--compare", view_compare,
+                       "Two or more conditions, comma-separated, side by side from the same "
+                       "start (shared starts unless --starts says otherwise)");
+  view_cmd->add_option("--seed", view_opts.seed, "Experiment seed (as for run)")
+      ->check(seed_validator());
+  view_cmd->add_option("--trial", view_opts.trial, "Trial index (as for run)")
+      ->check(CLI::Range(0, 1000000000));
+  view_cmd
+      ->add_option("--starts", view_opts.starts,
+                   "Start poses as for run: independent (default for --condition) or shared "
+                   "(default for --compare)")
+      ->check(CLI::IsMember({"independent", "shared"}));
+  view_cmd->add_option("--scenario", view_opts.scenario,
+                       "Scenario TOML file (with a trace: the one it was recorded in)");
+  add_set_option(view_cmd, view_opts.settings, "--scenario or the built-in scenario");
+  view_cmd->add_option("--max-steps", view_opts.max_steps, "Step limit")
+      ->check(CLI::Range(1LL, 1000000000000LL));
+  view_cmd->add_option("--out", view_opts.out, "The page to write, FILE.html")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -314,6 +343,16 @@ int main(int argc, char** argv) {
         eval.conditions = condition_list(eval_conditions);
       for (int i = 0; i < argc; ++i) eval.command_line += (i ? " " : "") + std::string(argv[i]);
       return evaluate(eval);
+    }
+    if (*view_cmd) {
+      if (view_cmd->count("--compare") > 0)
+        view_opts.compare = condition_list(view_compare, "--compare");
+      for (int i = 0; i < argc; ++i)
+        view_opts.command_line += (i ? " " : "") + shell_quote(argv[i]);
+      for (const char* flag : {"--seed", "--trial", "--starts", "--max-steps"}) {
+        if (view_cmd->count(flag) > 0) view_opts.given_flags.emplace_back(flag);
+      }
+      return view(view_opts);
     }
     if (*benchmark_cmd) {
       if (benchmark_cmd->count("--families") > 0) {

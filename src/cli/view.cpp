@@ -1,0 +1,202 @@
+#include "view.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <iostream>
+#include <string_view>
+
+#include "atomic_file.hpp"
+#include "commands.hpp"
+#include "path_record.hpp"
+#include "replay.hpp"
+#include "scenario_toml.hpp"
+#include "unstuck/error.hpp"
+#include "unstuck/experiment.hpp"
+#include "unstuck/forager.hpp"
+#include "unstuck/trial.hpp"
+
+namespace unstuck::cli {
+
+std::string shell_quote(const std::string& word) {
+  bool plain = !word.empty();
+  for (char c : word) {
+    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) ||
+                      std::string_view("_-+.,/:=@%").find(c) != std::string_view::npos);
+  }
+  if (plain) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+namespace {
+
+std::string with_thousands(long long v) {
+  std::string digits = std::to_string(v < 0 ? -v : v);
+  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
+  return (v < 0 ? "-" : "") + digits;
+}
+
+void check_out(const std::string& out) {
+  if (out.empty()) throw InvalidInput("--out: expected FILE.html, the page to write");
+  const std::string ext = std::filesystem::path(out).extension().string();
+  if (ext != ".html" && ext != ".htm")
+    throw InvalidInput("--out: expected a file ending in .html, got '" + out + "'");
+  const std::filesystem::path dir = std::filesystem::path(out).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+    throw InvalidInput("--out: the directory of '" + out + "' does not exist");
+}
+
+// Runs trial `trial` of `condition` as `unstuck run` does, recording every step.
+render::ReplayTrial record(const ForagerModel& model, Condition condition, const ViewOptions& opt,
+                           Starts starts) {
+  const Scenario& sc = model.scenario();
+  ForagerState state = make_trial_state(model, opt.seed, condition, opt.trial, starts);
+  const int patches = state.patches_left;
+  render::ReplayRecorder recorder(model, condition, state);
+  FailureClassifier classifier(sc.classify);
+  advance_trial(model, condition, state, opt.max_steps, classifier, recorder);
+  TrialResult result = trial_result(state, patches, classifier);
+  render::ReplayTrial t = recorder.take();
+  t.title = std::string(condition.name()) + " \u00B7 seed " + std::to_string(opt.seed) +
+            " \u00B7 trial " + std::to_string(opt.trial);
+  if (result.found_all) {
+    t.outcome = "Found all food in " + with_thousands(result.steps) + " steps (" +
+                with_thousands(static_cast<long long>(result.steps * sc.dt)) + " s).";
+    t.marks.push_back({render::ReplayMark::Kind::verdict, result.steps, "all food found"});
+  } else {
+    const std::string failure(failure_name(result.failure));
+    t.outcome = "Did not find all food in " + with_thousands(result.steps) +
+                " steps: " + std::to_string(result.patches_eaten) + " of " +
+                std::to_string(patches) +
+                " patches eaten; the failure classifier's verdict on the last " +
+                with_thousands(std::min<long long>(sc.classify.window_steps, result.steps)) +
+                " steps (shaded): " + failure + ".";
+    t.marks.push_back({render::ReplayMark::Kind::verdict, result.steps, "failure: " + failure});
+    if (result.failure != Failure::numerical)
+      t.window_from = std::max(0LL, opt.max_steps - sc.classify.window_steps);
+  }
+  render::find_marks(t, sc.detectors.gate.w_max);
+  std::string run = "unstuck run --condition " + shell_quote(std::string(condition.name())) +
+                    " --seed " + std::to_string(opt.seed) + " --trial " + std::to_string(opt.trial);
+  if (starts == Starts::shared) run += " --starts shared";
+  if (!opt.scenario.empty()) run += " --scenario " + shell_quote(opt.scenario);
+  for (const std::string& s : opt.settings) run += " --set " + shell_quote(s);
+  run += " --max-steps " + std::to_string(opt.max_steps);
+  t.run_command = run;
+  return t;
+}
+
+// A trace of `unstuck run --trace`, checked against its scenario.
+render::ReplayTrial from_trace(const ViewOptions& opt, const Scenario& sc,
+                               const std::string& scenario_label) {
+  const render::PathRecord r = render::read_trace(opt.trace, sc);
+  render::check_trace_fits(r, sc, opt.trace, scenario_label);
+  render::ReplayTrial t;
+  const std::string name = std::filesystem::path(opt.trace).filename().string();
+  t.title = "trace " + name;
+  t.colour = 0x555555;
+  t.samples.reserve(r.samples.size());
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const render::PathSample& p = r.samples[k];
+    render::ReplaySample s;
+    s.step = r.first_step + static_cast<long long>(k);
+    s.x = p.x;
+    s.y = p.y;
+    s.heading = p.heading;
+    s.stasis = p.stasis;
+    s.level = p.cyclic;
+    s.gate = p.gate;
+    s.patches_left = p.patches_left;
+    t.samples.push_back(s);
+  }
+  // A trace holds no patch sizes: a patch is drawn whole until the step it is eaten up.
+  for (const render::EatenEvent& e : r.eaten) t.bites.push_back({e.step, e.patch, 0.0, 0.0});
+  int eaten = 0;
+  for (const PatchState& p : r.final_patches) eaten += p.eaten ? 1 : 0;
+  t.outcome = "Trace " + name + ": steps " + with_thousands(r.first_step) + " to " +
+              with_thousands(r.last_step()) + ", " + std::to_string(eaten) + " of " +
+              std::to_string(r.final_patches.size()) +
+              " patches eaten (each drop of patches_left is taken as the uneaten patch nearest "
+              "the body; a trace has no patch sizes, no taste and no verdict).";
+  render::find_marks(t, sc.detectors.gate.w_max);
+  return t;
+}
+
+}  // namespace
+
+int view(const ViewOptions& opt) {
+  // Everything is checked before anything is run or written.
+  const int sources =
+      (opt.trace.empty() ? 0 : 1) + (opt.condition.empty() ? 0 : 1) + (opt.compare.empty() ? 0 : 1);
+  if (sources != 1)
+    throw InvalidInput(std::string(sources == 0 ? "expected" : "expected only one of") +
+                       " a trace (TRACE.csv), --condition NAME or --compare A,B,...");
+  check_out(opt.out);
+  std::vector<Condition> conditions;
+  if (!opt.condition.empty())
+    conditions.push_back(condition_or_throw(opt.condition, "--condition"));
+  if (!opt.compare.empty()) {
+    if (opt.compare.size() < 2)
+      throw InvalidInput("--compare: expected two or more conditions side by side, got '" +
+                         opt.compare.front() + "' alone (one condition: --condition " +
+                         opt.compare.front() + ")");
+    for (const std::string& name : opt.compare) {
+      const Condition c = condition_or_throw(name, "--compare");
+      if (std::find(conditions.begin(), conditions.end(), c) != conditions.end())
+        throw InvalidInput("--compare: expected each condition once, got '" + name + "' twice");
+      conditions.push_back(c);
+    }
+  }
+  if (!opt.trace.empty()) {
+    for (const std::string& flag : opt.given_flags) {
+      if (flag == "--seed" || flag == "--trial" || flag == "--starts" || flag == "--max-steps")
+        throw InvalidInput(flag +
+                           ": a trace is replayed as recorded (give --condition to run "
+                           "a trial instead)");
+    }
+  }
+  Starts starts = opt.compare.empty() ? Starts::independent : Starts::shared;
+  if (!opt.starts.empty()) {
+    const auto s = parse_starts(opt.starts);
+    if (!s)
+      throw InvalidInput("--starts: unknown start mode '" + opt.starts +
+                         "' (expected independent or shared)");
+    starts = *s;
+  }
+  const std::string scenario_label =
+      opt.scenario.empty() ? std::string("built-in (paper)") : opt.scenario;
+  const Scenario scenario = apply_settings(
+      opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario), opt.settings);
+  const ForagerModel model(scenario);
+
+  render::ReplayPage page;
+  page.scenario = &scenario;
+  page.scenario_label = scenario_label;
+  page.command = opt.command_line;
+  if (!opt.trace.empty()) {
+    page.trials.push_back(from_trace(opt, scenario, scenario_label));
+    page.title = "Replay of " + std::filesystem::path(opt.trace).filename().string();
+  } else {
+    for (Condition c : conditions) page.trials.push_back(record(model, c, opt, starts));
+    std::string names;
+    for (Condition c : conditions) names += (names.empty() ? "" : " vs ") + std::string(c.name());
+    page.title =
+        "Replay: " + names + ", seed " + std::to_string(opt.seed) + ", trial " +
+        std::to_string(opt.trial) +
+        (conditions.size() > 1 ? " (" + std::string(starts_name(starts)) + " starts)" : "");
+  }
+  const std::string html = render::replay_html(page);
+  write_file_atomically(opt.out, html);
+  std::size_t steps = 0;
+  for (const auto& t : page.trials) steps += t.samples.size();
+  std::cout << "replay: " << opt.out << " (" << page.trials.size()
+            << (page.trials.size() == 1 ? " trial, " : " trials, ")
+            << with_thousands(static_cast<long long>(steps)) << " steps recorded, "
+            << with_thousands(static_cast<long long>(html.size())) << " bytes)\n";
+  return 0;
+}
+
+}  // namespace unstuck::cli
