@@ -325,7 +325,8 @@ void bind_simulation(nb::module_& m) {
   nb::class_<PyScenario>(
       m, "Scenario",
       "A world and forager: the arena, food, body, network, detectors and conditions of a\n"
-      "scenario file (docs/scenario.md). Scenario.paper() is the built-in one, Scenario.load(path)\n"
+      "scenario file (`unstuck scenario --write` writes one, every key commented; docs/model.md\n"
+      "says what each means). Scenario.paper() is the built-in one, Scenario.load(path)\n"
       "reads a file, set(key, value) changes one key as `--set KEY=VALUE` does.")
       .def_static(
           "paper", [] { return PyScenario{paper_scenario(), "", {}}; },
