@@ -1,0 +1,116 @@
+"""Every relative link, image and backticked repository path of README.md and docs/ names a file
+or directory that exists.
+
+A link is `[text](target)` or `![alt](target)` outside code; its target is resolved against the
+page's own directory and must lie inside the repository (an `#anchor` part is dropped;
+http(s), mailto and bare anchors are not checked). A backticked path is an inline code span that is nothing but a path under one of the
+repository's top folders (`src/...`, `docs/...`, `scripts/...`, `tests/...`, ...), resolved
+against the repository root; spans with placeholders (`<target>`, `*`, `FILE`) are not paths.
+The pages of docs/history/ describe code as it was, so their backticked paths are not checked;
+their links are. Needs nothing but the repository: no build, no package.
+"""
+
+from __future__ import annotations
+
+import pathlib
+import re
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+# Top folders of the repository whose paths pages quote in backticks.
+TOP_FOLDERS = ("src", "include", "docs", "scripts", "tests", "python", "bench", "examples",
+               "fuzz", "cmake", ".ci")
+
+FENCE = re.compile(r"^\s*(```|~~~)")
+CODE_SPAN = re.compile(r"(`+)(.+?)\1")
+LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
+PATH_SPAN = re.compile(r"^(?:%s)/[A-Za-z0-9_.+\-/]*$" % "|".join(re.escape(t) for t in TOP_FOLDERS))
+EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.\-]*:|#)", re.IGNORECASE)
+
+
+def pages(repo: pathlib.Path) -> list[pathlib.Path]:
+    """README.md and every Markdown page under docs/, in a fixed order."""
+    found = [repo / "README.md"] if (repo / "README.md").is_file() else []
+    return found + sorted((repo / "docs").rglob("*.md"))
+
+
+def broken_references(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
+    """`page:line: kind 'target' ...` for every link, image or backticked path of the page
+    whose target does not exist."""
+    problems = []
+    check_paths = page.relative_to(repo).parts[:2] != ("docs", "history")
+    in_fence = False
+    for number, line in enumerate(page.read_text(encoding="utf-8").splitlines(), start=1):
+        if FENCE.match(line):
+            in_fence = not in_fence
+            continue
+        if in_fence:
+            continue
+        where = f"{page.relative_to(repo)}:{number}"
+        for span in CODE_SPAN.finditer(line):
+            text = span.group(2).strip()
+            if check_paths and PATH_SPAN.match(text) and not (repo / text).exists():
+                problems.append(f"{where}: backticked path '{text}': no such file or directory "
+                                f"under {repo.name}/")
+        # A link's text may hold code spans; blank their contents so that brackets in code are
+        # not read as links, keeping the spans' place.
+        prose = CODE_SPAN.sub(lambda m: m.group(1) + "x" * len(m.group(2)) + m.group(1), line)
+        for link in LINK.finditer(prose):
+            target = link.group(1)
+            if EXTERNAL.match(target):
+                continue
+            path = target.split("#", 1)[0]
+            if not path:
+                continue
+            kind = "image" if link.group(0).startswith("!") else "link"
+            resolved = (page.parent / path).resolve()
+            if not resolved.is_relative_to(repo.resolve()):
+                problems.append(f"{where}: {kind} '{target}': outside the repository (a fresh "
+                                f"clone has no such file; quote the path in backticks)")
+            elif not resolved.exists():
+                problems.append(f"{where}: {kind} '{target}': no such file or directory "
+                                f"(resolved against {page.parent.relative_to(repo)}/)")
+    return problems
+
+
+def test_every_link_image_and_path_in_the_docs_exists():
+    problems = [p for page in pages(REPO) for p in broken_references(REPO, page)]
+    assert not problems, "missing targets:\n" + "\n".join(problems)
+
+
+def test_the_check_finds_each_kind_of_missing_target(tmp_path):
+    (tmp_path / "docs" / "history").mkdir(parents=True)
+    (tmp_path / "src").mkdir()
+    (tmp_path / "src" / "here.cpp").write_text("")
+    (tmp_path / "docs" / "there.md").write_text("# there\n")
+    (tmp_path / "docs" / "figure.png").write_bytes(b"")
+    (tmp_path / "README.md").write_text(
+        "[ok](docs/there.md) [ok, anchor](docs/there.md#there) [web](https://example.org/x)\n"
+        "[anchor only](#top) `src/here.cpp` `src/<name>.cpp` `DIR/missing.toml`\n"
+        "[gone](docs/gone.md)\n"
+        "![missing figure](docs/figures/missing.png)\n"
+        "`src/missing.cpp` and `[not a link](nowhere.md)`\n"
+        "```sh\n"
+        "[in a code block](nowhere.md) `src/in_a_code_block.cpp`\n"
+        "```\n")
+    (tmp_path / "docs" / "page.md").write_text(
+        "[up](../README.md) ![fig](figure.png) [`code` in text](there.md)\n"
+        "[wrong dir](docs/there.md) [outside](../../elsewhere/spec.md)\n")
+    (tmp_path / "docs" / "history" / "old.md").write_text(
+        "`src/removed_long_ago.cpp` [page](../there.md) [gone](../gone.md)\n")
+
+    problems = [p for page in pages(tmp_path) for p in broken_references(tmp_path, page)]
+
+    assert problems == [
+        "README.md:3: link 'docs/gone.md': no such file or directory (resolved against ./)",
+        "README.md:4: image 'docs/figures/missing.png': no such file or directory "
+        "(resolved against ./)",
+        f"README.md:5: backticked path 'src/missing.cpp': no such file or directory under "
+        f"{tmp_path.name}/",
+        "docs/history/old.md:1: link '../gone.md': no such file or directory "
+        "(resolved against docs/history/)",
+        "docs/page.md:2: link 'docs/there.md': no such file or directory "
+        "(resolved against docs/)",
+        "docs/page.md:2: link '../../elsewhere/spec.md': outside the repository (a fresh clone "
+        "has no such file; quote the path in backticks)",
+    ]
