@@ -1,4 +1,4 @@
-# The Google Benchmark suite (issue 4): off by default (-DUNSTUCK_BUILD_BENCH=ON), built and
+# The Google Benchmark suite: off by default (-DUNSTUCK_BUILD_BENCH=ON), built and
 # smoke-run once by .ci/run. Figures and how to reproduce them: docs/performance.md.
 find_package(benchmark REQUIRED)
 add_executable(unstuck_bench bench_main.cpp)

@@ -1,4 +1,4 @@
-// Google Benchmark suite of the forager (issue 4). Figures and how to read them:
+// Google Benchmark suite of the forager. Figures and how to read them:
 // docs/performance.md. Build with -DUNSTUCK_BUILD_BENCH=ON (Release), then run e.g.
 //   ./build-bench/bench/unstuck_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
@@ -305,7 +305,7 @@ void BM_Detectors_observe_and_gate(benchmark::State& st) {
 BENCHMARK(BM_Detectors_observe_and_gate);
 
 // The two cycle detectors alone, per observed sample (LSI, RSI, TS through the checked public
-// API): the paper's interval test and the recurrence detector (issue 16's budget: at most 2x).
+// API): the paper's interval test and the recurrence detector (its budget: at most 2x).
 void BM_Detectors_cycle_interval(benchmark::State& st) {
   const Recording& r = recording();
   CycleDetector cycle(model().scenario().detectors.cycle, 3, model().scenario().detectors.dt);

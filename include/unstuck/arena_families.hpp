@@ -1,4 +1,4 @@
-// Families of arenas (issue 15): the paper's built-in arena and four families drawn at random
+// Families of arenas (docs/arenas.md): the paper's built-in arena and four families drawn at random
 // from a seed, each posing the trap of gradient following in another shape: U-shaped box
 // canyons, a maze, clutter, and rooms joined by doorways. A generated arena is the paper's
 // scenario (body, network, detectors, conditions, food rules, patch sizes) with another arena.

@@ -1,4 +1,4 @@
-// `unstuck benchmark` (issue 15), its arithmetic: which arenas a benchmark draws, one row per
+// `unstuck benchmark`, its arithmetic: which arenas a benchmark draws, one row per
 // (arena, condition) from that arena's experiment, and the summary over arenas (found-all rates
 // with bootstrap intervals, mean ranks, the Friedman test and pairwise Wilcoxon signed-rank
 // tests with Holm's correction). Pure: no files, no terminal. docs/benchmark.md describes the

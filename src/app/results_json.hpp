@@ -1,4 +1,4 @@
-// results.json: the experiment's outcome, in the layout the issue tracker pins (README).
+// results.json: the experiment's outcome, in the layout the README documents.
 #pragma once
 
 #include <nlohmann/json.hpp>

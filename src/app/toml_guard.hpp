@@ -13,7 +13,7 @@ namespace unstuck {
 /// Throws InvalidInput "source:line:column: TOML syntax error: ..." for: a code point of
 /// U+00A1-U+0499 or U+FB26-U+FEFE (the ones that trip toml++) anywhere but in a comment; any
 /// other non-ASCII byte outside strings and comments; a non-ASCII character after a backslash in
-/// a string, or after a multi-line string's line-ending backslash (issue #190); a quote where no
+/// a string, or after a multi-line string's line-ending backslash (toml++ #190); a quote where no
 /// string may start. Anything else is left for toml++ to judge.
 void guard_toml_text(std::string_view text, const std::string& source);
 

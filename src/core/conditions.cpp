@@ -32,7 +32,7 @@ constexpr std::array kBuiltinTable = {
                  .gate_stasis = true, .gate_cyclic = true, .inject = true, .stream = 4,
                  .timeline = true},
     // Not the paper's: stasis+cyclic with the recurrence detector (docs/spec/recurrence.md) in
-    // the cycle detector's place (issue 16).
+    // the cycle detector's place.
     ConditionDef{.name = "stasis+recurrence", .label = "stasis+recurrence", .colour = 0x0072B2,
                  .gate_stasis = true, .gate_recurrence = true, .inject = true, .stream = 9},
     // The escape strategies from the field (docs/strategies.md). No paper row: run by name.
