@@ -1,5 +1,5 @@
 """Every relative link, image and backticked repository path of README.md and docs/ names a file
-or directory that exists.
+or directory that exists, and no page cites the project's issue tracker by number.
 
 A link is `[text](target)` or `![alt](target)` outside code; its target is resolved against the
 page's own directory and must lie inside the repository (an `#anchor` part is dropped;
@@ -25,6 +25,10 @@ FENCE = re.compile(r"^\s*(```|~~~)")
 CODE_SPAN = re.compile(r"(`+)(.+?)\1")
 LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 PATH_SPAN = re.compile(r"^(?:%s)/[A-Za-z0-9_.+\-/]*$" % "|".join(re.escape(t) for t in TOP_FOLDERS))
+# "issue 15", "Issue 5.", "issues 4 and 14", "issue #3", "issue-4": the tracker's numbers, which
+# a reader of the repository cannot follow. An upstream project's own issues are cited by name
+# ("marzer/tomlplusplus #190"), which this does not match.
+ISSUE_NUMBER = re.compile(r"\bissues?[ -]#?[0-9]+", re.IGNORECASE)
 EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.\-]*:|#)", re.IGNORECASE)
 
 
@@ -71,6 +75,29 @@ def broken_references(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
                 problems.append(f"{where}: {kind} '{target}': no such file or directory "
                                 f"(resolved against {page.parent.relative_to(repo)}/)")
     return problems
+
+
+def issue_numbers(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
+    """`page:line: 'issue N'` for every citation of an issue by its number."""
+    return [f"{page.relative_to(repo)}:{number}: '{m.group(0)}'"
+            for number, line in enumerate(page.read_text(encoding="utf-8").splitlines(), start=1)
+            for m in ISSUE_NUMBER.finditer(line)]
+
+
+def test_no_page_cites_an_issue_number():
+    found = [p for page in pages(REPO) for p in issue_numbers(REPO, page)]
+    assert not found, ("issue numbers (say what the issue asked, or link the page that has it):\n"
+                       + "\n".join(found))
+
+
+def test_the_issue_number_check_finds_each_form(tmp_path):
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "README.md").write_text(
+        "# Arena families (issue 15)\nfuzzing. (Issue 5.) and issues 4 and 14\n"
+        "the issue-4 figure, issue #3; upstream marzer/tomlplusplus #190; the issue's target\n")
+    assert issue_numbers(tmp_path, tmp_path / "README.md") == [
+        "README.md:1: 'issue 15'", "README.md:2: 'Issue 5'", "README.md:2: 'issues 4'",
+        "README.md:3: 'issue-4'", "README.md:3: 'issue #3'"]
 
 
 def test_every_link_image_and_path_in_the_docs_exists():
