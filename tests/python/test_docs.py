@@ -1,13 +1,16 @@
 """Every relative link, image and backticked repository path of README.md and docs/ names a file
-or directory that exists, and no page cites the project's issue tracker by number.
+or directory that exists, every section a link names after it (`[model.md](model.md), "Random
+streams"`) is a heading of that page, and no page cites the project's issue tracker by number.
 
 A link is `[text](target)` or `![alt](target)` outside code; its target is resolved against the
-page's own directory and must lie inside the repository (an `#anchor` part is dropped;
-http(s), mailto and bare anchors are not checked). A backticked path is an inline code span that is nothing but a path under one of the
-repository's top folders (`src/...`, `docs/...`, `scripts/...`, `tests/...`, ...), resolved
-against the repository root; spans with placeholders (`<target>`, `*`, `FILE`) are not paths.
-The pages of docs/history/ describe code as it was, so their backticked paths are not checked;
-their links are. Needs nothing but the repository: no build, no package.
+page's own directory and must lie inside the repository (an `#anchor` part is dropped; http(s),
+mailto and bare anchors are not checked). A backticked path is an inline code span that is
+nothing but a path under one of the repository's top folders (`src/...`, `docs/...`,
+`scripts/...`, `tests/...`, ...), resolved against the repository root; spans with placeholders
+(`<target>`, `*`, `FILE`) are not paths. The pages of docs/history/ describe code as it was, so
+their backticked paths are not checked; their links are. A section named after a link must be a
+heading of the linked page, whole or up to a colon, comma or parenthesis. Needs nothing but the
+repository: no build, no package.
 """
 
 from __future__ import annotations
@@ -75,6 +78,70 @@ def broken_references(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
                 problems.append(f"{where}: {kind} '{target}': no such file or directory "
                                 f"(resolved against {page.parent.relative_to(repo)}/)")
     return problems
+
+
+# A link to a page followed by the name of one of its sections: `[p](p.md), "Heading"`,
+# `[p](p.md) ("Heading")` or `[p](p.md): "Heading"`, across a line break too.
+SECTION_REF = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*([^)\s#]+\.md)\s*\)\s*(?:,|:)?\s*\(?\s*\"([^\"]+)\"")
+HEADING = re.compile(r"^#{1,6}\s+(.+?)\s*#*\s*$")
+
+
+def headings(page: pathlib.Path) -> set[str]:
+    """The page's headings, as written (backticks and all), outside code blocks."""
+    found, in_fence = set(), False
+    for line in page.read_text(encoding="utf-8").splitlines():
+        if FENCE.match(line):
+            in_fence = not in_fence
+        elif not in_fence and (m := HEADING.match(line)):
+            found.add(m.group(1))
+    return found
+
+
+def names_heading(section: str, heading: str) -> bool:
+    """Whether a reference names the heading: the whole of it, or its part before a colon, a
+    comma or a parenthesis ("Portable maths" for "Portable maths: unstuck's own sin, cos and
+    log1p", "The check" for "The check (`arena_problems`)")."""
+    rest = heading[len(section):] if heading.startswith(section) else None
+    return rest is not None and (rest == "" or rest[0] in ":," or rest.startswith(" ("))
+
+
+def missing_sections(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
+    """`page:line: section 'S' of 'target': ...` for every section a link names that its page
+    does not have (links to missing pages are broken_references' to report)."""
+    text = page.read_text(encoding="utf-8")
+    problems = []
+    for m in SECTION_REF.finditer(text):
+        target, section = m.group(1), " ".join(m.group(2).split())
+        path = page.parent / target
+        if EXTERNAL.match(target) or not path.is_file():
+            continue
+        if not any(names_heading(section, h) for h in headings(path)):
+            line = text.count("\n", 0, m.start(2)) + 1
+            problems.append(f"{page.relative_to(repo)}:{line}: section '{section}' of "
+                            f"'{target}': no such heading there")
+    return problems
+
+
+def test_every_section_a_link_names_is_a_heading_of_its_page():
+    problems = [p for page in pages(REPO) for p in missing_sections(REPO, page)]
+    assert not problems, "missing sections:\n" + "\n".join(problems)
+
+
+def test_the_section_check_finds_a_missing_heading(tmp_path):
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "model.md").write_text(
+        "# Model\n\n## Random streams\n\n## Seeds of trials\n\n### The check (`problems`)\n\n"
+        "```\n# Not a heading\n```\n")
+    (tmp_path / "README.md").write_text(
+        '[model](docs/model.md), "Random streams"; [model](docs/model.md) ("Random\n'
+        'streams"); [model](docs/model.md), "Not a heading"\n'
+        '[model](docs/model.md): "Seeds" and [gone](docs/gone.md), "Anything"\n'
+        '[model](docs/model.md), "The check" and [model](docs/model.md), "The"\n')
+    assert missing_sections(tmp_path, tmp_path / "README.md") == [
+        "README.md:2: section 'Not a heading' of 'docs/model.md': no such heading there",
+        "README.md:3: section 'Seeds' of 'docs/model.md': no such heading there",
+        "README.md:4: section 'The' of 'docs/model.md': no such heading there",
+    ]
 
 
 def issue_numbers(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
