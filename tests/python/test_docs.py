@@ -82,7 +82,8 @@ def broken_references(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
 
 # A link to a page followed by the name of one of its sections: `[p](p.md), "Heading"`,
 # `[p](p.md) ("Heading")` or `[p](p.md): "Heading"`, across a line break too.
-SECTION_REF = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*([^)\s#]+\.md)\s*\)\s*(?:,|:)?\s*\(?\s*\"([^\"]+)\"")
+SECTION_REF = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*([^)\s#]+\.md)\s*\)"
+                         r"\s*(?:,|:)?\s*\(?\s*\"([^\"]+)\"")
 HEADING = re.compile(r"^#{1,6}\s+(.+?)\s*#*\s*$")
 
 
