@@ -1,6 +1,7 @@
 """Every relative link, image and backticked repository path of README.md and docs/ names a file
 or directory that exists, every section a link names after it (`[model.md](model.md), "Random
-streams"`) is a heading of that page, and no page cites the project's issue tracker by number.
+streams"`) is a heading of that page, no page cites the project's issue tracker by number, and
+every docs/ page that code, comments or docstrings cite exists.
 
 A link is `[text](target)` or `![alt](target)` outside code; its target is resolved against the
 page's own directory and must lie inside the repository (an `#anchor` part is dropped; http(s),
@@ -208,4 +209,53 @@ def test_the_check_finds_each_kind_of_missing_target(tmp_path):
         "(resolved against docs/)",
         "docs/page.md:2: link '../../elsewhere/spec.md': outside the repository (a fresh clone "
         "has no such file; quote the path in backticks)",
+    ]
+
+
+# The source, build and script files whose comments, docstrings and messages cite docs/ pages.
+CODE_FOLDERS = ("src", "include", "python", "tests", "bench", "scripts", "examples", "fuzz",
+                "cmake", ".ci")
+CODE_SUFFIXES = {".cpp", ".hpp", ".inl", ".inc", ".h", ".py", ".pyi", ".sh", ".txt", ".cmake",
+                 ".toml", ".dict", ""}
+DOC_CITATION = re.compile(r"\bdocs/[A-Za-z0-9_.+\-/]*\.md\b")
+
+
+def code_files(repo: pathlib.Path) -> list[pathlib.Path]:
+    roots = [repo / f for f in CODE_FOLDERS if (repo / f).is_dir()]
+    found = [p for root in roots for p in sorted(root.rglob("*"))
+             if p.is_file() and p.suffix in CODE_SUFFIXES and "corpus" not in p.parts]
+    return found + [p for p in (repo / "CMakeLists.txt", repo / "pyproject.toml") if p.is_file()]
+
+
+def missing_cited_pages(repo: pathlib.Path, files: list[pathlib.Path]) -> list[str]:
+    problems = []
+    for path in files:
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            continue
+        for number, line in enumerate(text.splitlines(), start=1):
+            for m in DOC_CITATION.finditer(line):
+                if not (repo / m.group(0)).is_file():
+                    problems.append(f"{path.relative_to(repo)}:{number}: '{m.group(0)}': no "
+                                    f"such page")
+    return problems
+
+
+def test_every_docs_page_the_code_cites_exists():
+    files = [f for f in code_files(REPO) if f != pathlib.Path(__file__).resolve()]
+    problems = missing_cited_pages(REPO, files)
+    assert not problems, "pages cited but missing:\n" + "\n".join(problems)
+
+
+def test_the_citation_check_finds_a_missing_page(tmp_path):
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "model.md").write_text("# Model\n")
+    (tmp_path / "src").mkdir()
+    (tmp_path / "src" / "a.cpp").write_text(
+        '// docs/model.md, "Arena"\n"scenario file (docs/scenario.md). ..."\n')
+    (tmp_path / "src" / "b.py").write_text('"""See docs/model.md and docs/spec/gone.md."""\n')
+    assert missing_cited_pages(tmp_path, code_files(tmp_path)) == [
+        "src/a.cpp:2: 'docs/scenario.md': no such page",
+        "src/b.py:1: 'docs/spec/gone.md': no such page",
     ]
