@@ -15,3 +15,6 @@ target_link_libraries(cli_benchmark_test PRIVATE util)
 # The figures phase of reproduce, run --figure and render.
 unstuck_test(figures_test figures_test.cpp)
 target_link_libraries(figures_test PRIVATE unstuck_render)
+
+# unstuck view: the replay command (docs/viewer.md).
+unstuck_test(cli_view_test cli_view_test.cpp)

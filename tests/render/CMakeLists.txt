@@ -4,3 +4,7 @@ foreach(suite figure_test arena_figure_test path_record_test figure_set_test tim
   unstuck_test(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE unstuck_render)
 endforeach()
+
+# The replay page of unstuck view (docs/viewer.md).
+unstuck_test(replay_test replay_test.cpp)
+target_link_libraries(replay_test PRIVATE unstuck_render)
