@@ -43,7 +43,7 @@ TEST(TomlGuard, NonAsciiOutsideStringsAndCommentsIsASyntaxError) {
   EXPECT_NE(guard_error("a = \"x\"'y'\n").find("1:8: TOML syntax error: unexpected \"'\""),
             std::string::npos)
       << guard_error("a = \"x\"'y'\n");
-  // The multi-line string case of upstream issue #190.
+  // The multi-line string case of toml++'s #190.
   EXPECT_NE(guard_error("s = \"\"\"\\\n  \xc2\xa7\"\"\"\n").find("g.toml:2:3: TOML syntax error: "
                                                                "a non-ASCII character right after "
                                                                "a line-ending backslash"),

@@ -1,4 +1,4 @@
-// Whole-program tests of `unstuck detect --cycle-detector` (issue 16): the recurrence
+// Whole-program tests of `unstuck detect --cycle-detector`: the recurrence
 // detector's output against the library's, the interval detector's output unchanged by the
 // flag, the recurrence constants' flags and their refusals (exit 2 naming the flag, nothing
 // written), streaming in constant memory, and the scenario section through the CLI.

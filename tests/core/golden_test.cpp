@@ -1,4 +1,4 @@
-// Golden results: the referee of every speed-up (issue 4). A fixed scenario
+// Golden results: the referee of every speed-up. A fixed scenario
 // (tests/data/golden_scenario.toml, the built-in scenario as it was when the golden values were
 // made, so that later calibration does not move it) is run for a fixed seed, and each trial's
 // steps, found_all, patches_eaten and failure must equal tests/data/golden_results.txt exactly.

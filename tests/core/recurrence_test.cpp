@@ -1,5 +1,5 @@
 // The recurrence cycle detector against hand-computed values of docs/spec/recurrence.md, the
-// issue-16 targets on synthetic streams (loops whose lap time varies by ±40 %, a multi-lap
+// spec's targets on synthetic streams (loops whose lap time varies by ±40 %, a multi-lap
 // figure, drifts that never return, a constant stream), its refusals, and its lane-width
 // instances (W = 4 and 8, portable vectors) against the width-1 one, bit for bit.
 #include <gtest/gtest.h>
@@ -225,7 +225,7 @@ TEST(RecurrenceDetector, OnlyEveryStrideThSampleIsChecked) {
   EXPECT_GT(d3.level(), 0.5);  // the loop (7 s laps) was seen
 }
 
-// ---- Synthetic streams: the issue's targets, with the default (forager) constants -------------
+// ---- Synthetic streams: the spec's targets, with the default (forager) constants --------------
 
 // A stream of LSI-, RSI- and TS-like values that loops around a closed curve of radius `radius`
 // about (0.45, 0.42), each lap taking a time drawn uniformly in [0.6, 1.4]·lap (±40 %).
@@ -278,7 +278,7 @@ TEST(RecurrenceDetector, LoopWithLapTimeVaryingFortyPercentPassesHalfWithinThirt
   }
 }
 
-// The precessing orbit of issue 16: a figure of three loops of 12.6, 15.0 and 35.3 s that start
+// The forager's precessing orbit: a figure of three loops of 12.6, 15.0 and 35.3 s that start
 // and end at one point, over and over: the sensors return lap after lap, but the intervals
 // between threshold crossings repeat only every three.
 std::vector<std::array<double, 3>> three_loop_figure(int figures) {

@@ -1,7 +1,7 @@
 """Every relative link, image and backticked repository path of README.md and docs/ names a file
 or directory that exists, every section a link names after it (`[model.md](model.md), "Random
-streams"`) is a heading of that page, no page cites the project's issue tracker by number, and
-every docs/ page that code, comments or docstrings cite exists.
+streams"`) is a heading of that page, every docs/ page that code, comments or docstrings cite
+exists, and neither the pages nor the code cite the project's issue tracker by number.
 
 A link is `[text](target)` or `![alt](target)` outside code; its target is resolved against the
 page's own directory and must lie inside the repository (an `#anchor` part is dropped; http(s),
@@ -146,11 +146,15 @@ def test_the_section_check_finds_a_missing_heading(tmp_path):
     ]
 
 
-def issue_numbers(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
-    """`page:line: 'issue N'` for every citation of an issue by its number."""
-    return [f"{page.relative_to(repo)}:{number}: '{m.group(0)}'"
-            for number, line in enumerate(page.read_text(encoding="utf-8").splitlines(), start=1)
-            for m in ISSUE_NUMBER.finditer(line)]
+UPSTREAM = re.compile(r"[A-Za-z0-9_.+\-]+/[A-Za-z0-9_.+\-]+\s+$")
+
+
+def issue_numbers(repo: pathlib.Path, path: pathlib.Path) -> list[str]:
+    """`path:line: 'issue N'` for every citation of an issue by its number, but an upstream
+    repository's, named just before it ("marzer/tomlplusplus issues #190 and #295")."""
+    return [f"{path.relative_to(repo)}:{number}: '{m.group(0)}'"
+            for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1)
+            for m in ISSUE_NUMBER.finditer(line) if not UPSTREAM.search(line[:m.start()])]
 
 
 def test_no_page_cites_an_issue_number():
@@ -163,7 +167,8 @@ def test_the_issue_number_check_finds_each_form(tmp_path):
     (tmp_path / "docs").mkdir()
     (tmp_path / "README.md").write_text(
         "# Arena families (issue 15)\nfuzzing. (Issue 5.) and issues 4 and 14\n"
-        "the issue-4 figure, issue #3; upstream marzer/tomlplusplus #190; the issue's target\n")
+        "the issue-4 figure, issue #3; upstream marzer/tomlplusplus issues #190 and #295; the "
+        "issue's target\n")
     assert issue_numbers(tmp_path, tmp_path / "README.md") == [
         "README.md:1: 'issue 15'", "README.md:2: 'Issue 5'", "README.md:2: 'issues 4'",
         "README.md:3: 'issue-4'", "README.md:3: 'issue #3'"]
@@ -259,3 +264,15 @@ def test_the_citation_check_finds_a_missing_page(tmp_path):
         "src/a.cpp:2: 'docs/scenario.md': no such page",
         "src/b.py:1: 'docs/spec/gone.md': no such page",
     ]
+
+
+def test_no_code_cites_an_issue_number():
+    files = [f for f in code_files(REPO) if f != pathlib.Path(__file__).resolve()]
+    found = []
+    for path in files:
+        try:
+            found += issue_numbers(REPO, path)
+        except UnicodeDecodeError:
+            continue
+    assert not found, ("issue numbers in code or comments (say what the issue asked, or cite the "
+                       "doc page that has it):\n" + "\n".join(found))
