@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "../src/app/scenario_toml.hpp"
 #include "cli_fixture.hpp"
+#include "scenario_toml.hpp"
 #include "unstuck/fit.hpp"
 #include "unstuck/forager.hpp"
 

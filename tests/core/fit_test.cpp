@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../src/app/evaluation.hpp"
+#include "evaluation.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
