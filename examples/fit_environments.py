@@ -254,12 +254,12 @@ def evaluate(env, episodes_scale=1.0, seed=1):
     policies = normal_policies(env, gym_env)
     n_normal = max(2, int(env.normal_episodes * episodes_scale))
     # Normal running to fit on, then fresh normal episodes to judge false alarms on.
+    # The policies' episodes interleaved, so that the fit's held-out last recordings have both.
     train, fresh = [], []
-    for name, policy in policies.items():
-        for i in range(n_normal):
+    for i in range(n_normal):
+        for name, policy in policies.items():
             ep = run_episode(env, gym_env, policy, step_limit(env, name), 10_000 + i, rng)
             train.append(ep[0])
-        for i in range(n_normal):
             fresh.append(run_episode(env, gym_env, policy, step_limit(env, name), 20_000 + i, rng))
     long_enough = [t for t in train if len(t) >= 4]
     params, report = unstuck.fit_detectors(long_enough, dt=env.dt, detection_time=env.detection,
@@ -277,7 +277,8 @@ def evaluate(env, episodes_scale=1.0, seed=1):
         episodes = []
         for i in range(n_fault):
             ep = fault_episode(env, gym_env, prefix_policy, make, prefix, 30_000 + i, rng)
-            if len(ep[0]) - ep[3] < 2:  # the env ended it (a dropped pole): nothing to detect
+            # The env ended it within the detection time (a dropped pole): nothing to detect.
+            if (len(ep[0]) - ep[3]) * env.dt < env.detection:
                 ended[fault] = ended.get(fault, 0) + 1
                 continue
             episodes.append(ep)

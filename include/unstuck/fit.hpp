@@ -35,7 +35,8 @@ struct FitOptions {
   /// Level above which σ, c and r flag, in (0, 1). The fit sets the gate's τ_σ to it, so the
   /// gate's stasis part opens exactly where the stasis detector flags.
   double flag_level = 0.5;
-  /// Share of each recording, its end, kept out of the fit for the held-out check, in [0, 0.9].
+  /// Share kept out of the fit for the held-out check, in [0, 0.9]: of several recordings, the
+  /// last round(holdout · m) whole (at least one); of a single recording, its last steps.
   double holdout = 0.3;
   /// The fit aims each of the three detectors at margin · false_alarm_rate / 3 on the steps it
   /// sees, so that together, on steps it has not seen, they stay within the budget; in (0, 1].

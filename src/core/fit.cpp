@@ -476,20 +476,29 @@ FitResult fit_detectors(std::span<const Recording> recordings, std::size_t n, do
   o.validate(dt);
   check_recordings(recordings, n);
 
-  // The first (1 − holdout) of each recording is fitted, the rest held out.
+  // Several recordings: the last round(holdout · m) of them (at least one, when holdout > 0)
+  // are held out whole, so that the check sees what differs from one recording to the next.
+  // One recording: its last ⌊holdout · N⌋ steps are.
   std::vector<Recording> train, held;
-  for (const Recording& r : recordings) {
+  const std::size_t m = recordings.size();
+  if (m >= 2) {
+    std::size_t kept = o.holdout > 0.0 ? static_cast<std::size_t>(std::max(
+                                             1.0, std::round(o.holdout * static_cast<double>(m))))
+                                       : 0;
+    kept = std::min(kept, m - 1);
+    train.assign(recordings.begin(), recordings.end() - static_cast<std::ptrdiff_t>(kept));
+    held.assign(recordings.end() - static_cast<std::ptrdiff_t>(kept), recordings.end());
+  } else {
+    const Recording& r = recordings[0];
     const std::size_t steps = steps_of(r, n);
     auto kept = static_cast<std::size_t>(std::floor(o.holdout * static_cast<double>(steps)));
-    if (steps - kept < 2) kept = 0;
+    if (steps - kept < 2 || kept < 2) kept = 0;
     const std::size_t fitted = steps - kept;
-    Recording a{r.sensors.first(fitted * n), r.reward.empty() ? r.reward : r.reward.first(fitted)};
-    train.push_back(a);
-    if (kept >= 2) {
-      Recording b{r.sensors.subspan(fitted * n),
-                  r.reward.empty() ? r.reward : r.reward.subspan(fitted)};
-      held.push_back(b);
-    }
+    train.push_back(
+        {r.sensors.first(fitted * n), r.reward.empty() ? r.reward : r.reward.first(fitted)});
+    if (kept > 0)
+      held.push_back(
+          {r.sensors.subspan(fitted * n), r.reward.empty() ? r.reward : r.reward.subspan(fitted)});
   }
 
   FitResult result;

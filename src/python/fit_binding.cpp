@@ -269,8 +269,9 @@ void bind_fit(nb::module_& m) {
         "array of one value per step, or a list of those per recording. dt: the step [s];\n"
         "detection_time: how soon [s] a stream that stops changing must be flagged (required).\n"
         "Returns (DetectorParams, FitReport): each detector flags at most false_alarm_rate of\n"
-        "the steps (level above flag_level), checked on the last `holdout` of each recording,\n"
-        "which the fit does not see. Warns FitWarning, with the figure, when it cannot.");
+        "the steps (level above flag_level), checked on what it does not see: the last\n"
+        "round(holdout * m) of m recordings, or the last `holdout` of a single one. Warns\n"
+        "FitWarning, with the figure, when it cannot.");
 }
 
 }  // namespace unstuck::python

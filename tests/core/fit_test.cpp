@@ -251,7 +251,7 @@ TEST(FitForager, ProductiveForagerSensorsStayWithinTheBudget) {
   const ForagerModel model(paper_scenario());
   const Condition condition = *parse_condition("stasis+cyclic");
   std::vector<std::vector<double>> sensors, rewards;
-  for (int trial = 0; trial < 24; ++trial) {
+  for (int trial = 0; trial < 64; ++trial) {
     ForagerState s = model.make_state(trial_seed(1, condition, trial));
     std::vector<double> x, y, turn, lsi, rsi, ts, taste;
     std::vector<char> fed;
@@ -290,7 +290,10 @@ TEST(FitForager, ProductiveForagerSensorsStayWithinTheBudget) {
   FitOptions o;
   o.detection_time = 60.0;
   const FitResult f = fit_detectors(recordings, 3, model.scenario().dt, o);
-  EXPECT_LE(f.report.held_out.any.rate, kBudget) << f.report.message;
+  EXPECT_LE(f.report.held_out.any.rate, kBudget)
+      << f.report.message << " stasis " << f.report.held_out.stasis.rate << " cycle "
+      << f.report.held_out.cycle.rate << " recurrence " << f.report.held_out.recurrence.rate
+      << " recordings " << recordings.size();
   EXPECT_LE(f.report.training.any.rate, kBudget);
   // The forager's own constants stay the paper's: fitting returns new ones, it changes nothing.
   EXPECT_EQ(model.scenario().detectors, DetectorParams{});

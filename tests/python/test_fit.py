@@ -66,8 +66,9 @@ def test_several_recordings_with_rewards():
     recordings = [walk(40_000, 2, s) for s in (1, 2, 3)]
     rewards = [np.zeros(40_000), None, np.zeros(40_000)]
     params, report = unstuck.fit_detectors(recordings, rewards, dt=DT, detection_time=DETECTION)
-    assert report.training["any"]["steps"] == 3 * 28_000
-    assert report.held_out["any"]["steps"] == 3 * 12_000
+    # Of three recordings the last round(0.3 * 3) = 1 is held out whole.
+    assert report.training["any"]["steps"] == 2 * 40_000
+    assert report.held_out["any"]["steps"] == 40_000
     assert set(report.recurrence) == {
         "slots", "stride", "lag", "tolerance", "excursion", "growth", "decay"}
     assert params.tau_sigma == 0.5
