@@ -140,6 +140,7 @@ add_library(unstuck_io STATIC
   src/app/evaluation.cpp
   src/app/input_file.cpp
   src/app/journal.cpp
+  src/app/output_paths.cpp
   src/app/results_json.cpp
   src/app/run_lock.cpp
   src/app/scenario_checks.cpp

@@ -42,6 +42,7 @@ unstuck_test(journal_test journal_test.cpp)
 unstuck_test(cli_interrupt_test cli_interrupt_test.cpp)
 target_link_libraries(cli_interrupt_test PRIVATE util)
 unstuck_test(cli_bad_input_test cli_bad_input_test.cpp)
+unstuck_test(cli_hostile_test cli_hostile_test.cpp)  # hostile input: crashes, hangs, lost files
 unstuck_test(forager_numerical_test forager_numerical_test.cpp)
 unstuck_test(forager_stress_test forager_stress_test.cpp)
 unstuck_test(cli_atomic_write_test cli_atomic_write_test.cpp)

@@ -12,6 +12,7 @@
 #include "condition_names.hpp"
 #include "test_scenarios.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/limits.hpp"
 
 namespace unstuck {
 namespace {
@@ -293,6 +294,34 @@ TEST(Experiment, ValidationNamesTheSetting) {
   c = small_config(1);
   c.conditions.clear();
   EXPECT_EQ(message(c).rfind("conditions", 0), 0u) << message(c);
+}
+
+// The limits every front end shares (unstuck/limits.hpp): 100,000 threads used to abort the
+// process when they could not all be created; a condition twice ran its trials twice.
+TEST(Experiment, LimitsAreTheSharedOnes) {
+  auto message = [&](ExperimentConfig c) -> std::string {
+    try {
+      c.validate();
+    } catch (const InvalidInput& e) {
+      return e.what();
+    }
+    return "";
+  };
+  ExperimentConfig c = small_config(1);
+  c.threads = limits::kMaxThreads;
+  EXPECT_EQ(message(c), "");
+  c.threads = 100000;
+  EXPECT_EQ(message(c), "threads: expected 0 (all cores) or a count up to 1024, got 100000");
+  c = small_config(1);
+  c.trials = static_cast<int>(limits::kMaxTrials) + 1;
+  EXPECT_EQ(message(c).rfind("trials: expected a value in [1, 1000000]", 0), 0u) << message(c);
+  c = small_config(1);
+  c.max_steps = limits::kMaxSteps + 1;
+  EXPECT_EQ(message(c).rfind("max_steps: expected a value in [1, 10^12]", 0), 0u) << message(c);
+  c = small_config(1);
+  c.conditions = {c.conditions[0], c.conditions[0]};
+  EXPECT_EQ(message(c), "conditions: expected each condition once, got '" +
+                            std::string(c.conditions[0].name()) + "' twice");
 }
 
 }  // namespace

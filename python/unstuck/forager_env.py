@@ -49,7 +49,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ._unstuck import Scenario, _ForagerEnvs
+from ._unstuck import Scenario, _ForagerEnvs, _limits
 
 __all__ = ["ForagerEnv", "ForagerVectorEnv"]
 
@@ -79,8 +79,8 @@ def _check_options(action_mode: Any, condition: Any, max_steps: Any, render_mode
         )
     if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)):
         raise TypeError(f"max_steps: expected an int, got {type(max_steps).__name__}")
-    if max_steps < 1:
-        raise ValueError(f"max_steps: expected a value >= 1, got {max_steps}")
+    if max_steps < 1 or max_steps > _limits["max_steps"]:
+        raise ValueError(f"max_steps: expected a value in [1, 10**12], got {max_steps}")
     if render_mode is not None and render_mode not in ForagerEnv.metadata["render_modes"]:
         raise ValueError(
             f"render_mode: expected None or one of {ForagerEnv.metadata['render_modes']}, got "
@@ -263,8 +263,9 @@ class ForagerVectorEnv(VectorEnv):
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise TypeError(f"num_envs: expected an int, got {type(num_envs).__name__}")
-        if num_envs < 1:
-            raise ValueError(f"num_envs: expected a value >= 1, got {num_envs}")
+        if num_envs < 1 or num_envs > _limits["lanes"]:
+            raise ValueError(
+                f"num_envs: expected a value in [1, {_limits['lanes']}], got {num_envs}")
         if render_mode is not None:
             raise ValueError(f"render_mode: the vector env does not render, got {render_mode!r}")
         self.condition = _check_options(action_mode, condition, max_steps, None)

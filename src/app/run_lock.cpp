@@ -30,11 +30,31 @@ RunLock::RunLock(const std::filesystem::path& dir, const std::string& flag)
     : path_(dir / kRunLockName) {
   // A finishing holder removes the file while holding the lock: a process that opened the old
   // file then locks a file no longer in the directory, sees so, and tries again.
+  //
+  // The lock file is made with O_EXCL and opened with O_NOFOLLOW: a symbolic link there is
+  // refused (it would send the process id into whatever it points at), and a file found there
+  // is taken only if it is what a holder leaves: a regular file with one link holding a process
+  // id or nothing. Anything else is the user's, and is left alone.
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == EEXIST) fd = ::open(path_.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0 && errno == ENOENT) continue;  // removed by its holder between the two opens
+    if (fd < 0 && errno == ELOOP)
+      throw InvalidInput(flag + ": " + path_.string() +
+                         " is a symbolic link: expected the lock file of a run, or nothing (it "
+                         "was left as it is; remove it if it is not needed)");
     if (fd < 0)
       throw InvalidInput(flag + ": cannot create the lock " + path_.string() + ": " +
                          std::strerror(errno));
+    struct stat found = {};
+    if (::fstat(fd, &found) != 0 || !S_ISREG(found.st_mode) || found.st_nlink != 1 ||
+        found.st_size > 24 || (found.st_size > 0 && holder_of(fd).empty())) {
+      ::close(fd);
+      throw InvalidInput(flag + ": " + path_.string() +
+                         " is not a lock file of a run (expected a regular file holding a "
+                         "process id, or nothing): it was left as it is; remove it if it is "
+                         "not needed");
+    }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
       const std::string pid = error == EWOULDBLOCK ? holder_of(fd) : "";

@@ -14,6 +14,7 @@
 #include "input_file.hpp"
 #include "toml_guard.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/limits.hpp"
 
 namespace unstuck {
 
@@ -644,6 +645,10 @@ std::vector<KeyPart> key_parts(const Setting& s) {
       i = static_cast<std::size_t>(end - k.data()) + 1;
     }
     parts.push_back(std::move(part));
+    if (parts.size() > static_cast<std::size_t>(limits::kMaxTomlNesting))
+      throw InvalidInput(s.label.substr(0, 200) + (s.label.size() > 200 ? "..." : "") +
+                         ": expected a scenario key of at most " +
+                         std::to_string(limits::kMaxTomlNesting) + " dotted parts, got more");
     if (i == k.size()) return parts;
     if (k[i] != '.') bad();
     ++i;

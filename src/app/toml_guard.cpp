@@ -1,8 +1,10 @@
 #include "toml_guard.hpp"
 
 #include <cstdio>
+#include <vector>
 
 #include "unstuck/error.hpp"
+#include "unstuck/limits.hpp"
 
 namespace unstuck {
 
@@ -39,6 +41,88 @@ void guard_toml_text(std::string_view t, const std::string& source) {
     }
   };
   unsigned char last = '\n';  // last byte outside strings other than a space or tab
+  // Nesting depth, counted before toml++ recurses into it: every part of a dotted key (in a
+  // table header, a key line or an inline table) and every array or inline table opened. The
+  // stack holds what is open ('h' a table header's brackets, 'a' an array, 't' an inline table)
+  // and the key parts counted before it opened.
+  struct Open {
+    char kind;
+    int dots;
+  };
+  std::vector<Open> open;
+  bool in_key = true;    // at a key (the start of a line, in a header, after '{' or ',' in one)
+  int key_dots = 0;      // parts of the key being read, less one
+  int outer_dots = 0;    // key parts of the arrays and inline tables open around it
+  int header_depth = 0;  // tables the last [header] opened
+  const auto check_depth = [&] {
+    const long long depth = static_cast<long long>(header_depth) + outer_dots + key_dots +
+                            static_cast<long long>(open.size()) + 1;
+    if (depth > limits::kMaxTomlNesting)
+      fail("nested deeper than " + std::to_string(limits::kMaxTomlNesting) +
+           " levels (tables in tables, by dotted keys, headers or inline tables, and arrays in "
+           "arrays): expected at most " +
+           std::to_string(limits::kMaxTomlNesting));
+  };
+  const auto at_newline = [&] {
+    if (open.empty() || open.back().kind == 'h') {
+      open.clear();
+      in_key = true;
+      key_dots = 0;
+      outer_dots = 0;
+    }
+  };
+  const auto track_nesting = [&](unsigned char c) {
+    switch (c) {
+      case '\n':
+        at_newline();
+        break;
+      case '.':
+        if (in_key) {
+          ++key_dots;
+          check_depth();
+        }
+        break;
+      case '=':
+        in_key = false;
+        break;
+      case '[':
+      case '{': {
+        const bool header = c == '[' && in_key && (open.empty() || open.back().kind == 'h');
+        if (header && open.empty()) header_depth = 0;
+        open.push_back({header ? 'h' : c == '[' ? 'a' : 't', key_dots});
+        outer_dots += key_dots;
+        key_dots = 0;
+        in_key = header || c == '{';
+        check_depth();
+        break;
+      }
+      case ']':
+      case '}':
+        if (!open.empty()) {
+          const Open o = open.back();
+          open.pop_back();
+          outer_dots -= o.dots;
+          if (o.kind == 'h') {
+            if (open.empty()) {  // the end of the header: its table is key_dots + 1 deep
+              header_depth = key_dots + 1;
+              key_dots = 0;
+            }
+          } else {
+            key_dots = 0;
+            in_key = false;
+          }
+        }
+        break;
+      case ',':
+        if (!open.empty() && open.back().kind == 't') {
+          in_key = true;
+          key_dots = 0;
+        }
+        break;
+      default:
+        break;
+    }
+  };
   while (i < t.size()) {
     const unsigned char c = static_cast<unsigned char>(t[i]);
     // The buggy function misbehaves only for code points in two blocks; toml++ also scans bare
@@ -69,6 +153,7 @@ void guard_toml_text(std::string_view t, const std::string& source) {
           fail(std::string("unexpected ") + (c == '"' ? "'\"'" : "\"'\"") +
                " (a string starts a key or a value only)");
         if (c != ' ' && c != '\t') last = c;
+        track_nesting(c);
         if (c == '#') {
           state = State::comment;
         } else if (starts(i, "\"\"\"")) {
@@ -88,6 +173,7 @@ void guard_toml_text(std::string_view t, const std::string& source) {
         if (c == '\n') {
           state = State::normal;
           last = '\n';
+          at_newline();
         }
         advance(1);
         break;

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "interrupt.hpp"
 #include "figures.hpp"
 #include "journaled_run.hpp"
+#include "output_paths.hpp"
 #include "results_json.hpp"
 #include "scenario_checks.hpp"
 #include "scenario_toml.hpp"
@@ -34,7 +36,9 @@ namespace {
 // The scenario file (or the built-in scenario) with the --set settings applied.
 Scenario scenario_or_default(const std::string& path, const std::vector<std::string>& settings) {
   Scenario s = apply_settings(path.empty() ? paper_scenario() : load_scenario(path), settings);
-  warn_unreachable_patches(s, path.empty() ? std::string("the built-in scenario") : path, std::cerr);
+  std::string label = path.empty() ? std::string("the built-in scenario") : path;
+  for (const std::string& setting : settings) label += " --set " + setting;
+  warn_unreachable_patches(s, label, std::cerr);
   return s;
 }
 
@@ -226,6 +230,9 @@ int finish_reproduce(const ReproduceOptions& opt, const ExperimentConfig& config
 
 int run(const RunOptions& opt) {
   const Condition condition = condition_or_throw(opt.condition, "--condition");
+  const NamedPath inputs[] = {{"--scenario", opt.scenario}};
+  const NamedPath outputs[] = {{"--trace", opt.trace}, {"--figure", opt.figure}};
+  refuse_overlapping_paths(inputs, outputs);
   if (!opt.figure.empty()) check_figure_path(opt.figure, "--figure");
   const Scenario scenario = scenario_or_default(opt.scenario, opt.settings);
   const ForagerModel model(scenario);
@@ -249,6 +256,9 @@ int run(const RunOptions& opt) {
     struct Stopped {};
     AtomicFile trace(opt.trace);
     trace_on_stdout = trace.to_standard_output();
+    // A FIFO whose reader goes away: the write fails with EPIPE and is reported, rather than
+    // SIGPIPE ending the process without a word. (Standard output keeps the shell's convention.)
+    if (trace.writes_through() && !trace_on_stdout) std::signal(SIGPIPE, SIG_IGN);
     std::ostream& o = trace.stream();
     o << "step,x,y,heading,stasis,cyclic,gate,patches_left,taste,lsi,rsi,ts,lm,rm,chem_left,"
          "chem_right\n";
@@ -256,6 +266,7 @@ int run(const RunOptions& opt) {
     auto row = [&](const ForagerState& s) {
       if ((s.step & 0x3FF) == 0 && interrupt.flag().load(std::memory_order_relaxed))
         throw Stopped{};
+      if ((s.step & 0x3FF) == 0 && !o) trace.commit();  // a failed write: report it now
       o << s.step << ',' << format_double(s.position.x) << ',' << format_double(s.position.y)
         << ',' << format_double(s.heading) << ',' << format_double(s.stasis.level()) << ','
         << format_double(s.cycle.level()) << ',' << format_double(s.gate) << ','
@@ -384,6 +395,9 @@ int detect(const DetectOptions& opt) {
     rethrow_as_flag(e, "recurrence-");
   }
 
+  const NamedPath inputs[] = {{"input", opt.input}};
+  const NamedPath outputs[] = {{"--output", opt.output}};
+  refuse_overlapping_paths(inputs, outputs);
   InputFile in(opt.input, "input file");
   std::unique_ptr<AtomicFile> file;
   auto open_output = [&]() -> std::ostream& {
@@ -462,12 +476,16 @@ int arena(const ArenaOptions& opt) {
                               (*family == ArenaFamily::paper
                                    ? std::string()
                                    : " --seed " + std::to_string(opt.seed));
-  write_file_atomically(opt.write, "# Written by: " + command + "\n" + scenario_to_toml(s));
-  std::cout << "wrote arena family " << opt.family
-            << (*family == ArenaFamily::paper ? std::string(" (the built-in arena)")
-                                              : ", seed " + std::to_string(opt.seed))
-            << " (" << s.arena.barriers.size() << " barriers, " << s.arena.patches.size()
-            << " patches) to " << opt.write << "\n";
+  AtomicFile file(opt.write);
+  file.stream() << "# Written by: " + command + "\n" + scenario_to_toml(s);
+  file.commit();
+  // With the scenario on standard output (--write -), the note goes to stderr, out of its way.
+  (file.to_standard_output() ? std::cerr : std::cout)
+      << "wrote arena family " << opt.family
+      << (*family == ArenaFamily::paper ? std::string(" (the built-in arena)")
+                                        : ", seed " + std::to_string(opt.seed))
+      << " (" << s.arena.barriers.size() << " barriers, " << s.arena.patches.size()
+      << " patches) to " << opt.write << "\n";
   return 0;
 }
 

@@ -13,6 +13,7 @@
 
 #include "atomic_file.hpp"
 #include "figure_set.hpp"
+#include "output_paths.hpp"
 #include "report.hpp"
 #include "scenario_toml.hpp"
 #include "timeline_figure.hpp"
@@ -207,6 +208,9 @@ void write_trial_figure(const ForagerModel& model, Condition condition, std::uin
 }
 
 int render_trace(const RenderOptions& opt) {
+  const NamedPath inputs[] = {{"trace", opt.trace}, {"--scenario", opt.scenario}};
+  const NamedPath outputs[] = {{"--figure", opt.figure}, {"--timeline", opt.timeline}};
+  refuse_overlapping_paths(inputs, outputs);
   check_figure_path(opt.figure, "--figure");
   if (!opt.timeline.empty()) check_figure_path(opt.timeline, "--timeline");
   const Scenario scenario = opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario);

@@ -144,9 +144,15 @@ void JournaledRun::replace_previous_results() {
   std::error_code ec;
   if (!std::filesystem::is_directory(figures, ec)) return;
   std::vector<std::filesystem::path> drawn;
+  // Only the files a run writes there (times, path-CONDITION[-failure], timeline-CONDITION, as
+  // .svg and .png): anything else in figures/ is the user's, and stays.
   for (const auto& entry : std::filesystem::directory_iterator(figures)) {
     const std::filesystem::path ext = entry.path().extension();
-    if ((ext == ".svg" || ext == ".png") && !entry.is_directory()) drawn.push_back(entry.path());
+    const std::string stem = entry.path().stem().string();
+    const bool ours = stem == "times" || (stem.rfind("path-", 0) == 0 && stem.size() > 5) ||
+                      (stem.rfind("timeline-", 0) == 0 && stem.size() > 9);
+    if ((ext == ".svg" || ext == ".png") && ours && !entry.is_directory())
+      drawn.push_back(entry.path());
   }
   for (const std::filesystem::path& p : drawn) std::filesystem::remove(p);
 }

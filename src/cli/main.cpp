@@ -2,6 +2,7 @@
 // "unstuck: <what>" with exit status 2.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <utility>
 
 #include "commands.hpp"
 #include "figures.hpp"
@@ -64,6 +65,25 @@ std::vector<std::string> condition_list(const std::string& text) {
   return names;
 }
 
+// An empty string is a value, not "not given": `--scenario ''` is no file name, `--dt ''` no
+// number. Every option that takes a value is refused empty (--conditions and --families say
+// more about their lists themselves).
+void refuse_empty_values(const CLI::App& command) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0 || option->get_expected_max() == 0) continue;  // absent, or a flag
+    const std::string name = option->get_name();
+    if (name == "--conditions" || name == "--families") continue;
+    for (const std::string& value : option->results()) {
+      if (value.empty())
+        throw unstuck::InvalidInput(name + ": expected a value, got '' (an empty string)");
+    }
+  }
+  // Option groups (scenario's --write and --check) are subcommands without a name.
+  for (const CLI::App* group :
+       command.get_subcommands([](const CLI::App* a) { return a->get_name().empty(); }))
+    refuse_empty_values(*group);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,10 +97,10 @@ int main(int argc, char** argv) {
   auto* reproduce_cmd =
       app.add_subcommand("reproduce", "Run the paper's experiment (Table 1) and write results");
   reproduce_cmd->add_option("--trials", rep.trials, "Trials per condition")
-      ->check(CLI::Range(1, 1000000));
+      ->check(whole_range(1, unstuck::limits::kMaxTrials));
   reproduce_cmd->add_option("--seed", rep.seed, "Experiment seed")->check(seed_validator());
   reproduce_cmd->add_option("--threads", rep.threads, "Worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(whole_range(0, unstuck::limits::kMaxThreads));
   reproduce_cmd
       ->add_option("--lanes", rep.lanes,
                    "Trials each thread steps at once in SIMD lanes: at most 8 (AVX-512) or 4 "
@@ -89,7 +109,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({0, 1, 4, 8}))
       ->capture_default_str();
   reproduce_cmd->add_option("--max-steps", rep.max_steps, "Step limit per trial")
-      ->check(CLI::Range(1LL, 1000000000000LL));
+      ->check(whole_range(1, unstuck::limits::kMaxSteps));
   reproduce_cmd->add_option("--scenario", rep.scenario, "Scenario TOML file (default: built-in)");
   add_set_option(reproduce_cmd, rep.settings, "--scenario or the built-in scenario");
   reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
@@ -114,7 +134,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)")
       ->check(seed_validator());
   run_cmd->add_option("--trial", run_opts.trial, "Trial index: the trial reproduce runs")
-      ->check(CLI::Range(0, 1000000000));
+      ->check(whole_range(0, 1000000000));
   run_cmd
       ->add_option("--starts", run_opts.starts,
                    "Start poses as for reproduce: independent or shared")
@@ -123,7 +143,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--scenario", run_opts.scenario, "Scenario TOML file");
   add_set_option(run_cmd, run_opts.settings, "--scenario or the built-in scenario");
   run_cmd->add_option("--max-steps", run_opts.max_steps, "Step limit")
-      ->check(CLI::Range(1LL, 1000000000000LL));
+      ->check(whole_range(1, unstuck::limits::kMaxSteps));
   run_cmd->add_option("--trace", run_opts.trace, "Write a per-step CSV trace to this file");
   run_cmd->add_option("--figure", run_opts.figure, "Draw the path to this .svg or .png file");
 
@@ -210,18 +230,18 @@ int main(int argc, char** argv) {
   auto* evaluate_cmd = app.add_subcommand(
       "evaluate", "Score every stuck and loop detector on labelled traces (docs/detectors.md)");
   evaluate_cmd->add_option("--trials", eval.trials, "Trials per condition")
-      ->check(CLI::Range(1, 1000000))
+      ->check(whole_range(1, unstuck::limits::kMaxTrials))
       ->capture_default_str();
   evaluate_cmd->add_option("--seed", eval.seed, "Seed")
       ->check(seed_validator())
       ->capture_default_str();
   evaluate_cmd->add_option("--max-steps", eval.max_steps, "Steps per trace at most")
-      ->check(CLI::Range(1LL, 1000000000LL))
+      ->check(whole_range(1, 1000000000))
       ->capture_default_str();
   evaluate_cmd->add_option("--window", eval.window, "Steps of path each label looks at")
       ->capture_default_str();
   evaluate_cmd->add_option("--threads", eval.threads, "Worker threads (0: all)")
-      ->check(CLI::Range(0, 1024))
+      ->check(whole_range(0, unstuck::limits::kMaxThreads))
       ->capture_default_str();
   evaluate_cmd->add_option("--conditions", eval_conditions,
                            "Comma-separated agents whose traces are scored, of: " + table_names() +
@@ -239,13 +259,13 @@ int main(int argc, char** argv) {
   benchmark_cmd
       ->add_option("--arenas", bench.arenas,
                    "Arenas per family, seeds drawn from --seed (the paper family has one)")
-      ->check(CLI::Range(1, 100000))
+      ->check(whole_range(1, 100000))
       ->capture_default_str();
   benchmark_cmd->add_option("--trials", bench.trials, "Trials per arena and condition")
-      ->check(CLI::Range(1, 1000000))
+      ->check(whole_range(1, unstuck::limits::kMaxTrials))
       ->capture_default_str();
   benchmark_cmd->add_option("--max-steps", bench.max_steps, "Step limit per trial")
-      ->check(CLI::Range(1LL, 1000000000000LL))
+      ->check(whole_range(1, unstuck::limits::kMaxSteps))
       ->capture_default_str();
   benchmark_cmd
       ->add_option("--seed", bench.seed,
@@ -255,7 +275,7 @@ int main(int argc, char** argv) {
   benchmark_cmd->add_option("--conditions", bench_conditions,
                             "Comma-separated subset of: " + table_names() + " (default: all)");
   benchmark_cmd->add_option("--threads", bench.threads, "Worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(whole_range(0, unstuck::limits::kMaxThreads));
   benchmark_cmd
       ->add_option("--lanes", bench.lanes,
                    "Trials each thread steps at once in SIMD lanes, as for reproduce")
@@ -279,6 +299,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // CLI11 reports a mistyped command only as "A subcommand is required": name it instead.
     std::string what = e.what();
+    if (argc > 1 && argv[1][0] == '-' && what.find("subcommand is required") != std::string::npos) {
+      std::string names;
+      for (const CLI::App* c :
+           std::as_const(app).get_subcommands([](const CLI::App*) { return true; }))
+        names += (names.empty() ? "" : ", ") + c->get_name();
+      what =
+          "unknown option '" + std::string(argv[1]) + "' (expected a command first: " + names + ")";
+    }
     if (argc > 1 && argv[1][0] != '-') {
       try {
         (void)app.get_subcommand(argv[1]);
@@ -291,6 +319,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    for (const CLI::App* command : app.get_subcommands()) refuse_empty_values(*command);
     if (*reproduce_cmd) {
       if (reproduce_cmd->count("--conditions") > 0) rep.conditions = condition_list(rep_conditions);
       for (int i = 0; i < argc; ++i) rep.command_line += (i ? " " : "") + std::string(argv[i]);

@@ -6,17 +6,33 @@
 #include <thread>
 
 #include "unstuck/error.hpp"
+#include "unstuck/limits.hpp"
 #include "forager_batch.hpp"
 #include "unstuck/random.hpp"
 
 namespace unstuck {
 
 void ExperimentConfig::validate() const {
-  require(trials >= 1, "trials", "at least 1", trials);
-  require(threads >= 0, "threads", "0 (all cores) or more", threads);
-  require(max_steps >= 1, "max_steps", "at least 1", static_cast<double>(max_steps));
+  // Whole numbers, so written as such (require() writes a double: 1e+05).
+  if (trials < 1 || trials > limits::kMaxTrials)
+    throw InvalidInput("trials: expected a value in [1, " + std::to_string(limits::kMaxTrials) +
+                       "], got " + std::to_string(trials));
+  if (threads < 0 || threads > limits::kMaxThreads)
+    throw InvalidInput("threads: expected 0 (all cores) or a count up to " +
+                       std::to_string(limits::kMaxThreads) + ", got " + std::to_string(threads));
+  if (max_steps < 1 || max_steps > limits::kMaxSteps)
+    throw InvalidInput("max_steps: expected a value in [1, 10^12], got " +
+                       std::to_string(max_steps));
   require(lanes == 0 || lanes == 1 || lanes == 4 || lanes == 8, "lanes", "0, 1, 4 or 8", lanes);
   if (conditions.empty()) throw InvalidInput("conditions: expected at least one condition");
+  // A condition compared with itself says nothing, and its trials would be run twice.
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (conditions[j] == conditions[i])
+        throw InvalidInput("conditions: expected each condition once, got '" +
+                           std::string(conditions[i].name()) + "' twice");
+    }
+  }
 }
 
 int batch_width(int lanes, const ForagerModel& model) {

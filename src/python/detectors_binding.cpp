@@ -21,6 +21,7 @@
 #include "unstuck/detector_bank.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/limits.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -207,6 +208,16 @@ void make_bank(Bank* self, long long agents, long long sensors,
   if (sensors < 1)
     throw nb::value_error(
         ("n_sensors: expected at least 1 sensor, got " + std::to_string(sensors)).c_str());
+  // The shared limits (unstuck/limits.hpp): beyond them the bank cannot be allocated.
+  if (agents > limits::kMaxLanes)
+    throw nb::value_error(("n_agents: expected at most " + std::to_string(limits::kMaxLanes) +
+                           " agents, got " + std::to_string(agents))
+                              .c_str());
+  if (sensors > limits::kMaxBankSensors / agents)
+    throw nb::value_error(("n_agents * n_sensors: expected at most " +
+                           std::to_string(limits::kMaxBankSensors) + " sensors in all, got " +
+                           std::to_string(agents) + " * " + std::to_string(sensors))
+                              .c_str());
   try {
     new (self) Bank(static_cast<std::size_t>(agents), static_cast<std::size_t>(sensors),
                     params.value_or(DetectorParams{}));

@@ -26,6 +26,7 @@
 #include "scenario_toml.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/limits.hpp"
 #include "unstuck/forager.hpp"
 #include "unstuck/random.hpp"
 #if defined(UNSTUCK_PYTHON_RENDER)
@@ -261,13 +262,21 @@ std::shared_ptr<const ForagerModel> model_of(const std::string& scenario_toml) {
   }
 }
 
+// num_envs within the shared limits (unstuck/limits.hpp), checked before anything is allocated.
+std::size_t checked_num_envs(std::size_t n) {
+  if (n < 1 || n > static_cast<std::size_t>(limits::kMaxLanes))
+    throw nb::value_error(("num_envs: expected a value in [1, " +
+                           std::to_string(limits::kMaxLanes) + "], got " + std::to_string(n))
+                              .c_str());
+  return n;
+}
+
 class ForagerEnvs {
  public:
   ForagerEnvs(std::size_t n, const std::string& mode, const std::string& condition,
               long long max_steps, int lanes, const std::string& code,
               const std::string& scenario_toml)
-      : model_(model_of(scenario_toml)), n_(n), out_(n) {
-    if (n < 1) throw nb::value_error("num_envs: expected a value >= 1, got 0");
+      : model_(model_of(scenario_toml)), n_(checked_num_envs(n)), out_(n) {
     ActionMode m;
     if (mode == "motors")
       m = ActionMode::motors;
@@ -281,9 +290,9 @@ class ForagerEnvs {
       throw nb::value_error(("condition: unknown condition '" + condition + "' (expected " +
                              condition_choices() + ")")
                                 .c_str());
-    if (max_steps < 1)
+    if (max_steps < 1 || max_steps > limits::kMaxSteps)
       throw nb::value_error(
-          ("max_steps: expected a value >= 1, got " + std::to_string(max_steps)).c_str());
+          ("max_steps: expected a value in [1, 10^12], got " + std::to_string(max_steps)).c_str());
     BatchCode bc;
     if (code == "native")
       bc = BatchCode::native;

@@ -30,6 +30,7 @@
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
+#include "unstuck/limits.hpp"
 #include "unstuck/trial.hpp"
 
 namespace nb = nanobind;
@@ -103,7 +104,13 @@ void scenario_set(PyScenario& s, const std::string& key, nb::handle value) {
   s.settings.push_back(setting);
 }
 
-PyScenario scenario_load(const std::string& path) {
+// path: a str or any os.PathLike (pathlib.Path), as open() takes; bytes are refused.
+PyScenario scenario_load(nb::handle path_arg) {
+  nb::object text = nb::module_::import_("os").attr("fspath")(path_arg);
+  if (!nb::isinstance<nb::str>(text))
+    throw nb::type_error("path: expected a str or os.PathLike of str, got bytes");
+  const std::string path = nb::cast<std::string>(text);
+  if (path.empty()) throw nb::value_error("path: expected a file name, got ''");
   try {
     return PyScenario{load_scenario(path), path, {}};
   } catch (const InvalidInput& e) {
@@ -216,9 +223,17 @@ nb::tuple run_py(const std::string& condition_name_arg, std::uint64_t seed, int 
   const Starts starts = starts_arg(starts_arg_);
   if (trial < 0)
     throw nb::value_error(("trial: expected a value >= 0, got " + std::to_string(trial)).c_str());
-  if (max_steps < 1)
+  if (max_steps < 1 || max_steps > limits::kMaxSteps)
     throw nb::value_error(
-        ("max_steps: expected a value >= 1, got " + std::to_string(max_steps)).c_str());
+        ("max_steps: expected a value in [1, 10^12], got " + std::to_string(max_steps)).c_str());
+  // The trace is held in memory, a row per step: one that could outgrow it is refused.
+  if (trace_on && max_steps > limits::kMaxTraceSteps)
+    throw nb::value_error(
+        ("max_steps: expected at most " + std::to_string(limits::kMaxTraceSteps) +
+         " with trace=True (a trace row per step, " + std::to_string(limits::kTraceRowBytes) +
+         " bytes each, is held in memory), got " + std::to_string(max_steps) +
+         "; pass trace=False, or write the trace to a file with `unstuck run --trace FILE`")
+            .c_str());
   std::optional<ForagerModel> model;
   try {
     model.emplace(scenario_or_paper(scenario));
@@ -322,6 +337,16 @@ std::string reproduce_json(const std::optional<std::vector<std::string>>& condit
 }  // namespace
 
 void bind_simulation(nb::module_& m) {
+  // The limits every front end shares (unstuck/limits.hpp), for the Python-side checks.
+  nb::dict shared_limits;
+  shared_limits["threads"] = limits::kMaxThreads;
+  shared_limits["trials"] = limits::kMaxTrials;
+  shared_limits["max_steps"] = limits::kMaxSteps;
+  shared_limits["trace_steps"] = limits::kMaxTraceSteps;
+  shared_limits["toml_nesting"] = limits::kMaxTomlNesting;
+  shared_limits["lanes"] = limits::kMaxLanes;
+  shared_limits["sweep_jobs"] = limits::kMaxSweepJobs;
+  m.attr("_limits") = shared_limits;
   nb::class_<PyScenario>(
       m, "Scenario",
       "A world and forager: the arena, food, body, network, detectors and conditions of a\n"

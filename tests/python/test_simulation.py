@@ -224,7 +224,7 @@ def test_reproduce_releases_the_gil():
     [(lambda: unstuck.run("lazy"), r"^condition: unknown condition 'lazy'"),
      (lambda: unstuck.run("stasis", starts="same"), r"^starts: unknown start mode 'same'"),
      (lambda: unstuck.run("stasis", trial=-1), r"^trial: expected a value >= 0, got -1$"),
-     (lambda: unstuck.run("stasis", max_steps=0), r"^max_steps: expected a value >= 1"),
+     (lambda: unstuck.run("stasis", max_steps=0), r"^max_steps: expected a value in \[1, 10\^12\]"),
      (lambda: unstuck.reproduce(conditions=["stasis", "x"]),
       r"^conditions: unknown condition 'x'"),
      (lambda: unstuck.reproduce(trials=0), r"trials")],
