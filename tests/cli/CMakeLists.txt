@@ -5,6 +5,7 @@ unstuck_test(cli_strategies_test cli_strategies_test.cpp)  # [strategies.NAME], 
 unstuck_test(cli_recurrence_test cli_recurrence_test.cpp)  # detect --cycle-detector
 unstuck_test(cli_arena_test cli_arena_test.cpp)  # unstuck arena
 unstuck_test(cli_bad_input_test cli_bad_input_test.cpp)
+unstuck_test(cli_hostile_test cli_hostile_test.cpp)  # hostile input: crashes, hangs, lost files
 unstuck_test(cli_interrupt_test cli_interrupt_test.cpp)
 target_link_libraries(cli_interrupt_test PRIVATE util)
 unstuck_test(cli_atomic_write_test cli_atomic_write_test.cpp)
