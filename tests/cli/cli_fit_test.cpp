@@ -125,6 +125,12 @@ TEST_F(CliFitTest, BadFlagsAreRefusedNamingThem) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--detection-time: expected --fit NORMAL.csv with it"), std::string::npos)
       << r.err;
+  // The tables may not be written over the log they are fitted to.
+  const auto before = std::filesystem::file_size(path("normal.csv"));
+  r = run({"detect", "--fit", normal, "--detection-time", "30", "--write-detectors", normal});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--write-detectors"), std::string::npos) << r.err;
+  EXPECT_EQ(std::filesystem::file_size(path("normal.csv")), before);
   r = run({"detect"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("input: expected a sensor log CSV"), std::string::npos) << r.err;
