@@ -349,7 +349,9 @@ def forager_line(trials=40):
     print("\n### The forager (stasis+cyclic traces that found all food, seed 1)\n")
     print(f"fitted to {half} traces, judged on {len(sensors) - half} others ({steps} steps): "
           f"fitted {100 * fitted_rate:.2f} %, paper's constants {100 * paper_rate:.2f} % of steps "
-          f"flagged (level > 0.5)")
+          f"flagged (level > 0.5); the fit's own held-out check (its last "
+          f"{report.held_out['any']['steps']} steps) {100 * report.held_out['any']['rate']:.2f} %, "
+          f"reached: {report.reached} {report.message}")
     print(f"fitted: tau_s {params.tau_s:.4g} (paper {paper.tau_s}), k2 {params.k2:.4g} "
           f"({paper.k2}), k1 {params.k1:.4g} ({paper.k1}), alpha_tau {params.alpha_tau:.4g} "
           f"({paper.alpha_tau}), window {params.window:.4g} ({paper.window}), k3 "
