@@ -490,7 +490,7 @@ void BM_FitDetectors_1e6x8(benchmark::State& st) {
   }
   FitOptions o;
   o.detection_time = 60.0;
-  const Recording r{v, {}};
+  const unstuck::Recording r{v, {}};  // fit.hpp's, not this file's trace recording
   for (auto _ : st) benchmark::DoNotOptimize(fit_detectors({&r, 1}, n, 0.1, o));
 }
 BENCHMARK(BM_FitDetectors_1e6x8)->Unit(benchmark::kMillisecond)->UseRealTime();
