@@ -406,46 +406,37 @@ TEST(RecurrenceDetector, RefusesNonFiniteSamplesAndChangesNothing) {
 
 // ---- Lane widths: the W-lane instance gives each lane the width-1 bits ------------------------
 
-// The template's whole state, for one lane (plain values) or W (LaneArray: vector types are
-// never template arguments, see lanes/types.hpp). The class keeps the same, privately.
-struct OneState {
-  std::vector<double> last, work, ring;
-  std::vector<std::int64_t> ring_ready, ring_away;
-  double r = 0.0;
-  std::int64_t phase = 0, checks = 0, pos = 0, last_return = 0;
-  OneState(const RecurrenceParams& p, std::size_t n)
-      : last(n),
-        work(n + static_cast<std::size_t>(p.slots)),
-        ring(static_cast<std::size_t>(p.slots) * n),
-        ring_ready(static_cast<std::size_t>(p.slots)),
-        ring_away(static_cast<std::size_t>(p.slots)) {}
+// The template's whole state, for one lane (the struct RecurrenceDetector keeps) or W
+// (ArrayLanes: vector types are never template arguments, see lanes/vectors.hpp), and its
+// working space.
+struct OneState : RecurrenceState {
+  std::vector<double> work;
+  OneState(const RecurrenceParams& p, std::size_t n) : work(n) {
+    last.assign(n, 0.0);
+    ring.assign(static_cast<std::size_t>(p.slots) * n, 0.0);
+    ring_ready.assign(static_cast<std::size_t>(p.slots), 0);
+    ring_away.assign(static_cast<std::size_t>(p.slots), 0);
+  }
   template <class Count>
   void update(const RecurrenceParams& p, const double* in, Count count) {
-    recurrence_lanes::recurrence_update<1>(p, kDt, last.data(), work.data(), ring.data(),
-                                           ring_ready.data(), ring_away.data(), r, phase, checks,
-                                           pos, last_return, in, -1, count);
+    recurrence_lanes::recurrence_update<1>(p, kDt, *this, work.data(), in, -1, count);
   }
 };
 
 template <int W>
-struct LanesState {
+struct LanesState : BasicRecurrenceState<ArrayLanes<W>> {
   using O = recurrence_lanes::Ops<W>;
-  RealLanes<W> last, work, ring;
-  IntLanes<W> ring_ready, ring_away;
-  typename O::Real r{};
-  typename O::Int phase{}, checks{}, pos{}, last_return{};
-  LanesState(const RecurrenceParams& p, std::size_t n)
-      : last(n),
-        work(n + static_cast<std::size_t>(p.slots)),
-        ring(static_cast<std::size_t>(p.slots) * n),
-        ring_ready(static_cast<std::size_t>(p.slots)),
-        ring_away(static_cast<std::size_t>(p.slots)) {}
+  RealLanes<W> work;
+  LanesState(const RecurrenceParams& p, std::size_t n) : work(n) {
+    this->last = RealLanes<W>(n);
+    this->ring = RealLanes<W>(static_cast<std::size_t>(p.slots) * n);
+    this->ring_ready = IntLanes<W>(static_cast<std::size_t>(p.slots));
+    this->ring_away = IntLanes<W>(static_cast<std::size_t>(p.slots));
+  }
   template <class Count>
   void update(const RecurrenceParams& p, const typename O::Real* in, typename O::Int on,
               Count count) {
-    recurrence_lanes::recurrence_update<W>(p, kDt, last.data(), work.data(), ring.data(),
-                                           ring_ready.data(), ring_away.data(), r, phase, checks,
-                                           pos, last_return, in, on, count);
+    recurrence_lanes::recurrence_update<W>(p, kDt, *this, work.data(), in, on, count);
   }
 };
 

@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -67,6 +68,95 @@ struct GateParams {
   friend bool operator==(const GateParams&, const GateParams&) = default;
 };
 
+/// The lane types of one sensor stream with a run-time number of sensors: the detectors'
+/// states below for StasisDetector, CycleDetector and RecurrenceDetector. (The forager keeps
+/// the same states for its three watched sensors in fixed arrays, one lane per trial, and
+/// DetectorBank in blocks of SIMD lanes.) Masks are integers with all bits set (−1) for true.
+struct StreamLanes {
+  using Real = double;
+  using Int = std::int64_t;
+  using Sensors = std::vector<double>;         ///< one value per sensor
+  using RealArray = std::vector<double>;       ///< a run-time number of Real
+  using IntArray = std::vector<std::int64_t>;  ///< a run-time number of Int
+};
+
+// Each detector's state, declared once: the fields of BasicStasisState<T> and its siblings, as
+// X(type, name), type a member type of the lane types T (Real, Int, Sensors: one per sensor,
+// RealArray, IntArray). The structs below are made from these lists, and so is every list of
+// their fields (BasicForagerState::for_each_field, through which the forager's batches load
+// and store lanes, its fixed-point key and the tests' comparisons go).
+
+/// The stasis detector: the previous sample, σ, the last normalised rate of change, and all
+/// ones once a sample has been seen.
+#define UNSTUCK_STASIS_FIELDS(X) \
+  X(Sensors, previous)           \
+  X(Real, sigma)                 \
+  X(Real, rate)                  \
+  X(Int, started)
+/// The cycle detector: the previous sample, the adaptive thresholds τ, the times of each
+/// sensor's last two events (NaN: none yet), c, the index of the last sample (−1 before any)
+/// and the last sample's similar-interval events.
+#define UNSTUCK_CYCLE_FIELDS(X) \
+  X(Sensors, previous)          \
+  X(Sensors, tau)               \
+  X(Sensors, e0)                \
+  X(Sensors, e1)                \
+  X(Real, c)                    \
+  X(Int, k)                     \
+  X(Int, hits)
+/// The recurrence detector (docs/spec/recurrence.md): the last check's sample, the ring of
+/// RecurrenceParams::slots samples (sensor-major: sensor i of slot j at i·slots + j) with each
+/// slot's flags (all ones once old enough; all ones once the stream has been away from it), r,
+/// the samples since the last check, the checks so far, the next check's slot (checks mod
+/// slots) and whether the last check found a return (all ones).
+#define UNSTUCK_RECURRENCE_FIELDS(X) \
+  X(Sensors, last)                   \
+  X(RealArray, ring)                 \
+  X(IntArray, ring_ready)            \
+  X(IntArray, ring_away)             \
+  X(Real, r)                         \
+  X(Int, phase)                      \
+  X(Int, checks)                     \
+  X(Int, pos)                        \
+  X(Int, last_return)
+
+#define UNSTUCK_DECLARE_FIELD(type, name) typename T::type name{};
+
+/// The stasis detector's state over the lane types T (UNSTUCK_STASIS_FIELDS).
+template <class T>
+struct BasicStasisState {
+  UNSTUCK_STASIS_FIELDS(UNSTUCK_DECLARE_FIELD)
+  typename T::Real level() const { return sigma; }
+  typename T::Real last_rate() const { return rate; }
+  std::size_t sensors() const { return std::size(previous); }
+};
+
+/// The cycle detector's state over the lane types T (UNSTUCK_CYCLE_FIELDS).
+template <class T>
+struct BasicCycleState {
+  UNSTUCK_CYCLE_FIELDS(UNSTUCK_DECLARE_FIELD)
+  typename T::Real level() const { return c; }
+  typename T::Real threshold(std::size_t i) const { return tau[i]; }
+  typename T::Int last_hits() const { return hits; }
+  typename T::Int samples() const { return k + 1; }
+  std::size_t sensors() const { return std::size(previous); }
+};
+
+/// The recurrence detector's state over the lane types T (UNSTUCK_RECURRENCE_FIELDS).
+template <class T>
+struct BasicRecurrenceState {
+  UNSTUCK_RECURRENCE_FIELDS(UNSTUCK_DECLARE_FIELD)
+  typename T::Real level() const { return r; }
+  std::size_t sensors() const { return std::size(last); }
+};
+
+#undef UNSTUCK_DECLARE_FIELD
+
+/// The detectors' states of one stream.
+using StasisState = BasicStasisState<StreamLanes>;
+using CycleState = BasicCycleState<StreamLanes>;
+using RecurrenceState = BasicRecurrenceState<StreamLanes>;
+
 /// Stasis level σ in [0, 1]: grows while the sensors are unchanging and no reward comes.
 class StasisDetector {
  public:
@@ -81,20 +171,19 @@ class StasisDetector {
   /// still: the same bits as those calls, with their checks made once.
   double observe_repeatedly(std::span<const double> sensors, double reward, long long times);
 
-  double level() const { return sigma_; }
+  double level() const { return state_.sigma; }
   /// Normalised rate of sensor change of the last sample [units/s] (0 at k = 0).
-  double last_rate() const { return rate_; }
-  std::size_t sensors() const { return previous_.size(); }
+  double last_rate() const { return state_.rate; }
+  std::size_t sensors() const { return state_.previous.size(); }
   const StasisParams& params() const { return params_; }
   double dt() const { return dt_; }
+  /// The whole state (the spec's variables).
+  const StasisState& state() const { return state_; }
 
  private:
   StasisParams params_;
   double dt_;
-  std::vector<double> previous_;
-  double sigma_ = 0.0;
-  double rate_ = 0.0;
-  std::int64_t started_ = 0;  // all ones once a sample has been seen
+  StasisState state_;
 };
 
 /// Cyclic level c in [0, 1]: grows when sensor events (upward crossings of an adaptive
@@ -109,27 +198,23 @@ class CycleDetector {
   /// observe(sensors) `times` (>= 1) times with the same sample (as StasisDetector's).
   double observe_repeatedly(std::span<const double> sensors, long long times);
 
-  double level() const { return c_; }
+  double level() const { return state_.c; }
   /// Adaptive threshold τ_i of sensor i.
-  double threshold(std::size_t i) const { return tau_[i]; }
+  double threshold(std::size_t i) const { return state_.tau[i]; }
   /// Number of similar-interval events of the last sample.
-  int last_hits() const { return static_cast<int>(hits_); }
+  int last_hits() const { return static_cast<int>(state_.hits); }
   /// Samples observed so far (the detector's clock: sample k is at time k·dt).
-  long long samples() const { return k_ + 1; }
-  std::size_t sensors() const { return previous_.size(); }
+  long long samples() const { return state_.k + 1; }
+  std::size_t sensors() const { return state_.previous.size(); }
   const CycleParams& params() const { return params_; }
   double dt() const { return dt_; }
+  /// The whole state (the spec's variables).
+  const CycleState& state() const { return state_; }
 
  private:
   CycleParams params_;
   double dt_;
-  std::vector<double> previous_;
-  std::vector<double> tau_;
-  std::vector<double> e0_;  // time of the event before the last [s]; NaN = none yet
-  std::vector<double> e1_;  // time of the last event [s]; NaN = none yet
-  double c_ = 0.0;
-  std::int64_t k_ = -1;
-  std::int64_t hits_ = 0;
+  CycleState state_;
 };
 
 /// Recurrence level r in [0, 1]: grows while the sensors keep returning close to states they
@@ -146,28 +231,22 @@ class RecurrenceDetector {
   /// Feeds sample k; returns r after the update. Throws as StasisDetector::observe does.
   double observe(std::span<const double> sensors);
 
-  double level() const { return r_; }
+  double level() const { return state_.r; }
   /// Whether the last check found a return (false before the first check).
-  bool last_return() const { return last_return_ != 0; }
+  bool last_return() const { return state_.last_return != 0; }
   /// Checks so far: one at every stride-th sample.
-  long long checks() const { return checks_; }
-  std::size_t sensors() const { return last_.size(); }
+  long long checks() const { return state_.checks; }
+  std::size_t sensors() const { return state_.last.size(); }
   const RecurrenceParams& params() const { return params_; }
   double dt() const { return dt_; }
+  /// The whole state (the spec's variables).
+  const RecurrenceState& state() const { return state_; }
 
  private:
   RecurrenceParams params_;
   double dt_;
-  std::vector<double> last_;              // the last check's sample
-  std::vector<double> work_;              // working space of observe()
-  std::vector<double> ring_;              // sensor-major: sensor i of slot j at i·slots + j
-  std::vector<std::int64_t> ring_ready_;  // all ones once a slot's sample is old enough
-  std::vector<std::int64_t> ring_away_;   // all ones once the stream has gone beyond η from it
-  double r_ = 0.0;
-  std::int64_t phase_ = 0;   // samples since the last check
-  std::int64_t checks_ = 0;  // checks so far
-  std::int64_t pos_ = 0;     // the slot of the next check's sample: checks_ mod slots
-  std::int64_t last_return_ = 0;
+  RecurrenceState state_;
+  std::vector<double> work_;  // working space of observe(): one value per sensor
 };
 
 /// Weight of the gated synapses for stasis level sigma and cyclic level c (both in [0, 1]).

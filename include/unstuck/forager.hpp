@@ -179,49 +179,7 @@ struct ScalarLanes {
   using RealArray = std::vector<double>;  ///< a run-time number of Real
   using IntArray = std::vector<std::int64_t>;
   using Counts = std::vector<double>;
-};
-
-/// The stasis detector's state for the forager's three watched sensors (LSI, RSI, TS): the
-/// spec's σ, the last normalised rate of change and the previous sample.
-template <class T>
-struct BasicStasisState {
-  typename T::Real previous[3]{};
-  typename T::Real sigma{};
-  typename T::Real rate{};
-  typename T::Int started{};  ///< all ones once a sample has been seen
-  typename T::Real level() const { return sigma; }
-  typename T::Real last_rate() const { return rate; }
-};
-
-/// The cycle detector's state for the three watched sensors: the adaptive thresholds, the times
-/// of each sensor's last two events (NaN: none yet), c, the clock and the last sample's hits.
-template <class T>
-struct BasicCycleState {
-  typename T::Real previous[3]{}, tau[3]{}, e0[3]{}, e1[3]{};
-  typename T::Real c{};
-  typename T::Int k{};     ///< index of the last sample (−1 before any)
-  typename T::Int hits{};  ///< similar-interval events of the last sample
-  typename T::Real level() const { return c; }
-  typename T::Real threshold(std::size_t i) const { return tau[i]; }
-  typename T::Int last_hits() const { return hits; }
-  typename T::Int samples() const { return k + 1; }
-  static constexpr std::size_t sensors() { return 3; }
-};
-
-/// The recurrence detector's state (docs/spec/recurrence.md) for the three watched sensors, kept
-/// up by the conditions whose gate it feeds: the last check's sample, the ring of
-/// detectors.recurrence.slots samples (sensor-major: sensor i of slot j at i·slots + j) with each
-/// slot's flags (all ones once old enough; once the stream has been away from it), r, the samples
-/// since the last check, the checks so far, the next check's slot and whether the last check
-/// found a return.
-template <class T>
-struct BasicRecurrenceState {
-  typename T::Real last[3]{};
-  typename T::RealArray ring;
-  typename T::IntArray ring_ready, ring_away;
-  typename T::Real r{};
-  typename T::Int phase{}, checks{}, pos{}, last_return{};
-  typename T::Real level() const { return r; }
+  using Sensors = double[3];  ///< the detectors' watched sensors: LSI, RSI, TS
 };
 
 /// The escape strategies' state (docs/strategies.md); a lane's fields are those of its

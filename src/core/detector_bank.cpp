@@ -23,9 +23,11 @@
 #include <immintrin.h>
 #endif
 
-#include "lanes/types.hpp"
+#include "lanes/vectors.hpp"
+#include "unstuck/ctrnn.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/portable_math.hpp"
+#include "unstuck/random.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define UNSTUCK_BANK_NATIVE 1  // as UNSTUCK_NATIVE_LANES (lanes/prelude.hpp)
@@ -33,15 +35,32 @@
 
 namespace unstuck {
 
+/// One block's state: W agents' stasis and cycle detectors.
+template <int W>
+struct BankBlock {
+  BasicStasisState<ArrayLanes<W>> stasis;
+  BasicCycleState<ArrayLanes<W>> cycle;
+};
+
+struct DetectorBank::Blocks {
+  // The blocks of the bank's width (the other vector stays empty), and the kernel's room for one
+  // block's sample.
+  std::vector<BankBlock<4>> four;
+  std::vector<BankBlock<8>> eight;
+  RealLanes<4> scratch_four;
+  RealLanes<8> scratch_eight;
+};
+
 namespace bank_portable {
 #define UNSTUCK_LANES_ISA 0
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
 #include "lanes/bank.inl"
 void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
-             const double* reward, double* reals, std::int64_t* ks, double* scratch,
-             double* stasis, double* cyclic, double* gate) {
-  bank_observe<8>(p, n, m, sensors, reward, reals, ks, scratch, stasis, cyclic, gate);
+             const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
+             double* gate) {
+  bank_observe<8>(p, n, m, sensors, reward, b.eight.data(), b.scratch_eight.data(), stasis, cyclic,
+                  gate);
 }
 #undef UNSTUCK_LANES_ISA
 }  // namespace bank_portable
@@ -55,9 +74,10 @@ namespace bank_avx2 {
 #include "lanes/detectors.inl"
 #include "lanes/bank.inl"
 void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
-             const double* reward, double* reals, std::int64_t* ks, double* scratch,
-             double* stasis, double* cyclic, double* gate) {
-  bank_observe<4>(p, n, m, sensors, reward, reals, ks, scratch, stasis, cyclic, gate);
+             const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
+             double* gate) {
+  bank_observe<4>(p, n, m, sensors, reward, b.four.data(), b.scratch_four.data(), stasis, cyclic,
+                  gate);
 }
 #undef UNSTUCK_LANES_ISA
 }  // namespace bank_avx2
@@ -71,9 +91,10 @@ namespace bank_avx512 {
 #include "lanes/detectors.inl"
 #include "lanes/bank.inl"
 void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
-             const double* reward, double* reals, std::int64_t* ks, double* scratch,
-             double* stasis, double* cyclic, double* gate) {
-  bank_observe<8>(p, n, m, sensors, reward, reals, ks, scratch, stasis, cyclic, gate);
+             const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
+             double* gate) {
+  bank_observe<8>(p, n, m, sensors, reward, b.eight.data(), b.scratch_eight.data(), stasis, cyclic,
+                  gate);
 }
 #undef UNSTUCK_LANES_ISA
 }  // namespace bank_avx512
@@ -122,6 +143,43 @@ Choice choose(DetectorBank::Code code) {
 
 }  // namespace
 
+namespace {
+
+// Lane l of a block to the state of a detector that has seen no sample.
+template <int W>
+void clear_lane(BankBlock<W>& b, std::size_t n_sensors, int l) {
+  for (std::size_t i = 0; i < n_sensors; ++i) {
+    b.stasis.previous[i][l] = 0.0;
+    b.cycle.previous[i][l] = 0.0;
+    b.cycle.tau[i][l] = 0.0;
+    b.cycle.e0[i][l] = kNaN;
+    b.cycle.e1[i][l] = kNaN;
+  }
+  b.stasis.sigma[l] = 0.0;
+  b.stasis.rate[l] = 0.0;
+  b.stasis.started[l] = 0;
+  b.cycle.c[l] = 0.0;
+  b.cycle.k[l] = -1;
+  b.cycle.hits[l] = 0;
+}
+
+// Every block of `blocks` (n_agents at W a block), each lane fresh, the padding of the last one
+// too.
+template <int W>
+void make_blocks(std::vector<BankBlock<W>>& blocks, std::size_t n_agents, std::size_t n_sensors) {
+  blocks.resize((n_agents + W - 1) / W);
+  for (BankBlock<W>& b : blocks) {
+    b.stasis.previous = RealLanes<W>(n_sensors);
+    b.cycle.previous = RealLanes<W>(n_sensors);
+    b.cycle.tau = RealLanes<W>(n_sensors);
+    b.cycle.e0 = RealLanes<W>(n_sensors);
+    b.cycle.e1 = RealLanes<W>(n_sensors);
+    for (int l = 0; l < W; ++l) clear_lane(b, n_sensors, l);
+  }
+}
+
+}  // namespace
+
 DetectorBank::DetectorBank(const DetectorParams& params, std::size_t n_agents,
                            std::size_t n_sensors, Code code)
     : params_(params), n_agents_(n_agents), n_sensors_(n_sensors) {
@@ -133,39 +191,61 @@ DetectorBank::DetectorBank(const DetectorParams& params, std::size_t n_agents,
   const Choice c = choose(code);
   lanes_ = c.lanes;
   kernel_ = c.kernel;
+  // Per block, 5 arrays of n_sensors vectors of 8 doubles at most.
   constexpr std::size_t limit = std::numeric_limits<std::size_t>::max() / sizeof(double) / 16;
-  require(n_sensors <= limit / 8 / kSensorFields, "sensors", "fewer sensors",
-          static_cast<double>(n_sensors));
-  const std::size_t lanes = static_cast<std::size_t>(lanes_);
-  real_block_ = (kPerSensor + kSensorFields * n_sensors) * lanes;
-  const std::size_t blocks = (n_agents + lanes - 1) / lanes;
-  require(blocks <= limit / real_block_, "agents", "fewer agents", static_cast<double>(n_agents));
-  reals_.assign((blocks * real_block_ + 7) / 8, RealLine{});
-  ks_.assign((blocks * lanes + 7) / 8, IntLine{});
-  scratch_.assign((2 * n_sensors * lanes + 7) / 8, RealLine{});
-  // Every lane starts fresh, the padding of the last block too.
-  for (std::size_t a = 0; a < blocks * lanes; ++a) {
-    for (std::size_t i = 0; i < n_sensors_; ++i) {
-      reals()[real_index(a, kPerSensor + 2 * n_sensors_ + i)] = kNaN;  // e0
-      reals()[real_index(a, kPerSensor + 3 * n_sensors_ + i)] = kNaN;  // e1
-    }
-    ks()[a] = -1;
+  require(n_sensors <= limit / 8 / 5, "sensors", "fewer sensors", static_cast<double>(n_sensors));
+  require(n_agents <= limit / (8 * 5 * n_sensors), "agents", "fewer agents",
+          static_cast<double>(n_agents));
+  blocks_ = std::make_unique<Blocks>();
+  if (lanes_ == 4) {
+    make_blocks(blocks_->four, n_agents, n_sensors);
+    blocks_->scratch_four = RealLanes<4>(n_sensors);
+  } else {
+    make_blocks(blocks_->eight, n_agents, n_sensors);
+    blocks_->scratch_eight = RealLanes<8>(n_sensors);
   }
 }
 
+DetectorBank::DetectorBank(const DetectorBank& o)
+    : params_(o.params_),
+      n_agents_(o.n_agents_),
+      n_sensors_(o.n_sensors_),
+      lanes_(o.lanes_),
+      kernel_(o.kernel_),
+      blocks_(std::make_unique<Blocks>(*o.blocks_)) {}
+
+DetectorBank& DetectorBank::operator=(const DetectorBank& o) {
+  if (this != &o) *this = DetectorBank(o);
+  return *this;
+}
+
+DetectorBank::DetectorBank(DetectorBank&&) noexcept = default;
+DetectorBank& DetectorBank::operator=(DetectorBank&&) noexcept = default;
+DetectorBank::~DetectorBank() = default;
+
+double DetectorBank::stasis_level(std::size_t a) const {
+  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
+  return lanes_ == 4 ? blocks_->four[a / 4].stasis.sigma[l] : blocks_->eight[a / 8].stasis.sigma[l];
+}
+
+double DetectorBank::cyclic_level(std::size_t a) const {
+  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
+  return lanes_ == 4 ? blocks_->four[a / 4].cycle.c[l] : blocks_->eight[a / 8].cycle.c[l];
+}
+
+long long DetectorBank::samples(std::size_t a) const {
+  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
+  return 1 + (lanes_ == 4 ? blocks_->four[a / 4].cycle.k[l] : blocks_->eight[a / 8].cycle.k[l]);
+}
+
 void DetectorBank::reset(const bool* mask) {
-  double* r = reals();
   for (std::size_t a = 0; a < n_agents_; ++a) {
     if (mask && !mask[a]) continue;
-    r[real_index(a, kSigma)] = 0.0;
-    r[real_index(a, kC)] = 0.0;
-    for (std::size_t i = 0; i < n_sensors_; ++i) {
-      r[real_index(a, kPerSensor + i)] = 0.0;                    // previous
-      r[real_index(a, kPerSensor + n_sensors_ + i)] = 0.0;       // τ
-      r[real_index(a, kPerSensor + 2 * n_sensors_ + i)] = kNaN;  // e0
-      r[real_index(a, kPerSensor + 3 * n_sensors_ + i)] = kNaN;  // e1
-    }
-    ks()[a] = -1;
+    const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
+    if (lanes_ == 4)
+      clear_lane(blocks_->four[a / 4], n_sensors_, l);
+    else
+      clear_lane(blocks_->eight[a / 8], n_sensors_, l);
   }
 }
 
@@ -188,8 +268,7 @@ void DetectorBank::observe(const double* sensors, const double* reward, double* 
   const std::size_t n = n_agents_, m = n_sensors_;
   // The sample is checked before any state changes.
   if (any_not_finite(n * m, sensors) || any_not_finite(n, reward)) bad_value(sensors, reward);
-  kernel_(params_, n, m, sensors, reward, reals(), ks(), reinterpret_cast<double*>(scratch_.data()),
-          stasis, cyclic, gate);
+  kernel_(params_, n, m, sensors, reward, *blocks_, stasis, cyclic, gate);
 }
 
 }  // namespace unstuck

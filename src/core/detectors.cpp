@@ -119,64 +119,62 @@ double gate_weight(const GateParams& params, double sigma, double c) {
 }
 
 StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors, double dt)
-    : params_(params), dt_(dt), previous_(n_sensors, 0.0) {
+    : params_(params), dt_(dt) {
   params.validate(dt);
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
+  state_.previous.assign(n_sensors, 0.0);
 }
 
 double StasisDetector::observe(std::span<const double> sensors, double reward) {
-  require_finite_samples(sensors, previous_.size());
+  require_finite_samples(sensors, state_.previous.size());
   if (!std::isfinite(reward)) require(false, "reward", "a finite value", reward);
-  with_count(previous_.size(), [&](auto count) {
-    stasis_update<1>(params_, dt_, previous_.data(), sigma_, rate_, started_, sensors.data(),
-                     reward, -1, count);
+  with_count(state_.previous.size(), [&](auto count) {
+    stasis_update<1>(params_, dt_, state_, sensors.data(), reward, -1, count);
   });
-  return sigma_;
+  return state_.sigma;
 }
 
 double StasisDetector::observe_repeatedly(std::span<const double> sensors, double reward,
                                           long long times) {
   observe(sensors, reward);  // checks the sample
   for (long long k = 1; k < times; ++k) {
-    const double sigma = sigma_, rate = rate_;
-    with_count(previous_.size(), [&](auto count) {
-      stasis_update<1>(params_, dt_, previous_.data(), sigma_, rate_, started_, sensors.data(),
-                       reward, -1, count);
+    const double sigma = state_.sigma, rate = state_.rate;
+    with_count(state_.previous.size(), [&](auto count) {
+      stasis_update<1>(params_, dt_, state_, sensors.data(), reward, -1, count);
     });
     // A sample seen again gives σ a function of σ alone: once an update changes no bit, no
     // later one does, so the rest are skipped (the same bits as running them).
-    if (std::bit_cast<std::uint64_t>(sigma) == std::bit_cast<std::uint64_t>(sigma_) &&
-        std::bit_cast<std::uint64_t>(rate) == std::bit_cast<std::uint64_t>(rate_))
+    if (std::bit_cast<std::uint64_t>(sigma) == std::bit_cast<std::uint64_t>(state_.sigma) &&
+        std::bit_cast<std::uint64_t>(rate) == std::bit_cast<std::uint64_t>(state_.rate))
       break;
   }
-  return sigma_;
+  return state_.sigma;
 }
 
 CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors, double dt)
-    : params_(params),
-      dt_(dt),
-      previous_(n_sensors, 0.0),
-      tau_(n_sensors, 0.0),
-      e0_(n_sensors, std::numeric_limits<double>::quiet_NaN()),
-      e1_(n_sensors, std::numeric_limits<double>::quiet_NaN()) {
+    : params_(params), dt_(dt) {
   params.validate(dt);
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
+  const double none = std::numeric_limits<double>::quiet_NaN();  // no event yet
+  state_.previous.assign(n_sensors, 0.0);
+  state_.tau.assign(n_sensors, 0.0);
+  state_.e0.assign(n_sensors, none);
+  state_.e1.assign(n_sensors, none);
+  state_.k = -1;
 }
 
 double CycleDetector::observe(std::span<const double> sensors) {
-  require_finite_samples(sensors, previous_.size());
-  with_count(previous_.size(), [&](auto count) {
-    cycle_update<1>(params_, dt_, previous_.data(), tau_.data(), e0_.data(), e1_.data(), c_, k_,
-                    hits_, sensors.data(), -1, count);
+  require_finite_samples(sensors, state_.previous.size());
+  with_count(state_.previous.size(), [&](auto count) {
+    cycle_update<1>(params_, dt_, state_, sensors.data(), -1, count);
   });
-  return c_;
+  return state_.c;
 }
 
 double CycleDetector::observe_repeatedly(std::span<const double> sensors, long long times) {
   observe(sensors);  // checks the sample, which is then the previous one
-  if (times > 1)
-    cycle_repeat(params_, dt_, previous_.data(), tau_.data(), c_, k_, hits_, previous_.size(), times - 1);
-  return c_;
+  if (times > 1) cycle_repeat(params_, dt_, state_, state_.previous.size(), times - 1);
+  return state_.c;
 }
 
 RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size_t n_sensors,
@@ -185,21 +183,19 @@ RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size
   params.validate(dt);
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
   const auto slots = static_cast<std::size_t>(params.slots);
-  last_.assign(n_sensors, 0.0);
-  work_.assign(n_sensors + slots, 0.0);
-  ring_.assign(slots * n_sensors, 0.0);
-  ring_ready_.assign(slots, 0);
-  ring_away_.assign(slots, 0);
+  state_.last.assign(n_sensors, 0.0);
+  state_.ring.assign(slots * n_sensors, 0.0);
+  state_.ring_ready.assign(slots, 0);
+  state_.ring_away.assign(slots, 0);
+  work_.assign(n_sensors, 0.0);
 }
 
 double RecurrenceDetector::observe(std::span<const double> sensors) {
-  require_finite_samples(sensors, last_.size());
-  with_count(last_.size(), [&](auto count) {
-    recurrence_update<1>(params_, dt_, last_.data(), work_.data(), ring_.data(), ring_ready_.data(),
-                         ring_away_.data(), r_, phase_, checks_, pos_, last_return_, sensors.data(),
-                         -1, count);
+  require_finite_samples(sensors, state_.last.size());
+  with_count(state_.last.size(), [&](auto count) {
+    recurrence_update<1>(params_, dt_, state_, work_.data(), sensors.data(), -1, count);
   });
-  return r_;
+  return state_.r;
 }
 
 }  // namespace unstuck

@@ -36,8 +36,7 @@ void repeat_fixed_point(const ForagerModel& model, ForagerState& s, long long co
     const double sigma = s.stasis.sigma, rate = s.stasis.rate;
     const bool repeat =
         s.stasis.started != 0 && std::memcmp(s.stasis.previous, watched, sizeof watched) == 0;
-    lanes_scalar::stasis_update<1>(dp.stasis, dp.dt, s.stasis.previous, s.stasis.sigma,
-                                   s.stasis.rate, s.stasis.started, watched, s.taste, -1, three);
+    lanes_scalar::stasis_update<1>(dp.stasis, dp.dt, s.stasis, watched, s.taste, -1, three);
     if (repeat &&
         std::bit_cast<std::uint64_t>(sigma) == std::bit_cast<std::uint64_t>(s.stasis.sigma) &&
         std::bit_cast<std::uint64_t>(rate) == std::bit_cast<std::uint64_t>(s.stasis.rate))
@@ -47,14 +46,11 @@ void repeat_fixed_point(const ForagerModel& model, ForagerState& s, long long co
   // if it is not already, every later one repeats it.
   long long left = count;
   if (!(s.cycle.k >= 0 && std::memcmp(s.cycle.previous, watched, sizeof watched) == 0)) {
-    lanes_scalar::cycle_update<1>(dp.cycle, dp.dt, s.cycle.previous, s.cycle.tau, s.cycle.e0,
-                                  s.cycle.e1, s.cycle.c, s.cycle.k, s.cycle.hits, watched, -1,
-                                  three);
+    lanes_scalar::cycle_update<1>(dp.cycle, dp.dt, s.cycle, watched, -1, three);
     --left;
   }
   if (left > 0)
-    lanes_scalar::cycle_repeat(dp.cycle, dp.dt, s.cycle.previous, s.cycle.tau, s.cycle.c, s.cycle.k,
-                               s.cycle.hits, 3, left);
+    lanes_scalar::cycle_repeat(dp.cycle, dp.dt, s.cycle, 3, left);
   s.gate = 0.0;  // the shut gate of a condition whose fixed point this is
   s.step += count;
 }

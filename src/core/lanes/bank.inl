@@ -1,11 +1,8 @@
-// DetectorBank::observe on SIMD lanes: blocks of W agents, each block stepped by the detectors'
-// lane templates (detectors.inl: stasis_update, cycle_update, gate_lanes), the same code the
-// forager's step runs. Included by detector_bank.cpp once per instruction set, after ops.inl
-// and detectors.inl, in the same namespace. The state's layout is DetectorBank's (its header):
-// per block, the real vectors σ, c, then per sensor the previous sample, τ, e0 and e1; and the
-// integer vector k. The stasis and the cycle detector take the same previous sample (each sets
-// it to the sample it observes), so the bank keeps one; what the bank does not report (the
-// last rate, the last hits) stays in registers.
+// DetectorBank::observe on SIMD lanes: blocks of W agents, each block's BasicStasisState and
+// BasicCycleState stepped by the detectors' lane templates (detectors.inl: stasis_update,
+// cycle_update, gate_lanes), the same code on the same structs as the forager's step and the
+// one-agent detectors. Included by detector_bank.cpp once per instruction set, after ops.inl
+// and detectors.inl, in the same namespace (BankBlock: detector_bank.cpp).
 
 /// Block sample: in[i] lane l = sensor i of the block's agent l (s: W agents' rows of count
 /// sensors, contiguous). Two-vector shuffles for 2 and 3 sensors (vpermt2pd under AVX-512).
@@ -45,18 +42,17 @@ template <int W, class Count>
 }
 
 /// One sample of every agent: sensors n × count row-major, reward n; the levels and gate out.
-/// `in`: room for 2 · count lane vectors (the block's sample, and the cycle detector's copy of
-/// the previous one).
+/// `blocks`: ⌈n / W⌉ blocks of state; `in`: room for count lane vectors (the block's sample).
 template <int W, class Count>
-[[gnu::always_inline]] inline void bank_observe_lanes(
-    const DetectorParams& p, std::size_t n, Count count, const double* sensors,
-    const double* reward, double* reals, std::int64_t* ks, typename Ops<W>::Real* in,
-    double* stasis, double* cyclic, double* gate) {
+[[gnu::always_inline]] inline void bank_observe_lanes(const DetectorParams& p, std::size_t n,
+                                                      Count count, const double* sensors,
+                                                      const double* reward, BankBlock<W>* blocks,
+                                                      typename Ops<W>::Real* in, double* stasis,
+                                                      double* cyclic, double* gate) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
   const std::size_t m = count;
-  const std::size_t real_block = (2 + 4 * m) * W;
   // A sensor count known at compile time keeps the block's sample in registers.
   constexpr std::size_t kFixed = [] {
     if constexpr (std::is_integral_v<Count>)
@@ -64,13 +60,11 @@ template <int W, class Count>
     else
       return std::size_t{Count::value};
   }();
-  Real local[kFixed == 0 ? 1 : 2 * kFixed]{};
+  Real local[kFixed == 0 ? 1 : kFixed]{};
   if constexpr (kFixed != 0) in = local;
-  Real* previous_copy = in + m;
   for (std::size_t b = 0, a0 = 0; a0 < n; ++b, a0 += W) {
     const std::size_t valid = n - a0 < static_cast<std::size_t>(W) ? n - a0 : W;
-    Real* r = reinterpret_cast<Real*>(reals + b * real_block);
-    Int* k = reinterpret_cast<Int*>(ks + b * W);
+    BankBlock<W>& block = blocks[b];
     const double* s = sensors + a0 * m;
     Real rw;
     Int on;
@@ -89,25 +83,18 @@ template <int W, class Count>
         on[l] = here ? -1 : 0;
       }
     }
-    Real* previous = r + 2;
-    Real* tau = previous + m;
-    Real* e0 = tau + m;
-    Real* e1 = e0 + m;
-    for (std::size_t i = 0; i < m; ++i) previous_copy[i] = previous[i];
-    Int started = O::mask(k[0] >= 0);  // a sample seen since the last reset
-    Real rate = O::splat(0.0);
-    Int hits = O::splat_int(0);
-    stasis_update<W>(p.stasis, p.dt, previous, r[0], rate, started, in, rw, on, count);
-    cycle_update<W>(p.cycle, p.dt, previous_copy, tau, e0, e1, r[1], k[0], hits, in, on, count);
-    const Real g = gate_lanes<W>(p.gate, r[0], r[1]);
+    stasis_update<W>(p.stasis, p.dt, block.stasis, in, rw, on, count);
+    cycle_update<W>(p.cycle, p.dt, block.cycle, in, on, count);
+    const Real sigma = block.stasis.sigma, c = block.cycle.c;
+    const Real g = gate_lanes<W>(p.gate, sigma, c);
     if (valid == static_cast<std::size_t>(W)) {
-      std::memcpy(stasis + a0, &r[0], sizeof(Real));
-      std::memcpy(cyclic + a0, &r[1], sizeof(Real));
+      std::memcpy(stasis + a0, &sigma, sizeof(Real));
+      std::memcpy(cyclic + a0, &c, sizeof(Real));
       std::memcpy(gate + a0, &g, sizeof(Real));
     } else {
       for (std::size_t l = 0; l < valid; ++l) {
-        stasis[a0 + l] = r[0][l];
-        cyclic[a0 + l] = r[1][l];
+        stasis[a0 + l] = sigma[l];
+        cyclic[a0 + l] = c[l];
         gate[a0 + l] = g[l];
       }
     }
@@ -117,11 +104,10 @@ template <int W, class Count>
 /// The kernel of one code: the sensor count as a compile-time constant for 1, 2 and 3.
 template <int W>
 void bank_observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
-                  const double* reward, double* reals, std::int64_t* ks, double* scratch,
+                  const double* reward, BankBlock<W>* blocks, typename Ops<W>::Real* scratch,
                   double* stasis, double* cyclic, double* gate) {
-  auto* in = reinterpret_cast<typename Ops<W>::Real*>(scratch);
   auto run = [&](auto count) {
-    bank_observe_lanes<W>(p, n, count, sensors, reward, reals, ks, in, stasis, cyclic, gate);
+    bank_observe_lanes<W>(p, n, count, sensors, reward, blocks, scratch, stasis, cyclic, gate);
   };
   if (m == 1)
     run(std::integral_constant<std::size_t, 1>{});

@@ -5,15 +5,21 @@
 // update applies where `on` is set and leaves the other lanes as they were. Included after
 // ops.inl, in the same namespace.
 
-/// σ: one sample `in` of `count` sensors and its reward, where `on` is set; dt is the step.
-template <int W, class Count>
-[[gnu::always_inline]] inline void stasis_update(
-    const StasisParams& p, double dt, typename Ops<W>::Real* previous, typename Ops<W>::Real& sigma,
-    typename Ops<W>::Real& rate, typename Ops<W>::Int& started, const typename Ops<W>::Real* in,
-    typename Ops<W>::Real reward, typename Ops<W>::Int on, Count count) {
+/// σ: one sample `in` of `count` sensors and its reward, where `on` is set; dt is the step. `st`:
+/// the stasis detector's state over lane types whose Real and Int are Ops<W>'s.
+template <int W, class T, class Count>
+[[gnu::always_inline]] inline void stasis_update(const StasisParams& p, double dt,
+                                                 BasicStasisState<T>& st,
+                                                 const typename Ops<W>::Real* in,
+                                                 typename Ops<W>::Real reward,
+                                                 typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
+  Real* previous = std::data(st.previous);
+  Real& sigma = st.sigma;
+  Real& rate = st.rate;
+  Int& started = st.started;
   const Int update = on & started;  // the first sample only becomes the previous one
   Real change = O::splat(0.0);
   for (std::size_t i = 0; i < count; ++i) change += O::vabs(in[i] - previous[i]);
@@ -30,17 +36,24 @@ template <int W, class Count>
   for (std::size_t i = 0; i < count; ++i) previous[i] = O::select(on, in[i], previous[i]);
 }
 
-/// c: one sample `in` of `count` sensors, where `on` is set. k is the index of the last sample
-/// (−1 before any); e0, e1 the times of each sensor's last two events (NaN: none); dt the step.
-template <int W, class Count>
-[[gnu::always_inline]] inline void cycle_update(
-    const CycleParams& p, double dt, typename Ops<W>::Real* previous, typename Ops<W>::Real* tau,
-    typename Ops<W>::Real* e0, typename Ops<W>::Real* e1, typename Ops<W>::Real& c,
-    typename Ops<W>::Int& k_last, typename Ops<W>::Int& last_hits, const typename Ops<W>::Real* in,
-    typename Ops<W>::Int on, Count count) {
+/// c: one sample `in` of `count` sensors, where `on` is set; dt is the step. `st`: the cycle
+/// detector's state (k the index of the last sample, −1 before any; e0, e1 the times of each
+/// sensor's last two events, NaN: none), over lane types whose Real and Int are Ops<W>'s.
+template <int W, class T, class Count>
+[[gnu::always_inline]] inline void cycle_update(const CycleParams& p, double dt,
+                                                BasicCycleState<T>& st,
+                                                const typename Ops<W>::Real* in,
+                                                typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
+  Real* previous = std::data(st.previous);
+  Real* tau = std::data(st.tau);
+  Real* e0 = std::data(st.e0);
+  Real* e1 = std::data(st.e1);
+  Real& c = st.c;
+  Int& k_last = st.k;
+  Int& last_hits = st.hits;
   const Int k = k_last + 1;
   k_last = O::select(on, k, k_last);
   const Int first = on & O::mask(k == 0);
@@ -67,15 +80,20 @@ template <int W, class Count>
 }
 
 /// `times` (>= 1) more updates of one agent's cycle detector with the sample it saw last
-/// (`previous` holds it, k_last >= 0): the bits of `times` cycle_update calls. A sample seen
+/// (st.previous holds it, st.k >= 0): the bits of `times` cycle_update calls. A sample seen
 /// again crosses no threshold (no event, no hit), so each τ_i and c is a function of itself
 /// alone, and each runs on by itself until it changes no bit (after which no later update
 /// changes it either) or the updates are made. Stopping there matters beyond speed: a threshold
 /// decaying towards a zero input stalls among the subnormal numbers, where every further update
 /// is slow arithmetic.
-inline void cycle_repeat(const CycleParams& p, double dt, const double* previous, double* tau,
-                         double& c, std::int64_t& k_last, std::int64_t& last_hits,
+template <class T>
+inline void cycle_repeat(const CycleParams& p, double dt, BasicCycleState<T>& st,
                          std::size_t count, long long times) {
+  const double* previous = std::data(st.previous);
+  double* tau = std::data(st.tau);
+  double& c = st.c;
+  std::int64_t& k_last = st.k;
+  std::int64_t& last_hits = st.hits;
   const double adapt = p.alpha_tau * dt;
   for (std::size_t i = 0; i < count; ++i) {
     const double s = previous[i];
@@ -147,23 +165,33 @@ template <class M, class D>
   return returns;
 }
 
-/// r: one sample `in` of `count` sensors, where `on` is set. phase: samples since the last check
-/// (a check is every stride-th sample); checks: the checks so far; pos: the slot the next check's
-/// sample goes to (checks mod slots); last: the last check's sample; work: room for
-/// count values (working space, no state). The ring's p.slots slots, sensor-major (slot
-/// j, sensor i at i·slots + j): ring the samples, ring_ready all ones once a slot's sample is a
-/// checks old, ring_away all ones once the stream has been farther than η from it at a check.
-/// last_return: all ones if the last check found a return. dt: the step.
-template <int W, class Count>
-[[gnu::always_inline]] inline void recurrence_update(
-    const RecurrenceParams& p, double dt, typename Ops<W>::Real* last, typename Ops<W>::Real* work,
-    typename Ops<W>::Real* ring, typename Ops<W>::Int* ring_ready, typename Ops<W>::Int* ring_away,
-    typename Ops<W>::Real& r, typename Ops<W>::Int& phase, typename Ops<W>::Int& checks,
-    typename Ops<W>::Int& pos, typename Ops<W>::Int& last_return, const typename Ops<W>::Real* in,
-    typename Ops<W>::Int on, Count count) {
+/// r: one sample `in` of `count` sensors, where `on` is set; dt is the step. `st`: the
+/// recurrence detector's state (UNSTUCK_RECURRENCE_FIELDS, detectors.hpp) over lane types whose
+/// Real and Int are Ops<W>'s: phase the samples since the last check (a check is every
+/// stride-th sample), checks the checks so far, pos the slot the next check's sample goes to
+/// (checks mod slots), last the last check's sample; the ring's p.slots slots, sensor-major
+/// (slot j, sensor i at i·slots + j): ring the samples, ring_ready all ones once a slot's
+/// sample is a checks old, ring_away all ones once the stream has been farther than η from it
+/// at a check; last_return all ones if the last check found a return. `work`: room for count
+/// values (working space, no state).
+template <int W, class T, class Count>
+[[gnu::always_inline]] inline void recurrence_update(const RecurrenceParams& p, double dt,
+                                                     BasicRecurrenceState<T>& st,
+                                                     typename Ops<W>::Real* work,
+                                                     const typename Ops<W>::Real* in,
+                                                     typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
+  Real* last = std::data(st.last);
+  Real* ring = std::data(st.ring);
+  Int* ring_ready = std::data(st.ring_ready);
+  Int* ring_away = std::data(st.ring_away);
+  Real& r = st.r;
+  Int& phase = st.phase;
+  Int& checks = st.checks;
+  Int& pos = st.pos;
+  Int& last_return = st.last_return;
   const std::int64_t last_phase = p.stride - 1, slot_count = p.slots;  // int64_t, as Int's lanes
   const Int check = on & O::mask(phase == last_phase);
   phase = O::select(on, O::select(check, O::splat_int(0), phase + 1), phase);

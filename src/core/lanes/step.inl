@@ -138,19 +138,15 @@ template <int W>
   const Int finite_rates = O::finite(watched[0] + watched[1] + watched[2]);
   const Int observed = finite_rates & active;
   const DetectorParams& dp = sc.detectors;
-  stasis_update<W>(dp.stasis, dt, s.stasis.previous, s.stasis.sigma, s.stasis.rate,
-                   s.stasis.started, watched, s.taste, observed,
+  stasis_update<W>(dp.stasis, dt, s.stasis, watched, s.taste, observed,
                    std::integral_constant<std::size_t, 3>{});
-  cycle_update<W>(dp.cycle, dt, s.cycle.previous, s.cycle.tau, s.cycle.e0, s.cycle.e1, s.cycle.c,
-                  s.cycle.k, s.cycle.hits, watched, observed,
+  cycle_update<W>(dp.cycle, dt, s.cycle, watched, observed,
                   std::integral_constant<std::size_t, 3>{});
   // The recurrence detector, only where it feeds the gate (r in c's place).
   if (const Int recurring = condition.gate_recurrence & observed; O::any(recurring)) {
-    BasicRecurrenceState<Lanes<W>>& rs = s.recurrence;
     Real chord[3];
-    recurrence_update<W>(dp.recurrence, dt, rs.last, chord, rs.ring.data(), rs.ring_ready.data(),
-                         rs.ring_away.data(), rs.r, rs.phase, rs.checks, rs.pos, rs.last_return,
-                         watched, recurring, std::integral_constant<std::size_t, 3>{});
+    recurrence_update<W>(dp.recurrence, dt, s.recurrence, chord, watched, recurring,
+                         std::integral_constant<std::size_t, 3>{});
   }
   {
     Real next = O::splat(0.0);
