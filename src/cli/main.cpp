@@ -2,12 +2,14 @@
 // "unstuck: <what>" with exit status 2.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <utility>
 
 #include "commands.hpp"
 #include "figures.hpp"
 #include "flag_checks.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
+#include "view.hpp"
 
 namespace {
 
@@ -48,20 +50,40 @@ std::string table_names() {
 
 // --conditions: at least one name, none empty, none twice (a condition tested against itself
 // says nothing). Whether each name is a condition, reproduce() checks.
-std::vector<std::string> condition_list(const std::string& text) {
+std::vector<std::string> condition_list(const std::string& text,
+                                        const std::string& flag = "--conditions") {
   const std::vector<std::string> names = split_commas(text);
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i].empty())
       throw unstuck::InvalidInput(
-          "--conditions: expected a comma-separated list of condition names, got '" + text +
+          flag + ": expected a comma-separated list of condition names, got '" + text +
           (text.empty() ? "' (an empty list)" : "' (an empty name)"));
     for (std::size_t j = 0; j < i; ++j) {
       if (names[j] == names[i])
-        throw unstuck::InvalidInput("--conditions: expected each condition once, got '" + names[i] +
+        throw unstuck::InvalidInput(flag + ": expected each condition once, got '" + names[i] +
                                     "' twice in '" + text + "'");
     }
   }
   return names;
+}
+
+// An empty string is a value, not "not given": `--scenario ''` is no file name, `--dt ''` no
+// number. Every option that takes a value is refused empty (--conditions and --families say
+// more about their lists themselves).
+void refuse_empty_values(const CLI::App& command) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0 || option->get_expected_max() == 0) continue;  // absent, or a flag
+    const std::string name = option->get_name();
+    if (name == "--conditions" || name == "--families") continue;
+    for (const std::string& value : option->results()) {
+      if (value.empty())
+        throw unstuck::InvalidInput(name + ": expected a value, got '' (an empty string)");
+    }
+  }
+  // Option groups (scenario's --write and --check) are subcommands without a name.
+  for (const CLI::App* group :
+       command.get_subcommands([](const CLI::App* a) { return a->get_name().empty(); }))
+    refuse_empty_values(*group);
 }
 
 }  // namespace
@@ -77,10 +99,10 @@ int main(int argc, char** argv) {
   auto* reproduce_cmd =
       app.add_subcommand("reproduce", "Run the paper's experiment (Table 1) and write results");
   reproduce_cmd->add_option("--trials", rep.trials, "Trials per condition")
-      ->check(CLI::Range(1, 1000000));
+      ->check(whole_range(1, unstuck::limits::kMaxTrials));
   reproduce_cmd->add_option("--seed", rep.seed, "Experiment seed")->check(seed_validator());
   reproduce_cmd->add_option("--threads", rep.threads, "Worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(whole_range(0, unstuck::limits::kMaxThreads));
   reproduce_cmd
       ->add_option("--lanes", rep.lanes,
                    "Trials each thread steps at once in SIMD lanes: at most 8 (AVX-512) or 4 "
@@ -89,7 +111,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({0, 1, 4, 8}))
       ->capture_default_str();
   reproduce_cmd->add_option("--max-steps", rep.max_steps, "Step limit per trial")
-      ->check(CLI::Range(1LL, 1000000000000LL));
+      ->check(whole_range(1, unstuck::limits::kMaxSteps));
   reproduce_cmd->add_option("--scenario", rep.scenario, "Scenario TOML file (default: built-in)");
   add_set_option(reproduce_cmd, rep.settings, "--scenario or the built-in scenario");
   reproduce_cmd->add_option("--out", rep.out, "Output directory")->capture_default_str();
@@ -114,7 +136,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", run_opts.seed, "Experiment seed (as for reproduce)")
       ->check(seed_validator());
   run_cmd->add_option("--trial", run_opts.trial, "Trial index: the trial reproduce runs")
-      ->check(CLI::Range(0, 1000000000));
+      ->check(whole_range(0, 1000000000));
   run_cmd
       ->add_option("--starts", run_opts.starts,
                    "Start poses as for reproduce: independent or shared")
@@ -123,7 +145,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--scenario", run_opts.scenario, "Scenario TOML file");
   add_set_option(run_cmd, run_opts.settings, "--scenario or the built-in scenario");
   run_cmd->add_option("--max-steps", run_opts.max_steps, "Step limit")
-      ->check(CLI::Range(1LL, 1000000000000LL));
+      ->check(whole_range(1, unstuck::limits::kMaxSteps));
   run_cmd->add_option("--trace", run_opts.trace, "Write a per-step CSV trace to this file");
   run_cmd->add_option("--figure", run_opts.figure, "Draw the path to this .svg or .png file");
 
@@ -210,18 +232,18 @@ int main(int argc, char** argv) {
   auto* evaluate_cmd = app.add_subcommand(
       "evaluate", "Score every stuck and loop detector on labelled traces (docs/detectors.md)");
   evaluate_cmd->add_option("--trials", eval.trials, "Trials per condition")
-      ->check(CLI::Range(1, 1000000))
+      ->check(whole_range(1, unstuck::limits::kMaxTrials))
       ->capture_default_str();
   evaluate_cmd->add_option("--seed", eval.seed, "Seed")
       ->check(seed_validator())
       ->capture_default_str();
   evaluate_cmd->add_option("--max-steps", eval.max_steps, "Steps per trace at most")
-      ->check(CLI::Range(1LL, 1000000000LL))
+      ->check(whole_range(1, 1000000000))
       ->capture_default_str();
   evaluate_cmd->add_option("--window", eval.window, "Steps of path each label looks at")
       ->capture_default_str();
   evaluate_cmd->add_option("--threads", eval.threads, "Worker threads (0: all)")
-      ->check(CLI::Range(0, 1024))
+      ->check(whole_range(0, unstuck::limits::kMaxThreads))
       ->capture_default_str();
   evaluate_cmd->add_option("--conditions", eval_conditions,
                            "Comma-separated agents whose traces are scored, of: " + table_names() +
@@ -239,13 +261,13 @@ int main(int argc, char** argv) {
   benchmark_cmd
       ->add_option("--arenas", bench.arenas,
                    "Arenas per family, seeds drawn from --seed (the paper family has one)")
-      ->check(CLI::Range(1, 100000))
+      ->check(whole_range(1, 100000))
       ->capture_default_str();
   benchmark_cmd->add_option("--trials", bench.trials, "Trials per arena and condition")
-      ->check(CLI::Range(1, 1000000))
+      ->check(whole_range(1, unstuck::limits::kMaxTrials))
       ->capture_default_str();
   benchmark_cmd->add_option("--max-steps", bench.max_steps, "Step limit per trial")
-      ->check(CLI::Range(1LL, 1000000000000LL))
+      ->check(whole_range(1, unstuck::limits::kMaxSteps))
       ->capture_default_str();
   benchmark_cmd
       ->add_option("--seed", bench.seed,
@@ -255,7 +277,7 @@ int main(int argc, char** argv) {
   benchmark_cmd->add_option("--conditions", bench_conditions,
                             "Comma-separated subset of: " + table_names() + " (default: all)");
   benchmark_cmd->add_option("--threads", bench.threads, "Worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(whole_range(0, unstuck::limits::kMaxThreads));
   benchmark_cmd
       ->add_option("--lanes", bench.lanes,
                    "Trials each thread steps at once in SIMD lanes, as for reproduce")
@@ -268,6 +290,33 @@ int main(int argc, char** argv) {
                             "Finish the interrupted benchmark journaled in DIR (settings not "
                             "given are taken from its journal)");
 
+  ViewOptions view_opts;
+  std::string view_compare;
+  auto* view_cmd = app.add_subcommand(
+      "view",
+      "Write an animated replay of a trial, a trace or several conditions side by side "
+      "as one self-contained HTML page (docs/viewer.md)");
+  view_cmd->add_option("trace", view_opts.trace, "Trace CSV written by 'unstuck run --trace'");
+  view_cmd->add_option("--condition", view_opts.condition, "Condition: one of " + table_names());
+  view_cmd->add_option("--compare", view_compare,
+                       "Two or more conditions, comma-separated, side by side from the same "
+                       "start (shared starts unless --starts says otherwise)");
+  view_cmd->add_option("--seed", view_opts.seed, "Experiment seed (as for run)")
+      ->check(seed_validator());
+  view_cmd->add_option("--trial", view_opts.trial, "Trial index (as for run)")
+      ->check(CLI::Range(0, 1000000000));
+  view_cmd
+      ->add_option("--starts", view_opts.starts,
+                   "Start poses as for run: independent (default for --condition) or shared "
+                   "(default for --compare)")
+      ->check(CLI::IsMember({"independent", "shared"}));
+  view_cmd->add_option("--scenario", view_opts.scenario,
+                       "Scenario TOML file (with a trace: the one it was recorded in)");
+  add_set_option(view_cmd, view_opts.settings, "--scenario or the built-in scenario");
+  view_cmd->add_option("--max-steps", view_opts.max_steps, "Step limit")
+      ->check(CLI::Range(1LL, 1000000000000LL));
+  view_cmd->add_option("--out", view_opts.out, "The page to write, FILE.html")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -279,6 +328,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // CLI11 reports a mistyped command only as "A subcommand is required": name it instead.
     std::string what = e.what();
+    if (argc > 1 && argv[1][0] == '-' && what.find("subcommand is required") != std::string::npos) {
+      std::string names;
+      for (const CLI::App* c :
+           std::as_const(app).get_subcommands([](const CLI::App*) { return true; }))
+        names += (names.empty() ? "" : ", ") + c->get_name();
+      what =
+          "unknown option '" + std::string(argv[1]) + "' (expected a command first: " + names + ")";
+    }
     if (argc > 1 && argv[1][0] != '-') {
       try {
         (void)app.get_subcommand(argv[1]);
@@ -291,6 +348,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    for (const CLI::App* command : app.get_subcommands()) refuse_empty_values(*command);
     if (*reproduce_cmd) {
       if (reproduce_cmd->count("--conditions") > 0) rep.conditions = condition_list(rep_conditions);
       for (int i = 0; i < argc; ++i) rep.command_line += (i ? " " : "") + std::string(argv[i]);
@@ -314,6 +372,16 @@ int main(int argc, char** argv) {
         eval.conditions = condition_list(eval_conditions);
       for (int i = 0; i < argc; ++i) eval.command_line += (i ? " " : "") + std::string(argv[i]);
       return evaluate(eval);
+    }
+    if (*view_cmd) {
+      if (view_cmd->count("--compare") > 0)
+        view_opts.compare = condition_list(view_compare, "--compare");
+      for (int i = 0; i < argc; ++i)
+        view_opts.command_line += (i ? " " : "") + shell_quote(argv[i]);
+      for (const char* flag : {"--seed", "--trial", "--starts", "--max-steps"}) {
+        if (view_cmd->count(flag) > 0) view_opts.given_flags.emplace_back(flag);
+      }
+      return view(view_opts);
     }
     if (*benchmark_cmd) {
       if (benchmark_cmd->count("--families") > 0) {
