@@ -4,7 +4,7 @@
 A greedy policy, "push towards the goal" (always right), never reaches the flag of Gymnasium's
 MountainCar-v0 or MountainCarContinuous-v0: the engine is too weak to climb, and the car
 settles into a steady oscillation in the valley (period ~76 steps, ~84 continuous). That
-oscillation is cyclic behaviour; under `unstuck.gym.UnstuckWrapper` the cycle detector sees it,
+oscillation is cyclic behaviour; under `unstuck.wrappers.UnstuckWrapper` the cycle detector sees it,
 the gate opens, and the greedy actions are perturbed until the car gets out.
 
 For each condition the script runs one episode per seed (seeds 0 .. episodes-1) and prints the
@@ -33,7 +33,7 @@ import gymnasium as gym
 import numpy as np
 
 import unstuck
-from unstuck.gym import UnstuckWrapper
+from unstuck.wrappers import UnstuckWrapper
 
 ENVS = {"discrete": "MountainCar-v0", "continuous": "MountainCarContinuous-v0"}
 

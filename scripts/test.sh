@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 # UNSTUCK_REQUIRE_CHROMIUM set they fail rather than skip if the browser is missing.
 # python3, python3-venv and python3-dev build the Python package into a venv (below); its tests
 # include the sweeps' (Dask, SALib, pyarrow, pandas: the package's test extra) and the
-# calibration commands' (python -m unstuck.calibration).
+# calibration commands' (python tools/calibration.py).
 bash scripts/install-deps.sh chromium libxml2-utils python3 python3-venv python3-dev
 export UNSTUCK_REQUIRE_CHROMIUM=1
 build="${UNSTUCK_BUILD_DIR:-build-test}"

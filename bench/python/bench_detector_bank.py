@@ -5,9 +5,9 @@
 
 Times one observe() of N agents x M sensors, on a stream that moves through every case of the
 detectors (held still, oscillating, noisy, occasional rewards), for: the C++ bank returning new
-arrays, the bank writing into arrays given with out=, and unstuck.reference.ReferenceBank (the
-spec as vectorised numpy, one operation per step over all agents). Each timing is the minimum
-and the median over `repeats` batches of `inner` calls on one thread (the minimum is the least
+arrays, the bank writing into arrays given with out=, and tests/python/reference.py's
+ReferenceBank (the tests' oracle: the detectors as vectorised numpy, one operation per step over
+all agents). Each timing is the minimum and the median over `repeats` batches of `inner` calls on one thread (the minimum is the least
 disturbed by other processes; the median says how disturbed the machine was). Both banks are
 checked to agree bit for bit on the stream first.
 """
@@ -23,7 +23,11 @@ import time
 import numpy as np
 
 import unstuck
-from unstuck.reference import ReferenceBank
+
+# The tests' numpy oracle (tests/python/reference.py), not part of the installed package.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests",
+                                "python"))
+from reference import ReferenceBank  # noqa: E402
 
 
 def stream(n: int, m: int, steps: int, seed: int = 1):

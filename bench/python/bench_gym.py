@@ -26,7 +26,7 @@ import time
 import gymnasium
 import numpy as np
 
-import unstuck.gym  # noqa: F401  (registers unstuck/Forager-v0)
+import unstuck.envs  # noqa: F401  (registers unstuck/Forager-v0)
 
 
 def timed(env, actions, repeats: int, inner: int) -> dict[str, float]:

@@ -6,7 +6,8 @@ The stasis detector, the cycle detector and the gate of the C++ library, on nump
 >>> bank = unstuck.DetectorBank(4, 2, unstuck.DetectorParams(dt=1.0))
 >>> stasis, cyclic, gate = bank.observe(np.zeros((4, 2)), np.zeros(4))
 
-``unstuck.gym`` (with the ``gym`` extra) wraps any Gymnasium environment with them.
+``unstuck.wrappers`` (with the ``gym`` extra) wraps any Gymnasium environment with them;
+``unstuck.envs`` is the paper's forager as the Gymnasium env ``unstuck/Forager-v0``.
 ``unstuck.Scenario``, ``unstuck.run`` and ``unstuck.reproduce`` run the paper's forager (a trial
 with its trace; the experiment as results.json holds it). ``python -m unstuck.sweep`` runs sweeps
 of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.

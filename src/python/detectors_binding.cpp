@@ -21,6 +21,7 @@
 #include "unstuck/detector_bank.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/stats.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -536,6 +537,21 @@ NB_MODULE(_unstuck, m) {
       "The gate for stasis level sigma and cyclic level c (both in [0, 1]):\n"
       "w_max * min(1, base)**lam, base = c, plus (sigma - tau_sigma) / (1 - tau_sigma) once\n"
       "sigma >= tau_sigma.");
+
+  // The core's Welch test (what results.json's comparisons report), for tools that test tables
+  // of their own (tools/calibration.py).
+  m.def(
+      "_welch_t_test",
+      [](long long n_a, double mean_a, double sd_a, long long n_b, double mean_b,
+         double sd_b) -> std::optional<std::tuple<double, double, double>> {
+        const std::optional<WelchResult> r =
+            welch_t_test(Summary{n_a, mean_a, sd_a}, Summary{n_b, mean_b, sd_b});
+        if (!r) return std::nullopt;
+        return std::tuple{r->t, r->df, r->p};
+      },
+      "n_a"_a, "mean_a"_a, "sd_a"_a, "n_b"_a, "mean_b"_a, "sd_b"_a,
+      "Welch's t-test of two samples given by count, mean and sample sd: (t, df, two-sided p),\n"
+      "or None if either has fewer than 2 values or both have zero variance.");
 
   bind_simulation(m);
   bind_gym(m);

@@ -2,7 +2,7 @@
 // of the paper's forager stepped together on the SIMD lanes of ForagerBatch<W>, a policy's
 // action going into each step (lanes/action.hpp), with the observations, rewards, terminations,
 // truncations and the info's pose, patches and detector levels written into arrays this object
-// owns, which Python views without copying. python/unstuck/forager_env.py builds the single and
+// owns, which Python views without copying. python/unstuck/envs.py builds the single and
 // the vector environment on it; their docstrings say what each value is.
 #include "gym_binding.hpp"
 
@@ -469,7 +469,7 @@ void bind_gym(nb::module_& m) {
   nb::class_<ForagerEnvs>(
       m, "_ForagerEnvs",
       "N copies of the forager stepped together on SIMD lanes (the native part of "
-      "unstuck.gym's environments; see unstuck.forager_env).")
+      "unstuck.envs' environments).")
       .def(nb::init<std::size_t, const std::string&, const std::string&, long long, int,
                     const std::string&, const std::string&>(),
            "num_envs"_a, "action_mode"_a, "condition"_a, "max_steps"_a, "lanes"_a = 0,

@@ -1,4 +1,4 @@
-"""python -m unstuck.calibration (docs/calibration.md's pass rates and one-at-a-time variants):
+"""python tools/calibration.py (docs/calibration.md's pass rates and one-at-a-time variants):
 the targets, the pool's verdict against the seed check's, and the variants against `unstuck
 reproduce --set` and `unstuck scenario --write`."""
 
@@ -13,10 +13,19 @@ try:
 except ModuleNotFoundError:
     import tomli as tomllib
 
+import importlib.util
+
 import pytest
 
 import unstuck
-from unstuck import calibration as cal
+
+from conftest import REPO
+
+# tools/calibration.py is a tool of the repository, not a module of the installed package.
+TOOL = REPO / "tools" / "calibration.py"
+_spec = importlib.util.spec_from_file_location("calibration", TOOL)
+cal = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(cal)
 
 
 def table(**over):
@@ -42,7 +51,7 @@ def misses(paper, classes={"cycle"}, p=1e-9, **over):
 
 
 def calibration(*args, timeout=600):
-    return subprocess.run([sys.executable, "-m", "unstuck.calibration", *args],
+    return subprocess.run([sys.executable, str(TOOL), *args],
                           capture_output=True, text=True, timeout=timeout)
 
 

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import unstuck
-from unstuck.reference import ReferenceBank
+from reference import ReferenceBank
 
 from conftest import REPO
 from helpers import bits, streams

@@ -1,9 +1,12 @@
-"""unstuck/Forager-v0: Gymnasium's env checker in both action modes, determinism by seed, the
+"""unstuck.envs, unstuck/Forager-v0: its registration (the step limit, the conditions of the
+condition table), Gymnasium's env checker in both action modes, determinism by seed, the
 vector env against single envs step for step (with autoreset), what the observation, reward
 and actions mean, the bad arguments, and render_mode="rgb_array"."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import warnings
 
 import numpy as np
@@ -13,9 +16,8 @@ gym = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import unstuck  # noqa: E402
-import unstuck.gym  # noqa: E402,F401  (registers unstuck/Forager-v0)
 from unstuck._unstuck import _ForagerEnvs  # noqa: E402
-from unstuck.forager_env import ForagerEnv, ForagerVectorEnv  # noqa: E402
+from unstuck.envs import MAX_EPISODE_STEPS, ForagerEnv, ForagerVectorEnv  # noqa: E402
 
 from helpers import bits  # noqa: E402
 
@@ -79,8 +81,9 @@ def test_same_seed_same_episode(mode):
 @pytest.mark.parametrize("lanes,code", [(0, "native"), (4, "portable"), (8, "portable")])
 def test_vector_env_is_single_envs_step_for_step(mode, lanes, code):
     n, steps, max_steps = 11, 140, 60  # 11 copies: a part-filled batch; autoresets at 60 steps
-    vec = ForagerVectorEnv(n, action_mode=mode, max_steps=max_steps, lanes=lanes, code=code)
-    singles = [make(mode, max_steps=max_steps) for _ in range(n)]
+    vec = ForagerVectorEnv(n, action_mode=mode, max_episode_steps=max_steps, lanes=lanes,
+                           code=code)
+    singles = [ForagerEnv(mode, max_episode_steps=max_steps) for _ in range(n)]
     obs, info = vec.reset(seed=100)
     for i, env in enumerate(singles):
         o, inf = env.reset(seed=100 + i)
@@ -139,7 +142,8 @@ def test_observation_is_what_the_next_step_senses():
     # Food is eaten in a step exactly when the taste sensor reads 1 at its start: the
     # observation before the step is that reading. And the readings are the field
     # sum p_i / max(d_i^2, r_i^2): inside the bound of the observation space.
-    vec = ForagerVectorEnv(64, action_mode="circuit", condition="random", max_steps=20_000)
+    vec = ForagerVectorEnv(64, action_mode="circuit", condition="random",
+                           max_episode_steps=20_000)
     obs, _ = vec.reset(seed=11)
     rng = np.random.default_rng(0)
     fed = 0
@@ -156,7 +160,8 @@ def test_all_food_eaten_terminates():
     # The paper's random condition, the policy drawing its currents: episodes that find all
     # four patches end terminated with none left, and each was paid the whole food.
     n = 64
-    vec = ForagerVectorEnv(n, action_mode="circuit", condition="random", max_steps=30_000)
+    vec = ForagerVectorEnv(n, action_mode="circuit", condition="random",
+                           max_episode_steps=30_000)
     vec.reset(seed=4)
     rng = np.random.default_rng(1)
     paid = np.zeros(n)
@@ -207,14 +212,21 @@ def test_circuit_currents_steer_through_the_gate():
         ({"action_mode": "circuit", "condition": "reactive"}, ValueError, "condition"),
         ({"action_mode": "circuit", "condition": "nope"}, ValueError, "condition"),
         ({"action_mode": "motors", "condition": "random"}, ValueError, "condition"),
-        ({"max_steps": 0}, ValueError, "max_steps"),
-        ({"max_steps": "10"}, TypeError, "max_steps"),
+        ({"action_mode": "circuit", "condition": "levy"}, ValueError, "condition"),
+        ({"action_mode": "motors", "condition": "stasis+recurrence"}, ValueError, "condition"),
+        ({"max_episode_steps": 0}, ValueError, "max_episode_steps"),
+        ({"max_episode_steps": "10"}, TypeError, "max_episode_steps"),
+        ({"max_episode_steps": 10, "max_steps": 10}, TypeError, "max_steps"),
         ({"render_mode": "human"}, ValueError, "render_mode"),
     ],
 )
 def test_bad_arguments(kwargs, error, name):
-    with pytest.raises(error, match=name):
-        ForagerEnv(**kwargs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        with pytest.raises(error, match=name):
+            ForagerEnv(**kwargs)
+        with pytest.raises(error, match=name):
+            ForagerVectorEnv(2, **{k: v for k, v in kwargs.items() if k != "render_mode"})
 
 
 def test_bad_vector_arguments_and_actions():
@@ -324,3 +336,94 @@ def test_render_draws_the_scenarios_barriers():
     maze = make("motors", render_mode="rgb_array", scenario=MAZE)
     maze.reset(seed=5)
     assert dark(maze.render()) > dark(paper.render()) + 1000
+
+
+def test_registered_with_a_step_limit_as_gymnasiums_own():
+    spec = gym.spec("unstuck/Forager-v0")
+    assert spec.max_episode_steps == MAX_EPISODE_STEPS == 10_000
+    assert spec.entry_point == "unstuck.envs:ForagerEnv"
+    assert spec.vector_entry_point == "unstuck.envs:ForagerVectorEnv"
+    env = gym.make("unstuck/Forager-v0", action_mode="motors")
+    assert env.spec.max_episode_steps == 10_000
+    assert isinstance(env, gym.wrappers.TimeLimit)
+    # Another limit through make: TimeLimit truncates there, and a vector env made with it
+    # truncates each copy there too (make_vec passes it on).
+    short = gym.make("unstuck/Forager-v0", action_mode="motors", max_episode_steps=30)
+    assert short.spec.max_episode_steps == 30
+    short.reset(seed=1)
+    ends = [short.step(np.zeros(2))[3] for _ in range(30)]
+    assert ends == [False] * 29 + [True]
+    vec = gym.make_vec("unstuck/Forager-v0", num_envs=2, vectorization_mode="vector_entry_point",
+                       action_mode="motors", max_episode_steps=30)
+    assert vec.unwrapped.max_episode_steps == 30
+    vec.reset(seed=1)
+    cut = [vec.step(np.zeros((2, 2)))[3].tolist() for _ in range(30)]
+    assert cut == [[False, False]] * 29 + [[True, True]]
+    assert gym.make_vec("unstuck/Forager-v0", num_envs=2,
+                        vectorization_mode="vector_entry_point").unwrapped.max_episode_steps \
+        == 10_000
+    # A limit above the registered one is TimeLimit's alone: the env has none of its own.
+    long = gym.make("unstuck/Forager-v0", max_episode_steps=20_000)
+    assert long.unwrapped.max_episode_steps is None
+
+
+def test_max_steps_is_a_deprecated_alias():
+    with pytest.warns(DeprecationWarning, match="max_episode_steps"):
+        env = ForagerEnv("motors", max_steps=5)
+    assert env.max_episode_steps == env.max_steps == 5
+    env.reset(seed=2)
+    assert [env.step(np.zeros(2))[3] for _ in range(5)] == [False] * 4 + [True]
+    with pytest.warns(DeprecationWarning):
+        vec = ForagerVectorEnv(3, max_steps=7)
+    assert vec.max_episode_steps == vec.max_steps == 7
+
+
+def test_the_conditions_come_from_the_condition_table():
+    table = unstuck.conditions()
+    injecting = [c["name"] for c in table if c["inject"]]
+    assert {"random", "stasis", "stasis+noise", "stasis+cyclic", "stasis+recurrence"} <= set(
+        injecting)
+    for name in injecting:
+        env = make("circuit", condition=name)
+        assert env.condition == name
+        env.reset(seed=3)
+        env.step(np.zeros(2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(make("circuit", condition="stasis+recurrence"))
+    for c in table:
+        if not c["inject"]:
+            with pytest.raises(ValueError, match="condition"):
+                ForagerEnv("circuit", condition=c["name"])
+        if not c["deterministic"]:
+            with pytest.raises(ValueError, match="condition"):
+                ForagerEnv("motors", condition=c["name"])
+    # The recurrence detector gates the policy's currents: its gate is not the cycle
+    # detector's on the same seed and actions.
+    def gates(condition):
+        env = ForagerEnv("circuit", condition=condition)
+        env.reset(seed=8)
+        return [env.step(np.full(2, 0.5))[4]["gate"] for _ in range(3000)]
+
+    assert gates("stasis+recurrence") != gates("stasis+cyclic")
+
+
+def test_gymnasium_imports_the_module_by_its_module_id():
+    # Gymnasium's "module:id" form: a fresh interpreter that has imported nothing of unstuck.
+    code = ("import gymnasium as gym, sys\n"
+            "assert 'unstuck.envs' not in sys.modules\n"
+            "env = gym.make('unstuck.envs:unstuck/Forager-v0')\n"
+            "print(type(env.unwrapped).__name__, env.spec.max_episode_steps)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["ForagerEnv", "10000"]
+
+
+def test_unstuck_gym_is_an_alias_of_envs_and_wrappers():
+    import unstuck.envs
+    import unstuck.gym
+    import unstuck.wrappers
+
+    assert unstuck.gym.ForagerEnv is unstuck.envs.ForagerEnv
+    assert unstuck.gym.ForagerVectorEnv is unstuck.envs.ForagerVectorEnv
+    assert unstuck.gym.UnstuckWrapper is unstuck.wrappers.UnstuckWrapper
+    assert unstuck.gym.UnstuckVectorWrapper is unstuck.wrappers.UnstuckVectorWrapper

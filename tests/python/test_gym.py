@@ -1,4 +1,4 @@
-"""unstuck.gym: the wrappers on Gymnasium's classic-control environments, Gymnasium's env
+"""unstuck.wrappers: the wrappers on Gymnasium's classic-control environments, Gymnasium's env
 checker, determinism under perturbation, and the MountainCar demonstration at a small size."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ gym = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import unstuck  # noqa: E402
-from unstuck.gym import UnstuckVectorWrapper, UnstuckWrapper  # noqa: E402
+from unstuck.wrappers import UnstuckVectorWrapper, UnstuckWrapper  # noqa: E402
 
 from conftest import REPO  # noqa: E402
 from helpers import bits  # noqa: E402

@@ -1,16 +1,17 @@
-"""The detectors' spec (docs of record: ../shared/spec/detectors.md) as plain vectorised numpy.
+"""The stasis detector, the cycle detector and the gate as plain vectorised numpy: the test
+oracle of `unstuck.DetectorBank`.
 
 `ReferenceBank` has the interface of `unstuck.DetectorBank` and computes the same thing, one
-numpy operation per step of the spec over all agents at once, in the spec's order of
-operations, so that it gives the same bits. It is the oracle of the Python tests and the
-baseline of `benchmarks/python/bench_detector_bank.py`; use `DetectorBank` for real work.
+numpy operation per step of the detectors' arithmetic (include/unstuck/detectors.hpp) over all
+agents at once, in the same order of operations, so that it gives the same bits. The Python
+tests check the bank against it; bench/python/bench_detector_bank.py times it as the baseline.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._unstuck import DetectorParams
+from unstuck import DetectorParams
 
 
 class ReferenceBank:

@@ -1,5 +1,12 @@
-"""The paper's forager as Gymnasium environments: ``unstuck/Forager-v0`` (``import unstuck.gym``
-registers it).
+"""The paper's forager as Gymnasium environments: ``unstuck/Forager-v0``.
+
+Importing this module (or `unstuck.gym`) registers it, as Gymnasium registers its own envs:
+``entry_point`` and ``vector_entry_point`` naming the classes below, and ``max_episode_steps``
+= `MAX_EPISODE_STEPS` (10,000 steps, 1,000 s of the paper's 0.1 s steps), so that
+``gymnasium.make`` adds its ``TimeLimit`` wrapper, ``env.spec.max_episode_steps`` is the limit
+and ``gymnasium.make(..., max_episode_steps=N)`` sets another. Without an import first,
+``gymnasium.make("unstuck.envs:unstuck/Forager-v0")`` imports it (Gymnasium's "module:id"
+form; Gymnasium 1.x reads no package entry points).
 
 `ForagerEnv` is one forager, `ForagerVectorEnv` (``gymnasium.make_vec(...,
 vectorization_mode="vector_entry_point")``) N of them stepped in one C++ call on the SIMD lanes
@@ -21,16 +28,17 @@ Actions (``action_mode``, a ``Box`` of 2 float64; values outside it are clipped)
   place of the circuit's LM and RM (the circuit still runs and the detectors watch it).
 - ``"circuit"``: the paper's circuit drives the body and the policy sets the currents injected
   into LMI and RMI, in [-a, a] (a = the scenario's injection amplitude, 1 in the paper's), in
-  place of the
-  condition's random ones: a learner deciding when and how to perturb. They reach the motors
-  through the gated LMI->LM and RMI->RM synapses, so the gate comes from ``condition``:
-  ``"random"`` (the default) holds it at the random weight (9); ``"stasis"``,
-  ``"stasis+noise"`` and ``"stasis+cyclic"`` open it by the detectors as in the paper.
+  place of the condition's random ones: a learner deciding when and how to perturb. They reach the motors
+  through the gated LMI->LM and RMI->RM synapses, so the gate comes from ``condition``, any
+  row of the condition table that injects currents (``unstuck.conditions()``, its ``inject``
+  flag): ``"random"`` (the default) holds it at the random weight (9); ``"stasis"``,
+  ``"stasis+noise"``, ``"stasis+cyclic"`` and ``"stasis+recurrence"`` open it by the detectors
+  as in the paper; ``"reward-timeout"`` by its timeout.
 
 Reward: the food eaten in the step (the patches' sizes summed; a patch smaller than the
 consumed threshold is gone, its rest counted). Terminated: every patch eaten (four in the
-paper's arena). Truncated:
-``max_steps`` steps taken (or, never seen, a non-finite state). ``info``: ``pose`` (x, y,
+paper's arena). Truncated: the step limit reached (``TimeLimit``'s, or the env's own
+``max_episode_steps``: always the vector env's), or, never seen, a non-finite state. ``info``: ``pose`` (x, y,
 heading), ``patches_left``, ``steps`` and the detector levels ``stasis`` (sigma), ``cyclic``
 (c) and ``gate`` (the weight of the gated synapses at the next step).
 
@@ -41,6 +49,7 @@ random currents come from a stream seeded with derive_seed(s, "gym", episode).
 
 from __future__ import annotations
 
+import warnings
 from typing import Any, Sequence
 
 import gymnasium
@@ -50,15 +59,45 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ._unstuck import Scenario, _ForagerEnvs
+from .simulation import conditions as _condition_table
 
-__all__ = ["ForagerEnv", "ForagerVectorEnv"]
+__all__ = ["ForagerEnv", "ForagerVectorEnv", "register_envs"]
 
 _ACTION_MODES = ("motors", "circuit")
-_CONDITION_GATE = ("random", "stasis", "stasis+noise", "stasis+cyclic")
-_DEFAULT_MAX_STEPS = 10_000  # 1,000 s of the paper's 0.1 s steps
+MAX_EPISODE_STEPS = 10_000  #: the registered step limit: 1,000 s of the paper's 0.1 s steps
+_NO_LIMIT = 2**63 - 1  # the native envs' step limit for "none"
 
 
-def _check_options(action_mode: Any, condition: Any, max_steps: Any, render_mode: Any) -> str:
+def _mode_conditions(action_mode: str) -> list[str]:
+    """The condition table's rows an action mode runs: the circuit mode replaces a condition's
+    injected currents (its ``inject`` flag), the motors mode drives the motors of a condition
+    with no draws and a closed gate (``deterministic``: the reactive agent)."""
+    key = "inject" if action_mode == "circuit" else "deterministic"
+    return [row["name"] for row in _condition_table() if row[key]]
+
+
+def _max_episode_steps(max_episode_steps: Any, max_steps: Any, default: int | None) -> int | None:
+    """The step limit from ``max_episode_steps``, or from its deprecated alias ``max_steps``."""
+    if max_steps is not None:
+        warnings.warn(
+            "max_steps is deprecated: use max_episode_steps (the name gymnasium.make and "
+            "env.spec use)", DeprecationWarning, stacklevel=3,
+        )
+        if max_episode_steps is not None:
+            raise TypeError("max_steps: give max_episode_steps or its alias max_steps, not both")
+        max_episode_steps = max_steps
+    if max_episode_steps is None:
+        return default
+    if isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps, (int, np.integer)):
+        raise TypeError(
+            f"max_episode_steps: expected an int, got {type(max_episode_steps).__name__}"
+        )
+    if max_episode_steps < 1:
+        raise ValueError(f"max_episode_steps: expected a value >= 1, got {max_episode_steps}")
+    return int(max_episode_steps)
+
+
+def _check_options(action_mode: Any, condition: Any, render_mode: Any) -> str:
     if not isinstance(action_mode, str):
         raise TypeError(f"action_mode: expected a str, got {type(action_mode).__name__}")
     if action_mode not in _ACTION_MODES:
@@ -67,20 +106,15 @@ def _check_options(action_mode: Any, condition: Any, max_steps: Any, render_mode
         condition = "reactive" if action_mode == "motors" else "random"
     if not isinstance(condition, str):
         raise TypeError(f"condition: expected a str, got {type(condition).__name__}")
-    if action_mode == "motors" and condition != "reactive":
-        raise ValueError(
-            f"condition: the motors mode drives the motors itself (condition 'reactive'), got "
-            f"{condition!r}"
+    allowed = _mode_conditions(action_mode)
+    if condition not in allowed:
+        why = (
+            "the motors mode drives the motors itself, so it takes a condition with no draws "
+            "and a closed gate" if action_mode == "motors" else
+            "the circuit mode sets the injected currents, so it takes a condition that "
+            "injects them"
         )
-    if action_mode == "circuit" and condition not in _CONDITION_GATE:
-        raise ValueError(
-            f"condition: the circuit mode needs a condition that opens the gate of the injected "
-            f"currents ({', '.join(_CONDITION_GATE)}), got {condition!r}"
-        )
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)):
-        raise TypeError(f"max_steps: expected an int, got {type(max_steps).__name__}")
-    if max_steps < 1:
-        raise ValueError(f"max_steps: expected a value >= 1, got {max_steps}")
+        raise ValueError(f"condition: {why} ({', '.join(allowed)}), got {condition!r}")
     if render_mode is not None and render_mode not in ForagerEnv.metadata["render_modes"]:
         raise ValueError(
             f"render_mode: expected None or one of {ForagerEnv.metadata['render_modes']}, got "
@@ -149,9 +183,14 @@ class ForagerEnv(gymnasium.Env):
         condition: the gate of the circuit mode (``"random"``, ``"stasis"``,
             ``"stasis+noise"`` or ``"stasis+cyclic"``; default ``"random"``); the motors mode
             takes ``"reactive"`` only (its default).
-        max_steps: the step limit that truncates an episode (default 10,000: 1,000 s).
+        max_episode_steps: a step limit of the env's own that truncates an episode (default
+            None: none). ``gymnasium.make`` adds Gymnasium's ``TimeLimit`` wrapper instead, as
+            for Gymnasium's own envs: at ``env.spec.max_episode_steps``, the registered
+            ``MAX_EPISODE_STEPS`` (10,000 steps, 1,000 s) unless ``gymnasium.make(...,
+            max_episode_steps=N)`` gives another.
         render_mode: None or ``"rgb_array"``.
         scenario: an `unstuck.Scenario` (default None: the built-in paper scenario).
+        max_steps: the deprecated name of ``max_episode_steps`` (a DeprecationWarning).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
@@ -160,22 +199,31 @@ class ForagerEnv(gymnasium.Env):
         self,
         action_mode: str = "circuit",
         condition: str | None = None,
-        max_steps: int = _DEFAULT_MAX_STEPS,
+        max_episode_steps: int | None = None,
         render_mode: str | None = None,
         scenario: Scenario | None = None,
+        *,
+        max_steps: int | None = None,
     ):
-        self.condition = _check_options(action_mode, condition, max_steps, render_mode)
+        self.condition = _check_options(action_mode, condition, render_mode)
+        self.max_episode_steps = _max_episode_steps(max_episode_steps, max_steps, None)
         self.action_mode = action_mode
-        self.max_steps = int(max_steps)
         self.render_mode = render_mode
+        limit = _NO_LIMIT if self.max_episode_steps is None else self.max_episode_steps
         self._envs = _ForagerEnvs(
-            1, action_mode, self.condition, self.max_steps, scenario_toml=_scenario_toml(scenario)
+            1, action_mode, self.condition, limit,
+            scenario_toml=_scenario_toml(scenario),
         )
         self._envs.set_record(render_mode == "rgb_array")
         self._out = self._envs.outputs()
         self.observation_space, self.action_space = _spaces(self._envs, action_mode)
         self._started = False
         self._seeded = False
+
+    @property
+    def max_steps(self) -> int | None:
+        """The deprecated name of ``max_episode_steps``."""
+        return self.max_episode_steps
 
     def _info(self) -> dict[str, Any]:
         o = self._out
@@ -237,14 +285,17 @@ class ForagerVectorEnv(VectorEnv):
 
     Args:
         num_envs: the number of copies (>= 1).
-        action_mode, condition, max_steps: as for `ForagerEnv`.
+        action_mode, condition: as for `ForagerEnv`.
+        max_episode_steps: the step limit that truncates each copy's episode, then autoreset
+            (default ``MAX_EPISODE_STEPS``, 10,000; ``gymnasium.make_vec`` passes the spec's,
+            as for Gymnasium's own vector envs).
         copy: True (default, as Gymnasium's vector envs): return copies of the observations
             and the other arrays. False: return views of the arrays the next step overwrites
             (no copy at all).
         lanes: 0 (default: 8 with AVX-512, else 4 with AVX2, else the portable 8), 4 or 8.
         code: ``"native"`` (default) or ``"portable"`` (the lane code compiled for no
             particular instruction set; same bits).
-        scenario: as for `ForagerEnv`.
+        scenario, max_steps: as for `ForagerEnv`.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -254,12 +305,14 @@ class ForagerVectorEnv(VectorEnv):
         num_envs: int,
         action_mode: str = "circuit",
         condition: str | None = None,
-        max_steps: int = _DEFAULT_MAX_STEPS,
+        max_episode_steps: int | None = None,
         render_mode: str | None = None,
         copy: bool = True,
         lanes: int = 0,
         code: str = "native",
         scenario: Scenario | None = None,
+        *,
+        max_steps: int | None = None,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise TypeError(f"num_envs: expected an int, got {type(num_envs).__name__}")
@@ -267,7 +320,10 @@ class ForagerVectorEnv(VectorEnv):
             raise ValueError(f"num_envs: expected a value >= 1, got {num_envs}")
         if render_mode is not None:
             raise ValueError(f"render_mode: the vector env does not render, got {render_mode!r}")
-        self.condition = _check_options(action_mode, condition, max_steps, None)
+        self.condition = _check_options(action_mode, condition, None)
+        self.max_episode_steps = _max_episode_steps(
+            max_episode_steps, max_steps, MAX_EPISODE_STEPS
+        )
         if not isinstance(copy, bool):
             raise TypeError(f"copy: expected a bool, got {type(copy).__name__}")
         if isinstance(lanes, bool) or not isinstance(lanes, (int, np.integer)):
@@ -276,14 +332,13 @@ class ForagerVectorEnv(VectorEnv):
             raise TypeError(f"code: expected a str, got {type(code).__name__}")
         self.num_envs = int(num_envs)
         self.action_mode = action_mode
-        self.max_steps = int(max_steps)
         self.render_mode = None
         self.copy = copy
         self._envs = _ForagerEnvs(
             self.num_envs,
             action_mode,
             self.condition,
-            self.max_steps,
+            self.max_episode_steps,
             int(lanes),
             code,
             _scenario_toml(scenario),
@@ -299,6 +354,11 @@ class ForagerVectorEnv(VectorEnv):
         self._true.flags.writeable = False
         self._started = False
         self._seeded = False
+
+    @property
+    def max_steps(self) -> int:
+        """The deprecated name of ``max_episode_steps``."""
+        return self.max_episode_steps
 
     def _get(self, name: str) -> np.ndarray:
         a = self._out[name]
@@ -355,3 +415,19 @@ class ForagerVectorEnv(VectorEnv):
             self._get("truncated"),
             self._info(),
         )
+
+
+def register_envs() -> None:
+    """Registers ``unstuck/Forager-v0`` with Gymnasium (once; the package's ``gymnasium.envs``
+    entry point calls it when Gymnasium loads its plugins, ``import unstuck.envs`` too)."""
+    if "unstuck/Forager-v0" in gymnasium.registry:
+        return
+    gymnasium.register(
+        id="unstuck/Forager-v0",
+        entry_point="unstuck.envs:ForagerEnv",
+        vector_entry_point="unstuck.envs:ForagerVectorEnv",
+        max_episode_steps=MAX_EPISODE_STEPS,
+    )
+
+
+register_envs()

@@ -1,6 +1,8 @@
-"""The calibration checks of docs/calibration.md, on top of ``unstuck.reproduce``:
+"""The calibration checks of docs/calibration.md, on top of ``unstuck.reproduce`` (a tool of
+this repository, not part of the installed package: run it from a checkout with the package
+installed):
 
-  python -m unstuck.calibration check --seeds 1-20 [--scenario FILE] [--set KEY=VALUE ...]
+  python tools/calibration.py check --seeds 1-20 [--scenario FILE] [--set KEY=VALUE ...]
       [--starts shared] [--max-steps N]
       Each seed's Table 1 (100 trials per condition) and which of the calibration targets hold:
       reactive finds all in 0 of 100; random, stasis+noise, stasis+cyclic in >= 97; stasis in
@@ -8,21 +10,21 @@
       mean within a factor 1.5 of the paper's (the condition table's paper rows); random vs
       stasis+cyclic significant (Welch, p < 0.05). Exit status 0 if every target holds on every
       seed, 1 otherwise.
-  python -m unstuck.calibration pool [--trials 10000] [--seed 777] [--reactive] [--resamples N]
+  python tools/calibration.py pool [--trials 10000] [--seed 777] [--reactive] [--resamples N]
       [--out DIR] [--scenario FILE] [--set ...]
       How often a table of 100 trials per condition meets every target, from one large run:
       its N/100 consecutive tables of 100, and tables resampled from the pool (bootstrap).
-      Welch's test by the normal approximation (df is near 200 there). With --out DIR the run's
+      Welch's test from each table's counts, means and sds. With --out DIR the run's
       results.json is kept there and reused.
-  python -m unstuck.calibration paper [--samples N] [--seed S]
+  python tools/calibration.py paper [--samples N] [--seed S]
       The same targets on the paper's own Table 1 resampled from its means and sds (normal
       approximation: an upper bound for the paper's system, whose stasis+noise sd suggests a
       heavy tail).
-  python -m unstuck.calibration paired --seeds 61-100 [--long 60000]
+  python tools/calibration.py paired --seeds 61-100 [--long 60000]
       stasis+noise and stasis+cyclic against the stasis agent start by start (shared starts):
       their mean steps split by whether the stasis trial found all, the long trials, and how
       they spread over the seeds.
-  python -m unstuck.calibration variants [KEY=VALUE[+KEY=VALUE...] ...] [--write FILE]
+  python tools/calibration.py variants [KEY=VALUE[+KEY=VALUE...] ...] [--write FILE]
       One-at-a-time variants of the scenario (the baseline first), one line each: every
       condition's found-all count, mean steps and failures. KEY is a --set key or a shorthand
       for the network's lists: neuron.NAME.field (neuron.LSI.time_constant=3) and
@@ -47,6 +49,7 @@ import tempfile
 from typing import Dict, List, Optional
 
 import unstuck
+from unstuck._unstuck import _welch_t_test
 
 # --- the targets ------------------------------------------------------------------------------
 
@@ -122,14 +125,18 @@ def check_results(res):
 
 
 def welch_p(a_n, a_sum, a_sq, b_n, b_sum, b_sq) -> float:
-    """Two-sided p of Welch's t from count, sum and sum of squares (normal approximation)."""
+    """Two-sided p of Welch's t from count, sum and sum of squares: the core's test (the one
+    results.json's comparisons report), 1 where it has none (fewer than 2 values, no spread)."""
     if a_n < 2 or b_n < 2:
         return 1.0
-    ma, mb = a_sum / a_n, b_sum / b_n
-    va = (a_sq - a_n * ma * ma) / (a_n - 1)
-    vb = (b_sq - b_n * mb * mb) / (b_n - 1)
-    se = math.sqrt(va / a_n + vb / b_n)
-    return 1.0 if se == 0 else math.erfc(abs(ma - mb) / se / math.sqrt(2))
+
+    def mean_sd(n, total, sq):
+        mean = total / n
+        return mean, math.sqrt(max(0.0, (sq - n * mean * mean) / (n - 1)))
+
+    (ma, sa), (mb, sb) = mean_sd(a_n, a_sum, a_sq), mean_sd(b_n, b_sum, b_sq)
+    r = _welch_t_test(a_n, ma, sa, b_n, mb, sb)
+    return 1.0 if r is None else r[2]
 
 
 class Table:
@@ -152,7 +159,7 @@ class Table:
             self.classes.add(run["failure"])
 
     def fails(self):
-        """targets() on this table, Welch's p by the normal approximation."""
+        """targets() on this table."""
         means = {k: (self.sum[k] / self.n[k] if self.n[k] else None) for k in self.paper}
         p = welch_p(self.n["random"], self.sum["random"], self.sq["random"],
                     self.n["stasis+cyclic"], self.sum["stasis+cyclic"], self.sq["stasis+cyclic"])
@@ -288,7 +295,7 @@ def cmd_pool(args, parser) -> int:
     pool = {c["name"]: c["runs"] for c in res["conditions"]}
     if (set(pool) != set(conds) or any(len(r) != args.trials for r in pool.values())
             or res["seed"] != args.seed or res["max_steps"] != args.max_steps):
-        print(f"unstuck.calibration: {path}: expected seed {args.seed}, step limit "
+        print(f"calibration.py: {path}: expected seed {args.seed}, step limit "
               f"{args.max_steps} and {args.trials} trials of {','.join(conds)}; remove it or "
               f"give those options", file=sys.stderr)
         return 1
@@ -424,7 +431,7 @@ def cmd_variants(args, parser) -> int:
         try:
             s = scenario_of(args.scenario, settings(variant, table))
         except (BadVariant, ValueError) as e:
-            print(f"unstuck.calibration: {variant}: {e}", file=sys.stderr)
+            print(f"calibration.py: {variant}: {e}", file=sys.stderr)
             return 2
         made.append((variant, s))
     if args.write:
@@ -458,7 +465,7 @@ def _seed_list(text: str) -> List[int]:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    ap = _Parser(prog="python -m unstuck.calibration", description=__doc__,
+    ap = _Parser(prog="python tools/calibration.py", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -513,7 +520,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             return cmd_paired(args)
         return cmd_variants(args, parser)
     except ValueError as e:  # a bad scenario, setting or value, named by the extension
-        print(f"unstuck.calibration: error: {e}", file=sys.stderr)
+        print(f"calibration.py: error: {e}", file=sys.stderr)
         return 2
 
 
