@@ -192,3 +192,25 @@ def test_a_bad_override_is_refused_naming_it(tmp_path, variant, needle):
     p = calibration("variants", "--write", str(tmp_path / "v.toml"), variant)
     assert p.returncode == 2 and needle in p.stderr, p.stderr
     assert not (tmp_path / "v.toml").exists()
+
+
+def test_welch_is_the_cores_test_of_results_json():
+    # The pool's Welch p from counts and sums is the p results.json's comparisons report (the
+    # core's test: Student's t at the Welch-Satterthwaite df, not a normal approximation).
+    res = unstuck.reproduce(conditions=["random", "stasis+cyclic"], seed=2, trials=12,
+                            max_steps=200_000)
+    steps = {c["name"]: [float(r["steps"]) for r in c["runs"] if r["found_all"]]
+             for c in res["conditions"]}
+    a, b = steps["random"], steps["stasis+cyclic"]
+    assert len(a) >= 2 and len(b) >= 2
+    p = cal.welch_p(len(a), sum(a), sum(x * x for x in a), len(b), sum(b), sum(x * x for x in b))
+    (reported,) = [c["p"] for c in res["comparisons"]
+                   if {c["a"], c["b"]} == {"random", "stasis+cyclic"}]
+    assert p == pytest.approx(reported, rel=1e-9)
+    assert cal.welch_p(1, 5.0, 25.0, 3, 3.0, 5.0) == 1.0  # too few: no test
+
+
+def test_the_tools_are_not_in_the_installed_package():
+    import importlib.util as util
+    for name in ("unstuck.calibration", "unstuck.reference"):
+        assert util.find_spec(name) is None, name

@@ -225,8 +225,9 @@ def test_bad_arguments(kwargs, error, name):
         warnings.simplefilter("ignore", DeprecationWarning)
         with pytest.raises(error, match=name):
             ForagerEnv(**kwargs)
-        with pytest.raises(error, match=name):
-            ForagerVectorEnv(2, **{k: v for k, v in kwargs.items() if k != "render_mode"})
+        if "render_mode" not in kwargs:  # the vector env's render_mode: its own test below
+            with pytest.raises(error, match=name):
+                ForagerVectorEnv(2, **kwargs)
 
 
 def test_bad_vector_arguments_and_actions():
