@@ -62,7 +62,7 @@ def params_for(kind: str) -> unstuck.DetectorParams:
         # units (the action is clipped to [-1, 1]), so w_max = 2 can saturate either way.
         w_max=1.0 if kind == "discrete" else 2.0,
         tau_sigma=0.4,
-        lam=2.0,
+        lambda_=2.0,
     )
 
 

@@ -20,9 +20,8 @@ from ._unstuck import (
     StasisDetector,
     Scenario,
     gate_weight,
-    run,
 )
-from .simulation import Results, conditions, reproduce
+from .simulation import Results, RunResult, conditions, reproduce, run
 
 __all__ = [
     "CycleDetector",
@@ -30,6 +29,7 @@ __all__ = [
     "DetectorParams",
     "StasisDetector",
     "Results",
+    "RunResult",
     "Scenario",
     "conditions",
     "gate_weight",

@@ -1,14 +1,21 @@
-"""The paper's experiment from Python: ``unstuck.reproduce``, what ``unstuck reproduce`` writes to
-results.json (the C++ code that writes that file makes the dict), and its runs as a pandas
-DataFrame."""
+"""The paper's experiment from Python: ``unstuck.run`` (one trial), ``unstuck.reproduce``, what
+``unstuck reproduce`` writes to results.json (the C++ code that writes that file makes the dict),
+and its runs as a pandas DataFrame."""
 
 from __future__ import annotations
 
 import json
 import shlex
-from typing import Optional, Sequence
+from typing import Any, Dict, NamedTuple, Optional, Sequence
 
+import numpy as np
+
+from . import _args
 from ._unstuck import Scenario, _conditions_json, _reproduce_json
+from ._unstuck import run as _run
+
+INT_MAX = 2**31 - 1  # the compiled functions' int arguments (trials, trial, lanes, threads)
+LLONG_MAX = 2**63 - 1  # and their long long ones (max_steps)
 
 
 class Results(dict):
@@ -18,17 +25,84 @@ class Results(dict):
 
     @property
     def runs(self):
-        """One row per trial: condition, trial, seed, start_seed, found_all, steps,
-        patches_eaten, failure (None when it found all food). Needs pandas."""
+        """One row per trial, in fixed dtypes whatever the values: condition (str), trial
+        (int64), seed and start_seed (uint64: every seed exactly, so that ``pd.concat`` of
+        two results, a Parquet file and a replay by ``unstuck.run(seed=...)`` keep it),
+        found_all (bool), steps and patches_eaten (int64), failure (str, None when it found all
+        food). Needs pandas (the ``pandas`` extra; ``sweep`` and ``test`` have it too)."""
         try:
             import pandas
         except ModuleNotFoundError as e:
             raise ModuleNotFoundError(
-                "Results.runs needs pandas (pip install pandas, or the package's sweep extra)"
+                "Results.runs needs pandas: pip install pandas, or the package with its pandas "
+                "extra (pip install \"unstuck[pandas]\"; the sweep extra has it too)"
             ) from e
-        rows = [{"condition": c["name"], **{k: r.get(k) for k in _RUN_KEYS}}
-                for c in self["conditions"] for r in c["runs"]]
-        return pandas.DataFrame(rows, columns=["condition", *_RUN_KEYS])
+        rows = [(c["name"], r) for c in self["conditions"] for r in c["runs"]]
+        columns = {
+            "condition": [c for c, _ in rows],
+            "trial": np.array([r["trial"] for _, r in rows], dtype=np.int64),
+            "seed": np.array([r["seed"] for _, r in rows], dtype=np.uint64),
+            "start_seed": np.array([r["start_seed"] for _, r in rows], dtype=np.uint64),
+            "found_all": np.array([r["found_all"] for _, r in rows], dtype=bool),
+            "steps": np.array([r["steps"] for _, r in rows], dtype=np.int64),
+            "patches_eaten": np.array([r["patches_eaten"] for _, r in rows], dtype=np.int64),
+            "failure": [r.get("failure") for _, r in rows],
+        }
+        return pandas.DataFrame(columns, columns=["condition", *_RUN_KEYS])
+
+
+#: The dtypes of `Results.runs`'s number columns, fixed whatever the values (condition and
+#: failure are pandas' text columns: object in pandas 2, str in pandas 3).
+RUN_DTYPES = {"trial": "int64", "seed": "uint64", "start_seed": "uint64", "found_all": "bool",
+              "steps": "int64", "patches_eaten": "int64"}
+
+
+class RunResult(NamedTuple):
+    """What `run` returns: the trial's trace and its summary."""
+
+    #: One numpy array per column of ``unstuck run --trace``, one entry per step from step 0
+    #: (None with ``trace=False``).
+    trace: Optional[Dict[str, np.ndarray]]
+    #: The run as results.json holds it (trial, seed, start_seed, found_all, steps,
+    #: patches_eaten, failure, fault_step after a numerical fault), with condition, start and
+    #: end (x, y, heading).
+    summary: Dict[str, Any]
+
+
+def run(condition: str, *, seed: int = 1, trial: int = 0, scenario: Optional[Scenario] = None,
+        max_steps: int = 1_000_000, starts: str = "independent", trace: bool = True
+        ) -> RunResult:
+    """One trial of the foraging task: exactly trial ``trial`` of ``unstuck reproduce --seed
+    SEED`` for that condition, and ``unstuck run`` with the same arguments.
+
+    Args:
+        condition: a name of the condition table (``unstuck.conditions()``).
+        seed: the experiment's seed, an int in [0, 2**64).
+        trial: the trial's index (>= 0).
+        scenario: an `unstuck.Scenario` (default None: the paper's).
+        max_steps: the step limit (>= 1).
+        starts: ``"independent"`` or ``"shared"`` (docs/model.md, "Random streams").
+        trace: False to skip the trace (faster; ``trace`` is then None).
+
+    Returns:
+        A `RunResult` (trace, summary): ``trace`` a dict of numpy arrays with the columns of
+        ``unstuck run --trace`` (step, x, y, heading, stasis, cyclic, gate, patches_left, taste,
+        lsi, rsi, ts, lm, rm, chem_left, chem_right), ``summary`` a dict with the keys of a run
+        in results.json and condition, start and end.
+
+    Runs without the GIL; Ctrl-C stops it (KeyboardInterrupt). A bad argument raises TypeError
+    or ValueError naming it.
+    """
+    t, summary = _run(
+        _args.string(condition, "condition"),
+        seed=_args.seed(seed),
+        trial=_args.integer(trial, "trial", 0, INT_MAX),
+        scenario=_args.scenario(scenario),
+        max_steps=_args.integer(max_steps, "max_steps", 1, LLONG_MAX),
+        starts=_args.string(starts, "starts"),
+        trace=_args.boolean(trace, "trace"),
+    )
+    return RunResult(t, summary)
 
 
 _RUN_KEYS = ["trial", "seed", "start_seed", "found_all", "steps", "patches_eaten", "failure"]
@@ -45,7 +119,14 @@ def conditions() -> list:
 def command_line(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, trials: int = 100,
                  max_steps: int = 1_000_000, scenario: Optional[Scenario] = None,
                  starts: str = "independent") -> str:
-    """The ``unstuck reproduce`` command that runs the same trials."""
+    """The ``unstuck reproduce`` command that runs the same trials as `reproduce` with these
+    arguments (bad ones raise TypeError or ValueError naming them)."""
+    conditions = _args.names(conditions, "conditions")
+    seed = _args.seed(seed)
+    trials = _args.integer(trials, "trials", 1, INT_MAX)
+    max_steps = _args.integer(max_steps, "max_steps", 1, LLONG_MAX)
+    scenario = _args.scenario(scenario)
+    starts = _args.string(starts, "starts")
     words = ["unstuck", "reproduce", "--seed", str(seed), "--trials", str(trials),
              "--max-steps", str(max_steps)]
     if conditions is not None:
@@ -63,16 +144,29 @@ def command_line(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, t
 def reproduce(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, trials: int = 100,
               max_steps: int = 1_000_000, scenario: Optional[Scenario] = None, lanes: int = 0,
               threads: int = 0, starts: str = "independent") -> Results:
-    """The paper's experiment, as ``unstuck reproduce`` runs it: every condition (or those named
-    in ``conditions``) for ``trials`` trials on ``scenario`` (default: the paper's), the same
-    trials whatever ``threads`` (0: every hardware thread) and ``lanes`` (0: the widest SIMD
-    batch; 8, 4 or 1). Returns what results.json holds for them (a ``Results``, a dict; its
-    ``command`` is the equivalent ``unstuck reproduce`` command line). Runs without the GIL;
-    Ctrl-C raises KeyboardInterrupt. Bad names and values raise ValueError naming them."""
-    if conditions is not None:
-        if isinstance(conditions, str):
-            raise TypeError("conditions: expected a list of condition names, got a str")
-        conditions = list(conditions)
+    """The paper's experiment, as ``unstuck reproduce`` runs it.
+
+    Args:
+        conditions: the names of the conditions to run (a list; default None: the paper's,
+            every condition with a paper row).
+        seed: the experiment's seed, an int in [0, 2**64).
+        trials: trials per condition (>= 1).
+        max_steps: each trial's step limit (>= 1).
+        scenario: an `unstuck.Scenario` (default None: the paper's).
+        lanes: 0 (the widest SIMD batch), 8, 4 or 1; the same trials at any width.
+        threads: 0 (every hardware thread) or a count; the same trials at any count.
+        starts: ``"independent"`` or ``"shared"``.
+
+    Returns:
+        What results.json holds for them: a `Results` (a dict; its ``command`` is the
+        equivalent ``unstuck reproduce`` command line, its ``runs`` a DataFrame).
+
+    Runs without the GIL; Ctrl-C raises KeyboardInterrupt. A bad argument raises TypeError or
+    ValueError naming it (an unknown condition, a bad value).
+    """
+    conditions = _args.names(conditions, "conditions")
+    lanes = _args.integer(lanes, "lanes", 0, INT_MAX)
+    threads = _args.integer(threads, "threads", 0, INT_MAX)
     command = command_line(conditions=conditions, seed=seed, trials=trials, max_steps=max_steps,
                            scenario=scenario, starts=starts)
     text = _reproduce_json(conditions=conditions, seed=seed, trials=trials, max_steps=max_steps,
@@ -81,4 +175,5 @@ def reproduce(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, tria
     return Results(json.loads(text))
 
 
-__all__ = ["Results", "command_line", "conditions", "reproduce"]
+__all__ = ["RUN_DTYPES", "Results", "RunResult", "command_line", "conditions", "reproduce",
+           "run"]

@@ -41,7 +41,10 @@ target_include_directories(_unstuck PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 install(TARGETS _unstuck LIBRARY DESTINATION unstuck COMPONENT python)
 
 # The .pyi stub from the compiled module's signatures and docstrings (nanobind's stubgen).
-nanobind_add_stub(_unstuck_stub MODULE _unstuck OUTPUT _unstuck.pyi
+# INCLUDE_PRIVATE: stubgen counts a name ending in "_" as private, and DetectorParams.lambda_ is
+# public (lambda is a Python keyword); the module's own private names (_ForagerEnvs, ...) come
+# along.
+nanobind_add_stub(_unstuck_stub MODULE _unstuck OUTPUT _unstuck.pyi INCLUDE_PRIVATE
                   PYTHON_PATH $<TARGET_FILE_DIR:_unstuck> DEPENDS _unstuck)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_unstuck.pyi DESTINATION unstuck COMPONENT python)
 

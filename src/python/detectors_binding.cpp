@@ -8,6 +8,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -78,7 +79,7 @@ Array array_arg(nb::handle h, const char* name, const std::vector<std::size_t>& 
     if (got != dtype)
       throw nb::type_error((std::string(name) + ": expected " + expected + ", got dtype " + got +
                             " (convert it explicitly, e.g. numpy.asarray(x, dtype=numpy." + dtype +
-                            "))")
+                            (std::string(dtype) == "bool" ? "_" : "") + "))")
                                .c_str());
     if (!flag(h, "c_contiguous"))
       throw nb::value_error((std::string(name) + ": expected " + expected +
@@ -143,24 +144,34 @@ std::vector<double> sample_arg(nb::handle h, std::size_t n) {
 
 // ---- Parameters --------------------------------------------------------------------------------
 
-// "lambda: ..." from GateParams::validate() is "lam: ..." in Python (lambda is a keyword).
+// The constants of DetectorParams in Python, in the order of its repr and its pickled tuple.
+// lambda_ is the scenario's detectors.gate.lambda (lambda is a Python keyword); lam, its old
+// name, is an alias.
+constexpr std::array<const char*, 11> kParamNames = {
+    "dt", "k1", "k2", "tau_s", "alpha_tau", "k3", "k4", "window", "w_max", "tau_sigma", "lambda_"};
+using ParamValues = std::array<double, 11>;
+
+ParamValues param_values(const DetectorParams& p) {
+  return {p.dt,       p.stasis.k1,    p.stasis.k2,  p.stasis.tau_s,   p.cycle.alpha_tau, p.cycle.k3,
+          p.cycle.k4, p.cycle.window, p.gate.w_max, p.gate.tau_sigma, p.gate.lambda};
+}
+
+// "lambda: ..." from GateParams::validate() is "lambda_: ..." in Python.
 [[noreturn]] void rethrow_params(const InvalidInput& e) {
   std::string message = e.what();
-  if (message.rfind("lambda:", 0) == 0) message = "lam" + message.substr(6);
+  if (message.rfind("lambda:", 0) == 0) message = "lambda_" + message.substr(6);
   throw nb::value_error(message.c_str());
 }
 
-DetectorParams make_params(double dt, double k1, double k2, double tau_s, double alpha_tau,
-                           double k3, double k4, double window, double w_max, double tau_sigma,
-                           double lam) {
+DetectorParams make_params(const ParamValues& v) {
   DetectorParams p;
-  p.dt = dt;
-  p.stasis = {k1, k2, tau_s};
-  p.cycle = {alpha_tau, k3, k4, window};
-  p.gate = {w_max, tau_sigma, lam};
+  p.dt = v[0];
+  p.stasis = {v[1], v[2], v[3]};
+  p.cycle = {v[4], v[5], v[6], v[7]};
+  p.gate = {v[8], v[9], v[10]};
   try {
-    p.stasis.validate(dt);
-    p.cycle.validate(dt);
+    p.stasis.validate(p.dt);
+    p.cycle.validate(p.dt);
     p.gate.validate();
   } catch (const InvalidInput& e) {
     rethrow_params(e);
@@ -168,25 +179,85 @@ DetectorParams make_params(double dt, double k1, double k2, double tau_s, double
   return p;
 }
 
+// A constant's value: a real number (float, int, numpy's), not a bool or a str.
+double param_arg(nb::handle h, const std::string& name) {
+  if (nb::isinstance<nb::bool_>(h) || nb::isinstance<nb::str>(h) || nb::isinstance<nb::bytes>(h))
+    throw nb::type_error((name + ": expected a real number, got " + type_of(h)).c_str());
+  const double x = PyFloat_AsDouble(h.ptr());
+  if (x == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw nb::type_error((name + ": expected a real number, got " + type_of(h)).c_str());
+  }
+  return x;
+}
+
+// base with the constants named in kwargs changed (every key checked: an unknown one is a
+// TypeError naming it; lam and lambda_ are one constant, given once). `what` names the caller.
+DetectorParams params_with(const DetectorParams& base, const nb::args& args,
+                           const nb::kwargs& kwargs, const char* what) {
+  if (args.size() != 0)
+    throw nb::type_error((std::string(what) + ": takes keyword arguments only (dt=..., k1=..., "
+                          "...), got " + std::to_string(args.size()) + " positional")
+                             .c_str());
+  ParamValues v = param_values(base);
+  bool lambda_given = false;
+  for (auto [key, value] : kwargs) {
+    std::string name = nb::cast<std::string>(nb::str(key));
+    if (name == "lam") {
+      if (lambda_given)
+        throw nb::type_error((std::string(what) + ": lambda_ and its alias lam given both").c_str());
+      name = "lambda_";
+    }
+    std::size_t i = 0;
+    while (i < kParamNames.size() && name != kParamNames[i]) ++i;
+    if (i == kParamNames.size()) {
+      std::string names;
+      for (const char* n : kParamNames) names += std::string(names.empty() ? "" : ", ") + n;
+      throw nb::type_error((std::string(what) + ": unknown constant '" + name + "' (expected " +
+                            names + ", or lam for lambda_)")
+                               .c_str());
+    }
+    if (i == 10) {
+      if (lambda_given)
+        throw nb::type_error((std::string(what) + ": lambda_ and its alias lam given both").c_str());
+      lambda_given = true;
+    }
+    v[i] = param_arg(value, name);
+  }
+  return make_params(v);
+}
+
 std::string repr_double(double x) {
   return nb::repr(nb::float_(x)).c_str();
 }
 
 std::string params_repr(const DetectorParams& p) {
-  return "DetectorParams(dt=" + repr_double(p.dt) + ", k1=" + repr_double(p.stasis.k1) +
-         ", k2=" + repr_double(p.stasis.k2) + ", tau_s=" + repr_double(p.stasis.tau_s) +
-         ", alpha_tau=" + repr_double(p.cycle.alpha_tau) + ", k3=" + repr_double(p.cycle.k3) +
-         ", k4=" + repr_double(p.cycle.k4) + ", window=" + repr_double(p.cycle.window) +
-         ", w_max=" + repr_double(p.gate.w_max) + ", tau_sigma=" + repr_double(p.gate.tau_sigma) +
-         ", lam=" + repr_double(p.gate.lambda) + ")";
+  const ParamValues v = param_values(p);
+  std::string out = "DetectorParams(";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out += std::string(i ? ", " : "") + kParamNames[i] + "=" + repr_double(v[i]);
+  return out + ")";
 }
 
 using ParamsTuple = std::tuple<double, double, double, double, double, double, double, double,
                                double, double, double>;
 
 ParamsTuple params_tuple(const DetectorParams& p) {
-  return {p.dt,       p.stasis.k1,    p.stasis.k2,  p.stasis.tau_s,   p.cycle.alpha_tau, p.cycle.k3,
-          p.cycle.k4, p.cycle.window, p.gate.w_max, p.gate.tau_sigma, p.gate.lambda};
+  const ParamValues v = param_values(p);
+  return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
+}
+
+// The signature of DetectorParams(...) and replace(...), with the C++ defaults (help(),
+// inspect.signature and the stub show them).
+std::string params_signature(const char* def) {
+  const ParamValues d = param_values(DetectorParams{});
+  std::string sig = std::string("def ") + def + "(self, *";
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    sig += std::string(", ") + kParamNames[i] + ": float";
+    if (std::string(def) == "__init__") sig += " = " + repr_double(d[i]);
+    else sig += " = ...";
+  }
+  return sig + ", lam: float = ...) -> " + (std::string(def) == "__init__" ? "None" : "DetectorParams");
 }
 
 // ---- The bank ----------------------------------------------------------------------------------
@@ -200,8 +271,30 @@ struct Bank {
   std::mutex mutex;
 };
 
-void make_bank(Bank* self, long long agents, long long sensors,
-               const std::optional<DetectorParams>& params) {
+// A count argument: a Python int (or numpy integer; not a bool), as a long long.
+long long count_arg(nb::handle h, const char* name) {
+  if (nb::isinstance<nb::bool_>(h) || !nb::hasattr(h, "__index__") || nb::isinstance<nb::float_>(h))
+    throw nb::type_error((std::string(name) + ": expected an int, got " + type_of(h)).c_str());
+  const long long n = PyLong_AsLongLong(nb::steal(PyNumber_Index(h.ptr())).ptr());
+  if (n == -1 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw nb::value_error((std::string(name) + ": expected an int below 2**63, got " +
+                           text_of(h)).c_str());
+  }
+  return n;
+}
+
+// params: None (the defaults) or a DetectorParams.
+DetectorParams params_arg(nb::handle h) {
+  if (h.is_none()) return DetectorParams{};
+  DetectorParams* p = nullptr;
+  if (!nb::try_cast(h, p, /*convert=*/false) || p == nullptr)
+    throw nb::type_error(
+        ("params: expected an unstuck.DetectorParams or None, got " + type_of(h)).c_str());
+  return *p;
+}
+
+void make_bank(Bank* self, long long agents, long long sensors, const DetectorParams& params) {
   if (agents < 1)
     throw nb::value_error(
         ("n_agents: expected at least 1 agent, got " + std::to_string(agents)).c_str());
@@ -209,8 +302,7 @@ void make_bank(Bank* self, long long agents, long long sensors,
     throw nb::value_error(
         ("n_sensors: expected at least 1 sensor, got " + std::to_string(sensors)).c_str());
   try {
-    new (self) Bank(static_cast<std::size_t>(agents), static_cast<std::size_t>(sensors),
-                    params.value_or(DetectorParams{}));
+    new (self) Bank(static_cast<std::size_t>(agents), static_cast<std::size_t>(sensors), params);
   } catch (const InvalidInput& e) {
     throw nb::value_error(e.what());
   }
@@ -311,14 +403,19 @@ using namespace unstuck::python;
 NB_MODULE(_unstuck, m) {
   m.doc() = "The stasis detector, the cycle detector and the gate of unstuck, from its C++ core.";
 
-  const DetectorParams d;
+  static const std::string init_sig = params_signature("__init__");
+  static const std::string replace_sig = params_signature("replace");
+  static const std::string dunder_replace_sig = params_signature("__replace__");
   nb::class_<DetectorParams>(
       m, "DetectorParams",
       "Constants of the stasis detector, the cycle detector and the gate (immutable).\n\n"
       "Every field is keyword-only and optional; the defaults are the C++ library's (the\n"
       "forager's, docs/calibration.md). Rates are per unit of time and dt is the duration of\n"
       "one sample in the same unit, so the detectors work on any clock (seconds, env steps).\n"
-      "Invalid values raise ValueError naming the field.\n\n"
+      "A value that is not a real number raises TypeError naming the field, an invalid one\n"
+      "ValueError. The names are the scenario's (detectors.stasis.k1, ..., detectors.gate.lambda\n"
+      "as lambda_); lam is the old name of lambda_, still accepted. replace(**changes) (and\n"
+      "copy.replace) gives a copy with some changed; it pickles and copies.\n\n"
       "dt: duration of one sample (> 0).\n"
       "k1: decay rate of the stasis level while the sensors change (>= 0).\n"
       "k2: growth rate of the stasis level while they do not (>= 0).\n"
@@ -330,18 +427,28 @@ NB_MODULE(_unstuck, m) {
       "window: largest difference of successive event intervals that counts as similar (> 0).\n"
       "w_max: largest gate value (>= 0).\n"
       "tau_sigma: stasis level at which stasis starts opening the gate, in [0, 1).\n"
-      "lam: exponent of the gate's power law (> 0).")
+      "lambda_ (or lam): exponent of the gate's power law (> 0).")
       .def(
           "__init__",
-          [](DetectorParams* self, double dt, double k1, double k2, double tau_s, double alpha_tau,
-             double k3, double k4, double window, double w_max, double tau_sigma, double lam) {
-            new (self) DetectorParams(
-                make_params(dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam));
+          [](DetectorParams* self, const nb::args& args, const nb::kwargs& kwargs) {
+            new (self) DetectorParams(params_with(DetectorParams{}, args, kwargs, "DetectorParams"));
           },
-          nb::kw_only(), "dt"_a = d.dt, "k1"_a = d.stasis.k1, "k2"_a = d.stasis.k2,
-          "tau_s"_a = d.stasis.tau_s, "alpha_tau"_a = d.cycle.alpha_tau, "k3"_a = d.cycle.k3,
-          "k4"_a = d.cycle.k4, "window"_a = d.cycle.window, "w_max"_a = d.gate.w_max,
-          "tau_sigma"_a = d.gate.tau_sigma, "lam"_a = d.gate.lambda)
+          nb::sig(init_sig.c_str()))
+      .def(
+          "replace",
+          [](const DetectorParams& p, const nb::args& args, const nb::kwargs& kwargs) {
+            return params_with(p, args, kwargs, "replace");
+          },
+          nb::sig(replace_sig.c_str()),
+          "A copy with the constants given changed (the same names and checks as the "
+          "constructor).")
+      .def(
+          "__replace__",
+          [](const DetectorParams& p, const nb::args& args, const nb::kwargs& kwargs) {
+            return params_with(p, args, kwargs, "replace");
+          },
+          nb::sig(dunder_replace_sig.c_str()),
+          "copy.replace(params, **changes) (Python >= 3.13): as replace().")
       .def_prop_ro("dt", [](const DetectorParams& p) { return p.dt; })
       .def_prop_ro("k1", [](const DetectorParams& p) { return p.stasis.k1; })
       .def_prop_ro("k2", [](const DetectorParams& p) { return p.stasis.k2; })
@@ -352,17 +459,24 @@ NB_MODULE(_unstuck, m) {
       .def_prop_ro("window", [](const DetectorParams& p) { return p.cycle.window; })
       .def_prop_ro("w_max", [](const DetectorParams& p) { return p.gate.w_max; })
       .def_prop_ro("tau_sigma", [](const DetectorParams& p) { return p.gate.tau_sigma; })
-      .def_prop_ro("lam", [](const DetectorParams& p) { return p.gate.lambda; })
+      .def_prop_ro(
+          "lambda_", [](const DetectorParams& p) { return p.gate.lambda; },
+          "The gate's exponent, the scenario's detectors.gate.lambda.")
+      .def_prop_ro(
+          "lam", [](const DetectorParams& p) { return p.gate.lambda; },
+          "The old name of lambda_.")
       .def("__repr__", &params_repr)
       .def(
           "__eq__", [](const DetectorParams& a, const DetectorParams& b) { return a == b; },
           nb::is_operator())
       .def("__hash__", [](const DetectorParams& p) { return nb::hash(nb::cast(params_tuple(p))); })
+      .def("__copy__", [](const DetectorParams& p) { return p; })
+      .def("__deepcopy__", [](const DetectorParams& p, nb::handle) { return p; }, "memo"_a)
       .def("__getstate__", &params_tuple)
       .def("__setstate__", [](DetectorParams& p, const ParamsTuple& t) {
         const auto [dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam] = t;
         new (&p) DetectorParams(
-            make_params(dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam));
+            make_params({dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam}));
       });
 
   nb::class_<Bank>(
@@ -373,15 +487,16 @@ NB_MODULE(_unstuck, m) {
       "vectorised over agents, without the GIL.")
       .def(
           "__init__",
-          [](Bank* self, long long n_agents, long long n_sensors,
-             const std::optional<DetectorParams>& params) {
-            make_bank(self, n_agents, n_sensors, params);
+          [](Bank* self, nb::handle n_agents, nb::handle n_sensors, nb::handle params) {
+            make_bank(self, count_arg(n_agents, "n_agents"), count_arg(n_sensors, "n_sensors"),
+                      params_arg(params));
           },
-          "n_agents"_a, "n_sensors"_a, "params"_a = nb::none(),
+          "n_agents"_a.none(), "n_sensors"_a.none(), "params"_a.none() = nb::none(),
           nb::sig("def __init__(self, n_agents: int, n_sensors: int, params: DetectorParams | "
                   "None = None) -> None"),
           "params: DetectorParams (default: DetectorParams()).")
-      .def("observe", &observe, "sensors"_a, "reward"_a, nb::kw_only(), "out"_a = nb::none(),
+      .def("observe", &observe, "sensors"_a.none(), "reward"_a.none(), nb::kw_only(),
+           "out"_a.none() = nb::none(),
            nb::sig("def observe(self, sensors: numpy.typing.NDArray[numpy.float64], reward: "
                    "numpy.typing.NDArray[numpy.float64], *, out: tuple[numpy.typing.NDArray["
                    "numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray["
@@ -397,7 +512,7 @@ NB_MODULE(_unstuck, m) {
            "Arrays of another dtype or layout are refused (TypeError / ValueError), never\n"
            "converted; a value that is not finite raises ValueError naming it, e.g.\n"
            "'sensors[4, 2]: expected a finite value, got nan', and leaves the state unchanged.")
-      .def("reset", &reset, "mask"_a = nb::none(),
+      .def("reset", &reset, "mask"_a.none() = nb::none(),
            nb::sig("def reset(self, mask: numpy.typing.NDArray[numpy.bool_] | None = None) -> "
                    "None"),
            "Returns agents to their initial state (no sample seen): all of them, or those where\n"
@@ -435,24 +550,24 @@ NB_MODULE(_unstuck, m) {
                      "and no reward comes (uses dt, k1, k2, tau_s of params).")
       .def(
           "__init__",
-          [](Stasis* self, long long n_sensors, const std::optional<DetectorParams>& params) {
-            new (self) Stasis(sensor_count(n_sensors), params.value_or(DetectorParams{}));
+          [](Stasis* self, nb::handle n_sensors, nb::handle params) {
+            new (self) Stasis(sensor_count(count_arg(n_sensors, "n_sensors")), params_arg(params));
           },
-          "n_sensors"_a, "params"_a = nb::none(),
+          "n_sensors"_a.none(), "params"_a.none() = nb::none(),
           nb::sig("def __init__(self, n_sensors: int, params: DetectorParams | None = None) -> "
                   "None"))
       .def(
           "observe",
-          [](Stasis& s, nb::handle sensors, double reward) {
+          [](Stasis& s, nb::handle sensors, nb::handle reward_arg) {
             const std::vector<double> sample = sample_arg(sensors, s.detector.sensors());
-            finite_arg(reward, "reward");
+            const double reward = finite_arg(param_arg(reward_arg, "reward"), "reward");
             try {
               return s.detector.observe(sample, reward);
             } catch (const InvalidInput& e) {
               throw nb::value_error(e.what());
             }
           },
-          "sensors"_a, "reward"_a,
+          "sensors"_a.none(), "reward"_a.none(),
           nb::sig("def observe(self, sensors: numpy.typing.NDArray[numpy.float64] | "
                   "collections.abc.Sequence[float], reward: float) -> float"),
           "Feeds the next sample (a float64 array of n_sensors values, or a list or tuple of\n"
@@ -476,10 +591,10 @@ NB_MODULE(_unstuck, m) {
                     "alpha_tau, k3, k4, window of params).")
       .def(
           "__init__",
-          [](Cycle* self, long long n_sensors, const std::optional<DetectorParams>& params) {
-            new (self) Cycle(sensor_count(n_sensors), params.value_or(DetectorParams{}));
+          [](Cycle* self, nb::handle n_sensors, nb::handle params) {
+            new (self) Cycle(sensor_count(count_arg(n_sensors, "n_sensors")), params_arg(params));
           },
-          "n_sensors"_a, "params"_a = nb::none(),
+          "n_sensors"_a.none(), "params"_a.none() = nb::none(),
           nb::sig("def __init__(self, n_sensors: int, params: DetectorParams | None = None) -> "
                   "None"))
       .def(
@@ -492,7 +607,7 @@ NB_MODULE(_unstuck, m) {
               throw nb::value_error(e.what());
             }
           },
-          "sensors"_a,
+          "sensors"_a.none(),
           nb::sig("def observe(self, sensors: numpy.typing.NDArray[numpy.float64] | "
                   "collections.abc.Sequence[float]) -> float"),
           "Feeds the next sample (as StasisDetector.observe); returns the cyclic level after it.")
@@ -524,7 +639,11 @@ NB_MODULE(_unstuck, m) {
 
   m.def(
       "gate_weight",
-      [](const DetectorParams& params, double sigma, double c) {
+      [](nb::handle params_h, nb::handle sigma_h, nb::handle c_h) {
+        if (params_h.is_none())
+          throw nb::type_error("params: expected an unstuck.DetectorParams, got NoneType");
+        const DetectorParams params = params_arg(params_h);
+        const double sigma = param_arg(sigma_h, "sigma"), c = param_arg(c_h, "c");
         for (auto [x, name] : {std::pair{sigma, "sigma"}, std::pair{c, "c"}}) {
           if (!(x >= 0.0 && x <= 1.0))
             throw nb::value_error(
@@ -533,7 +652,8 @@ NB_MODULE(_unstuck, m) {
         }
         return gate_weight(params.gate, sigma, c);
       },
-      "params"_a, "sigma"_a, "c"_a,
+      "params"_a.none(), "sigma"_a.none(), "c"_a.none(),
+      nb::sig("def gate_weight(params: DetectorParams, sigma: float, c: float) -> float"),
       "The gate for stasis level sigma and cyclic level c (both in [0, 1]):\n"
       "w_max * min(1, base)**lam, base = c, plus (sigma - tau_sigma) / (1 - tau_sigma) once\n"
       "sigma >= tau_sigma.");

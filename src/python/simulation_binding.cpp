@@ -12,10 +12,12 @@
 #include <nanobind/stl/vector.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <filesystem>
 #include <future>
 #include <optional>
 #include <string>
@@ -47,6 +49,33 @@ struct PyScenario {
   std::string family;  // a generated arena's family ("" for none) and seed
   std::uint64_t arena_seed = 0;
 };
+
+std::string type_name_of(nb::handle h) {
+  return nb::type_name(h.type()).c_str();
+}
+
+// A str argument, or a TypeError naming it.
+std::string text_arg(nb::handle h, const char* name) {
+  if (!nb::isinstance<nb::str>(h))
+    throw nb::type_error((std::string(name) + ": expected a str, got " + type_name_of(h)).c_str());
+  return nb::cast<std::string>(h);
+}
+
+// A seed argument: an int in [0, 2**64), or a TypeError / ValueError naming it.
+std::uint64_t seed_arg(nb::handle h, const char* name) {
+  if (nb::isinstance<nb::bool_>(h) || nb::isinstance<nb::float_>(h) || !nb::hasattr(h, "__index__"))
+    throw nb::type_error(
+        (std::string(name) + ": expected an int in [0, 2**64), got " + type_name_of(h)).c_str());
+  const nb::object index = nb::steal(PyNumber_Index(h.ptr()));
+  const unsigned long long v = PyLong_AsUnsignedLongLong(index.ptr());
+  if (v == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw nb::value_error((std::string(name) + ": expected an int in [0, 2**64), got " +
+                           std::string(nb::str(index).c_str()))
+                              .c_str());
+  }
+  return v;
+}
 
 Condition condition_arg(const std::string& name, const std::string& what) {
   if (auto c = parse_condition(name)) return *c;
@@ -103,7 +132,25 @@ void scenario_set(PyScenario& s, const std::string& key, nb::handle value) {
   s.settings.push_back(setting);
 }
 
-PyScenario scenario_load(const std::string& path) {
+// A scenario file: path is a str or an os.PathLike. A file that is not there is Python's
+// FileNotFoundError (errno ENOENT, the path as its filename); anything else wrong with it
+// (unreadable, a syntax error, a bad key) a ValueError naming the file, line and key.
+PyScenario scenario_load(nb::handle path_arg) {
+  if (!nb::isinstance<nb::str>(path_arg) && !nb::hasattr(path_arg, "__fspath__"))
+    throw nb::type_error(("path: expected a str or os.PathLike, got " +
+                          std::string(nb::type_name(path_arg.type()).c_str()))
+                             .c_str());
+  const nb::object fspath = nb::module_::import_("os").attr("fspath")(path_arg);
+  if (!nb::isinstance<nb::str>(fspath))
+    throw nb::type_error("path: expected a str path, got bytes");
+  const std::string path = nb::cast<std::string>(fspath);
+  std::error_code ec;
+  if (path != "-" && path != "/dev/stdin" && !std::filesystem::exists(path, ec) && !ec) {
+    const nb::object error = nb::module_::import_("builtins").attr("FileNotFoundError")(
+        ENOENT, "path: no such scenario file", fspath);
+    PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(error.ptr())), error.ptr());
+    throw nb::python_error();
+  }
   try {
     return PyScenario{load_scenario(path), path, {}};
   } catch (const InvalidInput& e) {
@@ -112,7 +159,9 @@ PyScenario scenario_load(const std::string& path) {
 }
 
 // The paper scenario with an arena of a family, as `unstuck arena --family F --seed S` writes.
-PyScenario scenario_arena(const std::string& family, std::uint64_t seed) {
+PyScenario scenario_arena(nb::handle family_arg, nb::handle seed_h) {
+  const std::string family = text_arg(family_arg, "family");
+  const std::uint64_t seed = seed_arg(seed_h, "seed");
   const std::optional<ArenaFamily> f = parse_arena_family(family);
   if (!f)
     throw nb::value_error(("family: unknown arena family '" + family + "' (expected " +
@@ -331,22 +380,27 @@ void bind_simulation(nb::module_& m) {
       .def_static(
           "paper", [] { return PyScenario{paper_scenario(), "", {}}; },
           "The built-in scenario, calibrated to the paper (`unstuck scenario --write`).")
-      .def_static("arena", &scenario_arena, "family"_a, nb::kw_only(), "seed"_a = 1,
+      .def_static("arena", &scenario_arena, "family"_a.none(), nb::kw_only(), "seed"_a.none() = 1,
+                  nb::sig("@staticmethod\ndef arena(family: str, *, seed: int = 1) -> Scenario"),
                   "The paper scenario with an arena drawn from a family (docs/arenas.md):\n"
                   "'paper', 'box-canyon', 'maze', 'clutter' or 'rooms', from `seed` (ignored by\n"
                   "'paper'): what `unstuck arena --family FAMILY --seed SEED` writes. An unknown\n"
                   "family raises ValueError naming it.")
-      .def_static("load", &scenario_load, "path"_a,
-                  "Reads a scenario file, as `--scenario PATH` does: keys left out take the paper\n"
-                  "scenario's values. An unreadable file, a syntax error or a bad key raises\n"
-                  "ValueError naming the file, line and key.")
+      .def_static("load", &scenario_load, "path"_a.none(),
+                  nb::sig("@staticmethod\ndef load(path: str | os.PathLike[str]) -> Scenario"),
+                  "Reads a scenario file (a str or os.PathLike path), as `--scenario PATH` does:\n"
+                  "keys left out take the paper scenario's values. A missing file raises\n"
+                  "FileNotFoundError; an unreadable one, a syntax error or a bad key ValueError\n"
+                  "naming the file, line and key.")
       .def(
           "set",
-          [](PyScenario& s, const std::string& key, nb::handle value) -> PyScenario& {
-            scenario_set(s, key, value);
+          [](PyScenario& s, nb::handle key, nb::handle value) -> PyScenario& {
+            scenario_set(s, text_arg(key, "key"), value);
             return s;
           },
-          "key"_a, "value"_a, nb::rv_policy::reference_internal,
+          "key"_a.none(), "value"_a.none(), nb::rv_policy::reference_internal,
+          nb::sig("def set(self, key: str, value: bool | int | float | str | "
+                  "collections.abc.Sequence[bool | int | float]) -> Scenario"),
           "Sets one key, as `--set KEY=VALUE`: the same dotted keys (dt, body.k_v,\n"
           "detectors.gate.tau_sigma, arena.patches[0].size) and the same checks. value: a bool,\n"
           "int or float (or a list of them), or a str holding the TOML text --set takes ('0.5',\n"

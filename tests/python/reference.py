@@ -82,11 +82,11 @@ class ReferenceBank:
             self.c,
         )
         base = np.minimum(1.0, base)
-        if p.lam == 1.0:
+        if p.lambda_ == 1.0:
             weight = p.w_max * base
-        elif p.lam == 2.0:
+        elif p.lambda_ == 2.0:
             weight = p.w_max * (base * base)
         else:
-            weight = p.w_max * np.power(base, p.lam)
+            weight = p.w_max * np.power(base, p.lambda_)
         gate = np.where(base <= 0.0, 0.0, weight)
         return self.sigma.copy(), self.c.copy(), gate

@@ -19,11 +19,12 @@ from reference import ReferenceBank
 from conftest import REPO
 from helpers import bits, streams
 
-FIELDS = ["dt", "k1", "k2", "tau_s", "alpha_tau", "k3", "k4", "window", "w_max", "tau_sigma", "lam"]
+FIELDS = ["dt", "k1", "k2", "tau_s", "alpha_tau", "k3", "k4", "window", "w_max", "tau_sigma",
+          "lambda_"]
 
 # Constants other than the defaults, so that a test also sees every constant being passed.
 OTHER = dict(dt=0.05, k1=0.3, k2=0.5, tau_s=0.004, alpha_tau=0.5, k3=0.01, k4=0.7, window=0.4,
-             w_max=3.5, tau_sigma=0.3, lam=1.5)
+             w_max=3.5, tau_sigma=0.3, lambda_=1.5)
 
 
 def run_bank(params, samples, n_agents, n_sensors):
@@ -38,7 +39,7 @@ def header_defaults() -> dict[str, float]:
     """The defaults written in include/unstuck/detectors.hpp."""
     text = (REPO / "include/unstuck/detectors.hpp").read_text()
     found = dict(re.findall(r"double (\w+) = ([0-9.e+-]+);", text))
-    found["lam"] = found.pop("lambda")
+    found["lambda_"] = found.pop("lambda")
     return {k: float(v) for k, v in found.items()}
 
 
@@ -78,7 +79,8 @@ def test_params_are_keyword_only_immutable_and_round_trip():
         ("window", 0.0, "window: expected a finite value > 0, got 0"),
         ("w_max", -1.0, "w_max: expected a finite value >= 0, got -1"),
         ("tau_sigma", 1.0, "tau_sigma: expected a value in [0, 1), got 1"),
-        ("lam", 0.0, "lam: expected a finite value > 0, got 0"),
+        ("lambda_", 0.0, "lambda_: expected a finite value > 0, got 0"),
+        ("lam", 0.0, "lambda_: expected a finite value > 0, got 0"),
     ],
 )
 def test_invalid_constant_is_a_value_error_naming_it(field, value, message):
@@ -88,8 +90,19 @@ def test_invalid_constant_is_a_value_error_naming_it(field, value, message):
 
 
 def test_unknown_constant_is_a_type_error():
-    with pytest.raises(TypeError):
-        unstuck.DetectorParams(lambda_=2.0)
+    with pytest.raises(TypeError, match=r"^DetectorParams: unknown constant 'lambd'"):
+        unstuck.DetectorParams(lambd=2.0)
+
+
+def test_lam_is_an_alias_of_lambda_():
+    # The scenario's name (detectors.gate.lambda, lambda_ in Python) and the old one agree.
+    p = unstuck.DetectorParams(lam=1.5)
+    assert p == unstuck.DetectorParams(lambda_=1.5) and p.lam == p.lambda_ == 1.5
+    assert "lambda_=1.5" in repr(p)
+    with pytest.raises(TypeError, match="lambda_ and its alias lam"):
+        unstuck.DetectorParams(lam=1.5, lambda_=1.5)
+    gate = unstuck.Scenario.paper().set("detectors.gate.lambda", 1.5)
+    assert "lambda = 1.5" in gate.to_toml()
 
 
 # ---- Bit equality -------------------------------------------------------------------------------
@@ -105,7 +118,7 @@ def detect_cli(binary: pathlib.Path, tmp: pathlib.Path, params, sensors: np.ndar
             w.writerow([repr(float(x)) for x in row] + [repr(float(r))])
     flags = []
     for field in FIELDS:
-        flag = "--lambda" if field == "lam" else "--" + field.replace("_", "-")
+        flag = "--lambda" if field == "lambda_" else "--" + field.replace("_", "-")
         flags += [flag, repr(getattr(params, field))]
     out = tmp / "levels.csv"
     subprocess.run([str(binary), "detect", str(src), "--output", str(out), *flags], check=True,
@@ -134,7 +147,7 @@ def test_bank_rows_are_the_bits_of_unstuck_detect(unstuck_bin, tmp_path, params)
 
 @pytest.mark.parametrize("n_sensors", [1, 2, 3, 5])
 @pytest.mark.parametrize("params", [unstuck.DetectorParams(), unstuck.DetectorParams(**OTHER),
-                                    unstuck.DetectorParams(lam=1.0, k2=0.5)],
+                                    unstuck.DetectorParams(lambda_=1.0, k2=0.5)],
                          ids=["defaults", "other", "lam1"])
 def test_bank_rows_are_the_bits_of_the_one_agent_classes(n_sensors, params):
     n = 7
@@ -400,7 +413,7 @@ def test_one_agent_bad_reward_sizes_and_levels_are_refused():
 
 
 def test_gate_weight_follows_the_spec():
-    p = unstuck.DetectorParams(w_max=8.0, tau_sigma=0.5, lam=2.0)
+    p = unstuck.DetectorParams(w_max=8.0, tau_sigma=0.5, lambda_=2.0)
     assert unstuck.gate_weight(p, 0.0, 0.0) == 0.0
     assert unstuck.gate_weight(p, 0.4, 0.25) == 8.0 * 0.25 ** 2  # below tau_sigma: c alone
     assert unstuck.gate_weight(p, 0.75, 0.0) == 8.0 * 0.5 ** 2  # (0.75 - 0.5) / 0.5
@@ -420,7 +433,8 @@ def test_typing_stub_matches_the_module():
     assert (root / "py.typed").is_file()
     tree = ast.parse((root / "_unstuck.pyi").read_text())
     stubbed = {node.name: node for node in tree.body
-               if isinstance(node, (ast.ClassDef, ast.FunctionDef))}
+               if isinstance(node, (ast.ClassDef, ast.FunctionDef))
+               and not node.name.startswith("_")}
     assert set(stubbed) == {"DetectorParams", "DetectorBank", "StasisDetector", "CycleDetector",
                             "gate_weight", "Scenario", "run"}
     for name, node in stubbed.items():
@@ -434,4 +448,4 @@ def test_typing_stub_matches_the_module():
     assert [a.arg for a in observe.args.kwonlyargs] == ["out"]
     init = next(n for n in stubbed["DetectorParams"].body
                 if isinstance(n, ast.FunctionDef) and n.name == "__init__")
-    assert [a.arg for a in init.args.kwonlyargs] == FIELDS
+    assert [a.arg for a in init.args.kwonlyargs] == FIELDS + ["lam"]

@@ -167,7 +167,7 @@ def test_scenario_load_errors_name_the_file_and_line(tmp_path):
     bad.write_text("dt = 0.1\n[body]\nk_vv = 2\n")
     with pytest.raises(ValueError, match=r"bad\.toml:3:.*k_vv"):
         unstuck.Scenario.load(str(bad))
-    with pytest.raises(ValueError, match=r"missing\.toml"):
+    with pytest.raises(FileNotFoundError, match=r"missing\.toml"):
         unstuck.Scenario.load(str(tmp_path / "missing.toml"))
 
 
@@ -223,8 +223,8 @@ def test_reproduce_releases_the_gil():
     "call, message",
     [(lambda: unstuck.run("lazy"), r"^condition: unknown condition 'lazy'"),
      (lambda: unstuck.run("stasis", starts="same"), r"^starts: unknown start mode 'same'"),
-     (lambda: unstuck.run("stasis", trial=-1), r"^trial: expected a value >= 0, got -1$"),
-     (lambda: unstuck.run("stasis", max_steps=0), r"^max_steps: expected a value >= 1"),
+     (lambda: unstuck.run("stasis", trial=-1), r"^trial: expected an int in \[0, .*\], got -1$"),
+     (lambda: unstuck.run("stasis", max_steps=0), r"^max_steps: expected an int in \[1, "),
      (lambda: unstuck.reproduce(conditions=["stasis", "x"]),
       r"^conditions: unknown condition 'x'"),
      (lambda: unstuck.reproduce(trials=0), r"trials")],
@@ -232,3 +232,32 @@ def test_reproduce_releases_the_gil():
 def test_bad_arguments_are_value_errors_naming_them(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_runs_keep_every_seed_exactly(tmp_path):
+    # Fixed dtypes whatever the values: seeds uint64, so that concat of two results (one with
+    # only seeds below 2**63, one with seeds above) stays uint64, a Parquet file keeps them, and
+    # the largest seed still replays its trial.
+    pandas = pytest.importorskip("pandas")
+    pytest.importorskip("pyarrow")
+    big = unstuck.reproduce(conditions=["stasis"], seed=2**64 - 1, trials=6, max_steps=3000)
+    small = unstuck.reproduce(conditions=["stasis"], seed=1, trials=2, max_steps=3000)
+    for r in (big, small):
+        dtypes = {c: str(t) for c, t in r.runs.dtypes.items()}
+        assert {c: dtypes[c] for c in unstuck.simulation.RUN_DTYPES} == \
+            unstuck.simulation.RUN_DTYPES
+    assert (small.runs.seed < 2**63).all()  # on its own pandas would have made this int64
+    assert (big.runs.seed >= 2**63).any()
+    both = pandas.concat([small.runs, big.runs], ignore_index=True)
+    assert both.seed.dtype == "uint64" and both.start_seed.dtype == "uint64"
+    path = tmp_path / "runs.parquet"
+    both.to_parquet(path)
+    back = pandas.read_parquet(path)
+    pandas.testing.assert_frame_equal(back, both)
+    row = back.iloc[int(back.seed.values.argmax())]
+    expected = max(run["seed"] for run in big["conditions"][0]["runs"])
+    assert int(row.seed) == expected
+    _, summary = unstuck.run("stasis", seed=2**64 - 1, trial=int(row.trial), max_steps=3000,
+                             trace=False)
+    assert summary["seed"] == int(row.seed) and summary["steps"] == int(row.steps)
+    assert summary["start_seed"] == int(row.start_seed)
