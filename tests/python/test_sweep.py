@@ -16,7 +16,10 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
+
+import unstuck
 
 pd = pytest.importorskip("pandas")
 psutil = pytest.importorskip("psutil")
@@ -510,3 +513,120 @@ def test_morris_sensitivity(tmp_path):
     frame = pd.read_parquet(tmp_path / "out/results.parquet").drop_duplicates("variant")
     k1 = frame["detectors.stasis.k1"].to_numpy()
     assert len(set(k1.round(12))) <= 4  # four levels (in log space)
+
+
+def test_sweep_results_keep_every_seed_exactly(tmp_path):
+    # results.parquet and its shards hold the seed as uint64 whatever the values: the largest
+    # seed survives concat and a Parquet round trip, and its row replays.
+    from unstuck.sweep import engine
+    from unstuck.sweep.spec import parse_spec
+
+    spec = parse_spec({"design": "grid", "seeds": [1, 2**64 - 1], "trials": 2,
+                       "max_steps": 3000, "conditions": ["stasis"],
+                       "parameters": {"detectors.gate.tau_sigma": [0.4]}}, "<dict>")
+    jobs = engine.jobs_of(spec)
+    os.makedirs(tmp_path / "shards")
+    for j in jobs:
+        engine.write_shard(str(tmp_path), spec, j, engine.run_job(j)["rows"])
+    small = pd.read_parquet(engine.shard_path(str(tmp_path), jobs[0]))
+    assert small["seed"].dtype == "uint64" and small["seed"].tolist() == [1]
+    frame = engine.assemble(str(tmp_path), spec, jobs)
+    assert frame["seed"].dtype == "uint64" and frame["seed"].tolist() == [1, 2**64 - 1]
+    both = pd.concat([small, pd.read_parquet(tmp_path / "results.parquet")], ignore_index=True)
+    assert both["seed"].dtype == "uint64" and int(both["seed"].max()) == 2**64 - 1
+    row = frame.iloc[1]
+    again = unstuck.reproduce(conditions=["stasis"], seed=int(row["seed"]), trials=2,
+                              max_steps=3000, scenario=unstuck.Scenario.paper().set(
+                                  "detectors.gate.tau_sigma", 0.4))
+    assert again["conditions"][0]["found_all"] == row["found_all"]
+    assert again["seed"] == 2**64 - 1
+
+
+def test_the_python_api_gives_the_commands_rows(grid_spec, baseline):
+    # unstuck.sweep.run: the same rows as the command, as a DataFrame, into a temporary
+    # directory when given no out.
+    from unstuck import sweep
+    frame = sweep.run(grid_spec, workers=2, log=lambda line: None)
+    pd.testing.assert_frame_equal(frame, baseline)
+    assert frame["seed"].dtype == "uint64"
+
+
+def test_the_python_api_takes_a_dict_and_warns_of_wide_intervals(tmp_path):
+    from unstuck import sweep
+    doc = {"design": "sobol", "seeds": [1], "trials": 3, "max_steps": 20000,
+           "conditions": ["stasis+cyclic"], "samples": 4,
+           "parameters": {"detectors.gate.tau_sigma": {"low": 0.2, "high": 0.6},
+                          "detectors.stasis.k1": {"low": 0.04, "high": 0.16, "log": True}}}
+    with pytest.warns(sweep.SensitivityWarning, match=r"samples = 4, wider than ±0\.1"):
+        frame = sweep.run(doc, tmp_path / "out", workers=2, log=lambda line: None)
+    assert frame["variant"].nunique() == 4 * (2 + 2)
+    pd.testing.assert_frame_equal(frame, pd.read_parquet(tmp_path / "out/results.parquet"))
+    sens = json.loads((tmp_path / "out/sensitivity.json").read_text())
+    assert sens["warnings"]
+    for w in sens["warnings"]:
+        assert w["widest_half_width"] > w["asked_half_width"] == 0.1
+        # the half-width falls as 1/sqrt(N): the samples that would give +-0.1, a power of 2
+        assert w["samples_needed"] >= 4 * (w["widest_half_width"] / 0.1) ** 2
+        assert w["samples_needed"] & (w["samples_needed"] - 1) == 0
+    assert "Too few samples for narrow intervals" in (tmp_path / "out/sweep.html").read_text()
+    assert 'design = "sobol"' in (tmp_path / "out/spec.toml").read_text()
+
+
+def test_a_wide_enough_sample_does_not_warn():
+    # The check itself, on made-up intervals: narrow ones pass, one wide one warns.
+    from unstuck.sweep import analysis
+    from unstuck.sweep.spec import parse_spec
+    spec = parse_spec({"design": "sobol", "samples": 64, "parameters": {
+        "detectors.gate.tau_sigma": {"low": 0.2, "high": 0.6}}}, "<dict>")
+    narrow = {"parameters": {"k": {"S1": 0.5, "S1_conf": 0.05, "ST": 0.6, "ST_conf": 0.09}}}
+    assert analysis._interval_check(spec, "stasis", "mean_steps", narrow) is None
+    wide = {"parameters": {"k": {"S1": 0.5, "S1_conf": 0.05, "ST": 0.6, "ST_conf": 0.4}}}
+    w = analysis._interval_check(spec, "stasis", "mean_steps", wide)
+    assert w["samples_needed"] == 1024  # 64 * (0.4 / 0.1)**2
+
+
+@pytest.mark.parametrize(
+    "call, error, match",
+    [(lambda s: s.run(3), TypeError, r"^spec: expected the path"),
+     (lambda s: s.run({"design": "grid"}), "SpecError", r"^<dict>: parameters"),
+     (lambda s: s.run({"design": "grid", "parameters": {"x.y": [1]}}), "SpecError",
+      r"^<dict>: parameters"),
+     (lambda s: s.run({"design": "spiral"}), "SpecError", r"^<dict>: design"),
+     (lambda s: s.run("/nonexistent/spec.toml"), "SpecError", r"/nonexistent/spec\.toml"),
+     (lambda s: s.run({"design": "grid", "parameters": {"body.k_v": [1.0]}}, workers=0),
+      ValueError, r"^workers: expected a number >= 1"),
+     (lambda s: s.run({"design": "grid", "parameters": {"body.k_v": [1.0]}}, workers="2"),
+      TypeError, r"^workers"),
+     (lambda s: s.run({"design": "grid", "parameters": {"body.k_v": [1.0]}}, workers=2,
+                      scheduler="tcp://x:1"), ValueError, r"^workers: not with scheduler"),
+     (lambda s: s.run({"design": "grid", "parameters": {"body.k_v": [1.0]}}, out=5),
+      TypeError, r"^out")])
+def test_the_python_api_raises_on_bad_input(call, error, match):
+    from unstuck import sweep
+    if error == "SpecError":
+        error = sweep.SpecError
+    with pytest.raises(error, match=match):
+        call(sweep)
+
+
+def test_the_python_api_refuses_an_out_that_is_a_file(tmp_path):
+    from unstuck import sweep
+    (tmp_path / "f").write_text("")
+    with pytest.raises(FileExistsError, match=r"^out: .* is not a directory"):
+        sweep.run({"design": "grid", "parameters": {"body.k_v": [1.0]}}, tmp_path / "f")
+
+
+@pytest.mark.parametrize("ys", [[1.0, 0.85, 0.9, 1.0], [1.0, 1.0, 1.0, 1.0]])
+def test_effect_panel_dots_are_inside_the_frame(ys):
+    # A grid's variants sit at the ends of its ranges: their dots must be drawn inside the
+    # panel's frame (with room for their radius), not on it, and above the binned line.
+    from unstuck.sweep import analysis
+    svg = analysis._effect(np.array([0.3, 0.3, 0.5, 0.5]), np.array(ys), "k", "found_all_rate",
+                           False)
+    frame = re.search(r'<rect x="([\d.]+)" y="([\d.]+)" width="([\d.]+)" height="([\d.]+)"', svg)
+    x, y, w, h = map(float, frame.groups())
+    dots = re.findall(r'<circle class="variant" cx="([\d.]+)" cy="([\d.]+)" r="([\d.]+)"', svg)
+    assert len(dots) == 4
+    for cx, cy, r in ((float(a), float(b), float(c)) for a, b, c in dots):
+        assert x + r < cx < x + w - r and y + r < cy < y + h - r, (cx, cy)
+    assert svg.index('class="binned"') < svg.index('class="variant"')

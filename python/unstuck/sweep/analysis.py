@@ -17,6 +17,44 @@ from .spec import Spec, sample_matrix
 METRICS = {"found_all_rate": "found-all rate", "mean_steps": "mean steps (trials that found all)"}
 CONF_LEVEL = 0.95
 RESAMPLES = 1000
+#: The widest interval the analysis accepts without a warning: a Sobol' index (S1, ST) known to
+#: within +-0.1 (its 95 % interval's half-width), a Morris mu* to within 10 % of the largest mu*
+#: of its outcome. A wider one warns with the samples that would narrow it (the half-width falls
+#: as 1/sqrt(N)).
+SOBOL_HALF_WIDTH = 0.1
+MORRIS_RELATIVE_HALF_WIDTH = 0.1
+
+
+class SensitivityWarning(UserWarning):
+    """The sweep's samples are too few for intervals as narrow as the analysis asks for."""
+
+
+def _interval_check(spec: Spec, cond: str, metric: str, entry: Dict[str, Any]):
+    """The warning for one outcome's intervals (None if they are narrow enough): the widest
+    half-width, the width asked for, and the samples N that would give it."""
+    params = entry.get("parameters") or {}
+    if not params:
+        return None
+    if spec.design == "sobol":
+        widest = max(max(abs(v["S1_conf"] or 0.0), abs(v["ST_conf"] or 0.0))
+                     for v in params.values())
+        target = SOBOL_HALF_WIDTH
+        what = "S1/ST"
+    else:
+        top = max(abs(v["mu_star"] or 0.0) for v in params.values())
+        widest = max(abs(v["mu_star_conf"] or 0.0) for v in params.values())
+        target = MORRIS_RELATIVE_HALF_WIDTH * top
+        what = "mu*"
+    if not target > 0 or widest <= target:
+        return None
+    needed = math.ceil(spec.samples * (widest / target) ** 2)
+    if spec.design == "sobol":  # Sobol' samples come in powers of 2
+        needed = 1 << max(0, needed - 1).bit_length()
+    return {"condition": cond, "metric": metric, "index": what, "widest_half_width": widest,
+            "asked_half_width": target, "samples": spec.samples, "samples_needed": needed,
+            "message": f"{cond} {METRICS[metric]}: {what} intervals up to ±{widest:.3g} with "
+                       f"samples = {spec.samples}, wider than ±{target:.3g}; about "
+                       f"samples = {needed} would narrow them to that"}
 
 
 def outcomes(spec: Spec, frame) -> Dict[str, Dict[str, np.ndarray]]:
@@ -103,7 +141,16 @@ def sensitivity(spec: Spec, frame) -> Dict[str, Any]:
                     for i, p in enumerate(spec.parameters)}
             per_metric[metric] = entry
         result["conditions"][cond] = per_metric
-    return _clean(result)
+    result = _clean(result)
+    # Intervals too wide for the width asked: a warning each (Python's, and in the file).
+    result["warnings"] = []
+    for cond, per_metric in result["conditions"].items():
+        for metric, entry in per_metric.items():
+            problem = _interval_check(spec, cond, metric, entry)
+            if problem is not None:
+                result["warnings"].append(problem)
+                warnings.warn(problem["message"], SensitivityWarning, stacklevel=2)
+    return result
 
 
 # --- the page -------------------------------------------------------------------------------
@@ -200,36 +247,43 @@ def _effect(xs: np.ndarray, ys: np.ndarray, key: str, metric: str, log: bool) ->
     if not ok.any():
         out.append(f'<text x="10" y="20" font-size="12">{_esc(key)}: no values</text></svg>')
         return "".join(out)
-    x_lo, x_hi = float(xs_t.min()), float(xs_t.max())
-    y_lo, y_hi = float(ys[ok].min()), float(ys[ok].max())
+    x_lo, x_hi = x_min, x_max = float(xs_t.min()), float(xs_t.max())
+    y_lo, y_hi = y_min, y_max = float(ys[ok].min()), float(ys[ok].max())
     if x_hi == x_lo:
         x_hi = x_lo + 1
-    if y_hi == y_lo:
-        y_hi = y_lo + (abs(y_lo) or 1) * 0.1
+    if y_hi == y_lo:  # one value: in the middle of the panel
+        y_lo, y_hi = y_lo - (abs(y_lo) or 1) * 0.1, y_hi + (abs(y_hi) or 1) * 0.1
+    # The axes reach 6 % past the values on every side, so that no dot sits on the panel's
+    # frame (a grid's variants are all at the ends of its ranges).
+    x_pad, y_pad = (x_hi - x_lo) * 0.06, (y_hi - y_lo) * 0.06
+    x_lo, x_hi, y_lo, y_hi = x_lo - x_pad, x_hi + x_pad, y_lo - y_pad, y_hi + y_pad
     px = lambda v: m + (v - x_lo) / (x_hi - x_lo) * (w - m - 10)  # noqa: E731
     py = lambda v: h - 30 - (v - y_lo) / (y_hi - y_lo) * (h - 50)  # noqa: E731
     out.append(f'<rect x="{m}" y="20" width="{w - m - 10}" height="{h - 50}" fill="none" '
                f'stroke="#999"/>')
-    stride = max(1, int(ok.sum()) // 2000)  # at most ~2,000 dots per panel
-    for x, y in list(zip(xs_t[ok], ys[ok]))[::stride]:
-        out.append(f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="1.6" fill="#1f77b4" '
-                   f'fill-opacity="0.35"/>')
     edges = np.linspace(x_lo, x_hi, 11)
     pts = []
     for a, b in zip(edges[:-1], edges[1:]):
         sel = ok & (xs_t >= a) & (xs_t <= b)
         if sel.any():
             pts.append(f"{px((a + b) / 2):.1f},{py(float(ys[sel].mean())):.1f}")
-    if len(pts) > 1:
+    if len(pts) > 1:  # under the dots, which it may pass through
         out.append(f'<polyline class="binned" points="{" ".join(pts)}" fill="none" '
                    f'stroke="#d62728" stroke-width="2"/>')
+    stride = max(1, int(ok.sum()) // 2000)  # at most ~2,000 dots per panel
+    # Few variants (a grid's) are drawn large and solid, many (a sampled design's) small and
+    # translucent, so that both show.
+    r, opacity = (3.5, 0.8) if ok.sum() <= 64 else (1.6, 0.35)
+    for x, y in list(zip(xs_t[ok], ys[ok]))[::stride]:
+        out.append(f'<circle class="variant" cx="{px(x):.1f}" cy="{py(y):.1f}" r="{r}" '
+                   f'fill="#1f77b4" fill-opacity="{opacity}"/>')
     xl = f"log10 {key}" if log else key
     out.append(f'<text x="{m}" y="14" font-size="11">{_esc(METRICS[metric])}</text>'
                f'<text x="{w / 2:.0f}" y="{h - 6}" font-size="11" text-anchor="middle">'
-               f'{_esc(xl)}: {x_lo:.3g} .. {x_hi:.3g}</text>'
-               f'<text x="{m - 4}" y="{py(y_lo):.1f}" font-size="10" text-anchor="end">'
-               f'{y_lo:.3g}</text><text x="{m - 4}" y="{py(y_hi) + 8:.1f}" font-size="10" '
-               f'text-anchor="end">{y_hi:.3g}</text></svg>')
+               f'{_esc(xl)}: {x_min:.3g} .. {x_max:.3g}</text>'
+               f'<text x="{m - 4}" y="{py(y_min) + 3:.1f}" font-size="10" text-anchor="end">'
+               f'{y_min:.3g}</text><text x="{m - 4}" y="{py(y_max) + 3:.1f}" font-size="10" '
+               f'text-anchor="end">{y_max:.3g}</text></svg>')
     return "".join(out)
 
 
@@ -257,7 +311,8 @@ def page(spec: Spec, frame, sens: Dict[str, Any] | None, command: str) -> str:
              "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:"
              "collapse}td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px;text-align:"
              "right}th{background:#f4f4f4}.effects{display:flex;flex-wrap:wrap;gap:8px}"
-             "code{background:#f4f4f4;padding:1px 3px}</style></head><body>",
+             "code{background:#f4f4f4;padding:1px 3px}.warnings{background:#fff4e0;border:1px solid "
+             "#e0a040;padding:0 1em}</style></head><body>",
              f"<h1>Sweep: {_esc(spec.path)}</h1>",
              f"<p>{_esc(spec.design)} design, {len(values)} variants x "
              + (f"{len(spec.arenas)} arenas x " if spec.arenas else "")
@@ -269,6 +324,14 @@ def page(spec: Spec, frame, sens: Dict[str, Any] | None, command: str) -> str:
                 " for its arena and variant" if spec.arenas else
                 "<code>unstuck reproduce --seed S --set KEY=VALUE ...</code> for its variant")
              + ".</p>"]
+    if sens is not None and sens.get("warnings"):
+        parts.append('<div class="warnings"><p><strong>Too few samples for narrow intervals'
+                     '</strong> (asked: Sobol\' indices within &plusmn;'
+                     f'{SOBOL_HALF_WIDTH:g}, Morris mu* within '
+                     f'{MORRIS_RELATIVE_HALF_WIDTH:.0%} of the largest):</p><ul>')
+        for w in sens["warnings"]:
+            parts.append(f"<li>{_esc(w['message'])}</li>")
+        parts.append("</ul></div>")
     for cond in spec.conditions:
         parts.append(f"<h2>{_esc(cond)}</h2>")
         for metric, label in METRICS.items():

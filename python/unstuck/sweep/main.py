@@ -13,8 +13,9 @@ import shlex
 import shutil
 import signal
 import sys
+import threading
 import time
-from typing import List, Optional
+from typing import Any, Callable, Dict, List, Optional
 
 from .spec import SpecError, load_spec
 
@@ -55,29 +56,122 @@ def _log(message: str) -> None:
     print(f"unstuck.sweep: {message}", file=sys.stderr, flush=True)
 
 
-def sweep(spec_path: str, out: str, workers: Optional[int] = None,
-          scheduler: Optional[str] = None, resume: bool = False, command: str = "") -> int:
-    """Runs the sweep; returns the exit status (see the module's docstring)."""
-    try:
-        spec = load_spec(spec_path)
-    except SpecError as e:
-        _log(f"error: {e}")
-        return EXIT_BAD_INPUT
-    from . import analysis, engine
+class SweepError(RuntimeError):
+    """A sweep that did not finish: jobs failed (``failed``: (job id, error) pairs) or the
+    workers run another build. The finished jobs' shards stay in ``out``; ``resume=True``
+    completes the sweep."""
+
+    def __init__(self, message: str, failed=()):
+        super().__init__(message)
+        self.failed = list(failed)
+
+
+def _spec_of(spec: Any):
+    """A Spec from a path (str or os.PathLike) of a TOML spec, or from a dict of its keys."""
+    from .spec import Spec, parse_spec
+    if isinstance(spec, Spec):
+        return spec
+    if isinstance(spec, dict):
+        return parse_spec(spec, "<dict>", _toml_text(spec))
+    if isinstance(spec, (str, os.PathLike)):
+        return load_spec(os.fspath(spec))
+    raise TypeError(f"spec: expected the path of a sweep spec (str or os.PathLike) or a dict of "
+                    f"its keys, got {type(spec).__name__}")
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{json.dumps(str(k))} = {_toml_value(x)}"
+                                for k, x in v.items()) + " }"
+    return json.dumps(str(v))
+
+
+def _toml_text(doc: Dict[str, Any]) -> str:
+    """A dict spec as the TOML text written to DIR/spec.toml (seeds beyond TOML's 64-bit signed
+    integers are written as they are: such a file records, it does not load)."""
+    lines = [f"{k} = {_toml_value(v)}" for k, v in doc.items() if k != "parameters"]
+    if isinstance(doc.get("parameters"), dict):
+        lines.append("[parameters]")
+        lines += [f"{json.dumps(str(k))} = {_toml_value(v)}" for k, v in doc["parameters"].items()]
+    return "\n".join(lines) + "\n"
+
+
+def run(spec: Any, out: Any = None, *, workers: Optional[int] = None,
+        scheduler: Optional[str] = None, resume: bool = False, command: str = "",
+        log: Optional[Callable[[str], None]] = None):
+    """Runs a sweep (docs/sweeps.md) and returns its results as a pandas DataFrame: the rows of
+    results.parquet, one per (variant, seed, condition), seeds as uint64.
+
+    Args:
+        spec: the path of a sweep spec (a TOML file; str or os.PathLike), or a dict of the
+            same keys (``{"design": "grid", "parameters": {"body.k_v": [1.0, 1.5]}, ...}``).
+        out: the output directory (shards/, results.parquet, sensitivity.json, sweep.html,
+            figures/, timing.json, spec.toml). Default None: a temporary one, removed once the
+            results are read.
+        workers: worker processes of the embedded Dask cluster (default: one per core).
+        scheduler: the address of a Dask scheduler to run on instead (tcp://host:8786).
+        resume: complete the sweep in ``out``, skipping the jobs whose shard is there.
+        command: the command line recorded in sensitivity.json and sweep.html (default: the
+            ``python -m unstuck.sweep`` command that makes the same results).
+        log: where the progress and notes go (default: lines on stderr).
+
+    Raises:
+        SpecError (a ValueError): a bad spec, naming the file (or ``<dict>``) and the key;
+        nothing is written. TypeError / ValueError for a bad argument, FileExistsError for an
+        ``out`` that holds another sweep's shards (without ``resume``) or is not a directory.
+        SweepError: jobs failed, or the workers run another build (the finished jobs' shards
+        stay for ``resume``). OSError: the scheduler cannot be reached. KeyboardInterrupt: the
+        sweep was interrupted (the finished jobs' shards stay).
+
+    Warns:
+        SensitivityWarning: a sobol or morris design's samples are too few for intervals as
+        narrow as the analysis asks (``unstuck.sweep.analysis.SOBOL_HALF_WIDTH``), with the
+        samples that would narrow them.
+    """
+    return _checked_run(spec, out, workers, scheduler, resume, command, log or _log, "")
+
+
+def _checked_run(spec, out, workers, scheduler, resume, command, log, flag: str):
+    """run() with its arguments checked; errors name them as `flag` + name (the command line's
+    "--workers", the API's "workers")."""
+    spec = _spec_of(spec)
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)):
+        raise TypeError(f"{flag}workers: expected an int or None, got {type(workers).__name__}")
     if workers is not None and workers < 1:
-        _log(f"error: --workers: expected a number >= 1, got {workers}")
-        return EXIT_BAD_INPUT
+        raise ValueError(f"{flag}workers: expected a number >= 1, got {workers}")
+    if scheduler is not None and not isinstance(scheduler, str):
+        raise TypeError(f"{flag}scheduler: expected an address str or None, got "
+                        f"{type(scheduler).__name__}")
     if workers is not None and scheduler:
-        _log("error: --workers: not with --scheduler (the cluster has its workers)")
-        return EXIT_BAD_INPUT
+        raise ValueError(f"{flag}workers: not with {flag}scheduler (the cluster has its "
+                         f"workers)")
+    if out is None:
+        import tempfile
+        with tempfile.TemporaryDirectory(prefix="unstuck-sweep-") as tmp:
+            return _run(spec, os.path.join(tmp, "out"), workers, scheduler, False, command, log,
+                        flag)
+    if not isinstance(out, (str, os.PathLike)):
+        raise TypeError(f"{flag}out: expected a directory path (str or os.PathLike) or None, got "
+                        f"{type(out).__name__}")
+    return _run(spec, os.fspath(out), workers, scheduler, bool(resume), command, log, flag)
+
+
+def _run(spec, out: str, workers, scheduler, resume: bool, command: str, log, flag: str):
+    from . import analysis, engine
     if os.path.exists(out) and not os.path.isdir(out):
-        _log(f"error: --out: {out} exists and is not a directory")
-        return EXIT_BAD_INPUT
+        raise FileExistsError(f"{flag}out: {out} exists and is not a directory")
     shards = os.path.join(out, "shards")
     if not resume and os.path.isdir(shards) and any(os.scandir(shards)):
-        _log(f"error: --out: {out} holds a sweep's shards; --resume to complete it, or another "
-             f"--out")
-        return EXIT_BAD_INPUT
+        raise FileExistsError(f"{flag}out: {out} holds a sweep's shards; {flag}resume to "
+                              f"complete it, or another {flag}out")
     jobs = engine.jobs_of(spec)
     os.makedirs(shards, exist_ok=True)
     # The outputs of an earlier, finished run of this DIR go: DIR holds one sweep's results.
@@ -92,16 +186,16 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
     done_before = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
     n_variants = len({j["variant"] for j in jobs})
     arenas = f"{len(spec.arenas)} {spec.family} arenas x " if spec.arenas else ""
-    _log(f"{spec.design} design: {n_variants} variants x {arenas}{len(spec.seeds)} seeds = "
-         f"{len(unique)} "
-         f"jobs of {len(spec.conditions)} conditions x {spec.trials} trials"
-         + (f" ({len(jobs) - len(unique)} variant-seed pairs repeat another's settings)"
-            if len(unique) < len(jobs) else "")
-         + (f"; {done_before} finished before" if done_before else ""))
+    log(f"{spec.design} design: {n_variants} variants x {arenas}{len(spec.seeds)} seeds = "
+        f"{len(unique)} "
+        f"jobs of {len(spec.conditions)} conditions x {spec.trials} trials"
+        + (f" ({len(jobs) - len(unique)} variant-seed pairs repeat another's settings)"
+           if len(unique) < len(jobs) else "")
+        + (f"; {done_before} finished before" if done_before else ""))
 
-    # SIGINT: stop, keep the shards, exit 130. The first one raises KeyboardInterrupt in the
-    # main thread; one that comes while the cluster is being closed (after the last job, say) is
-    # remembered, and then too the sweep stops without assembling its results.
+    # SIGINT (in the main thread): stop, keep the shards, raise KeyboardInterrupt. The first
+    # one raises in the main thread; one that comes while the cluster is being closed (after
+    # the last job, say) is remembered, and then too the sweep stops without assembling.
     interrupted = False
     client = cluster = None
     start = time.perf_counter()
@@ -112,23 +206,23 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
         if signals["raise"] and signals["count"] == 1:
             raise KeyboardInterrupt
 
-    previous = signal.signal(signal.SIGINT, on_sigint)
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, on_sigint) if main_thread else None
     try:
         if done_before < len(unique):
             client, cluster = engine.connect(workers, scheduler)
             n_workers = len(client.scheduler_info()["workers"])
-            _log(f"{'cluster ' + scheduler if scheduler else 'local cluster'}: "
-                 f"{n_workers} workers")
+            log(f"{'cluster ' + scheduler if scheduler else 'local cluster'}: "
+                f"{n_workers} workers")
             problem = engine.check_workers(client)
             if problem:
-                _log(f"error: {problem}")
-                return 1
+                raise SweepError(problem)
             if n_workers == 0:
-                _log("no workers yet: the jobs wait for them to join (each worker's build is "
-                     "checked by its first job)")
+                log("no workers yet: the jobs wait for them to join (each worker's build is "
+                    "checked by its first job)")
             progress = engine.Progress(len(unique), done_before)
             jobs_start = time.perf_counter()
-            outcome = engine.run_jobs(out, spec, jobs, client, progress, _log)
+            outcome = engine.run_jobs(out, spec, jobs, client, progress, log)
             outcome["wall"] = time.perf_counter() - jobs_start
             n_workers = max(n_workers, outcome["workers"])
         else:
@@ -136,30 +230,36 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
     except KeyboardInterrupt:
         interrupted = True
     except OSError as e:
-        _log(f"error: {'--scheduler ' + scheduler if scheduler else 'local cluster'}: {e}")
-        return 1
+        raise OSError(f"{flag + 'scheduler ' + scheduler if scheduler else 'local cluster'}: "
+                      f"{e}") from e
     finally:
         signals["raise"] = False
         _close(client, cluster)
-        signal.signal(signal.SIGINT, previous)
+        if main_thread:
+            signal.signal(signal.SIGINT, previous)
     interrupted = interrupted or signals["count"] > 0
     wall = time.perf_counter() - start
     kept = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
-    again = f"python -m unstuck.sweep {shlex.quote(spec_path)} --out {shlex.quote(out)} --resume"
+    again = (f"python -m unstuck.sweep {shlex.quote(spec.path)} --out {shlex.quote(out)} "
+             f"--resume" if spec.path != "<dict>" else "unstuck.sweep.run(..., resume=True)")
     if interrupted:
-        _log(f"interrupted: {kept} of {len(unique)} jobs finished, their shards kept in {shards}; "
-             f"{again} completes it")
-        return EXIT_INTERRUPTED
+        log(f"interrupted: {kept} of {len(unique)} jobs finished, their shards kept in "
+            f"{shards}; {again} completes it")
+        raise KeyboardInterrupt
     if outcome["failed"]:
-        _log(f"{len(outcome['failed'])} jobs failed; {kept} of {len(unique)} finished, kept in "
-             f"{shards}; {again} runs the rest")
-        return 1
+        raise SweepError(f"{len(outcome['failed'])} jobs failed; {kept} of {len(unique)} "
+                         f"finished, kept in {shards}; {again} runs the rest",
+                         [(j["id"], what) for j, what in outcome["failed"]])
     frame = engine.assemble(out, spec, jobs)
-    command = command or f"python -m unstuck.sweep {shlex.quote(spec_path)} --out {shlex.quote(out)}"
+    command = command or (f"python -m unstuck.sweep {shlex.quote(spec.path)} --out "
+                          f"{shlex.quote(out)}" if spec.path != "<dict>" else
+                          "unstuck.sweep.run({...})")
     sens = None
     if spec.design in ("sobol", "morris"):
         sens = analysis.sensitivity(spec, frame)
         sens["command"] = command
+        for w in sens["warnings"]:
+            log(f"warning: {w['message']}")
         text = json.dumps(sens, indent=2) + "\n"
         engine.write_text_atomically(os.path.join(out, "sensitivity.json"), text)
         os.makedirs(os.path.join(out, "figures"), exist_ok=True)
@@ -174,8 +274,34 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
               "jobs_run": len(unique) - done_before, "workers": n_workers}
     engine.write_text_atomically(os.path.join(out, "timing.json"),
                                  json.dumps(timing, indent=2) + "\n")
-    _log(f"{len(unique) - done_before} jobs in {wall:.1f} s ({outcome['seconds']:.1f} s of trials "
-         f"on {n_workers} workers); results: {os.path.join(out, 'results.parquet')}")
+    log(f"{len(unique) - done_before} jobs in {wall:.1f} s ({outcome['seconds']:.1f} s of trials "
+        f"on {n_workers} workers); results: {os.path.join(out, 'results.parquet')}")
+    return frame
+
+
+def sweep(spec_path: str, out: str, workers: Optional[int] = None,
+          scheduler: Optional[str] = None, resume: bool = False, command: str = "") -> int:
+    """The command line's sweep: `run` with its errors as exit statuses (see the module's
+    docstring) and messages on stderr."""
+    import warnings
+
+    from .analysis import SensitivityWarning
+    try:
+        with warnings.catch_warnings():
+            # The log has them already (as "warning: ..." lines).
+            warnings.simplefilter("ignore", SensitivityWarning)
+            _checked_run(spec_path, out, workers, scheduler, resume, command, _log, "--")
+    except (SpecError, FileExistsError, TypeError, ValueError) as e:
+        _log(f"error: {e}")
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        return EXIT_INTERRUPTED
+    except SweepError as e:
+        _log(f"error: {e}" if not e.failed else str(e))
+        return 1
+    except OSError as e:
+        _log(f"error: {e}")
+        return 1
     return 0
 
 
