@@ -21,7 +21,14 @@ from ._unstuck import (
     Scenario,
     gate_weight,
 )
+from . import _signatures
 from .simulation import Results, RunResult, conditions, reproduce, run
+
+# inspect.signature and help() on the compiled classes' methods and on gate_weight.
+for _cls in (CycleDetector, DetectorBank, DetectorParams, StasisDetector, Scenario):
+    _signatures.add_signatures(_cls)
+gate_weight = _signatures.function(gate_weight)
+del _cls
 
 __all__ = [
     "CycleDetector",

@@ -23,6 +23,10 @@ class Results(dict):
     total_steps, wall_seconds, steps_per_second, threads, command, scenario_hash, starts,
     seed_derivation, conditions, comparisons); ``runs`` gives every trial as a DataFrame."""
 
+    def __init__(self, document: Dict[str, Any]):
+        """A results.json document (the dict ``json.load`` makes of the file)."""
+        super().__init__(document)
+
     @property
     def runs(self):
         """One row per trial, in fixed dtypes whatever the values: condition (str), trial

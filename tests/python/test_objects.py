@@ -1,0 +1,83 @@
+"""The package's objects as Python users expect: inspect.signature and help() on every public
+function and method, DetectorParams' replace and copies."""
+
+from __future__ import annotations
+
+import copy
+import inspect
+import pickle
+import pydoc
+
+import pytest
+
+import unstuck
+
+CLASSES = [unstuck.DetectorParams, unstuck.DetectorBank, unstuck.StasisDetector,
+           unstuck.CycleDetector, unstuck.Scenario]
+
+
+def public_callables():
+    """Every public function of the package and every public method of its classes."""
+    out = []
+    for name in unstuck.__all__:
+        obj = getattr(unstuck, name)
+        if callable(obj) and name != "Scenario":  # Scenario has no constructor: paper(), ...
+            out.append((name, obj))
+        if isinstance(obj, type) and not issubclass(obj, tuple):
+            for attr, member in vars(obj).items():
+                if attr.startswith("_") or not inspect.isroutine(getattr(obj, attr)):
+                    continue
+                out.append((f"{name}.{attr}", getattr(obj, attr)))
+    return out
+
+
+def test_no_public_method_is_left_compiled():
+    for cls in CLASSES:
+        for attr, member in vars(cls).items():
+            if not attr.startswith("_"):
+                assert type(member).__name__ not in ("nb_func", "nb_method"), (cls, attr)
+
+
+@pytest.mark.parametrize("name, obj", public_callables(), ids=lambda x: x if isinstance(x, str)
+                         else "")
+def test_signature_and_help(name, obj):
+    sig = inspect.signature(obj)
+    text = pydoc.render_doc(obj, renderer=pydoc.plaintext)
+    assert obj.__doc__ and len(obj.__doc__.strip()) > 20, name
+    assert obj.__doc__.strip().splitlines()[0] in text
+    if not isinstance(obj, type) or obj in CLASSES:
+        assert len(sig.parameters) > 0 or name in {"Scenario.paper", "conditions"}, (name, sig)
+
+
+def test_signatures_are_the_compiled_ones():
+    assert str(inspect.signature(unstuck.gate_weight)) == \
+        "(params: 'DetectorParams', sigma: 'float', c: 'float') -> 'float'"
+    observe = inspect.signature(unstuck.DetectorBank.observe)
+    assert list(observe.parameters) == ["self", "sensors", "reward", "out"]
+    assert observe.parameters["out"].kind is inspect.Parameter.KEYWORD_ONLY
+    assert observe.parameters["out"].default is None
+    params = inspect.signature(unstuck.DetectorParams).parameters
+    assert list(params)[-2:] == ["lambda_", "lam"]
+    assert params["dt"].default == unstuck.DetectorParams().dt
+    assert list(inspect.signature(unstuck.DetectorBank).parameters) == [
+        "n_agents", "n_sensors", "params"]
+    assert list(inspect.signature(unstuck.Scenario.arena).parameters) == ["family", "seed"]
+    run = inspect.signature(unstuck.run)
+    assert run.return_annotation in (unstuck.RunResult, "RunResult")
+    # The wrappers pass everything on: the compiled function's results and errors.
+    assert unstuck.gate_weight(unstuck.DetectorParams(), 1.0, 0.0) == 8.0
+    with pytest.raises(ValueError, match="^sigma"):
+        unstuck.gate_weight(unstuck.DetectorParams(), 2.0, 0.0)
+
+
+def test_params_replace_and_copies():
+    p = unstuck.DetectorParams(k1=0.3, lambda_=1.5)
+    q = p.replace(k1=0.1, tau_sigma=0.2)
+    assert (q.k1, q.tau_sigma, q.lambda_, q.dt) == (0.1, 0.2, 1.5, p.dt)
+    assert p.k1 == 0.3  # unchanged
+    assert p.replace() == p and p.replace(lam=1.5) == p
+    assert p.__replace__(k2=0.5) == p.replace(k2=0.5)
+    if hasattr(copy, "replace"):  # Python >= 3.13
+        assert copy.replace(p, k2=0.5) == p.replace(k2=0.5)
+    for other in (copy.copy(p), copy.deepcopy(p), pickle.loads(pickle.dumps(p))):
+        assert other == p and other is not p
