@@ -55,9 +55,10 @@ from typing import Any, Sequence
 import gymnasium
 import numpy as np
 from gymnasium import spaces
-from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector import VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from ._gymnasium import AutoresetMode
 from ._unstuck import Scenario, _ForagerEnvs
 from .simulation import conditions as _condition_table
 

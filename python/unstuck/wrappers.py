@@ -34,9 +34,10 @@ from typing import Any, Callable
 import gymnasium
 import numpy as np
 from gymnasium import spaces
-from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
+from gymnasium.vector import VectorEnv, VectorWrapper
 from gymnasium.utils import seeding
 
+from ._gymnasium import AutoresetMode, autoreset_mode
 from ._unstuck import DetectorBank, DetectorParams
 
 __all__ = ["UnstuckWrapper", "UnstuckVectorWrapper"]
@@ -240,7 +241,7 @@ class UnstuckVectorWrapper(VectorWrapper):
         _check_perturbable(env.single_action_space, self._perturb)
         self._reward = np.vectorize(reward, otypes=[np.float64]) if reward is not None else None
         self._hold = _hold_steps(hold)
-        self._mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
+        self._mode = autoreset_mode(env.metadata)
         n = env.num_envs
         self._bank: DetectorBank | None = None
         self._gate = np.zeros(n)
