@@ -16,12 +16,18 @@ def type_name(value: Any) -> str:
     return type(value).__name__
 
 
-def integer(value: Any, name: str, lo: int, hi: int) -> int:
-    """An int (or numpy integer; not a bool) in [lo, hi]."""
+INT = (-(2**31), 2**31 - 1)  # the compiled functions' int arguments (trials, trial, ...)
+LLONG = (-(2**63), 2**63 - 1)  # and their long long ones (max_steps)
+
+
+def integer(value: Any, name: str, c_range: tuple, expected: str) -> int:
+    """An int (or numpy integer; not a bool) that fits the compiled argument's C type
+    (`c_range`); the compiled function checks its range and says what it expects, as
+    `expected` says here for a value too large (or small) for the C type."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise TypeError(f"{name}: expected an int, got {type_name(value)}")
-    if not lo <= value <= hi:
-        raise ValueError(f"{name}: expected an int in [{lo:,}, {hi:,}], got {int(value):,}")
+    if not c_range[0] <= value <= c_range[1]:
+        raise ValueError(f"{name}: expected {expected}, got {int(value)}")
     return int(value)
 
 

@@ -59,14 +59,14 @@ from gymnasium.vector import VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ._gymnasium import AutoresetMode
-from ._unstuck import Scenario, _ForagerEnvs
+from ._unstuck import Scenario, _ForagerEnvs, _limits
 from .simulation import conditions as _condition_table
 
 __all__ = ["ForagerEnv", "ForagerVectorEnv", "register_envs"]
 
 _ACTION_MODES = ("motors", "circuit")
 MAX_EPISODE_STEPS = 10_000  #: the registered step limit: 1,000 s of the paper's 0.1 s steps
-_NO_LIMIT = 2**63 - 1  # the native envs' step limit for "none"
+_NO_LIMIT = _limits["max_steps"]  # the native envs' step limit for "none" (10**12 steps)
 
 
 def _mode_conditions(action_mode: str) -> list[str]:
@@ -93,8 +93,10 @@ def _max_episode_steps(max_episode_steps: Any, max_steps: Any, default: int | No
         raise TypeError(
             f"max_episode_steps: expected an int, got {type(max_episode_steps).__name__}"
         )
-    if max_episode_steps < 1:
-        raise ValueError(f"max_episode_steps: expected a value >= 1, got {max_episode_steps}")
+    if max_episode_steps < 1 or max_episode_steps > _limits["max_steps"]:
+        raise ValueError(
+            f"max_episode_steps: expected a value in [1, 10**12], got {max_episode_steps}"
+        )
     return int(max_episode_steps)
 
 
@@ -317,8 +319,9 @@ class ForagerVectorEnv(VectorEnv):
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise TypeError(f"num_envs: expected an int, got {type(num_envs).__name__}")
-        if num_envs < 1:
-            raise ValueError(f"num_envs: expected a value >= 1, got {num_envs}")
+        if num_envs < 1 or num_envs > _limits["lanes"]:
+            raise ValueError(
+                f"num_envs: expected a value in [1, {_limits['lanes']}], got {num_envs}")
         if render_mode is not None:
             raise ValueError(f"render_mode: the vector env does not render, got {render_mode!r}")
         self.condition = _check_options(action_mode, condition, None)

@@ -11,11 +11,12 @@ from typing import Any, Dict, NamedTuple, Optional, Sequence
 import numpy as np
 
 from . import _args
-from ._unstuck import Scenario, _conditions_json, _reproduce_json
+from ._unstuck import Scenario, _conditions_json, _limits, _reproduce_json
 from ._unstuck import run as _run
 
-INT_MAX = 2**31 - 1  # the compiled functions' int arguments (trials, trial, lanes, threads)
-LLONG_MAX = 2**63 - 1  # and their long long ones (max_steps)
+# What the compiled functions expect (their messages for values in their C types' range).
+_TRIALS = f"a value in [1, {_limits['trials']}]"
+_MAX_STEPS = "a value in [1, 10^12]"
 
 
 class Results(dict):
@@ -100,9 +101,9 @@ def run(condition: str, *, seed: int = 1, trial: int = 0, scenario: Optional[Sce
     t, summary = _run(
         _args.string(condition, "condition"),
         seed=_args.seed(seed),
-        trial=_args.integer(trial, "trial", 0, INT_MAX),
+        trial=_args.integer(trial, "trial", _args.INT, "a value >= 0"),
         scenario=_args.scenario(scenario),
-        max_steps=_args.integer(max_steps, "max_steps", 1, LLONG_MAX),
+        max_steps=_args.integer(max_steps, "max_steps", _args.LLONG, _MAX_STEPS),
         starts=_args.string(starts, "starts"),
         trace=_args.boolean(trace, "trace"),
     )
@@ -127,8 +128,8 @@ def command_line(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, t
     arguments (bad ones raise TypeError or ValueError naming them)."""
     conditions = _args.names(conditions, "conditions")
     seed = _args.seed(seed)
-    trials = _args.integer(trials, "trials", 1, INT_MAX)
-    max_steps = _args.integer(max_steps, "max_steps", 1, LLONG_MAX)
+    trials = _args.integer(trials, "trials", _args.INT, _TRIALS)
+    max_steps = _args.integer(max_steps, "max_steps", _args.LLONG, _MAX_STEPS)
     scenario = _args.scenario(scenario)
     starts = _args.string(starts, "starts")
     words = ["unstuck", "reproduce", "--seed", str(seed), "--trials", str(trials),
@@ -169,8 +170,9 @@ def reproduce(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, tria
     ValueError naming it (an unknown condition, a bad value).
     """
     conditions = _args.names(conditions, "conditions")
-    lanes = _args.integer(lanes, "lanes", 0, INT_MAX)
-    threads = _args.integer(threads, "threads", 0, INT_MAX)
+    lanes = _args.integer(lanes, "lanes", _args.INT, "0, 1, 4 or 8")
+    threads = _args.integer(threads, "threads", _args.INT,
+                            f"0 (all cores) or a count up to {_limits['threads']}")
     command = command_line(conditions=conditions, seed=seed, trials=trials, max_steps=max_steps,
                            scenario=scenario, starts=starts)
     text = _reproduce_json(conditions=conditions, seed=seed, trials=trials, max_steps=max_steps,
