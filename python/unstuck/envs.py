@@ -78,7 +78,9 @@ def _mode_conditions(action_mode: str) -> list[str]:
 
 
 def _max_episode_steps(max_episode_steps: Any, max_steps: Any, default: int | None) -> int | None:
-    """The step limit from ``max_episode_steps``, or from its deprecated alias ``max_steps``."""
+    """The step limit from ``max_episode_steps``, or from its deprecated alias ``max_steps``
+    (an error names the one given)."""
+    name = "max_episode_steps"
     if max_steps is not None:
         warnings.warn(
             "max_steps is deprecated: use max_episode_steps (the name gymnasium.make and "
@@ -86,17 +88,13 @@ def _max_episode_steps(max_episode_steps: Any, max_steps: Any, default: int | No
         )
         if max_episode_steps is not None:
             raise TypeError("max_steps: give max_episode_steps or its alias max_steps, not both")
-        max_episode_steps = max_steps
+        name, max_episode_steps = "max_steps", max_steps
     if max_episode_steps is None:
         return default
     if isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps, (int, np.integer)):
-        raise TypeError(
-            f"max_episode_steps: expected an int, got {type(max_episode_steps).__name__}"
-        )
+        raise TypeError(f"{name}: expected an int, got {type(max_episode_steps).__name__}")
     if max_episode_steps < 1 or max_episode_steps > _limits["max_steps"]:
-        raise ValueError(
-            f"max_episode_steps: expected a value in [1, 10**12], got {max_episode_steps}"
-        )
+        raise ValueError(f"{name}: expected a value in [1, 10**12], got {max_episode_steps}")
     return int(max_episode_steps)
 
 
