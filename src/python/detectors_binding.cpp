@@ -7,6 +7,7 @@
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
+#include <nanobind/stl/unique_ptr.h>
 
 #include <array>
 #include <cmath>
@@ -268,9 +269,13 @@ std::string params_signature(const char* def) {
 struct Bank {
   Bank(std::size_t agents, std::size_t sensors, const DetectorParams& p)
       : bank(p, agents, sensors) {}
+  // A copy of another bank's detectors, state included (copy.copy, copy.deepcopy); the lock is
+  // its own.
+  explicit Bank(const DetectorBank& other) : bank(other) {}
   DetectorBank bank;
   std::mutex mutex;
 };
+
 
 // A count argument: a Python int (or numpy integer; not a bool), as a long long.
 long long count_arg(nb::handle h, const char* name) {
@@ -550,6 +555,20 @@ NB_MODULE(_unstuck, m) {
           },
           nb::rv_policy::automatic,
           "Samples each agent has observed since its last reset (a new float64 array).")
+      .def(
+          "__copy__",
+          [](Bank& b) {
+            std::lock_guard<std::mutex> lock(b.mutex);
+            return std::make_unique<Bank>(b.bank);
+          },
+          "A copy with the same state: it continues as this bank would, bit for bit.")
+      .def(
+          "__deepcopy__",
+          [](Bank& b, nb::handle) {
+            std::lock_guard<std::mutex> lock(b.mutex);
+            return std::make_unique<Bank>(b.bank);
+          },
+          "memo"_a.none(), "As __copy__ (the bank holds no Python objects).")
       .def("__repr__", [](const Bank& b) {
         return "DetectorBank(n_agents=" + std::to_string(b.bank.agents()) +
                ", n_sensors=" + std::to_string(b.bank.sensors()) +
@@ -594,7 +613,11 @@ NB_MODULE(_unstuck, m) {
           "last_rate", [](const Stasis& s) { return s.detector.last_rate(); },
           "Mean absolute rate of change of the last sample (0 before the second).")
       .def_prop_ro("n_sensors", [](const Stasis& s) { return s.detector.sensors(); })
-      .def_prop_ro("params", [](const Stasis& s) { return s.params; });
+      .def_prop_ro("params", [](const Stasis& s) { return s.params; })
+      .def("__copy__", [](const Stasis& s) { return s; },
+           "A copy with the same state: it continues as this detector would, bit for bit.")
+      .def("__deepcopy__", [](const Stasis& s, nb::handle) { return s; }, "memo"_a.none(),
+           "As __copy__.");
 
   nb::class_<Cycle>(m, "CycleDetector",
                     "Cyclic level of one agent in [0, 1]: grows when sensor events (upward "
@@ -646,7 +669,11 @@ NB_MODULE(_unstuck, m) {
           },
           nb::rv_policy::automatic, "Each sensor's adaptive event threshold (a new array).")
       .def_prop_ro("n_sensors", [](const Cycle& c) { return c.detector.sensors(); })
-      .def_prop_ro("params", [](const Cycle& c) { return c.params; });
+      .def_prop_ro("params", [](const Cycle& c) { return c.params; })
+      .def("__copy__", [](const Cycle& c) { return c; },
+           "A copy with the same state: it continues as this detector would, bit for bit.")
+      .def("__deepcopy__", [](const Cycle& c, nb::handle) { return c; }, "memo"_a.none(),
+           "As __copy__.");
 
   m.def(
       "gate_weight",

@@ -81,3 +81,36 @@ def test_params_replace_and_copies():
         assert copy.replace(p, k2=0.5) == p.replace(k2=0.5)
     for other in (copy.copy(p), copy.deepcopy(p), pickle.loads(pickle.dumps(p))):
         assert other == p and other is not p
+
+
+def test_copies_of_the_detectors_continue_bit_for_bit():
+    import numpy as np
+    rng = np.random.default_rng(3)
+    # A stream that moves, holds still and oscillates, so that every level is in play.
+    t = np.arange(400)[:, None, None]
+    stream = np.where(t % 97 < 40, 0.0, np.sin(t * 0.7 + np.arange(3)))
+    stream = np.ascontiguousarray(np.broadcast_to(stream, (400, 5, 3)) + 0.0)
+    reward = (rng.random((400, 5)) < 0.01).astype(np.float64)
+    bank = unstuck.DetectorBank(5, 3)
+    one = [(unstuck.StasisDetector(3), unstuck.CycleDetector(3)) for _ in range(5)]
+    for k in range(150):
+        bank.observe(stream[k], reward[k])
+        for a, (s, c) in enumerate(one):
+            s.observe(stream[k, a], float(reward[k, a]))
+            c.observe(stream[k, a])
+    copies = [copy.copy(bank), copy.deepcopy(bank)]
+    one_copies = [(copy.deepcopy(s), copy.copy(c)) for s, c in one]
+    for k in range(150, 400):
+        want = bank.observe(stream[k], reward[k])
+        for other in copies:
+            got = other.observe(stream[k], reward[k])
+            assert all(np.array_equal(w.view(np.uint64), g.view(np.uint64))
+                       for w, g in zip(want, got))
+        for a, ((s, c), (s2, c2)) in enumerate(zip(one, one_copies)):
+            assert s.observe(stream[k, a], float(reward[k, a])) == \
+                s2.observe(stream[k, a], float(reward[k, a]))
+            assert c.observe(stream[k, a]) == c2.observe(stream[k, a])
+    # A copy is independent: resetting it leaves the original as it was.
+    before = bank.stasis.copy()
+    copies[0].reset()
+    assert np.array_equal(bank.stasis, before) and not copies[0].samples.any()
