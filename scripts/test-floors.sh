@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The floors job: the package as scripts/test.sh built it, in a fresh venv with the lowest
+# versions pyproject.toml allows (scripts/floors.txt), running the smoke subset of tests/python
+# that touches each of them (numpy, Gymnasium, pandas, pyarrow, Dask, SALib). Run after
+# scripts/test.sh, which leaves the build in $UNSTUCK_BUILD_DIR (default build-test): the wheel
+# is made from that build directory, so nothing is compiled again. Downloads go through pip's
+# cache (~/.cache/pip), so a machine that ran it once installs from there. Time-boxed: the
+# install and the tests get 10 minutes each at most.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build="${UNSTUCK_BUILD_DIR:-build-test}"
+venv="$build/venv"  # scripts/test.sh's, with the build requirements
+floors="$build/floors"
+[ -x "$venv/bin/python" ] || { echo "test-floors.sh: run scripts/test.sh first ($venv)" >&2; exit 2; }
+rm -rf "$floors/wheel"
+"$venv/bin/python" -m pip wheel -q --disable-pip-version-check --no-deps --no-build-isolation \
+  -C build-dir="$build/python" -w "$floors/wheel" .
+python3 -m venv --clear "$floors/venv"
+start=$SECONDS
+timeout 600 "$floors/venv/bin/python" -m pip install -q --disable-pip-version-check \
+  -r scripts/floors.txt "$floors"/wheel/unstuck-*.whl
+"$floors/venv/bin/python" -m pip list --disable-pip-version-check 2>/dev/null |
+  grep -iE '^(numpy|gymnasium|pandas|pyarrow|dask|distributed|salib|pytest) ' | tr -s ' ' | paste -sd ';'
+echo "floors installed in $((SECONDS - start)) s"
+start=$SECONDS
+# The smoke subset: the detectors and errors (numpy), the envs and wrappers (Gymnasium), the
+# runs' DataFrame and Parquet (pandas, pyarrow), a small grid and a small Sobol' sweep (Dask,
+# SALib). Run from outside the checkout, so that the installed package is the one imported.
+UNSTUCK_FLOORS=1 timeout 600 "$floors/venv/bin/python" -m pytest -q -p no:cacheprovider \
+  --rootdir=tests/python \
+  tests/python/test_detectors.py tests/python/test_errors.py tests/python/test_objects.py \
+  tests/python/test_forager_env.py tests/python/test_floors.py \
+  "tests/python/test_gym.py::test_wrapped_envs_pass_gymnasiums_env_checker" \
+  "tests/python/test_simulation.py::test_runs_keep_every_seed_exactly" \
+  "tests/python/test_sweep.py::test_the_python_api_takes_a_dict_and_warns_of_wide_intervals" \
+  "tests/python/test_sweep.py::test_sweep_results_keep_every_seed_exactly"
+echo "floors tests in $((SECONDS - start)) s"
