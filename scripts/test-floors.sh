@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The floors job: the package as scripts/test.sh built it, in a fresh venv with the lowest
-# versions pyproject.toml allows (scripts/floors.txt), running the smoke subset of tests/python
-# that touches each of them (numpy, Gymnasium, pandas, pyarrow, Dask, SALib). Run after
-# scripts/test.sh, which leaves the build in $UNSTUCK_BUILD_DIR (default build-test): the wheel
-# is made from that build directory, so nothing is compiled again. Downloads go through pip's
+# The floors job, and the wheel's test: the package as scripts/test.sh built it, made a
+# manylinux wheel by scripts/build-wheel.sh (auditwheel repair; `auditwheel show` must accept
+# it), installed in a fresh venv with the lowest versions pyproject.toml allows
+# (scripts/floors.txt), running the smoke subset of tests/python that touches each of them
+# (numpy, Gymnasium, pandas, pyarrow, Dask, SALib). Run after scripts/test.sh, which leaves the
+# build in $UNSTUCK_BUILD_DIR (default build-test): the wheel is made from that build
+# directory with that venv, so nothing is compiled again. Downloads go through pip's
 # cache (~/.cache/pip), so a machine that ran it once installs from there. Time-boxed: the
 # install and the tests get 10 minutes each at most.
 set -euo pipefail
@@ -12,20 +14,19 @@ build="${UNSTUCK_BUILD_DIR:-build-test}"
 venv="$build/venv"  # scripts/test.sh's, with the build requirements
 floors="$build/floors"
 [ -x "$venv/bin/python" ] || { echo "test-floors.sh: run scripts/test.sh first ($venv)" >&2; exit 2; }
-rm -rf "$floors/wheel"
-"$venv/bin/python" -m pip wheel -q --disable-pip-version-check --no-deps --no-build-isolation \
-  -C build-dir="$build/python" -w "$floors/wheel" .
+wheel=$(bash scripts/build-wheel.sh "$floors/wheel" "$build/python" "$venv/bin/python" | tail -1)
+case "$wheel" in *manylinux*) ;; *) echo "test-floors.sh: not a manylinux wheel: $wheel" >&2; exit 1 ;; esac
 python3 -m venv --clear "$floors/venv"
 start=$SECONDS
 timeout 600 "$floors/venv/bin/python" -m pip install -q --disable-pip-version-check \
-  -r scripts/floors.txt "$floors"/wheel/unstuck-*.whl
+  -r scripts/floors.txt "$wheel"
 "$floors/venv/bin/python" -m pip list --disable-pip-version-check 2>/dev/null |
   grep -iE '^(numpy|gymnasium|pandas|pyarrow|dask|distributed|salib|pytest) ' | tr -s ' ' | paste -sd ';'
 echo "floors installed in $((SECONDS - start)) s"
 start=$SECONDS
 # The smoke subset: the detectors and errors (numpy), the envs and wrappers (Gymnasium), the
 # runs' DataFrame and Parquet (pandas, pyarrow), a small grid and a small Sobol' sweep (Dask,
-# SALib). Run from outside the checkout, so that the installed package is the one imported.
+# SALib). The installed wheel is the package imported (the checkout's python/ is not on the path).
 UNSTUCK_FLOORS=1 timeout 600 "$floors/venv/bin/python" -m pytest -q -p no:cacheprovider \
   --rootdir=tests/python \
   tests/python/test_detectors.py tests/python/test_errors.py tests/python/test_objects.py \
