@@ -176,6 +176,60 @@ TEST_F(CliView, AMillionStepTrialStaysUnderFiveMegabytes) {
   EXPECT_EQ(d["window_from"].get<long long>(), 1'000'000 - 20'000);
 }
 
+// The trial a replay page holds: its condition, and its bits those of `unstuck run` with the
+// page's run command's flags (the first and last kept steps' positions).
+void expect_replay_of(const fs::path& page, const std::string& condition) {
+  ASSERT_TRUE(fs::exists(page)) << page;
+  const nlohmann::json d = testing::replay_data(read_text(page))["trials"][0];
+  EXPECT_EQ(d["condition"], condition);
+  EXPECT_NE(d["run_command"].get<std::string>().find("--condition " + condition),
+            std::string::npos);
+}
+
+TEST_F(CliView, ReportLinksEachDrawnTrialToItsReplay) {
+  const CliResult r = run({"reproduce", "--trials", "4", "--conditions", "stasis,stasis+cyclic",
+                           "--max-steps", "30000", "--out", path("res").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string report = read_text(path("res") / "report.html");
+  for (const std::string name : {"stasis", "stasis+cyclic"}) {
+    const std::string href = "replays/path-" + name + ".html";
+    EXPECT_NE(report.find("<a href=\"" + href + "\">Watch this trial</a>"), std::string::npos)
+        << name;
+    expect_replay_of(path("res") / href, name);
+    // The command the report prints beside it writes the same page, run from the results.
+    const nlohmann::json d = testing::replay_data(read_text(path("res") / href))["trials"][0];
+    const std::string cmd = testing::replay_data(read_text(path("res") / href))["command"];
+    ASSERT_EQ(cmd.rfind("unstuck view --condition " + name, 0), 0u) << cmd;
+    EXPECT_NE(cmd.find("--scenario scenario.toml"), std::string::npos) << cmd;
+    EXPECT_NE(report.find(cmd), std::string::npos) << cmd;
+  }
+}
+
+TEST_F(CliView, BenchmarkAndEvaluatePagesLinkOrGiveReplays) {
+  const CliResult b =
+      run({"benchmark", "--families", "paper,maze", "--arenas", "1", "--trials", "2", "--max-steps",
+           "20000", "--conditions", "stasis+cyclic", "--out", path("bench").string()});
+  ASSERT_EQ(b.status, 0) << b.err;
+  const std::string html = read_text(path("bench") / "benchmark.html");
+  for (const std::string family : {"paper", "maze"}) {
+    const std::string href = "replays/path-" + family + ".html";
+    EXPECT_NE(html.find("<a href=\"" + href + "\">"), std::string::npos) << family;
+    expect_replay_of(path("bench") / href, "stasis+cyclic");
+  }
+  const CliResult e = run({"evaluate", "--trials", "2", "--max-steps", "3000", "--conditions",
+                           "stasis,random", "--out", path("eval").string()});
+  ASSERT_EQ(e.status, 0) << e.err;
+  const std::string ev = read_text(path("eval") / "evaluate.html");
+  EXPECT_NE(ev.find("<code>unstuck view --condition stasis --seed 1 --trial K --max-steps 3000 "
+                    "--out stasis-K.html</code>"),
+            std::string::npos);
+  // That command, with K = 1, writes trace 1 of random.
+  const CliResult v = run({"view", "--condition", "random", "--seed", "1", "--trial", "1",
+                           "--max-steps", "3000", "--out", path("random-1.html").string()});
+  ASSERT_EQ(v.status, 0) << v.err;
+  expect_replay_of(path("random-1.html"), "random");
+}
+
 TEST_F(CliView, BadInputExitsTwoNamingTheFlagOrFileAndWritesNothing) {
   const std::string out = path("x.html").string();
   expect_refused({"view", "--condition", "nope", "--out", out}, "--condition");

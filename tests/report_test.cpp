@@ -53,7 +53,7 @@ TEST(ReportHtml, HasTable1BesideThePaperTheTestsAndEveryFigure) {
   ReportInputs in;
   in.command = "unstuck reproduce --seed 77 <x>";
   in.scenario = "built-in (paper)";
-  in.figures.push_back({"arena", "The arena", "A caption & more", "PNGDATA", 720});
+  in.figures.push_back({"arena", "The arena", "A caption & more", "PNGDATA", 720, {}, {}});
   const std::string html = report_html(r, in);
   EXPECT_NE(html.find("unstuck reproduce --seed 77 &lt;x&gt;"), std::string::npos);
   EXPECT_NE(html.find("<td class=\"name\">random</td><td>2 / 2</td><td>500</td>"),

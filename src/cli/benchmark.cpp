@@ -29,6 +29,8 @@
 #include "journal.hpp"
 #include "journaled_run.hpp"
 #include "progress.hpp"
+#include "replay.hpp"
+#include "view.hpp"
 #include "results_json.hpp"
 #include "run_lock.hpp"
 #include "scenario_toml.hpp"
@@ -239,7 +241,7 @@ void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
 render::ReportFigure write_benchmark_figure(const render::FigureSpec& f,
                                             const std::filesystem::path& dir) {
   constexpr double kPngScale = 2.0;  // as the reproduce figures: sharp on HiDPI screens
-  render::ReportFigure out{f.id, f.title, f.caption, {}, f.width};
+  render::ReportFigure out{f.id, f.title, f.caption, {}, f.width, {}, {}};
   write_file_atomically(dir / "figures" / (f.id + ".svg"),
                         render::render_svg(f.draw, f.width, f.height));
   out.png = render::render_png(f.draw, f.width, f.height, kPngScale);
@@ -285,6 +287,16 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
         render::path_figure(model, record, "path-" + family,
                             "Path of " + name + " in a " + family + " arena", caption),
         dir));
+    // Its replay (docs/viewer.md), linked under the figure.
+    const std::string flags = " --scenario " + render::shell_word(b.arena_files[k]);
+    const std::string page = "replays/path-" + family + ".html";
+    figures.back().replay_command = render::view_command(
+        cr.condition, b.seed, trial, Starts::independent, b.max_steps, flags, page);
+    write_replay_page(model, render::record_replay(model, cr.condition, b.seed, trial,
+                                                   Starts::independent, b.max_steps, flags),
+                      b.arena_files[k],
+                      figures.back().replay_command, dir / page);
+    figures.back().replay = page;
   }
   write_file_atomically(dir / "benchmark.html", render::benchmark_html(b, command, figures));
 }

@@ -9,6 +9,7 @@
 #include "evaluation.hpp"
 #include "figure.hpp"
 #include "journaled_run.hpp"
+#include "replay.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/error.hpp"
 
@@ -42,7 +43,11 @@ int evaluate(const EvaluateOptions& opt) {
       render::kEvaluateWidth, render::kEvaluateHeight, 2.0);
   const std::filesystem::path dir = opt.out;
   write_file_atomically(dir / "evaluate.png", png);
-  write_file_atomically(dir / "evaluate.html", render::evaluate_html(r, opt.command_line, png));
+  std::string view_flags;  // for the page's replay commands (docs/viewer.md)
+  if (!opt.scenario.empty()) view_flags += " --scenario " + render::shell_word(opt.scenario);
+  for (const std::string& s : opt.settings) view_flags += " --set " + render::shell_word(s);
+  write_file_atomically(dir / "evaluate.html",
+                        render::evaluate_html(r, opt.command_line, png, view_flags));
   write_file_atomically(dir / "detectors.json",
                         evaluation_to_json(r, opt.command_line).dump(2) + "\n");
   std::cout << "evaluated " << r.detectors.size() << " detectors on " << r.traces

@@ -16,6 +16,7 @@
 #include "report.hpp"
 #include "scenario_toml.hpp"
 #include "timeline_figure.hpp"
+#include "view.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/trial.hpp"
 
@@ -144,7 +145,7 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
       if (!wait && f.png.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
       std::string png = f.png.get();
       write_file_atomically(dir / (f.id + ".png"), png);
-      report.figures.push_back({f.id, f.title, f.caption, std::move(png), f.width});
+      report.figures.push_back({f.id, f.title, f.caption, std::move(png), f.width, {}, {}});
     }
   };
   {
@@ -181,6 +182,8 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
       throw;
     }
   }
+  // The replays of the drawn trials, linked from their figures (docs/viewer.md).
+  write_experiment_replays(model, result, out, " --scenario scenario.toml", report.figures);
   const std::filesystem::path html = out / "report.html";
   write_file_atomically(html, render::report_html(result, report));
   std::cout << "figures: " << dir.string() << " (" << report.figures.size()

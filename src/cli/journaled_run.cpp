@@ -1,5 +1,6 @@
 #include "journaled_run.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <mutex>
 #include <stdexcept>
@@ -140,15 +141,22 @@ void JournaledRun::replace_previous_results() {
   // results.json first: without it, DIR claims no complete run while the rest goes.
   for (const char* name : {"results.json", "report.html", "scenario.toml"})
     std::filesystem::remove(dir_ / name);
-  const std::filesystem::path figures = dir_ / "figures";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(figures, ec)) return;
-  std::vector<std::filesystem::path> drawn;
-  for (const auto& entry : std::filesystem::directory_iterator(figures)) {
-    const std::filesystem::path ext = entry.path().extension();
-    if ((ext == ".svg" || ext == ".png") && !entry.is_directory()) drawn.push_back(entry.path());
+  // The figures and the replays of the figures' trials (docs/viewer.md).
+  for (const auto& [folder, extensions] :
+       {std::pair<const char*, std::vector<std::string>>{"figures", {".svg", ".png"}},
+        std::pair<const char*, std::vector<std::string>>{"replays", {".html"}}}) {
+    const std::filesystem::path sub = dir_ / folder;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(sub, ec)) continue;
+    std::vector<std::filesystem::path> drawn;
+    for (const auto& entry : std::filesystem::directory_iterator(sub)) {
+      const std::string ext = entry.path().extension().string();
+      if (std::find(extensions.begin(), extensions.end(), ext) != extensions.end() &&
+          !entry.is_directory())
+        drawn.push_back(entry.path());
+    }
+    for (const std::filesystem::path& p : drawn) std::filesystem::remove(p);
   }
-  for (const std::filesystem::path& p : drawn) std::filesystem::remove(p);
 }
 
 void JournaledRun::completed() {

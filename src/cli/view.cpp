@@ -4,10 +4,12 @@
 #include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string_view>
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
+#include "figure_set.hpp"
 #include "path_record.hpp"
 #include "replay.hpp"
 #include "scenario_toml.hpp"
@@ -19,15 +21,7 @@
 namespace unstuck::cli {
 
 std::string shell_quote(const std::string& word) {
-  bool plain = !word.empty();
-  for (char c : word) {
-    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) ||
-                      std::string_view("_-+.,/:=@%").find(c) != std::string_view::npos);
-  }
-  if (plain) return word;
-  std::string out = "'";
-  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
+  return render::shell_word(word);
 }
 
 namespace {
@@ -47,46 +41,6 @@ void check_out(const std::string& out) {
   std::error_code ec;
   if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
     throw InvalidInput("--out: the directory of '" + out + "' does not exist");
-}
-
-// Runs trial `trial` of `condition` as `unstuck run` does, recording every step.
-render::ReplayTrial record(const ForagerModel& model, Condition condition, const ViewOptions& opt,
-                           Starts starts) {
-  const Scenario& sc = model.scenario();
-  ForagerState state = make_trial_state(model, opt.seed, condition, opt.trial, starts);
-  const int patches = state.patches_left;
-  render::ReplayRecorder recorder(model, condition, state);
-  FailureClassifier classifier(sc.classify);
-  advance_trial(model, condition, state, opt.max_steps, classifier, recorder);
-  TrialResult result = trial_result(state, patches, classifier);
-  render::ReplayTrial t = recorder.take();
-  t.title = std::string(condition.name()) + " \u00B7 seed " + std::to_string(opt.seed) +
-            " \u00B7 trial " + std::to_string(opt.trial);
-  if (result.found_all) {
-    t.outcome = "Found all food in " + with_thousands(result.steps) + " steps (" +
-                with_thousands(static_cast<long long>(result.steps * sc.dt)) + " s).";
-    t.marks.push_back({render::ReplayMark::Kind::verdict, result.steps, "all food found"});
-  } else {
-    const std::string failure(failure_name(result.failure));
-    t.outcome = "Did not find all food in " + with_thousands(result.steps) +
-                " steps: " + std::to_string(result.patches_eaten) + " of " +
-                std::to_string(patches) +
-                " patches eaten; the failure classifier's verdict on the last " +
-                with_thousands(std::min<long long>(sc.classify.window_steps, result.steps)) +
-                " steps (shaded): " + failure + ".";
-    t.marks.push_back({render::ReplayMark::Kind::verdict, result.steps, "failure: " + failure});
-    if (result.failure != Failure::numerical)
-      t.window_from = std::max(0LL, opt.max_steps - sc.classify.window_steps);
-  }
-  render::find_marks(t, sc.detectors.gate.w_max);
-  std::string run = "unstuck run --condition " + shell_quote(std::string(condition.name())) +
-                    " --seed " + std::to_string(opt.seed) + " --trial " + std::to_string(opt.trial);
-  if (starts == Starts::shared) run += " --starts shared";
-  if (!opt.scenario.empty()) run += " --scenario " + shell_quote(opt.scenario);
-  for (const std::string& s : opt.settings) run += " --set " + shell_quote(s);
-  run += " --max-steps " + std::to_string(opt.max_steps);
-  t.run_command = run;
-  return t;
 }
 
 // A trace of `unstuck run --trace`, checked against its scenario.
@@ -126,6 +80,44 @@ render::ReplayTrial from_trace(const ViewOptions& opt, const Scenario& sc,
 }
 
 }  // namespace
+
+void write_replay_page(const ForagerModel& model, render::ReplayTrial trial,
+                       const std::string& scenario_label, const std::string& command,
+                       const std::filesystem::path& path) {
+  render::ReplayPage page;
+  page.scenario = &model.scenario();
+  page.scenario_label = scenario_label;
+  page.command = command;
+  page.title = "Replay: " + trial.title;
+  page.trials.push_back(std::move(trial));
+  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path());
+  write_file_atomically(path, render::replay_html(page));
+}
+
+void write_experiment_replays(const ForagerModel& model, const ExperimentResult& result,
+                              const std::filesystem::path& out, const std::string& flags,
+                              std::vector<render::ReportFigure>& figures) {
+  const ExperimentConfig& cfg = result.config;
+  std::optional<Condition> previous;
+  for (const render::FigureTrial& t : render::experiment_figure_trials(result)) {
+    // A condition's first trial is its typical one, a second its first failure.
+    const std::string id =
+        "path-" + std::string(t.condition.name()) + (previous == t.condition ? "-failure" : "");
+    previous = t.condition;
+    const std::string page = "replays/" + id + ".html";
+    const std::string command = render::view_command(t.condition, t.experiment_seed, t.trial,
+                                                     t.starts, cfg.max_steps, flags, page);
+    write_replay_page(model,
+                      render::record_replay(model, t.condition, t.experiment_seed, t.trial,
+                                            t.starts, cfg.max_steps, flags),
+                      "scenario.toml (the run's)", command, out / page);
+    for (render::ReportFigure& f : figures) {
+      if (f.id != id) continue;
+      f.replay = page;
+      f.replay_command = command;
+    }
+  }
+}
 
 int view(const ViewOptions& opt) {
   // Everything is checked before anything is run or written.
@@ -180,7 +172,12 @@ int view(const ViewOptions& opt) {
     page.trials.push_back(from_trace(opt, scenario, scenario_label));
     page.title = "Replay of " + std::filesystem::path(opt.trace).filename().string();
   } else {
-    for (Condition c : conditions) page.trials.push_back(record(model, c, opt, starts));
+    std::string flags;
+    if (!opt.scenario.empty()) flags += " --scenario " + shell_quote(opt.scenario);
+    for (const std::string& s : opt.settings) flags += " --set " + shell_quote(s);
+    for (Condition c : conditions)
+      page.trials.push_back(
+          render::record_replay(model, c, opt.seed, opt.trial, starts, opt.max_steps, flags));
     std::string names;
     for (Condition c : conditions) names += (names.empty() ? "" : " vs ") + std::string(c.name());
     page.title =

@@ -3,8 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include "replay.hpp"
+#include "report.hpp"
+#include "unstuck/experiment.hpp"
 
 namespace unstuck::cli {
 
@@ -28,5 +33,18 @@ std::string shell_quote(const std::string& word);
 /// Records the trials (or reads the trace), writes the page atomically, prints where. Bad input
 /// throws InvalidInput before anything is written.
 int view(const ViewOptions& options);
+
+/// Writes the replay page of one recorded trial to `path` (atomically, its directory made),
+/// `command` shown as the one that made it.
+void write_replay_page(const ForagerModel& model, render::ReplayTrial trial,
+                       const std::string& scenario_label, const std::string& command,
+                       const std::filesystem::path& path);
+
+/// The replays of the trials an experiment's figures draw (render::experiment_figure_trials):
+/// out/replays/<figure id>.html, each linked from its figure in `figures` (by id); `flags`
+/// (" --scenario scenario.toml") go into their commands, run from `out`.
+void write_experiment_replays(const ForagerModel& model, const ExperimentResult& result,
+                              const std::filesystem::path& out, const std::string& flags,
+                              std::vector<render::ReportFigure>& figures);
 
 }  // namespace unstuck::cli

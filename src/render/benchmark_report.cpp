@@ -287,7 +287,8 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
       << "\" width=\"" << std::lround(f.width) << "\" src=\"data:image/png;base64," << base64(f.png)
       << "\">\n<figcaption><strong>" << html_escape(f.title) << ".</strong> "
       << html_escape(f.caption) << " (Vector version: <code>figures/" << html_escape(f.id)
-      << ".svg</code>.)</figcaption>\n</figure>\n";
+      << ".svg</code>.)</figcaption>\n"
+      << replay_paragraph(f) << "</figure>\n";
   }
 
   o << "<h2>Rows</h2>\n<table>\n<tr><th class=\"name\">family</th><th>arena seed</th><th "

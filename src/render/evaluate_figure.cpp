@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "plot.hpp"
+#include "replay.hpp"
 #include "report.hpp"
 
 namespace unstuck::render {
@@ -105,7 +106,7 @@ void draw_evaluate_figure(cairo_t* cr, double width, double height, const Evalua
 }
 
 std::string evaluate_html(const EvaluationResult& r, const std::string& command,
-                          const std::string& figure_png) {
+                          const std::string& figure_png, const std::string& view_flags) {
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>unstuck evaluate: detector latency and false alarms</title>\n"
@@ -151,7 +152,24 @@ std::string evaluate_html(const EvaluationResult& r, const std::string& command,
        "point); a disc marks its default. Lower left is better: few episodes missed, little "
        "productive time flagged. Detectors that flag the same steps draw one curve on another "
        "(nav2-progress and move_base-oscillation, whose rules differ only at exactly the "
-       "radius).</figcaption></figure>\n</body>\n</html>\n";
+       "radius).</figcaption></figure>\n";
+  // The traces are trials of each condition, as `unstuck run` runs them: each can be watched.
+  o << "<h2>Watch a trace</h2>\n<p>Trace K of a condition (K from 0 to "
+    << r.config.trials - 1
+    << ") is its trial K; its episodes, the detectors' levels and the gate can be watched in an "
+       "animated replay (writing all "
+    << r.traces << " would take tens of megabytes, so the page gives the command; "
+       "docs/viewer.md):</p>\n<table>\n<tr><th>condition</th><th class=\"name\">replay of "
+       "trace K</th></tr>\n";
+  for (const Condition c : r.config.conditions) {
+    const std::string name(c.name());
+    std::string cmd = view_command(c, r.config.seed, 0, Starts::independent,
+                                   r.config.max_steps, view_flags, name + "-K.html");
+    cmd.replace(cmd.find(" --trial 0"), 10, " --trial K");
+    o << "<tr><td class=\"name\">" << html_escape(name) << "</td><td class=\"name\"><code>"
+      << html_escape(cmd) << "</code></td></tr>\n";
+  }
+  o << "</table>\n</body>\n</html>\n";
   return o.str();
 }
 

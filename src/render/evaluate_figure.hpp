@@ -17,7 +17,8 @@ void draw_evaluate_figure(cairo_t* cr, double width, double height, const Evalua
 
 /// The page: the command, the labelling rule's constants, the table at each detector's default
 /// threshold and the figure (PNG bytes, embedded). Self-contained: no script, no network.
+/// `view_flags` (" --scenario FILE --set K=V") go into the commands that replay its traces.
 std::string evaluate_html(const EvaluationResult& r, const std::string& command,
-                          const std::string& figure_png);
+                          const std::string& figure_png, const std::string& view_flags = "");
 
 }  // namespace unstuck::render

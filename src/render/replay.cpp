@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "path_record.hpp"
 #include "replay_player.hpp"
 #include "report.hpp"
+#include "unstuck/trial.hpp"
 
 namespace unstuck::render {
 
@@ -119,6 +121,78 @@ void find_marks(ReplayTrial& trial, double w_max) {
   std::stable_sort(found.begin(), found.end(),
                    [](const ReplayMark& x, const ReplayMark& y) { return x.step < y.step; });
   trial.marks = std::move(found);
+}
+
+std::string shell_word(const std::string& word) {
+  bool plain = !word.empty();
+  for (char c : word) {
+    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) ||
+                      std::string_view("_-+.,/:=@%").find(c) != std::string_view::npos);
+  }
+  if (plain) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+namespace {
+
+std::string with_thousands(long long v) {
+  std::string digits = std::to_string(v < 0 ? -v : v);
+  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
+  return (v < 0 ? "-" : "") + digits;
+}
+
+std::string trial_flags(Condition condition, std::uint64_t seed, int trial, Starts starts,
+                        long long max_steps) {
+  std::string out = " --condition " + shell_word(std::string(condition.name())) + " --seed " +
+                    std::to_string(seed) + " --trial " + std::to_string(trial);
+  if (starts == Starts::shared) out += " --starts shared";
+  return out + " --max-steps " + std::to_string(max_steps);
+}
+
+}  // namespace
+
+std::string view_command(Condition condition, std::uint64_t seed, int trial, Starts starts,
+                         long long max_steps, const std::string& flags, const std::string& out) {
+  return "unstuck view" + trial_flags(condition, seed, trial, starts, max_steps) + flags +
+         " --out " + shell_word(out);
+}
+
+ReplayTrial record_replay(const ForagerModel& model, Condition condition, std::uint64_t seed,
+                          int trial, Starts starts, long long max_steps,
+                          const std::string& run_flags) {
+  const Scenario& sc = model.scenario();
+  ForagerState state = make_trial_state(model, seed, condition, trial, starts);
+  const int patches = state.patches_left;
+  ReplayRecorder recorder(model, condition, state);
+  FailureClassifier classifier(sc.classify);
+  advance_trial(model, condition, state, max_steps, classifier, recorder);
+  const TrialResult result = trial_result(state, patches, classifier);
+  ReplayTrial t = recorder.take();
+  t.title = std::string(condition.name()) + " \u00B7 seed " + std::to_string(seed) +
+            " \u00B7 trial " + std::to_string(trial);
+  if (result.found_all) {
+    t.outcome = "Found all food in " + with_thousands(result.steps) + " steps (" +
+                with_thousands(static_cast<long long>(static_cast<double>(result.steps) * sc.dt)) +
+                " s).";
+    t.marks.push_back({ReplayMark::Kind::verdict, result.steps, "all food found"});
+  } else {
+    const std::string failure(failure_name(result.failure));
+    t.outcome = "Did not find all food in " + with_thousands(result.steps) +
+                " steps: " + std::to_string(result.patches_eaten) + " of " +
+                std::to_string(patches) +
+                " patches eaten; the failure classifier's verdict on the last " +
+                with_thousands(std::min<long long>(sc.classify.window_steps, result.steps)) +
+                " steps (shaded): " + failure + ".";
+    t.marks.push_back({ReplayMark::Kind::verdict, result.steps, "failure: " + failure});
+    if (result.failure != Failure::numerical)
+      t.window_from = std::max(0LL, max_steps - sc.classify.window_steps);
+  }
+  find_marks(t, sc.detectors.gate.w_max);
+  t.run_command =
+      "unstuck run" + trial_flags(condition, seed, trial, starts, max_steps) + run_flags;
+  return t;
 }
 
 Thinning thin_samples(const ReplayTrial& trial, std::size_t budget, long long window) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "unstuck/conditions.hpp"
+#include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
 
 namespace unstuck::render {
@@ -74,6 +75,22 @@ class ReplayRecorder {
   ReplayTrial trial_;
   std::vector<double> last_size_;
 };
+
+/// Runs trial `trial` of `condition` (experiment seed `seed`, start poses `starts`) for at most
+/// `max_steps`, as `unstuck run` and the experiment run it, recording every step: its replay
+/// with its marks (find_marks), the failure classifier's verdict, its outcome and the
+/// `unstuck run` that replays it, `run_flags` (e.g. " --scenario FILE") added to that.
+ReplayTrial record_replay(const ForagerModel& model, Condition condition, std::uint64_t seed,
+                          int trial, Starts starts, long long max_steps,
+                          const std::string& run_flags = "");
+
+/// The `unstuck view` command that writes the replay of that trial to `out`, `flags` (e.g.
+/// " --scenario scenario.toml") added: what a report prints beside a trial's figure.
+std::string view_command(Condition condition, std::uint64_t seed, int trial, Starts starts,
+                         long long max_steps, const std::string& flags, const std::string& out);
+
+/// A word as a shell reads it back: itself if plain, else single-quoted.
+std::string shell_word(const std::string& word);
 
 /// Adds the marks every page shows, found from the samples: meals (patches_left drops), the gate
 /// opening and shutting (crossing 5 % of w_max, where the path figures change colour: Driver)

@@ -343,8 +343,12 @@ const char* replay_player_script() {
     ctx.beginPath(); ctx.arc(bx, by, br, 0, 2 * Math.PI);
     ctx.fillStyle = t.meta.colour; ctx.fill();
     ctx.lineWidth = 1.5; ctx.strokeStyle = '#000'; ctx.stroke();
-    ctx.beginPath(); ctx.moveTo(bx, by);
-    ctx.lineTo(bx + Math.cos(st.heading) * br * 1.6, by + Math.sin(st.heading) * br * 1.6); ctx.stroke();
+    // The heading: white across the body (visible on any condition's colour), black beyond.
+    var hx = Math.cos(st.heading) * br, hy = Math.sin(st.heading) * br;
+    ctx.strokeStyle = '#fff'; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(bx, by); ctx.lineTo(bx + hx, by + hy); ctx.stroke();
+    ctx.strokeStyle = '#000'; ctx.lineWidth = 1.5;
+    ctx.beginPath(); ctx.moveTo(bx + hx, by + hy); ctx.lineTo(bx + hx * 1.6, by + hy * 1.6); ctx.stroke();
     [-1, 1].forEach(function (side) {
       var a = st.heading + side * S.sensor_angle;
       ctx.beginPath(); ctx.arc(bx + Math.cos(a) * br, by + Math.sin(a) * br, Math.max(1.5, br * 0.22), 0, 2 * Math.PI);

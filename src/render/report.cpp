@@ -89,6 +89,18 @@ dl.run dd { margin: 0; }
 
 }  // namespace
 
+std::string replay_paragraph(const ReportFigure& f) {
+  if (f.replay.empty() && f.replay_command.empty()) return "";
+  std::string o = "<p class=\"replay\">";
+  if (!f.replay.empty())
+    o += "<a href=\"" + html_escape(f.replay) + "\">Watch this trial</a>: an animated replay " +
+         "(written with <code>" + html_escape(f.replay_command) + "</code>).";
+  else
+    o += "Watch this trial: <code>" + html_escape(f.replay_command) +
+         "</code> writes its animated replay.";
+  return o + "</p>\n";
+}
+
 std::string report_html(const ExperimentResult& r, const ReportInputs& in) {
   std::ostringstream o;
   const auto& cfg = r.config;
@@ -198,7 +210,8 @@ std::string report_html(const ExperimentResult& r, const ReportInputs& in) {
       << "\" width=\"" << std::lround(f.width) << "\" src=\"data:image/png;base64,"
       << base64(f.png) << "\">\n<figcaption><strong>" << html_escape(f.title)
       << ".</strong> " << html_escape(f.caption) << " (Vector version: <code>figures/"
-      << html_escape(f.id) << ".svg</code>.)</figcaption>\n</figure>\n";
+      << html_escape(f.id) << ".svg</code>.)</figcaption>\n"
+      << replay_paragraph(f) << "</figure>\n";
   }
   o << "<h2>Regenerate</h2>\n<pre>" << html_escape(in.command) << "</pre>\n"
     << "<p>See <code>docs/figures.md</code> in the unstuck repository for what each figure "

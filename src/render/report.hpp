@@ -16,7 +16,13 @@ struct ReportFigure {
   std::string caption;  ///< plain text
   std::string png;      ///< PNG bytes, embedded
   double width = 0;     ///< display width [CSS px]
+  std::string replay;          ///< the trial's replay page, relative to the report, or ""
+  std::string replay_command;  ///< the `unstuck view` that writes it (or would), or ""
 };
+
+/// The report's paragraph under a figure that links its trial's replay (or gives the command
+/// that writes it), "" if the figure has none.
+std::string replay_paragraph(const ReportFigure& f);
 
 struct ReportInputs {
   std::string command;   ///< the command line that produced the run
