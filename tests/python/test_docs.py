@@ -22,8 +22,8 @@ import re
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 # Top folders of the repository whose paths pages quote in backticks.
-TOP_FOLDERS = ("src", "include", "docs", "scripts", "tests", "python", "bench", "examples",
-               "fuzz", "cmake", ".ci")
+TOP_FOLDERS = ("src", "include", "docs", "scripts", "tests", "tools", "python", "bench",
+               "examples", "fuzz", "cmake", ".ci")
 
 FENCE = re.compile(r"^\s*(```|~~~)")
 CODE_SPAN = re.compile(r"(`+)(.+?)\1")
@@ -218,8 +218,8 @@ def test_the_check_finds_each_kind_of_missing_target(tmp_path):
 
 
 # The source, build and script files whose comments, docstrings and messages cite docs/ pages.
-CODE_FOLDERS = ("src", "include", "python", "tests", "bench", "scripts", "examples", "fuzz",
-                "cmake", ".ci")
+CODE_FOLDERS = ("src", "include", "python", "tests", "tools", "bench", "scripts", "examples",
+                "fuzz", "cmake", ".ci")
 CODE_SUFFIXES = {".cpp", ".hpp", ".inl", ".inc", ".h", ".py", ".pyi", ".sh", ".txt", ".cmake",
                  ".toml", ".dict", ""}
 DOC_CITATION = re.compile(r"\bdocs/[A-Za-z0-9_.+\-/]*\.md\b")
