@@ -59,7 +59,7 @@ def broken_references(repo: pathlib.Path, page: pathlib.Path) -> list[str]:
             text = span.group(2).strip()
             if check_paths and PATH_SPAN.match(text) and not (repo / text).exists():
                 problems.append(f"{where}: backticked path '{text}': no such file or directory "
-                                f"under {repo.name}/")
+                                f"in the repository")
         # A link's text may hold code spans; blank their contents so that brackets in code are
         # not read as links, keeping the spans' place.
         prose = CODE_SPAN.sub(lambda m: m.group(1) + "x" * len(m.group(2)) + m.group(1), line)
@@ -206,8 +206,8 @@ def test_the_check_finds_each_kind_of_missing_target(tmp_path):
         "README.md:3: link 'docs/gone.md': no such file or directory (resolved against ./)",
         "README.md:4: image 'docs/figures/missing.png': no such file or directory "
         "(resolved against ./)",
-        f"README.md:5: backticked path 'src/missing.cpp': no such file or directory under "
-        f"{tmp_path.name}/",
+        "README.md:5: backticked path 'src/missing.cpp': no such file or directory in the "
+        "repository",
         "docs/history/old.md:1: link '../gone.md': no such file or directory "
         "(resolved against docs/history/)",
         "docs/page.md:2: link 'docs/there.md': no such file or directory "
