@@ -292,10 +292,10 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     const std::string page = "replays/path-" + family + ".html";
     figures.back().replay_command = render::view_command(
         cr.condition, b.seed, trial, Starts::independent, b.max_steps, flags, page);
-    write_replay_page(model, render::record_replay(model, cr.condition, b.seed, trial,
-                                                   Starts::independent, b.max_steps, flags),
-                      b.arena_files[k],
-                      figures.back().replay_command, dir / page);
+    write_replay_page(model,
+                      render::record_replay(model, cr.condition, b.seed, trial, Starts::independent,
+                                            b.max_steps, flags),
+                      b.arena_files[k], figures.back().replay_command, dir / page);
     figures.back().replay = page;
   }
   write_file_atomically(dir / "benchmark.html", render::benchmark_html(b, command, figures));

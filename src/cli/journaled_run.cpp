@@ -154,11 +154,10 @@ void JournaledRun::replace_previous_results() {
       const std::filesystem::path ext = entry.path().extension();
       const std::string stem = entry.path().stem().string();
       const bool path_stem = stem.rfind("path-", 0) == 0 && stem.size() > 5;
-      const bool ours =
-          replays ? ext == ".html" && path_stem
-                  : (ext == ".svg" || ext == ".png") &&
-                        (stem == "times" || path_stem ||
-                         (stem.rfind("timeline-", 0) == 0 && stem.size() > 9));
+      const bool ours = replays ? ext == ".html" && path_stem
+                                : (ext == ".svg" || ext == ".png") &&
+                                      (stem == "times" || path_stem ||
+                                       (stem.rfind("timeline-", 0) == 0 && stem.size() > 9));
       if (ours && !entry.is_directory()) drawn.push_back(entry.path());
     }
   }

@@ -154,17 +154,17 @@ std::string evaluate_html(const EvaluationResult& r, const std::string& command,
        "(nav2-progress and move_base-oscillation, whose rules differ only at exactly the "
        "radius).</figcaption></figure>\n";
   // The traces are trials of each condition, as `unstuck run` runs them: each can be watched.
-  o << "<h2>Watch a trace</h2>\n<p>Trace K of a condition (K from 0 to "
-    << r.config.trials - 1
+  o << "<h2>Watch a trace</h2>\n<p>Trace K of a condition (K from 0 to " << r.config.trials - 1
     << ") is its trial K; its episodes, the detectors' levels and the gate can be watched in an "
        "animated replay (writing all "
-    << r.traces << " would take tens of megabytes, so the page gives the command; "
+    << r.traces
+    << " would take tens of megabytes, so the page gives the command; "
        "docs/viewer.md):</p>\n<table>\n<tr><th>condition</th><th class=\"name\">replay of "
        "trace K</th></tr>\n";
   for (const Condition c : r.config.conditions) {
     const std::string name(c.name());
-    std::string cmd = view_command(c, r.config.seed, 0, Starts::independent,
-                                   r.config.max_steps, view_flags, name + "-K.html");
+    std::string cmd = view_command(c, r.config.seed, 0, Starts::independent, r.config.max_steps,
+                                   view_flags, name + "-K.html");
     cmd.replace(cmd.find(" --trial 0"), 10, " --trial K");
     o << "<tr><td class=\"name\">" << html_escape(name) << "</td><td class=\"name\"><code>"
       << html_escape(cmd) << "</code></td></tr>\n";
