@@ -44,6 +44,9 @@ struct BenchmarkRow {
   std::optional<double> mean_steps;    ///< over the trials that found all food
   std::optional<double> median_steps;  ///< Kaplan–Meier, not finding all food censored
   double patches_eaten_mean = 0.0;
+  /// Trials a numerical fault ended (a non-finite state: failure "numerical"), counted apart
+  /// so that a diverging scenario is not read as one where the agent only failed to find food.
+  int numerical = 0;
   /// Per trial, the steps to find all food (event) or the steps it ran without (censored): the
   /// sample of the Kaplan–Meier estimate, pooled over a family's arenas by the survival figure.
   std::vector<SurvivalObservation> times;

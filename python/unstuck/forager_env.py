@@ -29,10 +29,10 @@ Actions (``action_mode``, a ``Box`` of 2 float64; values outside it are clipped)
 
 Reward: the food eaten in the step (the patches' sizes summed; a patch smaller than the
 consumed threshold is gone, its rest counted). Terminated: every patch eaten (four in the
-paper's arena). Truncated:
-``max_steps`` steps taken (or, never seen, a non-finite state). ``info``: ``pose`` (x, y,
-heading), ``patches_left``, ``steps`` and the detector levels ``stasis`` (sigma), ``cyclic``
-(c) and ``gate`` (the weight of the gated synapses at the next step).
+paper's arena), or a numerical fault (a non-finite state: ``info["fault_step"]`` is its step,
+-1 otherwise). Truncated: ``max_steps`` steps taken. ``info``: ``pose`` (x, y, heading),
+``patches_left``, ``steps``, the detector levels ``stasis`` (sigma), ``cyclic`` (c) and
+``gate`` (the weight of the gated synapses at the next step), and ``fault_step``.
 
 Seeds: ``reset(seed=s)`` starts episode 0 of seed s; ``reset()`` the next episode of the same
 seed (a fresh seed from the OS's entropy if none was ever given). An episode's start pose and
@@ -186,6 +186,7 @@ class ForagerEnv(gymnasium.Env):
             "stasis": float(o["stasis"][0]),
             "cyclic": float(o["cyclic"][0]),
             "gate": float(o["gate"][0]),
+            "fault_step": int(o["fault_step"][0]),
         }
 
     def reset(
@@ -307,7 +308,7 @@ class ForagerVectorEnv(VectorEnv):
 
     def _info(self) -> dict[str, Any]:
         info: dict[str, Any] = {}
-        for name in ("pose", "patches_left", "steps", "stasis", "cyclic", "gate"):
+        for name in ("pose", "patches_left", "steps", "stasis", "cyclic", "gate", "fault_step"):
             info[name] = self._get(name)
             info["_" + name] = self._true
         return info

@@ -78,6 +78,7 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
                       {"mean_steps", number_or_null(r.mean_steps)},
                       {"median_steps", number_or_null(r.median_steps)},
                       {"patches_eaten_mean", r.patches_eaten_mean},
+                      {"numerical", r.numerical},
                       {"command", benchmark_row_command(b, c, b.arena_files[a])}});
     }
   }

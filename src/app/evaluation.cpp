@@ -202,6 +202,7 @@ class Observers {
 struct TraceTally {
   std::vector<std::vector<ThresholdResult>> results;
   long long productive = 0, stuck = 0, looping = 0, stuck_episodes = 0, looping_episodes = 0;
+  bool numerical = false;  // a numerical fault ended the trace
 };
 
 TraceTally score_trace(const ForagerModel& model, const EvaluateConfig& cfg,
@@ -223,6 +224,7 @@ TraceTally score_trace(const ForagerModel& model, const EvaluateConfig& cfg,
   const std::vector<Episode> episodes = episodes_of(labels);
   const double dt = model.scenario().dt;
   TraceTally t;
+  t.numerical = s.fault_step >= 0;
   for (const StepLabel l : labels) {
     t.productive += l == StepLabel::productive;
     t.stuck += l == StepLabel::stuck;
@@ -304,6 +306,7 @@ EvaluationResult evaluate_detectors(const ForagerModel& model, const EvaluateCon
     result.looping_steps += t.looping;
     result.stuck_episodes += t.stuck_episodes;
     result.looping_episodes += t.looping_episodes;
+    result.numerical_traces += t.numerical ? 1 : 0;
     for (std::size_t d = 0; d < t.results.size(); ++d) {
       for (std::size_t i = 0; i < t.results[d].size(); ++i) {
         ThresholdResult& into = result.results[d][i];
@@ -360,6 +363,7 @@ nlohmann::ordered_json evaluation_to_json(const EvaluationResult& r, const std::
   for (const Condition c : r.config.conditions) conditions.push_back(std::string(c.name()));
   doc["conditions"] = conditions;
   doc["traces"] = r.traces;
+  doc["numerical_traces"] = r.numerical_traces;
   doc["labels"] = {{"window_steps", r.config.labels.window},
                    {"stuck_extent", r.config.labels.stuck_extent},
                    {"loop_extent", r.config.labels.loop_extent},

@@ -110,6 +110,8 @@ struct EvaluationResult {
   long long productive_steps = 0, stuck_steps = 0, looping_steps = 0;
   long long stuck_episodes = 0, looping_episodes = 0;
   long long traces = 0;
+  /// Traces a numerical fault cut short (a non-finite state: labelled and scored up to it).
+  long long numerical_traces = 0;
 };
 
 /// Runs the traces (trials of each condition from trial_seed(seed, condition, trial), as

@@ -1,6 +1,7 @@
 #include "journal.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -135,8 +136,26 @@ JournalHeader journal_header(const ExperimentConfig& config, std::uint64_t scena
           config.starts};
 }
 
+namespace {
+
+// A journal is a regular file this program wrote: anything else at its path is refused before
+// it is opened (a FIFO would block the open forever, a directory read as empty).
+void require_journal_file(const std::filesystem::path& path) {
+  struct stat st = {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return;
+  const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO"
+                     : S_ISSOCK(st.st_mode) ? "a socket"
+                                            : "a device";
+  throw InvalidInput(path.string() + ": expected a journal (a regular file a run writes), got " +
+                     kind);
+}
+
+}  // namespace
+
 JournalContents read_journal(const std::filesystem::path& path) {
   const std::string name = path.string();
+  require_journal_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(name + ": cannot open the journal: " + std::strerror(errno));
   JournalContents out;
@@ -282,6 +301,7 @@ JournalWriter::~JournalWriter() {
 }
 
 bool journal_records_a_run(const std::filesystem::path& path) {
+  require_journal_file(path);
   std::ifstream in(path, std::ios::binary);
   std::string first;
   return in && std::getline(in, first) && !in.eof();

@@ -190,6 +190,16 @@ std::string percent(double rate) {
 
 void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
   char line[256];
+  // Numerical faults first: a diverging scenario must not pass for one where nothing was found.
+  for (const auto& arena_rows : b.rows) {
+    for (const BenchmarkRow& r : arena_rows) {
+      if (r.numerical == 0) continue;
+      o << "warning: " << r.numerical << " of " << r.trials << " trials of " << r.condition.name()
+        << " on " << arena_family_name(r.arena.family) << " arena " << r.arena.seed
+        << " ended in a numerical fault (a non-finite state; 'numerical' in "
+        << "benchmark.json's rows)\n";
+    }
+  }
   o << "Found all food, mean over arenas of found/trials (95 % bootstrap interval over arenas); "
        "mean rank (1 = best)\n";
   std::snprintf(line, sizeof line, "  %-16s %9s %21s %9s\n", "condition", "found all", "interval",

@@ -9,6 +9,7 @@
 #include "evaluation.hpp"
 #include "figure.hpp"
 #include "journaled_run.hpp"
+#include "run_lock.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/error.hpp"
 
@@ -35,6 +36,8 @@ int evaluate(const EvaluateOptions& opt) {
       opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario), opt.settings);
   const ForagerModel model(scenario);
   make_output_directory(opt.out, "--out");
+  // The lock reproduce and benchmark hold: no two commands write one directory at once.
+  const RunLock lock(opt.out, "--out");
   const EvaluationResult r = evaluate_detectors(model, config);
   // Everything is computed before anything is written; each file appears whole or not at all.
   const std::string png = render::render_png(
@@ -47,8 +50,11 @@ int evaluate(const EvaluateOptions& opt) {
                         evaluation_to_json(r, opt.command_line).dump(2) + "\n");
   std::cout << "evaluated " << r.detectors.size() << " detectors on " << r.traces
             << " traces: " << r.stuck_episodes << " stuck and " << r.looping_episodes
-            << " looping episodes, " << r.productive_steps << " productive steps\n"
-            << "wrote " << (dir / "detectors.json").string() << ", "
+            << " looping episodes, " << r.productive_steps << " productive steps\n";
+  if (r.numerical_traces > 0)
+    std::cout << "warning: " << r.numerical_traces << " of " << r.traces
+              << " traces ended in a numerical fault (a non-finite state), scored up to it\n";
+  std::cout << "wrote " << (dir / "detectors.json").string() << ", "
             << (dir / "evaluate.html").string() << " and " << (dir / "evaluate.png").string()
             << "\n";
   return 0;

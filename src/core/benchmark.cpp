@@ -45,6 +45,7 @@ BenchmarkRow benchmark_row(const BenchmarkArena& arena, const ConditionResult& r
   for (const TrialResult& t : result.runs) {
     sample.push_back({static_cast<double>(t.steps), t.found_all});
     eaten += t.patches_eaten;
+    if (t.failure == Failure::numerical) ++row.numerical;
     if (t.found_all) {
       ++row.found_all;
       found_steps += static_cast<double>(t.steps);

@@ -109,7 +109,8 @@ struct Outputs {
         stasis(n),
         cyclic(n),
         gate(n),
-        steps(n) {}
+        steps(n),
+        fault_step(n, -1) {}
   std::vector<double> obs;  // chem_left, chem_right, taste
   std::vector<double> reward;
   std::vector<std::uint8_t> terminated, truncated;
@@ -117,6 +118,7 @@ struct Outputs {
   std::vector<std::int64_t> patches_left;
   std::vector<double> stasis, cyclic, gate;
   std::vector<std::int64_t> steps;
+  std::vector<std::int64_t> fault_step;  // the first step with a non-finite state, or -1
 };
 
 template <int W>
@@ -164,6 +166,7 @@ class Envs final : public EnvsBase {
     pending_[env] = 0;
     out_.reward[env] = 0.0;
     out_.terminated[env] = out_.truncated[env] = 0;
+    out_.fault_step[env] = -1;
     food_[env] = food(batch.lanes(), lane);
     observe(env);
   }
@@ -201,8 +204,12 @@ class Envs final : public EnvsBase {
       const double left = food(batch.lanes(), lane);
       out_.reward[env] = food_[env] - left;
       food_[env] = left;
-      const bool done = batch.patches_left(lane) == 0;
-      const bool cut = !done && (batch.steps(lane) >= max_steps_ || batch.fault_step(lane) >= 0);
+      // A numerical fault ends the episode (terminated: the state is no longer a forager's),
+      // never as an ordinary truncation; info's fault_step says when.
+      const bool faulted = batch.fault_step(lane) >= 0;
+      const bool done = batch.patches_left(lane) == 0 || faulted;
+      const bool cut = !done && batch.steps(lane) >= max_steps_;
+      out_.fault_step[env] = faulted ? batch.fault_step(lane) : -1;
       out_.terminated[env] = done;
       out_.truncated[env] = cut;
       pending_[env] = done || cut;
@@ -517,6 +524,7 @@ void bind_gym(nb::module_& m) {
             d["cyclic"] = view(o.cyclic, n, 1, self);
             d["gate"] = view(o.gate, n, 1, self);
             d["steps"] = view(o.steps, n, 1, self);
+            d["fault_step"] = view(o.fault_step, n, 1, self);
             return d;
           },
           "Views (no copies) of the arrays every reset and step writes, by name.");

@@ -292,7 +292,7 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
 
   o << "<h2>Rows</h2>\n<table>\n<tr><th class=\"name\">family</th><th>arena seed</th><th "
        "class=\"name\">condition</th><th>found all</th><th>mean steps</th><th>median steps "
-       "(KM)</th><th>patches eaten</th></tr>\n";
+       "(KM)</th><th>patches eaten</th><th>numerical faults</th></tr>\n";
   for (const auto& rows : b.rows) {
     for (const BenchmarkRow& r : rows) {
       char eaten[32];
@@ -304,7 +304,7 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
         << r.found_all << " / " << r.trials << "</td><td>"
         << (r.mean_steps ? with_commas(std::llround(*r.mean_steps)) : "&ndash;") << "</td><td>"
         << (r.median_steps ? with_commas(std::llround(*r.median_steps)) : "&ndash;") << "</td><td>"
-        << eaten << "</td></tr>\n";
+        << eaten << "</td><td>" << r.numerical << "</td></tr>\n";
     }
   }
   o << "</table>\n<h2>Regenerate</h2>\n<pre>" << html_escape(command)

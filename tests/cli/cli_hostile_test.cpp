@@ -7,6 +7,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -205,8 +207,8 @@ TEST_F(CliHostile, TheLockTouchesNoUserFile) {
   write_text(path("precious.txt"), "precious\n");
   std::filesystem::create_directory(path("D"));
   std::filesystem::create_symlink(path("precious.txt"), path("D/journal.lock"));
-  const std::vector<std::string> args = {"reproduce", "--trials", "1", "--max-steps", "5",
-                                         "--conditions", "random", "--out", "D"};
+  const std::vector<std::string> args = {
+      "reproduce", "--trials", "1", "--max-steps", "5", "--conditions", "random", "--out", "D"};
   EXPECT_REFUSED(run(args), "D/journal.lock is a symbolic link");
   EXPECT_EQ(read_text(path("precious.txt")), "precious\n");
   // A hard link to it, or a file of the user's under that name, is not taken either.
@@ -251,6 +253,58 @@ TEST_F(CliHostile, AFreshRunKeepsTheUsersFigures) {
             0);
   EXPECT_FALSE(std::filesystem::exists(path("D/figures/path-gone.svg")));
   EXPECT_EQ(read_text(path("D/figures/my.png")), "mine");
+}
+
+// A journal that is not a regular file is refused at once: a FIFO blocked the open forever, a
+// directory was reported as an empty journal.
+TEST_F(CliHostile, AJournalThatIsNotAFileIsRefused) {
+  std::filesystem::create_directory(path("D"));
+  ASSERT_EQ(::mkfifo(path("D/journal.jsonl").c_str(), 0600), 0);
+  const std::vector<std::string> resume = {"reproduce", "--resume", "D"};
+  EXPECT_REFUSED(run(resume),
+                 "D/journal.jsonl: expected a journal (a regular file a run writes), "
+                 "got a FIFO");
+  EXPECT_REFUSED(run({"reproduce", "--trials", "1", "--max-steps", "5", "--out", "D"}),
+                 "got a FIFO");
+  std::filesystem::remove(path("D/journal.jsonl"));
+  std::filesystem::create_directory(path("D/journal.jsonl"));
+  EXPECT_REFUSED(run(resume), "got a directory");
+}
+
+constexpr const char* kDiverging = "network.synapses[10].weight=1e308";
+
+// A numerical fault is counted and shown by every command that summarises trials.
+TEST_F(CliHostile, NumericalFaultsAreShownByBenchmarkAndEvaluate) {
+  CliResult r = run({"benchmark", "--families", "paper", "--trials", "2", "--max-steps", "300",
+                     "--conditions", "random,stasis", "--set", kDiverging, "--out", "B"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("warning: 2 of 2 trials of random on paper arena"), std::string::npos)
+      << r.out;
+  const std::string json = read_text(path("B/benchmark.json"));
+  EXPECT_NE(json.find("\"numerical\": 2"), std::string::npos) << json.substr(0, 2000);
+  EXPECT_NE(read_text(path("B/benchmark.html")).find("numerical faults"), std::string::npos);
+  r = run({"evaluate", "--trials", "1", "--max-steps", "300", "--window", "50", "--conditions",
+           "random", "--set", kDiverging, "--out", "E"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("warning: 1 of 1 traces ended in a numerical fault"), std::string::npos)
+      << r.out;
+  EXPECT_NE(read_text(path("E/detectors.json")).find("\"numerical_traces\": 1"), std::string::npos);
+}
+
+// evaluate takes the lock a reproduce holds on its directory.
+TEST_F(CliHostile, EvaluateTakesTheLock) {
+  testing::Child reproduce(
+      {"reproduce", "--trials", "1000000", "--conditions", "reactive", "--out", "D"}, path("out"),
+      path("err"));
+  for (int i = 0; i < 600 && !std::filesystem::exists(path("D/journal.jsonl")); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(std::filesystem::exists(path("D/journal.jsonl"))) << reproduce.err();
+  EXPECT_REFUSED(
+      run({"evaluate", "--trials", "1", "--max-steps", "100", "--window", "50", "--out", "D"}),
+      "--out: D is in use by process");
+  EXPECT_FALSE(std::filesystem::exists(path("D/detectors.json")));
+  reproduce.signal(SIGINT);
+  EXPECT_EQ(reproduce.wait(60), 130) << reproduce.err();
 }
 
 }  // namespace

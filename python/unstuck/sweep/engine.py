@@ -137,6 +137,50 @@ def write_shard(out: str, spec: Spec, job: Dict[str, Any], rows) -> None:
     write_atomically(shard_path(out, job), lambda p: pq.write_table(table, p))
 
 
+def shard_problem(out: str, spec: Spec, job: Dict[str, Any]) -> Optional[str]:
+    """None if the job's shard is there and holds that job's rows: its id, settings, seed, arena,
+    conditions and trials, in the columns and types the sweep writes; else what is wrong with
+    it ("missing" if there is none). A shard copied over another's, cut short or of another
+    spec is found here rather than taken into the results."""
+    path = shard_path(out, job)
+    if not os.path.exists(path):
+        return "missing"
+    import pyarrow.parquet as pq
+    try:
+        table = pq.read_table(path)
+    except Exception as e:  # noqa: BLE001 (pyarrow raises several kinds for a damaged file)
+        return f"not a readable Parquet file ({type(e).__name__}: {e})"
+    dummy = [{c: (job["seed"] if c == "seed" else name if c == "condition" else spec.trials
+                  if c == "trials" else 0 if c == "found_all" else math.nan)
+              for c in COLUMNS_AFTER_PARAMETERS} for name in spec.conditions]
+    expected = _table(spec, job, dummy)
+    if table.schema.names != expected.schema.names or table.schema != expected.schema:
+        return f"columns {table.schema.names}, expected {expected.schema.names}"
+    if table.num_rows != expected.num_rows:
+        return f"{table.num_rows} rows, expected {expected.num_rows} (one per condition)"
+    got = table.to_pydict()
+    want = expected.to_pydict()
+    for column in ["job", *(p.key for p in spec.parameters), "seed", "condition", "trials",
+                   *(["arena"] if spec.family is not None else [])]:
+        if got[column] != want[column]:
+            return f"column {column} holds {got[column][:3]}, expected {want[column][:3]}"
+    return None
+
+
+def finished_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], log) -> set:
+    """The ids of the jobs whose shard is there and is theirs; each shard that is there but is
+    not is named (its job runs again, and its shard is replaced)."""
+    done = set()
+    for j in jobs:
+        problem = shard_problem(out, spec, j)
+        if problem is None:
+            done.add(j["id"])
+        elif problem != "missing":
+            log(f"shard {shard_path(out, j)} is not job {j['id']}'s ({problem}): the job runs "
+                f"again")
+    return done
+
+
 def assemble(out: str, spec: Spec, jobs: List[Dict[str, Any]]):
     """results.parquet from the shards, in the jobs' order (so the same whatever ran them);
     returns it as a pandas DataFrame."""
@@ -269,13 +313,16 @@ def check_workers(client) -> Optional[str]:
 
 
 def run_jobs(out: str, spec: Spec, jobs: List[Dict[str, Any]], client, progress: Progress,
-             log) -> Dict[str, Any]:
+             log, done: Optional[set] = None) -> Dict[str, Any]:
     """Submits the jobs without a shard and writes each one's shard as it finishes. Returns
     {"failed": [(job, error)], "seconds": total job seconds}. KeyboardInterrupt propagates
-    (the shards written stay)."""
+    (the shards written stay). done: the ids of the jobs already finished (finished_jobs();
+    default: those with a shard)."""
     from distributed import as_completed
     unique = list({j["id"]: j for j in jobs}.values())
-    todo = [j for j in unique if not os.path.exists(shard_path(out, j))]
+    if done is None:
+        done = {j["id"] for j in unique if os.path.exists(shard_path(out, j))}
+    todo = [j for j in unique if j["id"] not in done]
     done = len(unique) - len(todo)
     by_key = {}
     futures = []

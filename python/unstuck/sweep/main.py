@@ -10,11 +10,12 @@ import argparse
 import json
 import os
 import shlex
-import shutil
 import signal
 import sys
 import time
 from typing import List, Optional
+
+from unstuck._unstuck import _limits
 
 from .spec import SpecError, load_spec
 
@@ -43,7 +44,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run on the Dask cluster of this scheduler (tcp://host:8786) instead")
     p.add_argument("--resume", action="store_true",
-                   help="complete the sweep in DIR: skip the jobs whose shard is there")
+                   help="complete the sweep in DIR: skip the jobs whose shard is there (and is "
+                        "the job's)")
+    p.add_argument("--yes", action="store_true",
+                   help=f"run a design of more than {_limits['sweep_jobs']:,} jobs (refused "
+                        f"without it)")
     p.add_argument("--dask-env", action="store_true",
                    help="print the `export DASK_...=...` lines that give a scheduler and "
                         "workers started by hand the embedded cluster's Dask settings, and "
@@ -56,7 +61,8 @@ def _log(message: str) -> None:
 
 
 def sweep(spec_path: str, out: str, workers: Optional[int] = None,
-          scheduler: Optional[str] = None, resume: bool = False, command: str = "") -> int:
+          scheduler: Optional[str] = None, resume: bool = False, command: str = "",
+          yes: bool = False) -> int:
     """Runs the sweep; returns the exit status (see the module's docstring)."""
     try:
         spec = load_spec(spec_path)
@@ -73,23 +79,43 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
     if os.path.exists(out) and not os.path.isdir(out):
         _log(f"error: --out: {out} exists and is not a directory")
         return EXIT_BAD_INPUT
+    # The size of the design, before any of it is made: a spec of 10^7 jobs once held a
+    # gigabyte for minutes without a word.
+    n_jobs = spec.job_count()
+    if n_jobs > _limits["sweep_jobs"] and not yes:
+        _log(f"error: {spec_path}: the {spec.design} design has {n_jobs:,} jobs "
+             f"({spec.variant_count():,} variants x {len(spec.bases())} arenas x "
+             f"{len(spec.seeds)} seeds), more than the {_limits['sweep_jobs']:,} a sweep runs "
+             f"unconfirmed: pass --yes to run them all")
+        return EXIT_BAD_INPUT
     shards = os.path.join(out, "shards")
     if not resume and os.path.isdir(shards) and any(os.scandir(shards)):
         _log(f"error: --out: {out} holds a sweep's shards; --resume to complete it, or another "
              f"--out")
         return EXIT_BAD_INPUT
+    _log(f"{n_jobs:,} jobs to prepare")
     jobs = engine.jobs_of(spec)
-    os.makedirs(shards, exist_ok=True)
-    # The outputs of an earlier, finished run of this DIR go: DIR holds one sweep's results.
-    for name in ("results.parquet", "sensitivity.json", "sweep.html", "timing.json"):
-        path = os.path.join(out, name)
-        if os.path.exists(path):
-            os.unlink(path)
-    if os.path.isdir(os.path.join(out, "figures")):
-        shutil.rmtree(os.path.join(out, "figures"))
-    engine.write_text_atomically(os.path.join(out, "spec.toml"), spec.text)
+    try:
+        os.makedirs(shards, exist_ok=True)
+        # The outputs of an earlier, finished run of this DIR go: DIR holds one sweep's
+        # results. Only the figures a sweep draws: anything else in DIR/figures is the user's.
+        for name in ("results.parquet", "sensitivity.json", "sweep.html", "timing.json"):
+            path = os.path.join(out, name)
+            if os.path.exists(path):
+                os.unlink(path)
+        figures = os.path.join(out, "figures")
+        for name in os.listdir(figures) if os.path.isdir(figures) else []:
+            path = os.path.join(figures, name)
+            if name.startswith("sensitivity-") and name.endswith(".svg") and os.path.isfile(path):
+                os.unlink(path)
+        engine.write_text_atomically(os.path.join(out, "spec.toml"), spec.text)
+    except OSError as e:
+        _log(f"error: --out: {out}: cannot write there ({e.strerror or e})")
+        return EXIT_BAD_INPUT
     unique = list({j["id"]: j for j in jobs}.values())
-    done_before = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
+    # A shard is taken only if it is its job's (a copied, truncated or foreign one runs again).
+    done = engine.finished_jobs(out, spec, unique, _log)
+    done_before = len(done)
     n_variants = len({j["variant"] for j in jobs})
     arenas = f"{len(spec.arenas)} {spec.family} arenas x " if spec.arenas else ""
     _log(f"{spec.design} design: {n_variants} variants x {arenas}{len(spec.seeds)} seeds = "
@@ -115,7 +141,12 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
     previous = signal.signal(signal.SIGINT, on_sigint)
     try:
         if done_before < len(unique):
-            client, cluster = engine.connect(workers, scheduler)
+            try:
+                client, cluster = engine.connect(workers, scheduler)
+            except (ValueError, TypeError) as e:  # an address Dask cannot parse
+                _log(f"error: --scheduler: expected an address such as tcp://host:8786, got "
+                     f"{scheduler!r} ({e})")
+                return EXIT_BAD_INPUT
             n_workers = len(client.scheduler_info()["workers"])
             _log(f"{'cluster ' + scheduler if scheduler else 'local cluster'}: "
                  f"{n_workers} workers")
@@ -128,7 +159,7 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
                      "checked by its first job)")
             progress = engine.Progress(len(unique), done_before)
             jobs_start = time.perf_counter()
-            outcome = engine.run_jobs(out, spec, jobs, client, progress, _log)
+            outcome = engine.run_jobs(out, spec, jobs, client, progress, _log, done=done)
             outcome["wall"] = time.perf_counter() - jobs_start
             n_workers = max(n_workers, outcome["workers"])
         else:
@@ -214,7 +245,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                      # The command that makes these results: a resumed sweep's are an
                      # uninterrupted one's.
                      command="python -m unstuck.sweep " + shlex.join(
-                         [a for a in argv if a != "--resume"]))
+                         [a for a in argv if a != "--resume"]), yes=args.yes)
     except KeyboardInterrupt:  # outside the jobs (reading the spec, assembling: atomic writes)
         _log("interrupted")
         return EXIT_INTERRUPTED

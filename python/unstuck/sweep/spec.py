@@ -18,6 +18,7 @@ except ModuleNotFoundError:  # Python < 3.11
 import numpy as np
 
 import unstuck
+from unstuck._unstuck import _limits
 
 DESIGNS = ("grid", "random", "sobol", "morris")
 KEYS = ("design", "seeds", "trials", "max_steps", "conditions", "scenario", "samples",
@@ -67,6 +68,22 @@ class Spec:
         """The scenarios every variant runs on: the arenas (arena seed, scenario) of a family,
         or the one scenario with no arena seed."""
         return list(self.arenas) if self.arenas is not None else [(None, self.scenario)]
+
+    def variant_count(self) -> int:
+        """How many variants the design has, without making them: a grid's product of value
+        counts; a random design's samples; Sobol' (first order and total) N (d + 2); Morris
+        N trajectories of d + 1 points."""
+        d = len(self.parameters)
+        if self.design == "grid":
+            return math.prod(len(p.values) for p in self.parameters)
+        if self.design == "random":
+            return self.samples
+        return self.samples * (d + 2 if self.design == "sobol" else d + 1)
+
+    def job_count(self) -> int:
+        """Variants times arenas times seeds: the jobs the sweep runs (before variants that
+        repeat another's settings are merged)."""
+        return self.variant_count() * len(self.bases()) * len(self.seeds)
 
     def problem(self) -> Dict[str, Any]:
         """SALib's problem: the parameters' names and bounds (log10 of them for log = true)."""
@@ -134,8 +151,9 @@ def parse_spec(doc: Dict[str, Any], path: str, text: str = "") -> Spec:
             _fail(path, key, f"expected an integer {bound}, got {v!r}")
         return v
 
-    trials = integer("trials", 100, 1, 1_000_000)
-    max_steps = integer("max_steps", 1_000_000, 1, 10**12)
+    # The limits the CLI and the Python functions apply (unstuck/limits.hpp).
+    trials = integer("trials", 100, 1, _limits["trials"])
+    max_steps = integer("max_steps", 1_000_000, 1, _limits["max_steps"])
     lanes = integer("lanes", 0, 0, 8)
     if lanes not in (0, 1, 4, 8):
         _fail(path, "lanes", f"expected 0, 1, 4 or 8, got {lanes}")
