@@ -26,6 +26,12 @@ bool CsvReader::next(std::vector<std::string>& cells) {
     if (line_ == 1 && buffer_.rfind("\xEF\xBB\xBF", 0) == 0) buffer_.erase(0, 3);
     // A CRLF line end is not part of the last cell, quoted or not.
     if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();
+    // Lines ended by CR alone (classic Mac OS) read as one line: say so, rather than what the
+    // cells of that one line look like.
+    if (buffer_.find('\r') != std::string::npos && buffer_.find('"') == std::string::npos)
+      throw InvalidInput(source_ + ":" + std::to_string(line_) +
+                         ": lines end in a carriage return alone (CR, classic Mac OS): expected "
+                         "LF or CRLF line ends");
     if (trim(buffer_).empty()) continue;
     std::string cell;
     bool quoted = false, was_quoted = false;

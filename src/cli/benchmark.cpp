@@ -137,7 +137,9 @@ void adopt_benchmark_journal(BenchmarkOptions& o, std::optional<RunLock>& lock) 
     adopt("--trials", o.trials, j.trials, number);
     adopt("--max-steps", o.max_steps, j.max_steps, number);
     adopt("--conditions", o.conditions, j.conditions, joined);
-    adopt("--set", o.settings, j.settings, joined);
+    adopt("--set", o.settings, j.settings, [](const std::vector<std::string>& v) {
+      return v.empty() ? std::string("no --set") : "--set " + joined(v);
+    });
   } catch (const json::exception& e) {
     throw InvalidInput(where + ": malformed benchmark journal header (" + e.what() + ")");
   }
@@ -164,8 +166,24 @@ PreparedArena prepare_arena(const BenchmarkArena& a, const Scenario& base,
   PreparedArena p;
   p.arena = a;
   p.file = benchmark_arena_file(a);
-  // A failed check throws ArenaCheckFailed, naming family and seed: a bug, exit status 1.
-  const Scenario drawn = generate_arena(a.family, a.seed, base);
+  // A failed check throws ArenaCheckFailed, naming family and seed: a bug, exit status 1, unless
+  // --set changed the scenario the family draws from (a body too large for its corridors, say):
+  // then it is the settings' doing, exit 2.
+  Scenario drawn;
+  try {
+    drawn = generate_arena(a.family, a.seed, base);
+  } catch (const ArenaCheckFailed& e) {
+    if (settings.empty()) throw;
+    // The check's own reason, without its "a bug in the generator" (it is not one here).
+    std::string why = e.what();
+    const std::string marker = "validation: ";
+    if (const std::size_t at = why.find(marker); at != std::string::npos)
+      why = why.substr(at + marker.size());
+    throw InvalidInput(shell_list(settings).substr(1) + ": the " +
+                       std::string(arena_family_name(a.family)) + " family cannot draw arena " +
+                       std::to_string(a.seed) + " from the scenario these settings make (" + why +
+                       "); expected settings its layouts fit (docs/arenas.md)");
+  }
   const std::string family(arena_family_name(a.family));
   const std::string command =
       "unstuck arena --family " + family +
@@ -330,6 +348,7 @@ int benchmark(const BenchmarkOptions& options) {
   for (const BenchmarkArena& a : drawn) arenas.push_back(prepare_arena(a, base, opt.settings));
 
   make_output_directory(opt.out, "--out");
+  check_run_outputs(opt.out, "--out", {"benchmark.json", "benchmark.html"}, {"figures", "arenas"});
   if (!lock) lock.emplace(opt.out, "--out");
   const std::filesystem::path dir = opt.out, journal_dir = dir / kJournalDir;
   const std::filesystem::path header_path = journal_dir / kHeaderName;

@@ -172,6 +172,8 @@ int reproduce(const ReproduceOptions& options) {
   }
   config.validate();
   make_output_directory(opt.out, "--out");
+  check_run_outputs(opt.out, "--out", {"results.json", "report.html", "scenario.toml"},
+                    {"figures"});
   if (!lock) lock.emplace(opt.out, "--out");
   const std::string toml = scenario_to_toml(scenario);
   JournaledRun journal(opt.out, journal_header(config, scenario_hash(toml)), std::move(resumed));

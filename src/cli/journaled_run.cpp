@@ -74,6 +74,11 @@ JournaledRun::JournaledRun(const std::filesystem::path& dir, const JournalHeader
 
 void make_output_directory(const std::filesystem::path& dir, const std::string& flag) {
   std::error_code ec;
+  if (std::filesystem::is_symlink(dir, ec) && !std::filesystem::exists(dir, ec))
+    throw InvalidInput(flag + ": " + dir.string() + " is a symbolic link to " +
+                       std::filesystem::read_symlink(dir, ec).string() +
+                       ", which does not exist: expected an output directory (make its target, "
+                       "or name another)");
   if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
     throw InvalidInput(flag + ": " + dir.string() +
                        " exists and is not a directory (expected an output directory)");
@@ -81,6 +86,24 @@ void make_output_directory(const std::filesystem::path& dir, const std::string& 
   if (ec)
     throw InvalidInput(flag + ": cannot make the output directory " + dir.string() + ": " +
                        ec.message());
+}
+
+void check_run_outputs(const std::filesystem::path& dir, const std::string& flag,
+                       std::initializer_list<const char*> files,
+                       std::initializer_list<const char*> dirs) {
+  std::error_code ec;
+  for (const char* name : files) {
+    if (std::filesystem::is_directory(dir / name, ec))
+      throw InvalidInput(flag + ": " + (dir / name).string() +
+                         " is a directory: expected the file the run writes there, or nothing "
+                         "(checked before the trials run)");
+  }
+  for (const char* name : dirs) {
+    if (std::filesystem::exists(dir / name, ec) && !std::filesystem::is_directory(dir / name, ec))
+      throw InvalidInput(flag + ": " + (dir / name).string() +
+                         " is not a directory: expected the directory the run writes its "
+                         "figures in, or nothing (checked before the trials run)");
+  }
 }
 
 ExperimentResult JournaledRun::run(const ForagerModel& model, const ExperimentConfig& config) {

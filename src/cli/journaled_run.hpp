@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <ostream>
 
@@ -24,6 +25,12 @@ JournalContents adopt_journal_settings(ReproduceOptions& options, std::optional<
 
 /// Makes the output directory `dir` of `flag` (and its parents). Exit 2 (InvalidInput) if it
 /// names an existing file or cannot be made, with the system's reason.
+/// Refuses, before any trial, a DIR/FILE of `files` that is a directory or a DIR/SUB of `dirs`
+/// that is not one: a run could not write its outputs there once its trials are done.
+void check_run_outputs(const std::filesystem::path& dir, const std::string& flag,
+                       std::initializer_list<const char*> files,
+                       std::initializer_list<const char*> dirs);
+
 void make_output_directory(const std::filesystem::path& dir, const std::string& flag);
 
 class JournaledRun {

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 
 #include "csv.hpp"
 #include "input_file.hpp"
+#include "scenario_toml.hpp"
 #include "unstuck/error.hpp"
 
 namespace unstuck::render {
@@ -94,8 +96,27 @@ PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenari
   std::vector<std::string> cells;
   long long previous_step = 0;
   int previous_left = n_patches;
+  // The levels' ranges: the detectors' in [0, 1], the gate's from 0 to the largest weight any
+  // condition gives it.
+  const double gate_max =
+      std::max({scenario.detectors.gate.w_max, scenario.conditions.random_weight,
+                scenario.strategies.reward_timeout.weight});
+  // A row with a non-finite value is a numerical fault's, as `run --trace` writes it as the last
+  // row of a faulted trial: the path is drawn up to it. Anywhere but last it is an error.
+  std::string fault_row;
   while (csv.next(cells)) {
+    if (!fault_row.empty()) throw InvalidInput(fault_row);
     const std::string where = name + ":" + std::to_string(csv.line());
+    bool non_finite = false;
+    for (const std::string& cell : cells) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      non_finite = non_finite || (!cell.empty() && *end == '\0' && !std::isfinite(v));
+    }
+    if (non_finite && cells.size() == header.size()) {
+      fault_row = where + ": a non-finite value (a numerical fault) before the last row";
+      continue;
+    }
     if (cells.size() != header.size())
       throw InvalidInput(where + ": expected " + std::to_string(header.size()) +
                          " columns as in the header, got " + std::to_string(cells.size()));
@@ -132,6 +153,17 @@ PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenari
     s.gate = static_cast<float>(value(c_gate));
     s.stasis = static_cast<float>(value(c_stasis));
     s.cyclic = static_cast<float>(value(c_cyclic));
+    const auto in_range = [&](std::size_t col, double v, double high, const std::string& rule) {
+      if (v < 0.0 || v > high)
+        throw InvalidInput(where + ": column '" + header[col] + "': expected " + rule + ", got '" +
+                           printable(cells[col]) + "'");
+    };
+    in_range(c_stasis, value(c_stasis), 1.0, "a level in [0, 1]");
+    in_range(c_cyclic, value(c_cyclic), 1.0, "a level in [0, 1]");
+    in_range(c_gate, value(c_gate), gate_max,
+             "a weight in [0, " + format_double(gate_max) +
+                 "] (the largest of detectors.gate.w_max, conditions.random_weight and "
+                 "strategies.reward_timeout.weight)");
     s.heading = optional_value(c_heading);
     s.lsi = optional_value(c_lsi);
     s.rsi = optional_value(c_rsi);

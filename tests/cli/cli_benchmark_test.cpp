@@ -235,7 +235,9 @@ TEST_F(CliBenchmark, ProgressLineOnATerminalOnly) {
 TEST_F(CliBenchmark, AFailureWritingTheOutputsKeepsTheJournalForResume) {
   const auto out = dir_ / "bench";
   std::filesystem::create_directories(out);
-  testing::write_text(out / "figures", "a file where the figures' directory goes");
+  // A directory where a figure goes: found only when it is written (the paths named by --out
+  // itself are checked before the trials: tests/cli/cli_hostile_test.cpp).
+  std::filesystem::create_directories(out / "figures" / "found-all.svg" / "x");
   const std::vector<std::string> args = {"benchmark",
                                          "--families",
                                          "maze",
@@ -255,7 +257,7 @@ TEST_F(CliBenchmark, AFailureWritingTheOutputsKeepsTheJournalForResume) {
   EXPECT_NE(failed.err.find("unstuck benchmark --resume " + out.string()), std::string::npos)
       << failed.err;
   EXPECT_FALSE(std::filesystem::exists(out / "benchmark.json"));
-  std::filesystem::remove(out / "figures");
+  std::filesystem::remove_all(out / "figures" / "found-all.svg");
   const auto resumed = run_cli({"benchmark", "--resume", out.string()}, dir_);
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("resuming: 12 trials"), std::string::npos) << resumed.out;
@@ -292,12 +294,15 @@ TEST_F(CliBenchmark, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
   EXPECT_NE(resume.err.find("--resume: no benchmark journal"), std::string::npos) << resume.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   // A body three times the paper's does not pass the rooms' doorways: the generated arena fails
-  // its own check, a bug and not bad input (exit 1), named by family and seed; nothing written.
+  // its own check, which --set caused: bad input (exit 2) naming the settings, family and seed;
+  // nothing written.
   const auto r = run_cli({"benchmark", "--families", "rooms", "--arenas", "3", "--trials", "1",
                           "--set", "body.radius=6", "--out", out.string()},
                          dir_);
-  EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("arena family rooms, seed "), std::string::npos) << r.err;
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--set 'body.radius=6': the rooms family cannot draw arena "),
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

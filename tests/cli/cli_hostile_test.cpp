@@ -307,5 +307,77 @@ TEST_F(CliHostile, EvaluateTakesTheLock) {
   EXPECT_EQ(reproduce.wait(60), 130) << reproduce.err();
 }
 
+// Every output of a run is checked before its trials: found only after them, a figures file or
+// a results.json directory used to cost the whole run (exit 1 after the work).
+TEST_F(CliHostile, RunOutputsAreCheckedBeforeTheTrials) {
+  const std::vector<std::string> args = {
+      "reproduce", "--trials", "1", "--max-steps", "5", "--conditions", "random", "--out", "D"};
+  std::filesystem::create_directories(path("D"));
+  write_text(path("D/figures"), "a file");
+  EXPECT_REFUSED(run(args), "--out: D/figures is not a directory");
+  std::filesystem::remove(path("D/figures"));
+  std::filesystem::create_directories(path("D/results.json/x"));
+  EXPECT_REFUSED(run(args), "--out: D/results.json is a directory");
+  EXPECT_FALSE(std::filesystem::exists(path("D/journal.jsonl")));
+  std::filesystem::create_symlink("missing", path("L"));
+  EXPECT_REFUSED(run({"reproduce", "--trials", "1", "--max-steps", "5", "--out", "L"}),
+                 "--out: L is a symbolic link to missing, which does not exist");
+  std::filesystem::create_directories(path("B"));
+  write_text(path("B/arenas"), "a file");
+  EXPECT_REFUSED(run({"benchmark", "--families", "paper", "--trials", "1", "--max-steps", "5",
+                      "--conditions", "random", "--out", "B"}),
+                 "--out: B/arenas is not a directory");
+}
+
+TEST_F(CliHostile, ACrOnlyLogIsNamed) {
+  write_text(path("cr.csv"), "a,b,reward\r1,2,0\r3,4,0\r");
+  EXPECT_REFUSED(run({"detect", "cr.csv"}), "cr.csv:1: lines end in a carriage return alone");
+}
+
+// A family's generator failing on a --set scenario is the settings' fault (exit 2), not a bug.
+TEST_F(CliHostile, AFamilyThatCannotTakeTheSettingsIsBadInput) {
+  EXPECT_REFUSED(
+      run({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "1", "--max-steps", "5",
+           "--conditions", "random", "--set", "body.radius=10", "--out", "B"}),
+      "--set 'body.radius=10': the maze family cannot draw arena");
+}
+
+TEST_F(CliHostile, ABenchmarkResumeMismatchNamesAnEmptySet) {
+  testing::Child bench({"benchmark", "--families", "paper", "--trials", "100000", "--conditions",
+                        "reactive", "--out", "B"},
+                       path("out"), path("err"));
+  for (int i = 0; i < 600 && !std::filesystem::exists(path("B/journal")); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  bench.signal(SIGINT);
+  ASSERT_EQ(bench.wait(60), 130) << bench.err();
+  EXPECT_REFUSED(run({"benchmark", "--resume", "B", "--set", "dt=0.05"}),
+                 "was written with no --set, this run has --set dt=0.05");
+}
+
+// render checks the levels' ranges, and draws the trace run --trace wrote for a faulted trial.
+TEST_F(CliHostile, RenderChecksTheLevelsAndDrawsAFaultedTrace) {
+  const std::string head = "step,x,y,stasis,cyclic,gate,patches_left\n0,50,50,0,0,0,4\n";
+  write_text(path("s.csv"), head + "1,50,50.1,5,0,0,4\n");
+  EXPECT_REFUSED(run({"render", "s.csv", "--figure", "f.svg"}),
+                 "s.csv:3: column 'stasis': expected a level in [0, 1], got '5'");
+  write_text(path("c.csv"), head + "1,50,50.1,0,-3,0,4\n");
+  EXPECT_REFUSED(run({"render", "c.csv", "--figure", "f.svg"}), "column 'cyclic'");
+  write_text(path("g.csv"), head + "1,50,50.1,0,0,1e9,4\n");
+  EXPECT_REFUSED(run({"render", "g.csv", "--figure", "f.svg"}), "column 'gate': expected a weight");
+  write_text(path("n.csv"), head + "1,nan,50.1,0,0,0,4\n2,50,50.2,0,0,0,4\n");
+  EXPECT_REFUSED(run({"render", "n.csv", "--figure", "f.svg"}), "before the last row");
+  EXPECT_FALSE(std::filesystem::exists(path("f.svg")));
+
+  ASSERT_EQ(run({"scenario", "--write", "d.toml", "--set", kDiverging}).status, 0);
+  const CliResult traced = run({"run", "--condition", "random", "--max-steps", "300", "--scenario",
+                                "d.toml", "--trace", "t.csv"});
+  ASSERT_EQ(traced.status, 0) << traced.err;
+  ASSERT_NE(traced.out.find("numerical"), std::string::npos) << traced.out;
+  const CliResult r = run({"render", "t.csv", "--scenario", "d.toml", "--figure", "t.svg"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(path("t.svg")));
+}
+
 }  // namespace
 }  // namespace unstuck
