@@ -193,7 +193,7 @@ def test_a_numerical_fault_ends_the_episode_and_says_so():
     scenario = unstuck.Scenario.paper().set("network.synapses[10].weight", 1e308)
     for mode in ("circuit",):  # (the motors mode drives the motors itself: no overflow there)
         env = gym.make("unstuck/Forager-v0", action_mode=mode, scenario=scenario,
-                       max_steps=1000)
+                       max_episode_steps=1000)
         obs, info = env.reset(seed=1)
         assert info["fault_step"] == -1
         for _ in range(1000):
@@ -204,7 +204,7 @@ def test_a_numerical_fault_ends_the_episode_and_says_so():
         assert info["fault_step"] >= 0 and info["fault_step"] == info["steps"], info
         env.close()
     vec = gym.make_vec("unstuck/Forager-v0", num_envs=2, vectorization_mode="vector_entry_point",
-                       action_mode="circuit", scenario=scenario, max_steps=1000)
+                       action_mode="circuit", scenario=scenario, max_episode_steps=1000)
     vec.reset(seed=1)
     for _ in range(1000):
         _, _, terminated, truncated, info = vec.step(np.zeros((2, 2)))
