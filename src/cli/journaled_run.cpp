@@ -3,6 +3,7 @@
 #include <iostream>
 #include <mutex>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include "interrupt.hpp"
@@ -163,19 +164,25 @@ void JournaledRun::replace_previous_results() {
   // results.json first: without it, DIR claims no complete run while the rest goes.
   for (const char* name : {"results.json", "report.html", "scenario.toml"})
     std::filesystem::remove(dir_ / name);
-  const std::filesystem::path figures = dir_ / "figures";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(figures, ec)) return;
+  // Only the files a run writes: in figures/, times, path-CONDITION[-failure] and
+  // timeline-CONDITION as .svg and .png; in replays/, path-CONDITION[-failure].html (the
+  // replays of the figures' trials, docs/viewer.md). Anything else there is the user's, and stays.
   std::vector<std::filesystem::path> drawn;
-  // Only the files a run writes there (times, path-CONDITION[-failure], timeline-CONDITION, as
-  // .svg and .png): anything else in figures/ is the user's, and stays.
-  for (const auto& entry : std::filesystem::directory_iterator(figures)) {
-    const std::filesystem::path ext = entry.path().extension();
-    const std::string stem = entry.path().stem().string();
-    const bool ours = stem == "times" || (stem.rfind("path-", 0) == 0 && stem.size() > 5) ||
-                      (stem.rfind("timeline-", 0) == 0 && stem.size() > 9);
-    if ((ext == ".svg" || ext == ".png") && ours && !entry.is_directory())
-      drawn.push_back(entry.path());
+  for (const char* folder : {"figures", "replays"}) {
+    const std::filesystem::path sub = dir_ / folder;
+    const bool replays = std::string_view(folder) == "replays";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(sub, ec)) continue;
+    for (const auto& entry : std::filesystem::directory_iterator(sub)) {
+      const std::filesystem::path ext = entry.path().extension();
+      const std::string stem = entry.path().stem().string();
+      const bool path_stem = stem.rfind("path-", 0) == 0 && stem.size() > 5;
+      const bool ours = replays ? ext == ".html" && path_stem
+                                : (ext == ".svg" || ext == ".png") &&
+                                      (stem == "times" || path_stem ||
+                                       (stem.rfind("timeline-", 0) == 0 && stem.size() > 9));
+      if (ours && !entry.is_directory()) drawn.push_back(entry.path());
+    }
   }
   for (const std::filesystem::path& p : drawn) std::filesystem::remove(p);
 }
