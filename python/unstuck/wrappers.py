@@ -38,7 +38,7 @@ from gymnasium.vector import VectorEnv, VectorWrapper
 from gymnasium.utils import seeding
 
 from ._gymnasium import AutoresetMode, autoreset_mode
-from ._unstuck import DetectorBank, DetectorParams
+from ._unstuck import DetectorBank, DetectorParams, fit_detectors
 
 __all__ = ["UnstuckWrapper", "UnstuckVectorWrapper"]
 
@@ -67,6 +67,17 @@ def _hold_steps(hold: int) -> int:
     return int(hold)
 
 
+def _fit_options(options: dict[str, Any] | None) -> dict[str, Any]:
+    if options is None:
+        raise TypeError("fit_options: with fit, expected a dict with dt and detection_time")
+    if not isinstance(options, dict):
+        raise TypeError(f"fit_options: expected a dict, got {type(options).__name__}")
+    missing = [k for k in ("dt", "detection_time") if k not in options]
+    if missing:
+        raise ValueError(f"fit_options: missing {', '.join(missing)}")
+    return dict(options)
+
+
 def _levels(stasis: float, cyclic: float, gate: float) -> dict[str, float]:
     return {"stasis": float(stasis), "cyclic": float(cyclic), "gate": float(gate)}
 
@@ -92,6 +103,15 @@ class UnstuckWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
             paper's random current goes into integrating motor neurons, so the motion it causes
             persists; holding a random action (or a noise sample, scaled by the current gate)
             for several steps is the analogue for an environment without such neurons.
+        fit: instead of ``params``, fit the detectors to this env's normal running with
+            `unstuck.fit_detectors` (docs/spec/fitting.md): either a recording (an array of
+            watched values, shape (steps, n), or a list of them, one per episode), or a whole
+            number N of warm-up steps to record first. While warming up the wrapper only records
+            (no perturbation; ``info["unstuck"]`` has levels 0 and ``warm_up_left``), each
+            episode a recording of its own; after step N it fits and watches from the next
+            observation on. The fit's report is ``fit_report`` (None before the fit).
+        fit_options: with ``fit``, the keyword arguments of `unstuck.fit_detectors`; ``dt``
+            (the env's step [s]) and ``detection_time`` [s] are required.
     """
 
     def __init__(
@@ -102,17 +122,39 @@ class UnstuckWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
         perturb: float | bool = False,
         reward: RewardMap | None = None,
         hold: int = 1,
+        fit: Any = None,
+        fit_options: dict[str, Any] | None = None,
     ):
         gymnasium.utils.RecordConstructorArgs.__init__(
-            self, sensors=sensors, params=params, perturb=perturb, reward=reward, hold=hold
+            self, sensors=sensors, params=params, perturb=perturb, reward=reward, hold=hold,
+            fit=fit, fit_options=fit_options,
         )
         gymnasium.Wrapper.__init__(self, env)
         self._sensors = sensors
-        self._params = params if params is not None else DetectorParams()
-        if not isinstance(self._params, DetectorParams):
-            raise TypeError(
-                f"params: expected unstuck.DetectorParams, got {type(self._params).__name__}"
-            )
+        self.fit_report = None  #: the fit's report (`unstuck.FitReport`), with ``fit``
+        self._warm_up_left = 0
+        self._recorded: list[list[np.ndarray]] = []
+        if fit is None:
+            if fit_options is not None:
+                raise ValueError("fit_options: given without fit")
+            self._params = params if params is not None else DetectorParams()
+            if not isinstance(self._params, DetectorParams):
+                raise TypeError(
+                    f"params: expected unstuck.DetectorParams, got {type(self._params).__name__}"
+                )
+        else:
+            if params is not None:
+                raise ValueError("fit: give either params or fit, not both")
+            self._fit_options = _fit_options(fit_options)
+            self._params = DetectorParams(dt=self._fit_options["dt"])
+            if isinstance(fit, (bool, np.bool_)):
+                raise TypeError("fit: expected a recording or a whole number of steps, got a bool")
+            if isinstance(fit, (int, np.integer)):
+                if fit < 2:
+                    raise ValueError(f"fit: expected at least 2 warm-up steps, got {fit}")
+                self._warm_up_left = int(fit)
+            else:
+                self._fit(fit)
         self._perturb = _perturb_amount(perturb)
         _check_perturbable(env.action_space, self._perturb)
         self._reward = reward
@@ -149,7 +191,13 @@ class UnstuckWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
         self._sample[0] = sample
         return self._sample
 
-    def _observe(self, obs: Any, reward: float) -> dict[str, float]:
+    def _fit(self, recordings: Any) -> None:
+        params, report = fit_detectors(recordings, **self._fit_options)
+        self._params, self.fit_report = params, report
+
+    def _observe(self, obs: Any, reward: float, fresh: bool = False) -> dict[str, Any]:
+        if self._warm_up_left > 0:
+            return self._record(obs, fresh)
         sample = self._watch(obs)
         self._reward_buf[0] = reward
         stasis, cyclic, gate = self._bank.observe(sample, self._reward_buf, out=self._out)
@@ -162,12 +210,32 @@ class UnstuckWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
             self._bank.reset()
         self._held_for = 0
         info = dict(info)
-        info["unstuck"] = self._observe(obs, 0.0)
+        info["unstuck"] = self._observe(obs, 0.0, fresh=True)
         return obs, info
+
+    def _record(self, obs: Any, fresh: bool) -> dict[str, Any]:
+        """A warm-up step: the watched values join this episode's recording; the fit runs
+        after the last one, and the detectors watch from the next observation on."""
+        if self._sensors is None:
+            values = spaces.flatten(self.env.observation_space, obs)
+        else:
+            values = self._sensors(obs)
+        sample = np.array(values, dtype=np.float64).reshape(-1)
+        if fresh or not self._recorded:
+            self._recorded.append([])
+        self._recorded[-1].append(sample)
+        self._warm_up_left -= 1
+        if self._warm_up_left == 0:
+            recordings = [np.stack(r) for r in self._recorded if len(r) >= 2]
+            self._recorded = []
+            self._fit(recordings)
+        levels: dict[str, Any] = _levels(0.0, 0.0, 0.0)
+        levels["warm_up_left"] = self._warm_up_left
+        return levels
 
     def _perturbed(self, action: Any) -> Any:
         self.last_perturbed = False
-        if self._perturb == 0.0 or self._gate <= 0.0:
+        if self._perturb == 0.0 or self._gate <= 0.0 or self._warm_up_left > 0:
             self._held_for = 0
             return action
         space = self.env.action_space
