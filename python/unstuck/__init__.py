@@ -28,10 +28,16 @@ from ._unstuck import (
 from . import _signatures
 from .simulation import Results, RunResult, conditions, reproduce, run
 
-# inspect.signature and help() on the compiled classes' methods and on gate_weight.
-for _cls in (CycleDetector, DetectorBank, DetectorParams, StasisDetector, Scenario):
+# inspect.signature and help() on the compiled classes' methods and on the compiled functions.
+for _cls in (CycleDetector, DetectorBank, DetectorParams, FitReport, StasisDetector, Scenario):
     _signatures.add_signatures(_cls)
 gate_weight = _signatures.function(gate_weight)
+fit_detectors = _signatures.function(fit_detectors)
+detector_levels = _signatures.function(detector_levels)
+# Made by fit_detectors, never by the user: a report takes no arguments, and the warning those
+# of any Warning (its message).
+_signatures.no_constructor(FitReport)
+_signatures.warning_signature(FitWarning)
 del _cls
 
 __all__ = [

@@ -14,6 +14,7 @@ from __future__ import annotations
 import ast
 import functools
 import inspect
+import re
 from typing import Any, Optional
 
 
@@ -79,7 +80,13 @@ def signature_of(compiled: Any) -> Optional[inspect.Signature]:
     overloads = getattr(compiled, "__nb_signature__", None)
     if not overloads:
         return None
-    return parse(overloads[0][0])
+    text, defaults = overloads[0][0], overloads[0][2] if len(overloads[0]) > 2 else ()
+    # nanobind writes a default given as a Python object (nb::none(), a float) as \N, the N-th
+    # of the overload's default values: put the value's literal in its place.
+    def literal(m: "re.Match[str]") -> str:
+        value = defaults[int(m.group(1))] if defaults else None
+        return repr(value) if isinstance(value, (type(None), bool, int, float, str)) else "..."
+    return parse(re.sub(r"\\(\d+)", literal, text))
 
 
 def _wrapper(compiled: Any, signature: inspect.Signature, static: bool):
@@ -111,6 +118,18 @@ def add_signatures(cls: type) -> None:
         sig = signature_of(member)
         if sig is not None:
             setattr(cls, name, _wrapper(member, sig, static=kind == "nb_func"))
+
+
+def no_constructor(cls: type) -> None:
+    """The signature of a compiled class that only the package makes: no arguments."""
+    if "__signature__" not in cls.__dict__:
+        cls.__signature__ = inspect.Signature(return_annotation=cls.__name__)
+
+
+def warning_signature(cls: type) -> None:
+    """A compiled warning class takes what any Warning takes: its message, as *args."""
+    args = inspect.Parameter("args", inspect.Parameter.VAR_POSITIONAL)
+    cls.__signature__ = inspect.Signature([args], return_annotation=cls.__name__)
 
 
 def function(compiled: Any):
