@@ -96,6 +96,13 @@ target_compile_features(unstuck_detectors PUBLIC cxx_std_20)
 target_link_libraries(unstuck_detectors PUBLIC $<BUILD_INTERFACE:unstuck_options>)
 set_target_properties(unstuck_detectors PROPERTIES EXPORT_NAME detectors)
 add_library(unstuck::detectors ALIAS unstuck_detectors)
+# GCC 12 at -O0 (Debug, and so the sanitizer build) stops with an internal compiler error
+# ("in convert_move, at expr.cc:220") on the implicit copy of the bank's detector states, whose
+# fields are 256- and 512-bit vectors; -O1 compiles it. Optimisation levels change no bits here
+# (no FMA contraction, no fast-math).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(src/core/detector_bank.cpp PROPERTIES COMPILE_OPTIONS $<$<CONFIG:Debug>:-O1>)
+endif()
 
 # The simulation core: no files, terminal or graphics.
 add_library(unstuck_core
