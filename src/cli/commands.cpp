@@ -19,6 +19,7 @@
 #include "figures.hpp"
 #include "journaled_run.hpp"
 #include "output_paths.hpp"
+#include "replay.hpp"
 #include "results_json.hpp"
 #include "scenario_checks.hpp"
 #include "scenario_toml.hpp"
@@ -43,23 +44,10 @@ Scenario scenario_or_default(const std::string& path, const std::vector<std::str
   return s;
 }
 
-// An argument as the shell reads it back: quoted unless it is plain.
-std::string shell_word(const std::string& word) {
-  bool plain = !word.empty();
-  for (char c : word) {
-    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) ||
-                      std::string_view("_-+.,/:=@%").find(c) != std::string_view::npos);
-  }
-  if (plain) return word;
-  std::string out = "'";
-  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // " --set K=V" for each setting, for a command line to print.
 std::string set_flags(const std::vector<std::string>& settings) {
   std::string out;
-  for (const std::string& s : settings) out += " --set " + shell_word(s);
+  for (const std::string& s : settings) out += " --set " + render::shell_word(s);
   return out;
 }
 
