@@ -53,7 +53,9 @@ TEST_F(CliFitTest, WritesTheFittedTablesWhichLoadBackAsTheSameConstants) {
   EXPECT_NE(r.err.find("held-out false alarms"), std::string::npos) << r.err;
   FitOptions o;
   o.detection_time = 30.0;
-  const Recording rec{values, std::vector<double>(values.size() / 3, 0.0)};
+  // A Recording holds spans: the reward it views must outlive it.
+  const std::vector<double> reward(values.size() / 3, 0.0);
+  const Recording rec{values, reward};
   const FitResult f = fit_detectors({&rec, 1}, 3, 0.1, o);
   const Scenario s = load_scenario(path("det.toml"));
   EXPECT_EQ(s.detectors.stasis, f.params.stasis);
