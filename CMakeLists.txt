@@ -43,7 +43,9 @@ endif()
 find_package(Threads REQUIRED)
 # Boost.Math's distributions (header-only; Debian's libboost-dev) for the statistics' p-values.
 find_package(Boost 1.74 REQUIRED)
-if(UNSTUCK_BUILD_CLI)  # the command line's dependencies (not indented, to keep merges simple)
+# The I/O library's dependencies (src/app: toml++, nlohmann's JSON), for the command line and the
+# Python extension; the command line alone needs CLI11 (not indented, to keep merges simple).
+if(UNSTUCK_BUILD_CLI OR UNSTUCK_BUILD_PYTHON)
 find_package(tomlplusplus REQUIRED)
 if(UNSTUCK_BUILD_FUZZ)
   # Everything instrumented for coverage-guided fuzzing under ASan + UBSan; toml++ compiled from
@@ -54,7 +56,15 @@ if(UNSTUCK_BUILD_FUZZ)
   set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS -DTOML_HEADER_ONLY=1)
   set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_LINK_LIBRARIES "")
 endif()
+if(NOT UNSTUCK_BUILD_CLI)
+  # The Python extension alone: toml++ as a header library, so that the wheel depends on no
+  # shared library of it (nlohmann's JSON is header-only anyway).
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS -DTOML_HEADER_ONLY=1)
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_LINK_LIBRARIES "")
+endif()
 find_package(nlohmann_json REQUIRED)
+endif()
+if(UNSTUCK_BUILD_CLI)
 find_package(CLI11 REQUIRED)
 endif()
 
@@ -70,6 +80,7 @@ set(UNSTUCK_CORE_HEADERS
   include/unstuck/arena_families.hpp
   include/unstuck/benchmark.hpp
   include/unstuck/ctrnn.hpp
+  include/unstuck/evaluation.hpp
   include/unstuck/experiment.hpp
   include/unstuck/forager.hpp
   include/unstuck/geometry.hpp
@@ -101,6 +112,7 @@ add_library(unstuck_core
   src/core/arena_families.cpp
   src/core/benchmark.cpp
   src/core/ctrnn.cpp
+  src/core/evaluation.cpp
   src/core/experiment.cpp
   src/core/forager.cpp
   src/core/forager_batch.cpp
@@ -127,17 +139,17 @@ target_link_libraries(unstuck_core PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 set_target_properties(unstuck_core PROPERTIES EXPORT_NAME core)
 add_library(unstuck::core ALIAS unstuck_core)
 
-# From here to the matching endif() the command line's libraries and program (not indented, to
-# keep merges simple).
-if(UNSTUCK_BUILD_CLI)
-
-# Files in and out (not installed: built into the executable, hence STATIC): scenario TOML, results JSON, CSV traces and sensor logs.
+# Files in and out, for the command line and the Python extension (not installed: built into
+# both, hence STATIC): scenario TOML, results JSON, CSV traces and sensor logs. No CLI11.
+if(UNSTUCK_BUILD_CLI OR UNSTUCK_BUILD_PYTHON)
 add_library(unstuck_io STATIC
   src/app/atomic_file.cpp
   src/app/benchmark_json.cpp
+  src/app/benchmark_setup.cpp
   src/app/csv.cpp
   src/app/detect_log.cpp
-  src/app/evaluation.cpp
+  src/app/evaluation_json.cpp
+  src/app/experiment_options.cpp
   src/app/input_file.cpp
   src/app/journal.cpp
   src/app/results_json.cpp
@@ -145,10 +157,16 @@ add_library(unstuck_io STATIC
   src/app/scenario_checks.cpp
   src/app/scenario_toml.cpp
   src/app/toml_guard.cpp
+  src/app/trace_columns.cpp
 )
 target_include_directories(unstuck_io PUBLIC src/app)
 target_link_libraries(unstuck_io PUBLIC unstuck_core tomlplusplus::tomlplusplus
                                         nlohmann_json::nlohmann_json)
+endif()
+
+# From here to the matching endif() the command line's figures and program (not indented, to
+# keep merges simple).
+if(UNSTUCK_BUILD_CLI)
 
 # Figures and report.html: Cairo drawings of recorded trials and results (reads state, never
 # simulates inside a drawing).

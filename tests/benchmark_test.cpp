@@ -1,11 +1,20 @@
 // The benchmark's arithmetic (include/unstuck/benchmark.hpp): which arenas it draws, a row from
-// a condition's trials, and the summary over arenas, on hand-built results.
+// a condition's trials, and the summary over arenas, on hand-built results; and its runner on
+// small arenas, against run_experiment.
 #include "unstuck/benchmark.hpp"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "unstuck/arena_families.hpp"
 
 namespace unstuck {
 namespace {
@@ -129,6 +138,132 @@ TEST(Benchmark, EqualDifferencesOfRatesTieInTheSignedRankTest) {
   EXPECT_EQ(s.pairs[0].test.w_plus, 0.0);
   // z = (0 − 3) / sqrt(3·4·7/24 − (2³ − 2)/48) = −3 / sqrt(3.375).
   EXPECT_NEAR(s.pairs[0].test.z, -3.0 / std::sqrt(3.375), 1e-14);
+}
+
+// The runner (run_benchmark_arenas): each arena's results are run_experiment's on its model,
+// whatever the threads; the hooks see every trial, serialised; a stop leaves results incomplete;
+// an arena's exception comes out once the others have stopped.
+class BenchmarkRun : public ::testing::Test {
+ protected:
+  BenchmarkRun() {
+    for (const BenchmarkArena& a :
+         benchmark_arenas(3, {ArenaFamily::paper, ArenaFamily::clutter}, 2))
+      models_.push_back(std::make_unique<ForagerModel>(generate_arena(a.family, a.seed)));
+    const auto drawn = benchmark_arenas(3, {ArenaFamily::paper, ArenaFamily::clutter}, 2);
+    for (std::size_t k = 0; k < drawn.size(); ++k)
+      arenas_.push_back({drawn[k], models_[k].get(), "arena-" + std::to_string(k), k});
+    config_.trials = 3;
+    config_.seed = 5;
+    config_.max_steps = 1500;
+    config_.conditions = {named("reactive"), named("stasis+cyclic")};
+  }
+  std::vector<std::unique_ptr<ForagerModel>> models_;
+  std::vector<BenchmarkRunArena> arenas_;
+  ExperimentConfig config_;
+};
+
+TEST_F(BenchmarkRun, EachArenaIsItsExperimentAtAnyThreadCount) {
+  ASSERT_EQ(arenas_.size(), 3u);
+  std::vector<std::vector<long long>> expected;
+  for (const BenchmarkRunArena& a : arenas_) {
+    ExperimentConfig one = config_;
+    one.threads = 1;
+    std::vector<long long> steps;
+    for (const ConditionResult& c : run_experiment(*a.model, one).conditions)
+      for (const TrialResult& t : c.runs) steps.push_back(t.steps);
+    expected.push_back(steps);
+  }
+  for (const int threads : {1, 2, 5}) {
+    std::mutex seen_mutex;
+    int calls = 0, concurrent = 0, most_concurrent = 0;
+    BenchmarkHooks hooks;
+    hooks.arena = [&](std::size_t) {
+      ExperimentHooks h;
+      h.on_trial = [&](std::size_t, int, const TrialResult&) {
+        {
+          std::lock_guard<std::mutex> hold(seen_mutex);
+          most_concurrent = std::max(most_concurrent, ++concurrent);
+          ++calls;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        std::lock_guard<std::mutex> hold(seen_mutex);
+        --concurrent;
+      };
+      return h;
+    };
+    const auto results = run_benchmark_arenas(arenas_, config_, threads, hooks);
+    ASSERT_TRUE(benchmark_complete(results));
+    EXPECT_EQ(calls, 3 * 2 * 3) << threads << " threads";
+    EXPECT_EQ(most_concurrent, 1) << "on_trial is called serialised across arenas";
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      std::vector<long long> steps;
+      for (const ConditionResult& c : results[k].conditions)
+        for (const TrialResult& t : c.runs) steps.push_back(t.steps);
+      EXPECT_EQ(steps, expected[k]) << "arena " << k << ", " << threads << " threads";
+    }
+    const BenchmarkOutcome b = benchmark_outcome(
+        arenas_, results, config_, {ArenaFamily::paper, ArenaFamily::clutter}, 2, 1.5);
+    EXPECT_EQ(b.arena_files, (std::vector<std::string>{"arena-0", "arena-1", "arena-2"}));
+    EXPECT_EQ(b.scenario_hashes, (std::vector<std::uint64_t>{0, 1, 2}));
+    ASSERT_EQ(b.rows.size(), 3u);
+    EXPECT_EQ(b.rows[1][1].condition, named("stasis+cyclic"));
+    long long total = 0;
+    for (const ExperimentResult& r : results) total += r.total_steps;
+    EXPECT_EQ(b.total_steps, total);
+    EXPECT_EQ(b.wall_seconds, 1.5);
+  }
+}
+
+TEST_F(BenchmarkRun, KnownTrialsAreSkippedAndAStopLeavesItIncomplete) {
+  // Arena 1's trial 0 of reactive is "known": it is not run again, and its result is the one
+  // given.
+  TrialResult fake;
+  fake.steps = 7;
+  fake.seed = trial_seed(config_.seed, named("reactive"), 0);
+  int ran = 0;
+  BenchmarkHooks hooks;
+  hooks.arena = [&](std::size_t k) {
+    ExperimentHooks h;
+    if (k == 1)
+      h.known = [&](std::size_t ci, int t) -> std::optional<TrialResult> {
+        if (ci == 0 && t == 0) return fake;
+        return std::nullopt;
+      };
+    h.on_trial = [&](std::size_t, int, const TrialResult&) { ++ran; };
+    return h;
+  };
+  const auto results = run_benchmark_arenas(arenas_, config_, 2, hooks);
+  EXPECT_EQ(ran, 3 * 2 * 3 - 1);
+  EXPECT_EQ(results[1].conditions[0].runs[0].steps, 7);
+
+  std::atomic<bool> stop{true};
+  BenchmarkHooks stopped;
+  stopped.stop = &stop;
+  EXPECT_FALSE(benchmark_complete(run_benchmark_arenas(arenas_, config_, 2, stopped)));
+}
+
+TEST_F(BenchmarkRun, AnArenasExceptionStopsTheOthersAndComesOut) {
+  std::atomic<bool> stop{false};
+  BenchmarkHooks hooks;
+  hooks.stop = &stop;
+  hooks.arena = [&](std::size_t k) {
+    ExperimentHooks h;
+    h.on_trial = [k](std::size_t, int, const TrialResult&) {
+      if (k == 0) throw std::runtime_error("journal full");
+    };
+    return h;
+  };
+  EXPECT_THROW(
+      {
+        try {
+          run_benchmark_arenas(arenas_, config_, 1, hooks);
+        } catch (const std::runtime_error& e) {
+          EXPECT_STREQ(e.what(), "journal full");
+          throw;
+        }
+      },
+      std::runtime_error);
+  EXPECT_TRUE(stop.load()) << "the stop flag is set for the other arenas";
 }
 
 }  // namespace

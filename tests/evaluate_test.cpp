@@ -1,6 +1,6 @@
-// `unstuck evaluate` (src/app/evaluation.hpp): the path labels on paths whose answer is known,
-// episodes and quantiles, and the command end to end: detectors.json's sweeps, bad input, and
-// evaluate.html loaded in headless Chromium.
+// `unstuck evaluate` (include/unstuck/evaluation.hpp, src/app/evaluation_json.hpp): the path
+// labels on paths whose answer is known, episodes and quantiles, and the command end to end:
+// detectors.json's sweeps, bad input, and evaluate.html loaded in headless Chromium.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "chromium_check.hpp"
-#include "evaluation.hpp"
+#include "evaluation_json.hpp"
 #include "render_fixtures.hpp"
 #include "report.hpp"
 

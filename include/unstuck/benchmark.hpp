@@ -1,12 +1,17 @@
 // `unstuck benchmark` (issue 15), its arithmetic: which arenas a benchmark draws, one row per
 // (arena, condition) from that arena's experiment, and the summary over arenas (found-all rates
 // with bootstrap intervals, mean ranks, the Friedman test and pairwise Wilcoxon signed-rank
-// tests with Holm's correction). Pure: no files, no terminal. docs/benchmark.md describes the
-// command and its output.
+// tests with Holm's correction), and the runner: every arena's experiment, arenas in parallel
+// on a pool of threads, with hooks for a journal. No files, no terminal: benchmark.json and the
+// journals are the I/O library's (src/app). docs/benchmark.md describes the command and its
+// output.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "unstuck/arena_families.hpp"
@@ -97,5 +102,63 @@ struct BenchmarkSummary {
 /// seeded by derive_seed(seed, a slot of its own, 0): the same rows give the same summary.
 BenchmarkSummary summarize_benchmark(const std::vector<std::vector<BenchmarkRow>>& rows,
                                      std::uint64_t seed);
+
+/// A finished benchmark, as its outputs record it.
+struct BenchmarkOutcome {
+  std::uint64_t seed = 1;
+  std::vector<ArenaFamily> families;
+  int arenas_per_family = 0;
+  int trials = 0;
+  long long max_steps = 0;
+  std::vector<Condition> conditions;
+  std::vector<BenchmarkArena> arenas;
+  std::vector<std::string> arena_files;         ///< per arena, relative to the output directory
+  std::vector<std::uint64_t> scenario_hashes;   ///< per arena, scenario_hash of its scenario
+  std::vector<std::vector<BenchmarkRow>> rows;  ///< [arena][condition]
+  BenchmarkSummary summary;
+  long long total_steps = 0;
+  double wall_seconds = 0.0;  ///< of the session that finished the benchmark
+};
+
+/// One arena of a benchmark, ready to run: the model its trials run on, and what the outputs
+/// call it.
+struct BenchmarkRunArena {
+  BenchmarkArena arena;
+  const ForagerModel* model = nullptr;  ///< outlives the run
+  std::string file;                     ///< its scenario file, relative to the output directory
+  std::uint64_t scenario_hash = 0;      ///< scenario_hash of the scenario its model runs
+};
+
+/// What a benchmark run calls back.
+struct BenchmarkHooks {
+  /// The hooks of arena k's experiment (known trials, on_trial; their stop is ignored). Every
+  /// on_trial of every arena is called serialised: one at a time, whichever thread runs it.
+  std::function<ExperimentHooks(std::size_t arena)> arena;
+  /// Checked between trials and inside long ones: set it to stop every arena early. The run
+  /// sets it too when an arena's experiment throws, so that the others stop.
+  std::atomic<bool>* stop = nullptr;
+};
+
+/// Runs every arena's experiment: `config`'s trials, seed, step limit, lanes and conditions on
+/// each arena's model, from its first arena on. The arenas run in parallel, one per worker,
+/// `threads` workers (0: every hardware thread); with fewer arenas than workers, each arena's
+/// experiment gets the spare threads (config.threads is ignored). Which thread runs a trial
+/// changes none of its bits. Returns each arena's result, `complete` false where a stop came
+/// first (an arena not started then has no conditions). Rethrows the first exception an arena's
+/// experiment threw, once every worker has stopped.
+std::vector<ExperimentResult> run_benchmark_arenas(const std::vector<BenchmarkRunArena>& arenas,
+                                                   const ExperimentConfig& config, int threads,
+                                                   const BenchmarkHooks& hooks = {});
+
+/// Whether every arena's experiment finished every trial.
+bool benchmark_complete(const std::vector<ExperimentResult>& results);
+
+/// The outcome of a complete run (run_benchmark_arenas with every result complete): the rows,
+/// their summary (summarize_benchmark) and the steps, with `wall_seconds` as given.
+BenchmarkOutcome benchmark_outcome(const std::vector<BenchmarkRunArena>& arenas,
+                                   const std::vector<ExperimentResult>& results,
+                                   const ExperimentConfig& config,
+                                   const std::vector<ArenaFamily>& families, int arenas_per_family,
+                                   double wall_seconds);
 
 }  // namespace unstuck

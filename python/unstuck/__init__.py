@@ -8,7 +8,8 @@ The stasis detector, the cycle detector and the gate of the C++ library, on nump
 
 ``unstuck.gym`` (with the ``gym`` extra) wraps any Gymnasium environment with them.
 ``unstuck.Scenario``, ``unstuck.run`` and ``unstuck.reproduce`` run the paper's forager (a trial
-with its trace; the experiment as results.json holds it). ``python -m unstuck.sweep`` runs sweeps
+with its trace; the experiment as results.json holds it); ``unstuck.benchmark`` and
+``unstuck.evaluate`` give what benchmark.json and detectors.json hold. ``python -m unstuck.sweep`` runs sweeps
 of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.
 """
 
@@ -21,7 +22,7 @@ from ._unstuck import (
     gate_weight,
     run,
 )
-from .simulation import Results, conditions, reproduce
+from .simulation import Results, benchmark, conditions, evaluate, reproduce
 
 __all__ = [
     "CycleDetector",
@@ -30,7 +31,9 @@ __all__ = [
     "StasisDetector",
     "Results",
     "Scenario",
+    "benchmark",
     "conditions",
+    "evaluate",
     "gate_weight",
     "reproduce",
     "run",

@@ -11,23 +11,6 @@
 
 namespace unstuck {
 
-/// A finished benchmark, as its outputs record it.
-struct BenchmarkOutcome {
-  std::uint64_t seed = 1;
-  std::vector<ArenaFamily> families;
-  int arenas_per_family = 0;
-  int trials = 0;
-  long long max_steps = 0;
-  std::vector<Condition> conditions;
-  std::vector<BenchmarkArena> arenas;
-  std::vector<std::string> arena_files;         ///< per arena, relative to the output directory
-  std::vector<std::uint64_t> scenario_hashes;   ///< per arena, scenario_hash of its scenario
-  std::vector<std::vector<BenchmarkRow>> rows;  ///< [arena][condition]
-  BenchmarkSummary summary;
-  long long total_steps = 0;
-  double wall_seconds = 0.0;  ///< of the session that finished the benchmark
-};
-
 /// The name an arena's scenario file has in DIR/arenas: "FAMILY-SEED.toml" ("paper.toml").
 std::string benchmark_arena_file(const BenchmarkArena& arena);
 

@@ -369,4 +369,45 @@ void JournalWriter::sync() {
   last_sync_ = std::chrono::steady_clock::now();
 }
 
+ExperimentJournal::ExperimentJournal(std::filesystem::path path, JournalHeader header,
+                                     std::optional<JournalContents> resumed, JournalWriter writer)
+    : path_(std::move(path)), header_(std::move(header)), resumed_(std::move(resumed)) {
+  writer_.emplace(std::move(writer));
+  if (resumed_) finished_before_ = static_cast<long long>(resumed_->finished);
+}
+
+ExperimentJournal ExperimentJournal::start(const std::filesystem::path& path,
+                                           const JournalHeader& header) {
+  return ExperimentJournal(path, header, std::nullopt, JournalWriter::create(path, header));
+}
+
+ExperimentJournal ExperimentJournal::resume(const std::filesystem::path& path,
+                                            const JournalHeader& header, JournalContents contents) {
+  require_same_experiment(contents.header, header, path.string());
+  JournalWriter writer = JournalWriter::append_to(path, header, contents.valid_bytes);
+  return ExperimentJournal(path, header, std::move(contents), std::move(writer));
+}
+
+ExperimentHooks ExperimentJournal::hooks(std::atomic<bool>& stop,
+                                         std::function<void(const TrialResult&)> after) {
+  ExperimentHooks h;
+  if (resumed_) h.known = [this](std::size_t ci, int trial) { return resumed_->at(ci, trial); };
+  h.on_trial = [this, &stop, after = std::move(after)](std::size_t ci, int trial,
+                                                       const TrialResult& r) {
+    steps_now_ += r.steps;
+    if (!error_.empty()) return;
+    try {
+      writer_->append(ci, trial, r);
+      ++finished_now_;
+    } catch (const std::exception& e) {
+      // Without a journal, finished work could be lost: stop as if interrupted, then fail.
+      error_ = e.what();
+      stop.store(true);
+    }
+    if (after) after(r);
+  };
+  h.stop = &stop;
+  return h;
+}
+
 }  // namespace unstuck

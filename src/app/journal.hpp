@@ -5,9 +5,11 @@
 // killed run loses at most the trial being written, and that torn last line is ignored on resume.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -101,6 +103,51 @@ class JournalWriter {
   double sync_interval_ = 1.0;
   std::chrono::steady_clock::time_point last_sync_ = std::chrono::steady_clock::now();
   long long syncs_ = 0;
+};
+
+/// One experiment's journal while the experiment runs, for `unstuck reproduce` and each arena of
+/// `unstuck benchmark`: started afresh or continued from what it holds, and the experiment's
+/// hooks that skip the journaled trials and journal the others.
+class ExperimentJournal {
+ public:
+  /// A new journal at `path` (created, or truncated) for `header`. Throws std::runtime_error if
+  /// it cannot be written.
+  static ExperimentJournal start(const std::filesystem::path& path, const JournalHeader& header);
+  /// Continues the journal `contents` read from `path` (read_journal): throws InvalidInput
+  /// naming the flag if it records another experiment than `header` (require_same_experiment),
+  /// else appends after its last complete line.
+  static ExperimentJournal resume(const std::filesystem::path& path, const JournalHeader& header,
+                                  JournalContents contents);
+
+  /// The hooks of the experiment: known() gives the journaled trials, on_trial journals each
+  /// finished one and then calls `after` (if set); if a write fails, the error is kept (error())
+  /// and `stop` is set, since finished work could otherwise be lost, and no later trial is
+  /// journaled. hooks.stop is &stop. The journal must outlive the hooks.
+  ExperimentHooks hooks(std::atomic<bool>& stop,
+                        std::function<void(const TrialResult&)> after = {});
+
+  /// Writes what was appended to the disk (JournalWriter::sync).
+  void sync() { writer_->sync(); }
+  /// Closes the file (the journal stays on disk).
+  void close() { writer_.reset(); }
+
+  /// Why a write failed, or empty.
+  const std::string& error() const { return error_; }
+  const std::filesystem::path& path() const { return path_; }
+  const JournalHeader& header() const { return header_; }
+  long long finished_before() const { return finished_before_; }  ///< trials journaled before
+  long long finished_now() const { return finished_now_; }        ///< trials journaled since
+  long long steps_now() const { return steps_now_; }  ///< steps of the trials finished since
+
+ private:
+  ExperimentJournal(std::filesystem::path path, JournalHeader header,
+                    std::optional<JournalContents> resumed, JournalWriter writer);
+  std::filesystem::path path_;
+  JournalHeader header_;
+  std::optional<JournalContents> resumed_;
+  std::optional<JournalWriter> writer_;
+  std::string error_;
+  long long finished_before_ = 0, finished_now_ = 0, steps_now_ = 0;
 };
 
 /// The journal's name inside a reproduce output directory.

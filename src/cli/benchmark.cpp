@@ -4,25 +4,25 @@
 // those of `unstuck reproduce --scenario DIR/arenas/FILE --seed S --trials T --max-steps M
 // --conditions C`. Its journal is an ordinary reproduce journal, DIR/journal/arena-K.jsonl,
 // beside DIR/journal/benchmark.json, the benchmark's settings; arenas run in parallel, one per
-// worker thread. Whole results (DIR/arenas/*.toml, DIR/benchmark.html, DIR/benchmark.json last)
-// appear only on completion, and the journal directory then goes.
+// worker thread (run_benchmark_arenas, in the core). Whole results (DIR/arenas/*.toml,
+// DIR/benchmark.html, DIR/benchmark.json last) appear only on completion, and the journal
+// directory then goes. This file holds the command's flags, terminal and files; the settings'
+// checks and the arenas are src/app/benchmark_setup.hpp's.
 #include "unstuck/benchmark.hpp"
 
 #include <algorithm>
-#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <mutex>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
 #include "atomic_file.hpp"
 #include "benchmark_json.hpp"
 #include "benchmark_report.hpp"
+#include "benchmark_setup.hpp"
 #include "commands.hpp"
 #include "input_file.hpp"
 #include "interrupt.hpp"
@@ -39,8 +39,6 @@ namespace unstuck::cli {
 
 namespace {
 
-using json = nlohmann::ordered_json;
-
 constexpr const char* kJournalDir = "journal";
 constexpr const char* kHeaderName = "benchmark.json";
 
@@ -52,33 +50,6 @@ std::string joined(const std::vector<std::string>& items) {
   std::string out;
   for (const std::string& s : items) out += (out.empty() ? "" : ",") + s;
   return out;
-}
-
-std::vector<ArenaFamily> families_or_throw(const std::vector<std::string>& names) {
-  std::vector<ArenaFamily> out;
-  for (const std::string& name : names) {
-    const std::optional<ArenaFamily> f = parse_arena_family(name);
-    if (!f)
-      throw InvalidInput("--families: unknown arena family '" + name + "' (expected " +
-                         arena_family_choices() + ")");
-    if (std::find(out.begin(), out.end(), *f) != out.end())
-      throw InvalidInput("--families: expected each family once, got '" + name + "' twice");
-    out.push_back(*f);
-  }
-  if (out.empty()) throw InvalidInput("--families: expected at least one arena family");
-  return out;
-}
-
-// The benchmark's settings as DIR/journal/benchmark.json records them.
-json header_json(const BenchmarkOptions& o) {
-  return {{"unstuck_benchmark_journal", 1},
-          {"seed", o.seed},
-          {"families", o.families},
-          {"arenas", o.arenas},
-          {"trials", o.trials},
-          {"max_steps", o.max_steps},
-          {"conditions", o.conditions},
-          {"settings", o.settings}};
 }
 
 // --resume DIR: takes DIR's lock, reads the header and takes from it what the command line
@@ -98,88 +69,26 @@ void adopt_benchmark_journal(BenchmarkOptions& o, std::optional<RunLock>& lock) 
   if (!std::filesystem::is_directory(dir)) no_journal();
   lock.emplace(dir, "--resume");
   if (!std::filesystem::exists(path)) no_journal();
-  json h;
-  try {
-    h = json::parse(read_input_file(path.string(), "benchmark journal header", 1 << 20));
-  } catch (const json::exception& e) {
-    throw InvalidInput(path.string() + ": malformed benchmark journal header (" + e.what() + ")");
-  }
   const std::string where = path.string();
-  auto field = [&](const char* key) -> const json& {
-    if (!h.is_object() || !h.contains(key))
-      throw InvalidInput(where + ": missing key '" + std::string(key) + "'");
-    return h[key];
+  const BenchmarkSettings j = read_benchmark_journal_header(path);
+  auto adopt = [&](const char* flag, auto& mine, const auto& theirs, auto text) {
+    if (!given(o, flag)) {
+      mine = theirs;
+    } else if (mine != theirs) {
+      throw InvalidInput(std::string(flag) + ": the journal " + where + " was written with " +
+                         text(theirs) + ", this run has " + text(mine) +
+                         " (a journal is only resumed by the same benchmark)");
+    }
   };
-  if (field("unstuck_benchmark_journal") != 1)
-    throw InvalidInput(where + ": 'unstuck_benchmark_journal': expected 1");
-  try {
-    BenchmarkOptions j;
-    j.seed = field("seed").get<std::uint64_t>();
-    j.families = field("families").get<std::vector<std::string>>();
-    j.arenas = field("arenas").get<int>();
-    j.trials = field("trials").get<int>();
-    j.max_steps = field("max_steps").get<long long>();
-    j.conditions = field("conditions").get<std::vector<std::string>>();
-    j.settings = field("settings").get<std::vector<std::string>>();
-    auto adopt = [&](const char* flag, auto& mine, const auto& theirs, auto text) {
-      if (!given(o, flag)) {
-        mine = theirs;
-      } else if (mine != theirs) {
-        throw InvalidInput(std::string(flag) + ": the journal " + where + " was written with " +
-                           text(theirs) + ", this run has " + text(mine) +
-                           " (a journal is only resumed by the same benchmark)");
-      }
-    };
-    auto number = [](const auto& v) { return std::to_string(v); };
-    adopt("--seed", o.seed, j.seed, number);
-    adopt("--families", o.families, j.families, joined);
-    adopt("--arenas", o.arenas, j.arenas, number);
-    adopt("--trials", o.trials, j.trials, number);
-    adopt("--max-steps", o.max_steps, j.max_steps, number);
-    adopt("--conditions", o.conditions, j.conditions, joined);
-    adopt("--set", o.settings, j.settings, joined);
-  } catch (const json::exception& e) {
-    throw InvalidInput(where + ": malformed benchmark journal header (" + e.what() + ")");
-  }
+  auto number = [](const auto& v) { return std::to_string(v); };
+  adopt("--seed", o.seed, j.seed, number);
+  adopt("--families", o.families, j.families, joined);
+  adopt("--arenas", o.arenas, j.arenas, number);
+  adopt("--trials", o.trials, j.trials, number);
+  adopt("--max-steps", o.max_steps, j.max_steps, number);
+  adopt("--conditions", o.conditions, j.conditions, joined);
+  adopt("--set", o.settings, j.settings, joined);
   o.out = o.resume;
-}
-
-// One arena, ready to run.
-struct PreparedArena {
-  BenchmarkArena arena;
-  std::string file;  ///< name in DIR/arenas
-  std::string toml;  ///< the file's text
-  std::optional<ForagerModel> model;
-  std::uint64_t hash = 0;
-};
-
-std::string shell_list(const std::vector<std::string>& settings) {
-  std::string out;
-  for (const std::string& s : settings) out += " --set '" + s + "'";
-  return out;
-}
-
-PreparedArena prepare_arena(const BenchmarkArena& a, const Scenario& base,
-                            const std::vector<std::string>& settings) {
-  PreparedArena p;
-  p.arena = a;
-  p.file = benchmark_arena_file(a);
-  // A failed check throws ArenaCheckFailed, naming family and seed: a bug, exit status 1.
-  const Scenario drawn = generate_arena(a.family, a.seed, base);
-  const std::string family(arena_family_name(a.family));
-  const std::string command =
-      "unstuck arena --family " + family +
-      (a.family == ArenaFamily::paper ? std::string() : " --seed " + std::to_string(a.seed));
-  // Without --set, the very file `unstuck arena` writes.
-  p.toml = (settings.empty() ? "# Written by: " + command + "\n"
-                             : "# Written by: unstuck benchmark: " + command +
-                                   " from the paper scenario with" + shell_list(settings) + "\n") +
-           scenario_to_toml(drawn);
-  // The trials run on the file as read back, as `reproduce --scenario FILE` reads it.
-  const Scenario read = scenario_from_toml(p.toml, p.file);
-  p.model.emplace(read);
-  p.hash = scenario_hash(scenario_to_toml(read));
-  return p;
 }
 
 std::string percent(double rate) {
@@ -297,27 +206,20 @@ int benchmark(const BenchmarkOptions& options) {
   if (!opt.resume.empty()) adopt_benchmark_journal(opt, lock);
 
   // Everything is checked, and every arena drawn, before anything is written.
-  const std::vector<ArenaFamily> families = families_or_throw(opt.families);
-  if (opt.arenas < 1) require(false, "--arenas", "at least 1", opt.arenas);
-  ExperimentConfig config;
-  config.trials = opt.trials;
-  config.seed = opt.seed;
-  config.threads = 1;
-  config.lanes = opt.lanes;
-  config.max_steps = opt.max_steps;
-  config.conditions = all_conditions();  // a benchmark compares every row unless told which
-  if (!opt.conditions.empty()) {
-    config.conditions.clear();
-    for (const std::string& name : opt.conditions)
-      config.conditions.push_back(condition_or_throw(name, "--conditions"));
-  }
-  opt.conditions.clear();
-  for (Condition c : config.conditions) opt.conditions.emplace_back(c.name());
-  config.validate();
-  const Scenario base = apply_settings(paper_scenario(), opt.settings);
-  const std::vector<BenchmarkArena> drawn = benchmark_arenas(opt.seed, families, opt.arenas);
-  std::vector<PreparedArena> arenas;
-  for (const BenchmarkArena& a : drawn) arenas.push_back(prepare_arena(a, base, opt.settings));
+  BenchmarkSettings settings;
+  settings.families = opt.families;
+  settings.arenas = opt.arenas;
+  settings.trials = opt.trials;
+  settings.max_steps = opt.max_steps;
+  settings.seed = opt.seed;
+  settings.conditions = opt.conditions;
+  settings.settings = opt.settings;
+  settings.lanes = opt.lanes;
+  const PreparedBenchmark prepared = prepare_benchmark(settings, "--");
+  const ExperimentConfig& config = prepared.config;
+  settings.conditions.clear();
+  for (Condition c : config.conditions) settings.conditions.emplace_back(c.name());
+  const std::vector<PreparedArena>& arenas = prepared.arenas;
 
   make_output_directory(opt.out, "--out");
   if (!lock) lock.emplace(opt.out, "--out");
@@ -332,25 +234,22 @@ int benchmark(const BenchmarkOptions& options) {
                          journal_dir.string() + " to start over");
     std::filesystem::remove_all(journal_dir);  // arena journals of no benchmark
     std::filesystem::create_directories(journal_dir);
-    write_file_atomically(header_path, header_json(opt).dump(2) + "\n");
+    write_file_atomically(header_path, benchmark_journal_header(settings).dump(2) + "\n");
   }
   const std::string resume_hint = "unstuck benchmark --resume " + opt.out;
 
   // Each arena's journal: read back on resume (and checked against this arena's experiment),
   // else started afresh.
-  std::vector<std::optional<JournalContents>> known(arenas.size());
-  std::vector<std::optional<JournalWriter>> writers(arenas.size());
+  std::vector<std::optional<ExperimentJournal>> journals(arenas.size());
   long long before = 0;
   for (std::size_t k = 0; k < arenas.size(); ++k) {
     const std::filesystem::path path = journal_dir / ("arena-" + std::to_string(k) + ".jsonl");
     const JournalHeader header = journal_header(config, arenas[k].hash);
     if (resumed && std::filesystem::exists(path) && journal_records_a_run(path)) {
-      known[k] = read_journal(path);
-      require_same_experiment(known[k]->header, header, path.string());
-      before += static_cast<long long>(known[k]->finished);
-      writers[k].emplace(JournalWriter::append_to(path, header, known[k]->valid_bytes));
+      journals[k].emplace(ExperimentJournal::resume(path, header, read_journal(path)));
+      before += journals[k]->finished_before();
     } else {
-      writers[k].emplace(JournalWriter::create(path, header));
+      journals[k].emplace(ExperimentJournal::start(path, header));
     }
   }
 
@@ -365,13 +264,7 @@ int benchmark(const BenchmarkOptions& options) {
               << "\n";
   std::cout << "\n" << std::flush;
 
-  // The arenas in parallel, one per worker; with fewer arenas than workers, each arena's own
-  // experiment gets the spare threads. Which thread runs a trial changes none of its bits.
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int workers_wanted = opt.threads > 0 ? opt.threads : hardware;
-  const int workers = std::max(1, std::min<int>(workers_wanted, static_cast<int>(arenas.size())));
-  config.threads = std::max(1, workers_wanted / workers);
-  std::vector<ExperimentResult> results(arenas.size());
+  std::vector<ExperimentResult> results;
   long long finished_now = 0, steps_now = 0;
   std::string failure;
   const auto started = std::chrono::steady_clock::now();
@@ -379,44 +272,25 @@ int benchmark(const BenchmarkOptions& options) {
   {
     InterruptGuard interrupt;
     ProgressLine progress(std::cerr, stderr_is_terminal(), total, before);
-    std::mutex mutex;  // the progress line, the counters and `failure`
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-      for (;;) {
-        const std::size_t k = next.fetch_add(1);
-        if (k >= arenas.size() || interrupt.flag().load()) return;
-        ExperimentHooks hooks;
-        if (known[k]) hooks.known = [&, k](std::size_t ci, int t) { return known[k]->at(ci, t); };
-        hooks.on_trial = [&, k](std::size_t ci, int t, const TrialResult& r) {
-          std::lock_guard<std::mutex> hold(mutex);
-          steps_now += r.steps;
-          if (!failure.empty()) return;
-          try {
-            writers[k]->append(ci, t, r);
-            ++finished_now;
-          } catch (const std::exception& e) {
-            failure = e.what();  // without a journal, work could be lost: stop, then fail
-            interrupt.flag().store(true);
-          }
-          progress.trial_done(r.steps);
-        };
-        hooks.stop = &interrupt.flag();
-        try {
-          results[k] = run_experiment(*arenas[k].model, config, hooks);
-        } catch (const std::exception& e) {
-          std::lock_guard<std::mutex> hold(mutex);
-          if (failure.empty()) failure = e.what();
-          interrupt.flag().store(true);
-          return;
-        }
-      }
+    BenchmarkHooks hooks;
+    hooks.stop = &interrupt.flag();
+    // The core calls every arena's on_trial serialised: the progress line needs no lock.
+    hooks.arena = [&](std::size_t k) {
+      return journals[k]->hooks(
+          interrupt.flag(), [&progress](const TrialResult& r) { progress.trial_done(r.steps); });
     };
-    std::vector<std::thread> pool;
-    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    try {
+      results = run_benchmark_arenas(prepared.run_arenas(), config, opt.threads, hooks);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
     progress.clear();
-    for (auto& w : writers) w->sync();
+    for (auto& j : journals) {
+      if (failure.empty() && !j->error().empty()) failure = j->error();
+      j->sync();
+      finished_now += j->finished_now();
+      steps_now += j->steps_now();
+    }
     signal = interrupt.signal();
   }
   const double wall =
@@ -429,10 +303,7 @@ int benchmark(const BenchmarkOptions& options) {
               << resume_hint << "\n";
     return 1;
   }
-  bool complete = true;
-  for (const ExperimentResult& r : results)
-    complete = complete && r.complete && !r.conditions.empty();
-  if (!complete) {
+  if (!benchmark_complete(results)) {
     std::cerr << "unstuck: interrupted by " << signal_label(signal) << ": " << done << " of "
               << total << " trials done (" << finished_now << " in this session), journaled in "
               << journal_dir.string() << "\nunstuck: "
@@ -444,25 +315,8 @@ int benchmark(const BenchmarkOptions& options) {
     return kInterruptedStatus;
   }
 
-  BenchmarkOutcome b;
-  b.seed = opt.seed;
-  b.families = families;
-  b.arenas_per_family = opt.arenas;
-  b.trials = opt.trials;
-  b.max_steps = opt.max_steps;
-  b.conditions = config.conditions;
-  b.wall_seconds = wall;
-  for (std::size_t k = 0; k < arenas.size(); ++k) {
-    b.arenas.push_back(arenas[k].arena);
-    b.arena_files.push_back(std::string("arenas/") + arenas[k].file);
-    b.scenario_hashes.push_back(arenas[k].hash);
-    std::vector<BenchmarkRow> rows;
-    for (const ConditionResult& cr : results[k].conditions)
-      rows.push_back(benchmark_row(arenas[k].arena, cr));
-    b.rows.push_back(std::move(rows));
-    b.total_steps += results[k].total_steps;
-  }
-  b.summary = summarize_benchmark(b.rows, b.seed);
+  const BenchmarkOutcome b = benchmark_outcome(prepared.run_arenas(), results, config,
+                                               prepared.families, opt.arenas, wall);
   print_summary(std::cout, b);
 
   // The previous benchmark's results go only now, benchmark.json first and last back: DIR
@@ -494,7 +348,7 @@ int benchmark(const BenchmarkOptions& options) {
               << resume_hint << "\n";
     return 1;
   }
-  for (auto& w : writers) w.reset();
+  for (auto& j : journals) j->close();
   std::error_code ignored;
   std::filesystem::remove_all(journal_dir, ignored);
   std::cout << "\n"

@@ -13,13 +13,16 @@
 #include "atomic_file.hpp"
 #include "csv.hpp"
 #include "detect_log.hpp"
+#include "experiment_options.hpp"
+#include "figures.hpp"
 #include "input_file.hpp"
 #include "interrupt.hpp"
-#include "figures.hpp"
 #include "journaled_run.hpp"
+#include "number_text.hpp"
 #include "results_json.hpp"
 #include "scenario_checks.hpp"
 #include "scenario_toml.hpp"
+#include "trace_columns.hpp"
 #include "unstuck/arena_families.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
@@ -63,25 +66,12 @@ std::string scenario_label(const std::string& path, const std::vector<std::strin
   return (path.empty() ? std::string("built-in (paper)") : path) + set_flags(settings);
 }
 
-Starts starts_or_throw(const std::string& name, const std::string& flag) {
-  if (auto s = parse_starts(name)) return *s;
-  throw InvalidInput(flag + ": unknown start mode '" + name + "' (expected independent or shared)");
-}
-
+// A step count for the terminal: "1,234", "-" for none.
 std::string thousands(double v) {
-  if (!std::isfinite(v)) return "-";
-  const long long n = std::llround(v);
-  std::string digits = std::to_string(n < 0 ? -n : n);
-  std::string out;
-  for (std::size_t i = 0; i < digits.size(); ++i) {
-    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
-    out += digits[i];
-  }
-  return (n < 0 ? "-" : "") + out;
+  return with_commas(v, "-");
 }
-
 std::string thousands(const std::optional<double>& v) {
-  return v ? thousands(*v) : "-";
+  return v ? with_commas(*v, "-") : "-";
 }
 
 void print_table(std::ostream& o, const ExperimentResult& r) {
@@ -140,13 +130,6 @@ int finish_reproduce(const ReproduceOptions& opt, const ExperimentConfig& config
 
 }  // namespace
 
-Condition condition_or_throw(const std::string& name, const std::string& flag) {
-  if (auto c = parse_condition(name)) return *c;
-  throw InvalidInput(flag + ": unknown condition '" + name + "' (expected " +
-                     condition_choices() + ")");
-}
-
-
 int reproduce(const ReproduceOptions& options) {
   ReproduceOptions opt = options;
   std::optional<RunLock> lock;  // held until the journal is gone (declared first, freed last)
@@ -154,19 +137,9 @@ int reproduce(const ReproduceOptions& options) {
   if (!opt.resume.empty()) resumed = adopt_journal_settings(opt, lock);
   const Scenario scenario = scenario_or_default(opt.scenario, opt.settings);
   const ForagerModel model(scenario);
-  ExperimentConfig config;
-  config.trials = opt.trials;
-  config.seed = opt.seed;
-  config.threads = opt.threads;
-  config.lanes = opt.lanes;
-  config.max_steps = opt.max_steps;
-  config.starts = starts_or_throw(opt.starts, "--starts");
-  if (!opt.conditions.empty()) {
-    config.conditions.clear();
-    for (const std::string& name : opt.conditions)
-      config.conditions.push_back(condition_or_throw(name, "--conditions"));
-  }
-  config.validate();
+  const ExperimentConfig config = experiment_config(
+      {opt.trials, opt.seed, opt.threads, opt.lanes, opt.max_steps, opt.conditions, opt.starts},
+      paper_conditions(), "--");
   make_output_directory(opt.out, "--out");
   if (!lock) lock.emplace(opt.out, "--out");
   const std::string toml = scenario_to_toml(scenario);
@@ -250,20 +223,12 @@ int run(const RunOptions& opt) {
     AtomicFile trace(opt.trace);
     trace_on_stdout = trace.to_standard_output();
     std::ostream& o = trace.stream();
-    o << "step,x,y,heading,stasis,cyclic,gate,patches_left,taste,lsi,rsi,ts,lm,rm,chem_left,"
-         "chem_right\n";
+    o << trace_csv_header();
     const auto& w = model.wiring();
     auto row = [&](const ForagerState& s) {
       if ((s.step & 0x3FF) == 0 && interrupt.flag().load(std::memory_order_relaxed))
         throw Stopped{};
-      o << s.step << ',' << format_double(s.position.x) << ',' << format_double(s.position.y)
-        << ',' << format_double(s.heading) << ',' << format_double(s.stasis.level()) << ','
-        << format_double(s.cycle.level()) << ',' << format_double(s.gate) << ','
-        << s.patches_left << ',' << s.taste << ',' << format_double(s.network.rate[w.lsi])
-        << ',' << format_double(s.network.rate[w.rsi]) << ','
-        << format_double(s.network.rate[w.ts]) << ',' << format_double(s.network.rate[w.lm])
-        << ',' << format_double(s.network.rate[w.rm]) << ',' << format_double(s.chem_left)
-        << ',' << format_double(s.chem_right) << '\n';
+      write_trace_row(o, s, w);
     };
     row(state);
     try {

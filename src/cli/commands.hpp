@@ -28,9 +28,6 @@ struct ReproduceOptions {
 };
 int reproduce(const ReproduceOptions& options);
 
-/// The condition of the table named `name`; InvalidInput naming `flag` and the choices if none.
-Condition condition_or_throw(const std::string& name, const std::string& flag);
-
 struct RunOptions {
   std::string condition;
   std::uint64_t seed = 1;
@@ -89,8 +86,8 @@ struct EvaluateOptions {
   std::string out = "evaluation";
   std::string command_line;
 };
-/// Scores every detector on labelled traces (src/app/evaluation.hpp, docs/detectors.md): writes
-/// DIR/detectors.json and DIR/evaluate.html.
+/// Scores every detector on labelled traces (include/unstuck/evaluation.hpp, docs/detectors.md):
+/// writes DIR/detectors.json and DIR/evaluate.html.
 int evaluate(const EvaluateOptions& options);
 struct BenchmarkOptions {
   std::vector<std::string> families = {"paper", "box-canyon", "maze", "clutter", "rooms"};

@@ -1,12 +1,13 @@
 // `unstuck evaluate`: every detector as an observer on the same labelled forager traces
-// (src/app/evaluation.hpp), written as DIR/detectors.json and DIR/evaluate.html.
+// (include/unstuck/evaluation.hpp), written as DIR/detectors.json and DIR/evaluate.html.
 #include <filesystem>
 #include <iostream>
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "evaluate_figure.hpp"
-#include "evaluation.hpp"
+#include "evaluation_json.hpp"
+#include "experiment_options.hpp"
 #include "figure.hpp"
 #include "journaled_run.hpp"
 #include "scenario_toml.hpp"
@@ -15,22 +16,8 @@
 namespace unstuck::cli {
 
 int evaluate(const EvaluateOptions& opt) {
-  require(opt.window >= 2, "--window", "at least 2 steps", static_cast<double>(opt.window));
-  require(opt.max_steps >= opt.window, "--max-steps",
-          "at least --window (" + std::to_string(opt.window) + " steps)",
-          static_cast<double>(opt.max_steps));
-  EvaluateConfig config;
-  config.trials = opt.trials;
-  config.seed = opt.seed;
-  config.max_steps = opt.max_steps;
-  config.threads = opt.threads;
-  config.labels.window = opt.window;
-  if (opt.conditions.empty()) {
-    config.conditions = paper_conditions();
-  } else {
-    for (const std::string& name : opt.conditions)
-      config.conditions.push_back(condition_or_throw(name, "--conditions"));
-  }
+  const EvaluateConfig config = evaluate_config(
+      {opt.trials, opt.seed, opt.threads, opt.max_steps, opt.window, opt.conditions}, "--");
   const Scenario scenario = apply_settings(
       opt.scenario.empty() ? paper_scenario() : load_scenario(opt.scenario), opt.settings);
   const ForagerModel model(scenario);

@@ -55,22 +55,28 @@ JournalContents adopt_journal_settings(ReproduceOptions& o, std::optional<RunLoc
   return journal;
 }
 
-JournaledRun::JournaledRun(const std::filesystem::path& dir, const JournalHeader& header,
-                           std::optional<JournalContents> resumed)
-    : dir_(dir), path_(dir / kJournalName), header_(header), resumed_(std::move(resumed)) {
-  if (resumed_) {
-    require_same_experiment(resumed_->header, header_, path_.string());
-    finished_before_ = static_cast<long long>(resumed_->finished);
-    writer_.emplace(JournalWriter::append_to(path_, header_, resumed_->valid_bytes));
-    return;
-  }
-  if (std::filesystem::exists(path_) && journal_records_a_run(path_)) {
+namespace {
+
+// The journal of a fresh run (refusing one that holds an unfinished run's) or a resumed one.
+ExperimentJournal open_journal(const std::filesystem::path& dir, const std::filesystem::path& path,
+                               const JournalHeader& header,
+                               std::optional<JournalContents> resumed) {
+  if (resumed) return ExperimentJournal::resume(path, header, std::move(*resumed));
+  if (std::filesystem::exists(path) && journal_records_a_run(path)) {
     throw InvalidInput("--out: " + dir.string() + " holds the journal of an unfinished run (" +
-                       path_.string() + "); finish it with --resume " + dir.string() +
+                       path.string() + "); finish it with --resume " + dir.string() +
                        ", or delete the journal to start over");
   }
-  writer_.emplace(JournalWriter::create(path_, header_));
+  return ExperimentJournal::start(path, header);
 }
+
+}  // namespace
+
+JournaledRun::JournaledRun(const std::filesystem::path& dir, const JournalHeader& header,
+                           std::optional<JournalContents> resumed)
+    : dir_(dir),
+      path_(dir / kJournalName),
+      journal_(open_journal(dir, path_, header, std::move(resumed))) {}
 
 void make_output_directory(const std::filesystem::path& dir, const std::string& flag) {
   std::error_code ec;
@@ -87,39 +93,23 @@ ExperimentResult JournaledRun::run(const ForagerModel& model, const ExperimentCo
   InterruptGuard interrupt;
   const long long total =
       static_cast<long long>(config.conditions.size()) * static_cast<long long>(config.trials);
-  ProgressLine progress(std::cerr, stderr_is_terminal(), total, finished_before_);
-  std::string write_error;
-  ExperimentHooks hooks;
-  if (resumed_) {
-    hooks.known = [this](std::size_t ci, int trial) { return resumed_->at(ci, trial); };
-  }
-  hooks.on_trial = [&](std::size_t ci, int trial, const TrialResult& r) {
-    steps_now_ += r.steps;
-    if (!write_error.empty()) return;
-    try {
-      writer_->append(ci, trial, r);
-      ++finished_now_;
-    } catch (const std::exception& e) {
-      // Without a journal, finished work could be lost: stop as if interrupted, then fail.
-      write_error = e.what();
-      interrupt.flag().store(true);
-    }
-    progress.trial_done(r.steps);
-  };
-  hooks.stop = &interrupt.flag();
+  ProgressLine progress(std::cerr, stderr_is_terminal(), total, journal_.finished_before());
+  const ExperimentHooks hooks = journal_.hooks(
+      interrupt.flag(), [&progress](const TrialResult& r) { progress.trial_done(r.steps); });
   ExperimentResult result = run_experiment(model, config, hooks);
   progress.clear();
-  writer_->sync();
+  journal_.sync();
   signal_ = interrupt.signal();
-  if (!write_error.empty()) throw std::runtime_error(write_error);
+  if (!journal_.error().empty()) throw std::runtime_error(journal_.error());
   return result;
 }
 
 int JournaledRun::report_interrupted(std::ostream& err, const std::string& command_hint) const {
+  const JournalHeader& header = journal_.header();
   const long long total =
-      static_cast<long long>(header_.conditions.size()) * static_cast<long long>(header_.trials);
+      static_cast<long long>(header.conditions.size()) * static_cast<long long>(header.trials);
   err << "unstuck: interrupted by " << signal_label(signal_) << ": "
-      << finished_before_ + finished_now_ << " of " << total << " trials done (" << finished_now_
+      << finished_before() + finished_now() << " of " << total << " trials done (" << finished_now()
       << " in this session), journaled in " << path_.string() << "\nunstuck: "
       << (std::filesystem::exists(dir_ / "results.json")
               ? "the results of the run before it in " + dir_.string() + " are as they were"
@@ -129,10 +119,11 @@ int JournaledRun::report_interrupted(std::ostream& err, const std::string& comma
 }
 
 void JournaledRun::report_kept(std::ostream& err, const std::string& command_hint) const {
+  const JournalHeader& header = journal_.header();
   const long long total =
-      static_cast<long long>(header_.conditions.size()) * static_cast<long long>(header_.trials);
+      static_cast<long long>(header.conditions.size()) * static_cast<long long>(header.trials);
   err << "unstuck: the journal " << path_.string() << " was kept ("
-      << finished_before_ + finished_now_ << " of " << total
+      << finished_before() + finished_now() << " of " << total
       << " trials done); once the cause is fixed, finish the run with: " << command_hint << "\n";
 }
 
@@ -152,7 +143,7 @@ void JournaledRun::replace_previous_results() {
 }
 
 void JournaledRun::completed() {
-  writer_.reset();
+  journal_.close();
   std::error_code ignored;
   std::filesystem::remove(path_, ignored);
 }

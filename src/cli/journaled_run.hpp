@@ -58,20 +58,15 @@ class JournaledRun {
   void completed();
 
   const std::filesystem::path& journal_path() const { return path_; }
-  long long finished_before() const { return finished_before_; }
-  long long finished_now() const { return finished_now_; }
+  long long finished_before() const { return journal_.finished_before(); }
+  long long finished_now() const { return journal_.finished_now(); }
   /// Steps simulated by the trials finished in this session.
-  long long steps_now() const { return steps_now_; }
+  long long steps_now() const { return journal_.steps_now(); }
 
  private:
   std::filesystem::path dir_;
   std::filesystem::path path_;
-  JournalHeader header_;
-  std::optional<JournalContents> resumed_;
-  std::optional<JournalWriter> writer_;
-  long long finished_before_ = 0;
-  long long finished_now_ = 0;
-  long long steps_now_ = 0;
+  ExperimentJournal journal_;
   int signal_ = 0;
 };
 

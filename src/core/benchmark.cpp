@@ -1,7 +1,10 @@
 #include "unstuck/benchmark.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <map>
+#include <mutex>
+#include <thread>
 
 #include "unstuck/random.hpp"
 
@@ -169,6 +172,85 @@ BenchmarkSummary summarize_benchmark(const std::vector<std::vector<BenchmarkRow>
   const std::vector<double> adjusted = holm_adjust(raw);
   for (std::size_t i = 0; i < s.pairs.size(); ++i) s.pairs[i].p_holm = adjusted[i];
   return s;
+}
+
+std::vector<ExperimentResult> run_benchmark_arenas(const std::vector<BenchmarkRunArena>& arenas,
+                                                   const ExperimentConfig& config, int threads,
+                                                   const BenchmarkHooks& hooks) {
+  std::atomic<bool> own_stop{false};
+  std::atomic<bool>& stop = hooks.stop != nullptr ? *hooks.stop : own_stop;
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int wanted = threads > 0 ? threads : hardware;
+  const int workers = std::max(1, std::min<int>(wanted, static_cast<int>(arenas.size())));
+  ExperimentConfig each = config;
+  each.threads = std::max(1, wanted / workers);
+  std::vector<ExperimentResult> results(arenas.size());
+  std::mutex mutex;  // every arena's on_trial, and `failure`
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (;;) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= arenas.size() || stop.load()) return;
+      ExperimentHooks h = hooks.arena ? hooks.arena(k) : ExperimentHooks{};
+      if (h.on_trial) {
+        h.on_trial = [&mutex, on_trial = std::move(h.on_trial)](std::size_t ci, int t,
+                                                                const TrialResult& r) {
+          std::lock_guard<std::mutex> hold(mutex);
+          on_trial(ci, t, r);
+        };
+      }
+      h.stop = &stop;
+      try {
+        results[k] = run_experiment(*arenas[k].model, each, h);
+      } catch (...) {
+        std::lock_guard<std::mutex> hold(mutex);
+        if (!failure) failure = std::current_exception();
+        stop.store(true);
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+bool benchmark_complete(const std::vector<ExperimentResult>& results) {
+  bool complete = true;
+  for (const ExperimentResult& r : results)
+    complete = complete && r.complete && !r.conditions.empty();
+  return complete;
+}
+
+BenchmarkOutcome benchmark_outcome(const std::vector<BenchmarkRunArena>& arenas,
+                                   const std::vector<ExperimentResult>& results,
+                                   const ExperimentConfig& config,
+                                   const std::vector<ArenaFamily>& families, int arenas_per_family,
+                                   double wall_seconds) {
+  BenchmarkOutcome b;
+  b.seed = config.seed;
+  b.families = families;
+  b.arenas_per_family = arenas_per_family;
+  b.trials = config.trials;
+  b.max_steps = config.max_steps;
+  b.conditions = config.conditions;
+  b.wall_seconds = wall_seconds;
+  for (std::size_t k = 0; k < arenas.size(); ++k) {
+    b.arenas.push_back(arenas[k].arena);
+    b.arena_files.push_back(arenas[k].file);
+    b.scenario_hashes.push_back(arenas[k].scenario_hash);
+    std::vector<BenchmarkRow> rows;
+    for (const ConditionResult& cr : results[k].conditions)
+      rows.push_back(benchmark_row(arenas[k].arena, cr));
+    b.rows.push_back(std::move(rows));
+    b.total_steps += results[k].total_steps;
+  }
+  b.summary = summarize_benchmark(b.rows, b.seed);
+  return b;
 }
 
 }  // namespace unstuck

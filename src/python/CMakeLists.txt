@@ -15,27 +15,13 @@ endif()
 set(nanobind_DIR "${nanobind_cmake_dir}" CACHE PATH "nanobind's CMake directory" FORCE)
 find_package(nanobind CONFIG REQUIRED)
 
-# Scenario files and --set (scenario_toml.cpp) and results.json (results_json.cpp) are the
-# command line's own code, compiled into the extension too; so it needs toml++ and nlohmann's
-# JSON (both header libraries here: the wheel then depends on no shared library of theirs).
-if(NOT UNSTUCK_BUILD_CLI)
-  find_package(tomlplusplus REQUIRED)
-  find_package(nlohmann_json REQUIRED)
-  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS -DTOML_HEADER_ONLY=1)
-  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_LINK_LIBRARIES "")
-endif()
-set(app_dir "${PROJECT_SOURCE_DIR}/src/app")
-
-# The detectors and the simulation core are compiled into the extension position-independent
-# (they are static libraries of the rest of the build).
-set_target_properties(unstuck_detectors unstuck_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The detectors, the simulation core and the I/O library (scenario files and --set, results.json,
+# benchmark.json, detectors.json, the trace's columns) are compiled into the extension
+# position-independent (they are static libraries of the rest of the build).
+set_target_properties(unstuck_detectors unstuck_core unstuck_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp
                     gym_binding.cpp)
-target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core)
-target_sources(_unstuck PRIVATE ${app_dir}/input_file.cpp ${app_dir}/results_json.cpp
-                                ${app_dir}/scenario_toml.cpp ${app_dir}/toml_guard.cpp)
-target_include_directories(_unstuck PRIVATE ${app_dir})
-target_link_libraries(_unstuck PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core unstuck_io)
 # gym_binding.cpp steps ForagerBatch (src/core/forager_batch.hpp, internal to the core).
 target_include_directories(_unstuck PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 install(TARGETS _unstuck LIBRARY DESTINATION unstuck COMPONENT python)
@@ -55,12 +41,10 @@ endif()
 if(UNSTUCK_PY_CAIRO_FOUND)
   add_library(unstuck_py_render STATIC
     ${PROJECT_SOURCE_DIR}/src/render/arena_figure.cpp ${PROJECT_SOURCE_DIR}/src/render/plot.cpp
-    ${PROJECT_SOURCE_DIR}/src/render/path_record.cpp ${PROJECT_SOURCE_DIR}/src/app/csv.cpp
-    ${PROJECT_SOURCE_DIR}/src/app/input_file.cpp)
+    ${PROJECT_SOURCE_DIR}/src/render/path_record.cpp)
   set_target_properties(unstuck_py_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(unstuck_py_render PUBLIC ${PROJECT_SOURCE_DIR}/src/render
-                                                      ${PROJECT_SOURCE_DIR}/src/app)
-  target_link_libraries(unstuck_py_render PUBLIC unstuck_core PkgConfig::UNSTUCK_PY_CAIRO)
+  target_include_directories(unstuck_py_render PUBLIC ${PROJECT_SOURCE_DIR}/src/render)
+  target_link_libraries(unstuck_py_render PUBLIC unstuck_io PkgConfig::UNSTUCK_PY_CAIRO)
   target_link_libraries(_unstuck PRIVATE unstuck_py_render)
   target_compile_definitions(_unstuck PRIVATE UNSTUCK_PYTHON_RENDER=1)
 endif()

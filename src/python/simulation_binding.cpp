@@ -11,6 +11,7 @@
 #include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -23,11 +24,18 @@
 #include <utility>
 #include <vector>
 
+#include "benchmark_json.hpp"
+#include "benchmark_setup.hpp"
+#include "evaluation_json.hpp"
+#include "experiment_options.hpp"
 #include "results_json.hpp"
 #include "scenario_toml.hpp"
+#include "trace_columns.hpp"
 #include "unstuck/arena_families.hpp"
+#include "unstuck/benchmark.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/evaluation.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
 #include "unstuck/trial.hpp"
@@ -164,47 +172,25 @@ nb::object column(std::vector<T>&& values) {
   return nb::cast(nb::ndarray<nb::numpy, T, nb::ndim<1>>(owned->data(), 1, shape, owner));
 }
 
-// The columns of `unstuck run --trace`, one row per step from the start (step 0).
+// The columns of `unstuck run --trace` (src/app/trace_columns.hpp), one row per step from the
+// start (step 0): whole-number columns as int64 arrays, the others as float64.
 struct Trace {
-  std::vector<std::int64_t> step, patches_left;
-  std::vector<double> x, y, heading, stasis, cyclic, gate, taste, lsi, rsi, ts, lm, rm, chem_left,
-      chem_right;
+  std::array<std::vector<double>, kTraceColumns> values;
   void add(const ForagerState& s, const ForagerModel::Wiring& w) {
-    step.push_back(s.step);
-    x.push_back(s.position.x);
-    y.push_back(s.position.y);
-    heading.push_back(s.heading);
-    stasis.push_back(s.stasis.level());
-    cyclic.push_back(s.cycle.level());
-    gate.push_back(s.gate);
-    patches_left.push_back(s.patches_left);
-    taste.push_back(s.taste);
-    lsi.push_back(s.network.rate[w.lsi]);
-    rsi.push_back(s.network.rate[w.rsi]);
-    ts.push_back(s.network.rate[w.ts]);
-    lm.push_back(s.network.rate[w.lm]);
-    rm.push_back(s.network.rate[w.rm]);
-    chem_left.push_back(s.chem_left);
-    chem_right.push_back(s.chem_right);
+    for (std::size_t c = 0; c < kTraceColumns; ++c)
+      values[c].push_back(trace_columns()[c].value(s, w));
   }
   nb::dict arrays() && {
     nb::dict d;
-    d["step"] = column(std::move(step));
-    d["x"] = column(std::move(x));
-    d["y"] = column(std::move(y));
-    d["heading"] = column(std::move(heading));
-    d["stasis"] = column(std::move(stasis));
-    d["cyclic"] = column(std::move(cyclic));
-    d["gate"] = column(std::move(gate));
-    d["patches_left"] = column(std::move(patches_left));
-    d["taste"] = column(std::move(taste));
-    d["lsi"] = column(std::move(lsi));
-    d["rsi"] = column(std::move(rsi));
-    d["ts"] = column(std::move(ts));
-    d["lm"] = column(std::move(lm));
-    d["rm"] = column(std::move(rm));
-    d["chem_left"] = column(std::move(chem_left));
-    d["chem_right"] = column(std::move(chem_right));
+    for (std::size_t c = 0; c < kTraceColumns; ++c) {
+      const TraceColumn& col = trace_columns()[c];
+      if (col.kind == TraceKind::count) {
+        std::vector<std::int64_t> whole(values[c].begin(), values[c].end());
+        d[col.name] = column(std::move(whole));
+      } else {
+        d[col.name] = column(std::move(values[c]));
+      }
+    }
     return d;
   }
 };
@@ -287,19 +273,13 @@ std::string reproduce_json(const std::optional<std::vector<std::string>>& condit
                            const PyScenario* scenario, int lanes, int threads,
                            const std::string& starts_name_arg, const std::string& command) {
   ExperimentConfig config;
-  config.trials = trials;
-  config.seed = seed;
-  config.max_steps = max_steps;
-  config.threads = threads;
-  config.lanes = lanes;
-  config.starts = starts_arg(starts_name_arg);
-  if (conditions) {
-    config.conditions.clear();
-    for (const std::string& name : *conditions)
-      config.conditions.push_back(condition_arg(name, "conditions"));
-  }
   try {
-    config.validate();
+    // An empty list names no condition (None gives the default ones).
+    if (conditions && conditions->empty())
+      throw InvalidInput("conditions: expected at least one condition");
+    config = experiment_config({trials, seed, threads, lanes, max_steps,
+                                conditions.value_or(std::vector<std::string>{}), starts_name_arg},
+                               paper_conditions(), "");
   } catch (const InvalidInput& e) {
     throw nb::value_error(e.what());
   }
@@ -316,6 +296,76 @@ std::string reproduce_json(const std::optional<std::vector<std::string>>& condit
   return interruptible(stop, [&] {
     const ExperimentResult result = run_experiment(*model, config, hooks);
     return results_to_json(result, command, scenario_hash(scenario_to_toml(s))).dump(2);
+  });
+}
+
+// The benchmark as the text of benchmark.json (src/app/benchmark_json.cpp): the arenas drawn and
+// run as `unstuck benchmark` runs them (src/app/benchmark_setup.hpp, run_benchmark_arenas), with
+// no journal and no files.
+std::string benchmark_json(const std::vector<std::string>& families, int arenas, int trials,
+                           long long max_steps, std::uint64_t seed,
+                           const std::optional<std::vector<std::string>>& conditions,
+                           const std::vector<std::string>& settings, int lanes, int threads,
+                           const std::string& command) {
+  std::optional<PreparedBenchmark> prepared;
+  try {
+    if (conditions && conditions->empty())
+      throw InvalidInput("conditions: expected at least one condition");
+    require(threads >= 0, "threads", "0 (all cores) or more", threads);
+    BenchmarkSettings b;
+    b.families = families;
+    b.arenas = arenas;
+    b.trials = trials;
+    b.max_steps = max_steps;
+    b.seed = seed;
+    b.conditions = conditions.value_or(std::vector<std::string>{});
+    b.settings = settings;
+    b.lanes = lanes;
+    prepared.emplace(prepare_benchmark(b, ""));
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
+  std::atomic<bool> stop{false};
+  return interruptible(stop, [&] {
+    const auto started = std::chrono::steady_clock::now();
+    BenchmarkHooks hooks;
+    hooks.stop = &stop;
+    const std::vector<BenchmarkRunArena> run = prepared->run_arenas();
+    const std::vector<ExperimentResult> results =
+        run_benchmark_arenas(run, prepared->config, threads, hooks);
+    if (!benchmark_complete(results)) return std::string();  // stopped: KeyboardInterrupt
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const BenchmarkOutcome outcome =
+        benchmark_outcome(run, results, prepared->config, prepared->families, arenas, wall);
+    return benchmark_to_json(outcome, command).dump(2);
+  });
+}
+
+// The detectors' evaluation as the text of detectors.json (src/app/evaluation_json.cpp), as
+// `unstuck evaluate` computes it.
+std::string evaluate_json(const std::optional<std::vector<std::string>>& conditions, int trials,
+                          std::uint64_t seed, long long max_steps, long long window,
+                          const PyScenario* scenario, int threads, const std::string& command) {
+  EvaluateConfig config;
+  try {
+    if (conditions && conditions->empty())
+      throw InvalidInput("conditions: expected at least one condition");
+    config = evaluate_config(
+        {trials, seed, threads, max_steps, window, conditions.value_or(std::vector<std::string>{})},
+        "");
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
+  std::optional<ForagerModel> model;
+  try {
+    model.emplace(scenario_or_paper(scenario));
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(("scenario: " + std::string(e.what())).c_str());
+  }
+  std::atomic<bool> stop{false};  // the evaluation runs to its end; Ctrl-C is seen then
+  return interruptible(stop, [&] {
+    return evaluation_to_json(evaluate_detectors(*model, config), command).dump(2);
   });
 }
 
@@ -437,6 +487,15 @@ void bind_simulation(nb::module_& m) {
         "lanes"_a = 0, "threads"_a = 0, "starts"_a = "independent", "command"_a = "",
         "The experiment as the text of results.json (unstuck.reproduce parses it). Runs without\n"
         "the GIL; Ctrl-C stops it (KeyboardInterrupt).");
+  m.def("_benchmark_json", &benchmark_json, nb::kw_only(), "families"_a, "arenas"_a, "trials"_a,
+        "max_steps"_a, "seed"_a, "conditions"_a = nb::none(), "settings"_a, "lanes"_a, "threads"_a,
+        "command"_a,
+        "The benchmark as the text of benchmark.json (unstuck.benchmark parses it). Runs without\n"
+        "the GIL; Ctrl-C stops it (KeyboardInterrupt).");
+  m.def("_evaluate_json", &evaluate_json, nb::kw_only(), "conditions"_a = nb::none(), "trials"_a,
+        "seed"_a, "max_steps"_a, "window"_a, "scenario"_a = nb::none(), "threads"_a, "command"_a,
+        "The detectors' evaluation as the text of detectors.json (unstuck.evaluate parses it).\n"
+        "Runs without the GIL.");
 }
 
 }  // namespace unstuck::python

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "evaluation.hpp"
+#include "unstuck/evaluation.hpp"
 
 namespace unstuck::render {
 

@@ -8,6 +8,7 @@
 
 #include "csv.hpp"
 #include "input_file.hpp"
+#include "trace_columns.hpp"
 #include "unstuck/error.hpp"
 
 namespace unstuck::render {
@@ -27,16 +28,18 @@ PathRecorder::PathRecorder(const ForagerModel& model, const ForagerState& start)
 }
 
 void PathRecorder::add(const ForagerState& s) {
+  // The trace's columns (src/app/trace_columns.hpp), as read_trace reads them back.
+  const auto field = [&](TraceField f) { return static_cast<float>(trace_value(f, s, wiring_)); };
   PathSample p;
-  p.x = static_cast<float>(s.position.x);
-  p.y = static_cast<float>(s.position.y);
-  p.heading = static_cast<float>(s.heading);
-  p.gate = static_cast<float>(s.gate);
-  p.stasis = static_cast<float>(s.stasis.level());
-  p.cyclic = static_cast<float>(s.cycle.level());
-  p.lsi = static_cast<float>(s.network.rate[wiring_.lsi]);
-  p.rsi = static_cast<float>(s.network.rate[wiring_.rsi]);
-  p.ts = static_cast<float>(s.network.rate[wiring_.ts]);
+  p.x = field(TraceField::x);
+  p.y = field(TraceField::y);
+  p.heading = field(TraceField::heading);
+  p.gate = field(TraceField::gate);
+  p.stasis = field(TraceField::stasis);
+  p.cyclic = field(TraceField::cyclic);
+  p.lsi = field(TraceField::lsi);
+  p.rsi = field(TraceField::rsi);
+  p.ts = field(TraceField::ts);
   p.patches_left = s.patches_left;
   record_.samples.push_back(p);
   last_patches_ = s.patches;
@@ -64,23 +67,25 @@ PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenari
   std::vector<std::string> header;
   if (!csv.next(header))
     throw InvalidInput(name + ": empty file (expected the header of `unstuck run --trace`)");
-  auto column = [&](const char* col) -> std::optional<std::size_t> {
+  auto column = [&](TraceField f) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == col) return i;
+      if (header[i] == trace_column(f).name) return i;
     return std::nullopt;
   };
-  auto required = [&](const char* col) {
-    const auto c = column(col);
+  auto required = [&](TraceField f) {
+    const auto c = column(f);
     if (!c)
-      throw InvalidInput(name + ":" + std::to_string(csv.line()) + ": no column '" + col +
+      throw InvalidInput(name + ":" + std::to_string(csv.line()) + ": no column '" +
+                         trace_column(f).name +
                          "' (expected a trace written by `unstuck run --trace`)");
     return *c;
   };
-  const std::size_t c_step = required("step"), c_x = required("x"), c_y = required("y"),
-                    c_gate = required("gate"), c_stasis = required("stasis"),
-                    c_cyclic = required("cyclic"), c_left = required("patches_left");
-  const auto c_heading = column("heading"), c_lsi = column("lsi"), c_rsi = column("rsi"),
-             c_ts = column("ts");
+  using F = TraceField;
+  const std::size_t c_step = required(F::step), c_x = required(F::x), c_y = required(F::y),
+                    c_gate = required(F::gate), c_stasis = required(F::stasis),
+                    c_cyclic = required(F::cyclic), c_left = required(F::patches_left);
+  const auto c_heading = column(F::heading), c_lsi = column(F::lsi), c_rsi = column(F::rsi),
+             c_ts = column(F::ts);
 
   PathRecord r;
   for (const PatchDef& d : scenario.arena.patches) {

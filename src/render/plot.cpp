@@ -55,16 +55,6 @@ void draw_text(cairo_t* cr, double x, double y, const std::string& text, double 
   cairo_new_path(cr);  // show_text leaves a current point a later arc would join
 }
 
-std::string with_commas(long long value) {
-  std::string digits = std::to_string(value < 0 ? -value : value);
-  std::string out;
-  for (std::size_t i = 0; i < digits.size(); ++i) {
-    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
-    out += digits[i];
-  }
-  return (value < 0 ? "-" : "") + out;
-}
-
 namespace {
 
 double axis_fraction(const Axis& a, double v) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "number_text.hpp"
+
 namespace unstuck::render {
 
 struct Rgb {
@@ -46,9 +48,6 @@ void draw_text(cairo_t* cr, double x, double y, const std::string& text, double 
                HAlign h = HAlign::left, VAlign v = VAlign::baseline, bool bold = false,
                double angle = 0.0);
 double text_width(cairo_t* cr, const std::string& text, double size, bool bold = false);
-
-/// Thousands separators: 25868 -> "25,868".
-std::string with_commas(long long value);
 
 /// One axis: a linear or log10 mapping of [lo, hi] to the plot's extent.
 struct Axis {

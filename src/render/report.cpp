@@ -59,7 +59,7 @@ std::string html_escape(const std::string& text) {
 namespace {
 
 std::string steps_text(double v) {
-  return std::isfinite(v) ? with_commas(std::llround(v)) : "&ndash;";
+  return with_commas(v, "&ndash;");
 }
 std::string steps_text(const std::optional<double>& v) {
   return v ? steps_text(*v) : "&ndash;";

@@ -3,11 +3,11 @@
 // under test is consulted), every detector runs as an observer on the same traces (observing
 // never changes a trajectory), and each is scored over a sweep of its threshold: the latency
 // from the onset of a stuck or looping episode, and the share of productive time it flags.
-// docs/detectors.md gives the rules, the baselines' sources and the results.
+// docs/detectors.md gives the rules, the baselines' sources and the results. Pure computation:
+// detectors.json is written by the I/O library (src/app/evaluation_json.hpp).
 #pragma once
 
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -113,15 +113,13 @@ struct EvaluationResult {
 };
 
 /// Runs the traces (trials of each condition from trial_seed(seed, condition, trial), as
-/// reproduce's with independent starts), labels them and scores every detector. Throws
-/// InvalidInput naming the field of an invalid config.
+/// reproduce's with independent starts), labels them and scores every detector, on
+/// config.threads threads (the result is the same at any count). Throws InvalidInput naming
+/// the field of an invalid config.
 EvaluationResult evaluate_detectors(const ForagerModel& model, const EvaluateConfig& config);
 
 /// Nearest-rank quantile q in (0, 1] of latencies (infinity for episodes never detected);
 /// infinity if it falls on one.
 double latency_quantile(std::vector<double> latencies, double q);
-
-/// detectors.json: the configuration, the labels' counts and every detector's sweep.
-nlohmann::ordered_json evaluation_to_json(const EvaluationResult& r, const std::string& command);
 
 }  // namespace unstuck

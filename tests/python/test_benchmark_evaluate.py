@@ -1,0 +1,98 @@
+"""unstuck.benchmark and unstuck.evaluate against the CLI: the same small arguments give the same
+benchmark.json and detectors.json (parsed), but for the clock and the command line; and bad
+arguments raise TypeError or ValueError naming them."""
+
+from __future__ import annotations
+
+import json
+import shlex
+import subprocess
+
+import pytest
+
+import unstuck
+
+# What differs between two runs of the same benchmark: the clock, and how it was asked for.
+VOLATILE = {"wall_seconds", "command"}
+
+
+def cli(unstuck_bin, *args, timeout=300):
+    return subprocess.run([str(unstuck_bin), *args], check=True, capture_output=True, text=True,
+                          timeout=timeout).stdout
+
+
+def without(doc, keys):
+    return {k: v for k, v in doc.items() if k not in keys}
+
+
+def test_benchmark_is_unstuck_benchmark(unstuck_bin, tmp_path):
+    mine = unstuck.benchmark(families=["paper", "maze"], arenas=2, trials=2, max_steps=3000,
+                             seed=4, conditions=["reactive", "stasis+cyclic"],
+                             settings=["body.k_v=1.2"], threads=2, lanes=1)
+    words = shlex.split(mine["command"])
+    assert words[:2] == ["unstuck", "benchmark"]
+    assert "--set" in words and "body.k_v=1.2" in words
+    cli(unstuck_bin, *words[1:], "--out", str(tmp_path / "out"))
+    theirs = json.loads((tmp_path / "out/benchmark.json").read_text())
+    assert list(mine) == list(theirs)
+    assert without(mine, VOLATILE) == without(theirs, VOLATILE)
+    assert [a["family"] for a in mine["arenas"]] == ["paper", "maze", "maze"]
+    assert mine["total_steps"] > 0
+    # Threads and lanes change nothing; the settings do.
+    again = unstuck.benchmark(families=["paper", "maze"], arenas=2, trials=2, max_steps=3000,
+                              seed=4, conditions=["reactive", "stasis+cyclic"],
+                              settings=["body.k_v=1.2"], threads=1, lanes=0)
+    assert without(again, VOLATILE) == without(mine, VOLATILE)
+    plain = unstuck.benchmark(families=["paper", "maze"], arenas=2, trials=2, max_steps=3000,
+                              seed=4, conditions=["reactive", "stasis+cyclic"], threads=2)
+    assert [a["scenario_hash"] for a in plain["arenas"]] != \
+        [a["scenario_hash"] for a in mine["arenas"]]
+
+
+def test_evaluate_is_unstuck_evaluate(unstuck_bin, tmp_path):
+    scenario = unstuck.Scenario.paper().set("detectors.gate.tau_sigma", 0.4)
+    mine = unstuck.evaluate(conditions=["reactive", "stasis+cyclic"], trials=2, seed=3,
+                            max_steps=4000, window=500, scenario=scenario, threads=2)
+    words = shlex.split(mine["command"])
+    assert words[:2] == ["unstuck", "evaluate"]
+    cli(unstuck_bin, *words[1:], "--out", str(tmp_path / "out"))
+    theirs = json.loads((tmp_path / "out/detectors.json").read_text())
+    assert list(mine) == list(theirs)
+    assert without(mine, {"command"}) == without(theirs, {"command"})
+    assert mine["traces"] == 4
+    stasis = next(d for d in mine["detectors"] if d["name"] == "stasis")
+    assert stasis["default_threshold"] == 0.4  # the scenario's tau_sigma
+    again = unstuck.evaluate(conditions=["reactive", "stasis+cyclic"], trials=2, seed=3,
+                             max_steps=4000, window=500, scenario=scenario, threads=1)
+    assert without(again, {"command"}) == without(mine, {"command"})
+
+
+@pytest.mark.parametrize(
+    "call, error, message",
+    [(lambda: unstuck.benchmark(families=["paper", "cave"]), ValueError,
+      r"^families: unknown arena family 'cave'"),
+     (lambda: unstuck.benchmark(families=["maze", "maze"]), ValueError,
+      r"^families: expected each family once"),
+     (lambda: unstuck.benchmark(families="maze"), TypeError, r"^families: expected a list"),
+     (lambda: unstuck.benchmark(arenas=0), ValueError, r"^arenas: expected at least 1, got 0"),
+     (lambda: unstuck.benchmark(trials="2"), TypeError, r"^trials: expected an int, got str"),
+     (lambda: unstuck.benchmark(conditions=["x"]), ValueError,
+      r"^conditions: unknown condition 'x'"),
+     (lambda: unstuck.benchmark(conditions=[]), ValueError,
+      r"^conditions: expected at least one condition"),
+     (lambda: unstuck.benchmark(lanes=3, arenas=1, trials=1), ValueError,
+      r"^lanes: expected 0, 1, 4 or 8"),
+     (lambda: unstuck.benchmark(settings=["body.nope=1"]), ValueError, r"body\.nope"),
+     (lambda: unstuck.benchmark(seed=-1), ValueError, r"^seed: expected at least 0"),
+     (lambda: unstuck.evaluate(window=1), ValueError, r"^window: expected at least 2"),
+     (lambda: unstuck.evaluate(max_steps=100, window=500), ValueError,
+      r"^max_steps: expected at least window \(500 steps\), got 100"),
+     (lambda: unstuck.evaluate(conditions=["stasis", "x"]), ValueError,
+      r"^conditions: unknown condition 'x'"),
+     (lambda: unstuck.evaluate(threads=1.5), TypeError, r"^threads: expected an int, got float"),
+     (lambda: unstuck.evaluate(scenario="paper"), TypeError,
+      r"^scenario: expected an unstuck.Scenario")],
+)
+def test_bad_arguments_name_them(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
