@@ -15,6 +15,7 @@
 #include "condition_text.hpp"
 #include "figure_set.hpp"
 #include "journal.hpp"
+#include "recorded_figures.hpp"
 #include "report.hpp"
 #include "results_json.hpp"
 #include "scratch_dir.hpp"
@@ -361,7 +362,7 @@ TEST_F(AddedRows, TheFiguresAndTheReportShowThem) {
   const ExperimentResult r = run_experiment(model_, c);
   std::set<std::string> ids;
   std::string twin_caption, noise_caption, twin_timeline_title;
-  render::for_each_experiment_figure(model_, r, [&](const render::FigureSpec& f) {
+  render::testing::for_each_recorded_figure(model_, r, [&](const render::FigureSpec& f) {
     ids.insert(f.id);
     if (f.id == "path-twin") twin_caption = f.caption;
     if (f.id == "path-cyclic+noise") noise_caption = f.caption;

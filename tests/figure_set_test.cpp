@@ -9,6 +9,7 @@
 #include "atomic_file.hpp"
 #include "condition_names.hpp"
 #include "figure.hpp"
+#include "recorded_figures.hpp"
 #include "render_fixtures.hpp"
 
 namespace unstuck::render {
@@ -55,7 +56,7 @@ TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
   const ExperimentResult result = run_experiment(model, cfg);
   TempDir dir;
   std::set<std::string> ids;
-  for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
+  testing::for_each_recorded_figure(model, result, [&](const FigureSpec& f) {
     ids.insert(f.id);
     EXPECT_FALSE(f.title.empty());
     EXPECT_NE(f.caption.find("seed"), std::string::npos) << f.id << ": " << f.caption;
@@ -102,7 +103,7 @@ TEST(ExperimentFigures, PathCaptionNamesTheTypicalTrialAndItsSeed) {
   const std::string seed =
       std::to_string(trial_seed(4, unstuck::testing::condition("stasis+cyclic"), trial));
   int paths = 0;
-  for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
+  testing::for_each_recorded_figure(model, result, [&](const FigureSpec& f) {
     if (f.id != "path-stasis+cyclic") return;
     ++paths;
     EXPECT_NE(f.caption.find("trial " + std::to_string(trial)), std::string::npos) << f.caption;
@@ -125,7 +126,7 @@ TEST(ExperimentFigures, SharedStartsAreNamedInThePathCaptions) {
     cfg.starts = starts;
     const ExperimentResult result = run_experiment(model, cfg);
     int paths = 0;
-    for_each_experiment_figure(model, result, [&](const FigureSpec& f) {
+    testing::for_each_recorded_figure(model, result, [&](const FigureSpec& f) {
       if (f.id == "arena") {
         const std::uint64_t seed = start_seed(4, unstuck::testing::condition("stasis"), 0, starts);
         EXPECT_NE(f.caption.find("start seed " + std::to_string(seed)), std::string::npos)

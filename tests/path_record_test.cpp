@@ -7,6 +7,7 @@
 #include "atomic_file.hpp"
 #include "condition_names.hpp"
 #include "figure_set.hpp"
+#include "recorded_figures.hpp"
 #include "render_fixtures.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/error.hpp"
@@ -74,7 +75,7 @@ TEST(ReadTrace, ReadsBackWhatRunTraceWrote) {
     const PathRecord read = read_trace(dir / "t.csv", s);
     // A real trace fits the scenario it was recorded in (walls, barrier, eating).
     EXPECT_NO_THROW(check_trace_fits(read, s, "t.csv", "tiny.toml"));
-    const PathRecord live = record_trial(
+    const PathRecord live = testing::record_trial(
         model, unstuck::testing::condition("stasis+cyclic"),
         make_trial_state(model, 5, unstuck::testing::condition("stasis+cyclic"), trial,
                          Starts::independent),

@@ -24,6 +24,7 @@
 #include "benchmark_report.hpp"
 #include "benchmark_setup.hpp"
 #include "commands.hpp"
+#include "figures.hpp"
 #include "input_file.hpp"
 #include "interrupt.hpp"
 #include "journal.hpp"
@@ -177,7 +178,7 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     const int trial = render::typical_trial(cr);
     const TrialResult& t = cr.runs[static_cast<std::size_t>(trial)];
     const ForagerModel& model = *arenas[k].model;
-    const render::PathRecord record = render::record_trial(
+    const render::PathRecord record = record_trial(
         model, cr.condition,
         make_trial_state(model, b.seed, cr.condition, trial, Starts::independent), b.max_steps,
         t.steps);

@@ -106,6 +106,23 @@ void check_figure_path(const std::string& path, const std::string& flag) {
                        "': unknown figure format (expected a file name ending in .svg or .png)");
 }
 
+render::PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
+                                long long max_steps, long long expected_steps) {
+  render::PathRecorder recorder(model, state);
+  recorder.reserve(static_cast<std::size_t>(std::max(expected_steps, 0LL)) + 1);
+  run_trial(model, condition, state, max_steps, recorder);
+  return recorder.take();
+}
+
+render::RecordedFigureTrial record_figure_trial(const ForagerModel& model,
+                                                const render::FigureTrial& trial,
+                                                long long max_steps) {
+  const ForagerState start = make_trial_state(model, trial.experiment_seed, trial.condition,
+                                              trial.trial, trial.starts);
+  return render::prepare_figure_trial(
+      model, trial, record_trial(model, trial.condition, start, max_steps, trial.steps));
+}
+
 void write_figures_and_report(const ForagerModel& model, const ExperimentResult& result,
                               const std::filesystem::path& out, const std::string& command_line,
                               const std::string& scenario_label, int threads) {
@@ -153,12 +170,12 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
     if (workers > 0) {
       for (const render::FigureTrial& t : trials)
         recorded.push_back(pool.run([&model, &t, &result] {
-          return render::record_figure_trial(model, t, result.config.max_steps);
+          return record_figure_trial(model, t, result.config.max_steps);
         }));
     }
     const render::FigureTrialSource source = [&](std::size_t i) {
       if (workers > 0) return recorded.at(i).get();
-      return render::record_figure_trial(model, trials.at(i), result.config.max_steps);
+      return record_figure_trial(model, trials.at(i), result.config.max_steps);
     };
     try {
       render::for_each_experiment_figure(

@@ -67,14 +67,6 @@ int typical_trial(const ConditionResult& result) {
   return first_trial[best];
 }
 
-PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
-                        long long max_steps, long long expected_steps) {
-  PathRecorder recorder(model, state);
-  recorder.reserve(static_cast<std::size_t>(std::max(expected_steps, 0LL)) + 1);
-  run_trial(model, condition, state, max_steps, recorder);
-  return recorder.take();
-}
-
 std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result) {
   std::vector<FigureTrial> trials;
   for (const ConditionResult& c : result.conditions) {
@@ -90,14 +82,9 @@ std::vector<FigureTrial> experiment_figure_trials(const ExperimentResult& result
   return trials;
 }
 
-RecordedFigureTrial record_figure_trial(const ForagerModel& model, const FigureTrial& trial,
-                                        long long max_steps) {
-  RecordedFigureTrial r{
-      record_trial(model, trial.condition,
-                   make_trial_state(model, trial.experiment_seed, trial.condition, trial.trial,
-                                    trial.starts),
-                   max_steps, trial.steps),
-      {}};
+RecordedFigureTrial prepare_figure_trial(const ForagerModel& model, const FigureTrial& trial,
+                                         PathRecord record) {
+  RecordedFigureTrial r{std::move(record), {}};
   r.path = prepare_path_drawing(arena_frame(model.scenario()), model.scenario(), r.record);
   if (!trial.timeline) std::vector<PathSample>().swap(r.record.samples);
   return r;
@@ -137,14 +124,6 @@ std::string outcome_text(const PathRecord& record, const TrialResult& r, long lo
     return s + " before its state became non-finite at step " + with_commas(r.fault_step) + ".";
   s += " and was cut off at the step limit of " + with_commas(max_steps) + " steps";
   return s + " (failure: " + std::string(failure_name(r.failure)) + ").";
-}
-
-void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
-                                const std::function<void(const FigureSpec&)>& emit) {
-  const std::vector<FigureTrial> trials = experiment_figure_trials(result);
-  for_each_experiment_figure(model, result, emit, [&](std::size_t i) {
-    return record_figure_trial(model, trials.at(i), result.config.max_steps);
-  });
 }
 
 void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,

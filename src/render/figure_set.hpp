@@ -1,5 +1,7 @@
 // The figures of an experiment (what `unstuck reproduce` draws), and the path figure of one
-// trial: which trial stands for a condition, its captions, and its drawing functions.
+// trial: which trial stands for a condition, its captions, and its drawing functions. The
+// figures draw recorded trials: the caller runs them again (src/cli/figures.hpp records them)
+// and hands the records over; nothing here simulates.
 #pragma once
 
 #include <cstdint>
@@ -28,12 +30,6 @@ struct FigureSpec {
 /// failure class (ties to the class seen first).
 int typical_trial(const ConditionResult& result);
 
-/// Runs a trial of `condition` from `state` (e.g. make_trial_state's: trials are
-/// deterministic), recording every step; `expected_steps` (its known length, if any) sizes the
-/// record up front.
-PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
-                        long long max_steps, long long expected_steps = 0);
-
 /// The path figure of a recorded trial.
 FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std::string id,
                        std::string title, std::string caption);
@@ -45,7 +41,7 @@ FigureSpec path_figure(const ForagerModel& model, const PathDrawing& path, std::
 std::string outcome_text(const PathRecord& record, const TrialResult& result,
                          long long max_steps);
 
-/// A trial that the experiment's figures draw, run again from its seed.
+/// A trial that the experiment's figures draw, to be run again from its seed by the caller.
 struct FigureTrial {
   Condition condition;
   int trial = 0;
@@ -65,12 +61,14 @@ struct RecordedFigureTrial {
   PathDrawing path;
 };
 
-/// Records `trial` again and prepares its path. Touches no Cairo state (it measures and draws
-/// nothing), so it may run on any thread.
-RecordedFigureTrial record_figure_trial(const ForagerModel& model, const FigureTrial& trial,
-                                        long long max_steps);
+/// The record of `trial` (its steps from make_trial_state, as the caller ran it again) made
+/// ready to draw: its path prepared, and its samples dropped unless trial.timeline. Touches no
+/// Cairo state (it measures and draws nothing), so it may run on any thread.
+RecordedFigureTrial prepare_figure_trial(const ForagerModel& model, const FigureTrial& trial,
+                                         PathRecord record);
 
-/// Supplies experiment_figure_trials(result)[i] recorded; called once for each i, in order.
+/// Supplies experiment_figure_trials(result)[i] recorded (prepare_figure_trial of its record);
+/// called once for each i, in order.
 using FigureTrialSource = std::function<RecordedFigureTrial(std::size_t i)>;
 
 /// Calls emit for each figure of the experiment in turn: arena, a path per condition run (and,
@@ -82,10 +80,5 @@ using FigureTrialSource = std::function<RecordedFigureTrial(std::size_t i)>;
 void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
                                 const std::function<void(const FigureSpec&)>& emit,
                                 const FigureTrialSource& trials);
-
-/// The same, recording each trial when its figure needs it (record_figure_trial), so memory
-/// stays at one trial's record.
-void for_each_experiment_figure(const ForagerModel& model, const ExperimentResult& result,
-                                const std::function<void(const FigureSpec&)>& emit);
 
 }  // namespace unstuck::render
