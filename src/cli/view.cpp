@@ -8,6 +8,7 @@
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
+#include "number_text.hpp"
 #include "path_record.hpp"
 #include "replay.hpp"
 #include "scenario_toml.hpp"
@@ -31,12 +32,6 @@ std::string shell_quote(const std::string& word) {
 }
 
 namespace {
-
-std::string with_thousands(long long v) {
-  std::string digits = std::to_string(v < 0 ? -v : v);
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
-  return (v < 0 ? "-" : "") + digits;
-}
 
 void check_out(const std::string& out) {
   if (out.empty()) throw InvalidInput("--out: expected FILE.html, the page to write");
@@ -63,16 +58,16 @@ render::ReplayTrial record(const ForagerModel& model, Condition condition, const
   t.title = std::string(condition.name()) + " \u00B7 seed " + std::to_string(opt.seed) +
             " \u00B7 trial " + std::to_string(opt.trial);
   if (result.found_all) {
-    t.outcome = "Found all food in " + with_thousands(result.steps) + " steps (" +
-                with_thousands(static_cast<long long>(result.steps * sc.dt)) + " s).";
+    t.outcome = "Found all food in " + with_commas(result.steps) + " steps (" +
+                with_commas(static_cast<long long>(result.steps * sc.dt)) + " s).";
     t.marks.push_back({render::ReplayMark::Kind::verdict, result.steps, "all food found"});
   } else {
     const std::string failure(failure_name(result.failure));
-    t.outcome = "Did not find all food in " + with_thousands(result.steps) +
+    t.outcome = "Did not find all food in " + with_commas(result.steps) +
                 " steps: " + std::to_string(result.patches_eaten) + " of " +
                 std::to_string(patches) +
                 " patches eaten; the failure classifier's verdict on the last " +
-                with_thousands(std::min<long long>(sc.classify.window_steps, result.steps)) +
+                with_commas(std::min<long long>(sc.classify.window_steps, result.steps)) +
                 " steps (shaded): " + failure + ".";
     t.marks.push_back({render::ReplayMark::Kind::verdict, result.steps, "failure: " + failure});
     if (result.failure != Failure::numerical)
@@ -116,8 +111,8 @@ render::ReplayTrial from_trace(const ViewOptions& opt, const Scenario& sc,
   for (const render::EatenEvent& e : r.eaten) t.bites.push_back({e.step, e.patch, 0.0, 0.0});
   int eaten = 0;
   for (const PatchState& p : r.final_patches) eaten += p.eaten ? 1 : 0;
-  t.outcome = "Trace " + name + ": steps " + with_thousands(r.first_step) + " to " +
-              with_thousands(r.last_step()) + ", " + std::to_string(eaten) + " of " +
+  t.outcome = "Trace " + name + ": steps " + with_commas(r.first_step) + " to " +
+              with_commas(r.last_step()) + ", " + std::to_string(eaten) + " of " +
               std::to_string(r.final_patches.size()) +
               " patches eaten (each drop of patches_left is taken as the uneaten patch nearest "
               "the body; a trace has no patch sizes, no taste and no verdict).";
@@ -194,8 +189,8 @@ int view(const ViewOptions& opt) {
   for (const auto& t : page.trials) steps += t.samples.size();
   std::cout << "replay: " << opt.out << " (" << page.trials.size()
             << (page.trials.size() == 1 ? " trial, " : " trials, ")
-            << with_thousands(static_cast<long long>(steps)) << " steps recorded, "
-            << with_thousands(static_cast<long long>(html.size())) << " bytes)\n";
+            << with_commas(static_cast<long long>(steps)) << " steps recorded, "
+            << with_commas(static_cast<long long>(html.size())) << " bytes)\n";
   return 0;
 }
 
