@@ -152,6 +152,7 @@ add_library(unstuck_io STATIC
   src/app/experiment_options.cpp
   src/app/input_file.cpp
   src/app/journal.cpp
+  src/app/output_paths.cpp
   src/app/results_json.cpp
   src/app/run_lock.cpp
   src/app/scenario_checks.cpp

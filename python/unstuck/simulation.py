@@ -9,7 +9,7 @@ import json
 import shlex
 from typing import Any, Dict, List, Optional, Sequence
 
-from ._unstuck import (Scenario, _benchmark_json, _conditions_json, _evaluate_json,
+from ._unstuck import (Scenario, _benchmark_json, _conditions_json, _evaluate_json, _limits,
                        _reproduce_json)
 
 
@@ -83,11 +83,14 @@ def reproduce(*, conditions: Optional[Sequence[str]] = None, seed: int = 1, tria
     return Results(json.loads(text))
 
 
-def _whole(name: str, value: Any, low: int) -> int:
-    """``value`` as an int of at least ``low``: TypeError naming ``name`` if it is not an int
-    (a bool is not one), ValueError if it is too small."""
+def _whole(name: str, value: Any, low: int, high: Optional[int] = None) -> int:
+    """``value`` as an int from ``low`` (to ``high``, the limits every front end shares):
+    TypeError naming ``name`` if it is not an int (a bool is not one), ValueError if it is out
+    of range."""
     if isinstance(value, bool) or not isinstance(value, int):
         raise TypeError(f"{name}: expected an int, got {type(value).__name__}")
+    if high is not None and not low <= value <= high:
+        raise ValueError(f"{name}: expected a value in [{low}, {high}], got {value}")
     if value < low:
         raise ValueError(f"{name}: expected at least {low}, got {value}")
     return value
@@ -128,11 +131,11 @@ def benchmark(*, families: Optional[Sequence[str]] = None, arenas: int = 20, tri
     conditions = _names("conditions", conditions)
     settings = _names("settings", settings) or []
     _whole("arenas", arenas, 1)
-    _whole("trials", trials, 1)
-    _whole("max_steps", max_steps, 1)
+    _whole("trials", trials, 1, _limits["trials"])
+    _whole("max_steps", max_steps, 1, _limits["max_steps"])
     _seed(seed)
     _whole("lanes", lanes, 0)
-    _whole("threads", threads, 0)
+    _whole("threads", threads, 0, _limits["threads"])
     if families is None:
         families = ["paper", "box-canyon", "maze", "clutter", "rooms"]
     words = ["unstuck", "benchmark", "--families", ",".join(families), "--arenas", str(arenas),
@@ -158,11 +161,11 @@ def evaluate(*, conditions: Optional[Sequence[str]] = None, trials: int = 10, se
     without the GIL. A wrong type raises TypeError naming the argument, a bad name or value
     ValueError."""
     conditions = _names("conditions", conditions)
-    _whole("trials", trials, 1)
+    _whole("trials", trials, 1, _limits["trials"])
     _seed(seed)
-    _whole("max_steps", max_steps, 1)
+    _whole("max_steps", max_steps, 1, _limits["max_steps"])
     _whole("window", window, 2)
-    _whole("threads", threads, 0)
+    _whole("threads", threads, 0, _limits["threads"])
     if scenario is not None and not isinstance(scenario, Scenario):
         raise TypeError(f"scenario: expected an unstuck.Scenario, got {type(scenario).__name__}")
     words = ["unstuck", "evaluate", "--trials", str(trials), "--seed", str(seed), "--max-steps",

@@ -1,5 +1,7 @@
 #include "experiment_options.hpp"
 
+#include <algorithm>
+
 #include "unstuck/error.hpp"
 
 namespace unstuck {
@@ -64,8 +66,15 @@ EvaluateConfig evaluate_config(const EvaluationSettings& s, const std::string& p
   if (s.conditions.empty()) {
     config.conditions = paper_conditions();
   } else {
-    for (const std::string& name : s.conditions)
-      config.conditions.push_back(condition_or_throw(name, setting_name(prefix, "conditions")));
+    for (const std::string& name : s.conditions) {
+      const Condition c = condition_or_throw(name, setting_name(prefix, "conditions"));
+      // As ExperimentConfig::validate: a condition's traces scored twice say nothing more.
+      if (std::find(config.conditions.begin(), config.conditions.end(), c) !=
+          config.conditions.end())
+        throw InvalidInput(setting_name(prefix, "conditions") +
+                           ": expected each condition once, got '" + name + "' twice");
+      config.conditions.push_back(c);
+    }
   }
   return config;
 }

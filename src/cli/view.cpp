@@ -8,6 +8,7 @@
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
+#include "experiment_options.hpp"
 #include "number_text.hpp"
 #include "path_record.hpp"
 #include "replay.hpp"
