@@ -6,11 +6,12 @@ The stasis detector, the cycle detector and the gate of the C++ library, on nump
 >>> bank = unstuck.DetectorBank(4, 2, unstuck.DetectorParams(dt=1.0))
 >>> stasis, cyclic, gate = bank.observe(np.zeros((4, 2)), np.zeros(4))
 
-``unstuck.gym`` (with the ``gym`` extra) wraps any Gymnasium environment with them.
+``unstuck.wrappers`` (with the ``gym`` extra) wraps any Gymnasium environment with them;
+``unstuck.envs`` is the paper's forager as the Gymnasium env ``unstuck/Forager-v0``.
 ``unstuck.Scenario``, ``unstuck.run`` and ``unstuck.reproduce`` run the paper's forager (a trial
 with its trace; the experiment as results.json holds it); ``unstuck.benchmark`` and
-``unstuck.evaluate`` give what benchmark.json and detectors.json hold. ``python -m unstuck.sweep`` runs sweeps
-of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.
+``unstuck.evaluate`` give what benchmark.json and detectors.json hold. ``python -m unstuck.sweep``
+runs sweeps of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.
 """
 
 from ._unstuck import (
@@ -20,9 +21,15 @@ from ._unstuck import (
     StasisDetector,
     Scenario,
     gate_weight,
-    run,
 )
-from .simulation import Results, benchmark, conditions, evaluate, reproduce
+from . import _signatures
+from .simulation import Results, RunResult, benchmark, conditions, evaluate, reproduce, run
+
+# inspect.signature and help() on the compiled classes' methods and on gate_weight.
+for _cls in (CycleDetector, DetectorBank, DetectorParams, StasisDetector, Scenario):
+    _signatures.add_signatures(_cls)
+gate_weight = _signatures.function(gate_weight)
+del _cls
 
 __all__ = [
     "CycleDetector",
@@ -30,6 +37,7 @@ __all__ = [
     "DetectorParams",
     "StasisDetector",
     "Results",
+    "RunResult",
     "Scenario",
     "benchmark",
     "conditions",
