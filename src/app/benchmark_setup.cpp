@@ -44,8 +44,24 @@ PreparedArena prepare_arena(const BenchmarkArena& a, const Scenario& base,
   PreparedArena p;
   p.arena = a;
   p.file = benchmark_arena_file(a);
-  // A failed check throws ArenaCheckFailed, naming family and seed: a bug, exit status 1.
-  const Scenario drawn = generate_arena(a.family, a.seed, base);
+  // A failed check throws ArenaCheckFailed, naming family and seed: a bug, exit status 1, unless
+  // --set changed the scenario the family draws from (a body too large for its corridors, say):
+  // then it is the settings' doing, exit 2.
+  Scenario drawn;
+  try {
+    drawn = generate_arena(a.family, a.seed, base);
+  } catch (const ArenaCheckFailed& e) {
+    if (settings.empty()) throw;
+    // The check's own reason, without its "a bug in the generator" (it is not one here).
+    std::string why = e.what();
+    const std::string marker = "validation: ";
+    if (const std::size_t at = why.find(marker); at != std::string::npos)
+      why = why.substr(at + marker.size());
+    throw InvalidInput(shell_list(settings).substr(1) + ": the " +
+                       std::string(arena_family_name(a.family)) + " family cannot draw arena " +
+                       std::to_string(a.seed) + " from the scenario these settings make (" + why +
+                       "); expected settings its layouts fit (docs/arenas.md)");
+  }
   const std::string family(arena_family_name(a.family));
   const std::string command =
       "unstuck arena --family " + family +

@@ -38,6 +38,7 @@ nlohmann::ordered_json evaluation_to_json(const EvaluationResult& r, const std::
   for (const Condition c : r.config.conditions) conditions.push_back(std::string(c.name()));
   doc["conditions"] = conditions;
   doc["traces"] = r.traces;
+  doc["numerical_traces"] = r.numerical_traces;
   doc["labels"] = {{"window_steps", r.config.labels.window},
                    {"stuck_extent", r.config.labels.stuck_extent},
                    {"loop_extent", r.config.labels.loop_extent},

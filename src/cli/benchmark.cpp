@@ -30,6 +30,8 @@
 #include "journal.hpp"
 #include "journaled_run.hpp"
 #include "progress.hpp"
+#include "replay.hpp"
+#include "view.hpp"
 #include "results_json.hpp"
 #include "run_lock.hpp"
 #include "scenario_toml.hpp"
@@ -88,7 +90,9 @@ void adopt_benchmark_journal(BenchmarkOptions& o, std::optional<RunLock>& lock) 
   adopt("--trials", o.trials, j.trials, number);
   adopt("--max-steps", o.max_steps, j.max_steps, number);
   adopt("--conditions", o.conditions, j.conditions, joined);
-  adopt("--set", o.settings, j.settings, joined);
+  adopt("--set", o.settings, j.settings, [](const std::vector<std::string>& v) {
+    return v.empty() ? std::string("no --set") : "--set " + joined(v);
+  });
   o.out = o.resume;
 }
 
@@ -100,6 +104,16 @@ std::string percent(double rate) {
 
 void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
   char line[256];
+  // Numerical faults first: a diverging scenario must not pass for one where nothing was found.
+  for (const auto& arena_rows : b.rows) {
+    for (const BenchmarkRow& r : arena_rows) {
+      if (r.numerical == 0) continue;
+      o << "warning: " << r.numerical << " of " << r.trials << " trials of " << r.condition.name()
+        << " on " << arena_family_name(r.arena.family) << " arena " << r.arena.seed
+        << " ended in a numerical fault (a non-finite state; 'numerical' in "
+        << "benchmark.json's rows)\n";
+    }
+  }
   o << "Found all food, mean over arenas of found/trials (95 % bootstrap interval over arenas); "
        "mean rank (1 = best)\n";
   std::snprintf(line, sizeof line, "  %-16s %9s %21s %9s\n", "condition", "found all", "interval",
@@ -149,7 +163,7 @@ void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
 render::ReportFigure write_benchmark_figure(const render::FigureSpec& f,
                                             const std::filesystem::path& dir) {
   constexpr double kPngScale = 2.0;  // as the reproduce figures: sharp on HiDPI screens
-  render::ReportFigure out{f.id, f.title, f.caption, {}, f.width};
+  render::ReportFigure out{f.id, f.title, f.caption, {}, f.width, {}, {}};
   write_file_atomically(dir / "figures" / (f.id + ".svg"),
                         render::render_svg(f.draw, f.width, f.height));
   out.png = render::render_png(f.draw, f.width, f.height, kPngScale);
@@ -195,6 +209,16 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
         render::path_figure(model, record, "path-" + family,
                             "Path of " + name + " in a " + family + " arena", caption),
         dir));
+    // Its replay (docs/viewer.md), linked under the figure.
+    const std::string flags = " --scenario " + render::shell_word(b.arena_files[k]);
+    const std::string page = "replays/path-" + family + ".html";
+    figures.back().replay_command = render::view_command(
+        cr.condition, b.seed, trial, Starts::independent, b.max_steps, flags, page);
+    write_replay_page(model,
+                      render::record_replay(model, cr.condition, b.seed, trial, Starts::independent,
+                                            b.max_steps, flags),
+                      b.arena_files[k], figures.back().replay_command, dir / page);
+    figures.back().replay = page;
   }
   write_file_atomically(dir / "benchmark.html", render::benchmark_html(b, command, figures));
 }
@@ -223,6 +247,7 @@ int benchmark(const BenchmarkOptions& options) {
   const std::vector<PreparedArena>& arenas = prepared.arenas;
 
   make_output_directory(opt.out, "--out");
+  check_run_outputs(opt.out, "--out", {"benchmark.json", "benchmark.html"}, {"figures", "arenas"});
   if (!lock) lock.emplace(opt.out, "--out");
   const std::filesystem::path dir = opt.out, journal_dir = dir / kJournalDir;
   const std::filesystem::path header_path = journal_dir / kHeaderName;

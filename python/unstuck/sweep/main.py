@@ -10,12 +10,13 @@ import argparse
 import json
 import os
 import shlex
-import shutil
 import signal
 import sys
 import threading
 import time
 from typing import Any, Callable, Dict, List, Optional
+
+from unstuck._unstuck import _limits
 
 from .spec import SpecError, load_spec
 
@@ -43,6 +44,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="worker processes of the embedded Dask cluster (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run on the Dask cluster of this scheduler (tcp://host:8786) instead")
+    p.add_argument("--yes", action="store_true",
+                   help=f"run a design of more than {_limits['sweep_jobs']:,} jobs (refused "
+                        f"without it)")
     p.add_argument("--resume", action="store_true",
                    help="complete the sweep in DIR: skip the jobs whose shard is there")
     p.add_argument("--dask-env", action="store_true",
@@ -106,7 +110,7 @@ def _toml_text(doc: Dict[str, Any]) -> str:
 
 def run(spec: Any, out: Any = None, *, workers: Optional[int] = None,
         scheduler: Optional[str] = None, resume: bool = False, command: str = "",
-        log: Optional[Callable[[str], None]] = None):
+        log: Optional[Callable[[str], None]] = None, yes: bool = False):
     """Runs a sweep (docs/sweeps.md) and returns its results as a pandas DataFrame: the rows of
     results.parquet, one per (variant, seed, condition), seeds as uint64.
 
@@ -122,6 +126,8 @@ def run(spec: Any, out: Any = None, *, workers: Optional[int] = None,
         command: the command line recorded in sensitivity.json and sweep.html (default: the
             ``python -m unstuck.sweep`` command that makes the same results).
         log: where the progress and notes go (default: lines on stderr).
+        yes: run a design of more jobs than the shared limit (unstuck/limits.hpp: 100,000),
+            which is refused (ValueError) without it.
 
     Raises:
         SpecError (a ValueError): a bad spec, naming the file (or ``<dict>``) and the key;
@@ -136,10 +142,11 @@ def run(spec: Any, out: Any = None, *, workers: Optional[int] = None,
         narrow as the analysis asks (``unstuck.sweep.analysis.SOBOL_HALF_WIDTH``), with the
         samples that would narrow them.
     """
-    return _checked_run(spec, out, workers, scheduler, resume, command, log or _log, "")
+    return _checked_run(spec, out, workers, scheduler, resume, command, log or _log, "", yes)
 
 
-def _checked_run(spec, out, workers, scheduler, resume, command, log, flag: str):
+def _checked_run(spec, out, workers, scheduler, resume, command, log, flag: str,
+                 yes: bool = False):
     """run() with its arguments checked; errors name them as `flag` + name (the command line's
     "--workers", the API's "workers")."""
     spec = _spec_of(spec)
@@ -157,33 +164,53 @@ def _checked_run(spec, out, workers, scheduler, resume, command, log, flag: str)
         import tempfile
         with tempfile.TemporaryDirectory(prefix="unstuck-sweep-") as tmp:
             return _run(spec, os.path.join(tmp, "out"), workers, scheduler, False, command, log,
-                        flag)
+                        flag, yes)
     if not isinstance(out, (str, os.PathLike)):
         raise TypeError(f"{flag}out: expected a directory path (str or os.PathLike) or None, got "
                         f"{type(out).__name__}")
-    return _run(spec, os.fspath(out), workers, scheduler, bool(resume), command, log, flag)
+    return _run(spec, os.fspath(out), workers, scheduler, bool(resume), command, log, flag, yes)
 
 
-def _run(spec, out: str, workers, scheduler, resume: bool, command: str, log, flag: str):
+def _run(spec, out: str, workers, scheduler, resume: bool, command: str, log, flag: str,
+         yes: bool = False):
     from . import analysis, engine
     if os.path.exists(out) and not os.path.isdir(out):
         raise FileExistsError(f"{flag}out: {out} exists and is not a directory")
+    # The size of the design, before any of it is made: a spec of 10^7 jobs once held a
+    # gigabyte for minutes without a word.
+    n_jobs = spec.job_count()
+    if n_jobs > _limits["sweep_jobs"] and not yes:
+        raise ValueError(f"{spec.path}: the {spec.design} design has {n_jobs:,} jobs "
+                         f"({spec.variant_count():,} variants x {len(spec.bases())} arenas x "
+                         f"{len(spec.seeds)} seeds), more than the {_limits['sweep_jobs']:,} a "
+                         f"sweep runs unconfirmed: pass {flag}yes{'' if flag else '=True'} to "
+                         f"run them all")
     shards = os.path.join(out, "shards")
     if not resume and os.path.isdir(shards) and any(os.scandir(shards)):
         raise FileExistsError(f"{flag}out: {out} holds a sweep's shards; {flag}resume to "
                               f"complete it, or another {flag}out")
+    log(f"{n_jobs:,} jobs to prepare")
     jobs = engine.jobs_of(spec)
-    os.makedirs(shards, exist_ok=True)
-    # The outputs of an earlier, finished run of this DIR go: DIR holds one sweep's results.
-    for name in ("results.parquet", "sensitivity.json", "sweep.html", "timing.json"):
-        path = os.path.join(out, name)
-        if os.path.exists(path):
-            os.unlink(path)
-    if os.path.isdir(os.path.join(out, "figures")):
-        shutil.rmtree(os.path.join(out, "figures"))
-    engine.write_text_atomically(os.path.join(out, "spec.toml"), spec.text)
+    try:
+        os.makedirs(shards, exist_ok=True)
+        # The outputs of an earlier, finished run of this DIR go: DIR holds one sweep's
+        # results. Only the figures a sweep draws: anything else in DIR/figures is the user's.
+        for name in ("results.parquet", "sensitivity.json", "sweep.html", "timing.json"):
+            path = os.path.join(out, name)
+            if os.path.exists(path):
+                os.unlink(path)
+        figures = os.path.join(out, "figures")
+        for name in os.listdir(figures) if os.path.isdir(figures) else []:
+            path = os.path.join(figures, name)
+            if name.startswith("sensitivity-") and name.endswith(".svg") and os.path.isfile(path):
+                os.unlink(path)
+        engine.write_text_atomically(os.path.join(out, "spec.toml"), spec.text)
+    except OSError as e:
+        raise ValueError(f"{flag}out: {out}: cannot write there ({e.strerror or e})") from e
     unique = list({j["id"]: j for j in jobs}.values())
-    done_before = sum(os.path.exists(engine.shard_path(out, j)) for j in unique)
+    # A shard is taken only if it is its job's (a copied, truncated or foreign one runs again).
+    done = engine.finished_jobs(out, spec, unique, log)
+    done_before = len(done)
     n_variants = len({j["variant"] for j in jobs})
     arenas = f"{len(spec.arenas)} {spec.family} arenas x " if spec.arenas else ""
     log(f"{spec.design} design: {n_variants} variants x {arenas}{len(spec.seeds)} seeds = "
@@ -210,7 +237,11 @@ def _run(spec, out: str, workers, scheduler, resume: bool, command: str, log, fl
     previous = signal.signal(signal.SIGINT, on_sigint) if main_thread else None
     try:
         if done_before < len(unique):
-            client, cluster = engine.connect(workers, scheduler)
+            try:
+                client, cluster = engine.connect(workers, scheduler)
+            except (ValueError, TypeError) as e:  # an address Dask cannot parse
+                raise ValueError(f"{flag}scheduler: expected an address such as "
+                                 f"tcp://host:8786, got {scheduler!r} ({e})") from e
             n_workers = len(client.scheduler_info()["workers"])
             log(f"{'cluster ' + scheduler if scheduler else 'local cluster'}: "
                 f"{n_workers} workers")
@@ -222,7 +253,7 @@ def _run(spec, out: str, workers, scheduler, resume: bool, command: str, log, fl
                     "checked by its first job)")
             progress = engine.Progress(len(unique), done_before)
             jobs_start = time.perf_counter()
-            outcome = engine.run_jobs(out, spec, jobs, client, progress, log)
+            outcome = engine.run_jobs(out, spec, jobs, client, progress, log, done=done)
             outcome["wall"] = time.perf_counter() - jobs_start
             n_workers = max(n_workers, outcome["workers"])
         else:
@@ -280,7 +311,8 @@ def _run(spec, out: str, workers, scheduler, resume: bool, command: str, log, fl
 
 
 def sweep(spec_path: str, out: str, workers: Optional[int] = None,
-          scheduler: Optional[str] = None, resume: bool = False, command: str = "") -> int:
+          scheduler: Optional[str] = None, resume: bool = False, command: str = "",
+          yes: bool = False) -> int:
     """The command line's sweep: `run` with its errors as exit statuses (see the module's
     docstring) and messages on stderr."""
     import warnings
@@ -290,7 +322,7 @@ def sweep(spec_path: str, out: str, workers: Optional[int] = None,
         with warnings.catch_warnings():
             # The log has them already (as "warning: ..." lines).
             warnings.simplefilter("ignore", SensitivityWarning)
-            _checked_run(spec_path, out, workers, scheduler, resume, command, _log, "--")
+            _checked_run(spec_path, out, workers, scheduler, resume, command, _log, "--", yes)
     except (SpecError, FileExistsError, TypeError, ValueError) as e:
         _log(f"error: {e}")
         return EXIT_BAD_INPUT
@@ -340,7 +372,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                      # The command that makes these results: a resumed sweep's are an
                      # uninterrupted one's.
                      command="python -m unstuck.sweep " + shlex.join(
-                         [a for a in argv if a != "--resume"]))
+                         [a for a in argv if a != "--resume"]), yes=args.yes)
     except KeyboardInterrupt:  # outside the jobs (reading the spec, assembling: atomic writes)
         _log("interrupted")
         return EXIT_INTERRUPTED
