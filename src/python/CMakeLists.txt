@@ -20,7 +20,7 @@ find_package(nanobind CONFIG REQUIRED)
 # position-independent (they are static libraries of the rest of the build).
 set_target_properties(unstuck_detectors unstuck_core unstuck_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 nanobind_add_module(_unstuck NB_STATIC detectors_binding.cpp simulation_binding.cpp
-                    gym_binding.cpp)
+                    gym_binding.cpp fit_binding.cpp)
 target_link_libraries(_unstuck PRIVATE unstuck_detectors unstuck_core unstuck_io)
 # gym_binding.cpp steps ForagerBatch (src/core/forager_batch.hpp, internal to the core).
 target_include_directories(_unstuck PRIVATE ${PROJECT_SOURCE_DIR}/src/core)

@@ -3,6 +3,7 @@ unstuck_test(cli_test cli_test.cpp)
 unstuck_test(cli_set_test cli_set_test.cpp)  # --set KEY=VALUE
 unstuck_test(cli_strategies_test cli_strategies_test.cpp)  # [strategies.NAME], reproduce --conditions
 unstuck_test(cli_recurrence_test cli_recurrence_test.cpp)  # detect --cycle-detector
+unstuck_test(cli_fit_test cli_fit_test.cpp)  # detect --fit
 unstuck_test(cli_arena_test cli_arena_test.cpp)  # unstuck arena
 unstuck_test(cli_bad_input_test cli_bad_input_test.cpp)
 unstuck_test(cli_hostile_test cli_hostile_test.cpp)  # hostile input: crashes, hangs, lost files

@@ -6,6 +6,7 @@ unstuck_test(geometry_test geometry_test.cpp)
 unstuck_test(detectors_test detectors_test.cpp)
 unstuck_test(detector_bank_test detector_bank_test.cpp)
 unstuck_test(recurrence_test recurrence_test.cpp)  # docs/spec/recurrence.md, and its lanes
+unstuck_test(fit_test fit_test.cpp)  # docs/spec/fitting.md
 set_source_files_properties(recurrence_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 unstuck_test(forager_test forager_test.cpp)
 unstuck_test(forager_batch_test forager_batch_test.cpp)

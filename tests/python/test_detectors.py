@@ -436,7 +436,8 @@ def test_typing_stub_matches_the_module():
                if isinstance(node, (ast.ClassDef, ast.FunctionDef))
                and not node.name.startswith("_")}
     assert set(stubbed) == {"DetectorParams", "DetectorBank", "StasisDetector", "CycleDetector",
-                            "gate_weight", "Scenario", "run"}
+                            "gate_weight", "Scenario", "run", "FitReport", "fit_detectors",
+                            "detector_levels"}
     for name, node in stubbed.items():
         if isinstance(node, ast.ClassDef):
             members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
