@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "evaluation.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/evaluation.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
 
