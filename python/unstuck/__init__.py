@@ -9,8 +9,9 @@ The stasis detector, the cycle detector and the gate of the C++ library, on nump
 ``unstuck.wrappers`` (with the ``gym`` extra) wraps any Gymnasium environment with them;
 ``unstuck.envs`` is the paper's forager as the Gymnasium env ``unstuck/Forager-v0``.
 ``unstuck.Scenario``, ``unstuck.run`` and ``unstuck.reproduce`` run the paper's forager (a trial
-with its trace; the experiment as results.json holds it). ``python -m unstuck.sweep`` runs sweeps
-of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.
+with its trace; the experiment as results.json holds it); ``unstuck.benchmark`` and
+``unstuck.evaluate`` give what benchmark.json and detectors.json hold. ``python -m unstuck.sweep``
+runs sweeps of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.
 """
 
 from ._unstuck import (
@@ -26,7 +27,7 @@ from ._unstuck import (
     gate_weight,
 )
 from . import _signatures
-from .simulation import Results, RunResult, conditions, reproduce, run
+from .simulation import Results, RunResult, benchmark, conditions, evaluate, reproduce, run
 
 # inspect.signature and help() on the compiled classes' methods and on the compiled functions.
 for _cls in (CycleDetector, DetectorBank, DetectorParams, FitReport, StasisDetector, Scenario):
@@ -50,8 +51,10 @@ __all__ = [
     "Results",
     "RunResult",
     "Scenario",
+    "benchmark",
     "conditions",
     "detector_levels",
+    "evaluate",
     "fit_detectors",
     "gate_weight",
     "reproduce",

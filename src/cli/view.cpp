@@ -9,7 +9,9 @@
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
+#include "experiment_options.hpp"
 #include "figure_set.hpp"
+#include "number_text.hpp"
 #include "path_record.hpp"
 #include "replay.hpp"
 #include "scenario_toml.hpp"
@@ -25,12 +27,6 @@ std::string shell_quote(const std::string& word) {
 }
 
 namespace {
-
-std::string with_thousands(long long v) {
-  std::string digits = std::to_string(v < 0 ? -v : v);
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
-  return (v < 0 ? "-" : "") + digits;
-}
 
 void check_out(const std::string& out) {
   if (out.empty()) throw InvalidInput("--out: expected FILE.html, the page to write");
@@ -70,8 +66,8 @@ render::ReplayTrial from_trace(const ViewOptions& opt, const Scenario& sc,
   for (const render::EatenEvent& e : r.eaten) t.bites.push_back({e.step, e.patch, 0.0, 0.0});
   int eaten = 0;
   for (const PatchState& p : r.final_patches) eaten += p.eaten ? 1 : 0;
-  t.outcome = "Trace " + name + ": steps " + with_thousands(r.first_step) + " to " +
-              with_thousands(r.last_step()) + ", " + std::to_string(eaten) + " of " +
+  t.outcome = "Trace " + name + ": steps " + with_commas(r.first_step) + " to " +
+              with_commas(r.last_step()) + ", " + std::to_string(eaten) + " of " +
               std::to_string(r.final_patches.size()) +
               " patches eaten (each drop of patches_left is taken as the uneaten patch nearest "
               "the body; a trace has no patch sizes, no taste and no verdict).";
@@ -191,8 +187,8 @@ int view(const ViewOptions& opt) {
   for (const auto& t : page.trials) steps += t.samples.size();
   std::cout << "replay: " << opt.out << " (" << page.trials.size()
             << (page.trials.size() == 1 ? " trial, " : " trials, ")
-            << with_thousands(static_cast<long long>(steps)) << " steps recorded, "
-            << with_thousands(static_cast<long long>(html.size())) << " bytes)\n";
+            << with_commas(static_cast<long long>(steps)) << " steps recorded, "
+            << with_commas(static_cast<long long>(html.size())) << " bytes)\n";
   return 0;
 }
 

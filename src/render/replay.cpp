@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "arena_figure.hpp"
+#include "number_text.hpp"
 #include "path_record.hpp"
 #include "replay_player.hpp"
 #include "report.hpp"
@@ -137,12 +138,6 @@ std::string shell_word(const std::string& word) {
 
 namespace {
 
-std::string with_thousands(long long v) {
-  std::string digits = std::to_string(v < 0 ? -v : v);
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
-  return (v < 0 ? "-" : "") + digits;
-}
-
 std::string trial_flags(Condition condition, std::uint64_t seed, int trial, Starts starts,
                         long long max_steps) {
   std::string out = " --condition " + shell_word(std::string(condition.name())) + " --seed " +
@@ -173,17 +168,17 @@ ReplayTrial record_replay(const ForagerModel& model, Condition condition, std::u
   t.title = std::string(condition.name()) + " \u00B7 seed " + std::to_string(seed) +
             " \u00B7 trial " + std::to_string(trial);
   if (result.found_all) {
-    t.outcome = "Found all food in " + with_thousands(result.steps) + " steps (" +
-                with_thousands(static_cast<long long>(static_cast<double>(result.steps) * sc.dt)) +
+    t.outcome = "Found all food in " + with_commas(result.steps) + " steps (" +
+                with_commas(static_cast<long long>(static_cast<double>(result.steps) * sc.dt)) +
                 " s).";
     t.marks.push_back({ReplayMark::Kind::verdict, result.steps, "all food found"});
   } else {
     const std::string failure(failure_name(result.failure));
-    t.outcome = "Did not find all food in " + with_thousands(result.steps) +
+    t.outcome = "Did not find all food in " + with_commas(result.steps) +
                 " steps: " + std::to_string(result.patches_eaten) + " of " +
                 std::to_string(patches) +
                 " patches eaten; the failure classifier's verdict on the last " +
-                with_thousands(std::min<long long>(sc.classify.window_steps, result.steps)) +
+                with_commas(std::min<long long>(sc.classify.window_steps, result.steps)) +
                 " steps (shaded): " + failure + ".";
     t.marks.push_back({ReplayMark::Kind::verdict, result.steps, "failure: " + failure});
     if (result.failure != Failure::numerical)
