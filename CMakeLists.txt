@@ -75,6 +75,7 @@ set(UNSTUCK_CORE_HEADERS
   include/unstuck/geometry.hpp
   include/unstuck/portable_math.hpp
   include/unstuck/random.hpp
+  include/unstuck/reachability.hpp
   include/unstuck/stats.hpp
   include/unstuck/trial.hpp
 )

@@ -14,28 +14,65 @@
 
 namespace unstuck {
 
-/// How a condition perturbs the chemotaxis circuit. Every strategy runs at every lane width.
+/// The strategies, declared once as X(value, name, note): the Strategy value, its name (the
+/// scenario's [strategies.NAME], results) and the report's one-line note (empty: the note is
+/// made from the row's flags). gated-injection is the paper's: uniform random current into LMI
+/// and RMI, reaching the motors through the LMI→LM and RMI→RM synapses whose weight is the
+/// gate; the row's gate_* flags say what sets the gate, motor_noise adds ungated noise into LM
+/// and RM. The others are the escape strategies from the field (docs/strategies.md; constants
+/// in the scenario's [strategies.NAME]), each keeping the chemotaxis circuit and its motors:
+/// Nav2's SimpleProgressChecker and recovery ladder (the body not having moved
+/// strategies.progress-recovery.radius in .time seconds runs the next rung); reward-timeout (no
+/// reward for strategies.reward-timeout.time seconds opens the gate of the row's injection at
+/// .weight for .duration seconds or until a reward); Lévy-walk reorientations (Viswanathan et
+/// al. 1999) while no reward has come for strategies.levy.time seconds; Balch and Arkin's
+/// avoid-past (visit counts of the body's own position on a grid, and a steering current into
+/// LM and RM down their gradient; given position). Every strategy but the first is a mask of
+/// the step's ConditionLanes (src/core/lanes/types.hpp) and its code in lanes/strategies.inl.
+#define UNSTUCK_ESCAPE_STRATEGIES(X, ...)                                                       \
+  X(progress_recovery, "progress-recovery",                                                      \
+    "Chemotaxis, and Nav2's progress check: no move beyond a radius for a while runs the next " \
+    "recovery (spin, wait, back up), overriding the motors.", __VA_ARGS__)                       \
+  X(reward_timeout, "reward-timeout",                                                            \
+    "No reward for a while opens the gate on the random current into LMI and RMI at a fixed "   \
+    "weight, for a fixed time or until a reward.", __VA_ARGS__)                                  \
+  X(levy, "levy",                                                                                \
+    "Chemotaxis, and after a while without reward a Levy walk: uniform reorientations at "      \
+    "power-law intervals.", __VA_ARGS__)                                                         \
+  X(avoid_past, "avoid-past",                                                                    \
+    "Chemotaxis, and a steering current away from often-visited places: a grid of visit counts " \
+    "of the body's position, which it is given (the paper's agent is not).", __VA_ARGS__)
+#define UNSTUCK_STRATEGIES(X, ...)                      \
+  X(gated_injection, "gated-injection", "", __VA_ARGS__) \
+  UNSTUCK_ESCAPE_STRATEGIES(X, __VA_ARGS__)
+
+/// How a condition perturbs the chemotaxis circuit (UNSTUCK_STRATEGIES). Every strategy runs at
+/// every lane width.
 enum class Strategy : std::uint8_t {
-  /// The paper's: uniform random current into LMI and RMI, reaching the motors through the
-  /// LMI→LM and RMI→RM synapses whose weight is the gate; the row's gate_* flags say what sets
-  /// the gate, motor_noise adds ungated noise into LM and RM.
-  gated_injection,
-  // The escape strategies from the field (docs/strategies.md; constants in the scenario's
-  // [strategies.NAME], NAME = strategy_name()). Each keeps the chemotaxis circuit and its motors.
-  /// Nav2's SimpleProgressChecker and recovery ladder (spin, wait, back up): the body not having
-  /// moved strategies.progress-recovery.radius in .time seconds runs the next rung.
-  progress_recovery,
-  /// No reward for strategies.reward-timeout.time seconds opens the gate (the row's injection)
-  /// at .weight for .duration seconds or until a reward.
-  reward_timeout,
-  /// Lévy-walk reorientations (Viswanathan et al. 1999) while no reward has come for
-  /// strategies.levy.time seconds: a uniform new heading at power-law intervals.
-  levy,
-  /// Balch and Arkin's avoid-past: visit counts of the body's own position on a grid, and a
-  /// steering current into LM and RM down their gradient. Given position.
-  avoid_past,
+#define UNSTUCK_STRATEGY_VALUE(value, ...) value,
+  UNSTUCK_STRATEGIES(UNSTUCK_STRATEGY_VALUE)
+#undef UNSTUCK_STRATEGY_VALUE
 };
 std::string_view strategy_name(Strategy s);  ///< "gated-injection", "progress-recovery", ...
+/// The report's note on a strategy ("" for gated-injection, whose note the row's flags make).
+std::string_view strategy_note(Strategy s);
+
+/// A condition's behaviour flags, declared once as X(flag, ...): ConditionDef's members and
+/// the step's per-lane masks (ConditionLanes, src/core/lanes/types.hpp) are made from it. The
+/// gate, the weight of the injection synapses for the next step, is fixed at
+/// conditions.random_weight (gate_fixed), or gate_weight(σ or 0, c or 0) from the stasis level σ
+/// and the cyclic level c of the detectors flagged (gate_stasis, gate_cyclic), with the
+/// recurrence detector's level r (docs/spec/recurrence.md) in the place of c (gate_recurrence),
+/// or 0 if none is. inject: uniform [−a, a] into LMI and RMI each step, a =
+/// conditions.injection_amplitude. motor_noise: uniform [−a, a] into LM and RM each step,
+/// ungated, a = conditions.noise_amplitude.
+#define UNSTUCK_CONDITION_FLAGS(X, ...) \
+  X(gate_fixed, __VA_ARGS__)            \
+  X(gate_stasis, __VA_ARGS__)           \
+  X(gate_cyclic, __VA_ARGS__)           \
+  X(gate_recurrence, __VA_ARGS__)       \
+  X(inject, __VA_ARGS__)                \
+  X(motor_noise, __VA_ARGS__)
 
 /// A condition's row of the paper's Table 1 ("Escaping Static and Cyclic Behavior in Autonomous
 /// Agents"): trials run, how many found all food, and the mean and sd of their steps where the
@@ -56,17 +93,10 @@ struct ConditionDef {
   std::uint32_t colour = 0x000000;  ///< 0xRRGGBB in every multi-condition figure
   bool dashed = false;  ///< its survival curve is dashed, so curves differ by more than colour
   std::optional<PaperRow> paper = std::nullopt;  ///< the paper's result, if it ran this condition
-  /// The gate, the weight of the injection synapses for the next step: fixed at
-  /// conditions.random_weight, or gate_weight(σ or 0, c or 0) from the stasis level σ and the
-  /// cyclic level c of the detectors flagged, or 0 if none is.
-  bool gate_fixed = false;
-  bool gate_stasis = false, gate_cyclic = false;
-  /// The recurrence detector's level r (docs/spec/recurrence.md) in the place of c, with σ.
-  bool gate_recurrence = false;
-  /// Uniform [−a, a] into LMI and RMI each step, a = conditions.injection_amplitude.
-  bool inject = false;
-  /// Uniform [−a, a] into LM and RM each step, ungated, a = conditions.noise_amplitude.
-  bool motor_noise = false;
+  /// The row's behaviour: UNSTUCK_CONDITION_FLAGS, each false unless set.
+#define UNSTUCK_DECLARE_FLAG(flag, ...) bool flag = false;
+  UNSTUCK_CONDITION_FLAGS(UNSTUCK_DECLARE_FLAG)
+#undef UNSTUCK_DECLARE_FLAG
   Strategy strategy = Strategy::gated_injection;
   /// The condition slot derive_seed() takes: each trial's seed is derive_seed(seed, stream,
   /// trial), so a row keeps its trials' seeds wherever it sits in the table. Unique.

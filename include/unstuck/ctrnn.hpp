@@ -6,9 +6,6 @@
 #pragma once
 
 #include <cstddef>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 #include <span>
 #include <string>
 #include <vector>
@@ -41,17 +38,10 @@ struct NetworkDef {
 };
 
 /// The linear-threshold firing function of the paper: clamp(v − θ, 0, 1), and NaN for a NaN v.
+/// (The step computes the same bits without a branch: lanes/ops.inl.)
 inline double fire(double v, double threshold) {
   const double x = v - threshold;
-#if defined(__SSE2__)
-  // maxsd(0, x) is exactly x < 0 ? 0 : x and minsd(1, y) is y > 1 ? 1 : y, NaN and signed
-  // zeros included; the compiler would branch on x < 0, and for a neuron near its threshold
-  // (the motor integrators, driven by random current) that branch is unpredictable.
-  const __m128d y = _mm_max_sd(_mm_setzero_pd(), _mm_set_sd(x));
-  return _mm_cvtsd_f64(_mm_min_sd(_mm_set_sd(1.0), y));
-#else
   return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
-#endif
 }
 
 /// Network state: membrane potentials and the firing rates computed from them.

@@ -81,46 +81,47 @@ struct StreamLanes {
 };
 
 // Each detector's state, declared once: the fields of BasicStasisState<T> and its siblings, as
-// X(type, name), type a member type of the lane types T (Real, Int, Sensors: one per sensor,
-// RealArray, IntArray). The structs below are made from these lists, and so is every list of
+// X(type, name, initialiser, ...), type a member type of the lane types T (Real, Int, Sensors:
+// one per sensor, RealArray, IntArray), the initialiser `{}`, then the list's own arguments
+// (as forager.hpp's lists). The structs below are made from these lists, and so is every list of
 // their fields (BasicForagerState::for_each_field, through which the forager's batches load
 // and store lanes, its fixed-point key and the tests' comparisons go).
 
 /// The stasis detector: the previous sample, σ, the last normalised rate of change, and all
 /// ones once a sample has been seen.
-#define UNSTUCK_STASIS_FIELDS(X) \
-  X(Sensors, previous)           \
-  X(Real, sigma)                 \
-  X(Real, rate)                  \
-  X(Int, started)
+#define UNSTUCK_STASIS_FIELDS(X, ...) \
+  X(Sensors, previous, {}, __VA_ARGS__)           \
+  X(Real, sigma, {}, __VA_ARGS__)                 \
+  X(Real, rate, {}, __VA_ARGS__)                  \
+  X(Int, started, {}, __VA_ARGS__)
 /// The cycle detector: the previous sample, the adaptive thresholds τ, the times of each
 /// sensor's last two events (NaN: none yet), c, the index of the last sample (−1 before any)
 /// and the last sample's similar-interval events.
-#define UNSTUCK_CYCLE_FIELDS(X) \
-  X(Sensors, previous)          \
-  X(Sensors, tau)               \
-  X(Sensors, e0)                \
-  X(Sensors, e1)                \
-  X(Real, c)                    \
-  X(Int, k)                     \
-  X(Int, hits)
+#define UNSTUCK_CYCLE_FIELDS(X, ...) \
+  X(Sensors, previous, {}, __VA_ARGS__)          \
+  X(Sensors, tau, {}, __VA_ARGS__)               \
+  X(Sensors, e0, {}, __VA_ARGS__)                \
+  X(Sensors, e1, {}, __VA_ARGS__)                \
+  X(Real, c, {}, __VA_ARGS__)                    \
+  X(Int, k, {}, __VA_ARGS__)                     \
+  X(Int, hits, {}, __VA_ARGS__)
 /// The recurrence detector (docs/spec/recurrence.md): the last check's sample, the ring of
 /// RecurrenceParams::slots samples (sensor-major: sensor i of slot j at i·slots + j) with each
 /// slot's flags (all ones once old enough; all ones once the stream has been away from it), r,
 /// the samples since the last check, the checks so far, the next check's slot (checks mod
 /// slots) and whether the last check found a return (all ones).
-#define UNSTUCK_RECURRENCE_FIELDS(X) \
-  X(Sensors, last)                   \
-  X(RealArray, ring)                 \
-  X(IntArray, ring_ready)            \
-  X(IntArray, ring_away)             \
-  X(Real, r)                         \
-  X(Int, phase)                      \
-  X(Int, checks)                     \
-  X(Int, pos)                        \
-  X(Int, last_return)
+#define UNSTUCK_RECURRENCE_FIELDS(X, ...) \
+  X(Sensors, last, {}, __VA_ARGS__)                   \
+  X(RealArray, ring, {}, __VA_ARGS__)                 \
+  X(IntArray, ring_ready, {}, __VA_ARGS__)            \
+  X(IntArray, ring_away, {}, __VA_ARGS__)             \
+  X(Real, r, {}, __VA_ARGS__)                         \
+  X(Int, phase, {}, __VA_ARGS__)                      \
+  X(Int, checks, {}, __VA_ARGS__)                     \
+  X(Int, pos, {}, __VA_ARGS__)                        \
+  X(Int, last_return, {}, __VA_ARGS__)
 
-#define UNSTUCK_DECLARE_FIELD(type, name) typename T::type name{};
+#define UNSTUCK_DECLARE_FIELD(type, name, init, ...) typename T::type name init;
 
 /// The stasis detector's state over the lane types T (UNSTUCK_STASIS_FIELDS).
 template <class T>

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -164,9 +165,10 @@ struct PatchState {
   friend bool operator==(const PatchState&, const PatchState&) = default;
 };
 
-/// The lane types of one agent: the width-1 instance of the step works on plain doubles. The
-/// SIMD batches (src/core) instantiate the same templates with vectors of 4 or 8 lanes. Masks are
-/// integers with all bits set (−1) for true and 0 for false, as vector comparisons give them.
+namespace detail {
+/// The types ForagerState is made of (BasicForagerState<detail::ScalarLanes>): plain doubles,
+/// one agent. The core's SIMD batches instantiate the same templates with vectors of 4 or 8
+/// lanes. Masks are integers with all bits set (−1) for true and 0 for false.
 struct ScalarLanes {
   static constexpr int kWidth = 1;
   using Real = double;
@@ -181,65 +183,122 @@ struct ScalarLanes {
   using Counts = std::vector<double>;
   using Sensors = double[3];  ///< the detectors' watched sensors: LSI, RSI, TS
 };
+}  // namespace detail
 
-/// The escape strategies' state (docs/strategies.md); a lane's fields are those of its
+/// What a field of the forager's state is to the step. The kind, declared with the field,
+/// decides which fields the fixed-point key holds (state, alone: fixed_point.hpp).
+enum class FieldKind : std::uint8_t {
+  state,     ///< read by the next step: the pose, the patches, the network's v and rate, the gate
+  output,    ///< written by the step for its observers and never read by it: the field at the
+             ///< chemosensors, the taste, the turn, the network's net inputs
+  tally,     ///< counted by the step and read only to be counted on: the step, the patches
+             ///< left, the fault step
+  detector,  ///< the detectors' state (in a deterministic condition they feed a shut gate only)
+  strategy,  ///< the escape strategies' state, read only in the lanes of a strategy's row
+  stream,    ///< the random stream, which a condition without random draws never advances
+};
+
+/// A field as BasicForagerState::for_each_field gives it: its name ("position.x",
+/// "stasis.sigma") and kind. Converts to its name.
+struct Field {
+  const char* name;
+  FieldKind kind;
+  constexpr operator const char*() const { return name; }
+};
+
+// The forager's fields, declared once, MuJoCo-style (its mjxmacro.h), as
+// X(type, name, initialiser, ...): type a member type of the lane types T (Real, Int, Vec,
+// Patches, Network, Stream, Sensors, RealArray, IntArray, Counts), the initialiser `{}` or
+// `= value`, then the list's own arguments. The structs are made from these lists, and so are
+// for_each_field (and through it a batch's load and store, the fixed-point key and the tests'
+// comparisons) and make_lane_state (lanes/types.hpp). The detectors' lists are detectors.hpp's.
+
+/// The escape strategies (docs/strategies.md). progress-recovery: the baseline pose and its step
+/// (−1: take the next pose as the baseline), the next rung (0 spin, 1 wait, 2 back up), the
+/// action under way (0 none, else rung + 1) and its steps left. reward-timeout and levy: the
+/// step from which time without reward counts (a reward's next step; reward-timeout also
+/// restarts it when its window closes); reward-timeout's steps of open gate left; levy's step of
+/// the next reorientation (−1: not walking). avoid-past: seconds spent in each grid cell, row by
+/// row (ForagerModel::visit_grid()).
+#define UNSTUCK_STRATEGY_FIELDS(X, ...)                               \
+  X(Real, base_x, {}, __VA_ARGS__)                                    \
+  X(Real, base_y, {}, __VA_ARGS__)                                    \
+  X(Int, base_step, = typename T::Int{} - 1, __VA_ARGS__)             \
+  X(Int, rung, {}, __VA_ARGS__)                                       \
+  X(Int, action, {}, __VA_ARGS__)                                     \
+  X(Int, action_left, {}, __VA_ARGS__)                                \
+  X(Int, quiet_since, {}, __VA_ARGS__)                                \
+  X(Int, open_left, {}, __VA_ARGS__)                                  \
+  X(Int, next_turn, = typename T::Int{} - 1, __VA_ARGS__)             \
+  X(Counts, visits, {}, __VA_ARGS__)
+
+/// The forager's own fields, X(type, name, initialiser, kind): the steps taken; the position;
+/// the heading [rad], in (−π, π]; (cos, sin) of the heading, portable_sin_cos's bits (the step
+/// computes one sine-cosine pair, for the new heading); the food patches; the patches left; the
+/// network (v, rate and net: the last step's total input, for inspection); the weight of the
+/// gated synapses used at the next step; the taste sensor of the last step (1 feeding, 0 not);
+/// the concentration at the left and the right chemosensor, last step; the heading change of
+/// the last step [rad]; the random stream; the first step whose state was not finite, or −1.
+#define UNSTUCK_FORAGER_FIELDS(X)                       \
+  X(Int, step, {}, tally)                               \
+  X(Vec, position, {}, state)                           \
+  X(Real, heading, {}, state)                           \
+  X(Vec, heading_dir, {}, state)                        \
+  X(Patches, patches, {}, state)                        \
+  X(Int, patches_left, {}, tally)                       \
+  X(Network, network, {}, state)                        \
+  X(Real, gate, {}, state)                              \
+  X(Real, taste, {}, output)                            \
+  X(Real, chem_left, {}, output)                        \
+  X(Real, chem_right, {}, output)                       \
+  X(Real, turn, {}, output)                             \
+  X(Stream, rng, {}, stream)                            \
+  X(Int, fault_step, = typename T::Int{} - 1, tally)
+
+/// The forager's parts, X(state template, name, field list, kind): the detectors on the
+/// watched sensors and the escape strategies.
+#define UNSTUCK_FORAGER_PARTS(X)                                     \
+  X(BasicStasisState, stasis, UNSTUCK_STASIS_FIELDS, detector)       \
+  X(BasicCycleState, cycle, UNSTUCK_CYCLE_FIELDS, detector)          \
+  X(BasicRecurrenceState, recurrence, UNSTUCK_RECURRENCE_FIELDS, detector) \
+  X(BasicStrategyState, strategy, UNSTUCK_STRATEGY_FIELDS, strategy)
+
+#define UNSTUCK_DECLARE_STATE_FIELD(type, name, init, ...) typename T::type name init;
+#define UNSTUCK_DECLARE_STATE_PART(part, name, list, kind) part<T> name;
+
+/// The escape strategies' state (UNSTUCK_STRATEGY_FIELDS); a lane's fields are those of its
 /// condition's strategy, the others stay as make_state left them.
 template <class T>
 struct BasicStrategyState {
-  // progress-recovery: the baseline pose and its step (−1: take the next pose as the baseline),
-  // the next rung (0 spin, 1 wait, 2 back up), the action under way (0 none, else rung + 1) and
-  // its steps left.
-  typename T::Real base_x{}, base_y{};
-  typename T::Int base_step = typename T::Int{} - 1;
-  typename T::Int rung{}, action{}, action_left{};
-  // reward-timeout and levy: the step from which time without reward counts (a reward's next
-  // step; reward-timeout also restarts it when its window closes); reward-timeout's steps of
-  // open gate left; levy's step of the next reorientation (−1: not walking).
-  typename T::Int quiet_since{}, open_left{};
-  typename T::Int next_turn = typename T::Int{} - 1;
-  // avoid-past: seconds spent in each grid cell, row by row (ForagerModel::visit_grid()).
-  typename T::Counts visits;
+  UNSTUCK_STRATEGY_FIELDS(UNSTUCK_DECLARE_STATE_FIELD)
 };
 
-/// The whole mutable state of forager trials, one per lane of T (ScalarLanes: one trial; a copy
-/// is a snapshot). Defined once for every width: for_each_field() lists its fields, and loading
-/// and storing SIMD lanes, the tests' comparisons and the fixed-point key all go through it.
-/// Parameters live in ForagerModel; scratch lives in the step.
+/// The whole mutable state of forager trials, one per lane of T (detail::ScalarLanes: one trial; a copy
+/// is a snapshot): UNSTUCK_FORAGER_FIELDS and UNSTUCK_FORAGER_PARTS. Defined once for every
+/// width; for_each_field() lists its fields, and loading and storing SIMD lanes, the tests'
+/// comparisons and the fixed-point key all go through it. Parameters live in ForagerModel;
+/// scratch lives in the step.
 template <class T>
 struct BasicForagerState {
   using Real = typename T::Real;
   using Int = typename T::Int;
-  Int step{};  ///< steps taken
-  typename T::Vec position{};
-  Real heading{};                  ///< [rad], in (−π, π]
-  typename T::Vec heading_dir{};   ///< (cos, sin) of heading, portable_sin_cos's bits: the step
-                                   ///< computes one sine-cosine pair, for the new heading
-  typename T::Patches patches;
-  Int patches_left{};
-  typename T::Network network;  ///< v, rate and net (the last step's total input, for inspection)
-  BasicStasisState<T> stasis;
-  BasicCycleState<T> cycle;
-  BasicRecurrenceState<T> recurrence;
-  BasicStrategyState<T> strategy;
-  Real gate{};        ///< weight of the gated synapses used at the next step
-  Real taste{};       ///< taste sensor of the last step (1 feeding, 0 not)
-  Real chem_left{};   ///< concentration at the left chemosensor, last step
-  Real chem_right{};  ///< concentration at the right chemosensor, last step
-  Real turn{};        ///< heading change of the last step [rad]
-  typename T::Stream rng;
-  Int fault_step = Int{} - 1;  ///< first step whose state was not finite, or −1
+  UNSTUCK_FORAGER_FIELDS(UNSTUCK_DECLARE_STATE_FIELD)
+  UNSTUCK_FORAGER_PARTS(UNSTUCK_DECLARE_STATE_PART)
 
-  /// Calls f(name, field of s...) for every field of the states `s` (of this type or of another
-  /// width's BasicForagerState, with the same network and patch count), in one fixed order:
-  /// scalars, the patches' size, radius and eaten, then the network's v, rate and net, the
-  /// detectors and the stream's words. Patch and network fields are visited through
-  /// patch_size(), patch_radius(), patch_eaten(), network_v() ... of each state's type.
+  /// Calls f(field, field of s...) for every field of the states `s` (of this type or of
+  /// another width's BasicForagerState, with the same network and patch count), `field` its
+  /// Field (name and kind), in the lists' order, arrays element by element: a Vec as x and y,
+  /// the patches' size, radius and eaten and the network's v, rate and net through
+  /// patch_size(), network_v() ... of each state's type, the stream as its four words.
   template <class F, class First, class... S>
   static void for_each_field(F&& f, First& first, S&... s);
 };
 
+#undef UNSTUCK_DECLARE_STATE_FIELD
+#undef UNSTUCK_DECLARE_STATE_PART
+
 /// What one agent's state is: BasicForagerState of one lane.
-using ForagerState = BasicForagerState<ScalarLanes>;
+using ForagerState = BasicForagerState<detail::ScalarLanes>;
 
 // The accessors for_each_field() and the step use, for one agent's state.
 inline std::size_t patch_count(const ForagerState& s) { return s.patches.size(); }
@@ -251,73 +310,54 @@ inline double& network_v(ForagerState& s, std::size_t i) { return s.network.v[i]
 inline double& network_rate(ForagerState& s, std::size_t i) { return s.network.rate[i]; }
 inline double& network_net(ForagerState& s, std::size_t i) { return s.network.net[i]; }
 inline std::uint64_t (&stream_words(ForagerState& s))[4] { return s.rng.words(); }
-inline std::size_t visit_cells(const ForagerState& s) { return s.strategy.visits.size(); }
-inline double& visit_count(ForagerState& s, std::size_t k) { return s.strategy.visits[k]; }
+
+// How for_each_field visits a field of each type (f, first and s are its arguments).
+#define UNSTUCK_VISIT_Real(path, label, kind) f(Field{label, FieldKind::kind}, first.path, s.path...);
+#define UNSTUCK_VISIT_Int(path, label, kind) UNSTUCK_VISIT_Real(path, label, kind)
+#define UNSTUCK_VISIT_Vec(path, label, kind)                               \
+  f(Field{label ".x", FieldKind::kind}, first.path.x, s.path.x...);        \
+  f(Field{label ".y", FieldKind::kind}, first.path.y, s.path.y...);
+#define UNSTUCK_VISIT_Sensors(path, label, kind)                            \
+  for (std::size_t i = 0; i < std::size(first.path); ++i)                  \
+    f(Field{label, FieldKind::kind}, first.path[i], s.path[i]...);
+#define UNSTUCK_VISIT_RealArray(path, label, kind)                          \
+  for (std::size_t j = 0; j < first.path.size(); ++j)                      \
+    f(Field{label, FieldKind::kind}, first.path[j], s.path[j]...);
+#define UNSTUCK_VISIT_IntArray(path, label, kind) UNSTUCK_VISIT_RealArray(path, label, kind)
+#define UNSTUCK_VISIT_Counts(path, label, kind) UNSTUCK_VISIT_RealArray(path, label, kind)
+#define UNSTUCK_VISIT_Patches(path, label, kind)                                           \
+  for (std::size_t p = 0; p < patch_count(first); ++p) {                                   \
+    f(Field{label ".size", FieldKind::kind}, patch_size(first, p), patch_size(s, p)...);       \
+    f(Field{label ".radius", FieldKind::kind}, patch_radius(first, p), patch_radius(s, p)...); \
+    f(Field{label ".eaten", FieldKind::kind}, patch_eaten(first, p), patch_eaten(s, p)...);    \
+  }
+#define UNSTUCK_VISIT_Network(path, label, kind)                                           \
+  for (std::size_t i = 0; i < neuron_count(first); ++i) {                                  \
+    f(Field{label ".v", FieldKind::kind}, network_v(first, i), network_v(s, i)...);         \
+    f(Field{label ".rate", FieldKind::kind}, network_rate(first, i), network_rate(s, i)...); \
+    f(Field{label ".net", FieldKind::output}, network_net(first, i), network_net(s, i)...); \
+  }
+#define UNSTUCK_VISIT_Stream(path, label, kind) \
+  for (int j = 0; j < 4; ++j)                   \
+    f(Field{label, FieldKind::kind}, stream_words(first)[j], stream_words(s)[j]...);
+#define UNSTUCK_VISIT_FIELD(type, name, init, kind) UNSTUCK_VISIT_##type(name, #name, kind)
+#define UNSTUCK_VISIT_PART_FIELD(type, name, init, part, kind) \
+  UNSTUCK_VISIT_##type(part.name, #part "." #name, kind)
+#define UNSTUCK_VISIT_PART(part_template, part, list, kind) list(UNSTUCK_VISIT_PART_FIELD, part, kind)
 
 template <class T>
 template <class F, class First, class... S>
 void BasicForagerState<T>::for_each_field(F&& f, First& first, S&... s) {
-  f("step", first.step, s.step...);
-  f("position.x", first.position.x, s.position.x...);
-  f("position.y", first.position.y, s.position.y...);
-  f("heading", first.heading, s.heading...);
-  f("heading_dir.x", first.heading_dir.x, s.heading_dir.x...);
-  f("heading_dir.y", first.heading_dir.y, s.heading_dir.y...);
-  f("patches_left", first.patches_left, s.patches_left...);
-  f("gate", first.gate, s.gate...);
-  f("taste", first.taste, s.taste...);
-  f("chem_left", first.chem_left, s.chem_left...);
-  f("chem_right", first.chem_right, s.chem_right...);
-  f("turn", first.turn, s.turn...);
-  f("fault_step", first.fault_step, s.fault_step...);
-  for (std::size_t p = 0; p < patch_count(first); ++p) {
-    f("patch.size", patch_size(first, p), patch_size(s, p)...);
-    f("patch.radius", patch_radius(first, p), patch_radius(s, p)...);
-    f("patch.eaten", patch_eaten(first, p), patch_eaten(s, p)...);
-  }
-  for (std::size_t i = 0; i < neuron_count(first); ++i) {
-    f("network.v", network_v(first, i), network_v(s, i)...);
-    f("network.rate", network_rate(first, i), network_rate(s, i)...);
-    f("network.net", network_net(first, i), network_net(s, i)...);
-  }
-  for (int i = 0; i < 3; ++i) {
-    f("stasis.previous", first.stasis.previous[i], s.stasis.previous[i]...);
-    f("cycle.previous", first.cycle.previous[i], s.cycle.previous[i]...);
-    f("cycle.tau", first.cycle.tau[i], s.cycle.tau[i]...);
-    f("cycle.e0", first.cycle.e0[i], s.cycle.e0[i]...);
-    f("cycle.e1", first.cycle.e1[i], s.cycle.e1[i]...);
-  }
-  f("stasis.sigma", first.stasis.sigma, s.stasis.sigma...);
-  f("stasis.rate", first.stasis.rate, s.stasis.rate...);
-  f("stasis.started", first.stasis.started, s.stasis.started...);
-  f("cycle.c", first.cycle.c, s.cycle.c...);
-  f("cycle.k", first.cycle.k, s.cycle.k...);
-  f("cycle.hits", first.cycle.hits, s.cycle.hits...);
-  for (int i = 0; i < 3; ++i)
-    f("recurrence.last", first.recurrence.last[i], s.recurrence.last[i]...);
-  for (std::size_t j = 0; j < first.recurrence.ring.size(); ++j)
-    f("recurrence.ring", first.recurrence.ring[j], s.recurrence.ring[j]...);
-  for (std::size_t j = 0; j < first.recurrence.ring_ready.size(); ++j) {
-    f("recurrence.ring_ready", first.recurrence.ring_ready[j], s.recurrence.ring_ready[j]...);
-    f("recurrence.ring_away", first.recurrence.ring_away[j], s.recurrence.ring_away[j]...);
-  }
-  f("recurrence.r", first.recurrence.r, s.recurrence.r...);
-  f("recurrence.phase", first.recurrence.phase, s.recurrence.phase...);
-  f("recurrence.checks", first.recurrence.checks, s.recurrence.checks...);
-  f("recurrence.pos", first.recurrence.pos, s.recurrence.pos...);
-  f("recurrence.last_return", first.recurrence.last_return, s.recurrence.last_return...);
-  f("strategy.base_x", first.strategy.base_x, s.strategy.base_x...);
-  f("strategy.base_y", first.strategy.base_y, s.strategy.base_y...);
-  f("strategy.base_step", first.strategy.base_step, s.strategy.base_step...);
-  f("strategy.rung", first.strategy.rung, s.strategy.rung...);
-  f("strategy.action", first.strategy.action, s.strategy.action...);
-  f("strategy.action_left", first.strategy.action_left, s.strategy.action_left...);
-  f("strategy.quiet_since", first.strategy.quiet_since, s.strategy.quiet_since...);
-  f("strategy.open_left", first.strategy.open_left, s.strategy.open_left...);
-  f("strategy.next_turn", first.strategy.next_turn, s.strategy.next_turn...);
-  for (std::size_t k = 0; k < visit_cells(first); ++k)
-    f("strategy.visits", visit_count(first, k), visit_count(s, k)...);
-  for (int j = 0; j < 4; ++j) f("rng", stream_words(first)[j], stream_words(s)[j]...);
+  UNSTUCK_FORAGER_FIELDS(UNSTUCK_VISIT_FIELD)
+  UNSTUCK_FORAGER_PARTS(UNSTUCK_VISIT_PART)
+}
+
+#undef UNSTUCK_VISIT_PART
+#undef UNSTUCK_VISIT_PART_FIELD
+#undef UNSTUCK_VISIT_FIELD
+
+namespace detail {
+struct ModelInternals;
 }
 
 /// A validated scenario compiled for stepping. Immutable and shareable between threads.
@@ -374,10 +414,9 @@ class ForagerModel {
 
   /// sin and cos of body.sensor_angle (portable maths).
   SinCos sensor_angle() const { return sensor_angle_; }
-  /// solids() with their collision data computed once.
-  const PreparedSolids& prepared_solids() const { return prepared_solids_; }
 
  private:
+  friend struct detail::ModelInternals;  // the step's access (src/core/lanes/types.hpp)
   Scenario scenario_;
   Ctrnn network_;
   std::vector<Segment> solids_;

@@ -101,18 +101,24 @@ std::span<const ConditionDef> active_table = kBuiltinTable;
 
 std::string_view strategy_name(Strategy s) {
   switch (s) {
-    case Strategy::gated_injection:
-      return "gated-injection";
-    case Strategy::progress_recovery:
-      return "progress-recovery";
-    case Strategy::reward_timeout:
-      return "reward-timeout";
-    case Strategy::levy:
-      return "levy";
-    case Strategy::avoid_past:
-      return "avoid-past";
+#define UNSTUCK_STRATEGY_NAME(value, name, ...) \
+  case Strategy::value:                          \
+    return name;
+    UNSTUCK_STRATEGIES(UNSTUCK_STRATEGY_NAME)
+#undef UNSTUCK_STRATEGY_NAME
   }
   return "?";
+}
+
+std::string_view strategy_note(Strategy s) {
+  switch (s) {
+#define UNSTUCK_STRATEGY_NOTE(value, name, note, ...) \
+  case Strategy::value:                          \
+    return note;
+    UNSTUCK_STRATEGIES(UNSTUCK_STRATEGY_NOTE)
+#undef UNSTUCK_STRATEGY_NOTE
+  }
+  return "";
 }
 
 Condition Condition::at(std::size_t index) {

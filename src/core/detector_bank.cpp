@@ -24,14 +24,14 @@
 #endif
 
 #include "lanes/vectors.hpp"
-#include "unstuck/ctrnn.hpp"
 #include "unstuck/error.hpp"
-#include "unstuck/portable_math.hpp"
-#include "unstuck/random.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define UNSTUCK_BANK_NATIVE 1  // as UNSTUCK_NATIVE_LANES (lanes/prelude.hpp)
 #endif
+
+// The detectors' lane operations only: this library includes no core header.
+#define UNSTUCK_LANES_DETECTORS_ONLY
 
 namespace unstuck {
 

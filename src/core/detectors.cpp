@@ -9,18 +9,17 @@
 #include <type_traits>
 
 #include "unstuck/error.hpp"
-#include "unstuck/portable_math.hpp"
-#include "unstuck/random.hpp"
-#include "unstuck/ctrnn.hpp"
 
 namespace unstuck {
 namespace detectors_scalar {
 // The width-1 instances of the detectors' templates, compiled for the baseline instruction set.
 #define UNSTUCK_LANES_ISA 0
+#define UNSTUCK_LANES_DETECTORS_ONLY
 template <int W>
 struct LaneVectors;
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
+#undef UNSTUCK_LANES_DETECTORS_ONLY
 #undef UNSTUCK_LANES_ISA
 }  // namespace detectors_scalar
 

@@ -9,11 +9,12 @@
 
 namespace unstuck {
 
-/// The bits of every field a step reads (ForagerState::for_each_field's fields but the step
-/// count, the detectors, which feed a shut gate only, the stream, which a condition without
+/// The bits of every field a step reads: ForagerState::for_each_field's fields of kind
+/// FieldKind::state. The other kinds are left out: the tallies (step count, patches left, fault
+/// step), the detectors, which feed a shut gate only, the stream, which a condition without
 /// random draws never advances, the escape strategies' state, which only a row that is not
-/// deterministic() reads, and the step's outputs: the field at the sensors, taste, turn,
-/// net inputs, patches left, fault step).
+/// deterministic() reads, and the step's outputs (the field at the sensors, taste, turn, net
+/// inputs).
 class FixedPointKey {
  public:
   /// Takes the key of `state`.
@@ -23,9 +24,6 @@ class FixedPointKey {
 
  private:
   std::vector<std::uint64_t> bits_;
-  // Per field of for_each_field's list: whether the step reads it (decided by name once per
-  // state shape, so that a take or a match is a pass over the fields with no string compare).
-  std::vector<char> read_;
 };
 
 /// `count` (>= 1) steps of a reactive trial at a fixed point (a state whose step left every

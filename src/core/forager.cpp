@@ -201,17 +201,6 @@ ForagerModel::ForagerModel(const Scenario& s)
   (void)make_state(0);
 }
 
-double ForagerModel::concentration(const std::vector<PatchState>& patches, Vec2 at) const {
-  double c = 0.0;
-  for (const PatchState& p : patches) {
-    if (p.eaten) continue;
-    const Vec2 d = at - p.center;
-    const double d2 = std::max(dot(d, d), p.radius * p.radius);
-    c += p.size / d2;
-  }
-  return c;
-}
-
 bool ForagerModel::is_free(Vec2 p, double margin) const {
   const double r = scenario_.body.radius;
   for (const Segment& s : solids_) {
@@ -276,45 +265,12 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
 }
 
 ConditionLanes<1> condition_lanes(Condition c) {
-  const auto mask = [](bool b) -> std::int64_t { return b ? -1 : 0; };
   const ConditionDef& d = c.def();
   ConditionLanes<1> m;
-  m.inject = mask(d.inject);
-  m.motor_noise = mask(d.motor_noise);
-  m.gate_fixed = mask(d.gate_fixed);
-  m.gate_stasis = mask(d.gate_stasis);
-  m.gate_cyclic = mask(d.gate_cyclic);
-  m.gate_recurrence = mask(d.gate_recurrence);
-  m.progress_recovery = mask(d.strategy == Strategy::progress_recovery);
-  m.reward_timeout = mask(d.strategy == Strategy::reward_timeout);
-  m.levy = mask(d.strategy == Strategy::levy);
-  m.avoid_past = mask(d.strategy == Strategy::avoid_past);
+#define UNSTUCK_SET_MASK(mask, flag) m.mask = (flag) ? -1 : 0;
+  UNSTUCK_CONDITION_MASKS(UNSTUCK_SET_MASK)
+#undef UNSTUCK_SET_MASK
   return m;
-}
-
-namespace {
-
-// (cos, sin) of heading ∓ sensor angle from (cos, sin) of the heading h and (cos, sin) of the
-// sensor angle a: the angle-difference and angle-sum identities.
-Vec2 rotate_back(Vec2 h, SinCos a) {
-  return {h.x * a.cos + h.y * a.sin, h.y * a.cos - h.x * a.sin};
-}
-Vec2 rotate_on(Vec2 h, SinCos a) {
-  return {h.x * a.cos - h.y * a.sin, h.y * a.cos + h.x * a.sin};
-}
-Vec2 direction(double angle) {
-  const SinCos sc = portable_sin_cos(angle);
-  return {sc.cos, sc.sin};
-}
-
-}  // namespace
-
-Vec2 ForagerModel::left_sensor(const ForagerState& s) const {
-  return s.position + scenario_.body.radius * rotate_back(direction(s.heading), sensor_angle_);
-}
-
-Vec2 ForagerModel::right_sensor(const ForagerState& s) const {
-  return s.position + scenario_.body.radius * rotate_on(direction(s.heading), sensor_angle_);
 }
 
 }  // namespace unstuck

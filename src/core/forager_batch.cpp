@@ -48,12 +48,9 @@ ForagerBatch<Width>::ForagerBatch(const ForagerModel& model, BatchCode code)
     : model_(&model),
       step_fn_(code == BatchCode::native ? batch_step::native_step<Width>()
                                          : batch_step::portable_step<Width>()),
-      state_(make_lane_state<Width>(
-          model.network().size(), model.scenario().arena.patches.size(),
-          static_cast<std::size_t>(model.scenario().detectors.recurrence.slots),
-          model.visit_grid().cells())) {
+      state_(make_lane_state<Width>(model.make_state(Vec2{}, 0.0, 0))) {
   assert(code == BatchCode::portable || supports(model));
-  const std::span<const PreparedSolids::Item> items = model.prepared_solids().items();
+  const std::span<const PreparedSolids::Item> items = prepared_solids(model).items();
   if (items.size() <= static_cast<std::size_t>(kLanes)) {
     constexpr int kFields = 12;  // lanes/motion.inl's kSegmentFields
     segment_fields_ = RealLanes<Width>(kFields);
@@ -70,21 +67,14 @@ template <int Width>
 void ForagerBatch<Width>::load(int lane, Condition c, const ForagerState& s) {
   assert(lane >= 0 && lane < kLanes);
   assert(s.patches.size() == patch_count(state_) && s.network.v.size() == neuron_count(state_) &&
-         visit_cells(s) == visit_cells(state_));
+         s.strategy.visits.size() == state_.strategy.visits.size());
   assert(s.recurrence.ring.size() == state_.recurrence.ring.size());
   active_[lane] = -1;
   still_[lane] = 0;
   const ConditionLanes<1> m = condition_lanes(c);
-  conditions_.inject[lane] = m.inject;
-  conditions_.motor_noise[lane] = m.motor_noise;
-  conditions_.gate_fixed[lane] = m.gate_fixed;
-  conditions_.gate_stasis[lane] = m.gate_stasis;
-  conditions_.gate_cyclic[lane] = m.gate_cyclic;
-  conditions_.gate_recurrence[lane] = m.gate_recurrence;
-  conditions_.progress_recovery[lane] = m.progress_recovery;
-  conditions_.reward_timeout[lane] = m.reward_timeout;
-  conditions_.levy[lane] = m.levy;
-  conditions_.avoid_past[lane] = m.avoid_past;
+#define UNSTUCK_LOAD_MASK(mask, flag) conditions_.mask[lane] = m.mask;
+  UNSTUCK_CONDITION_MASKS(UNSTUCK_LOAD_MASK)
+#undef UNSTUCK_LOAD_MASK
   ForagerState& from = const_cast<ForagerState&>(s);  // read only: for_each_field takes refs
   ForagerState::for_each_field([lane](const char*, const auto& one, auto& lanes) { put(lanes, lane, one); },
                                from, state_);

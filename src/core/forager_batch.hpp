@@ -85,6 +85,16 @@ class ForagerBatch {
   RealLanes<Width> segment_fields_;
 };
 
+/// What the chemosensors and the taste sensor read with a body where it is now: what its next
+/// step senses (the step's sense stage, lanes/step.inl), the Gymnasium environments'
+/// observation.
+struct SensorReading {
+  double chem_left, chem_right, taste;
+};
+/// The reading of lane `lane` of a batch state (step_scalar.cpp).
+template <int W>
+SensorReading read_sensors(const ForagerModel& model, const LaneState<W>& s, int lane);
+
 namespace batch_step {
 // The steps, by code (each file compiled for its instruction set).
 template <int W>

@@ -20,7 +20,7 @@ namespace unstuck::lanes_avx2 {
 void step(const ForagerModel& model, const ConditionLanes<4>& condition, LaneState<4>& state,
           const LaneVectors<4>::Int* active, LaneVectors<4>::Int* still,
           const LaneVectors<4>::Real* segment_fields, const ActionLanes<4>* action) {
-  *still = step_lanes<4>(model, condition, state, *active, segment_fields, action);
+  *still = step_lanes<4>(model, StepInputs<4>{condition, action}, state, *active, segment_fields);
 }
 }  // namespace unstuck::lanes_avx2
 

@@ -20,7 +20,7 @@ namespace unstuck::lanes_avx512 {
 void step(const ForagerModel& model, const ConditionLanes<8>& condition, LaneState<8>& state,
           const LaneVectors<8>::Int* active, LaneVectors<8>::Int* still,
           const LaneVectors<8>::Real* segment_fields, const ActionLanes<8>* action) {
-  *still = step_lanes<8>(model, condition, state, *active, segment_fields, action);
+  *still = step_lanes<8>(model, StepInputs<8>{condition, action}, state, *active, segment_fields);
 }
 }  // namespace unstuck::lanes_avx512
 

@@ -15,7 +15,7 @@ template <int W>
 void step(const ForagerModel& model, const ConditionLanes<W>& condition, LaneState<W>& state,
           const typename LaneVectors<W>::Int* active, typename LaneVectors<W>::Int* still,
           const typename LaneVectors<W>::Real* segment_fields, const ActionLanes<W>* action) {
-  *still = step_lanes<W>(model, condition, state, *active, segment_fields, action);
+  *still = step_lanes<W>(model, StepInputs<W>{condition, action}, state, *active, segment_fields);
 }
 }  // namespace unstuck::lanes_portable
 

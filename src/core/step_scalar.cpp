@@ -18,8 +18,53 @@ namespace lanes_scalar {
 }  // namespace lanes_scalar
 
 void ForagerModel::step(Condition condition, ForagerState& state) const {
-  lanes_scalar::step_lanes<1>(*this, condition_lanes(condition), state, -1, nullptr);
+  const ConditionLanes<1> masks = condition_lanes(condition);
+  lanes_scalar::step_lanes<1>(*this, lanes_scalar::StepInputs<1>{masks}, state, -1, nullptr);
 }
+
+// The sensing stage of the step (lanes/step.inl: sense, sensor_points, field_at), for one agent
+// and for one lane of a batch.
+
+double ForagerModel::concentration(const std::vector<PatchState>& patches, Vec2 at) const {
+  const double x[1] = {at.x}, y[1] = {at.y};
+  double c[1];
+  lanes_scalar::field_at<1, 1>(
+      patches.size(),
+      [&patches](std::size_t p) {
+        const PatchState& q = patches[p];
+        return lanes_scalar::PatchView<1>{q.center, q.size, q.radius, q.eaten ? -1 : 0};
+      },
+      x, y, c);
+  return c[0];
+}
+
+Vec2 ForagerModel::left_sensor(const ForagerState& s) const {
+  const SinCos h = portable_sin_cos(s.heading);
+  double x[2], y[2];
+  lanes_scalar::sensor_points<1>(*this, s.position.x, s.position.y, h.cos, h.sin, x, y);
+  return {x[0], y[0]};
+}
+
+Vec2 ForagerModel::right_sensor(const ForagerState& s) const {
+  const SinCos h = portable_sin_cos(s.heading);
+  double x[2], y[2];
+  lanes_scalar::sensor_points<1>(*this, s.position.x, s.position.y, h.cos, h.sin, x, y);
+  return {x[1], y[1]};
+}
+
+template <int W>
+SensorReading read_sensors(const ForagerModel& model, const LaneState<W>& s, int lane) {
+  const std::vector<PatchDef>& defs = model.scenario().arena.patches;
+  const auto in = lanes_scalar::sense<1>(
+      model, s.position.x[lane], s.position.y[lane], s.heading_dir.x[lane], s.heading_dir.y[lane],
+      [&](std::size_t p) {
+        return lanes_scalar::PatchView<1>{defs[p].center, s.patches.size[p][lane],
+                                          s.patches.radius[p][lane], s.patches.eaten[p][lane]};
+      });
+  return {in.chem_left, in.chem_right, in.meal >= 0 ? 1.0 : 0.0};
+}
+template SensorReading read_sensors<4>(const ForagerModel&, const LaneState<4>&, int);
+template SensorReading read_sensors<8>(const ForagerModel&, const LaneState<8>&, int);
 
 }  // namespace unstuck
 

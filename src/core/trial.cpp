@@ -98,20 +98,6 @@ namespace unstuck {
 
 namespace {
 
-// Whether a field is one a step reads (see FixedPointKey).
-bool read_by_step(std::string_view name) {
-  static constexpr std::string_view kNot[] = {
-      "step",        "patches_left",    "taste",      "chem_left", "chem_right", "turn",
-      "fault_step",  "network.net",     "rng"};
-  for (std::string_view n : kNot)
-    if (name == n) return false;
-  // The strategies' state is read only in the lanes of a strategy's row, and such a row is
-  // never deterministic() (each has a clock or a random draw), nor is a recurrence-gated one, so
-  // no key is taken of either.
-  return !name.starts_with("stasis.") && !name.starts_with("cycle.") &&
-         !name.starts_with("recurrence.") && !name.starts_with("strategy.");
-}
-
 template <class T>
 std::uint64_t field_bits(const T& v) {
   if constexpr (std::is_same_v<T, bool>)
@@ -125,33 +111,24 @@ std::uint64_t field_bits(const T& v) {
 }  // namespace
 
 void FixedPointKey::take(ForagerState& s) {
-  std::size_t fields = 0;
-  ForagerState::for_each_field([&fields](const char*, const auto&) { ++fields; }, s);
-  if (read_.size() != fields) {
-    read_.clear();
-    ForagerState::for_each_field(
-        [this](const char* name, const auto&) { read_.push_back(read_by_step(name) ? 1 : 0); }, s);
-  }
   bits_.clear();  // keeps its capacity: no allocation after the first take
-  std::size_t k = 0;
   ForagerState::for_each_field(
-      [&](const char*, const auto& v) {
-        if (read_[k++] != 0) bits_.push_back(field_bits(v));
+      [this](Field field, const auto& v) {
+        if (field.kind == FieldKind::state) bits_.push_back(field_bits(v));
       },
       s);
 }
 
 bool FixedPointKey::matches(ForagerState& s) const {
-  std::size_t k = 0, i = 0;  // fields visited, key words compared
+  std::size_t i = 0;  // key words compared
   bool same = true;
   ForagerState::for_each_field(
-      [&](const char*, const auto& v) {
-        if (same && k < read_.size() && read_[k] != 0)
+      [&](Field field, const auto& v) {
+        if (same && field.kind == FieldKind::state)
           same = i < bits_.size() && bits_[i++] == field_bits(v);
-        ++k;
       },
       s);
-  return same && k == read_.size() && i == bits_.size();
+  return same && i == bits_.size();
 }
 
 void advance_trial(const ForagerModel& model, Condition condition, ForagerState& s,

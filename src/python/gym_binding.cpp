@@ -48,42 +48,12 @@ constexpr std::uint64_t kEpisodeStream = 0x67796D00ull;  // "gym"
 enum class ActionMode { motors, circuit };
 
 // What the chemosensors and the taste sensor read with the lane's body where it is now: what
-// the lane's next step senses (lanes/step.inl, stage 1), in the same operations and order, so
-// the observation is the reading the circuit or the policy acts on in that step.
-struct Reading {
-  double chem_left, chem_right, taste;
-};
+// the lane's next step senses (the step's own sense stage), so the observation is the reading
+// the circuit or the policy acts on in that step.
+using Reading = SensorReading;
 template <int W>
 Reading read_lane(const ForagerModel& model, const LaneState<W>& s, int lane) {
-  const Scenario& sc = model.scenario();
-  const double hc = s.heading_dir.x[lane], hs = s.heading_dir.y[lane];
-  const double px = s.position.x[lane], py = s.position.y[lane];
-  const SinCos a = model.sensor_angle();
-  const double br = sc.body.radius;
-  const double left_dx = hc * a.cos + hs * a.sin, left_dy = hs * a.cos - hc * a.sin;
-  const double right_dx = hc * a.cos - hs * a.sin, right_dy = hs * a.cos + hc * a.sin;
-  const double left_x = px + br * left_dx, left_y = py + br * left_dy;
-  const double right_x = px + br * right_dx, right_y = py + br * right_dy;
-  const std::vector<PatchDef>& defs = sc.arena.patches;
-  double chem_l = 0.0, chem_r = 0.0;
-  bool touching = false;
-  for (std::size_t p = 0; p < defs.size(); ++p) {
-    if (s.patches.eaten[p][lane] != 0) continue;
-    const Vec2 c = defs[p].center;
-    const double radius = s.patches.radius[p][lane], size = s.patches.size[p][lane];
-    const double r2 = radius * radius;
-    const double dlx = left_x - c.x, dly = left_y - c.y;
-    const double dl2 = dlx * dlx + dly * dly;
-    const double drx = right_x - c.x, dry = right_y - c.y;
-    const double dr2 = drx * drx + dry * dry;
-    chem_l = chem_l + size / (dl2 < r2 ? r2 : dl2);
-    chem_r = chem_r + size / (dr2 < r2 ? r2 : dr2);
-    const double tx = px - c.x, ty = py - c.y;
-    const double reach = radius + br;
-    const double d2 = tx * tx + ty * ty;
-    if (!(d2 > 1.25 * (reach * reach)) && std::sqrt(d2) - radius - br <= 0.0) touching = true;
-  }
-  return {chem_l, chem_r, touching ? 1.0 : 0.0};
+  return read_sensors<W>(model, s, lane);
 }
 
 // The environments at one lane width.

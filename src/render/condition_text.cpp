@@ -9,23 +9,9 @@ std::string condition_note(const ConditionDef& d, const ConditionParams& p) {
   std::snprintf(noise, sizeof noise,
                 "motor noise in [-%g, %g] reaches the motors at every step (not shown by colour)",
                 p.noise_amplitude, p.noise_amplitude);
-  // The escape strategies from the field (docs/strategies.md).
-  switch (d.strategy) {
-    case Strategy::gated_injection:
-      break;
-    case Strategy::progress_recovery:
-      return "Chemotaxis, and Nav2's progress check: no move beyond a radius for a while runs "
-             "the next recovery (spin, wait, back up), overriding the motors.";
-    case Strategy::reward_timeout:
-      return "No reward for a while opens the gate on the random current into LMI and RMI at a "
-             "fixed weight, for a fixed time or until a reward.";
-    case Strategy::levy:
-      return "Chemotaxis, and after a while without reward a Levy walk: uniform reorientations "
-             "at power-law intervals.";
-    case Strategy::avoid_past:
-      return "Chemotaxis, and a steering current away from often-visited places: a grid of visit "
-             "counts of the body's position, which it is given (the paper's agent is not).";
-  }
+  // The escape strategies from the field (docs/strategies.md) have a note of their own.
+  if (const std::string_view note = strategy_note(d.strategy); !note.empty())
+    return std::string(note);
   if (!d.inject) {
     return d.motor_noise ? "No random current is injected; " + std::string(noise) + "."
                          : "Chemotaxis only: no random current reaches the motors.";

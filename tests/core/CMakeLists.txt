@@ -28,3 +28,14 @@ target_link_libraries(conditions_test PRIVATE unstuck_render)
 # Golden results: per-trial results and final-state hashes pinned at 1, 4 and 8 lanes, native
 # and portable.
 unstuck_test(golden_test golden_test.cpp)
+
+# The detectors library builds from its own sources: nm finds no symbol of the core, defined or
+# referenced, in its archive. The same check run on the core's archive must fail, so that it can.
+add_test(NAME DetectorsLibrary.NamesNoCoreSymbol
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DDETECTORS=$<TARGET_FILE:unstuck_detectors>
+                 -DCORE=$<TARGET_FILE:unstuck_core> -P ${CMAKE_CURRENT_SOURCE_DIR}/detectors_symbols.cmake)
+add_test(NAME DetectorsLibrary.CheckFindsTheCoreInTheCore
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DDETECTORS=$<TARGET_FILE:unstuck_core>
+                 -DCORE=$<TARGET_FILE:unstuck_core> -P ${CMAKE_CURRENT_SOURCE_DIR}/detectors_symbols.cmake)
+set_tests_properties(DetectorsLibrary.CheckFindsTheCoreInTheCore PROPERTIES
+                     PASS_REGULAR_EXPRESSION "has symbols of the core:.*ForagerModel")

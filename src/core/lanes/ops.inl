@@ -12,6 +12,10 @@
 // keep those forms. Arithmetic (+ − × ÷) is the language's operators on either type.
 //
 // Bit casts are explicit (bits(), real()): a C-style cast converts a scalar, not its bits.
+//
+// UNSTUCK_LANES_DETECTORS_ONLY (defined by the detectors library's files) leaves out what only
+// the forager's step uses (fire, sine and cosine, log1p, the random stream), so that the
+// detectors compile from their own headers, with no core header.
 
 #ifndef UNSTUCK_LANES_ISA
 #error "define UNSTUCK_LANES_ISA before including ops.inl"
@@ -40,18 +44,31 @@ struct Ops<1> {
   [[gnu::always_inline]] static Real sqrt(Real x) { return std::sqrt(x); }
   // All ones where x is finite.
   [[gnu::always_inline]] static Int finite(Real x) { return mask(std::isfinite(x)); }
+  [[gnu::always_inline]] static Real pow(Real x, double e) { return std::pow(x, e); }
+#if !defined(UNSTUCK_LANES_DETECTORS_ONLY)
+  // fire() of ctrnn.hpp: maxsd(0, x) is exactly x < 0 ? 0 : x and minsd(1, y) is y > 1 ? 1 : y,
+  // NaN and signed zeros included; the compiler would branch on x < 0, and for a neuron near
+  // its threshold (the motor integrators, driven by random current) that branch is
+  // unpredictable. (GCC's and Clang's builtins: no intrinsics header inside this namespace.)
   [[gnu::always_inline]] static Real fire(Real v, double threshold) {
+    const double x = v - threshold;
+#if defined(__SSE2__)
+    using Pair = double __attribute__((vector_size(16)));
+    const Pair y = __builtin_ia32_maxsd(Pair{0.0, 0.0}, Pair{x, 0.0});
+    return __builtin_ia32_minsd(Pair{1.0, 0.0}, y)[0];
+#else
     return unstuck::fire(v, threshold);
+#endif
   }
   [[gnu::always_inline]] static SinCos sin_cos(Real x) { return portable_sin_cos(x); }
   [[gnu::always_inline]] static Real log1p(Real x) { return portable_log1p(x); }
-  [[gnu::always_inline]] static Real pow(Real x, double e) { return std::pow(x, e); }
   // Uniform in [lo, hi) from the stream `s`, advanced only where `draw` is set (Rng::uniform).
   [[gnu::always_inline]] static Real uniform(Bits (&s)[4], Int draw, double lo, double hi) {
     if (draw == 0) return lo;
     const Bits r = xoshiro256ss_next(s);
     return lo + (hi - lo) * (static_cast<double>(r >> 11) * 0x1.0p-53);
   }
+#endif  // UNSTUCK_LANES_DETECTORS_ONLY
 };
 
 /// W lanes in vector registers.
@@ -119,6 +136,7 @@ struct Ops {
   }
   // All ones where x is finite: x − x is 0 for a finite x and NaN for ±inf and NaN.
   [[gnu::always_inline]] static Int finite(Real x) { return (x - x) == 0.0; }
+#if !defined(UNSTUCK_LANES_DETECTORS_ONLY)
   // fire(): maxsd(0, x) then minsd(1, y), lane by lane (see ctrnn.hpp).
   [[gnu::always_inline]] static Real fire(Real v, double threshold) {
     const Real x = v - threshold;
@@ -197,11 +215,13 @@ struct Ops {
     return y;
   }
 
+#endif  // UNSTUCK_LANES_DETECTORS_ONLY
   [[gnu::always_inline]] static Real pow(Real x, double e) {
     for (int i = 0; i < W; ++i) x[i] = std::pow(x[i], e);
     return x;
   }
 
+#if !defined(UNSTUCK_LANES_DETECTORS_ONLY)
   // xoshiro256** (random.hpp), advanced only in the lanes of `draw`; Rng::uniform lane by lane.
   [[gnu::always_inline]] static Real uniform(Bits (&s)[4], Int draw, double lo, double hi) {
     Bits n[4] = {s[0], s[1], s[2], s[3]};
@@ -212,4 +232,5 @@ struct Ops {
     const Real u01 = to_real((Int)(result >> 11)) * 0x1.0p-53;
     return lo + (hi - lo) * u01;
   }
+#endif  // UNSTUCK_LANES_DETECTORS_ONLY
 };

@@ -1,6 +1,6 @@
 // The lane types of a SIMD batch of forager trials: one trial per lane, structure of arrays
 // across trials. BasicForagerState<VectorLanes<W>> is the same state as ForagerState (which is
-// BasicForagerState<ScalarLanes>), field for field, with a vector of W values where the agent has
+// BasicForagerState<detail::ScalarLanes>), field for field, with a vector of W values where the agent has
 // one. Internal to the core: GCC/Clang vector extensions.
 #pragma once
 
@@ -41,7 +41,18 @@ struct LaneStream {
   typename LaneVectors<W>::Bits words[4]{};
 };
 
-/// The lane types of W trials (compare ScalarLanes, the width-1 case).
+/// What the step reads of a ForagerModel beyond its public face.
+namespace detail {
+struct ModelInternals {
+  static const PreparedSolids& prepared_solids(const ForagerModel& m) { return m.prepared_solids_; }
+};
+}  // namespace detail
+/// ForagerModel::solids() with their collision data computed once.
+inline const PreparedSolids& prepared_solids(const ForagerModel& model) {
+  return detail::ModelInternals::prepared_solids(model);
+}
+
+/// The lane types of W trials (compare detail::ScalarLanes, the width-1 case).
 template <int W>
 struct VectorLanes {
   static constexpr int kWidth = W;
@@ -60,22 +71,29 @@ struct VectorLanes {
 
 /// The lane types of width W: plain doubles for 1, vectors otherwise.
 template <int W>
-using Lanes = std::conditional_t<W == 1, ScalarLanes, VectorLanes<W>>;
+using Lanes = std::conditional_t<W == 1, detail::ScalarLanes, VectorLanes<W>>;
 
 template <int W>
 using LaneState = BasicForagerState<Lanes<W>>;
 
-/// What a condition does to a lane, as masks (all ones where the lane's condition does it).
+/// What a condition does to a lane, as X(mask, flag of the condition's row d): a mask per
+/// behaviour flag (UNSTUCK_CONDITION_FLAGS, conditions.hpp), named as the flag, and per escape
+/// strategy (UNSTUCK_ESCAPE_STRATEGIES, conditions.hpp; lanes/strategies.inl), a
+/// mask each, named as its Strategy value. ConditionLanes, condition_lanes() and a batch's
+/// load are made from it.
+#define UNSTUCK_STRATEGY_MASK(value, name, note, X) X(value, d.strategy == Strategy::value)
+#define UNSTUCK_FLAG_MASK(flag, X) X(flag, d.flag)
+#define UNSTUCK_CONDITION_MASKS(X)                 \
+  UNSTUCK_CONDITION_FLAGS(UNSTUCK_FLAG_MASK, X)    \
+  UNSTUCK_ESCAPE_STRATEGIES(UNSTUCK_STRATEGY_MASK, X)
+
+/// What a condition does to a lane, as masks (all ones where the lane's condition does it):
+/// UNSTUCK_CONDITION_MASKS.
 template <int W>
 struct ConditionLanes {
-  typename Lanes<W>::Int inject{};       ///< random current into LMI and RMI
-  typename Lanes<W>::Int motor_noise{};  ///< noise into LM and RM
-  typename Lanes<W>::Int gate_fixed{};   ///< gate = conditions.random_weight
-  typename Lanes<W>::Int gate_stasis{};  ///< gate from σ ...
-  typename Lanes<W>::Int gate_cyclic{};  ///< ... and c
-  typename Lanes<W>::Int gate_recurrence{};  ///< ... and r in c's place (the recurrence stage)
-  // The escape strategies (lanes/strategies.inl): all ones where the lane's row has it.
-  typename Lanes<W>::Int progress_recovery{}, reward_timeout{}, levy{}, avoid_past{};
+#define UNSTUCK_DECLARE_MASK(mask, flag) typename Lanes<W>::Int mask{};
+  UNSTUCK_CONDITION_MASKS(UNSTUCK_DECLARE_MASK)
+#undef UNSTUCK_DECLARE_MASK
 };
 
 /// The masks of one condition (all ones or zero).
@@ -119,32 +137,40 @@ auto& stream_words(BasicForagerState<VectorLanes<W>>& s) {
   return s.rng.words;
 }
 
-template <int W>
-std::size_t visit_cells(const BasicForagerState<VectorLanes<W>>& s) {
-  return s.strategy.visits.size();
-}
-template <int W>
-auto& visit_count(BasicForagerState<VectorLanes<W>>& s, std::size_t k) {
-  return s.strategy.visits[k];
-}
+// How make_lane_state sizes a field of each type (s the batch state, like the agent's).
+#define UNSTUCK_SIZE_Real(path)
+#define UNSTUCK_SIZE_Int(path)
+#define UNSTUCK_SIZE_Vec(path)
+#define UNSTUCK_SIZE_Sensors(path)
+#define UNSTUCK_SIZE_Stream(path)
+#define UNSTUCK_SIZE_RealArray(path) s.path = RealLanes<W>(like.path.size());
+#define UNSTUCK_SIZE_Counts(path) UNSTUCK_SIZE_RealArray(path)
+#define UNSTUCK_SIZE_IntArray(path) s.path = IntLanes<W>(like.path.size());
+#define UNSTUCK_SIZE_Patches(path)                  \
+  s.path.size = RealLanes<W>(like.path.size());     \
+  s.path.radius = RealLanes<W>(like.path.size());   \
+  s.path.eaten = IntLanes<W>(like.path.size());
+#define UNSTUCK_SIZE_Network(path)                  \
+  s.path.v = RealLanes<W>(like.path.v.size());      \
+  s.path.rate = RealLanes<W>(like.path.rate.size()); \
+  s.path.net = RealLanes<W>(like.path.net.size());
+#define UNSTUCK_SIZE_FIELD(type, name, init, kind) UNSTUCK_SIZE_##type(name)
+#define UNSTUCK_SIZE_PART_FIELD(type, name, init, part, kind) UNSTUCK_SIZE_##type(part.name)
+#define UNSTUCK_SIZE_PART(part_template, part, list, kind) list(UNSTUCK_SIZE_PART_FIELD, part, kind)
 
-/// A batch state with room for `neurons`, `patches`, a recurrence ring of `slots` and
-/// avoid-past's `cells`, every lane zero.
+/// A batch state shaped as `like` (an agent's state of the same model: its network, patches,
+/// recurrence ring and avoid-past grid), every lane zero: each array of the declaration
+/// (UNSTUCK_FORAGER_FIELDS, UNSTUCK_FORAGER_PARTS) gets like's size.
 template <int W>
-BasicForagerState<VectorLanes<W>> make_lane_state(std::size_t neurons, std::size_t patches,
-                                                  std::size_t slots, std::size_t cells) {
+BasicForagerState<VectorLanes<W>> make_lane_state(const ForagerState& like) {
   BasicForagerState<VectorLanes<W>> s;
-  s.recurrence.ring = RealLanes<W>(3 * slots);
-  s.recurrence.ring_ready = IntLanes<W>(slots);
-  s.recurrence.ring_away = IntLanes<W>(slots);
-  s.strategy.visits = RealLanes<W>(cells);
-  s.patches.size = RealLanes<W>(patches);
-  s.patches.radius = RealLanes<W>(patches);
-  s.patches.eaten = IntLanes<W>(patches);
-  s.network.v = RealLanes<W>(neurons);
-  s.network.rate = RealLanes<W>(neurons);
-  s.network.net = RealLanes<W>(neurons);
+  UNSTUCK_FORAGER_FIELDS(UNSTUCK_SIZE_FIELD)
+  UNSTUCK_FORAGER_PARTS(UNSTUCK_SIZE_PART)
   return s;
 }
+
+#undef UNSTUCK_SIZE_PART
+#undef UNSTUCK_SIZE_PART_FIELD
+#undef UNSTUCK_SIZE_FIELD
 
 }  // namespace unstuck
