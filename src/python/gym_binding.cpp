@@ -2,7 +2,7 @@
 // of the paper's forager stepped together on the SIMD lanes of ForagerBatch<W>, a policy's
 // action going into each step (lanes/action.hpp), with the observations, rewards, terminations,
 // truncations and the info's pose, patches and detector levels written into arrays this object
-// owns, which Python views without copying. python/unstuck/forager_env.py builds the single and
+// owns, which Python views without copying. python/unstuck/envs.py builds the single and
 // the vector environment on it; their docstrings say what each value is.
 #include "gym_binding.hpp"
 
@@ -79,7 +79,8 @@ struct Outputs {
         stasis(n),
         cyclic(n),
         gate(n),
-        steps(n) {}
+        steps(n),
+        fault_step(n, -1) {}
   std::vector<double> obs;  // chem_left, chem_right, taste
   std::vector<double> reward;
   std::vector<std::uint8_t> terminated, truncated;
@@ -87,6 +88,7 @@ struct Outputs {
   std::vector<std::int64_t> patches_left;
   std::vector<double> stasis, cyclic, gate;
   std::vector<std::int64_t> steps;
+  std::vector<std::int64_t> fault_step;  // the first step with a non-finite state, or -1
 };
 
 template <int W>
@@ -134,6 +136,7 @@ class Envs final : public EnvsBase {
     pending_[env] = 0;
     out_.reward[env] = 0.0;
     out_.terminated[env] = out_.truncated[env] = 0;
+    out_.fault_step[env] = -1;
     food_[env] = food(batch.lanes(), lane);
     observe(env);
   }
@@ -171,8 +174,12 @@ class Envs final : public EnvsBase {
       const double left = food(batch.lanes(), lane);
       out_.reward[env] = food_[env] - left;
       food_[env] = left;
-      const bool done = batch.patches_left(lane) == 0;
-      const bool cut = !done && (batch.steps(lane) >= max_steps_ || batch.fault_step(lane) >= 0);
+      // A numerical fault ends the episode (terminated: the state is no longer a forager's),
+      // never as an ordinary truncation; info's fault_step says when.
+      const bool faulted = batch.fault_step(lane) >= 0;
+      const bool done = batch.patches_left(lane) == 0 || faulted;
+      const bool cut = !done && batch.steps(lane) >= max_steps_;
+      out_.fault_step[env] = faulted ? batch.fault_step(lane) : -1;
       out_.terminated[env] = done;
       out_.truncated[env] = cut;
       pending_[env] = done || cut;
@@ -448,7 +455,7 @@ void bind_gym(nb::module_& m) {
   nb::class_<ForagerEnvs>(
       m, "_ForagerEnvs",
       "N copies of the forager stepped together on SIMD lanes (the native part of "
-      "unstuck.gym's environments; see unstuck.forager_env).")
+      "unstuck.envs' environments).")
       .def(nb::init<std::size_t, const std::string&, const std::string&, long long, int,
                     const std::string&, const std::string&>(),
            "num_envs"_a, "action_mode"_a, "condition"_a, "max_steps"_a, "lanes"_a = 0,
@@ -487,6 +494,7 @@ void bind_gym(nb::module_& m) {
             d["cyclic"] = view(o.cyclic, n, 1, self);
             d["gate"] = view(o.gate, n, 1, self);
             d["steps"] = view(o.steps, n, 1, self);
+            d["fault_step"] = view(o.fault_step, n, 1, self);
             return d;
           },
           "Views (no copies) of the arrays every reset and step writes, by name.");
