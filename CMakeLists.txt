@@ -88,6 +88,7 @@ set(UNSTUCK_CORE_HEADERS
   include/unstuck/portable_math.hpp
   include/unstuck/random.hpp
   include/unstuck/reachability.hpp
+  include/unstuck/scale.hpp
   include/unstuck/stats.hpp
   include/unstuck/trial.hpp
 )
