@@ -54,8 +54,11 @@ struct RecurrenceParams {
   double excursion = 0.01;    ///< η: RMS distance the stream must first go from a sample, >= ε
   double growth = 0.01;       ///< rise of r per second of checks that find a return [1/s], >= 0
   double decay = 0.01;        ///< fall of r per second of checks that find none [1/s], >= 0
-  /// As StasisParams::validate.
+  /// As StasisParams::validate: the constants, then the lag against the ring's memory at dt.
   void validate(double dt) const;
+  /// The constants alone, without the lag's bound, which depends on dt: a scenario whose
+  /// conditions never run the recurrence detector is not refused for it (ForagerModel).
+  void validate_constants() const;
   friend bool operator==(const RecurrenceParams&, const RecurrenceParams&) = default;
 };
 

@@ -80,6 +80,12 @@ std::uint64_t start_seed(std::uint64_t seed, int trial);
 /// Seed of the stream that draws the start pose of trial `trial` of condition `c`.
 std::uint64_t start_seed(std::uint64_t seed, Condition c, int trial, Starts starts);
 
+/// Throws InvalidInput if one of `conditions` cannot run on `model`: a condition gated by the
+/// recurrence detector where its lag reaches past the ring's memory at the model's dt
+/// (ForagerModel::require_recurrence). run_experiment checks it; a front end calls it before it
+/// writes anything.
+void check_conditions(const ForagerModel& model, std::span<const Condition> conditions);
+
 /// The initial state of trial `trial` of condition `c` in an experiment with seed `seed`:
 /// what run_experiment starts that trial from, and `unstuck run --seed --trial` too.
 ForagerState make_trial_state(const ForagerModel& model, std::uint64_t seed, Condition c,

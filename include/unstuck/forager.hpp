@@ -415,6 +415,12 @@ class ForagerModel {
   /// sin and cos of body.sensor_angle (portable maths).
   SinCos sensor_angle() const { return sensor_angle_; }
 
+  /// Throws InvalidInput if the recurrence detector cannot run at this scenario's dt (its lag
+  /// at or past the ring's memory, slots*stride*dt). The constructor checks the recurrence
+  /// constants alone; what runs the detector (a condition that gates on it, an observer of it)
+  /// calls this, so a scenario is not refused for a detector none of its runs use.
+  void require_recurrence() const;
+
  private:
   friend struct detail::ModelInternals;  // the step's access (src/core/lanes/types.hpp)
   Scenario scenario_;
@@ -424,6 +430,7 @@ class ForagerModel {
   Wiring wiring_{};
   VisitGrid visit_grid_;
   SinCos sensor_angle_;
+  std::string recurrence_error_;  // why the recurrence detector cannot run, or empty
 };
 
 }  // namespace unstuck

@@ -29,6 +29,10 @@ inline constexpr std::size_t kTraceRowBytes = 16 * 8;
 /// overflows the stack somewhere past tens of thousands.
 inline constexpr int kMaxTomlNesting = 64;
 
+/// Either side of an arena [u]: 10^6 body radii. The strategies' visit grid, the reachability
+/// fill and the figures divide the arena into cells; a larger side is a mistyped number.
+inline constexpr double kMaxArenaSide = 1e6;
+
 /// Gymnasium vector envs (num_envs) and detector banks (channels): each lane holds a whole
 /// forager or detector state, so more than this cannot be allocated on any machine it runs on.
 inline constexpr long long kMaxLanes = 1 << 20;

@@ -99,6 +99,7 @@ PreparedBenchmark prepare_benchmark(const BenchmarkSettings& s, const std::strin
       apply_settings(paper_scenario(), s.settings, prefix.empty() ? "settings" : "--set");
   for (const BenchmarkArena& a : benchmark_arenas(s.seed, b.families, s.arenas))
     b.arenas.push_back(prepare_arena(a, base, s.settings));
+  for (const PreparedArena& a : b.arenas) check_conditions(*a.model, b.config.conditions);
   return b;
 }
 

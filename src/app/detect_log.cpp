@@ -117,7 +117,8 @@ SensorLog read_sensor_log(std::istream& in, const std::string& source,
 
 long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
                      const DetectorParams& params, const std::function<std::ostream&()>& open_output,
-                     std::ostream& notes, CycleDetectorKind cycle_kind) {
+                     std::ostream& notes, CycleDetectorKind cycle_kind,
+                     const std::atomic<bool>* stop) {
   CsvReader csv(in, source);
   const LogColumns cols = read_header(csv, source, columns, notes);
   const std::size_t n = cols.sensors.size();
@@ -137,6 +138,7 @@ long long detect_log(std::istream& in, const std::string& source, const DetectCo
   double reward = 0.0;
   long long k = 0;
   while (read_row(csv, source, cols, cells, sample, reward)) {
+    if ((k & 0x3FF) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed)) return k;
     const double sigma = stasis.observe(sample, reward);
     const double c = interval ? interval->observe(sample) : recurrence->observe(sample);
     out << k << ',' << format_double(sigma) << ',' << format_double(c) << ','

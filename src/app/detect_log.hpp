@@ -3,6 +3,7 @@
 // memory at a time. Kept apart from the CLI so that it can be tested and fuzzed on its own.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <istream>
 #include <ostream>
@@ -47,8 +48,11 @@ struct SensorLog {
 SensorLog read_sensor_log(std::istream& in, const std::string& source,
                           const DetectColumns& columns, std::ostream& notes);
 
+/// `stop`, if given, is read every 1,024 rows: once set, detect_log returns early (the caller
+/// then discards the partial output: Ctrl-C leaves no file behind).
 long long detect_log(std::istream& in, const std::string& source, const DetectColumns& columns,
                      const DetectorParams& params, const std::function<std::ostream&()>& open_output,
-                     std::ostream& notes, CycleDetectorKind cycle = CycleDetectorKind::interval);
+                     std::ostream& notes, CycleDetectorKind cycle = CycleDetectorKind::interval,
+                     const std::atomic<bool>* stop = nullptr);
 
 }  // namespace unstuck

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <algorithm>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -212,8 +213,11 @@ class Reader {
   /// "source:line:column", or the --set that gave the key.
   using Locate = std::function<std::string(const std::string& key, const toml::node* at)>;
 
-  Reader(Locate locate, std::map<std::string, toml::source_position>& lines)
-      : locate_(std::move(locate)), lines_(lines) {}
+  /// `absent`, if given, collects the keys and tables the text leaves out (they keep the value
+  /// they had: a file's, the built-in paper scenario's).
+  Reader(Locate locate, std::map<std::string, toml::source_position>& lines,
+         std::vector<std::string>* absent = nullptr)
+      : locate_(std::move(locate)), lines_(lines), absent_(absent) {}
 
   [[noreturn]] void fail(const toml::node* at, const std::string& key,
                          const std::string& what) const {
@@ -222,8 +226,15 @@ class Reader {
 
   void note(const std::string& key, const toml::node& node) { lines_[key] = node.source().begin; }
 
-  void number(const toml::table& t, const std::string& prefix, const char* name, double& out) {
+  // The node `name` of t, or nullptr (recorded as absent).
+  const toml::node* find(const toml::table& t, const std::string& prefix, const char* name) {
     const toml::node* n = t.get(name);
+    if (n == nullptr && absent_ != nullptr) absent_->push_back(prefix + name);
+    return n;
+  }
+
+  void number(const toml::table& t, const std::string& prefix, const char* name, double& out) {
+    const toml::node* n = find(t, prefix, name);
     if (n == nullptr) return;
     const std::string key = prefix + name;
     note(key, *n);
@@ -238,7 +249,7 @@ class Reader {
 
   void integer(const toml::table& t, const std::string& prefix, const char* name,
                long long& out) {
-    const toml::node* n = t.get(name);
+    const toml::node* n = find(t, prefix, name);
     if (n == nullptr) return;
     const std::string key = prefix + name;
     note(key, *n);
@@ -250,7 +261,7 @@ class Reader {
   }
 
   void text(const toml::table& t, const std::string& prefix, const char* name, std::string& out) {
-    const toml::node* n = t.get(name);
+    const toml::node* n = find(t, prefix, name);
     if (n == nullptr) return;
     note(prefix + name, *n);
     if (auto v = n->value<std::string>(); v && n->is_string()) {
@@ -261,7 +272,7 @@ class Reader {
   }
 
   void boolean(const toml::table& t, const std::string& prefix, const char* name, bool& out) {
-    const toml::node* n = t.get(name);
+    const toml::node* n = find(t, prefix, name);
     if (n == nullptr) return;
     note(prefix + name, *n);
     if (auto v = n->value<bool>(); v && n->is_boolean()) {
@@ -272,7 +283,7 @@ class Reader {
   }
 
   void vec2(const toml::table& t, const std::string& prefix, const char* name, Vec2& out) {
-    const toml::node* n = t.get(name);
+    const toml::node* n = find(t, prefix, name);
     if (n == nullptr) return;
     const std::string key = prefix + name;
     note(key, *n);
@@ -291,7 +302,7 @@ class Reader {
   }
 
   const toml::table* table(const toml::table& t, const std::string& prefix, const char* name) {
-    const toml::node* n = t.get(name);
+    const toml::node* n = find(t, prefix, name);
     if (n == nullptr) return nullptr;
     note(prefix + name, *n);
     const toml::table* sub = n->as_table();
@@ -300,7 +311,7 @@ class Reader {
   }
 
   const toml::array* tables(const toml::table& t, const std::string& prefix, const char* name) {
-    const toml::node* n = t.get(name);
+    const toml::node* n = find(t, prefix, name);
     if (n == nullptr) return nullptr;
     note(prefix + name, *n);
     const toml::array* arr = n->as_array();
@@ -328,6 +339,7 @@ class Reader {
  private:
   Locate locate_;
   std::map<std::string, toml::source_position>& lines_;
+  std::vector<std::string>* absent_;
 };
 
 Scenario read_scenario(const toml::table& root, Reader& r) {
@@ -428,7 +440,8 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
         const toml::table& t = *(*ss)[i].as_table();
         const std::string p = "network.synapses[" + std::to_string(i) + "].";
         r.only(t, p, {"from", "to", "weight", "gated"});
-        for (const char* k : {"from", "to", "weight"}) {
+        // gated too: a synapse cut short (a file that ends mid-table) would be silently ungated.
+        for (const char* k : {"from", "to", "weight", "gated"}) {
           if (t.get(k) == nullptr) r.fail(&(*ss)[i], p + k, "missing");
         }
         SynapseDef def;
@@ -543,12 +556,14 @@ Scenario read_and_check(
     const toml::table& root, const Reader::Locate& locate,
     const std::function<std::string(const std::string& message,
                                     const std::map<std::string, toml::source_position>& lines)>&
-        locate_message) {
+        locate_message,
+    std::vector<std::string>* absent = nullptr, bool check_recurrence = false) {
   std::map<std::string, toml::source_position> lines;
-  Reader reader(locate, lines);
+  Reader reader(locate, lines, absent);
   Scenario s = read_scenario(root, reader);
   try {
     ForagerModel check(s);
+    if (check_recurrence) check.require_recurrence();
   } catch (const InvalidInput& e) {
     throw InvalidInput(locate_message(e.what(), lines) + ": " + e.what());
   }
@@ -557,7 +572,8 @@ Scenario read_and_check(
 
 }  // namespace
 
-Scenario scenario_from_toml(std::string_view text, const std::string& source) {
+Scenario scenario_from_toml(std::string_view text, const std::string& source,
+                            std::vector<std::string>* defaults) {
   guard_toml_text(text, source);
   toml::table root;
   try {
@@ -585,7 +601,10 @@ Scenario scenario_from_toml(std::string_view text, const std::string& source) {
     }
     return where;
   };
-  return read_and_check(root, locate, locate_message);
+  Scenario s = read_and_check(root, locate, locate_message, defaults);
+  // `math` names the one kind of maths there is: leaving it out changes nothing.
+  if (defaults) std::erase(*defaults, std::string("math"));
+  return s;
 }
 
 namespace {
@@ -788,12 +807,18 @@ Scenario apply_settings(const Scenario& base, std::span<const std::string> setti
                                         const std::map<std::string, toml::source_position>&) {
     return settings_label(parsed, message.substr(0, message.find(':')));
   };
-  return read_and_check(root, locate, locate_message);
+  // A setting of the recurrence detector's constants asks for that detector: its lag is then
+  // checked against the ring's memory now (ForagerModel defers it to the runs that use it).
+  const bool recurrence = std::any_of(parsed.begin(), parsed.end(), [](const Setting& s) {
+    return s.key.rfind("detectors.recurrence", 0) == 0;
+  });
+  return read_and_check(root, locate, locate_message, nullptr, recurrence);
 }
 
-Scenario load_scenario(const std::filesystem::path& path) {
+Scenario load_scenario(const std::filesystem::path& path, std::vector<std::string>* defaults) {
   const std::string text = read_input_file(path.string(), "scenario file", kMaxScenarioBytes);
-  return scenario_from_toml(text, path == "-" || path == "/dev/stdin" ? "<stdin>" : path.string());
+  return scenario_from_toml(text, path == "-" || path == "/dev/stdin" ? "<stdin>" : path.string(),
+                            defaults);
 }
 
 }  // namespace unstuck

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include "unstuck/forager.hpp"
@@ -21,7 +22,11 @@ std::string detectors_to_toml(const DetectorParams& detectors);
 
 /// Parses and validates a scenario (validation = constructing a ForagerModel). `source` names
 /// the text in messages. Throws InvalidInput "source:line:column: key: what was expected".
-Scenario scenario_from_toml(std::string_view text, const std::string& source);
+/// A key or table the text leaves out keeps the built-in paper scenario's value; `defaults`, if
+/// given, receives those keys (a whole table left out as its name), in the file's order of
+/// sections: what `unstuck scenario --check` shows, so a file cut short is not taken in silence.
+Scenario scenario_from_toml(std::string_view text, const std::string& source,
+                            std::vector<std::string>* defaults = nullptr);
 
 /// `base` with settings "KEY=VALUE" applied in order (the CLI's `--set`; a later setting of a
 /// key wins). KEY is a dotted key as in a scenario file: `dt`, `body.k_v`,
@@ -38,7 +43,8 @@ Scenario apply_settings(const Scenario& base, std::span<const std::string> setti
 
 /// Reads a scenario file (`-`: standard input; input_file.hpp says what else is accepted) of at
 /// most kMaxScenarioBytes; throws InvalidInput naming the file.
-Scenario load_scenario(const std::filesystem::path& path);
+Scenario load_scenario(const std::filesystem::path& path,
+                       std::vector<std::string>* defaults = nullptr);
 
 /// Shortest text that reads back as exactly the same double.
 std::string format_double(double value);

@@ -133,6 +133,7 @@ int reproduce(const ReproduceOptions& options) {
   const ExperimentConfig config = experiment_config(
       {opt.trials, opt.seed, opt.threads, opt.lanes, opt.max_steps, opt.conditions, opt.starts},
       paper_conditions(), "--");
+  check_conditions(model, config.conditions);
   make_output_directory(opt.out, "--out");
   check_run_outputs(opt.out, "--out", {"results.json", "report.html", "scenario.toml"},
                     {"figures"});
@@ -428,10 +429,18 @@ int detect(const DetectOptions& opt) {
   } catch (const InvalidInput& e) {
     rethrow_as_flag(e);
   }
-  try {
-    p.recurrence.validate(p.dt);
-  } catch (const InvalidInput& e) {
-    rethrow_as_flag(e, "recurrence-");
+  // The recurrence constants are checked where they are used or given: the ring's memory
+  // depends on --dt, and a log at 1 kHz is no reason to refuse the interval detector.
+  const bool recurrence_given = opt.recurrence_slots || opt.recurrence_stride ||
+                                opt.recurrence_lag || opt.recurrence_tolerance ||
+                                opt.recurrence_excursion || opt.recurrence_growth ||
+                                opt.recurrence_decay;
+  if (cycle == CycleDetectorKind::recurrence || recurrence_given) {
+    try {
+      p.recurrence.validate(p.dt);
+    } catch (const InvalidInput& e) {
+      rethrow_as_flag(e, "recurrence-");
+    }
   }
 
   if (opt.input.empty()) return 0;
@@ -445,8 +454,19 @@ int detect(const DetectOptions& opt) {
     file = std::make_unique<AtomicFile>(opt.output);
     return file->stream();
   };
-  detect_log(in.stream(), in.name(), {opt.sensors, opt.reward}, p, open_output, std::cerr,
-             cycle);
+  // Ctrl-C on a long log: stop reading, and leave no temporary (nor a half-written OUT) behind.
+  InterruptGuard interrupt;
+  const long long rows = detect_log(in.stream(), in.name(), {opt.sensors, opt.reward}, p,
+                                    open_output, std::cerr, cycle, &interrupt.flag());
+  if (interrupt.flag().load()) {
+    std::cerr << "unstuck: interrupted by " << signal_label(interrupt.signal()) << " after "
+              << rows << " rows; "
+              << (file ? (file->writes_through() ? opt.output + " is incomplete"
+                                                 : opt.output + " is as it was")
+                       : std::string("the output so far is incomplete"))
+              << "\n";
+    return kInterruptedStatus;
+  }
   if (file) file->commit();
   return 0;
 }
@@ -461,8 +481,24 @@ int scenario(const ScenarioOptions& opt) {
         << set_flags(opt.settings) << " to " << opt.write << "\n";
     return 0;
   }
-  const Scenario s = load_scenario(opt.check);
+  std::vector<std::string> defaults;
+  const Scenario s = load_scenario(opt.check, &defaults);
   warn_unreachable_patches(s, opt.check, std::cerr);
+  try {
+    ForagerModel(s).require_recurrence();
+  } catch (const InvalidInput& e) {
+    std::cerr << "unstuck: warning: " << opt.check << ": " << e.what()
+              << "; the conditions gated by the recurrence detector will be refused\n";
+  }
+  if (!defaults.empty()) {
+    // Not an error (a file may state only what it changes), but never silent: a file cut
+    // short shows here as the sections it lost.
+    std::cerr << "unstuck: note: " << opt.check << " leaves out " << defaults.size()
+              << (defaults.size() == 1 ? " key" : " keys")
+              << ", which keep the built-in paper scenario's values:";
+    for (const std::string& k : defaults) std::cerr << " " << k;
+    std::cerr << "\n";
+  }
   std::cout << opt.check << ": valid scenario (" << s.arena.patches.size() << " patches, "
             << s.arena.barriers.size() << " barriers, " << s.network.neurons.size()
             << " neurons)\n";

@@ -85,25 +85,30 @@ void CycleParams::validate(double dt) const {
   require(std::isfinite(window) && window > 0.0, "window", "a finite value > 0", window);
 }
 
-void RecurrenceParams::validate(double dt) const {
-  require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
+void RecurrenceParams::validate_constants() const {
   require(slots >= 1 && slots <= 4096, "slots", "an integer in [1, 4096]",
           static_cast<double>(slots));
   require(stride >= 1 && stride <= 1'000'000, "stride", "an integer in [1, 1000000]",
           static_cast<double>(stride));
-  // The oldest ring sample at a check is slots checks old: a lag of that or more leaves nothing
-  // to return to.
-  const double memory = static_cast<double>(slots) * (static_cast<double>(stride) * dt);
-  require(std::isfinite(lag) && lag >= 0.0 && lag < memory, "lag",
-          "a value >= 0 and below the ring's memory slots*stride*dt = " +
-              shortest_text(memory) + " s",
-          lag);
+  require(std::isfinite(lag) && lag >= 0.0, "lag", "a finite value >= 0", lag);
   require(std::isfinite(tolerance) && tolerance > 0.0, "tolerance", "a finite value > 0",
           tolerance);
   require(std::isfinite(excursion) && excursion >= tolerance, "excursion",
           "a finite value >= tolerance (" + shortest_text(tolerance) + ")", excursion);
   require(std::isfinite(growth) && growth >= 0.0, "growth", "a finite value >= 0", growth);
   require(std::isfinite(decay) && decay >= 0.0, "decay", "a finite value >= 0", decay);
+}
+
+void RecurrenceParams::validate(double dt) const {
+  require(std::isfinite(dt) && dt > 0.0, "dt", "a finite value > 0", dt);
+  validate_constants();
+  // The oldest ring sample at a check is slots checks old: a lag of that or more leaves nothing
+  // to return to.
+  const double memory = static_cast<double>(slots) * (static_cast<double>(stride) * dt);
+  require(lag < memory, "lag",
+          "a value >= 0 and below the ring's memory slots*stride*dt = " +
+              shortest_text(memory) + " s at dt = " + shortest_text(dt) + " s",
+          lag);
 }
 
 void GateParams::validate() const {

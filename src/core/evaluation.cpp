@@ -274,6 +274,7 @@ EvaluationResult evaluate_detectors(const ForagerModel& model, const EvaluateCon
           "at least the label window (" + std::to_string(config.labels.window) + " steps)",
           static_cast<double>(config.max_steps));
   if (config.conditions.empty()) throw InvalidInput("conditions: expected at least one condition");
+  model.require_recurrence();  // every trace is scored by the recurrence detector too
   EvaluationResult result;
   result.config = config;
   result.detectors = evaluated_detectors(model.scenario(), config.baselines);

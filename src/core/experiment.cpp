@@ -54,8 +54,14 @@ std::uint64_t start_seed(std::uint64_t seed, Condition c, int trial, Starts star
   return starts == Starts::shared ? start_seed(seed, trial) : trial_seed(seed, c, trial);
 }
 
+void check_conditions(const ForagerModel& model, std::span<const Condition> conditions) {
+  for (Condition c : conditions)
+    if (c.def().gate_recurrence) model.require_recurrence();
+}
+
 ForagerState make_trial_state(const ForagerModel& model, std::uint64_t seed, Condition c,
                               int trial, Starts starts) {
+  if (c.def().gate_recurrence) model.require_recurrence();
   const std::uint64_t own = trial_seed(seed, c, trial);
   // Independent starts draw the pose, then the noise, from the trial's one stream, as
   // run_trial(model, condition, seed, ...) does: the trials the golden results pin.
@@ -114,6 +120,7 @@ struct StopCheck {
 ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfig& config,
                                 const ExperimentHooks& hooks) {
   config.validate();
+  check_conditions(model, config.conditions);
   const auto started = std::chrono::steady_clock::now();
   ExperimentResult result;
   result.config = config;

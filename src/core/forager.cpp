@@ -12,6 +12,7 @@
 
 #include "lanes/types.hpp"
 #include "unstuck/error.hpp"
+#include "unstuck/limits.hpp"
 
 namespace unstuck {
 
@@ -20,6 +21,12 @@ namespace {
 void require_positive(double value, const std::string& key, const std::string& unit) {
   require(std::isfinite(value) && value > 0.0, key,
           "a finite value > 0" + (unit.empty() ? "" : " " + unit), value);
+}
+// A whole number as its digits: 1e6 is written 1000000.
+std::string digits(double value) {
+  char buffer[400];
+  return std::string(
+      buffer, std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed).ptr);
 }
 void require_nonnegative(double value, const std::string& key) {
   require(std::isfinite(value) && value >= 0.0, key, "a finite value >= 0", value);
@@ -83,11 +90,18 @@ void check_strategies(const Scenario& s) {
 
 }  // namespace
 
+void ForagerModel::require_recurrence() const {
+  if (!recurrence_error_.empty()) throw InvalidInput(recurrence_error_);
+}
+
 ForagerModel::ForagerModel(const Scenario& s)
     : scenario_(s), network_((check_dt(s), s.network), s.dt) {
   const ArenaDef& a = s.arena;
-  require_positive(a.width, "arena.width", "");
-  require_positive(a.height, "arena.height", "");
+  // Before the checks that divide the arena (the strategies' grid), so a huge side is blamed
+  // on itself.
+  for (const auto& [side, key] : {std::pair{a.width, "arena.width"}, {a.height, "arena.height"}})
+    require(std::isfinite(side) && side > 0.0 && side <= limits::kMaxArenaSide, key,
+            "a side in (0, " + digits(limits::kMaxArenaSide) + "] u", side);
   const BodyDef& b = s.body;
   require_positive(b.radius, "body.radius", "");
   require(std::isfinite(b.sensor_angle) && b.sensor_angle > 0.0 &&
@@ -132,7 +146,12 @@ ForagerModel::ForagerModel(const Scenario& s)
   validate_section("stasis", [&] { d.stasis.validate(d.dt); });
   validate_section("cycle", [&] { d.cycle.validate(d.dt); });
   validate_section("gate", [&] { d.gate.validate(); });
-  validate_section("recurrence", [&] { d.recurrence.validate(d.dt); });
+  validate_section("recurrence", [&] { d.recurrence.validate_constants(); });
+  try {
+    d.recurrence.validate(d.dt);
+  } catch (const InvalidInput& e) {
+    recurrence_error_ = std::string("detectors.recurrence.") + e.what();
+  }
   scenario_.detectors = d;
 
   const double w = a.width, h = a.height;

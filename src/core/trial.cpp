@@ -133,6 +133,7 @@ bool FixedPointKey::matches(ForagerState& s) const {
 
 void advance_trial(const ForagerModel& model, Condition condition, ForagerState& s,
                    long long max_steps, FailureClassifier& classifier, StepObserver observer) {
+  if (condition.def().gate_recurrence) model.require_recurrence();
   const long long watch_from = max_steps - model.scenario().classify.window_steps;
   const auto running = [&] { return s.step < max_steps && s.patches_left > 0 && s.fault_step < 0; };
   const auto looked_at = [&] {

@@ -106,6 +106,7 @@ class Envs final : public EnvsBase {
         episode_(n, -1),
         food_(n),
         pending_(n, 0) {
+    if (condition.def().gate_recurrence) model.require_recurrence();
     const std::size_t batches = (n + W - 1) / W;
     for (std::size_t b = 0; b < batches; ++b)
       batches_.push_back(std::make_unique<ForagerBatch<W>>(model, code));

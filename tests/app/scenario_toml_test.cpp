@@ -10,12 +10,15 @@
 #include <regex>
 #include <string>
 
+#include "invalid_message.hpp"
 #include "test_scenarios.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/random.hpp"
 
 namespace unstuck {
 namespace {
+
+using unstuck::testing::invalid_message;
 
 std::string read_error(const std::string& text, const std::string& source = "test.toml") {
   try {
@@ -237,11 +240,14 @@ TEST(ScenarioToml, RecurrenceSectionReadsAndNamesItsKeys) {
   std::string m = read_error("[detectors.recurrence]\nslots = 2.5\n");
   EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
   EXPECT_NE(m.find("detectors.recurrence.slots: expected an integer"), std::string::npos) << m;
-  // 32 slots · 10 samples · 0.1 s = 32 s of memory: a lag of 40 s is refused, named.
-  m = read_error("[detectors.recurrence]\nslots = 32\nstride = 10\nlag = 40.0\n");
-  EXPECT_TRUE(at_line(m, "test.toml", 4)) << m;
+  // 32 slots · 10 samples · 0.1 s = 32 s of memory: a lag of 40 s leaves the detector nothing to
+  // return to. The file is read (its other conditions can run); the runs that use the detector
+  // are refused, naming the lag, the memory and the step.
+  const Scenario long_lag = scenario_from_toml(
+      "[detectors.recurrence]\nslots = 32\nstride = 10\nlag = 40.0\n", "test.toml");
+  m = invalid_message([&] { ForagerModel(long_lag).require_recurrence(); });
   EXPECT_NE(m.find("detectors.recurrence.lag: expected"), std::string::npos) << m;
-  EXPECT_NE(m.find("32 s"), std::string::npos) << m;
+  EXPECT_NE(m.find("32 s at dt = 0.1 s"), std::string::npos) << m;
   m = read_error("[detectors.recurrence]\n\ntolerance = 0.0\n");
   EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
   EXPECT_NE(m.find("detectors.recurrence.tolerance"), std::string::npos) << m;
@@ -249,7 +255,9 @@ TEST(ScenarioToml, RecurrenceSectionReadsAndNamesItsKeys) {
   EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
   EXPECT_NE(m.find("detectors.recurrence.window: unknown key"), std::string::npos) << m;
   // The scenario's dt is the detector's: a shorter step shortens the memory.
-  m = read_error("dt = 0.01\n[detectors.recurrence]\nlag = 20.0\n");
+  const Scenario short_step =
+      scenario_from_toml("dt = 0.01\n[detectors.recurrence]\nlag = 20.0\n", "test.toml");
+  m = invalid_message([&] { ForagerModel(short_step).require_recurrence(); });
   EXPECT_NE(m.find("detectors.recurrence.lag"), std::string::npos) << m;
 }
 

@@ -379,5 +379,98 @@ TEST_F(CliHostile, RenderChecksTheLevelsAndDrawsAFaultedTrace) {
   EXPECT_TRUE(std::filesystem::exists(path("t.svg")));
 }
 
+// A scenario cut short: mid-table, the synapse missing its `gated` would be silently ungated, so
+// it is refused naming the key and its line; cut between tables, the file is valid (a file may
+// state only what it changes) but the check names every key it left out.
+TEST_F(CliHostile, AScenarioCutShortIsRefusedOrItsGapsNamed) {
+  const std::string whole = scenario_to_toml(paper_scenario());
+  const std::string cut_mid = "gated = true\n\n[[network.synapses]]\nfrom = \"RMI\"\nto = \"RM\"\n";
+  const std::size_t mid = whole.find(cut_mid);
+  ASSERT_NE(mid, std::string::npos);
+  write_text(path("mid.toml"), whole.substr(0, mid + cut_mid.size() + std::string("weight = 1.0\n").size()));
+  const CliResult r = run({"scenario", "--check", "mid.toml"});
+  EXPECT_REFUSED(r, "gated: missing");
+  EXPECT_NE(r.err.find("mid.toml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("network.synapses["), std::string::npos) << r.err;
+
+  const std::size_t detectors = whole.find("[detectors.stasis]");
+  ASSERT_NE(detectors, std::string::npos);
+  write_text(path("short.toml"), whole.substr(0, detectors));
+  const CliResult s = run({"scenario", "--check", "short.toml"});
+  EXPECT_EQ(s.status, 0) << s.err;
+  EXPECT_NE(s.err.find("leaves out"), std::string::npos) << s.err;
+  for (const char* key : {"detectors", "conditions", "strategies", "classify"})
+    EXPECT_NE(s.err.find(std::string(" ") + key), std::string::npos) << key << " in " << s.err;
+
+  write_text(path("whole.toml"), whole);
+  const CliResult w = run({"scenario", "--check", "whole.toml"});
+  EXPECT_EQ(w.status, 0) << w.err;
+  EXPECT_EQ(w.err.find("leaves out"), std::string::npos) << "the written scenario states every key: " << w.err;
+}
+
+// A side of 1e300 used to be blamed on the strategies' grid cell it overflowed.
+TEST_F(CliHostile, AHugeArenaSideIsBlamedOnItself) {
+  const CliResult r = run({"reproduce", "--set", "arena.width=1e300", "--trials", "1",
+                           "--max-steps", "5", "--out", "D"});
+  EXPECT_REFUSED(r, "--set arena.width=1e300: arena.width: expected a side in (0, 1000000] u");
+  EXPECT_EQ(r.err.find("cell"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("D")));
+}
+
+// The recurrence detector's lag is bounded by the ring's memory, slots*stride*dt: a small dt
+// refuses it only where the detector runs, and the message says which dt.
+TEST_F(CliHostile, TheRecurrenceBoundIsCheckedOnlyWhereTheDetectorRuns) {
+  EXPECT_EQ(run({"reproduce", "--set", "dt=0.001", "--trials", "1", "--max-steps", "5",
+                 "--conditions", "stasis+cyclic", "--out", "A"})
+                .status,
+            0);
+  const CliResult r = run({"reproduce", "--set", "dt=0.001", "--trials", "1", "--max-steps", "5",
+                           "--conditions", "stasis+recurrence", "--out", "B"});
+  EXPECT_REFUSED(r, "detectors.recurrence.lag: expected a value >= 0 and below the ring's memory");
+  EXPECT_NE(r.err.find("at dt = 0.001 s"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("B/results.json")));
+
+  write_text(path("log.csv"), "a,b,reward\n1,2,0\n3,4,0\n");
+  const CliResult d = run({"detect", "log.csv", "--dt", "0.001"});
+  EXPECT_EQ(d.status, 0) << d.err;
+  EXPECT_REFUSED(run({"detect", "log.csv", "--dt", "1e-320", "--cycle-detector", "recurrence"}),
+                 "--recurrence-lag: expected");
+  EXPECT_REFUSED(run({"detect", "log.csv", "--dt", "0.001", "--recurrence-lag", "2"}),
+                 "--recurrence-lag: expected");
+}
+
+// Ctrl-C during `detect` (here on a log fed through a FIFO): exit 130, and neither the output
+// nor its temporary is left behind.
+TEST_F(CliHostile, AnInterruptedDetectLeavesNoFile) {
+  std::signal(SIGPIPE, SIG_IGN);  // detect may close its end before the last rows are fed
+  ASSERT_EQ(::mkfifo(path("log.fifo").c_str(), 0600), 0);
+  testing::Child detect({"detect", "log.fifo", "--output", "out.csv"}, path("o"), path("e"));
+  const int fd = ::open(path("log.fifo").c_str(), O_WRONLY);
+  ASSERT_GE(fd, 0);
+  auto feed = [fd](int rows) {
+    std::string text;
+    for (int i = 0; i < rows; ++i) text += std::to_string(i % 7) + "," + std::to_string(i % 3) + ",0\n";
+    return ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  };
+  ASSERT_EQ(::write(fd, "a,b,reward\n", 11), 11);
+  ASSERT_TRUE(feed(5000));
+  bool temp = false;
+  for (int i = 0; i < 600 && !temp; ++i) {
+    for (const auto& e : std::filesystem::directory_iterator(dir_))
+      temp = temp || e.path().filename().string().rfind("out.csv.tmp.", 0) == 0;
+    if (!temp) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(temp) << detect.err();
+  detect.signal(SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  feed(5000);  // rows after the signal: detect stops at its next check
+  ::close(fd);
+  EXPECT_EQ(detect.wait(30), 130) << detect.err();
+  EXPECT_NE(detect.err().find("interrupted by SIGINT"), std::string::npos) << detect.err();
+  EXPECT_FALSE(std::filesystem::exists(path("out.csv")));
+  for (const auto& e : std::filesystem::directory_iterator(dir_))
+    EXPECT_NE(e.path().filename().string().rfind("out.csv.tmp.", 0), 0u) << e.path();
+}
+
 }  // namespace
 }  // namespace unstuck

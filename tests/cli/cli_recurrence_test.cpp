@@ -190,7 +190,7 @@ TEST_F(CliRecurrence, BadConstantsExitTwoNamingTheFlagAndWriteNothing) {
       // 64 slots · 20 samples · 0.1 s: the ring remembers 128 s.
       {{"--recurrence-lag", "128"},
        "--recurrence-lag: expected a value >= 0 and below the ring's "
-       "memory slots*stride*dt = 128 s, got 128"},
+       "memory slots*stride*dt = 128 s at dt = 0.1 s, got 128"},
       {{"--recurrence-slots", "10", "--recurrence-lag", "25"}, "--recurrence-lag"},
       {{"--recurrence-lag", "-1"}, "--recurrence-lag"},
       {{"--recurrence-tolerance", "0"}, "--recurrence-tolerance: expected a finite value > 0"},
