@@ -14,6 +14,12 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUNSTUCK_WERROR=ON \
   -DUNSTUCK_BUILD_TESTS=ON "$@" >/dev/null
 cmake --build "$build"
 ctest --test-dir "$build" --output-on-failure -j2
+# UNSTUCK_SKIP_PYTHON=1 stops here: CI's sanitizer job, whose Python extension pip would build
+# without the sanitizers, so that its tests would run the code the Release job's already ran.
+if [[ -n "${UNSTUCK_SKIP_PYTHON:-}" ]]; then
+  echo "tests/python skipped (UNSTUCK_SKIP_PYTHON)"
+  exit 0
+fi
 
 # The Python package (pyproject.toml, docs/python.md): built with pip into a venv kept in the
 # build directory (reused by later runs, its build incremental in $build/python; pip's cache

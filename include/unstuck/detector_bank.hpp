@@ -46,6 +46,13 @@ class DetectorBank {
   double cyclic_level(std::size_t a) const;
   /// Samples agent a has observed since its last reset.
   long long samples(std::size_t a) const;
+  /// Agent a's whole state, as a StasisDetector and a CycleDetector fed the same stream hold it.
+  StasisState stasis_state(std::size_t a) const;
+  CycleState cycle_state(std::size_t a) const;
+  /// Sets agent a's state (as stasis_state and cycle_state give it, e.g. from a pickled bank):
+  /// the bank then continues as those two detectors would, bit for bit. Checked as
+  /// StasisDetector::restore and CycleDetector::restore check, before anything changes.
+  void restore(std::size_t a, const StasisState& stasis, const CycleState& cycle);
   /// The lanes of the code observe() runs (8 or 4).
   int lanes() const { return lanes_; }
 

@@ -180,6 +180,11 @@ class StasisDetector {
   double dt() const { return dt_; }
   /// The whole state (the spec's variables).
   const StasisState& state() const { return state_; }
+  /// Continues from `state`, as state() gave it (of this detector or one with the same
+  /// constants and sensors, e.g. a pickled one): the next observe() gives the bits the
+  /// original's would. Throws InvalidInput naming the field of another size, a number that is
+  /// not finite where the detector keeps one, or a level outside [0, 1].
+  void restore(const StasisState& state);
 
  private:
   StasisParams params_;
@@ -211,6 +216,11 @@ class CycleDetector {
   double dt() const { return dt_; }
   /// The whole state (the spec's variables).
   const CycleState& state() const { return state_; }
+  /// Continues from `state`, as state() gave it (of this detector or one with the same
+  /// constants and sensors, e.g. a pickled one): the next observe() gives the bits the
+  /// original's would. Throws InvalidInput naming the field of another size, a number that is
+  /// not finite where the detector keeps one, or a level outside [0, 1].
+  void restore(const CycleState& state);
 
  private:
   CycleParams params_;
@@ -242,6 +252,11 @@ class RecurrenceDetector {
   double dt() const { return dt_; }
   /// The whole state (the spec's variables).
   const RecurrenceState& state() const { return state_; }
+  /// Continues from `state`, as state() gave it (of this detector or one with the same
+  /// constants and sensors, e.g. a pickled one): the next observe() gives the bits the
+  /// original's would. Throws InvalidInput naming the field of another size, a number that is
+  /// not finite where the detector keeps one, or a level outside [0, 1].
+  void restore(const RecurrenceState& state);
 
  private:
   RecurrenceParams params_;

@@ -238,6 +238,83 @@ long long DetectorBank::samples(std::size_t a) const {
   return 1 + (lanes_ == 4 ? blocks_->four[a / 4].cycle.k[l] : blocks_->eight[a / 8].cycle.k[l]);
 }
 
+namespace {
+
+// Lane l of a bank field to or from one stream's field (lane_get, lane_put), for every kind of
+// field of the detectors' lists: a per-sensor array of vectors, or one vector.
+template <int W, LaneKind K, class T>
+void lane_get(const LaneArray<W, K>& lanes, int l, std::vector<T>& one) {
+  one.resize(lanes.size());
+  for (std::size_t i = 0; i < lanes.size(); ++i) one[i] = lanes[i][l];
+}
+template <class V, class T>
+void lane_get(const V& lanes, int l, T& one) {
+  one = lanes[l];
+}
+template <int W, LaneKind K, class T>
+void lane_put(LaneArray<W, K>& lanes, int l, const std::vector<T>& one) {
+  for (std::size_t i = 0; i < lanes.size(); ++i) lanes[i][l] = one[i];
+}
+template <class V, class T>
+void lane_put(V& lanes, int l, const T& one) {
+  lanes[l] = one;
+}
+
+#define UNSTUCK_LANE_GET(type, name, init, lanes, l, one) lane_get(lanes.name, l, one.name);
+#define UNSTUCK_LANE_PUT(type, name, init, lanes, l, one) lane_put(lanes.name, l, one.name);
+
+template <int W>
+void get_agent(const BankBlock<W>& b, int l, StasisState& s, CycleState& c) {
+  UNSTUCK_STASIS_FIELDS(UNSTUCK_LANE_GET, b.stasis, l, s)
+  UNSTUCK_CYCLE_FIELDS(UNSTUCK_LANE_GET, b.cycle, l, c)
+}
+template <int W>
+void put_agent(BankBlock<W>& b, int l, const StasisState& s, const CycleState& c) {
+  UNSTUCK_STASIS_FIELDS(UNSTUCK_LANE_PUT, b.stasis, l, s)
+  UNSTUCK_CYCLE_FIELDS(UNSTUCK_LANE_PUT, b.cycle, l, c)
+}
+
+#undef UNSTUCK_LANE_GET
+#undef UNSTUCK_LANE_PUT
+
+}  // namespace
+
+StasisState DetectorBank::stasis_state(std::size_t a) const {
+  require(a < n_agents_, "agent", "an index below the bank's agents", static_cast<double>(a));
+  StasisState s;
+  CycleState c;
+  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
+  if (lanes_ == 4)
+    get_agent(blocks_->four[a / 4], l, s, c);
+  else
+    get_agent(blocks_->eight[a / 8], l, s, c);
+  return s;
+}
+
+CycleState DetectorBank::cycle_state(std::size_t a) const {
+  require(a < n_agents_, "agent", "an index below the bank's agents", static_cast<double>(a));
+  StasisState s;
+  CycleState c;
+  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
+  if (lanes_ == 4)
+    get_agent(blocks_->four[a / 4], l, s, c);
+  else
+    get_agent(blocks_->eight[a / 8], l, s, c);
+  return c;
+}
+
+void DetectorBank::restore(std::size_t a, const StasisState& stasis, const CycleState& cycle) {
+  require(a < n_agents_, "agent", "an index below the bank's agents", static_cast<double>(a));
+  // The one-agent detectors' checks, on detectors of this bank's constants and sensors.
+  StasisDetector(params_.stasis, n_sensors_, params_.dt).restore(stasis);
+  CycleDetector(params_.cycle, n_sensors_, params_.dt).restore(cycle);
+  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
+  if (lanes_ == 4)
+    put_agent(blocks_->four[a / 4], l, stasis, cycle);
+  else
+    put_agent(blocks_->eight[a / 8], l, stasis, cycle);
+}
+
 void DetectorBank::reset(const bool* mask) {
   for (std::size_t a = 0; a < n_agents_; ++a) {
     if (mask && !mask[a]) continue;

@@ -5,7 +5,10 @@
 #include <charconv>
 #include <cstring>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
+#include <string_view>
 #include <type_traits>
 
 #include "unstuck/error.hpp"
@@ -117,11 +120,52 @@ double gate_weight(const GateParams& params, double sigma, double c) {
   return detectors_scalar::gate_lanes<1>(params, sigma, c);
 }
 
+namespace {
+
+// A state to restore: the fresh state's shape (every array as long), finite numbers where the
+// detector keeps them finite (an event time may be NaN: none yet) and a level in [0, 1]. The
+// fields come from the detectors' field lists, so a field added there is checked here.
+void check_field(const std::string& key, const std::vector<double>& fresh,
+                 const std::vector<double>& given, bool nan_allowed) {
+  require(given.size() == fresh.size(), key, std::to_string(fresh.size()) + " values",
+          static_cast<double>(given.size()));
+  for (std::size_t i = 0; i < given.size(); ++i)
+    if (!(std::isfinite(given[i]) || (nan_allowed && std::isnan(given[i]))))
+      require(false, key + "[" + std::to_string(i) + "]",
+              nan_allowed ? "a finite value or NaN" : "a finite value", given[i]);
+}
+void check_field(const std::string& key, const std::vector<std::int64_t>& fresh,
+                 const std::vector<std::int64_t>& given, bool) {
+  require(given.size() == fresh.size(), key, std::to_string(fresh.size()) + " values",
+          static_cast<double>(given.size()));
+}
+void check_field(const std::string& key, double, double given, bool) {
+  require(std::isfinite(given), key, "a finite value", given);
+}
+void check_field(const std::string&, std::int64_t, std::int64_t, bool) {}
+
+#define UNSTUCK_CHECK_FIELD(type, name, init, what, fresh, given) \
+  check_field(std::string(what) + "." #name, fresh.name, given.name,     \
+              std::string_view(#name) == "e0" || std::string_view(#name) == "e1");
+
+void check_level(const std::string& key, double level) {
+  require(level >= 0.0 && level <= 1.0, key, "a level in [0, 1]", level);
+}
+
+}  // namespace
+
 StasisDetector::StasisDetector(const StasisParams& params, std::size_t n_sensors, double dt)
     : params_(params), dt_(dt) {
   params.validate(dt);
   require(n_sensors >= 1, "sensors", "at least 1 sensor", static_cast<double>(n_sensors));
   state_.previous.assign(n_sensors, 0.0);
+}
+
+void StasisDetector::restore(const StasisState& state) {
+  const StasisState& fresh = state_;
+  UNSTUCK_STASIS_FIELDS(UNSTUCK_CHECK_FIELD, "stasis", fresh, state)
+  check_level("stasis.sigma", state.sigma);
+  state_ = state;
 }
 
 double StasisDetector::observe(std::span<const double> sensors, double reward) {
@@ -162,6 +206,14 @@ CycleDetector::CycleDetector(const CycleParams& params, std::size_t n_sensors, d
   state_.k = -1;
 }
 
+void CycleDetector::restore(const CycleState& state) {
+  const CycleState& fresh = state_;
+  UNSTUCK_CYCLE_FIELDS(UNSTUCK_CHECK_FIELD, "cycle", fresh, state)
+  check_level("cycle.c", state.c);
+  require(state.k >= -1, "cycle.k", "an index >= -1", static_cast<double>(state.k));
+  state_ = state;
+}
+
 double CycleDetector::observe(std::span<const double> sensors) {
   require_finite_samples(sensors, state_.previous.size());
   with_count(state_.previous.size(), [&](auto count) {
@@ -187,6 +239,17 @@ RecurrenceDetector::RecurrenceDetector(const RecurrenceParams& params, std::size
   state_.ring_ready.assign(slots, 0);
   state_.ring_away.assign(slots, 0);
   work_.assign(n_sensors, 0.0);
+}
+
+void RecurrenceDetector::restore(const RecurrenceState& state) {
+  const RecurrenceState& fresh = state_;
+  UNSTUCK_RECURRENCE_FIELDS(UNSTUCK_CHECK_FIELD, "recurrence", fresh, state)
+  check_level("recurrence.r", state.r);
+  require(state.pos >= 0 && state.pos < params_.slots, "recurrence.pos",
+          "a slot in [0, slots)", static_cast<double>(state.pos));
+  require(state.phase >= 0 && state.phase < params_.stride, "recurrence.phase",
+          "a count in [0, stride)", static_cast<double>(state.phase));
+  state_ = state;
 }
 
 double RecurrenceDetector::observe(std::span<const double> sensors) {

@@ -8,6 +8,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 #include <nanobind/stl/unique_ptr.h>
+#include <nanobind/stl/vector.h>
 
 #include <array>
 #include <cmath>
@@ -263,6 +264,95 @@ std::string params_signature(const char* def) {
   return sig + ", lam: float = ...) -> " + (std::string(def) == "__init__" ? "None" : "DetectorParams");
 }
 
+// ---- Pickled states ----------------------------------------------------------------------------
+
+// DetectorParams as pickled: the 11 constants Python sees, then the recurrence detector's 7,
+// which Python does not show but a fit sets (a pickle of fitted constants keeps them).
+nb::tuple params_state(const DetectorParams& p) {
+  const RecurrenceParams& r = p.recurrence;
+  return nb::make_tuple(params_tuple(p), nb::make_tuple(r.slots, r.stride, r.lag, r.tolerance,
+                                                        r.excursion, r.growth, r.decay));
+}
+
+DetectorParams params_from_state(nb::handle h) {
+  const nb::tuple t = nb::cast<nb::tuple>(h);
+  // An 11-tuple is what a pickle made before the recurrence constants were kept holds.
+  const bool flat = t.size() == 11;
+  if (!flat && t.size() != 2)
+    throw nb::value_error("DetectorParams.__setstate__: expected the tuple __getstate__ gives");
+  const auto [dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam] =
+      nb::cast<ParamsTuple>(flat ? nb::handle(t) : t[0]);
+  DetectorParams p =
+      make_params({dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam});
+  if (!flat) {
+    const auto [slots, stride, lag, tolerance, excursion, growth, decay] =
+        nb::cast<std::tuple<long long, long long, double, double, double, double, double>>(t[1]);
+    p.recurrence = {slots, stride, lag, tolerance, excursion, growth, decay};
+    try {
+      p.recurrence.validate_constants();
+    } catch (const InvalidInput& e) {
+      throw nb::value_error(e.what());
+    }
+  }
+  return p;
+}
+
+// A detector state as a dict of its fields (the detectors' field lists), and back.
+nb::object field_to_python(double v) { return nb::float_(v); }
+nb::object field_to_python(std::int64_t v) { return nb::int_(v); }
+template <class T>
+nb::object field_to_python(const std::vector<T>& v) {
+  return nb::cast(v);
+}
+void field_from_python(nb::handle h, double& out) { out = nb::cast<double>(h); }
+void field_from_python(nb::handle h, std::int64_t& out) { out = nb::cast<std::int64_t>(h); }
+template <class T>
+void field_from_python(nb::handle h, std::vector<T>& out) {
+  out = nb::cast<std::vector<T>>(h);
+}
+
+#define UNSTUCK_FIELD_TO_PY(type, name, init, state, dict) dict[#name] = field_to_python(state.name);
+#define UNSTUCK_FIELD_FROM_PY(type, name, init, state, dict)               \
+  if (!dict.contains(#name))                                               \
+    throw nb::value_error("__setstate__: the state has no field '" #name "'"); \
+  field_from_python(dict[#name], state.name);
+
+nb::dict stasis_to_python(const StasisState& s) {
+  nb::dict d;
+  UNSTUCK_STASIS_FIELDS(UNSTUCK_FIELD_TO_PY, s, d)
+  return d;
+}
+nb::dict cycle_to_python(const CycleState& c) {
+  nb::dict d;
+  UNSTUCK_CYCLE_FIELDS(UNSTUCK_FIELD_TO_PY, c, d)
+  return d;
+}
+StasisState stasis_from_python(nb::handle h) {
+  const nb::dict d = nb::cast<nb::dict>(h);
+  StasisState s;
+  UNSTUCK_STASIS_FIELDS(UNSTUCK_FIELD_FROM_PY, s, d)
+  return s;
+}
+CycleState cycle_from_python(nb::handle h) {
+  const nb::dict d = nb::cast<nb::dict>(h);
+  CycleState c;
+  UNSTUCK_CYCLE_FIELDS(UNSTUCK_FIELD_FROM_PY, c, d)
+  return c;
+}
+
+#undef UNSTUCK_FIELD_TO_PY
+#undef UNSTUCK_FIELD_FROM_PY
+
+// A restore's InvalidInput ("stasis.sigma: expected ...") as the ValueError Python expects.
+template <class F>
+void restoring(F&& restore) {
+  try {
+    restore();
+  } catch (const InvalidInput& e) {
+    throw nb::value_error((std::string("__setstate__: ") + e.what()).c_str());
+  }
+}
+
 // ---- The bank ----------------------------------------------------------------------------------
 
 // A DetectorBank with a lock: observe() runs without the GIL, so two Python threads could call
@@ -489,11 +579,9 @@ NB_MODULE(_unstuck, m) {
       .def("__hash__", [](const DetectorParams& p) { return nb::hash(nb::cast(params_tuple(p))); })
       .def("__copy__", [](const DetectorParams& p) { return p; })
       .def("__deepcopy__", [](const DetectorParams& p, nb::handle) { return p; }, "memo"_a)
-      .def("__getstate__", &params_tuple)
-      .def("__setstate__", [](DetectorParams& p, const ParamsTuple& t) {
-        const auto [dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam] = t;
-        new (&p) DetectorParams(
-            make_params({dt, k1, k2, tau_s, alpha_tau, k3, k4, window, w_max, tau_sigma, lam}));
+      .def("__getstate__", &params_state)
+      .def("__setstate__", [](DetectorParams& p, nb::handle t) {
+        new (&p) DetectorParams(params_from_state(t));
       });
 
   nb::class_<Bank>(
@@ -570,6 +658,35 @@ NB_MODULE(_unstuck, m) {
             return std::make_unique<Bank>(b.bank);
           },
           "memo"_a.none(), "As __copy__ (the bank holds no Python objects).")
+      .def(
+          "__getstate__",
+          [](Bank& b) {
+            std::lock_guard<std::mutex> lock(b.mutex);
+            nb::list agents;
+            for (std::size_t a = 0; a < b.bank.agents(); ++a)
+              agents.append(nb::make_tuple(stasis_to_python(b.bank.stasis_state(a)),
+                                           cycle_to_python(b.bank.cycle_state(a))));
+            return nb::make_tuple(params_state(b.bank.params()), b.bank.agents(),
+                                  b.bank.sensors(), agents);
+          },
+          "The constants, the shape and every agent's state: a bank unpickled continues as\n"
+          "this one would, bit for bit (on whichever code the loading machine runs).")
+      .def("__setstate__",
+           [](Bank& self, const nb::tuple& t) {
+             if (t.size() != 4)
+               throw nb::value_error("DetectorBank.__setstate__: expected the tuple __getstate__ gives");
+             const nb::list agents = nb::cast<nb::list>(t[3]);
+             make_bank(&self, nb::cast<long long>(t[1]), nb::cast<long long>(t[2]),
+                       params_from_state(t[0]));
+             if (agents.size() != self.bank.agents())
+               throw nb::value_error("DetectorBank.__setstate__: one state per agent expected");
+             for (std::size_t a = 0; a < agents.size(); ++a) {
+               const nb::tuple st = nb::cast<nb::tuple>(agents[a]);
+               restoring([&] {
+                 self.bank.restore(a, stasis_from_python(st[0]), cycle_from_python(st[1]));
+               });
+             }
+           })
       .def("__repr__", [](const Bank& b) {
         return "DetectorBank(n_agents=" + std::to_string(b.bank.agents()) +
                ", n_sensors=" + std::to_string(b.bank.sensors()) +
@@ -618,7 +735,20 @@ NB_MODULE(_unstuck, m) {
       .def("__copy__", [](const Stasis& s) { return s; },
            "A copy with the same state: it continues as this detector would, bit for bit.")
       .def("__deepcopy__", [](const Stasis& s, nb::handle) { return s; }, "memo"_a.none(),
-           "As __copy__.");
+           "As __copy__.")
+      .def(
+          "__getstate__",
+          [](const Stasis& s) {
+            return nb::make_tuple(params_state(s.params), s.detector.sensors(),
+                                  stasis_to_python(s.detector.state()));
+          },
+          "The constants, the sensors and the state: unpickled, it continues bit for bit.")
+      .def("__setstate__", [](Stasis& self, const nb::tuple& t) {
+        if (t.size() != 3)
+          throw nb::value_error("StasisDetector.__setstate__: expected the tuple __getstate__ gives");
+        new (&self) Stasis(sensor_count(nb::cast<long long>(t[1])), params_from_state(t[0]));
+        restoring([&] { self.detector.restore(stasis_from_python(t[2])); });
+      });
 
   nb::class_<Cycle>(m, "CycleDetector",
                     "Cyclic level of one agent in [0, 1]: grows when sensor events (upward "
@@ -674,7 +804,20 @@ NB_MODULE(_unstuck, m) {
       .def("__copy__", [](const Cycle& c) { return c; },
            "A copy with the same state: it continues as this detector would, bit for bit.")
       .def("__deepcopy__", [](const Cycle& c, nb::handle) { return c; }, "memo"_a.none(),
-           "As __copy__.");
+           "As __copy__.")
+      .def(
+          "__getstate__",
+          [](const Cycle& c) {
+            return nb::make_tuple(params_state(c.params), c.detector.sensors(),
+                                  cycle_to_python(c.detector.state()));
+          },
+          "The constants, the sensors and the state: unpickled, it continues bit for bit.")
+      .def("__setstate__", [](Cycle& self, const nb::tuple& t) {
+        if (t.size() != 3)
+          throw nb::value_error("CycleDetector.__setstate__: expected the tuple __getstate__ gives");
+        new (&self) Cycle(sensor_count(nb::cast<long long>(t[1])), params_from_state(t[0]));
+        restoring([&] { self.detector.restore(cycle_from_python(t[2])); });
+      });
 
   m.def(
       "gate_weight",

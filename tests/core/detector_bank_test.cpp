@@ -248,5 +248,77 @@ TEST(DetectorBank, RefusesInvalidConstantsAndSizes) {
             "sensors: expected at least 1 sensor, got 0");
 }
 
+// An agent's state read out of one bank and restored into a fresh one (another code, so another
+// lane width where the CPU has AVX2 or AVX-512): the second bank continues as the first, bit for
+// bit; the states read out are those of the agent's own one-stream detectors.
+TEST(DetectorBank, AStateReadOutAndRestoredContinuesBitForBit) {
+  const DetectorParams p = variant(0.1, 1.5);
+  const std::size_t agents = 13, sensors = 3;
+  DetectorBank bank(p, agents, sensors, DetectorBank::Code::native);
+  std::vector<std::unique_ptr<Single>> single;
+  for (std::size_t a = 0; a < agents; ++a) single.push_back(std::make_unique<Single>(p, sensors));
+  Streams streams(agents, sensors, p, 11);
+  std::vector<double> sample, reward, stasis(agents), cyclic(agents), gate(agents);
+  long long k = 0;
+  for (; k < 700; ++k) {
+    streams.next(k, sample, reward);
+    bank.observe(sample.data(), reward.data(), stasis.data(), cyclic.data(), gate.data());
+    for (std::size_t a = 0; a < agents; ++a) {
+      const std::span<const double> row(sample.data() + a * sensors, sensors);
+      single[a]->stasis.observe(row, reward[a]);
+      single[a]->cycle.observe(row);
+    }
+  }
+  DetectorBank copy(p, agents, sensors, DetectorBank::Code::portable);
+  for (std::size_t a = 0; a < agents; ++a) {
+    const StasisState s = bank.stasis_state(a);
+    const CycleState c = bank.cycle_state(a);
+    EXPECT_EQ(bits(s.sigma), bits(single[a]->stasis.state().sigma));
+    EXPECT_EQ(c.k, single[a]->cycle.state().k);
+    ASSERT_EQ(c.e1.size(), sensors);
+    for (std::size_t i = 0; i < sensors; ++i)
+      EXPECT_EQ(bits(c.e1[i]), bits(single[a]->cycle.state().e1[i])) << a << " " << i;
+    copy.restore(a, s, c);
+  }
+  std::vector<double> s2(agents), c2(agents), g2(agents);
+  int moving = 0;
+  for (; k < 1400; ++k) {
+    streams.next(k, sample, reward);
+    bank.observe(sample.data(), reward.data(), stasis.data(), cyclic.data(), gate.data());
+    copy.observe(sample.data(), reward.data(), s2.data(), c2.data(), g2.data());
+    for (std::size_t a = 0; a < agents; ++a) {
+      ASSERT_EQ(bits(stasis[a]), bits(s2[a])) << "step " << k << " agent " << a;
+      ASSERT_EQ(bits(cyclic[a]), bits(c2[a])) << "step " << k << " agent " << a;
+      ASSERT_EQ(bits(gate[a]), bits(g2[a])) << "step " << k << " agent " << a;
+      moving += stasis[a] > 0.0 && stasis[a] < 1.0;
+    }
+  }
+  EXPECT_GT(moving, 0);  // the levels were moving, so the comparison is not vacuous
+}
+
+TEST(DetectorBank, ARestoreOfAWrongShapeOrLevelIsNamedAndChangesNothing) {
+  const DetectorParams p;
+  DetectorBank bank(p, 5, 3);
+  StasisState s = bank.stasis_state(2);
+  CycleState c = bank.cycle_state(2);
+  StasisState short_one = s;
+  short_one.previous.pop_back();
+  EXPECT_NE(invalid_message([&] { bank.restore(2, short_one, c); }).find("stasis.previous"),
+            std::string::npos);
+  StasisState high = s;
+  high.sigma = 1.5;
+  EXPECT_NE(invalid_message([&] { bank.restore(2, high, c); }).find("stasis.sigma"),
+            std::string::npos);
+  CycleState nan_tau = c;
+  nan_tau.tau[1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(invalid_message([&] { bank.restore(2, s, nan_tau); }).find("cycle.tau[1]"),
+            std::string::npos);
+  EXPECT_NE(invalid_message([&] { bank.restore(5, s, c); }).find("agent"), std::string::npos);
+  EXPECT_EQ(bank.samples(2), 0);
+  // Event times may be NaN (none yet): a fresh state restores.
+  bank.restore(2, s, c);
+  EXPECT_EQ(bank.samples(2), 0);
+}
+
 }  // namespace
 }  // namespace unstuck

@@ -445,5 +445,56 @@ TEST(Detectors, RepeatedObservationRefusesBadSamplesLikeOne) {
   EXPECT_THROW(cycle.observe_repeatedly(inf_sample, 10), InvalidInput);
 }
 
+// A detector restored from another's state continues as the original, bit for bit; a state of
+// another shape, or a level out of range, is refused naming the field.
+TEST(Detectors, ARestoredStateContinuesBitForBit) {
+  RecurrenceParams rp;
+  rp.slots = 8;
+  rp.stride = 3;
+  rp.lag = 1.0;
+  StasisParams sp;
+  CycleParams cp;
+  StasisDetector s(sp, 2, 0.1), s2(sp, 2, 0.1);
+  CycleDetector c(cp, 2, 0.1), c2(cp, 2, 0.1);
+  RecurrenceDetector r(rp, 2, 0.1), r2(rp, 2, 0.1);
+  Rng rng(5);
+  auto sample = [&](int k) {
+    const double t = 2.0 * std::numbers::pi * k / 17.0;
+    return std::array<double, 2>{std::sin(t) + 0.01 * rng.uniform(-1, 1), std::cos(t)};
+  };
+  int k = 0;
+  for (; k < 400; ++k) {
+    const auto x = sample(k);
+    s.observe(x, 0.0);
+    c.observe(x);
+    r.observe(x);
+  }
+  s2.restore(s.state());
+  c2.restore(c.state());
+  r2.restore(r.state());
+  for (; k < 800; ++k) {
+    const auto x = sample(k);
+    ASSERT_EQ(s.observe(x, k % 97 == 0 ? 1.0 : 0.0), s2.observe(x, k % 97 == 0 ? 1.0 : 0.0)) << k;
+    ASSERT_EQ(c.observe(x), c2.observe(x)) << k;
+    ASSERT_EQ(r.observe(x), r2.observe(x)) << k;
+  }
+  EXPECT_GT(c.level(), 0.0);  // the cycle was seen, so the comparison is not vacuous
+  EXPECT_GT(r.level(), 0.0);
+
+  StasisState bad = s.state();
+  bad.previous.push_back(0.0);
+  EXPECT_NE(invalid_message([&] { s2.restore(bad); }).find("stasis.previous: expected 2 values"),
+            std::string::npos);
+  CycleState low = c.state();
+  low.c = -0.5;
+  EXPECT_NE(invalid_message([&] { c2.restore(low); }).find("cycle.c"), std::string::npos);
+  RecurrenceState ring = r.state();
+  ring.ring.pop_back();
+  EXPECT_NE(invalid_message([&] { r2.restore(ring); }).find("recurrence.ring"), std::string::npos);
+  RecurrenceState pos = r.state();
+  pos.pos = rp.slots;
+  EXPECT_NE(invalid_message([&] { r2.restore(pos); }).find("recurrence.pos"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace unstuck

@@ -98,8 +98,10 @@ def test_copies_of_the_detectors_continue_bit_for_bit():
         for a, (s, c) in enumerate(one):
             s.observe(stream[k, a], float(reward[k, a]))
             c.observe(stream[k, a])
-    copies = [copy.copy(bank), copy.deepcopy(bank)]
+    copies = [copy.copy(bank), copy.deepcopy(bank), pickle.loads(pickle.dumps(bank))]
     one_copies = [(copy.deepcopy(s), copy.copy(c)) for s, c in one]
+    one_copies += [(pickle.loads(pickle.dumps(s)), pickle.loads(pickle.dumps(c))) for s, c in one]
+    one = one + [(copy.deepcopy(s), copy.deepcopy(c)) for s, c in one]  # a twin for each copy
     for k in range(150, 400):
         want = bank.observe(stream[k], reward[k])
         for other in copies:
@@ -114,3 +116,40 @@ def test_copies_of_the_detectors_continue_bit_for_bit():
     before = bank.stasis.copy()
     copies[0].reset()
     assert np.array_equal(bank.stasis, before) and not copies[0].samples.any()
+
+
+def test_pickles_keep_the_constants_and_refuse_a_state_of_another_shape():
+    import numpy as np
+    p = unstuck.DetectorParams(k1=0.3, dt=0.05)
+    bank = unstuck.DetectorBank(9, 2, p)
+    x = np.ascontiguousarray(np.random.default_rng(1).random((9, 2)))
+    for _ in range(30):
+        bank.observe(x, np.zeros(9))
+    again = pickle.loads(pickle.dumps(bank))
+    assert again.params == p and (again.n_agents, again.n_sensors) == (9, 2)
+    assert np.array_equal(again.samples, bank.samples)
+    detector = unstuck.StasisDetector(2, p)
+    state = detector.__getstate__()
+    params, n, fields = state
+    fields = dict(fields, previous=[0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="stasis.previous: expected 2 values"):
+        unstuck.StasisDetector.__new__(unstuck.StasisDetector).__setstate__((params, n, fields))
+    fields = dict(state[2], sigma=2.0)
+    with pytest.raises(ValueError, match="stasis.sigma"):
+        unstuck.StasisDetector.__new__(unstuck.StasisDetector).__setstate__((params, n, fields))
+
+
+def test_a_pickle_of_fitted_constants_keeps_the_recurrence_detectors():
+    import numpy as np
+    rng = np.random.default_rng(2)
+    normal = np.cumsum(rng.normal(size=(20000, 3)), axis=0) * 0.01
+    fitted, report = unstuck.fit_detectors(normal, dt=0.1, detection_time=30.0)
+    # The fit sets the recurrence detector's constants, which Python does not show: equality
+    # compares them, so a pickle that dropped them would differ from the fitted constants.
+    shown = unstuck.DetectorParams(**{k: getattr(fitted, k) for k in (
+        "dt", "k1", "k2", "tau_s", "alpha_tau", "k3", "k4", "window", "w_max", "tau_sigma",
+        "lambda_")})
+    assert shown != fitted
+    again = pickle.loads(pickle.dumps(fitted))
+    assert again == fitted
+    assert pickle.loads(pickle.dumps(unstuck.DetectorParams())) == unstuck.DetectorParams()
