@@ -177,6 +177,34 @@ def _actions_arg(actions: Any, shape: tuple[int, ...]) -> np.ndarray:
     return a
 
 
+def _native_envs(args: tuple, record: bool) -> _ForagerEnvs:
+    envs = _ForagerEnvs(*args)
+    envs.set_record(record)
+    return envs
+
+
+# Pickle and copy.deepcopy: the Python attributes as they are (spaces, the np_random generator,
+# the flags), the native envs as the arguments they were made with and their whole state, so a
+# copy continues bit for bit.
+def _envs_getstate(env: Any) -> dict[str, Any]:
+    state = env.__dict__.copy()
+    native = state.pop("_envs")
+    state.pop("_out")
+    state["_native_state"] = native.state()
+    return state
+
+
+def _envs_setstate(env: Any, state: dict[str, Any], record: bool) -> None:
+    state = dict(state)
+    words = state.pop("_native_state")
+    env.__dict__.update(state)
+    env._envs = _native_envs(env._native_args, record)
+    env._envs.set_state(words)
+    env._out = env._envs.outputs()
+    if getattr(env, "_true", None) is not None and env._true.flags.writeable:
+        env._true.flags.writeable = False
+
+
 class ForagerEnv(gymnasium.Env):
     """One forager of the paper (see the module's description).
 
@@ -212,11 +240,9 @@ class ForagerEnv(gymnasium.Env):
         self.action_mode = action_mode
         self.render_mode = render_mode
         limit = _NO_LIMIT if self.max_episode_steps is None else self.max_episode_steps
-        self._envs = _ForagerEnvs(
-            1, action_mode, self.condition, limit,
-            scenario_toml=_scenario_toml(scenario),
-        )
-        self._envs.set_record(render_mode == "rgb_array")
+        self._native_args = (1, action_mode, self.condition, limit, 0, "native",
+                             _scenario_toml(scenario))
+        self._envs = _native_envs(self._native_args, render_mode == "rgb_array")
         self._out = self._envs.outputs()
         self.observation_space, self.action_space = _spaces(self._envs, action_mode)
         self._started = False
@@ -268,6 +294,12 @@ class ForagerEnv(gymnasium.Env):
         if terminated or truncated:
             self._started = False  # the next step would start a new episode: reset() first
         return o["obs"][0].copy(), float(o["reward"][0]), terminated, truncated, self._info()
+
+    def __getstate__(self) -> dict[str, Any]:
+        return _envs_getstate(self)
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        _envs_setstate(self, state, state.get("render_mode") == "rgb_array")
 
     def render(self) -> np.ndarray | None:
         """``"rgb_array"``: the arena and this episode's path, drawn by the figures' renderer
@@ -338,15 +370,9 @@ class ForagerVectorEnv(VectorEnv):
         self.action_mode = action_mode
         self.render_mode = None
         self.copy = copy
-        self._envs = _ForagerEnvs(
-            self.num_envs,
-            action_mode,
-            self.condition,
-            self.max_episode_steps,
-            int(lanes),
-            code,
-            _scenario_toml(scenario),
-        )
+        self._native_args = (self.num_envs, action_mode, self.condition,
+                             self.max_episode_steps, int(lanes), code, _scenario_toml(scenario))
+        self._envs = _native_envs(self._native_args, False)
         self.lanes, self.code = self._envs.lanes, self._envs.code
         self._out = self._envs.outputs()
         self.single_observation_space, self.single_action_space = _spaces(
@@ -405,6 +431,12 @@ class ForagerVectorEnv(VectorEnv):
         self._seeded = True
         self._started = True
         return self._get("obs"), self._info()
+
+    def __getstate__(self) -> dict[str, Any]:
+        return _envs_getstate(self)
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        _envs_setstate(self, state, False)
 
     def step(
         self, actions: Any

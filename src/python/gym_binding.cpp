@@ -12,9 +12,12 @@
 #include <nanobind/stl/string.h>
 
 #include <algorithm>
+#include <bit>
+#include <type_traits>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -65,7 +68,29 @@ class EnvsBase {
   virtual int lanes() const = 0;
   /// Env `env`'s trial as after its last step, every field (for the path of a rendering).
   virtual void store(std::size_t env, ForagerState& state) const = 0;
+  /// Env `env`'s whole state appended to `words` as 64-bit words (its trial's fields in
+  /// for_each_field's order, then the episode's bookkeeping and last outputs), and read back
+  /// from `words` at `at` (advanced past them): a restored env continues bit for bit.
+  virtual void save(std::size_t env, std::vector<std::uint64_t>& words) const = 0;
+  virtual void restore(std::size_t env, const std::vector<std::uint64_t>& words,
+                       std::size_t& at) = 0;
 };
+
+// A field's value as a 64-bit word and back (doubles by their bits).
+template <class T>
+std::uint64_t to_word(const T& v) {
+  if constexpr (std::is_floating_point_v<T>)
+    return std::bit_cast<std::uint64_t>(v);
+  else
+    return static_cast<std::uint64_t>(v);
+}
+template <class T>
+void from_word(std::uint64_t w, T& v) {
+  if constexpr (std::is_floating_point_v<T>)
+    v = std::bit_cast<T>(w);
+  else
+    v = static_cast<T>(w);
+}
 
 // The output arrays, one row per environment.
 struct Outputs {
@@ -118,6 +143,37 @@ class Envs final : public EnvsBase {
   int lanes() const override { return W; }
   void store(std::size_t env, ForagerState& state) const override {
     batches_[env / W]->store(static_cast<int>(env % W), state);
+  }
+
+  void save(std::size_t env, std::vector<std::uint64_t>& words) const override {
+    ForagerState s = model_.make_state(0);  // of the model's shape: patches, neurons, ring
+    store(env, s);
+    ForagerState::for_each_field([&](const Field&, const auto& v) { words.push_back(to_word(v)); },
+                                 s);
+    words.insert(words.end(),
+                 {base_[env], to_word(episode_[env]), to_word(food_[env]), to_word(pending_[env]),
+                  to_word(out_.reward[env]), to_word(out_.terminated[env]),
+                  to_word(out_.truncated[env]), to_word(out_.fault_step[env])});
+  }
+
+  void restore(std::size_t env, const std::vector<std::uint64_t>& words,
+               std::size_t& at) override {
+    ForagerState s = model_.make_state(0);
+    std::size_t need = 8;
+    ForagerState::for_each_field([&](const Field&, const auto&) { ++need; }, s);
+    if (words.size() - at < need)
+      throw nb::value_error("__setstate__: the state is shorter than this env's");
+    ForagerState::for_each_field([&](const Field&, auto& v) { from_word(words[at++], v); }, s);
+    base_[env] = words[at++];
+    from_word(words[at++], episode_[env]);
+    from_word(words[at++], food_[env]);
+    from_word(words[at++], pending_[env]);
+    from_word(words[at++], out_.reward[env]);
+    from_word(words[at++], out_.terminated[env]);
+    from_word(words[at++], out_.truncated[env]);
+    from_word(words[at++], out_.fault_step[env]);
+    batches_[env / W]->load(static_cast<int>(env % W), condition_, s);
+    observe(env);
   }
 
   // A new episode of `env`: the first of seed `seed`, or the next of its seed.
@@ -420,6 +476,38 @@ class ForagerEnvs {
     return out_;
   }
 
+  // Every env's state as bytes (EnvsBase::save), and back: what pickle and copy.deepcopy of the
+  // Python envs carry. The recorded path of a rendering is not in it: after a restore, render()
+  // draws the path from the restored step on.
+  nb::bytes state() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::uint64_t> words{n_};
+    for (std::size_t env = 0; env < n_; ++env) impl_->save(env, words);
+    return nb::bytes(reinterpret_cast<const char*>(words.data()), words.size() * 8);
+  }
+
+  void set_state(nb::bytes data) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (data.size() % 8 != 0 || data.size() < 8)
+      throw nb::value_error("__setstate__: expected the bytes state() gives");
+    std::vector<std::uint64_t> words(data.size() / 8);
+    std::memcpy(words.data(), data.c_str(), data.size());
+    if (words[0] != n_)
+      throw nb::value_error(("__setstate__: a state of " + std::to_string(words[0]) +
+                             " envs, expected " + std::to_string(n_))
+                                .c_str());
+    std::size_t at = 1;
+    for (std::size_t env = 0; env < n_; ++env) impl_->restore(env, words, at);
+    if (at != words.size()) throw nb::value_error("__setstate__: the state is longer than this env's");
+#if defined(UNSTUCK_PYTHON_RENDER)
+    if (record_) {
+      ForagerState& s = scratch();
+      impl_->store(0, s);
+      recorder_.emplace(*model_, s);
+    }
+#endif
+  }
+
  private:
 #if defined(UNSTUCK_PYTHON_RENDER)
   ForagerState& scratch() {
@@ -473,6 +561,10 @@ void bind_gym(nb::module_& m) {
       .def("render", &ForagerEnvs::render, "width"_a = 480,
            "The arena and env 0's path drawn by the figures' renderer: (H, width, 3) uint8 RGB.")
 #endif
+      .def("state", &ForagerEnvs::state,
+           "Every env's whole state as bytes (the trials and the episodes' bookkeeping).")
+      .def("set_state", &ForagerEnvs::set_state, "state"_a,
+           "Continues from a state() of envs made with the same arguments, bit for bit.")
       .def("reset", &ForagerEnvs::reset, "env"_a, "seed"_a = nb::none(),
            "Starts env's next episode (of `seed`'s if given: its first).")
       .def("step", &ForagerEnvs::step, "actions"_a.noconvert(),

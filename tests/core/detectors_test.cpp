@@ -457,10 +457,11 @@ TEST(Detectors, ARestoredStateContinuesBitForBit) {
   StasisDetector s(sp, 2, 0.1), s2(sp, 2, 0.1);
   CycleDetector c(cp, 2, 0.1), c2(cp, 2, 0.1);
   RecurrenceDetector r(rp, 2, 0.1), r2(rp, 2, 0.1);
-  Rng rng(5);
+  // A loop of 12 samples, a multiple of the stride: the ring holds the sample one lap back
+  // (1.2 s old: past the lag, within the 2.4 s memory), so the recurrence level rises too.
   auto sample = [&](int k) {
-    const double t = 2.0 * std::numbers::pi * k / 17.0;
-    return std::array<double, 2>{std::sin(t) + 0.01 * rng.uniform(-1, 1), std::cos(t)};
+    const double t = 2.0 * std::numbers::pi * (k % 12) / 12.0;
+    return std::array<double, 2>{std::sin(t), std::cos(t)};
   };
   int k = 0;
   for (; k < 400; ++k) {

@@ -428,3 +428,66 @@ def test_unstuck_gym_is_an_alias_of_envs_and_wrappers():
     assert unstuck.gym.ForagerVectorEnv is unstuck.envs.ForagerVectorEnv
     assert unstuck.gym.UnstuckWrapper is unstuck.wrappers.UnstuckWrapper
     assert unstuck.gym.UnstuckVectorWrapper is unstuck.wrappers.UnstuckVectorWrapper
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (tuple, list)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, np.ndarray) or isinstance(a, float):
+        return np.array_equal(bits(np.asarray(a, dtype=np.float64)),
+                              bits(np.asarray(b, dtype=np.float64)))
+    return a == b
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_an_env_pickled_or_deep_copied_mid_episode_continues_bit_for_bit(mode):
+    import copy
+    import pickle
+    # Through gymnasium.make: its wrappers (the step limit, the order and the passive checker)
+    # are copied with it.
+    env = gym.make("unstuck/Forager-v0", action_mode=mode, max_episode_steps=1500)
+    rng = np.random.default_rng(4)
+    env.reset(seed=11)
+    for _ in range(700):
+        env.step(actions(mode, rng, (2,)))
+    copies = [pickle.loads(pickle.dumps(env)), copy.deepcopy(env)]
+    moved = 0
+    # Past the step limit (truncation) and into the next episode of the same seed.
+    for k in range(1200):
+        a = actions(mode, rng, (2,))
+        want = env.step(a)
+        for other in copies:
+            assert _same(want, other.step(a)), k
+        moved += want[4]["steps"] > 0
+        if want[2] or want[3]:
+            want = env.reset()
+            for other in copies:
+                assert _same(want, other.reset())
+    assert moved > 0
+    # The copies are their own: stepping one leaves the original where it was.
+    before = env.unwrapped._envs.state()
+    copies[0].step(actions(mode, rng, (2,)))
+    assert env.unwrapped._envs.state() == before
+
+
+@pytest.mark.parametrize("lanes", [4, 8])
+def test_a_vector_env_pickled_continues_bit_for_bit_through_autoresets(lanes):
+    import pickle
+    envs = ForagerVectorEnv(5, "circuit", "stasis+cyclic", max_episode_steps=300, lanes=lanes,
+                            code="portable")
+    rng = np.random.default_rng(9)
+    envs.reset(seed=3)
+    for _ in range(250):
+        envs.step(actions("circuit", rng, (5, 2)))
+    again = pickle.loads(pickle.dumps(envs))
+    assert (again.lanes, again.code, again.num_envs) == (envs.lanes, envs.code, 5)
+    for k in range(400):  # every env truncates at 300 and autoresets on the next step
+        a = actions("circuit", rng, (5, 2))
+        assert _same(envs.step(a), again.step(a)), k
+    small = ForagerVectorEnv(3, "circuit", lanes=lanes, code="portable")
+    with pytest.raises(ValueError, match="a state of 5 envs, expected 3"):
+        small._envs.set_state(envs._envs.state())
+    with pytest.raises(ValueError, match="shorter"):
+        envs._envs.set_state(envs._envs.state()[:800])
