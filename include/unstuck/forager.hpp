@@ -384,6 +384,10 @@ class ForagerModel {
   /// width-1 instance of the step the SIMD batches run). Allocates nothing. Sets
   /// state.fault_step if the state becomes non-finite.
   void step(Condition condition, ForagerState& state) const;
+  /// The same step for a behaviour that need not be a row of the condition table (the step
+  /// reads only the row's flags and strategy): `unstuck evaluate`'s observer agents, such as
+  /// the chemotaxis circuit with motor noise alone. A table row's def() gives step(row)'s bits.
+  void step(const ConditionDef& behaviour, ForagerState& state) const;
 
   /// Concentration Σ p_i / d_i² at a point over the live patches; inside a patch, d_i is
   /// taken as the patch's radius, so the field is finite everywhere.

@@ -251,26 +251,41 @@ def benchmark(*, families: Optional[Sequence[str]] = None, arenas: int = 20, tri
     return json.loads(text)
 
 
-def evaluate(*, conditions: Optional[Sequence[str]] = None, trials: int = 10, seed: int = 1,
-             max_steps: int = 20_000, window: int = 1000, scenario: Optional[Scenario] = None,
-             threads: int = 0) -> Dict[str, Any]:
-    """Every stuck and loop detector scored on labelled forager traces, as ``unstuck evaluate``
-    scores them (docs/detectors.md): ``trials`` traces of each condition (default: the paper's)
-    of at most ``max_steps`` steps, labelled with windows of ``window`` steps, on ``scenario``
-    (default: the paper's). Returns what detectors.json holds (a dict; its ``command`` is the
-    equivalent command line), without writing any file; the same whatever ``threads``. Runs
-    without the GIL. A wrong type raises TypeError naming the argument, a bad name or value
-    ValueError."""
+def evaluate(*, conditions: Optional[Sequence[str]] = None, trials: int = 8, seed: int = 1,
+             max_steps: int = 50_000, families: Optional[Sequence[str]] = None, arenas: int = 10,
+             horizons: Sequence[float] = (60.0, 300.0, 1000.0), bootstrap: int = 1000,
+             scenario: Optional[Scenario] = None, threads: int = 0) -> Dict[str, Any]:
+    """Every stuck and loop detector scored on the traces of agents that do not escape, as
+    ``unstuck evaluate`` scores them (docs/detectors.md): ``trials`` traces of each agent
+    (default: reactive and reactive+noise, which act on no alarm) on each arena (``arenas`` of
+    each generated family of ``families``, default all five; the paper family is ``scenario``'s
+    own arena, default the paper's, and the base the others are drawn from), at most
+    ``max_steps`` steps each; each step labelled productive if the agent eats within a horizon
+    H (each of ``horizons``, in seconds) after it, with ``bootstrap`` resamples of the traces for
+    the intervals. Returns what detectors.json holds (a dict; its ``command`` is the equivalent
+    command line), without writing any file; the same whatever ``threads``. Runs without the
+    GIL. A wrong type raises TypeError naming the argument, a bad name or value ValueError."""
     conditions = _names("conditions", conditions)
+    families = _names("families", families)
     _whole("trials", trials, 1, _limits["trials"])
     _seed(seed)
     _whole("max_steps", max_steps, 1, _limits["max_steps"])
-    _whole("window", window, 2)
+    _whole("arenas", arenas, 1)
+    _whole("bootstrap", bootstrap, 0)
     _whole("threads", threads, 0, _limits["threads"])
+    if isinstance(horizons, (str, bytes)) or not isinstance(horizons, Sequence):
+        raise TypeError(f"horizons: expected a list of seconds, got {type(horizons).__name__}")
+    for h in horizons:
+        if isinstance(h, bool) or not isinstance(h, (int, float)):
+            raise TypeError(f"horizons: expected numbers (seconds), got {type(h).__name__}")
+    horizons = [float(h) for h in horizons]
     if scenario is not None and not isinstance(scenario, Scenario):
         raise TypeError(f"scenario: expected an unstuck.Scenario, got {type(scenario).__name__}")
+    if families is None:
+        families = ["paper", "box-canyon", "maze", "clutter", "rooms"]
     words = ["unstuck", "evaluate", "--trials", str(trials), "--seed", str(seed), "--max-steps",
-             str(max_steps), "--window", str(window)]
+             str(max_steps), "--families", ",".join(families), "--arenas", str(arenas),
+             "--horizons", ",".join(repr(h) for h in horizons), "--bootstrap", str(bootstrap)]
     if conditions is not None:
         words += ["--conditions", ",".join(conditions)]
     if scenario is not None:
@@ -279,7 +294,8 @@ def evaluate(*, conditions: Optional[Sequence[str]] = None, trials: int = 10, se
         for s in scenario.settings:
             words += ["--set", s]
     text = _evaluate_json(conditions=conditions, trials=trials, seed=seed, max_steps=max_steps,
-                          window=window, scenario=scenario, threads=threads,
+                          families=families, arenas=arenas, horizons=horizons,
+                          bootstrap=bootstrap, scenario=scenario, threads=threads,
                           command=shlex.join(words))
     return json.loads(text)
 

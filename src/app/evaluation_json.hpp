@@ -1,5 +1,5 @@
-// detectors.json of `unstuck evaluate` and unstuck.evaluate(): the configuration, the labels'
-// counts and every detector's sweep (include/unstuck/evaluation.hpp computes them).
+// detectors.json of `unstuck evaluate` and unstuck.evaluate(): the configuration, the labelling,
+// the counts and every detector's sweep with intervals (include/unstuck/evaluation.hpp).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,17 +44,33 @@ ExperimentConfig experiment_config(const ExperimentOptions& options,
 
 /// `unstuck evaluate`'s settings (include/unstuck/evaluation.hpp).
 struct EvaluationSettings {
-  int trials = 10;  ///< per condition
+  int trials = 8;  ///< per agent and arena
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all hardware threads
-  long long max_steps = 20000;
-  long long window = 1000;              ///< the labels' window [steps]
-  std::vector<std::string> conditions;  ///< names; empty: the paper's (paper_conditions)
+  long long max_steps = 50000;
+  std::vector<std::string> conditions;  ///< agent names; empty: observer_agents()
+  std::vector<std::string> families = {"paper", "box-canyon", "maze", "clutter", "rooms"};
+  int arenas = 10;  ///< per generated family (the paper family gives one: the base's own arena)
+  std::vector<double> horizons = {60.0, 300.0, 1000.0};  ///< [s]
+  int bootstrap = 1000;
 };
 
-/// The EvaluateConfig of `settings`: the window at least 2 steps, the step limit at least the
-/// window, the conditions known. `prefix` as for experiment_config ("--": --window, --max-steps,
-/// --conditions; "": window, max_steps, conditions). Throws InvalidInput.
-EvaluateConfig evaluate_config(const EvaluationSettings& settings, const std::string& prefix);
+/// An evaluation ready to run: its configuration and the arenas' models it points to.
+struct PreparedEvaluation {
+  EvaluateConfig config;
+  std::vector<std::unique_ptr<const ForagerModel>> models;
+};
+
+/// The evaluation of `settings` on arenas drawn from `base` (the paper family is `base`'s own
+/// arena; the others generate_arena(family, benchmark_arena_seed(seed, family, i), base), the
+/// benchmark's arenas): the agents known and each once, the families known and each once, at
+/// least one arena, the horizons ascending and at least a step, the step limit at least twice
+/// the longest horizon. `prefix` as for experiment_config ("--": --max-steps, --conditions,
+/// ...; "": max_steps, conditions, ...); `settings_name` names the settings base was made with
+/// ("--set", "settings"), for an arena its settings keep the families from drawing. Throws
+/// InvalidInput.
+PreparedEvaluation prepare_evaluation(const EvaluationSettings& settings, const Scenario& base,
+                                      const std::string& prefix,
+                                      const std::string& settings_name = {});
 
 }  // namespace unstuck

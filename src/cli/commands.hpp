@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "experiment_options.hpp"
 #include "unstuck/conditions.hpp"
 
 namespace unstuck::cli {
@@ -79,19 +80,15 @@ struct ArenaOptions {
 int arena(const ArenaOptions& options);
 
 struct EvaluateOptions {
-  int trials = 10;  ///< per condition
-  std::uint64_t seed = 1;
-  int threads = 0;
-  long long max_steps = 20000;
-  long long window = 1000;              ///< the labels' window [steps]
-  std::vector<std::string> conditions;  ///< empty: the paper's (paper_conditions)
-  std::string scenario;                 ///< empty: the built-in paper scenario
-  std::vector<std::string> settings;    ///< --set KEY=VALUE
+  EvaluationSettings settings;       ///< trials, seed, threads, steps, agents, arenas, horizons
+  std::string scenario;              ///< empty: the built-in paper scenario (the arenas' base)
+  std::vector<std::string> set;      ///< --set KEY=VALUE
   std::string out = "evaluation";
   std::string command_line;
 };
-/// Scores every detector on labelled traces (include/unstuck/evaluation.hpp, docs/detectors.md):
-/// writes DIR/detectors.json and DIR/evaluate.html.
+/// Scores every detector on outcome-labelled traces (include/unstuck/evaluation.hpp,
+/// docs/detectors.md): writes DIR/detectors.json, DIR/evaluate.html and DIR/evaluate.png, and
+/// prints the table at the default thresholds.
 int evaluate(const EvaluateOptions& options);
 struct BenchmarkOptions {
   std::vector<std::string> families = {"paper", "box-canyon", "maze", "clutter", "rooms"};

@@ -1,6 +1,7 @@
 // unstuck: command-line front end. Errors in input are reported here, once, as
 // "unstuck: <what>" with exit status 2.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 #include <utility>
 
@@ -239,28 +240,48 @@ int main(int argc, char** argv) {
   arena_cmd->add_option("--write", arena_opts.write, "Scenario TOML file to write")->required();
 
   EvaluateOptions eval;
-  std::string eval_conditions;
+  std::string eval_conditions, eval_families, eval_horizons;
   auto* evaluate_cmd = app.add_subcommand(
-      "evaluate", "Score every stuck and loop detector on labelled traces (docs/detectors.md)");
-  evaluate_cmd->add_option("--trials", eval.trials, "Trials per condition")
+      "evaluate",
+      "Score every stuck and loop detector on the traces of agents that do not escape, each step "
+      "labelled by whether the agent eats within a horizon (docs/detectors.md)");
+  evaluate_cmd->add_option("--trials", eval.settings.trials, "Traces per agent and arena")
       ->check(whole_range(1, unstuck::limits::kMaxTrials))
       ->capture_default_str();
-  evaluate_cmd->add_option("--seed", eval.seed, "Seed")
+  evaluate_cmd
+      ->add_option("--arenas", eval.settings.arenas,
+                   "Arenas per generated family, seeds drawn from --seed as benchmark draws them "
+                   "(the paper family has one)")
+      ->check(whole_range(1, 100000))
+      ->capture_default_str();
+  evaluate_cmd->add_option("--families", eval_families,
+                           "Comma-separated arena families: paper, box-canyon, maze, clutter, "
+                           "rooms (default: all; paper is the --scenario's own arena)");
+  evaluate_cmd->add_option("--seed", eval.settings.seed, "Seed")
       ->check(seed_validator())
       ->capture_default_str();
-  evaluate_cmd->add_option("--max-steps", eval.max_steps, "Steps per trace at most")
+  evaluate_cmd->add_option("--max-steps", eval.settings.max_steps, "Steps per trace at most")
       ->check(whole_range(1, 1000000000))
       ->capture_default_str();
-  evaluate_cmd->add_option("--window", eval.window, "Steps of path each label looks at")
+  evaluate_cmd->add_option("--horizons", eval_horizons,
+                           "Comma-separated outcome horizons H [s], ascending: a step is "
+                           "productive if the agent eats within H after it (default: 60,300,1000)");
+  evaluate_cmd
+      ->add_option("--bootstrap", eval.settings.bootstrap,
+                   "Bootstrap resamples of the traces for the 95 % intervals (0: none)")
+      ->check(whole_range(0, 100000))
       ->capture_default_str();
-  evaluate_cmd->add_option("--threads", eval.threads, "Worker threads (0: all)")
+  evaluate_cmd->add_option("--threads", eval.settings.threads, "Worker threads (0: all)")
       ->check(whole_range(0, unstuck::limits::kMaxThreads))
       ->capture_default_str();
   evaluate_cmd->add_option("--conditions", eval_conditions,
-                           "Comma-separated agents whose traces are scored, of: " + table_names() +
-                               " (default: the paper's)");
-  evaluate_cmd->add_option("--scenario", eval.scenario, "Scenario TOML file (default: built-in)");
-  add_set_option(evaluate_cmd, eval.settings, "--scenario or the built-in scenario");
+                           "Comma-separated agents whose traces are scored, of: reactive+noise," +
+                               table_names() +
+                               " (default: reactive,reactive+noise, which act on no alarm)");
+  evaluate_cmd->add_option("--scenario", eval.scenario,
+                           "Scenario TOML file (default: built-in): the paper family's arena and "
+                           "the base the other families are drawn from");
+  add_set_option(evaluate_cmd, eval.set, "--scenario or the built-in scenario");
   evaluate_cmd->add_option("--out", eval.out, "Output directory")->capture_default_str();
   BenchmarkOptions bench;
   std::string bench_families, bench_conditions;
@@ -380,7 +401,19 @@ int main(int argc, char** argv) {
     if (*arena_cmd) return arena(arena_opts);
     if (*evaluate_cmd) {
       if (evaluate_cmd->count("--conditions") > 0)
-        eval.conditions = condition_list(eval_conditions);
+        eval.settings.conditions = condition_list(eval_conditions);
+      if (evaluate_cmd->count("--families") > 0) eval.settings.families = split_commas(eval_families);
+      if (evaluate_cmd->count("--horizons") > 0) {
+        eval.settings.horizons.clear();
+        for (const std::string& h : split_commas(eval_horizons)) {
+          char* end = nullptr;
+          const double v = std::strtod(h.c_str(), &end);
+          if (h.empty() || end != h.c_str() + h.size())
+            throw unstuck::InvalidInput("--horizons: expected comma-separated seconds, got '" +
+                                        eval_horizons + "'");
+          eval.settings.horizons.push_back(v);
+        }
+      }
       for (int i = 0; i < argc; ++i) eval.command_line += (i ? " " : "") + std::string(argv[i]);
       return evaluate(eval);
     }

@@ -22,6 +22,15 @@ void ForagerModel::step(Condition condition, ForagerState& state) const {
   lanes_scalar::step_lanes<1>(*this, lanes_scalar::StepInputs<1>{masks}, state, -1, nullptr);
 }
 
+void ForagerModel::step(const ConditionDef& behaviour, ForagerState& state) const {
+  const ConditionDef& d = behaviour;  // UNSTUCK_CONDITION_MASKS reads the row as d
+  ConditionLanes<1> masks;
+#define UNSTUCK_SET_MASK(mask, flag) masks.mask = (flag) ? -1 : 0;
+  UNSTUCK_CONDITION_MASKS(UNSTUCK_SET_MASK)
+#undef UNSTUCK_SET_MASK
+  lanes_scalar::step_lanes<1>(*this, lanes_scalar::StepInputs<1>{masks}, state, -1, nullptr);
+}
+
 // The sensing stage of the step (lanes/step.inl: sense, sensor_points, field_at), for one agent
 // and for one lane of a batch.
 

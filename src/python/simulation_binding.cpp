@@ -404,27 +404,37 @@ std::string benchmark_json(const std::vector<std::string>& families, int arenas,
 // The detectors' evaluation as the text of detectors.json (src/app/evaluation_json.cpp), as
 // `unstuck evaluate` computes it.
 std::string evaluate_json(const std::optional<std::vector<std::string>>& conditions, int trials,
-                          std::uint64_t seed, long long max_steps, long long window,
+                          std::uint64_t seed, long long max_steps,
+                          const std::vector<std::string>& families, int arenas,
+                          const std::vector<double>& horizons, int bootstrap,
                           const PyScenario* scenario, int threads, const std::string& command) {
-  EvaluateConfig config;
+  Scenario base;
   try {
-    if (conditions && conditions->empty())
-      throw InvalidInput("conditions: expected at least one condition");
-    config = evaluate_config(
-        {trials, seed, threads, max_steps, window, conditions.value_or(std::vector<std::string>{})},
-        "");
-  } catch (const InvalidInput& e) {
-    throw nb::value_error(e.what());
-  }
-  std::optional<ForagerModel> model;
-  try {
-    model.emplace(scenario_or_paper(scenario));
+    base = scenario_or_paper(scenario);
   } catch (const InvalidInput& e) {
     throw nb::value_error(("scenario: " + std::string(e.what())).c_str());
   }
+  PreparedEvaluation prepared;
+  try {
+    if (conditions && conditions->empty())
+      throw InvalidInput("conditions: expected at least one condition");
+    EvaluationSettings s;
+    s.trials = trials;
+    s.seed = seed;
+    s.threads = threads;
+    s.max_steps = max_steps;
+    s.conditions = conditions.value_or(std::vector<std::string>{});
+    s.families = families;
+    s.arenas = arenas;
+    s.horizons = horizons;
+    s.bootstrap = bootstrap;
+    prepared = prepare_evaluation(s, base, "", scenario != nullptr ? "scenario" : "");
+  } catch (const InvalidInput& e) {
+    throw nb::value_error(e.what());
+  }
   std::atomic<bool> stop{false};  // the evaluation runs to its end; Ctrl-C is seen then
   return interruptible(stop, [&] {
-    return evaluation_to_json(evaluate_detectors(*model, config), command).dump(2);
+    return evaluation_to_json(evaluate_detectors(prepared.config), command).dump(2);
   });
 }
 
@@ -568,7 +578,8 @@ void bind_simulation(nb::module_& m) {
         "The benchmark as the text of benchmark.json (unstuck.benchmark parses it). Runs without\n"
         "the GIL; Ctrl-C stops it (KeyboardInterrupt).");
   m.def("_evaluate_json", &evaluate_json, nb::kw_only(), "conditions"_a = nb::none(), "trials"_a,
-        "seed"_a, "max_steps"_a, "window"_a, "scenario"_a = nb::none(), "threads"_a, "command"_a,
+        "seed"_a, "max_steps"_a, "families"_a, "arenas"_a, "horizons"_a, "bootstrap"_a,
+        "scenario"_a = nb::none(), "threads"_a, "command"_a,
         "The detectors' evaluation as the text of detectors.json (unstuck.evaluate parses it).\n"
         "Runs without the GIL.");
 }

@@ -283,8 +283,8 @@ TEST_F(CliHostile, NumericalFaultsAreShownByBenchmarkAndEvaluate) {
   const std::string json = read_text(path("B/benchmark.json"));
   EXPECT_NE(json.find("\"numerical\": 2"), std::string::npos) << json.substr(0, 2000);
   EXPECT_NE(read_text(path("B/benchmark.html")).find("numerical faults"), std::string::npos);
-  r = run({"evaluate", "--trials", "1", "--max-steps", "300", "--window", "50", "--conditions",
-           "random", "--set", kDiverging, "--out", "E"});
+  r = run({"evaluate", "--families", "paper", "--trials", "1", "--max-steps", "300", "--horizons",
+           "10", "--bootstrap", "0", "--conditions", "random", "--set", kDiverging, "--out", "E"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("warning: 1 of 1 traces ended in a numerical fault"), std::string::npos)
       << r.out;
@@ -300,7 +300,8 @@ TEST_F(CliHostile, EvaluateTakesTheLock) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_TRUE(std::filesystem::exists(path("D/journal.jsonl"))) << reproduce.err();
   EXPECT_REFUSED(
-      run({"evaluate", "--trials", "1", "--max-steps", "100", "--window", "50", "--out", "D"}),
+      run({"evaluate", "--families", "paper", "--trials", "1", "--max-steps", "200", "--horizons",
+           "10", "--out", "D"}),
       "--out: D is in use by process");
   EXPECT_FALSE(std::filesystem::exists(path("D/detectors.json")));
   reproduce.signal(SIGINT);

@@ -216,16 +216,23 @@ TEST_F(CliView, BenchmarkAndEvaluatePagesLinkOrGiveReplays) {
     EXPECT_NE(html.find("<a href=\"" + href + "\">"), std::string::npos) << family;
     expect_replay_of(path("bench") / href, "stasis+cyclic");
   }
-  const CliResult e = run({"evaluate", "--trials", "2", "--max-steps", "3000", "--conditions",
-                           "stasis,random", "--out", path("eval").string()});
+  const CliResult e =
+      run({"evaluate", "--families", "paper", "--trials", "2", "--max-steps", "3000", "--horizons",
+           "60", "--bootstrap", "0", "--conditions", "stasis,random", "--out",
+           path("eval").string()});
   ASSERT_EQ(e.status, 0) << e.err;
   const std::string ev = read_text(path("eval") / "evaluate.html");
-  EXPECT_NE(ev.find("<code>unstuck view --condition stasis --seed 1 --trial K --max-steps 3000 "
-                    "--out stasis-K.html</code>"),
-            std::string::npos);
+  const std::string seed = std::to_string(
+      nlohmann::json::parse(read_text(path("eval") / "detectors.json"))["arenas"][0]["trace_seed"]
+          .get<std::uint64_t>());
+  EXPECT_NE(ev.find("<code>unstuck view --condition stasis --seed " + seed +
+                    " --trial K --starts shared --max-steps 3000 --out stasis-paper-K.html</code>"),
+            std::string::npos)
+      << ev;
   // That command, with K = 1, writes trace 1 of random.
-  const CliResult v = run({"view", "--condition", "random", "--seed", "1", "--trial", "1",
-                           "--max-steps", "3000", "--out", path("random-1.html").string()});
+  const CliResult v =
+      run({"view", "--condition", "random", "--seed", seed, "--trial", "1", "--starts", "shared",
+           "--max-steps", "3000", "--out", path("random-1.html").string()});
   ASSERT_EQ(v.status, 0) << v.err;
   expect_replay_of(path("random-1.html"), "random");
 }
