@@ -148,7 +148,7 @@ void draw_evaluate_figure(cairo_t* cr, double width, double height, const Evalua
     }
   }
   set_colour(cr, okabe_ito::black);
-  draw_legend(cr, width - legend_w, 80, legend_w - 10, legend, 12);
+  draw_legend(cr, width - legend_w, 80, 150, legend, 12);  // narrow: one item a row
   set_colour(cr, kGrey);
   draw_text(cr, width - legend_w, 80 + 24.0 * static_cast<double>(legend.size()) + 20,
             "disc: the default threshold", 11);

@@ -51,19 +51,25 @@ def test_benchmark_is_unstuck_benchmark(unstuck_bin, tmp_path):
 
 def test_evaluate_is_unstuck_evaluate(unstuck_bin, tmp_path):
     scenario = unstuck.Scenario.paper().set("detectors.gate.tau_sigma", 0.4)
-    mine = unstuck.evaluate(conditions=["reactive", "stasis+cyclic"], trials=2, seed=3,
-                            max_steps=4000, window=500, scenario=scenario, threads=2)
+    mine = unstuck.evaluate(families=["paper", "maze"], arenas=1, trials=2, seed=3,
+                            max_steps=4000, horizons=[30, 120], bootstrap=50, scenario=scenario,
+                            threads=2)
     words = shlex.split(mine["command"])
     assert words[:2] == ["unstuck", "evaluate"]
     cli(unstuck_bin, *words[1:], "--out", str(tmp_path / "out"))
     theirs = json.loads((tmp_path / "out/detectors.json").read_text())
     assert list(mine) == list(theirs)
     assert without(mine, {"command"}) == without(theirs, {"command"})
-    assert mine["traces"] == 4
+    assert mine["traces"] == 8  # 2 arenas, 2 agents, 2 trials
+    assert mine["labelling"]["rule"] == "outcome"
+    assert mine["labelling"]["horizons_s"] == [30.0, 120.0]
+    assert [a["name"] for a in mine["agents"]] == ["reactive", "reactive+noise"]
     stasis = next(d for d in mine["detectors"] if d["name"] == "stasis")
     assert stasis["default_threshold"] == 0.4  # the scenario's tau_sigma
-    again = unstuck.evaluate(conditions=["reactive", "stasis+cyclic"], trials=2, seed=3,
-                             max_steps=4000, window=500, scenario=scenario, threads=1)
+    assert [row["horizon_s"] for row in stasis["at_default"]] == [30.0, 120.0]
+    again = unstuck.evaluate(families=["paper", "maze"], arenas=1, trials=2, seed=3,
+                             max_steps=4000, horizons=[30, 120], bootstrap=50, scenario=scenario,
+                             threads=1)
     assert without(again, {"command"}) == without(mine, {"command"})
 
 
@@ -84,9 +90,16 @@ def test_evaluate_is_unstuck_evaluate(unstuck_bin, tmp_path):
       r"^lanes: expected 0, 1, 4 or 8"),
      (lambda: unstuck.benchmark(settings=["body.nope=1"]), ValueError, r"body\.nope"),
      (lambda: unstuck.benchmark(seed=-1), ValueError, r"^seed: expected at least 0"),
-     (lambda: unstuck.evaluate(window=1), ValueError, r"^window: expected at least 2"),
-     (lambda: unstuck.evaluate(max_steps=100, window=500), ValueError,
-      r"^max_steps: expected at least window \(500 steps\), got 100"),
+     (lambda: unstuck.evaluate(horizons=[0]), ValueError, r"^horizons: expected seconds"),
+     (lambda: unstuck.evaluate(horizons=[300, 60]), ValueError,
+      r"^horizons: expected ascending values"),
+     (lambda: unstuck.evaluate(horizons="60"), TypeError, r"^horizons: expected a list"),
+     (lambda: unstuck.evaluate(horizons=["60"]), TypeError, r"^horizons: expected numbers"),
+     (lambda: unstuck.evaluate(max_steps=1000), ValueError,
+      r"^max_steps: expected at least twice the longest horizon \(20000 steps\), got 1000"),
+     (lambda: unstuck.evaluate(families=["cave"]), ValueError,
+      r"^families: unknown arena family 'cave'"),
+     (lambda: unstuck.evaluate(bootstrap=-1), ValueError, r"^bootstrap: expected at least 0"),
      (lambda: unstuck.evaluate(conditions=["stasis", "x"]), ValueError,
       r"^conditions: unknown condition 'x'"),
      (lambda: unstuck.evaluate(conditions=["stasis", "stasis"]), ValueError,
