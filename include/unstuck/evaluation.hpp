@@ -197,9 +197,11 @@ struct EvaluationArena {
   const ForagerModel* model = nullptr;
 };
 
-/// The experiment seed of arena `index`'s traces: trial K of every agent starts from
-/// start_seed(this, K) (ExperimentConfig's shared starts), so the agents are paired.
-std::uint64_t evaluation_trace_seed(std::uint64_t seed, int arena_index);
+/// The experiment seed of an arena's traces, from the evaluation's seed, the arena's family and
+/// its seed (so that an arena's traces do not depend on which other arenas run): trial K of
+/// every agent starts from start_seed(this, K) (ExperimentConfig's shared starts), so the
+/// agents are paired.
+std::uint64_t evaluation_trace_seed(std::uint64_t seed, const EvaluationArena& arena);
 
 struct EvaluateConfig {
   std::vector<EvaluatedAgent> agents;  ///< the agents whose traces are scored, >= 1

@@ -64,7 +64,7 @@ nlohmann::ordered_json evaluation_to_json(const EvaluationResult& r, const std::
   for (std::size_t i = 0; i < c.arenas.size(); ++i)
     arenas.push_back({{"family", std::string(arena_family_name(c.arenas[i].family))},
                       {"seed", c.arenas[i].seed},
-                      {"trace_seed", evaluation_trace_seed(c.seed, static_cast<int>(i))}});
+                      {"trace_seed", evaluation_trace_seed(c.seed, c.arenas[i])}});
   doc["arenas"] = arenas;
   doc["traces"] = r.traces;
   doc["steps"] = r.steps;

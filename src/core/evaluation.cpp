@@ -349,8 +349,8 @@ std::string evaluated_agent_choices() {
   return "reactive+noise, " + condition_choices();
 }
 
-std::uint64_t evaluation_trace_seed(std::uint64_t seed, int arena_index) {
-  return derive_seed(seed, kArenaSlot, static_cast<std::uint64_t>(arena_index));
+std::uint64_t evaluation_trace_seed(std::uint64_t seed, const EvaluationArena& arena) {
+  return derive_seed(seed, kArenaSlot + static_cast<std::uint64_t>(arena.family), arena.seed);
 }
 
 namespace {
@@ -414,10 +414,10 @@ struct TraceTally {
 };
 
 TraceTally score_trace(const EvaluateConfig& cfg, const std::vector<DetectorDef>& defs,
-                       const EvaluationArena& arena, int arena_index, const EvaluatedAgent& agent,
+                       const EvaluationArena& arena, const EvaluatedAgent& agent,
                        int trial) {
   const ForagerModel& model = *arena.model;
-  const std::uint64_t seed = evaluation_trace_seed(cfg.seed, arena_index);
+  const std::uint64_t seed = evaluation_trace_seed(cfg.seed, arena);
   const std::uint64_t stream = agent.row ? trial_seed(seed, *agent.row, trial)
                                          : derive_seed(seed, kNoiseSlot,
                                                        static_cast<std::uint64_t>(trial));
@@ -555,7 +555,7 @@ EvaluationResult evaluate_detectors(const EvaluateConfig& config) {
   std::vector<TraceTally> tallies(n_traces);
   parallel_for(n_traces, threads, [&](std::size_t j) {
     const std::size_t a = j / per_arena, r = j % per_arena;
-    tallies[j] = score_trace(config, result.detectors, config.arenas[a], static_cast<int>(a),
+    tallies[j] = score_trace(config, result.detectors, config.arenas[a],
                              config.agents[r % config.agents.size()],
                              static_cast<int>(r / config.agents.size()));
   });

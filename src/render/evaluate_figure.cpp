@@ -260,7 +260,7 @@ std::string evaluate_html(const EvaluationResult& r, const std::string& command,
     for (const EvaluatedAgent& agent : c.agents) {
       if (!agent.row) continue;
       const std::string flags = (file.empty() ? "" : " --scenario " + shell_word(file)) + view_flags;
-      std::string cmd = view_command(*agent.row, evaluation_trace_seed(c.seed, static_cast<int>(a)),
+      std::string cmd = view_command(*agent.row, evaluation_trace_seed(c.seed, arena),
                                      0, Starts::shared, c.max_steps, flags,
                                      agent.name + "-" + family + "-K.html");
       cmd.replace(cmd.find(" --trial 0"), 10, " --trial K");
