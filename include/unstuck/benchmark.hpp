@@ -7,6 +7,7 @@
 // output.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -55,6 +56,12 @@ struct BenchmarkRow {
   /// Per trial, the steps to find all food (event) or the steps it ran without (censored): the
   /// sample of the Kaplan–Meier estimate, pooled over a family's arenas by the survival figure.
   std::vector<SurvivalObservation> times;
+  /// progress-recovery's rungs over the row's trials (TrialResult::rungs, rung_failures,
+  /// gave_up, summed); has_rungs for a row of that strategy.
+  bool has_rungs = false;
+  std::array<long long, 4> rungs{};
+  long long rung_failures = 0;
+  long long gave_up = 0;
   double found_all_rate() const {
     return trials > 0 ? static_cast<double>(found_all) / trials : 0.0;
   }
@@ -88,6 +95,21 @@ struct BenchmarkPairTest {
   double p_holm = 1.0;  ///< Holm-adjusted over all the pairs
 };
 
+/// Condition a against b on speed, over the arenas: per arena the ratio of their Kaplan–Meier
+/// medians of the steps to find all food (a over b: below 1, a is faster), over the arenas where
+/// both medians are defined; the median of those ratios, with a 95 % percentile bootstrap
+/// interval (arenas resampled within each family among those arenas, from a stream of its
+/// own); and the log-rank test stratified by arena over every arena's trials (censored at the
+/// steps they ran), Holm-adjusted over all the pairs.
+struct BenchmarkSpeedPair {
+  Condition a, b;
+  int arenas = 0;  ///< arenas where both medians are defined (the ratio's sample)
+  std::optional<double> ratio;  ///< median over those arenas of median_a / median_b
+  std::optional<Interval> interval;
+  LogRankResult log_rank;
+  double p_holm = 1.0;  ///< the log-rank p, Holm-adjusted over all the pairs
+};
+
 struct BenchmarkSummary {
   std::vector<BenchmarkConditionSummary> overall;
   std::vector<BenchmarkFamilySummary> families;  ///< in the order of the arenas' families
@@ -95,7 +117,9 @@ struct BenchmarkSummary {
   /// nullopt with fewer than 2 arenas or 2 conditions.
   std::optional<FriedmanResult> friedman;
   std::vector<BenchmarkPairTest> pairs;  ///< every pair, in condition order
+  std::vector<BenchmarkSpeedPair> speed;  ///< every pair, in condition order
   std::uint64_t bootstrap_seed = 0;
+  std::uint64_t speed_bootstrap_seed = 0;  ///< the speed ratios' resampling stream
   int bootstrap_resamples = kBenchmarkBootstrapResamples;
 };
 
@@ -114,6 +138,7 @@ struct BenchmarkOutcome {
   int trials = 0;
   long long max_steps = 0;
   std::vector<Condition> conditions;
+  Starts starts = Starts::shared;  ///< where each trial's start pose comes from (config.starts)
   std::vector<BenchmarkArena> arenas;
   std::vector<std::string> arena_files;         ///< per arena, relative to the output directory
   std::vector<std::uint64_t> scenario_hashes;   ///< per arena, scenario_hash of its scenario

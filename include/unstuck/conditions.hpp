@@ -33,6 +33,9 @@ namespace unstuck {
   X(progress_recovery, "progress-recovery",                                                      \
     "Chemotaxis, and Nav2's progress check: no move beyond a radius for a while runs the next " \
     "recovery (spin, wait, back up), overriding the motors.", __VA_ARGS__)                       \
+  X(progress_random_turn, "progress-random-turn",                                                \
+    "Chemotaxis, and the same progress check with a random recovery: turn in place to a "      \
+    "uniformly random heading, then drive straight for a while.", __VA_ARGS__)                  \
   X(reward_timeout, "reward-timeout",                                                            \
     "No reward for a while opens the gate on the random current into LMI and RMI at a fixed "   \
     "weight, for a fixed time or until a reward.", __VA_ARGS__)                                  \

@@ -17,6 +17,7 @@
 
 #include "unstuck/conditions.hpp"
 #include "unstuck/ctrnn.hpp"
+#include "unstuck/scale.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/geometry.hpp"
 #include "unstuck/portable_math.hpp"
@@ -82,18 +83,37 @@ struct ConditionParams {
 /// against the robot's, 2 u to 0.2 m, times in seconds as they are). Scenario keys
 /// strategies.NAME.KEY, NAME the strategy's name (strategy_name()).
 struct StrategyParams {
-  /// Nav2's SimpleProgressChecker (0.5 m in 10 s) and its recovery ladder (Spin 1.57 rad at
-  /// 1 rad/s, Wait 5 s, BackUp 0.30 m at 0.15 m/s), one rung per failure, reset by progress.
+  /// Nav2's SimpleProgressChecker (0.5 m in 10 s) and the recovery of its default behaviour
+  /// tree: a RoundRobin of ClearingActions, Spin 1.57 rad at 1 rad/s, Wait 5 s and BackUp
+  /// 0.30 m at 0.05 m/s, moving on to the next behaviour after each, not reset by progress,
+  /// under a RecoveryNode of 6 retries; move_base's resetting ladder is reset_on_progress.
   struct ProgressRecovery {
-    double radius = 5.0;        ///< required movement radius [u], > 0
-    double time = 10.0;         ///< movement time allowance [s], >= dt
-    double spin_angle = 1.57;   ///< rung 1: turn in place by this [rad], > 0
-    double spin_rate = 1.0;     ///< ... at this rate [rad/s], > 0
-    double wait_time = 5.0;     ///< rung 2: stand still this long [s], >= dt
-    double backup_length = 3.0; ///< rung 3: back up this far [u], > 0
-    double backup_speed = 1.5;  ///< ... at this speed [u/s], > 0
+    double radius = metres(0.5);         ///< required movement radius [u], > 0
+    double time = 10.0;                  ///< movement time allowance [s], >= dt
+    double spin_angle = 1.57;            ///< rung 2: turn in place by this [rad], > 0
+    double spin_rate = 1.0;              ///< ... at this rate [rad/s], > 0
+    double wait_time = 5.0;              ///< rung 3: stand still this long [s], >= dt
+    double backup_length = metres(0.30); ///< rung 4: back up this far [u], > 0
+    double backup_speed = metres(0.05);  ///< ... at this speed [u/s], > 0
+    /// Recoveries that succeed without a reward before the checker gives up until the next
+    /// reward (Nav2's RecoveryNode number_of_retries: the navigation aborts), >= 0.
+    long long retries = 6;
+    /// false: the round robin goes on from the rung after the last one run (Nav2); true:
+    /// progress resets it to its first rung (move_base's recovery_index_ = 0).
+    bool reset_on_progress = false;
     friend bool operator==(const ProgressRecovery&, const ProgressRecovery&) = default;
   } progress_recovery;
+  /// The same progress check, and a random recovery: turn in place at turn_rate to a heading
+  /// uniform in [−π, π) (a turn by a uniform angle, the shorter way), then drive straight at
+  /// `speed` for drive_time, overriding the motors; then a new baseline.
+  struct ProgressRandomTurn {
+    double radius = metres(0.5);  ///< required movement radius [u], > 0 (as progress-recovery)
+    double time = 10.0;           ///< movement time allowance [s], >= dt (as progress-recovery)
+    double turn_rate = 1.0;       ///< [rad/s], > 0: Nav2's Spin max_rotational_vel
+    double drive_time = 5.0;      ///< [s], >= dt: Nav2's Wait, the tree's time per behaviour
+    double speed = 4.8;           ///< [u/s], > 0: k_v × the motors' tonic rate 0.5, the cruise
+    friend bool operator==(const ProgressRandomTurn&, const ProgressRandomTurn&) = default;
+  } progress_random_turn;
   /// No reward for `time` opens the gate at `weight` for `duration` or until a reward.
   struct RewardTimeout {
     double time = 20.0;      ///< [s] without reward, >= dt
@@ -106,7 +126,8 @@ struct StrategyParams {
   struct Levy {
     double time = 10.0;       ///< [s] without reward before the walk starts, >= dt
     double mu = 2.0;          ///< the power law's exponent, in (1, 3]
-    double min_length = 2.0;  ///< the shortest flight [u], > 0, below the arena's larger side
+    double min_length = metres(0.2);  ///< the shortest flight [u], > 0, below the arena's larger
+                                      ///< side: one robot (and body) radius
     double speed = 4.8;       ///< cruising speed, lengths into times [u/s], > 0: k_v × the
                               ///< motors' tonic rate 0.5
     friend bool operator==(const Levy&, const Levy&) = default;
@@ -115,7 +136,7 @@ struct StrategyParams {
   /// current gain · (the count gradient's component across the heading), clamped to ±max_current,
   /// into LM and out of RM, turning the body down the gradient.
   struct AvoidPast {
-    double cell = 5.0;         ///< grid cell side [u], > 0, at most 4096 cells over the arena
+    double cell = metres(0.5); ///< grid cell side [u], > 0, at most 4096 cells over the arena
     double gain = 0.1;         ///< current per unit gradient [per s/u], >= 0
     double max_current = 0.25; ///< the steering current's bound, >= 0
     friend bool operator==(const AvoidPast&, const AvoidPast&) = default;
@@ -214,11 +235,16 @@ struct Field {
 // comparisons) and make_lane_state (lanes/types.hpp). The detectors' lists are detectors.hpp's.
 
 /// The escape strategies (docs/strategies.md). progress-recovery: the baseline pose and its step
-/// (−1: take the next pose as the baseline), the next rung (0 spin, 1 wait, 2 back up), the
-/// action under way (0 none, else rung + 1) and its steps left. reward-timeout and levy: the
-/// step from which time without reward counts (a reward's next step; reward-timeout also
-/// restarts it when its window closes); reward-timeout's steps of open gate left; levy's step of
-/// the next reorientation (−1: not walking). avoid-past: seconds spent in each grid cell, row by
+/// (−1: take the next pose as the baseline; −2: retries exhausted, waiting for a reward), the
+/// next rung of the round robin (0 clear, 1 spin, 2 wait, 3 back up), the action under way (0
+/// none, else rung + 1) and its steps left, the recoveries that succeeded since the last reward,
+/// the pose at the back-up's last step (a blocked back-up fails), and the counts of the rungs
+/// started, of the rungs that failed and of the times the retries ran out. progress-random-turn:
+/// the same baseline, action (1 turning, 2 driving) and steps left, and the turn of each step of
+/// its turn (the recoveries it started in fired_spin). reward-timeout and
+/// levy: the step from which time without reward counts (a reward's next step; reward-timeout
+/// also restarts it when its window closes); reward-timeout's steps of open gate left; levy's
+/// step of the next reorientation (−1: not walking). avoid-past: seconds spent in each grid cell, row by
 /// row (ForagerModel::visit_grid()).
 #define UNSTUCK_STRATEGY_FIELDS(X, ...)                               \
   X(Real, base_x, {}, __VA_ARGS__)                                    \
@@ -227,6 +253,16 @@ struct Field {
   X(Int, rung, {}, __VA_ARGS__)                                       \
   X(Int, action, {}, __VA_ARGS__)                                     \
   X(Int, action_left, {}, __VA_ARGS__)                                \
+  X(Int, retries, {}, __VA_ARGS__)                                    \
+  X(Real, last_x, {}, __VA_ARGS__)                                    \
+  X(Real, last_y, {}, __VA_ARGS__)                                    \
+  X(Int, fired_clear, {}, __VA_ARGS__)                                \
+  X(Int, fired_spin, {}, __VA_ARGS__)                                 \
+  X(Int, fired_wait, {}, __VA_ARGS__)                                 \
+  X(Int, fired_backup, {}, __VA_ARGS__)                               \
+  X(Int, rung_failures, {}, __VA_ARGS__)                              \
+  X(Int, gave_up, {}, __VA_ARGS__)                                    \
+  X(Real, turn_step, {}, __VA_ARGS__)                                 \
   X(Int, quiet_since, {}, __VA_ARGS__)                                \
   X(Int, open_left, {}, __VA_ARGS__)                                  \
   X(Int, next_turn, = typename T::Int{} - 1, __VA_ARGS__)             \

@@ -61,6 +61,26 @@ std::vector<SurvivalStep> kaplan_meier(std::span<const SurvivalObservation> samp
 /// it never does (more than half the sample is censored before the curve gets there).
 std::optional<double> kaplan_meier_median(std::span<const SurvivalObservation> sample);
 
+/// The log-rank test of two survival samples stratified over blocks (Mantel 1966; Collett,
+/// Modelling Survival Data in Medical Research, 3rd ed., 2015, §2.6 and §3.9 for strata): in
+/// each stratum, at each distinct event time t of the pooled sample, with n_a and n at risk in a
+/// and in both (time >= t), d_a and d events in a and in both, a's excess of events is
+/// d_a − d n_a / n and its hypergeometric variance d (n_a / n)(1 − n_a / n)(n − d)/(n − 1);
+/// both are summed over the times and the strata. chi² = U² / V with 1 degree of freedom.
+/// Without ties and with one stratum, this is scipy.stats.logrank's statistic.
+struct LogRankResult {
+  int strata = 0;          ///< strata with at least one event
+  double observed_a = 0;   ///< events in a
+  double expected_a = 0;   ///< their expectation under the null
+  double variance = 0;     ///< V
+  double z = 0;            ///< (observed_a − expected_a) / sqrt(V); > 0: a's events come sooner
+  double statistic = 0;    ///< z², chi-squared with 1 df
+  double p = 1;            ///< two-sided; 1 when V = 0
+};
+/// a[k] and b[k] are stratum k's samples; throws std::invalid_argument if their counts differ.
+LogRankResult stratified_log_rank(const std::vector<std::vector<SurvivalObservation>>& a,
+                                  const std::vector<std::vector<SurvivalObservation>>& b);
+
 /// The ranks of `values` from 1 (the smallest) to n, tied values sharing the mean of the ranks
 /// they span ("midranks").
 std::vector<double> average_ranks(std::span<const double> values);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <concepts>
 #include <cstdint>
 #include <string_view>
@@ -59,6 +60,11 @@ struct TrialResult {
   int patches_eaten = 0;
   Failure failure = Failure::none;
   long long fault_step = -1;  ///< with Failure::numerical, the first non-finite step
+  /// progress-recovery's rungs started in the trial (clear, spin, wait, back up), the rungs
+  /// that failed (a blocked back-up) and the times its retries ran out; 0 for other conditions.
+  std::array<long long, 4> rungs{};
+  long long rung_failures = 0;
+  long long gave_up = 0;
   friend bool operator==(const TrialResult&, const TrialResult&) = default;
 };
 

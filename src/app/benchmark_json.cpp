@@ -13,6 +13,20 @@ json number_or_null(const std::optional<double>& v) {
   return v ? json(*v) : json(nullptr);
 }
 
+// progress-recovery's rungs of `trials` trials: counts and per-trial means.
+json rungs_json(const std::array<long long, 4>& rungs, long long failures, long long gave_up,
+                int trials) {
+  const double n = trials > 0 ? static_cast<double>(trials) : 1.0;
+  json j;
+  const char* names[] = {"clear", "spin", "wait", "back_up"};
+  for (std::size_t i = 0; i < 4; ++i) j[names[i]] = rungs[i];
+  j["failed"] = failures;
+  j["gave_up"] = gave_up;
+  j["per_trial"] = {{"clear", rungs[0] / n}, {"spin", rungs[1] / n},   {"wait", rungs[2] / n},
+                    {"back_up", rungs[3] / n}, {"failed", failures / n}, {"gave_up", gave_up / n}};
+  return j;
+}
+
 json condition_summary_json(const BenchmarkConditionSummary& s) {
   return {{"condition", std::string(s.condition.name())},
           {"arenas", s.arenas},
@@ -33,7 +47,8 @@ std::string benchmark_row_command(const BenchmarkOutcome& b, std::size_t conditi
                                   const std::string& scenario_path) {
   return "unstuck reproduce --scenario " + scenario_path + " --seed " + std::to_string(b.seed) +
          " --trials " + std::to_string(b.trials) + " --max-steps " + std::to_string(b.max_steps) +
-         " --conditions " + std::string(b.conditions.at(condition).name());
+         " --conditions " + std::string(b.conditions.at(condition).name()) +
+         (b.starts == Starts::shared ? " --starts shared" : "");
 }
 
 std::string hex_hash(std::uint64_t value) {
@@ -56,6 +71,7 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
   json conditions = json::array();
   for (Condition c : b.conditions) conditions.push_back(std::string(c.name()));
   doc["conditions"] = conditions;
+  doc["starts"] = std::string(starts_name(b.starts));
   doc["total_steps"] = b.total_steps;
   doc["wall_seconds"] = b.wall_seconds;
   json arenas = json::array();
@@ -79,10 +95,36 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
                       {"median_steps", number_or_null(r.median_steps)},
                       {"patches_eaten_mean", r.patches_eaten_mean},
                       {"numerical", r.numerical},
+                      {"rungs", r.has_rungs ? rungs_json(r.rungs, r.rung_failures, r.gave_up,
+                                                         r.trials)
+                                            : json(nullptr)},
                       {"command", benchmark_row_command(b, c, b.arena_files[a])}});
     }
   }
   doc["rows"] = rows;
+  // progress-recovery's rungs per condition over every arena.
+  json recoveries = json::array();
+  for (std::size_t c = 0; c < b.conditions.size(); ++c) {
+    std::array<long long, 4> rungs{};
+    long long failures = 0, gave_up = 0;
+    int trials = 0;
+    bool any = false;
+    for (const auto& arena_rows : b.rows) {
+      const BenchmarkRow& r = arena_rows[c];
+      if (!r.has_rungs) continue;
+      any = true;
+      for (std::size_t i = 0; i < 4; ++i) rungs[i] += r.rungs[i];
+      failures += r.rung_failures;
+      gave_up += r.gave_up;
+      trials += r.trials;
+    }
+    if (!any) continue;
+    json j = rungs_json(rungs, failures, gave_up, trials);
+    j["condition"] = std::string(b.conditions[c].name());
+    j["trials"] = trials;
+    recoveries.push_back(j);
+  }
+  doc["recoveries"] = recoveries;
   json summary = json::array();
   for (const BenchmarkConditionSummary& s : b.summary.overall)
     summary.push_back(condition_summary_json(s));
@@ -97,7 +139,8 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
   doc["bootstrap"] = {{"resamples", b.summary.bootstrap_resamples},
                       {"seed", b.summary.bootstrap_seed},
                       {"level", 0.95},
-                      {"resampled", "arenas, with replacement, within each family"}};
+                      {"resampled", "arenas, with replacement, within each family"},
+                      {"speed_seed", b.summary.speed_bootstrap_seed}};
   json tests;
   if (b.summary.friedman) {
     const FriedmanResult& f = *b.summary.friedman;
@@ -122,6 +165,25 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
                      {"p_holm", t.p_holm}});
   }
   tests["wilcoxon"] = pairs;
+  json speed = json::array();
+  for (const BenchmarkSpeedPair& t : b.summary.speed) {
+    const LogRankResult& l = t.log_rank;
+    speed.push_back(
+        {{"a", std::string(t.a.name())},
+         {"b", std::string(t.b.name())},
+         {"arenas", t.arenas},
+         {"median_ratio", number_or_null(t.ratio)},
+         {"interval", t.interval ? json{t.interval->low, t.interval->high} : json(nullptr)},
+         {"log_rank", {{"strata", l.strata},
+                       {"observed_a", l.observed_a},
+                       {"expected_a", l.expected_a},
+                       {"variance", l.variance},
+                       {"z", l.z},
+                       {"statistic", l.statistic},
+                       {"p", l.p},
+                       {"p_holm", t.p_holm}}}});
+  }
+  tests["speed"] = speed;
   doc["tests"] = tests;
   return doc;
 }

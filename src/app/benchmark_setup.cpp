@@ -91,10 +91,11 @@ PreparedBenchmark prepare_benchmark(const BenchmarkSettings& s, const std::strin
   PreparedBenchmark b;
   b.families = families_or_throw(s.families, prefix + "families");
   if (s.arenas < 1) require(false, prefix + "arenas", "at least 1", s.arenas);
-  // A benchmark compares every row unless told which; its trials start independently.
-  b.config =
-      experiment_config({s.trials, s.seed, 1, s.lanes, s.max_steps, s.conditions, "independent"},
-                        all_conditions(), prefix);
+  // A benchmark compares every row unless told which; its trials are paired unless told
+  // otherwise: trial k of every condition starts from the pose of start_seed(seed, k) in the
+  // arena (common random numbers), each condition's noise from its own trial_seed stream.
+  b.config = experiment_config({s.trials, s.seed, 1, s.lanes, s.max_steps, s.conditions, s.starts},
+                               all_conditions(), prefix);
   const Scenario base =
       apply_settings(paper_scenario(), s.settings, prefix.empty() ? "settings" : "--set");
   for (const BenchmarkArena& a : benchmark_arenas(s.seed, b.families, s.arenas))
@@ -114,7 +115,8 @@ json benchmark_journal_header(const BenchmarkSettings& s) {
           {"trials", s.trials},
           {"max_steps", s.max_steps},
           {"conditions", conditions},
-          {"settings", s.settings}};
+          {"settings", s.settings},
+          {"starts", s.starts}};
 }
 
 BenchmarkSettings read_benchmark_journal_header(const std::filesystem::path& path) {
@@ -141,6 +143,8 @@ BenchmarkSettings read_benchmark_journal_header(const std::filesystem::path& pat
     j.max_steps = field("max_steps").get<long long>();
     j.conditions = field("conditions").get<std::vector<std::string>>();
     j.settings = field("settings").get<std::vector<std::string>>();
+    // Journals written before paired starts were the default ran independent starts.
+    j.starts = h.contains("starts") ? h["starts"].get<std::string>() : "independent";
     return j;
   } catch (const json::exception& e) {
     throw InvalidInput(where + ": malformed benchmark journal header (" + e.what() + ")");

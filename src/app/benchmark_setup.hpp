@@ -26,6 +26,9 @@ struct BenchmarkSettings {
   std::vector<std::string> conditions;  ///< empty: every condition of the table
   std::vector<std::string> settings;    ///< KEY=VALUE on the paper scenario, the arenas' base
   int lanes = 0;
+  /// "shared" (paired: trial k of every condition in an arena starts from the same pose) or
+  /// "independent" (each condition's trial k draws its own), as reproduce --starts.
+  std::string starts = "shared";
 };
 
 /// One arena, ready to run.

@@ -199,7 +199,7 @@ JournalContents read_journal(const std::filesystem::path& path) {
     if (!j.is_object()) throw InvalidInput(where + ": expected a trial object");
     const LineReader r(j, where);
     r.only({"condition", "trial", "seed", "found_all", "steps", "patches_eaten", "failure",
-            "fault_step"});
+            "fault_step", "rungs", "rung_failures", "gave_up"});
     const JournalHeader& h = out.header;
     const std::string cname = r.text("condition");
     std::size_t ci = h.conditions.size();
@@ -235,6 +235,20 @@ JournalContents read_journal(const std::filesystem::path& path) {
     if (t.found_all != (t.failure == Failure::none))
       r.fail("'found_all' and 'failure' disagree");
     t.fault_step = r.i64("fault_step", -1, h.max_steps);
+    // progress-recovery's counts, journaled only where one is not zero.
+    if (j.contains("rungs")) {
+      const json& rungs = j["rungs"];
+      if (!rungs.is_array() || rungs.size() != 4)
+        r.fail("'rungs': expected an array of 4 counts (clear, spin, wait, back up)");
+      for (std::size_t i = 0; i < 4; ++i) {
+        if (!rungs[i].is_number_integer() || rungs[i].get<long long>() < 0 ||
+            rungs[i].get<long long>() > h.max_steps)
+          r.fail("'rungs': expected counts from 0 to the step limit");
+        t.rungs[i] = rungs[i].get<long long>();
+      }
+    }
+    if (j.contains("rung_failures")) t.rung_failures = r.i64("rung_failures", 0, h.max_steps);
+    if (j.contains("gave_up")) t.gave_up = r.i64("gave_up", 0, h.max_steps);
     if ((t.fault_step >= 0) != (t.failure == Failure::numerical))
       r.fail("'fault_step' must be >= 0 exactly when failure is \"numerical\"");
     const std::size_t slot = ci * static_cast<std::size_t>(h.trials) + static_cast<std::size_t>(trial);
@@ -358,6 +372,11 @@ void JournalWriter::append(std::size_t condition_index, int trial, const TrialRe
   j["patches_eaten"] = r.patches_eaten;
   j["failure"] = r.failure == Failure::none ? json(nullptr) : json(std::string(failure_name(r.failure)));
   j["fault_step"] = r.fault_step;
+  if (r.rungs != std::array<long long, 4>{} || r.rung_failures != 0 || r.gave_up != 0) {
+    j["rungs"] = r.rungs;
+    j["rung_failures"] = r.rung_failures;
+    j["gave_up"] = r.gave_up;
+  }
   write_line(j.dump());
   // A trial takes milliseconds to minutes; an fsync per trial could cost more than the trials,
   // so the journal reaches the disk at most sync_interval_ after a trial ends.

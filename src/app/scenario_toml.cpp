@@ -165,14 +165,24 @@ std::string scenario_to_toml(const Scenario& s) {
   const StrategyParams::ProgressRecovery& pr = st.progress_recovery;
   o << "# The escape strategies from the field (docs/strategies.md): lengths scaled from the\n"
     << "# sources' robots to the body (0.2 m of robot radius = 2 u), times in seconds.\n"
-    << "[strategies.progress-recovery]  # Nav2 SimpleProgressChecker + recovery ladder\n"
+    << "[strategies.progress-recovery]  # Nav2 SimpleProgressChecker + its recovery tree\n"
     << "radius = " << num(pr.radius) << "  # progress: moving this far from the baseline [u]\n"
     << "time = " << num(pr.time) << "  # ... within this time [s], else the next rung\n"
-    << "spin_angle = " << num(pr.spin_angle) << "  # rung 1: turn in place by this [rad]\n"
+    << "spin_angle = " << num(pr.spin_angle) << "  # rung 2 (after clear): turn by this [rad]\n"
     << "spin_rate = " << num(pr.spin_rate) << "  # ... at this rate [rad/s]\n"
-    << "wait_time = " << num(pr.wait_time) << "  # rung 2: stand still this long [s]\n"
-    << "backup_length = " << num(pr.backup_length) << "  # rung 3: back up this far [u]\n"
-    << "backup_speed = " << num(pr.backup_speed) << "  # ... at this speed [u/s]\n\n";
+    << "wait_time = " << num(pr.wait_time) << "  # rung 3: stand still this long [s]\n"
+    << "backup_length = " << num(pr.backup_length) << "  # rung 4: back up this far [u]\n"
+    << "backup_speed = " << num(pr.backup_speed) << "  # ... at this speed [u/s]\n"
+    << "retries = " << pr.retries << "  # recoveries without a reward before giving up\n"
+    << "reset_on_progress = " << (pr.reset_on_progress ? "true" : "false")
+    << "  # true: progress restarts the ladder (move_base)\n\n";
+  const StrategyParams::ProgressRandomTurn& prt = st.progress_random_turn;
+  o << "[strategies.progress-random-turn]  # the same progress check, a random recovery\n"
+    << "radius = " << num(prt.radius) << "  # progress: moving this far from the baseline [u]\n"
+    << "time = " << num(prt.time) << "  # ... within this time [s], else a recovery\n"
+    << "turn_rate = " << num(prt.turn_rate) << "  # turn in place to a random heading [rad/s]\n"
+    << "drive_time = " << num(prt.drive_time) << "  # then drive straight this long [s]\n"
+    << "speed = " << num(prt.speed) << "  # ... at this speed [u/s]\n\n";
   const StrategyParams::RewardTimeout& rt = st.reward_timeout;
   o << "[strategies.reward-timeout]  # no reward for `time` opens the gate\n"
     << "time = " << num(rt.time) << "  # [s] without reward\n"
@@ -482,12 +492,13 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
     r.number(*c, "conditions.", "noise_amplitude", s.conditions.noise_amplitude);
   }
   if (const toml::table* st = r.table(root, "", "strategies")) {
-    r.only(*st, "strategies.", {"progress-recovery", "reward-timeout", "levy", "avoid-past"});
+    r.only(*st, "strategies.",
+           {"progress-recovery", "progress-random-turn", "reward-timeout", "levy", "avoid-past"});
     StrategyParams& sp = s.strategies;
     if (const toml::table* t = r.table(*st, "strategies.", "progress-recovery")) {
       const std::string p = "strategies.progress-recovery.";
       r.only(*t, p, {"radius", "time", "spin_angle", "spin_rate", "wait_time", "backup_length",
-                     "backup_speed"});
+                     "backup_speed", "retries", "reset_on_progress"});
       r.number(*t, p, "radius", sp.progress_recovery.radius);
       r.number(*t, p, "time", sp.progress_recovery.time);
       r.number(*t, p, "spin_angle", sp.progress_recovery.spin_angle);
@@ -495,6 +506,17 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
       r.number(*t, p, "wait_time", sp.progress_recovery.wait_time);
       r.number(*t, p, "backup_length", sp.progress_recovery.backup_length);
       r.number(*t, p, "backup_speed", sp.progress_recovery.backup_speed);
+      r.integer(*t, p, "retries", sp.progress_recovery.retries);
+      r.boolean(*t, p, "reset_on_progress", sp.progress_recovery.reset_on_progress);
+    }
+    if (const toml::table* t = r.table(*st, "strategies.", "progress-random-turn")) {
+      const std::string p = "strategies.progress-random-turn.";
+      r.only(*t, p, {"radius", "time", "turn_rate", "drive_time", "speed"});
+      r.number(*t, p, "radius", sp.progress_random_turn.radius);
+      r.number(*t, p, "time", sp.progress_random_turn.time);
+      r.number(*t, p, "turn_rate", sp.progress_random_turn.turn_rate);
+      r.number(*t, p, "drive_time", sp.progress_random_turn.drive_time);
+      r.number(*t, p, "speed", sp.progress_random_turn.speed);
     }
     if (const toml::table* t = r.table(*st, "strategies.", "reward-timeout")) {
       const std::string p = "strategies.reward-timeout.";

@@ -11,6 +11,7 @@
 #include "unstuck/benchmark.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -90,6 +91,7 @@ void adopt_benchmark_journal(BenchmarkOptions& o, std::optional<RunLock>& lock) 
   adopt("--trials", o.trials, j.trials, number);
   adopt("--max-steps", o.max_steps, j.max_steps, number);
   adopt("--conditions", o.conditions, j.conditions, joined);
+  adopt("--starts", o.starts, j.starts, [](const std::string& v) { return v; });
   adopt("--set", o.settings, j.settings, [](const std::vector<std::string>& v) {
     return v.empty() ? std::string("no --set") : "--set " + joined(v);
   });
@@ -103,7 +105,7 @@ std::string percent(double rate) {
 }
 
 void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
-  char line[256];
+  char line[512];
   // Numerical faults first: a diverging scenario must not pass for one where nothing was found.
   for (const auto& arena_rows : b.rows) {
     for (const BenchmarkRow& r : arena_rows) {
@@ -116,12 +118,12 @@ void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
   }
   o << "Found all food, mean over arenas of found/trials (95 % bootstrap interval over arenas); "
        "mean rank (1 = best)\n";
-  std::snprintf(line, sizeof line, "  %-16s %9s %21s %9s\n", "condition", "found all", "interval",
+  std::snprintf(line, sizeof line, "  %-20s %9s %21s %9s\n", "condition", "found all", "interval",
                 "rank");
   o << line;
   for (const BenchmarkConditionSummary& s : b.summary.overall) {
     const std::string interval = percent(s.interval.low) + " - " + percent(s.interval.high);
-    std::snprintf(line, sizeof line, "  %-16s %9s %21s %9.2f\n",
+    std::snprintf(line, sizeof line, "  %-20s %9s %21s %9.2f\n",
                   std::string(s.condition.name()).c_str(), percent(s.found_all_rate).c_str(),
                   interval.c_str(), s.mean_rank);
     o << line;
@@ -131,7 +133,7 @@ void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
       << (f.conditions.front().arenas == 1 ? " arena)\n" : " arenas)\n");
     for (const BenchmarkConditionSummary& s : f.conditions) {
       const std::string interval = percent(s.interval.low) + " - " + percent(s.interval.high);
-      std::snprintf(line, sizeof line, "  %-16s %9s %21s %9.2f\n",
+      std::snprintf(line, sizeof line, "  %-20s %9s %21s %9.2f\n",
                     std::string(s.condition.name()).c_str(), percent(s.found_all_rate).c_str(),
                     interval.c_str(), s.mean_rank);
       o << line;
@@ -147,15 +149,176 @@ void print_summary(std::ostream& o, const BenchmarkOutcome& b) {
   }
   if (!b.summary.pairs.empty()) {
     o << "Wilcoxon signed-rank tests on the arenas' found-all rates (two-sided, Holm-adjusted)\n";
-    std::snprintf(line, sizeof line, "  %-16s %-16s %4s %9s %9s %11s %11s\n", "a", "b", "n", "W+",
+    std::snprintf(line, sizeof line, "  %-20s %-20s %4s %9s %9s %11s %11s\n", "a", "b", "n", "W+",
                   "W-", "p", "p (Holm)");
     o << line;
     for (const BenchmarkPairTest& t : b.summary.pairs) {
-      std::snprintf(line, sizeof line, "  %-16s %-16s %4d %9.1f %9.1f %11.3g %11.3g\n",
+      std::snprintf(line, sizeof line, "  %-20s %-20s %4d %9.1f %9.1f %11.3g %11.3g\n",
                     std::string(t.a.name()).c_str(), std::string(t.b.name()).c_str(), t.test.n,
                     t.test.w_plus, t.test.w_minus, t.test.p, t.p_holm);
       o << line;
     }
+  }
+  for (std::size_t c = 0; c < b.conditions.size(); ++c) {
+    std::array<long long, 4> rungs{};
+    long long failures = 0, gave_up = 0, trials = 0;
+    for (const auto& arena_rows : b.rows) {
+      const BenchmarkRow& r = arena_rows[c];
+      if (!r.has_rungs) continue;
+      for (std::size_t i = 0; i < 4; ++i) rungs[i] += r.rungs[i];
+      failures += r.rung_failures;
+      gave_up += r.gave_up;
+      trials += r.trials;
+    }
+    if (trials == 0) continue;
+    const double n = static_cast<double>(trials);
+    std::snprintf(line, sizeof line,
+                  "%s: rungs started over %lld trials (per trial): clear %lld (%.2f), spin %lld "
+                  "(%.2f), wait %lld (%.2f), back up %lld (%.2f); failed %lld (%.2f); retries "
+                  "ran out %lld (%.2f)\n",
+                  std::string(b.conditions[c].name()).c_str(), trials, rungs[0], rungs[0] / n,
+                  rungs[1], rungs[1] / n, rungs[2], rungs[2] / n, rungs[3], rungs[3] / n,
+                  failures, failures / n, gave_up, gave_up / n);
+    o << line;
+  }
+  if (!b.summary.speed.empty()) {
+    o << "Speed: median over arenas of the ratio of Kaplan-Meier medians a/b (below 1: a "
+         "faster; over the arenas where both are defined) with its 95 % bootstrap interval; "
+         "log-rank test stratified by arena (Holm-adjusted)\n";
+    std::snprintf(line, sizeof line, "  %-20s %-20s %6s %8s %19s %8s %11s %11s\n", "a", "b",
+                  "arenas", "ratio", "interval", "z", "p", "p (Holm)");
+    o << line;
+    for (const BenchmarkSpeedPair& t : b.summary.speed) {
+      char ratio[32] = "-", interval[48] = "-";
+      if (t.ratio) std::snprintf(ratio, sizeof ratio, "%.3f", *t.ratio);
+      if (t.interval)
+        std::snprintf(interval, sizeof interval, "%.3f - %.3f", t.interval->low,
+                      t.interval->high);
+      std::snprintf(line, sizeof line, "  %-20s %-20s %6d %8s %19s %8.2f %11.3g %11.3g\n",
+                    std::string(t.a.name()).c_str(), std::string(t.b.name()).c_str(), t.arenas,
+                    ratio, interval, t.log_rank.z, t.log_rank.p, t.p_holm);
+      o << line;
+    }
+  }
+}
+
+// Why trials failed, from their traces (--failures): every trial that did not find all food is
+// run again, the same bits, watching its last classify.window_steps steps. Its motion there is
+// pinned (the classifier's stasis: within a box of classify.stuck_extent), orbiting (its
+// cycle), sliding (neither, and touching a barrier or a patch, within kTouch of it, at half
+// the steps or more) or roaming (the rest); where it ended, touching or in the open; and the
+// rungs progress+recovery started in it (TrialResult::rungs).
+constexpr double kTouch = 0.25;  // [u] beyond the body's radius
+
+struct FailureCauses {
+  long long failed = 0, pinned = 0, sliding = 0, orbiting = 0, roaming = 0, ended_touching = 0;
+  std::array<long long, 4> rungs{};
+  long long rung_failures = 0, gave_up = 0;
+};
+
+// One failed trial's cause, run again from its start.
+void add_failure_cause(const ForagerModel& model, Condition condition, std::uint64_t seed,
+                       int trial, Starts starts, long long max_steps, const TrialResult& original,
+                       FailureCauses& causes) {
+  const long long window = model.scenario().classify.window_steps;
+  ForagerState state = make_trial_state(model, seed, condition, trial, starts);
+  long long touching = 0, seen = 0;
+  const long long from = std::max<long long>(0, original.steps - window);
+  bool last_touching = false;
+  auto watch = [&](const ForagerState& s) {
+    if (s.step <= from) return;
+    last_touching = !model.is_free(s.position, kTouch);
+    touching += last_touching ? 1 : 0;
+    ++seen;
+  };
+  const TrialResult again = run_trial(model, condition, state, max_steps, watch);
+  if (again.steps != original.steps || again.failure != original.failure)
+    throw std::logic_error("--failures: trial " + std::to_string(trial) + " of " +
+                           std::string(condition.name()) + " ran otherwise the second time");
+  ++causes.failed;
+  if (again.failure == Failure::stasis)
+    ++causes.pinned;
+  else if (again.failure == Failure::cycle)
+    ++causes.orbiting;
+  else if (seen > 0 && 2 * touching >= seen)
+    ++causes.sliding;
+  else
+    ++causes.roaming;
+  causes.ended_touching += last_touching ? 1 : 0;
+  for (std::size_t i = 0; i < 4; ++i) causes.rungs[i] += again.rungs[i];
+  causes.rung_failures += again.rung_failures;
+  causes.gave_up += again.gave_up;
+}
+
+// Per condition, over every arena: the causes of its failed trials (numerical faults left out).
+std::vector<FailureCauses> failure_causes(const BenchmarkOutcome& b,
+                                          const std::vector<PreparedArena>& arenas,
+                                          const std::vector<ExperimentResult>& results) {
+  std::vector<FailureCauses> out(b.conditions.size());
+  for (std::size_t k = 0; k < arenas.size(); ++k) {
+    for (std::size_t c = 0; c < results[k].conditions.size(); ++c) {
+      const ConditionResult& cr = results[k].conditions[c];
+      for (std::size_t t = 0; t < cr.runs.size(); ++t) {
+        const TrialResult& r = cr.runs[t];
+        if (r.found_all || r.failure == Failure::numerical) continue;
+        add_failure_cause(*arenas[k].model, cr.condition, b.seed, static_cast<int>(t), b.starts,
+                          b.max_steps, r, out[c]);
+      }
+    }
+  }
+  return out;
+}
+
+nlohmann::ordered_json failures_json(const BenchmarkOutcome& b,
+                                     const std::vector<FailureCauses>& causes,
+                                     long long window_steps) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (std::size_t c = 0; c < causes.size(); ++c) {
+    const FailureCauses& f = causes[c];
+    const double n = f.failed > 0 ? static_cast<double>(f.failed) : 1.0;
+    rows.push_back({{"condition", std::string(b.conditions[c].name())},
+                    {"failed", f.failed},
+                    {"pinned", f.pinned},
+                    {"sliding", f.sliding},
+                    {"orbiting", f.orbiting},
+                    {"roaming", f.roaming},
+                    {"ended_touching", f.ended_touching},
+                    {"rungs_per_failed_trial",
+                     {{"clear", f.rungs[0] / n},
+                      {"spin", f.rungs[1] / n},
+                      {"wait", f.rungs[2] / n},
+                      {"back_up", f.rungs[3] / n},
+                      {"failed", f.rung_failures / n},
+                      {"gave_up", f.gave_up / n}}}});
+  }
+  return {{"unstuck_benchmark_failures", 1},
+          {"touch", kTouch},
+          {"window_steps", window_steps},
+          {"conditions", rows}};
+}
+
+void print_failures(std::ostream& o, const BenchmarkOutcome& b,
+                    const std::vector<FailureCauses>& causes) {
+  o << "\nWhy trials failed (from their traces, the last classify.window_steps steps): "
+       "pinned / sliding along a barrier / orbiting / roaming; ended touching a barrier or "
+       "patch; progress+recovery's rungs per failed trial\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "  %-20s %6s %6s %7s %8s %7s %8s  %s\n", "condition",
+                "failed", "pinned", "sliding", "orbiting", "roaming", "touching",
+                "rungs: clear spin wait back-up failed gave-up");
+  o << line;
+  for (std::size_t c = 0; c < causes.size(); ++c) {
+    const FailureCauses& f = causes[c];
+    const double n = f.failed > 0 ? static_cast<double>(f.failed) : 1.0;
+    char rungs[160] = "-";
+    if (b.conditions[c].def().strategy == Strategy::progress_recovery && f.failed > 0)
+      std::snprintf(rungs, sizeof rungs, "%.1f %.1f %.1f %.1f %.1f %.2f", f.rungs[0] / n,
+                    f.rungs[1] / n, f.rungs[2] / n, f.rungs[3] / n, f.rung_failures / n,
+                    f.gave_up / n);
+    std::snprintf(line, sizeof line, "  %-20s %6lld %6lld %7lld %8lld %7lld %8lld  %s\n",
+                  std::string(b.conditions[c].name()).c_str(), f.failed, f.pinned, f.sliding,
+                  f.orbiting, f.roaming, f.ended_touching, rungs);
+    o << line;
   }
 }
 
@@ -194,7 +357,7 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     const ForagerModel& model = *arenas[k].model;
     const render::PathRecord record = record_trial(
         model, cr.condition,
-        make_trial_state(model, b.seed, cr.condition, trial, Starts::independent), b.max_steps,
+        make_trial_state(model, b.seed, cr.condition, trial, b.starts), b.max_steps,
         t.steps);
     const std::string family(arena_family_name(f));
     const std::string name(cr.condition.def().label);
@@ -204,7 +367,8 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
         std::to_string(t.seed) + ". " + render::outcome_text(record, t, b.max_steps) +
         " Replay: unstuck run --scenario " + b.arena_files[k] + " --condition " +
         std::string(cr.condition.name()) + " --seed " + std::to_string(b.seed) + " --trial " +
-        std::to_string(trial) + " --max-steps " + std::to_string(b.max_steps) + ".";
+        std::to_string(trial) + " --max-steps " + std::to_string(b.max_steps) +
+        (b.starts == Starts::shared ? " --starts shared" : "") + ".";
     figures.push_back(write_benchmark_figure(
         render::path_figure(model, record, "path-" + family,
                             "Path of " + name + " in a " + family + " arena", caption),
@@ -213,9 +377,9 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     const std::string flags = " --scenario " + render::shell_word(b.arena_files[k]);
     const std::string page = "replays/path-" + family + ".html";
     figures.back().replay_command = render::view_command(
-        cr.condition, b.seed, trial, Starts::independent, b.max_steps, flags, page);
+        cr.condition, b.seed, trial, b.starts, b.max_steps, flags, page);
     write_replay_page(model,
-                      render::record_replay(model, cr.condition, b.seed, trial, Starts::independent,
+                      render::record_replay(model, cr.condition, b.seed, trial, b.starts,
                                             b.max_steps, flags),
                       b.arena_files[k], figures.back().replay_command, dir / page);
     figures.back().replay = page;
@@ -240,6 +404,7 @@ int benchmark(const BenchmarkOptions& options) {
   settings.conditions = opt.conditions;
   settings.settings = opt.settings;
   settings.lanes = opt.lanes;
+  settings.starts = opt.starts;
   const PreparedBenchmark prepared = prepare_benchmark(settings, "--");
   const ExperimentConfig& config = prepared.config;
   settings.conditions.clear();
@@ -247,7 +412,8 @@ int benchmark(const BenchmarkOptions& options) {
   const std::vector<PreparedArena>& arenas = prepared.arenas;
 
   make_output_directory(opt.out, "--out");
-  check_run_outputs(opt.out, "--out", {"benchmark.json", "benchmark.html"}, {"figures", "arenas"});
+  check_run_outputs(opt.out, "--out", {"benchmark.json", "benchmark.html", "failures.json"},
+                    {"figures", "arenas"});
   if (!lock) lock.emplace(opt.out, "--out");
   const std::filesystem::path dir = opt.out, journal_dir = dir / kJournalDir;
   const std::filesystem::path header_path = journal_dir / kHeaderName;
@@ -344,11 +510,18 @@ int benchmark(const BenchmarkOptions& options) {
   const BenchmarkOutcome b = benchmark_outcome(prepared.run_arenas(), results, config,
                                                prepared.families, opt.arenas, wall);
   print_summary(std::cout, b);
+  std::optional<nlohmann::ordered_json> failures;
+  if (opt.failures) {
+    const std::vector<FailureCauses> causes = failure_causes(b, arenas, results);
+    print_failures(std::cout, b, causes);
+    failures =
+        failures_json(b, causes, arenas.front().model->scenario().classify.window_steps);
+  }
 
   // The previous benchmark's results go only now, benchmark.json first and last back: DIR
   // holds one benchmark's files, and benchmark.json only when they are all there.
   try {
-    for (const char* name : {"benchmark.json", "benchmark.html"})
+    for (const char* name : {"benchmark.json", "benchmark.html", "failures.json"})
       std::filesystem::remove(dir / name);
     for (const char* sub : {"arenas", "figures"}) {
       std::error_code ec;
@@ -364,6 +537,7 @@ int benchmark(const BenchmarkOptions& options) {
     std::filesystem::create_directories(dir / "arenas");
     for (const PreparedArena& a : arenas) write_file_atomically(dir / "arenas" / a.file, a.toml);
     write_benchmark_report(b, arenas, results, dir, opt.command_line);
+    if (failures) write_file_atomically(dir / "failures.json", failures->dump(2) + "\n");
     write_file_atomically(dir / "benchmark.json",
                           benchmark_to_json(b, opt.command_line).dump(2) + "\n");
   } catch (const std::exception& e) {

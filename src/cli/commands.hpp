@@ -103,6 +103,8 @@ struct BenchmarkOptions {
   int threads = 0;
   int lanes = 0;
   std::vector<std::string> settings;  ///< --set KEY=VALUE on the paper scenario, the arenas' base
+  std::string starts = "shared";      ///< --starts: paired (shared) or independent
+  bool failures = false;  ///< --failures: why trials failed, from their traces (failures.json)
   std::string out = "benchmark";
   std::string resume;  ///< --resume DIR: finish the benchmark journaled there
   std::string command_line;

@@ -296,6 +296,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   add_set_option(benchmark_cmd, bench.settings,
                  "the built-in scenario, before the arenas are drawn from it");
+  benchmark_cmd
+      ->add_option("--starts", bench.starts,
+                   "shared (paired: trial k of every condition in an arena starts from the same "
+                   "pose) or independent, as for reproduce")
+      ->check(CLI::IsMember({"shared", "independent"}))
+      ->capture_default_str();
+  benchmark_cmd->add_flag("--failures", bench.failures,
+                          "Run every failed trial again and write why it failed (pinned, sliding, "
+                          "orbiting, roaming; rungs fired) to DIR/failures.json");
   benchmark_cmd->add_option("--out", bench.out, "Output directory")->capture_default_str();
   benchmark_cmd->add_option("--resume", bench.resume,
                             "Finish the interrupted benchmark journaled in DIR (settings not "
@@ -408,7 +417,7 @@ int main(int argc, char** argv) {
         bench.conditions = condition_list(bench_conditions);
       for (int i = 0; i < argc; ++i) bench.command_line += (i ? " " : "") + std::string(argv[i]);
       for (const char* flag : {"--seed", "--families", "--arenas", "--trials", "--max-steps",
-                               "--conditions", "--out", "--set"}) {
+                               "--conditions", "--out", "--set", "--starts"}) {
         if (benchmark_cmd->count(flag) > 0) bench.given_flags.emplace_back(flag);
       }
       return benchmark(bench);

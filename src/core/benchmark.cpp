@@ -16,6 +16,7 @@ namespace {
 // slots (small integers): "ARENA" + the family, and "BOOT".
 constexpr std::uint64_t kArenaSlot = 0x4152454E41000000ull;
 constexpr std::uint64_t kBootstrapSlot = 0x424F4F5400000000ull;
+constexpr std::uint64_t kSpeedBootstrapSlot = 0x5350454400000000ull;  // "SPED"
 
 }  // namespace
 
@@ -43,11 +44,15 @@ BenchmarkRow benchmark_row(const BenchmarkArena& arena, const ConditionResult& r
   row.arena = arena;
   row.condition = result.condition;
   row.trials = static_cast<int>(result.runs.size());
+  row.has_rungs = result.condition.def().strategy == Strategy::progress_recovery;
   std::vector<SurvivalObservation> sample;
   double found_steps = 0.0, eaten = 0.0;
   for (const TrialResult& t : result.runs) {
     sample.push_back({static_cast<double>(t.steps), t.found_all});
     eaten += t.patches_eaten;
+    for (std::size_t i = 0; i < row.rungs.size(); ++i) row.rungs[i] += t.rungs[i];
+    row.rung_failures += t.rung_failures;
+    row.gave_up += t.gave_up;
     if (t.failure == Failure::numerical) ++row.numerical;
     if (t.found_all) {
       ++row.found_all;
@@ -112,6 +117,49 @@ std::vector<BenchmarkConditionSummary> summarize_arenas(
   return out;
 }
 
+// The speed of conditions i against j over every arena (see BenchmarkSpeedPair).
+BenchmarkSpeedPair speed_pair(const std::vector<std::vector<BenchmarkRow>>& rows, std::size_t i,
+                              std::size_t j, Rng& rng) {
+  BenchmarkSpeedPair p;
+  p.a = rows.front()[i].condition;
+  p.b = rows.front()[j].condition;
+  std::vector<std::vector<SurvivalObservation>> sa, sb;
+  std::map<ArenaFamily, std::vector<double>> strata;  // the defined ratios, by family
+  std::vector<double> ratios;
+  for (const auto& arena_rows : rows) {
+    const BenchmarkRow& ra = arena_rows[i];
+    const BenchmarkRow& rb = arena_rows[j];
+    sa.push_back(ra.times);
+    sb.push_back(rb.times);
+    if (ra.median_steps && rb.median_steps) {
+      const double r = *ra.median_steps / *rb.median_steps;
+      ratios.push_back(r);
+      strata[ra.arena.family].push_back(r);
+    }
+  }
+  p.log_rank = stratified_log_rank(sa, sb);
+  p.arenas = static_cast<int>(ratios.size());
+  if (ratios.empty()) return p;
+  std::sort(ratios.begin(), ratios.end());
+  p.ratio = quantile_sorted(ratios, 0.5);
+  std::vector<double> medians, draw;
+  for (int r = 0; r < kBenchmarkBootstrapResamples; ++r) {
+    draw.clear();
+    for (const auto& [family, values] : strata) {
+      for (std::size_t d = 0; d < values.size(); ++d) {
+        const auto pick =
+            static_cast<std::size_t>(rng.uniform01() * static_cast<double>(values.size()));
+        draw.push_back(values[pick]);
+      }
+    }
+    std::sort(draw.begin(), draw.end());
+    medians.push_back(quantile_sorted(draw, 0.5));
+  }
+  std::sort(medians.begin(), medians.end());
+  p.interval = Interval{quantile_sorted(medians, 0.025), quantile_sorted(medians, 0.975)};
+  return p;
+}
+
 }  // namespace
 
 BenchmarkSummary summarize_benchmark(const std::vector<std::vector<BenchmarkRow>>& rows,
@@ -172,6 +220,18 @@ BenchmarkSummary summarize_benchmark(const std::vector<std::vector<BenchmarkRow>
   }
   const std::vector<double> adjusted = holm_adjust(raw);
   for (std::size_t i = 0; i < s.pairs.size(); ++i) s.pairs[i].p_holm = adjusted[i];
+  // Speed: the pairs' median ratios and stratified log-rank tests.
+  s.speed_bootstrap_seed = derive_seed(seed, kSpeedBootstrapSlot, 0);
+  Rng speed_rng(s.speed_bootstrap_seed);
+  std::vector<double> log_rank_p;
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = i + 1; j < k; ++j) {
+      s.speed.push_back(speed_pair(rows, i, j, speed_rng));
+      log_rank_p.push_back(s.speed.back().log_rank.p);
+    }
+  }
+  const std::vector<double> speed_adjusted = holm_adjust(log_rank_p);
+  for (std::size_t i = 0; i < s.speed.size(); ++i) s.speed[i].p_holm = speed_adjusted[i];
   return s;
 }
 
@@ -239,6 +299,7 @@ BenchmarkOutcome benchmark_outcome(const std::vector<BenchmarkRunArena>& arenas,
   b.trials = config.trials;
   b.max_steps = config.max_steps;
   b.conditions = config.conditions;
+  b.starts = config.starts;
   b.wall_seconds = wall_seconds;
   for (std::size_t k = 0; k < arenas.size(); ++k) {
     b.arenas.push_back(arenas[k].arena);

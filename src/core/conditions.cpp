@@ -38,6 +38,8 @@ constexpr std::array kBuiltinTable = {
     // The escape strategies from the field (docs/strategies.md). No paper row: run by name.
     ConditionDef{.name = "progress+recovery", .label = "progress+recovery", .colour = 0xCC79A7,
                  .strategy = Strategy::progress_recovery, .stream = 5},
+    ConditionDef{.name = "progress+random-turn", .label = "progress+random-turn",
+                 .colour = 0x009E73, .strategy = Strategy::progress_random_turn, .stream = 10},
     ConditionDef{.name = "reward-timeout", .label = "reward-timeout", .colour = 0x0072B2,
                  .dashed = true, .inject = true, .strategy = Strategy::reward_timeout,
                  .stream = 6},

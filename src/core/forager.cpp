@@ -56,10 +56,18 @@ void check_strategies(const Scenario& s) {
   at_least_dt(st.progress_recovery.wait_time, pr + "wait_time");
   require_positive(st.progress_recovery.backup_length, pr + "backup_length", "u");
   require_positive(st.progress_recovery.backup_speed, pr + "backup_speed", "u/s");
+  require(st.progress_recovery.retries >= 0, pr + "retries", "a whole number >= 0",
+          static_cast<double>(st.progress_recovery.retries));
   const std::string rt = "strategies.reward-timeout.";
   at_least_dt(st.reward_timeout.time, rt + "time");
   at_least_dt(st.reward_timeout.duration, rt + "duration");
   require_nonnegative(st.reward_timeout.weight, rt + "weight");
+  const std::string rt2 = "strategies.progress-random-turn.";
+  require_positive(st.progress_random_turn.radius, rt2 + "radius", "u");
+  at_least_dt(st.progress_random_turn.time, rt2 + "time");
+  require_positive(st.progress_random_turn.turn_rate, rt2 + "turn_rate", "rad/s");
+  at_least_dt(st.progress_random_turn.drive_time, rt2 + "drive_time");
+  require_positive(st.progress_random_turn.speed, rt2 + "speed", "u/s");
   const std::string lv = "strategies.levy.";
   at_least_dt(st.levy.time, lv + "time");
   require(std::isfinite(st.levy.mu) && st.levy.mu > 1.0 && st.levy.mu <= 3.0, lv + "mu",

@@ -94,6 +94,46 @@ std::optional<double> kaplan_meier_median(std::span<const SurvivalObservation> s
   return std::nullopt;
 }
 
+LogRankResult stratified_log_rank(const std::vector<std::vector<SurvivalObservation>>& a,
+                                  const std::vector<std::vector<SurvivalObservation>>& b) {
+  if (a.size() != b.size())
+    throw std::invalid_argument("stratified_log_rank: a and b have different numbers of strata");
+  LogRankResult r;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    // The stratum's distinct event times, ascending.
+    std::vector<double> times;
+    for (const auto* sample : {&a[k], &b[k]}) {
+      for (const SurvivalObservation& o : *sample) {
+        if (o.event) times.push_back(o.time);
+      }
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    if (!times.empty()) ++r.strata;
+    for (double t : times) {
+      double na = 0, nb = 0, da = 0, db = 0;
+      for (const SurvivalObservation& o : a[k]) {
+        if (o.time >= t) ++na;
+        if (o.time == t && o.event) ++da;
+      }
+      for (const SurvivalObservation& o : b[k]) {
+        if (o.time >= t) ++nb;
+        if (o.time == t && o.event) ++db;
+      }
+      const double n = na + nb, d = da + db;
+      r.observed_a += da;
+      r.expected_a += d * na / n;
+      if (n > 1) r.variance += d * (na / n) * (nb / n) * (n - d) / (n - 1);
+    }
+  }
+  if (r.variance > 0) {
+    r.z = (r.observed_a - r.expected_a) / std::sqrt(r.variance);
+    r.statistic = r.z * r.z;
+    r.p = chi_squared_upper(r.statistic, 1.0);
+  }
+  return r;
+}
+
 std::vector<double> average_ranks(std::span<const double> values) {
   std::vector<std::size_t> order(values.size());
   std::iota(order.begin(), order.end(), std::size_t{0});

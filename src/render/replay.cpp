@@ -85,7 +85,11 @@ namespace {
 std::string_view rung_label(Strategy strategy, int action) {
   switch (strategy) {
     case Strategy::progress_recovery:
-      return action == 1 ? "spin" : action == 2 ? "wait" : action == 3 ? "back up" : "recovery";
+      return action == 1   ? "clear"
+             : action == 2 ? "spin"
+             : action == 3 ? "wait"
+             : action == 4 ? "back up"
+                           : "recovery";
     case Strategy::reward_timeout:
       return "reward timeout: gate open";
     case Strategy::levy:

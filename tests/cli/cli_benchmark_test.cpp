@@ -7,6 +7,7 @@
 #include <pty.h>
 
 #include <nlohmann/json.hpp>
+#include <map>
 #include <sstream>
 
 #include "chromium_check.hpp"
@@ -69,11 +70,21 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
     ASSERT_EQ(made.status, 0) << made.err;
     EXPECT_EQ(read_text(written), read_text(out / a["scenario"].get<std::string>())) << family;
   }
+  // Paired by default: every row's trials start from the shared starts, and its command says so.
+  EXPECT_EQ(b["starts"], "shared");
+  std::map<std::string, std::vector<std::uint64_t>> start_seeds;  // per arena scenario
   for (const json& row : b["rows"]) {
     // The row's own command, run from the output directory where its scenario path points.
     std::vector<std::string> args = words(row["command"]);
     ASSERT_EQ(args.front(), "unstuck");
+    ASSERT_GE(args.size(), 2u);
+    EXPECT_EQ(args[args.size() - 2], "--starts");
+    EXPECT_EQ(args.back(), "shared");
     args.erase(args.begin());
+    std::string scenario;
+    for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+      if (args[i] == "--scenario") scenario = args[i + 1];
+    }
     for (std::string& w : args) {
       if (w.rfind("arenas/", 0) == 0) w = (out / w).string();
     }
@@ -85,6 +96,13 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
     ASSERT_EQ(res["conditions"].size(), 1u);
     const json& c = res["conditions"][0];
     EXPECT_EQ(c["name"], row["condition"]);
+    // Trial k of every condition in an arena starts from the same start seed.
+    std::vector<std::uint64_t> seeds;
+    for (const json& run : c["runs"]) seeds.push_back(run["start_seed"].get<std::uint64_t>());
+    if (start_seeds.count(scenario) == 0)
+      start_seeds[scenario] = seeds;
+    else
+      EXPECT_EQ(start_seeds[scenario], seeds) << scenario;
     std::vector<SurvivalObservation> times;
     double eaten = 0, found_steps = 0;
     int found = 0;

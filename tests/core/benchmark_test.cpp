@@ -140,6 +140,75 @@ TEST(Benchmark, EqualDifferencesOfRatesTieInTheSignedRankTest) {
   EXPECT_NEAR(s.pairs[0].test.z, -3.0 / std::sqrt(3.375), 1e-14);
 }
 
+// A row whose trials found all food at `times` (each censored at 1000 when negative).
+BenchmarkRow timed(ArenaFamily f, std::uint64_t seed, const char* condition,
+                   std::vector<double> times) {
+  BenchmarkRow r = row(f, seed, condition, 0, static_cast<int>(times.size()));
+  for (double t : times) {
+    r.times.push_back({t < 0 ? 1000.0 : t, t >= 0});
+    r.found_all += t >= 0 ? 1 : 0;
+  }
+  r.median_steps = kaplan_meier_median(r.times);
+  return r;
+}
+
+TEST(Benchmark, SpeedRatioOfMediansAndStratifiedLogRank) {
+  // Medians (KM, 3 trials: the second event) a/b: maze 1: 200/400, maze 2: 300/300, rooms 3:
+  // 100/400; rooms 4: a never reaches one half (two censored), so it is left out of the ratio
+  // but not of the log-rank test.
+  const std::vector<std::vector<BenchmarkRow>> rows = {
+      {timed(ArenaFamily::maze, 1, "random", {100, 200, 300}),
+       timed(ArenaFamily::maze, 1, "levy", {350, 400, 500})},
+      {timed(ArenaFamily::maze, 2, "random", {250, 300, 900}),
+       timed(ArenaFamily::maze, 2, "levy", {200, 300, 320})},
+      {timed(ArenaFamily::rooms, 3, "random", {50, 100, 150}),
+       timed(ArenaFamily::rooms, 3, "levy", {380, 400, 420})},
+      {timed(ArenaFamily::rooms, 4, "random", {600, -1, -1}),
+       timed(ArenaFamily::rooms, 4, "levy", {500, 550, 700})}};
+  const BenchmarkSummary s = summarize_benchmark(rows, 3);
+  ASSERT_EQ(s.speed.size(), 1u);
+  const BenchmarkSpeedPair& p = s.speed[0];
+  EXPECT_EQ(p.a, named("random"));
+  EXPECT_EQ(p.arenas, 3);
+  ASSERT_TRUE(p.ratio && p.interval);
+  EXPECT_DOUBLE_EQ(*p.ratio, 0.5);  // the median of 0.25, 0.5, 1
+  // Resampled within families among the defined ratios (maze: 0.5, 1; rooms: 0.25): every
+  // resample's median lies in [0.25, 1].
+  EXPECT_GE(p.interval->low, 0.25);
+  EXPECT_LE(p.interval->high, 1.0);
+  EXPECT_LE(p.interval->low, *p.ratio);
+  EXPECT_GE(p.interval->high, *p.ratio);
+  // The log-rank test is over all four arenas, as stratified_log_rank of their samples.
+  std::vector<std::vector<SurvivalObservation>> a, b;
+  for (const auto& r : rows) {
+    a.push_back(r[0].times);
+    b.push_back(r[1].times);
+  }
+  const LogRankResult want = stratified_log_rank(a, b);
+  EXPECT_EQ(p.log_rank.strata, 4);
+  EXPECT_EQ(p.log_rank.z, want.z);
+  EXPECT_EQ(p.log_rank.p, want.p);
+  EXPECT_EQ(p.p_holm, want.p);  // one pair: Holm changes nothing
+  // Seeded: the same rows give the same interval; the speed stream is not the rates'.
+  EXPECT_EQ(summarize_benchmark(rows, 3).speed[0].interval->low, p.interval->low);
+  EXPECT_NE(s.speed_bootstrap_seed, s.bootstrap_seed);
+}
+
+TEST(Benchmark, SpeedPairsAreHolmAdjusted) {
+  const std::vector<std::vector<BenchmarkRow>> rows = {
+      {timed(ArenaFamily::maze, 1, "random", {100, 110, 120, 130}),
+       timed(ArenaFamily::maze, 1, "stasis", {500, 510, 520, 530}),
+       timed(ArenaFamily::maze, 1, "levy", {105, 115, 125, 135})}};
+  const BenchmarkSummary s = summarize_benchmark(rows, 1);
+  ASSERT_EQ(s.speed.size(), 3u);
+  std::vector<double> raw;
+  for (const BenchmarkSpeedPair& p : s.speed) raw.push_back(p.log_rank.p);
+  const std::vector<double> holm = holm_adjust(raw);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(s.speed[i].p_holm, holm[i]);
+  EXPECT_GT(s.speed[0].log_rank.z, 0.0) << "random's events come before stasis's";
+  EXPECT_DOUBLE_EQ(*s.speed[0].ratio, 110.0 / 510.0);  // KM medians: the second of four
+}
+
 // The runner (run_benchmark_arenas): each arena's results are run_experiment's on its model,
 // whatever the threads; the hooks see every trial, serialised; a stop leaves results incomplete;
 // an arena's exception comes out once the others have stopped.

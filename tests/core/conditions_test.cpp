@@ -44,11 +44,12 @@ std::vector<ConditionDef> paper_rows() {
 TEST(Conditions, TheBuiltInTableIsThePapersFiveThenStasisRecurrenceAndTheEscapeStrategies) {
   EXPECT_EQ(names(), (std::vector<std::string>{"reactive", "random", "stasis", "stasis+noise",
                                                "stasis+cyclic", "stasis+recurrence",
-                                               "progress+recovery", "reward-timeout", "levy",
-                                               "avoid-past"}));
+                                               "progress+recovery", "progress+random-turn",
+                                               "reward-timeout", "levy", "avoid-past"}));
   EXPECT_EQ(condition_table_error(condition_table()), "");
   EXPECT_EQ(condition_choices(), "reactive, random, stasis, stasis+noise, stasis+cyclic, "
-                                 "stasis+recurrence, progress+recovery, reward-timeout, levy or "
+                                 "stasis+recurrence, progress+recovery, progress+random-turn, "
+                                 "reward-timeout, levy or "
                                  "avoid-past");
   // The paper's experiment, what reproduce and ExperimentConfig run by default, is its five.
   std::vector<std::string> paper;
@@ -100,8 +101,8 @@ TEST(Conditions, EachConditionKeepsItsSeedSlot) {
 }
 
 TEST(Conditions, AStrategyWithAClockOrADrawIsNeverAFixedPoint) {
-  for (const Strategy st : {Strategy::progress_recovery, Strategy::reward_timeout, Strategy::levy,
-                            Strategy::avoid_past})
+  for (const Strategy st : {Strategy::progress_recovery, Strategy::progress_random_turn,
+                            Strategy::reward_timeout, Strategy::levy, Strategy::avoid_past})
     EXPECT_FALSE(ConditionDef{.strategy = st}.deterministic()) << strategy_name(st);
   const auto error_with = [](ConditionDef extra) {
     std::vector<ConditionDef> table(condition_table().begin(), condition_table().end());
@@ -110,7 +111,7 @@ TEST(Conditions, AStrategyWithAClockOrADrawIsNeverAFixedPoint) {
   };
   EXPECT_EQ(error_with({.name = "t", .label = "t", .strategy = Strategy::reward_timeout,
                         .stream = 20}),
-            "condition table, row 10 (t): strategy: reward-timeout sets the gate of the row's "
+            "condition table, row 11 (t): strategy: reward-timeout sets the gate of the row's "
             "injection: expected inject and no gate_* flag");
 }
 
@@ -175,7 +176,7 @@ TEST(Conditions, NamesParseToTheirRows) {
   EXPECT_FALSE(parse_condition(""));
   EXPECT_EQ(Condition(), Condition::at(0));
   EXPECT_EQ(parse_condition("stasis+recurrence")->index(), 5u);
-  EXPECT_THROW(Condition::at(10), std::out_of_range);
+  EXPECT_THROW(Condition::at(11), std::out_of_range);
 }
 
 // Each check names the row and the field.
@@ -238,14 +239,14 @@ TEST(Conditions, AnOverrideIsCheckedAndUndone) {
   const std::vector<ConditionDef> bad = {ConditionDef{.name = "a", .label = "a"},
                                          ConditionDef{.name = "b", .label = "b"}};  // streams 0
   EXPECT_THROW(ConditionTableOverride{bad}, std::invalid_argument);
-  EXPECT_EQ(condition_table().size(), 10u);
+  EXPECT_EQ(condition_table().size(), 11u);
   const std::vector<ConditionDef> one = {ConditionDef{.name = "only", .label = "only"}};
   {
     const ConditionTableOverride scoped(one);
     EXPECT_EQ(names(), std::vector<std::string>{"only"});
     EXPECT_EQ(condition_choices(), "only");
   }
-  EXPECT_EQ(condition_table().size(), 10u);
+  EXPECT_EQ(condition_table().size(), 11u);
 }
 
 // The paper's five (the built-in rows with a paper row) and two more rows, each added as one

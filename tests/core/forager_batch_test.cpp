@@ -335,12 +335,15 @@ TYPED_TEST(ForagerBatchTest, EscapeStrategiesGiveTheScalarStepsBitsOnPaperAndGen
   // the paper arena with the defaults and with constants that make every strategy act often
   // (short allowances, a strong steering current), and on an arena of each generated family.
   std::vector<Condition> kinds;
-  for (const char* name : {"progress+recovery", "reward-timeout", "levy", "avoid-past",
-                           "stasis+cyclic"})
+  for (const char* name : {"progress+recovery", "progress+random-turn", "reward-timeout", "levy",
+                           "avoid-past", "stasis+cyclic"})
     kinds.push_back(testing::condition(name));
   Scenario eager = paper_scenario();
   eager.strategies.progress_recovery.time = 2.0;
   eager.strategies.progress_recovery.radius = 8.0;
+  eager.strategies.progress_random_turn.time = 1.5;
+  eager.strategies.progress_random_turn.radius = 8.0;
+  eager.strategies.progress_random_turn.drive_time = 1.0;
   eager.strategies.reward_timeout.time = 3.0;
   eager.strategies.reward_timeout.duration = 2.0;
   eager.strategies.levy.time = 1.0;
@@ -357,7 +360,8 @@ TYPED_TEST(ForagerBatchTest, EscapeStrategiesGiveTheScalarStepsBitsOnPaperAndGen
   for (std::size_t a = 0; a < arenas.size(); ++a) {
     const ForagerModel model(arenas[a]);
     SCOPED_TRACE("arena " + std::to_string(a));
-    for (int group = 0; group < 2; ++group) {
+    // Three groups: at 4 lanes, each of the six kinds is in some group.
+    for (int group = 0; group < 3; ++group) {
       std::vector<ForagerState> states;
       std::vector<Condition> conditions;
       for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
@@ -516,7 +520,8 @@ TEST(ForagerBatchExperiment, TheEscapeStrategiesGiveTheSameResultsAtEveryWidth) 
   config.seed = 12;
   config.max_steps = 20000;
   config.conditions.clear();
-  for (const char* name : {"progress+recovery", "reward-timeout", "levy", "avoid-past"})
+  for (const char* name :
+       {"progress+recovery", "progress+random-turn", "reward-timeout", "levy", "avoid-past"})
     config.conditions.push_back(testing::condition(name));
   std::vector<std::vector<TrialResult>> runs;
   for (int lanes : {1, 4, 8}) {

@@ -303,5 +303,69 @@ TEST(Stats, QuantileInterpolatesBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(quantile_sorted(v, 1.0), 4.0);
 }
 
+// Stratum 1 has tied event times and censorings; stratum 2 a tie across the samples with a
+// censoring at the same time. References: scipy 1.17's stats.logrank (one stratum, statistic z,
+// two-sided p) and, for the two strata, the sums of the per-time terms in Python.
+const std::vector<SurvivalObservation> kLrA1{{3, true}, {5, true}, {5, false},
+                                             {8, true}, {12, false}, {15, true}};
+const std::vector<SurvivalObservation> kLrB1{{2, true}, {4, true}, {5, true}, {6, false},
+                                             {7, true}, {9, true}, {10, false}};
+const std::vector<SurvivalObservation> kLrA2{{1, true}, {6, true}, {6, true}, {11, false}};
+const std::vector<SurvivalObservation> kLrB2{{4, true}, {6, false}, {13, true}};
+
+TEST(Stats, LogRankOneStratumMatchesScipy) {
+  const LogRankResult r = stratified_log_rank({kLrA1}, {kLrB1});
+  EXPECT_EQ(r.strata, 1);
+  EXPECT_EQ(r.observed_a, 4.0);
+  EXPECT_NEAR(r.expected_a, 5.016083916083916, 1e-12);
+  EXPECT_NEAR(r.variance, 1.9308990388011367, 1e-12);
+  EXPECT_NEAR(r.z, -0.7312229164044447, 1e-12);  // scipy.stats.logrank(...).statistic
+  EXPECT_NEAR(r.p, 0.46464300480547627, 1e-12);  // .pvalue
+  const LogRankResult r2 = stratified_log_rank({kLrA2}, {kLrB2});
+  EXPECT_NEAR(r2.z, 0.7879796394265981, 1e-12);
+  EXPECT_NEAR(r2.p, 0.430708615486593, 1e-12);
+}
+
+TEST(Stats, LogRankStratifiedSumsTheStrata) {
+  const LogRankResult r = stratified_log_rank({kLrA1, kLrA2}, {kLrB1, kLrB2});
+  EXPECT_EQ(r.strata, 2);
+  EXPECT_EQ(r.observed_a, 7.0);
+  EXPECT_NEAR(r.expected_a, 7.287512487512488, 1e-12);
+  EXPECT_NEAR(r.variance, 2.78579699798481, 1e-12);
+  EXPECT_NEAR(r.z, -0.1722590227597701, 1e-12);
+  EXPECT_NEAR(r.p, 0.8632338978433255, 1e-12);
+  // Not the pooled test: pooling the strata compares arenas, not conditions.
+  std::vector<SurvivalObservation> pa = kLrA1, pb = kLrB1;
+  pa.insert(pa.end(), kLrA2.begin(), kLrA2.end());
+  pb.insert(pb.end(), kLrB2.begin(), kLrB2.end());
+  EXPECT_GT(std::abs(stratified_log_rank({pa}, {pb}).z - r.z), 1e-3);
+}
+
+TEST(Stats, LogRankProperties) {
+  // Swapping the samples negates z and keeps p; a stratum repeated doubles U and V, so z
+  // grows by sqrt(2); identical samples give O = E.
+  const LogRankResult r = stratified_log_rank({kLrA1, kLrA2}, {kLrB1, kLrB2});
+  const LogRankResult s = stratified_log_rank({kLrB1, kLrB2}, {kLrA1, kLrA2});
+  EXPECT_NEAR(s.z, -r.z, 1e-12);
+  EXPECT_NEAR(s.p, r.p, 1e-12);
+  const LogRankResult one = stratified_log_rank({kLrA1}, {kLrB1});
+  const LogRankResult twice = stratified_log_rank({kLrA1, kLrA1}, {kLrB1, kLrB1});
+  EXPECT_NEAR(twice.z, std::sqrt(2.0) * one.z, 1e-12);
+  EXPECT_NEAR(twice.statistic, 2.0 * one.statistic, 1e-12);
+  const LogRankResult same = stratified_log_rank({kLrA1}, {kLrA1});
+  EXPECT_NEAR(same.observed_a, same.expected_a, 1e-12);
+  EXPECT_NEAR(same.z, 0.0, 1e-12);
+  EXPECT_NEAR(same.p, 1.0, 1e-12);
+  // Everything censored: no event, V = 0, p = 1; a faster sample has z > 0 (its events sooner).
+  const LogRankResult none =
+      stratified_log_rank({{{5, false}, {6, false}}}, {{{7, false}}});
+  EXPECT_EQ(none.strata, 0);
+  EXPECT_EQ(none.p, 1.0);
+  const std::vector<SurvivalObservation> fast{{1, true}, {2, true}, {3, true}, {4, true}};
+  const std::vector<SurvivalObservation> slow{{10, true}, {11, true}, {12, true}, {13, false}};
+  EXPECT_GT(stratified_log_rank({fast}, {slow}).z, 2.0);
+  EXPECT_THROW(stratified_log_rank({fast}, {}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace unstuck

@@ -3,6 +3,7 @@
 // instance of the step; forager_batch_test checks the lanes against it).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -11,6 +12,7 @@
 
 #include "condition_names.hpp"
 #include "unstuck/forager.hpp"
+#include "unstuck/trial.hpp"
 
 namespace unstuck {
 namespace {
@@ -40,16 +42,30 @@ std::uint64_t bits(double x) {
   return std::bit_cast<std::uint64_t>(x);
 }
 
-// What the progress-recovery strategy did at one step: 0 nothing, 1 spin, 2 wait, 3 back up.
+// What the progress-recovery strategy did at one step: 0 nothing, else the rung's action (1
+// clear, 2 spin, 3 wait, 4 back up).
 struct Phase {
   int kind = 0;
   long long steps = 0;
 };
 
-TEST(ProgressRecovery, AHeldBodyRunsTheLadderSpinWaitBackUpAfterTheAllowanceEachTime) {
+// The rung a step started (its action), from the counts of rungs started; 0 if none.
+int started(const ForagerState& before, const ForagerState& after) {
+  const auto& a = before.strategy;
+  const auto& b = after.strategy;
+  if (b.fired_clear != a.fired_clear) return 1;
+  if (b.fired_spin != a.fired_spin) return 2;
+  if (b.fired_wait != a.fired_wait) return 3;
+  if (b.fired_backup != a.fired_backup) return 4;
+  return 0;
+}
+
+TEST(ProgressRecovery, AHeldBodyRunsTheRoundRobinAfterTheAllowanceUntilItsRetriesRunOut) {
   const ForagerModel model(held_still());
   const StrategyParams::ProgressRecovery& p = model.scenario().strategies.progress_recovery;
   ASSERT_EQ(p.time, 10.0);  // 100 steps of 0.1 s
+  ASSERT_EQ(p.retries, 6);
+  ASSERT_FALSE(p.reset_on_progress);
   const Condition c = testing::condition("progress+recovery");
   ForagerState s = open_start(model, 0.3, 1);
   std::vector<Phase> phases;
@@ -57,64 +73,208 @@ TEST(ProgressRecovery, AHeldBodyRunsTheLadderSpinWaitBackUpAfterTheAllowanceEach
   for (int k = 0; k < 1000; ++k) {
     const ForagerState before = s;
     model.step(c, s);
+    if (const int r = started(before, s)) kind = r;
     // Acting this step: an action under way after it, or one that ended with it (which asks
     // for a new baseline).
     const bool acting = s.strategy.action != 0 || s.strategy.base_step == -1;
-    if (s.strategy.action != 0) kind = static_cast<int>(s.strategy.action);
     const int now = acting ? kind : 0;
     if (phases.empty() || phases.back().kind != now) phases.push_back({now, 0});
     ++phases.back().steps;
     const double dx = s.position.x - before.position.x, dy = s.position.y - before.position.y;
-    if (now == 1) {  // spin: in place, 1.57 rad in 16 steps at 1 rad/s
+    if (now == 2) {  // spin: in place, 1.57 rad in 16 steps at 1 rad/s
       EXPECT_EQ(bits(s.turn), bits(1.57 / 16.0)) << k;
       EXPECT_EQ(dx, 0.0);
       EXPECT_EQ(dy, 0.0);
-    } else if (now == 2) {  // wait: still
+    } else if (now == 4) {  // back up: 0.05 u a step (0.05 m/s), against the heading
       EXPECT_EQ(s.turn, 0.0) << k;
-      EXPECT_EQ(dx, 0.0);
-      EXPECT_EQ(dy, 0.0);
-    } else if (now == 3) {  // back up: 0.15 u a step, against the heading
-      EXPECT_EQ(s.turn, 0.0) << k;
-      EXPECT_NEAR(std::hypot(dx, dy), 0.15, 1e-12) << k;
+      EXPECT_NEAR(std::hypot(dx, dy), 0.05, 1e-12) << k;
       EXPECT_LT(dx * s.heading_dir.x + dy * s.heading_dir.y, 0.0) << k;
-    } else {  // the motors alone, which cannot move the body
+    } else {  // clear, wait, or the motors alone, which cannot move the body
+      if (now == 1 || now == 3) {  // standing still
+        EXPECT_EQ(s.turn, 0.0) << k;
+      }
       EXPECT_EQ(dx, 0.0) << k;
       EXPECT_EQ(dy, 0.0) << k;
     }
   }
   // The allowance (100 steps) without progress, then a rung; the next rung after the next
-  // allowance (backing up 3 u is no progress against a 5 u radius); round robin.
+  // allowance (backing up 3 u is no progress against a 5 u radius); round robin over clear
+  // (a step), spin, wait and back up (3 u at 0.5 u/s: 60 steps); after 6 rungs that succeeded,
+  // no more: the retries ran out and no reward came.
   const std::vector<std::pair<int, long long>> expected = {
-      {0, 100}, {1, 16}, {0, 100}, {2, 50}, {0, 100}, {3, 20}, {0, 100}, {1, 16}, {0, 100},
-      {2, 50}, {0, 100}, {3, 20}};
-  ASSERT_GE(phases.size(), expected.size());
+      {0, 100}, {1, 1},  {0, 100}, {2, 16}, {0, 100}, {3, 50}, {0, 100},
+      {4, 60},  {0, 100}, {1, 1},  {0, 100}, {2, 16}, {0, 256}};
+  ASSERT_EQ(phases.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(phases[i].kind, expected[i].first) << "phase " << i;
     EXPECT_EQ(phases[i].steps, expected[i].second) << "phase " << i;
   }
+  EXPECT_EQ(s.strategy.fired_clear, 2);
+  EXPECT_EQ(s.strategy.fired_spin, 2);
+  EXPECT_EQ(s.strategy.fired_wait, 1);
+  EXPECT_EQ(s.strategy.fired_backup, 1);
+  EXPECT_EQ(s.strategy.rung_failures, 0);
+  EXPECT_EQ(s.strategy.gave_up, 1);
+  EXPECT_EQ(s.strategy.retries, 6);
+  EXPECT_EQ(s.strategy.base_step, -2);  // waiting for a reward
+  // The trial's result carries the counts.
+  const TrialResult r = run_trial(model, c, s, s.step);
+  EXPECT_EQ(r.rungs, (std::array<long long, 4>{2, 2, 1, 1}));
+  EXPECT_EQ(r.gave_up, 1);
 }
 
-TEST(ProgressRecovery, ProgressResetsTheBaselineAndTheLadder) {
+// After 250 held steps: the clear (step 100) and the spin (steps 201-216) are over, a wait is
+// next. Then a move of 6 u (> 5 u) from the baseline: progress, at the next step.
+ForagerState moved_after_a_spin(const ForagerModel& model, Condition c, long long& moved_at) {
+  ForagerState s = open_start(model, 0.0, 2);
+  for (int k = 0; k < 250; ++k) model.step(c, s);
+  EXPECT_EQ(s.strategy.action, 0);
+  EXPECT_EQ(s.strategy.rung, 2);
+  s.position.x += 6.0;
+  moved_at = s.step;
+  model.step(c, s);
+  return s;
+}
+
+// The step the next rung starts and its action.
+std::pair<long long, long long> next_rung(const ForagerModel& model, Condition c,
+                                          ForagerState& s) {
+  for (int k = 0; k < 300; ++k) {
+    const ForagerState before = s;
+    model.step(c, s);
+    if (const int r = started(before, s)) return {s.step - 1, r};
+  }
+  return {-1, 0};
+}
+
+TEST(ProgressRecovery, ProgressResetsTheBaselineNotTheRoundRobin) {
   const ForagerModel model(held_still());
   const Condition c = testing::condition("progress+recovery");
-  ForagerState s = open_start(model, 0.0, 2);
-  for (int k = 0; k < 150; ++k) model.step(c, s);  // the spin (steps 100-115) is over
-  ASSERT_EQ(s.strategy.action, 0);
-  ASSERT_EQ(s.strategy.rung, 1);  // a wait would be next
-  // Moved 6 u (> 5 u) from the baseline: progress, at the next step.
-  s.position.x += 6.0;
-  const long long moved_at = s.step;
-  model.step(c, s);
-  EXPECT_EQ(s.strategy.rung, 0);
+  long long moved_at = 0;
+  ForagerState s = moved_after_a_spin(model, c, moved_at);
+  EXPECT_EQ(s.strategy.rung, 2) << "Nav2's RoundRobin is not reset by progress";
   EXPECT_EQ(s.strategy.base_step, moved_at);
   EXPECT_EQ(bits(s.strategy.base_x), bits(s.position.x));
-  long long first = -1;
-  for (int k = 0; k < 300 && first < 0; ++k) {
-    model.step(c, s);
-    if (s.strategy.action != 0) first = s.step - 1;
-  }
+  const auto [first, action] = next_rung(model, c, s);
   EXPECT_EQ(first, moved_at + 100);  // the allowance counted from the progress
-  EXPECT_EQ(s.strategy.action, 1);   // and the ladder from its first rung: a spin
+  EXPECT_EQ(action, 3);              // and the round robin goes on: a wait
+}
+
+TEST(ProgressRecovery, WithResetOnProgressMoveBasesLadderStartsAgain) {
+  Scenario sc = held_still();
+  sc.strategies.progress_recovery.reset_on_progress = true;
+  const ForagerModel model(sc);
+  const Condition c = testing::condition("progress+recovery");
+  long long moved_at = 0;
+  ForagerState s = moved_after_a_spin(model, c, moved_at);
+  EXPECT_EQ(s.strategy.rung, 0);
+  const auto [first, action] = next_rung(model, c, s);
+  EXPECT_EQ(first, moved_at + 100);
+  EXPECT_EQ(action, 1);  // the ladder from its first rung
+}
+
+TEST(ProgressRecovery, ABackUpIntoAWallFailsAndTheNextRungRunsAtOnce) {
+  Scenario sc = held_still();
+  sc.body.k_theta = 0.0;  // nor turned by its motors: it keeps its back to the wall
+  const ForagerModel model(sc);
+  const Condition c = testing::condition("progress+recovery");
+  // Facing away from the left wall, 0.2 u from touching it: a back-up is blocked at once.
+  double x = -1, y = -1;
+  for (double v = 10.0; v < 90.0 && y < 0; v += 1.0) {
+    for (double u = 0.0; u < 20.0; u += 0.05) {
+      if (model.is_free({u, v}, 0.0)) {
+        if (model.is_free({u + 6.0, v}, 0.0)) {
+          x = u + 0.2;
+          y = v;
+        }
+        break;
+      }
+    }
+  }
+  ASSERT_GE(y, 0.0) << "no place with its back to a wall";
+  ForagerState s = model.make_state({x, y}, 0.0, 4);
+  s.strategy.rung = 3;  // the back-up is next
+  long long backup_steps = 0, start = -1;
+  for (int k = 0; k < 200; ++k) {
+    model.step(c, s);
+    if (s.strategy.action == 4) {
+      ++backup_steps;
+      if (start < 0) start = s.step - 1;
+    }
+  }
+  EXPECT_EQ(start, 100);
+  EXPECT_EQ(s.strategy.fired_backup, 1);
+  EXPECT_EQ(s.strategy.rung_failures, 1);
+  EXPECT_LT(backup_steps, 10) << "stopped long before its 60 steps";
+  EXPECT_EQ(s.strategy.fired_clear, 1) << "the round robin's next rung, at once";
+  EXPECT_EQ(s.strategy.retries, 1) << "the failed rung is no retry; the clear is";
+}
+
+TEST(ProgressRandomTurn, AfterTheAllowanceATurnInPlaceThenAStraightDrive) {
+  const ForagerModel model(held_still());
+  const StrategyParams::ProgressRandomTurn& p = model.scenario().strategies.progress_random_turn;
+  ASSERT_EQ(p.time, 10.0);
+  const Condition c = testing::condition("progress+random-turn");
+  ForagerState s = open_start(model, 0.3, 5);
+  for (int k = 0; k < 100; ++k) {
+    model.step(c, s);
+    EXPECT_EQ(s.strategy.action, 0) << k;
+  }
+  model.step(c, s);  // step 100: the allowance is over, the turn starts
+  ASSERT_EQ(s.strategy.fired_spin, 1);
+  const long long n = s.strategy.action == 1 ? s.strategy.action_left + 1 : 1;
+  const double angle = s.strategy.turn_step * static_cast<double>(n);
+  EXPECT_GE(angle, -std::numbers::pi);
+  EXPECT_LT(angle, std::numbers::pi);
+  EXPECT_EQ(n, std::max<long long>(1, std::llround(std::abs(angle) / 0.1)));  // 1 rad/s
+  double turned = s.turn;
+  for (long long k = 1; k < n; ++k) {
+    const ForagerState before = s;
+    model.step(c, s);
+    EXPECT_EQ(s.position.x, before.position.x);  // in place
+    turned += s.turn;
+  }
+  EXPECT_NEAR(turned, angle, 1e-12);
+  ASSERT_EQ(s.strategy.action, 2);
+  // The drive: 5 s at 4.8 u/s, straight ahead (0.48 u a step, or less against a barrier).
+  for (int k = 0; k < 50; ++k) {
+    const ForagerState before = s;
+    model.step(c, s);
+    EXPECT_EQ(s.turn, 0.0) << k;
+    const double dx = s.position.x - before.position.x, dy = s.position.y - before.position.y;
+    EXPECT_LE(std::hypot(dx, dy), 0.48 + 1e-12) << k;
+    EXPECT_GE(dx * before.heading_dir.x + dy * before.heading_dir.y, 0.0) << k;
+  }
+  EXPECT_EQ(s.strategy.action, 0);
+  EXPECT_EQ(s.strategy.base_step, -1);  // a new baseline next
+}
+
+TEST(ProgressRandomTurn, TheTurnsAreUniform) {
+  // An allowance and a drive of one step each: a recovery every few steps. 2,000 turns into 10
+  // bins of [−π, π): χ² with 9 degrees of freedom below 27.88 (p = 0.001).
+  Scenario sc = held_still();
+  sc.strategies.progress_random_turn.time = sc.dt;
+  sc.strategies.progress_random_turn.drive_time = sc.dt;
+  const ForagerModel model(sc);
+  const Condition c = testing::condition("progress+random-turn");
+  ForagerState s = open_start(model, 0.0, 6);
+  std::vector<int> bins(10, 0);
+  int draws = 0;
+  while (draws < 2000) {
+    const long long before = s.strategy.fired_spin;
+    model.step(c, s);
+    if (s.strategy.fired_spin == before) continue;
+    const long long n = s.strategy.action == 1 ? s.strategy.action_left + 1 : 1;
+    const double angle = s.strategy.turn_step * static_cast<double>(n);
+    const int bin = static_cast<int>((angle + std::numbers::pi) / (2 * std::numbers::pi) * 10);
+    ASSERT_GE(bin, 0);
+    ASSERT_LT(bin, 10);
+    ++bins[static_cast<std::size_t>(bin)];
+    ++draws;
+  }
+  double chi2 = 0;
+  for (int b : bins) chi2 += (b - 200.0) * (b - 200.0) / 200.0;
+  EXPECT_LT(chi2, 27.88);
 }
 
 TEST(ProgressRecovery, ABodyThatKeepsMovingIsNeverRecovered) {

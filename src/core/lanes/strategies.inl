@@ -167,14 +167,16 @@ template <int W>
 /// The drive's strategies, before the heading and the move of stage 4 (`speed` [u/s] and `turn`
 /// [rad] are the motors'; x0, y0 the pose at the step's start).
 ///
-/// Progress-recovery (ROS 2 Nav2: nav2_controller/plugins/simple_progress_checker.cpp and the
-/// round-robin recovery of nav2_bt_navigator's navigate_to_pose_w_replanning_and_recovery.xml;
-/// ROS 1 move_base's oscillation check, move_base/src/move_base.cpp, is the same translation
-/// test): moving more than `radius` from the baseline pose resets the baseline, its clock and
-/// the ladder; `time` seconds without doing so runs the next rung of the ladder (spin by
-/// spin_angle at spin_rate, wait, back up backup_length at backup_speed), overriding the motors
-/// while it runs, then the pose where it ends is the new baseline (the rung does not reset the
-/// ladder: one rung per failure, round robin, never aborting).
+/// Progress-recovery (ROS 2 Nav2: nav2_controller/plugins/simple_progress_checker.cpp, and the
+/// recovery of nav2_bt_navigator's navigate_to_pose_w_replanning_and_recovery.xml as
+/// nav2_behavior_tree's RecoveryNode and RoundRobin run it): moving more than `radius` from the
+/// baseline pose resets the baseline and its clock (and, with reset_on_progress, the round
+/// robin: move_base/src/move_base.cpp's rule); `time` seconds without doing so runs the round
+/// robin's next rung (clear: a step standing, as clearing the costmaps moves nothing; spin by
+/// spin_angle at spin_rate; wait; back up backup_length at backup_speed), overriding the motors
+/// while it runs; a blocked back-up fails and the next rung runs at once; a rung run to its end
+/// is a retry, after which the pose is the new baseline. After `retries` retries without a
+/// reward the checker gives up until the next reward (the RecoveryNode fails the navigation).
 ///
 /// Levy (Viswanathan et al. 1999, "Optimizing the success of random searches", Nature 401):
 /// once no reward has come for `time` seconds, a uniform reorientation (a turn uniform in
@@ -198,39 +200,121 @@ template <int W>
   const Int progress = condition.progress_recovery & active;
   if (O::any(progress)) {
     const StrategyParams::ProgressRecovery& p = sc.strategies.progress_recovery;
-    const Int take = progress & O::mask(st.base_step < 0);
-    st.base_x = O::select(take, x0, st.base_x);
-    st.base_y = O::select(take, y0, st.base_y);
-    st.base_step = O::select(take, k, st.base_step);
-    const Int idle = progress & O::mask(st.action == 0);
-    const Real dx = x0 - st.base_x, dy = y0 - st.base_y;
-    const Int moved = idle & O::mask(dx * dx + dy * dy > p.radius * p.radius);
-    st.base_x = O::select(moved, x0, st.base_x);
-    st.base_y = O::select(moved, y0, st.base_y);
-    st.base_step = O::select(moved, k, st.base_step);
-    st.rung = O::select(moved, O::splat_int(0), st.rung);
-    const Int stalled = idle & ~moved & O::mask(k - st.base_step >= strategy_steps(p.time, sc.dt));
+    const std::int64_t allowance = strategy_steps(p.time, sc.dt);
     const std::int64_t spin_steps = strategy_steps(p.spin_angle / p.spin_rate, sc.dt);
     const std::int64_t wait_steps = strategy_steps(p.wait_time, sc.dt);
     const std::int64_t backup_steps = strategy_steps(p.backup_length / p.backup_speed, sc.dt);
-    const Int rung_steps = O::select(
-        O::mask(st.rung == 0), O::splat_int(spin_steps),
-        O::select(O::mask(st.rung == 1), O::splat_int(wait_steps), O::splat_int(backup_steps)));
-    st.action = O::select(stalled, st.rung + 1, st.action);
-    st.action_left = O::select(stalled, rung_steps, st.action_left);
-    st.rung = O::select(stalled, O::select(O::mask(st.rung == 2), O::splat_int(0), st.rung + 1),
-                        st.rung);
-    const Int acting = progress & O::mask(st.action != 0);
+    // Starts the round robin's current rung in the lanes of `m` and moves the round robin on
+    // (Nav2's RoundRobin goes on from the next behaviour whether this one succeeds or fails).
+    auto start_rung = [&](Int m) {
+      const Int r = st.rung;
+      const Int steps = O::select(
+          O::mask(r == 0), O::splat_int(1),
+          O::select(O::mask(r == 1), O::splat_int(spin_steps),
+                    O::select(O::mask(r == 2), O::splat_int(wait_steps),
+                              O::splat_int(backup_steps))));
+      st.action = O::select(m, r + 1, st.action);
+      st.action_left = O::select(m, steps, st.action_left);
+      st.fired_clear = O::select(m & O::mask(r == 0), st.fired_clear + 1, st.fired_clear);
+      st.fired_spin = O::select(m & O::mask(r == 1), st.fired_spin + 1, st.fired_spin);
+      st.fired_wait = O::select(m & O::mask(r == 2), st.fired_wait + 1, st.fired_wait);
+      st.fired_backup = O::select(m & O::mask(r == 3), st.fired_backup + 1, st.fired_backup);
+      st.last_x = O::select(m, x0, st.last_x);
+      st.last_y = O::select(m, y0, st.last_y);
+      st.rung = O::select(m, O::select(O::mask(r == 3), O::splat_int(0), r + 1), st.rung);
+    };
+    // A reward is the goal reached (the RecoveryNode's first child succeeds): its retries start
+    // again, and a checker that had given up watches again.
+    const Int fed = progress & O::mask(s.taste > 0.0);
+    st.retries = O::select(fed, O::splat_int(0), st.retries);
+    st.base_step = O::select(fed & O::mask(st.base_step == -2), O::splat_int(-1), st.base_step);
+    const Int take = progress & O::mask(st.base_step == -1);
+    st.base_x = O::select(take, x0, st.base_x);
+    st.base_y = O::select(take, y0, st.base_y);
+    st.base_step = O::select(take, k, st.base_step);
+    const Int watching = progress & O::mask(st.action == 0) & O::mask(st.base_step >= 0);
+    const Real dx = x0 - st.base_x, dy = y0 - st.base_y;
+    const Int moved = watching & O::mask(dx * dx + dy * dy > p.radius * p.radius);
+    st.base_x = O::select(moved, x0, st.base_x);
+    st.base_y = O::select(moved, y0, st.base_y);
+    st.base_step = O::select(moved, k, st.base_step);
+    if (p.reset_on_progress) st.rung = O::select(moved, O::splat_int(0), st.rung);
+    const Int stalled = watching & ~moved & O::mask(k - st.base_step >= allowance);
+    // Retries used up: Nav2's navigation aborts; here the checker waits for the next reward.
+    const Int exhausted = stalled & O::mask(st.retries >= static_cast<std::int64_t>(p.retries));
+    st.gave_up = O::select(exhausted, st.gave_up + 1, st.gave_up);
+    st.base_step = O::select(exhausted, O::splat_int(-2), st.base_step);
+    start_rung(stalled & ~exhausted);
+    Int acting = progress & O::mask(st.action != 0);
     if (O::any(acting)) {
+      // A back-up that moved the body less than half its step since the last one is blocked
+      // (a wall behind): it fails, as Nav2's BackUp reports a collision ahead, and the round
+      // robin runs the next rung at once.
+      const Int backing = acting & O::mask(st.action == 4);
+      const Real bx = x0 - st.last_x, by = y0 - st.last_y;
+      const double half_step = 0.5 * p.backup_speed * sc.dt;
+      const Int blocked = backing & O::mask(st.action_left != backup_steps) &
+                          O::mask(bx * bx + by * by < half_step * half_step);
+      st.last_x = O::select(backing, x0, st.last_x);
+      st.last_y = O::select(backing, y0, st.last_y);
+      st.rung_failures = O::select(blocked, st.rung_failures + 1, st.rung_failures);
+      start_rung(blocked);
       const double spin_turn = p.spin_angle / static_cast<double>(spin_steps);
-      speed = O::select(acting & O::mask(st.action == 3), O::splat(-p.backup_speed),
+      speed = O::select(acting & O::mask(st.action == 4), O::splat(-p.backup_speed),
                         O::select(acting, O::splat(0.0), speed));
-      turn = O::select(acting & O::mask(st.action == 1), O::splat(spin_turn),
+      turn = O::select(acting & O::mask(st.action == 2), O::splat(spin_turn),
                        O::select(acting, O::splat(0.0), turn));
       st.action_left = O::select(acting, st.action_left - 1, st.action_left);
+      // A rung run to its end succeeded: one retry used, and the checker starts afresh.
       const Int done = acting & O::mask(st.action_left == 0);
       st.action = O::select(done, O::splat_int(0), st.action);
       st.base_step = O::select(done, O::splat_int(-1), st.base_step);
+      st.retries = O::select(done, st.retries + 1, st.retries);
+    }
+  }
+  const Int random_turn = condition.progress_random_turn & active;
+  if (O::any(random_turn)) {
+    const StrategyParams::ProgressRandomTurn& p = sc.strategies.progress_random_turn;
+    const Int take = random_turn & O::mask(st.base_step == -1);
+    st.base_x = O::select(take, x0, st.base_x);
+    st.base_y = O::select(take, y0, st.base_y);
+    st.base_step = O::select(take, k, st.base_step);
+    const Int watching = random_turn & O::mask(st.action == 0);
+    const Real dx = x0 - st.base_x, dy = y0 - st.base_y;
+    const Int moved = watching & O::mask(dx * dx + dy * dy > p.radius * p.radius);
+    st.base_x = O::select(moved, x0, st.base_x);
+    st.base_y = O::select(moved, y0, st.base_y);
+    st.base_step = O::select(moved, k, st.base_step);
+    const Int stalled =
+        watching & ~moved & O::mask(k - st.base_step >= strategy_steps(p.time, sc.dt));
+    if (O::any(stalled)) {
+      // One draw from the lane's stream: the turn, uniform in [−π, π), made at turn_rate in
+      // whole steps (at least one).
+      constexpr double pi = std::numbers::pi;
+      Bits(&words)[4] = stream_words(s);
+      const Real angle = O::uniform(words, stalled, -pi, pi);
+      const Real size = O::select(O::mask(angle < 0.0), -angle, angle);
+      Int steps = strategy_trunc<W>(size / (p.turn_rate * sc.dt) + 0.5);
+      steps = O::select(O::mask(steps < 1), O::splat_int(1), steps);
+      st.turn_step = O::select(stalled, angle / O::to_real(steps), st.turn_step);
+      st.action = O::select(stalled, O::splat_int(1), st.action);
+      st.action_left = O::select(stalled, steps, st.action_left);
+      st.fired_spin = O::select(stalled, st.fired_spin + 1, st.fired_spin);
+    }
+    const Int acting = random_turn & O::mask(st.action != 0);
+    if (O::any(acting)) {
+      const Int turning = acting & O::mask(st.action == 1);
+      const Int driving = acting & O::mask(st.action == 2);
+      speed = O::select(driving, O::splat(p.speed), O::select(acting, O::splat(0.0), speed));
+      turn = O::select(turning, st.turn_step, O::select(acting, O::splat(0.0), turn));
+      st.action_left = O::select(acting, st.action_left - 1, st.action_left);
+      const Int turned = turning & O::mask(st.action_left == 0);
+      st.action = O::select(turned, O::splat_int(2), st.action);
+      st.action_left =
+          O::select(turned, O::splat_int(strategy_steps(p.drive_time, sc.dt)), st.action_left);
+      const Int driven = driving & O::mask(st.action_left == 0);
+      st.action = O::select(driven, O::splat_int(0), st.action);
+      st.base_step = O::select(driven, O::splat_int(-1), st.base_step);
     }
   }
   const Int walk = condition.levy & active;
