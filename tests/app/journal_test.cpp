@@ -62,6 +62,34 @@ TEST(Journal, AppendedTrialsReadBackExactly) {
   EXPECT_FALSE(j.at(1, 2).has_value());
 }
 
+TEST(Journal, ProgressRecoverysRungCountsReadBackAndBadOnesAreRefused) {
+  const auto dir = scratch_dir("journal_rungs");
+  const auto path = dir / kJournalName;
+  const JournalHeader h = header();
+  TrialResult r = result_for(h, 0, 1, Failure::stasis);
+  r.rungs = {7, 6, 5, 4};
+  r.rung_failures = 2;
+  r.gave_up = 1;
+  {
+    JournalWriter w = JournalWriter::create(path, h);
+    w.append(0, 1, r);
+    w.append(1, 0, result_for(h, 1, 0, Failure::none));  // no counts: no keys
+  }
+  const std::string text = read_text(path);
+  EXPECT_NE(text.find("\"rungs\":[7,6,5,4],\"rung_failures\":2,\"gave_up\":1"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("rungs"), text.rfind("rungs")) << "only the trial with counts has them";
+  const JournalContents j = read_journal(path);
+  EXPECT_EQ(j.at(0, 1), r);
+  EXPECT_EQ(j.at(1, 0), result_for(h, 1, 0, Failure::none));
+  std::string bad = text;
+  bad.replace(bad.find("[7,6,5,4]"), 9, "[7,6,5]");
+  write_text(path, bad);
+  EXPECT_NE(error_of(path).find("'rungs': expected an array of 4 counts"), std::string::npos)
+      << error_of(path);
+}
+
 TEST(Journal, AppendsReachTheDiskAtMostASyncIntervalApart) {
   const auto dir = scratch_dir("journal_sync");
   const auto path = dir / kJournalName;

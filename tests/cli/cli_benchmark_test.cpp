@@ -151,6 +151,51 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
   EXPECT_EQ(comparable(out / "benchmark.json"), comparable(again / "benchmark.json"));
 }
 
+TEST_F(CliBenchmark, FailuresGivesTheCauseOfEveryFailedTrialFromItsTrace) {
+  const auto out = dir_ / "bench";
+  const auto r = run_cli({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "4",
+                          "--max-steps", "30000", "--conditions",
+                          "reactive,progress+recovery,stasis+cyclic", "--seed", "2", "--threads",
+                          "2", "--failures", "--out", out.string()},
+                         dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Why trials failed"), std::string::npos) << r.out;
+  const json b = json::parse(read_text(out / "benchmark.json"));
+  const json f = json::parse(read_text(out / "failures.json"));
+  EXPECT_EQ(f["unstuck_benchmark_failures"], 1);
+  EXPECT_EQ(f["window_steps"], 20000);
+  ASSERT_EQ(f["conditions"].size(), 3u);
+  for (std::size_t c = 0; c < 3; ++c) {
+    const json& row = b["rows"][c];
+    const json& cause = f["conditions"][c];
+    EXPECT_EQ(cause["condition"], row["condition"]);
+    const int failed = row["trials"].get<int>() - row["found_all"].get<int>() -
+                       row["numerical"].get<int>();
+    EXPECT_EQ(cause["failed"], failed) << cause.dump();
+    EXPECT_EQ(cause["pinned"].get<int>() + cause["sliding"].get<int>() +
+                  cause["orbiting"].get<int>() + cause["roaming"].get<int>(),
+              failed)
+        << cause.dump();
+    EXPECT_LE(cause["ended_touching"].get<int>(), failed);
+  }
+  // The reactive agent in a maze fails, and with no strategy runs no rung.
+  EXPECT_GT(f["conditions"][0]["failed"].get<int>(), 0);
+  EXPECT_EQ(f["conditions"][0]["rungs_per_failed_trial"]["spin"], 0.0);
+  // progress+recovery's rungs over its failed trials are at most those over all its trials.
+  const json& pr = f["conditions"][1];
+  const json& all = b["recoveries"][0];
+  EXPECT_EQ(all["condition"], "progress+recovery");
+  EXPECT_LE(pr["rungs_per_failed_trial"]["spin"].get<double>() * pr["failed"].get<double>(),
+            all["spin"].get<double>());
+  // Without the flag there is no failures.json, and a run into the directory removes it.
+  const auto plain = run_cli({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "1",
+                              "--max-steps", "3000", "--conditions", "reactive", "--out",
+                              out.string()},
+                             dir_);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "failures.json"));
+}
+
 TEST_F(CliBenchmark, SigintStopsItAndResumeFinishesTheSameBenchmark) {
   auto args = [](const std::filesystem::path& out) {
     return std::vector<std::string>{

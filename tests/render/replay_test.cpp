@@ -37,8 +37,9 @@ TEST(FindMarks, MealsGateCrossingsAndRungsAtTheirSteps) {
   for (long long k = 20; k < 30; ++k) t.samples[k].gate = 0.5f;
   t.samples[40].gate = 0.39f;
   t.condition = "progress+recovery";
-  for (long long k = 50; k < 55; ++k) t.samples[k].action = 1;
-  for (long long k = 55; k < 60; ++k) t.samples[k].action = 2;
+  // progress+recovery's actions: 1 clear, 2 spin, 3 wait, 4 back up.
+  for (long long k = 50; k < 55; ++k) t.samples[k].action = 2;
+  for (long long k = 55; k < 60; ++k) t.samples[k].action = 3;
   t.marks.push_back({ReplayMark::Kind::verdict, 99, "failure: cycle"});
   find_marks(t, w_max);
   std::vector<std::pair<long long, std::string>> got;
