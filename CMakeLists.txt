@@ -10,6 +10,9 @@ option(UNSTUCK_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OF
 # package (pyproject.toml) turns it off and UNSTUCK_BUILD_PYTHON on: its wheel needs none of them.
 option(UNSTUCK_BUILD_CLI "Build the unstuck command, its file formats and its figures" ON)
 option(UNSTUCK_BUILD_PYTHON "Build the Python extension of the unstuck package (src/python)" OFF)
+# The live page (`unstuck view --live`): the core compiled to WebAssembly by Emscripten (em++,
+# Debian's emscripten package) and embedded into the CLI. Off: `view --live` says how to get it.
+option(UNSTUCK_WASM "Build the live page's WebAssembly module (needs em++) into unstuck view --live" OFF)
 if(NOT UNSTUCK_BUILD_CLI AND (UNSTUCK_BUILD_TESTS OR UNSTUCK_BUILD_BENCH OR UNSTUCK_BUILD_FUZZ))
   message(FATAL_ERROR "the tests, benchmarks and fuzzers need UNSTUCK_BUILD_CLI=ON")
 endif()
@@ -201,6 +204,8 @@ add_library(unstuck_render STATIC
 target_include_directories(unstuck_render PUBLIC src/render)
 # Replays (unstuck view): the page writer and its inline player script.
 target_sources(unstuck_render PRIVATE src/render/replay.cpp src/render/replay_player.cpp)
+# The live page (unstuck view --live): its writer and its script, around the embedded module.
+target_sources(unstuck_render PRIVATE src/render/live_page.cpp src/render/live_player.cpp)
 if(UNSTUCK_SANITIZE)
   # figure.cpp's LeakSanitizer suppressions (Fontconfig's process-lifetime caches) in every
   # binary that links the renderer, whether or not it calls into figure.cpp itself.
@@ -215,6 +220,42 @@ target_link_libraries(unstuck PRIVATE unstuck_io CLI11::CLI11)
 target_sources(unstuck PRIVATE src/cli/figures.cpp)
 target_sources(unstuck PRIVATE src/cli/view.cpp)
 target_link_libraries(unstuck PRIVATE unstuck_render)
+# The live page's module (src/wasm): with UNSTUCK_WASM, a project of its own built with
+# Emscripten's toolchain (its objects rebuilt as they change, ccache applying if the launcher is
+# set), then its JavaScript embedded into the CLI as a generated source; without it, a
+# definition that returns null, and `view --live` exits 2 saying how to build it.
+if(UNSTUCK_WASM)
+  find_program(UNSTUCK_EMCMAKE emcmake REQUIRED)
+  include(ExternalProject)
+  set(UNSTUCK_WASM_DIR ${CMAKE_CURRENT_BINARY_DIR}/wasm)
+  set(UNSTUCK_WASM_JS ${UNSTUCK_WASM_DIR}/unstuck_live.js)
+  # Emscripten's JavaScript optimizer needs acorn, which Debian ships in /usr/share/nodejs.
+  set(UNSTUCK_EM_ENV ${CMAKE_COMMAND} -E env NODE_PATH=/usr/share/nodejs)
+  set(UNSTUCK_WASM_LAUNCHER "")
+  if(CMAKE_CXX_COMPILER_LAUNCHER)
+    set(UNSTUCK_WASM_LAUNCHER -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
+  endif()
+  ExternalProject_Add(unstuck_wasm
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/wasm
+    BINARY_DIR ${UNSTUCK_WASM_DIR}
+    CONFIGURE_COMMAND ${UNSTUCK_EM_ENV} ${UNSTUCK_EMCMAKE} ${CMAKE_COMMAND}
+      -S ${CMAKE_CURRENT_SOURCE_DIR}/src/wasm -B ${UNSTUCK_WASM_DIR} -G ${CMAKE_GENERATOR}
+      -DCMAKE_BUILD_TYPE=Release ${UNSTUCK_WASM_LAUNCHER}
+    BUILD_COMMAND ${UNSTUCK_EM_ENV} ${CMAKE_COMMAND} --build ${UNSTUCK_WASM_DIR}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    BUILD_BYPRODUCTS ${UNSTUCK_WASM_JS}
+    USES_TERMINAL_BUILD ON)
+  set(UNSTUCK_LIVE_MODULE_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/live_module.cpp)
+  add_custom_command(OUTPUT ${UNSTUCK_LIVE_MODULE_CPP}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${UNSTUCK_WASM_JS} -DOUTPUT=${UNSTUCK_LIVE_MODULE_CPP}
+            -DFUNCTION=live_module_js -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${UNSTUCK_WASM_JS} unstuck_wasm ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+    COMMENT "Embedding the live page's WebAssembly module")
+  target_sources(unstuck_render PRIVATE ${UNSTUCK_LIVE_MODULE_CPP})
+else()
+  target_sources(unstuck_render PRIVATE src/render/live_module_none.cpp)
+endif()
 endif()  # UNSTUCK_BUILD_CLI
 
 # The package: `cmake --install BUILD --prefix P` puts the headers, the two core libraries, the

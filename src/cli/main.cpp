@@ -327,6 +327,11 @@ int main(int argc, char** argv) {
   view_cmd->add_option("--max-steps", view_opts.max_steps, "Step limit")
       ->check(CLI::Range(1LL, 1000000000000LL));
   view_cmd->add_option("--out", view_opts.out, "The page to write, FILE.html")->required();
+  view_cmd->add_flag("--live", view_opts.live,
+                     "A live page instead: the simulation runs in the browser (WebAssembly), "
+                     "starting from --condition, --seed, --trial, --starts, --scenario, --set "
+                     "and --max-steps, each changeable in the page (needs a build with "
+                     "-DUNSTUCK_WASM=ON)");
 
   try {
     app.parse(argc, argv);

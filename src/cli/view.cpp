@@ -11,6 +11,8 @@
 #include "commands.hpp"
 #include "experiment_options.hpp"
 #include "figure_set.hpp"
+#include "live_module.hpp"
+#include "live_page.hpp"
 #include "number_text.hpp"
 #include "path_record.hpp"
 #include "replay.hpp"
@@ -75,6 +77,58 @@ render::ReplayTrial from_trace(const ViewOptions& opt, const Scenario& sc,
   return t;
 }
 
+// `view --live`: the page that runs the trial in the browser, its module embedded.
+int live_view(const ViewOptions& opt) {
+  const char* module = render::live_module_js();
+  if (module == nullptr)
+    throw InvalidInput(
+        "--live: this unstuck was built without the live page's WebAssembly module (configure "
+        "with -DUNSTUCK_WASM=ON, which needs Emscripten's em++: apt-get install emscripten; "
+        "docs/viewer.md)");
+  if (!opt.trace.empty())
+    throw InvalidInput("--live: a live page runs a trial, not a trace (give --condition NAME, "
+                       "or no trace)");
+  if (!opt.compare.empty())
+    throw InvalidInput("--live: a live page runs one condition at a time (give --condition "
+                       "NAME, not --compare)");
+  check_out(opt.out);
+  const std::string condition = opt.condition.empty() ? "stasis+cyclic" : opt.condition;
+  condition_or_throw(condition, "--condition");
+  bool shared = false;
+  if (!opt.starts.empty()) {
+    const auto s = parse_starts(opt.starts);
+    if (!s)
+      throw InvalidInput("--starts: unknown start mode '" + opt.starts +
+                         "' (expected independent or shared)");
+    shared = *s == Starts::shared;
+  }
+  // The scenario and the settings are checked here as `unstuck run` checks them; the page
+  // applies the same settings to the same text with the same reader.
+  render::LivePage page;
+  Scenario base = paper_scenario();
+  if (!opt.scenario.empty()) {
+    base = load_scenario(opt.scenario);
+    page.scenario_toml = scenario_to_toml(base);
+    page.scenario_flag = " --scenario " + shell_quote(opt.scenario);
+  }
+  const ForagerModel model(apply_settings(base, opt.settings));
+  page.scenario_label = opt.scenario.empty() ? std::string("built-in (paper)") : opt.scenario;
+  page.settings = opt.settings;
+  page.condition = condition;
+  page.seed = std::to_string(opt.seed);
+  page.trial = opt.trial;
+  page.shared = shared;
+  page.max_steps = opt.max_steps;
+  page.command = opt.command_line;
+  page.title = "unstuck live: the forager in the browser";
+  const std::string html = render::live_html(page, module);
+  write_file_atomically(opt.out, html);
+  std::cout << "live page: " << opt.out << " (" << condition << ", seed " << opt.seed
+            << ", trial " << opt.trial << "; "
+            << with_commas(static_cast<long long>(html.size())) << " bytes)\n";
+  return 0;
+}
+
 }  // namespace
 
 void write_replay_page(const ForagerModel& model, render::ReplayTrial trial,
@@ -116,6 +170,7 @@ void write_experiment_replays(const ForagerModel& model, const ExperimentResult&
 }
 
 int view(const ViewOptions& opt) {
+  if (opt.live) return live_view(opt);
   // Everything is checked before anything is run or written.
   const int sources =
       (opt.trace.empty() ? 0 : 1) + (opt.condition.empty() ? 0 : 1) + (opt.compare.empty() ? 0 : 1);
