@@ -7,11 +7,18 @@ cd "$(dirname "$0")/.."
 # python3, python3-venv and python3-dev build the Python package into a venv (below); its tests
 # include the sweeps' (Dask, SALib, pyarrow, pandas: the package's test extra) and the
 # calibration commands' (python tools/calibration.py).
-bash scripts/install-deps.sh chromium libxml2-utils python3 python3-venv python3-dev
+# The live page (`unstuck view --live`, docs/viewer.md) needs the core built to WebAssembly by
+# Emscripten (Debian's emscripten package): on unless UNSTUCK_WASM=OFF, and then its browser
+# tests (tests/python/test_live.py) fail rather than skip if anything is missing.
+wasm="${UNSTUCK_WASM:-ON}"
+extra=(chromium libxml2-utils python3 python3-venv python3-dev)
+[ "$wasm" = ON ] && extra+=(emscripten)
+bash scripts/install-deps.sh "${extra[@]}"
 export UNSTUCK_REQUIRE_CHROMIUM=1
+if [ "$wasm" = ON ]; then export UNSTUCK_REQUIRE_WASM=1; else unset UNSTUCK_REQUIRE_WASM; fi
 build="${UNSTUCK_BUILD_DIR:-build-test}"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUNSTUCK_WERROR=ON \
-  -DUNSTUCK_BUILD_TESTS=ON "$@" >/dev/null
+  -DUNSTUCK_BUILD_TESTS=ON -DUNSTUCK_WASM="$wasm" "$@" >/dev/null
 cmake --build "$build"
 ctest --test-dir "$build" --output-on-failure -j2
 

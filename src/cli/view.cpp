@@ -79,12 +79,6 @@ render::ReplayTrial from_trace(const ViewOptions& opt, const Scenario& sc,
 
 // `view --live`: the page that runs the trial in the browser, its module embedded.
 int live_view(const ViewOptions& opt) {
-  const char* module = render::live_module_js();
-  if (module == nullptr)
-    throw InvalidInput(
-        "--live: this unstuck was built without the live page's WebAssembly module (configure "
-        "with -DUNSTUCK_WASM=ON, which needs Emscripten's em++: apt-get install emscripten; "
-        "docs/viewer.md)");
   if (!opt.trace.empty())
     throw InvalidInput("--live: a live page runs a trial, not a trace (give --condition NAME, "
                        "or no trace)");
@@ -112,6 +106,13 @@ int live_view(const ViewOptions& opt) {
     page.scenario_flag = " --scenario " + shell_quote(opt.scenario);
   }
   const ForagerModel model(apply_settings(base, opt.settings));
+  // The flags are checked first, so that a build without the module names a bad one too.
+  const char* module = render::live_module_js();
+  if (module == nullptr)
+    throw InvalidInput(
+        "--live: this unstuck was built without the live page's WebAssembly module (configure "
+        "with -DUNSTUCK_WASM=ON, which needs Emscripten's em++: apt-get install emscripten; "
+        "docs/viewer.md)");
   page.scenario_label = opt.scenario.empty() ? std::string("built-in (paper)") : opt.scenario;
   page.settings = opt.settings;
   page.condition = condition;

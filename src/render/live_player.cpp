@@ -343,9 +343,11 @@ const char* live_player_script() {
     g.fillStyle = 'rgba(230,120,160,0.12)';
     g.fillRect(r0[0], r0[1], (S.start_region[2] - S.start_region[0]) * view.scale,
                (S.start_region[3] - S.start_region[1]) * view.scale);
-    patches().forEach(function (p) {
-      var c = px(p.x, p.y);
-      g.beginPath(); g.arc(c[0], c[1], Math.max(1, p.radius * view.scale), 0, 2 * Math.PI);
+    patches().forEach(function (p, i) {
+      // An eaten-up patch: dashed, at its first radius (the scenario's size).
+      var c = px(p.x, p.y), first = S.patches[i] ? S.patches[i][2] : 1;
+      var r = p.eaten ? S.radius_per_sqrt_size * Math.sqrt(first) : p.radius;
+      g.beginPath(); g.arc(c[0], c[1], Math.max(1, r * view.scale), 0, 2 * Math.PI);
       if (p.eaten) { g.setLineDash([3, 3]); g.strokeStyle = D.colours.patch; g.lineWidth = 1; g.stroke(); g.setLineDash([]); }
       else { g.fillStyle = D.colours.patch; g.globalAlpha = 0.55; g.fill(); g.globalAlpha = 1; }
     });
@@ -549,15 +551,43 @@ const char* live_player_script() {
     body: function () { return view.body; }
   };
 
+  // A link may name the trial and run it: #condition=NAME&seed=S&trial=K&starts=shared&steps=N
+  // (each optional). After running N steps the page puts the state's text (stateText()) in
+  // #live's data-state and, where the browser has window.dump (Firefox, with the preference
+  // browser.dom.window.dump.enabled), writes it to standard output: how Firefox is checked.
+  function fromHash() {
+    var h = {}, steps = 0;
+    location.hash.replace(/^#/, '').split('&').forEach(function (kv) {
+      var i = kv.indexOf('=');
+      if (i > 0) h[decodeURIComponent(kv.slice(0, i))] = decodeURIComponent(kv.slice(i + 1));
+    });
+    if (h.condition) cfg.condition = h.condition;
+    if (h.seed) cfg.seed = h.seed;
+    if (h.trial && /^[0-9]+$/.test(h.trial)) cfg.trial = Number(h.trial);
+    if (h.starts) cfg.shared = h.starts === 'shared';
+    if (h.steps && /^[0-9]+$/.test(h.steps)) {
+      steps = Number(h.steps);
+      cfg.maxSteps = Math.max(cfg.maxSteps, steps);
+    }
+    return steps;
+  }
+
   createUnstuckLive().then(function (module) {
     M = module;
     conditions = JSON.parse(M.UTF8ToString(M._unstuck_live_conditions()));
     build();
+    var steps = fromHash();
     if (!restart()) {
       root.dataset.ready = 'error';
       return;
     }
     layout();
+    if (steps > 0) {
+      window.unstuckLive.run(steps);
+      var text = window.unstuckLive.stateText();
+      root.dataset.state = text;
+      if (typeof window.dump === 'function') window.dump('unstuck-live-state: ' + text + '\n');
+    }
     draw();
     window.unstuckLive.ready = true;
     root.dataset.ready = '1';
