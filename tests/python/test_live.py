@@ -298,3 +298,44 @@ def test_controls_restart_the_run_and_edits_match_unstuck_run(chromium, live_pag
     same_state(live(page, "stateText()"), last_trace_row(unstuck_bin, words[2:]))
     assert page.errors == [] and page.requests == []
     page.close()
+
+
+FIREFOX_TRIALS = [
+    ("stasis+cyclic", 1, 96, 1_000_000),
+    ("random", 1, 0, 30_000),
+    ("reward-timeout", 1, 7, 30_000),
+]
+
+
+def test_firefox_final_state_equals_unstuck_run(live_page, unstuck_bin, tmp_path):
+    """Firefox ESR (Debian's firefox-esr, headless; Playwright cannot drive it, it needs its own
+    patched Firefox) opens the page with a #...&steps=N link, which runs the trial at load and
+    writes its state with window.dump (enabled in a fresh profile) to standard output."""
+    import signal
+    import urllib.parse
+
+    exe = shutil.which("firefox-esr") or shutil.which("firefox")
+    if not exe:
+        pytest.skip("no firefox-esr on PATH (apt-get install firefox-esr)")
+    profile = tmp_path / "profile"
+    profile.mkdir()
+    (profile / "user.js").write_text('user_pref("browser.dom.window.dump.enabled", true);\n')
+    for condition, seed, trial, steps in FIREFOX_TRIALS:
+        url = (live_page.as_uri() + "#" + urllib.parse.urlencode(
+            {"condition": condition, "seed": seed, "trial": trial, "steps": steps}))
+        p = subprocess.Popen([exe, "--headless", "--no-remote", "--profile", str(profile), url],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             start_new_session=True)
+        text = None
+        try:
+            for line in p.stdout:
+                if line.startswith(b"unstuck-live-state: "):
+                    text = line.decode().split(": ", 1)[1].strip()
+                    break
+        finally:
+            os.killpg(p.pid, signal.SIGTERM)
+            p.wait(timeout=30)
+        assert text is not None, f"Firefox gave no state for {condition}"
+        row = last_trace_row(unstuck_bin, ["--condition", condition, "--seed", seed,
+                                           "--trial", trial, "--max-steps", steps])
+        same_state(text, row)
