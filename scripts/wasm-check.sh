@@ -1,31 +1,26 @@
 #!/usr/bin/env bash
-# Builds the simulation core (src/core) to WebAssembly with Debian's Emscripten and checks that
-# trials end in the same state there (run by Node.js) as in `unstuck run`, bit for bit: the
-# groundwork of a live page (docs/viewer.md, "Not there yet"). Not part of CI.
-# Needs: apt-get install emscripten (Debian 12: 3.1.6, with Node.js and node-acorn), and a
-# native build's CLI (build/unstuck, or UNSTUCK_BIN). Output in build-wasm/ (UNSTUCK_WASM_DIR).
+# Builds the live page's WebAssembly module (src/wasm: the simulation core and the scenario
+# reader, with Debian's Emscripten) and checks under Node.js, with no browser, that trials end in
+# the same state there as in `unstuck run`, bit for bit (docs/viewer.md, "The live page"; the
+# browser tests, tests/python/test_live.py, check it in Chromium and Firefox).
+# Needs: apt-get install emscripten (Debian 12: 3.1.6, with Node.js and node-acorn) and
+# libtomlplusplus-dev, and a native build's CLI (build/unstuck, or UNSTUCK_BIN). The module's
+# build goes to build-wasm/ (UNSTUCK_WASM_DIR), rebuilt where its sources changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${UNSTUCK_BIN:-build/unstuck}"
 out="${UNSTUCK_WASM_DIR:-build-wasm}"
-command -v em++ >/dev/null || { echo "wasm-check: no em++ (apt-get install emscripten)" >&2; exit 2; }
+command -v emcmake >/dev/null || { echo "wasm-check: no emcmake (apt-get install emscripten)" >&2; exit 2; }
 [ -x "$bin" ] || { echo "wasm-check: no $bin (build the CLI first)" >&2; exit 2; }
-mkdir -p "$out"
-# The core but stats.cpp (Boost's distributions: the experiment's tests, not a trial) and the
-# x86 instruction-set files (a WebAssembly build has no native lanes; the portable copy is in).
-sources=()
-for f in src/core/*.cpp; do
-  case "$f" in src/core/stats.cpp | src/core/step_avx2.cpp | src/core/step_avx512.cpp) ;;
-    *) sources+=("$f") ;; esac
-done
 # Emscripten's JS optimizer needs acorn, which Debian ships in /usr/share/nodejs.
-NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH} em++ -std=c++20 -O2 -ffp-contract=off \
-  -include src/wasm/compat.hpp -Iinclude -Isrc/core "${sources[@]}" src/wasm/final_state.cpp \
-  -sSINGLE_FILE=1 -sALLOW_MEMORY_GROWTH=1 -o "$out/final_state.js"
-echo "built $out/final_state.js ($(wc -c <"$out/final_state.js") bytes, the wasm inside)"
+export NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH}
+[ -f "$out/build.ninja" ] || emcmake cmake -S src/wasm -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$out"
+module="$out/unstuck_live.js"
+echo "built $module ($(wc -c <"$module") bytes, the wasm inside)"
 status=0
 while read -r condition seed trial steps; do
-  wasm=$(node "$out/final_state.js" "$condition" "$seed" "$trial" "$steps")
+  wasm=$(node src/wasm/final_state.js "$module" "$condition" "$seed" "$trial" "$steps")
   native=$("$bin" run --condition "$condition" --seed "$seed" --trial "$trial" \
     --max-steps "$steps" --trace - 2>/dev/null | tail -n 1)
   if python3 - "$wasm" "$native" <<'PY'; then
