@@ -80,11 +80,13 @@ render::ReplayTrial from_trace(const ViewOptions& opt, const Scenario& sc,
 // `view --live`: the page that runs the trial in the browser, its module embedded.
 int live_view(const ViewOptions& opt) {
   if (!opt.trace.empty())
-    throw InvalidInput("--live: a live page runs a trial, not a trace (give --condition NAME, "
-                       "or no trace)");
+    throw InvalidInput(
+        "--live: a live page runs a trial, not a trace (give --condition NAME, "
+        "or no trace)");
   if (!opt.compare.empty())
-    throw InvalidInput("--live: a live page runs one condition at a time (give --condition "
-                       "NAME, not --compare)");
+    throw InvalidInput(
+        "--live: a live page runs one condition at a time (give --condition "
+        "NAME, not --compare)");
   check_out(opt.out);
   const std::string condition = opt.condition.empty() ? "stasis+cyclic" : opt.condition;
   condition_or_throw(condition, "--condition");
@@ -124,9 +126,8 @@ int live_view(const ViewOptions& opt) {
   page.title = "unstuck live: the forager in the browser";
   const std::string html = render::live_html(page, module);
   write_file_atomically(opt.out, html);
-  std::cout << "live page: " << opt.out << " (" << condition << ", seed " << opt.seed
-            << ", trial " << opt.trial << "; "
-            << with_commas(static_cast<long long>(html.size())) << " bytes)\n";
+  std::cout << "live page: " << opt.out << " (" << condition << ", seed " << opt.seed << ", trial "
+            << opt.trial << "; " << with_commas(static_cast<long long>(html.size())) << " bytes)\n";
   return 0;
 }
 

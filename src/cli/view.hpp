@@ -23,7 +23,7 @@ struct ViewOptions {
   std::string scenario;
   std::vector<std::string> settings;  ///< --set KEY=VALUE
   long long max_steps = 1'000'000;
-  std::string out;  ///< FILE.html
+  std::string out;    ///< FILE.html
   bool live = false;  ///< --live: the simulation in the page (render/live_page.hpp)
   std::string command_line;
   std::vector<std::string> given_flags;  ///< flags given, to refuse those a trace ignores

@@ -4,6 +4,8 @@
 
 namespace unstuck::render {
 
-const char* live_module_js() { return nullptr; }
+const char* live_module_js() {
+  return nullptr;
+}
 
 }  // namespace unstuck::render

@@ -101,7 +101,9 @@ std::string json_string(std::string_view s) {
   return o + "\"";
 }
 
-bool recurrence_level(Condition c) { return c.def().gate_recurrence; }
+bool recurrence_level(Condition c) {
+  return c.def().gate_recurrence;
+}
 
 void fill_state(Live& l) {
   double* o = l.state_out;
@@ -179,7 +181,8 @@ EMSCRIPTEN_KEEPALIVE int unstuck_live_start(const char* condition, const char* s
                          "'");
     if (trial < 0) throw InvalidInput("--trial: expected 0 or more");
     l.condition = *c;
-    l.state = make_trial_state(*l.model, s, *c, trial, shared ? Starts::shared : Starts::independent);
+    l.state =
+        make_trial_state(*l.model, s, *c, trial, shared ? Starts::shared : Starts::independent);
     l.classifier = std::make_unique<FailureClassifier>(l.scenario->classify);
     l.record.clear();
     fill_state(l);
@@ -201,20 +204,23 @@ EMSCRIPTEN_KEEPALIVE double unstuck_live_advance(double steps) {
   const bool r = recurrence_level(*l.condition);
   l.record.reserve(static_cast<std::size_t>(std::min<long long>(n, 1 << 20)) * kLiveRecordFields);
   std::vector<double>& rec = l.record;
-  advance_trial(*l.model, *l.condition, s, from + n, *l.classifier,
-                [&rec, r](const ForagerState& x) {
-                  rec.insert(rec.end(), {static_cast<double>(x.step), x.position.x, x.position.y,
-                                         x.heading, x.stasis.level(),
-                                         r ? x.recurrence.level() : x.cycle.level(), x.gate,
-                                         x.taste, static_cast<double>(x.patches_left)});
-                });
+  advance_trial(
+      *l.model, *l.condition, s, from + n, *l.classifier, [&rec, r](const ForagerState& x) {
+        rec.insert(rec.end(), {static_cast<double>(x.step), x.position.x, x.position.y, x.heading,
+                               x.stasis.level(), r ? x.recurrence.level() : x.cycle.level(), x.gate,
+                               x.taste, static_cast<double>(x.patches_left)});
+      });
   fill_state(l);
   return static_cast<double>(s.step - from);
 }
 
-EMSCRIPTEN_KEEPALIVE const double* unstuck_live_state() { return live().state_out; }
+EMSCRIPTEN_KEEPALIVE const double* unstuck_live_state() {
+  return live().state_out;
+}
 
-EMSCRIPTEN_KEEPALIVE const double* unstuck_live_record() { return live().record.data(); }
+EMSCRIPTEN_KEEPALIVE const double* unstuck_live_record() {
+  return live().record.data();
+}
 
 EMSCRIPTEN_KEEPALIVE int unstuck_live_record_count() {
   return static_cast<int>(live().record.size() / kLiveRecordFields);
@@ -230,8 +236,8 @@ EMSCRIPTEN_KEEPALIVE const double* unstuck_live_patches() {
   l.patches.clear();
   if (l.state) {
     for (const PatchState& p : l.state->patches)
-      l.patches.insert(l.patches.end(), {p.center.x, p.center.y, p.size, p.radius,
-                                         p.eaten ? 1.0 : 0.0});
+      l.patches.insert(l.patches.end(),
+                       {p.center.x, p.center.y, p.size, p.radius, p.eaten ? 1.0 : 0.0});
   }
   return l.patches.data();
 }
@@ -289,6 +295,8 @@ EMSCRIPTEN_KEEPALIVE const char* unstuck_live_conditions() {
   return l.text.c_str();
 }
 
-EMSCRIPTEN_KEEPALIVE const char* unstuck_live_error() { return live().error.c_str(); }
+EMSCRIPTEN_KEEPALIVE const char* unstuck_live_error() {
+  return live().error.c_str();
+}
 
 }  // extern "C"
