@@ -248,7 +248,7 @@ const char* live_player_script() {
     });
     ui.trial.addEventListener('change', function () {
       var before = cfg.trial, v = Number(ui.trial.value);
-      if (!(v >= 0 && Math.floor(v) === v)) { lastError = '--trial: expected 0 or more'; showError(); syncInputs(); return; }
+      if (!(v >= 0 && v <= 1e9 && Math.floor(v) === v)) { lastError = '--trial: expected a whole number from 0 to 1000000000'; showError(); syncInputs(); return; }
       cfg.trial = v;
       if (!restart()) { cfg.trial = before; syncInputs(); }
     });
@@ -375,7 +375,7 @@ const char* live_player_script() {
     g.beginPath(); g.moveTo(c[0], c[1]); g.lineTo(c[0] + hx * rr, c[1] + hy * rr); g.stroke();
     g.strokeStyle = '#000';
     g.beginPath(); g.moveTo(c[0] + hx * rr, c[1] + hy * rr); g.lineTo(c[0] + hx * rr * 1.8, c[1] + hy * rr * 1.8); g.stroke();
-    view.body = [c[0], c[1], rr];
+    view.body = [c[0], c[1], rr, s.heading];
     drawTimeline(s);
     var t = s.step * S.dt;
     ui.status.textContent = 'step ' + s.step.toLocaleString('en') + ' (t = ' + t.toFixed(1) +
@@ -546,7 +546,8 @@ const char* live_player_script() {
     pause: function () { setPlaying(false); },
     playing: function () { return playing; },
     setSpeed: function (v) { speed = v; syncInputs(); },
-    // Where the page draws things, in canvas pixels (for clicking and dragging).
+    // Where the page draws things, in canvas pixels (for clicking and dragging); body():
+    // centre x, y, radius and the heading drawn.
     toCanvas: function (x, y) { return px(x, y); },
     body: function () { return view.body; }
   };

@@ -33,6 +33,8 @@
 //       The last bad input's message, as the CLI prints it.
 #include <emscripten/emscripten.h>
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -175,11 +177,14 @@ EMSCRIPTEN_KEEPALIVE int unstuck_live_start(const char* condition, const char* s
     if (!c) throw InvalidInput(std::string("--condition: unknown condition '") + condition + "'");
     const std::string seed_text = seed == nullptr ? "" : seed;
     char* end = nullptr;
+    errno = 0;
     const unsigned long long s = std::strtoull(seed_text.c_str(), &end, 10);
-    if (seed_text.empty() || seed_text[0] == '-' || end == nullptr || *end != '\0')
+    if (seed_text.empty() || !std::isdigit(static_cast<unsigned char>(seed_text[0])) ||
+        end == nullptr || *end != '\0' || errno == ERANGE)
       throw InvalidInput("--seed: expected a whole number from 0 to 2^64 - 1, got '" + seed_text +
                          "'");
-    if (trial < 0) throw InvalidInput("--trial: expected 0 or more");
+    if (trial < 0 || trial > 1000000000)
+      throw InvalidInput("--trial: expected a whole number from 0 to 1000000000");
     l.condition = *c;
     l.state =
         make_trial_state(*l.model, s, *c, trial, shared ? Starts::shared : Starts::independent);

@@ -178,6 +178,35 @@ def test_final_state_equals_unstuck_run_bit_for_bit(chromium, live_page, unstuck
     page.close()
 
 
+def test_scenario_file_and_settings_give_unstuck_runs_bits(chromium, live_page, unstuck_bin,
+                                                           tmp_path):
+    """A page from --scenario FILE (a maze arena) and --set: the page reads the scenario's text
+    and applies the settings with the CLI's reader, and its trials end as `unstuck run`'s with
+    the same flags."""
+    arena = tmp_path / "maze.toml"
+    r = cli(unstuck_bin, "arena", "--family", "maze", "--seed", "3", "--write", arena)
+    assert r.returncode == 0, r.stderr
+    flags = ["--scenario", arena, "--set", "detectors.gate.tau_sigma=0.35",
+             "--set", "body.k_v=9.1"]
+    out = tmp_path / "maze.html"
+    r = cli(unstuck_bin, "view", "--live", "--condition", "levy", "--trial", "4", *flags,
+            "--out", out)
+    assert r.returncode == 0, r.stderr
+    page = open_page(chromium, out)
+    assert live(page, "scenario()")["tau_sigma"] == 0.35
+    for condition, trial, steps in [("levy", 4, 30_000), ("stasis+cyclic", 2, 30_000)]:
+        assert live(page, f"configure({{condition: '{condition}', trial: {trial}, "
+                          f"maxSteps: {steps}}})"), live(page, "error()")
+        live(page, f"run({steps}, 4099)")
+        row = last_trace_row(unstuck_bin, ["--condition", condition, "--trial", trial, *flags,
+                                           "--max-steps", steps])
+        same_state(live(page, "stateText()"), row)
+    words = shlex.split(live(page, "command()"))
+    assert "--scenario" in words and "body.k_v=9.1" in words
+    assert page.errors == [] and page.requests == []
+    page.close()
+
+
 def canvas_box(page, selector):
     return page.locator(selector).bounding_box()
 
@@ -189,9 +218,12 @@ def arena_point(page, x, y):
 
 
 def body_pixel(page):
+    """The arena's pixel half a radius behind the body's centre (away from the heading line
+    drawn from the centre forwards)."""
     return page.evaluate("""(() => {
         const b = window.unstuckLive.body(), c = document.getElementById('arena');
-        return Array.from(c.getContext('2d').getImageData(Math.round(b[0]), Math.round(b[1]),
+        const x = b[0] - 0.5 * b[2] * Math.cos(b[3]), y = b[1] + 0.5 * b[2] * Math.sin(b[3]);
+        return Array.from(c.getContext('2d').getImageData(Math.round(x), Math.round(y),
                                                            1, 1).data);
     })()""")
 
@@ -240,6 +272,10 @@ def test_controls_restart_the_run_and_edits_match_unstuck_run(chromium, live_pag
     assert live(page, "restarts()") == restarts + 1
     assert live(page, "scenario()")["tau_sigma"] == 0.3
     assert page.input_value("#tau_sigma") == "0.3"
+    page.fill("#seed", "12x")
+    page.press("#seed", "Enter")
+    page.wait_for_function("window.unstuckLive.error().startsWith('--seed')")
+    assert live(page, "restarts()") == restarts + 1 and page.input_value("#seed") == "1"
 
     # Another condition from the picker; its strategy time becomes editable.
     page.select_option("#condition", "reward-timeout")
