@@ -4,3 +4,9 @@ find_package(benchmark REQUIRED)
 add_executable(unstuck_bench bench_main.cpp)
 target_link_libraries(unstuck_bench PRIVATE unstuck_core unstuck_options benchmark::benchmark)
 target_include_directories(unstuck_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/core)  # ForagerBatch
+
+# The stepping driver bench/profile.sh counts instructions of (callgrind), by stage in a
+# profiling build (-DUNSTUCK_PROFILE_STAGES); docs/performance.md, "Where a step's instructions go".
+add_executable(unstuck_profile profile_main.cpp)
+target_link_libraries(unstuck_profile PRIVATE unstuck_core unstuck_options)
+target_include_directories(unstuck_profile PRIVATE ${PROJECT_SOURCE_DIR}/src/core)

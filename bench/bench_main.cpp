@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "unstuck/ctrnn.hpp"
+#include "unstuck/detector_bank.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/fit.hpp"
@@ -495,7 +496,26 @@ void BM_FitDetectors_1e6x8(benchmark::State& st) {
 }
 BENCHMARK(BM_FitDetectors_1e6x8)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The code the batch step runs at its widest here: "avx512" (8 lanes), "avx2" (4) or "baseline"
+// (no native batch: every trial takes the width-1 step, compiled for the baseline instruction
+// set), as run_experiment's batch_width() chooses it.
+const char* step_kernel() {
+  const int w = batch_width(0, model());
+  return w == 8 ? "avx512" : w == 4 ? "avx2" : "baseline";
+}
+
 }  // namespace
 }  // namespace unstuck
 
-BENCHMARK_MAIN();
+// Google Benchmark's main, with the code that runs in the context it prints first.
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("step_kernel", unstuck::step_kernel());
+  benchmark::AddCustomContext(
+      "detector_bank_kernel",
+      unstuck::DetectorBank(unstuck::DetectorParams{}, 1, 1).kernel_name());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

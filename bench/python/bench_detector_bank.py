@@ -85,7 +85,7 @@ def main(argv=None) -> int:
     numpy_ref = timed(lambda s, w: ref.observe(s, w), samples, ref_reps, args.inner)
 
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"{n} agents x {m} sensors; numpy {np.__version__}, Python "
+    print(f"{n} agents x {m} sensors, kernel {bank.kernel}; numpy {np.__version__}, Python "
           f"{platform.python_version()}, {platform.machine()}, load average {load:.2f}")
     print(f"{'observe()':<34}{'min [us]':>10}{'median [us]':>13}")
     print(f"{'DetectorBank, new arrays':<34}{bank_new[0]:>10.1f}{bank_new[1]:>13.1f}")

@@ -48,6 +48,10 @@ class DetectorBank {
   long long samples(std::size_t a) const;
   /// The lanes of the code observe() runs (8 or 4).
   int lanes() const { return lanes_; }
+  /// The code observe() runs: "avx512" (8 lanes), "avx2" (4) or "baseline" (the portable 8-lane
+  /// copy, compiled for the baseline instruction set: Code::portable, or a CPU or compiler
+  /// without the native code).
+  const char* kernel_name() const { return kernel_name_; }
 
   DetectorBank(const DetectorBank& other);
   DetectorBank& operator=(const DetectorBank& other);
@@ -72,6 +76,7 @@ class DetectorBank {
   std::size_t n_sensors_;
   int lanes_;
   Kernel kernel_;
+  const char* kernel_name_;
   std::unique_ptr<Blocks> blocks_;
 };
 

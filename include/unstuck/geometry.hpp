@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -52,6 +54,13 @@ class PreparedSolids {
  public:
   PreparedSolids() = default;
   explicit PreparedSolids(std::span<const Segment> segments);
+  /// With a broad-phase grid for moves whose reach (the disc's radius plus |dx| + |dy| of the
+  /// move, plus the box test's margin) is at most `reach`: square cells over the segments'
+  /// boxes, each with the set of segments whose padded box comes within `reach` of the cell, so
+  /// that such a move from inside the grid tests only its cell's segments (cells()). A longer
+  /// move, or one from outside the grid, tests every segment. Either way the same segments meet
+  /// the move's box: the grid changes no result.
+  PreparedSolids(std::span<const Segment> segments, double reach);
 
   Vec2 move_disc(Vec2 from, Vec2 displacement, double r, int* contacts = nullptr) const;
 
@@ -67,8 +76,28 @@ class PreparedSolids {
   };
   std::span<const Item> items() const { return items_; }
 
+  /// Words of a cell's segment set (bit i % 64 of word i / 64: segment i); 0 without a grid.
+  std::size_t cell_words() const { return words_; }
+  /// The segment set of the cell holding (x, y), for a move of reach `reach` from there, or
+  /// null where the grid does not serve it (no grid, a longer reach, (x, y) outside the grid or
+  /// not a number): then every segment is a candidate.
+  const std::uint64_t* cell(double x, double y, double reach) const {
+    if (!(reach <= reach_)) return nullptr;
+    const double fx = (x - x0_) * inverse_cell_, fy = (y - y0_) * inverse_cell_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return nullptr;
+    const std::size_t c = static_cast<std::size_t>(fy) * static_cast<std::size_t>(columns_) +
+                          static_cast<std::size_t>(fx);
+    return cells_.data() + c * words_;
+  }
+
  private:
   std::vector<Item> items_;
+  // The grid: cell (i, j) is [x0_ + i / inverse_cell_, x0_ + (i + 1) / inverse_cell_) by the
+  // same in y, for i < columns_, j < rows_; cells_ holds words_ words per cell, row by row.
+  double x0_ = 0.0, y0_ = 0.0, inverse_cell_ = 0.0, reach_ = -1.0;
+  double columns_ = 0.0, rows_ = 0.0;
+  std::size_t words_ = 0;
+  std::vector<std::uint64_t> cells_;
 };
 
 }  // namespace unstuck

@@ -124,6 +124,7 @@ UNSTUCK_BANK_CLONES bool any_not_finite(std::size_t n, const double* __restrict 
 struct Choice {
   int lanes;
   DetectorBank::Kernel kernel;
+  const char* name;  // DetectorBank::kernel_name()
 };
 Choice choose(DetectorBank::Code code) {
 #if defined(UNSTUCK_BANK_NATIVE)
@@ -132,13 +133,13 @@ Choice choose(DetectorBank::Code code) {
                                __builtin_cpu_supports("avx512dq") != 0 &&
                                __builtin_cpu_supports("avx512vl") != 0;
     static const bool avx2 = __builtin_cpu_supports("avx2") != 0;
-    if (avx512) return {8, &bank_avx512::observe};
-    if (avx2) return {4, &bank_avx2::observe};
+    if (avx512) return {8, &bank_avx512::observe, "avx512"};
+    if (avx2) return {4, &bank_avx2::observe, "avx2"};
   }
 #else
   (void)code;
 #endif
-  return {8, &bank_portable::observe};
+  return {8, &bank_portable::observe, "baseline"};
 }
 
 }  // namespace
@@ -191,6 +192,7 @@ DetectorBank::DetectorBank(const DetectorParams& params, std::size_t n_agents,
   const Choice c = choose(code);
   lanes_ = c.lanes;
   kernel_ = c.kernel;
+  kernel_name_ = c.name;
   // Per block, 5 arrays of n_sensors vectors of 8 doubles at most.
   constexpr std::size_t limit = std::numeric_limits<std::size_t>::max() / sizeof(double) / 16;
   require(n_sensors <= limit / 8 / 5, "sensors", "fewer sensors", static_cast<double>(n_sensors));
@@ -212,6 +214,7 @@ DetectorBank::DetectorBank(const DetectorBank& o)
       n_sensors_(o.n_sensors_),
       lanes_(o.lanes_),
       kernel_(o.kernel_),
+      kernel_name_(o.kernel_name_),
       blocks_(std::make_unique<Blocks>(*o.blocks_)) {}
 
 DetectorBank& DetectorBank::operator=(const DetectorBank& o) {

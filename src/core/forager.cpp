@@ -144,7 +144,11 @@ ForagerModel::ForagerModel(const Scenario& s)
       require(std::isfinite(v), key, "finite coordinates", v);
     solids_.push_back(seg);
   }
-  prepared_solids_ = PreparedSolids(solids_);
+  // The broad phase's grid serves every move of the paper's drive with room to spare (the
+  // body's radius plus a step at full speed, |dx| + |dy| <= sqrt(2) k_v dt); a longer one (a
+  // strategy's) tests every segment, with the same result.
+  prepared_solids_ =
+      PreparedSolids(solids_, 1.5 * (b.radius + 1.5 * std::abs(b.k_v) * s.dt));
   visit_grid_.columns = static_cast<std::int64_t>(std::ceil(w / s.strategies.avoid_past.cell));
   visit_grid_.rows = static_cast<std::int64_t>(std::ceil(h / s.strategies.avoid_past.cell));
   if (a.patches.empty()) throw InvalidInput("arena.patches: expected at least one food patch");

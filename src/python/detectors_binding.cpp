@@ -538,6 +538,11 @@ NB_MODULE(_unstuck, m) {
       .def_prop_ro("n_sensors", [](const Bank& b) { return b.bank.sensors(); })
       .def_prop_ro("params", [](const Bank& b) { return b.bank.params(); })
       .def_prop_ro(
+          "kernel", [](const Bank& b) { return std::string(b.bank.kernel_name()); },
+          "The code observe() runs on this CPU: 'avx512' (8 agents a vector), 'avx2' (4) or\n"
+          "'baseline' (the portable copy, 8 a vector, for the baseline instruction set). Every\n"
+          "code gives the same bits.")
+      .def_prop_ro(
           "stasis",
           [](const Bank& b) {
             return levels(b, [&](std::size_t a) { return b.bank.stasis_level(a); });

@@ -250,3 +250,30 @@ TEST(DetectorBank, RefusesInvalidConstantsAndSizes) {
 
 }  // namespace
 }  // namespace unstuck
+
+namespace unstuck {
+namespace {
+
+// kernel_name() says which code observe() runs, as the CPU's features decide it, and the width
+// goes with it.
+TEST(DetectorBank, KernelNamesTheCodeThatRuns) {
+  const DetectorParams p;
+  const DetectorBank portable(p, 5, 3, DetectorBank::Code::portable);
+  EXPECT_STREQ(portable.kernel_name(), "baseline");
+  EXPECT_EQ(portable.lanes(), 8);
+  const DetectorBank native(p, 5, 3);
+  const std::string name = native.kernel_name();
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                      __builtin_cpu_supports("avx512vl");
+  const bool avx2 = __builtin_cpu_supports("avx2");
+  EXPECT_EQ(name, avx512 ? "avx512" : avx2 ? "avx2" : "baseline");
+#else
+  EXPECT_EQ(name, "baseline");
+#endif
+  EXPECT_EQ(native.lanes(), name == "avx2" ? 4 : 8);
+  EXPECT_STREQ(DetectorBank(native).kernel_name(), native.kernel_name());  // copies keep it
+}
+
+}  // namespace
+}  // namespace unstuck

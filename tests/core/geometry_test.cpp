@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -255,6 +257,87 @@ TEST(Geometry, StartingInContactDoesNotSinkIn) {
   const Vec2 q = move_disc(p, {0, 1}, 1.0, wall);
   EXPECT_GE(distance(wall[0], q), 1.0 - kTol);
   EXPECT_LE(q.y, 4.0 + kTol);
+}
+
+}  // namespace
+}  // namespace unstuck
+
+namespace unstuck {
+namespace {
+
+// The broad phase's grid changes no result: a PreparedSolids with a grid moves the disc to the
+// same bits, with the same contacts, as the free move_disc over every segment, for segment sets
+// of up to 200 segments (several words of a cell's set), moves within the grid's reach and
+// beyond it, from inside the grid, on its cells' edges and outside it.
+TEST(Geometry, GridBroadPhaseGivesTheBitsOfEverySegment) {
+  Rng rng(20261222);
+  int contacts_seen = 0, on_edges = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Segment> solids;
+    const int n = 1 + static_cast<int>(rng.uniform01() * 200);
+    const double extent = std::pow(10.0, rng.uniform(0.5, 3));
+    for (int i = 0; i < n; ++i) {
+      const Vec2 a{rng.uniform(-extent, extent), rng.uniform(-extent, extent)};
+      const double len = extent * std::pow(10.0, rng.uniform(-3, 0));
+      const double t = rng.uniform(-std::numbers::pi, std::numbers::pi);
+      const Vec2 b = rng.uniform01() < 0.05 ? a : a + len * Vec2{std::cos(t), std::sin(t)};
+      solids.push_back({a, b});
+    }
+    const double r = extent * std::pow(10.0, rng.uniform(-3, -0.5));
+    const double reach = (1.0 + rng.uniform01()) * r * 1.5;
+    const PreparedSolids grid(solids, reach), plain(solids);
+    ASSERT_GT(grid.cell_words(), 0u);
+    for (int m = 0; m < 200; ++m) {
+      Vec2 p{rng.uniform(-1.2 * extent, 1.2 * extent), rng.uniform(-1.2 * extent, 1.2 * extent)};
+      if (m % 4 == 0) {  // on a segment's end's cell edge: a multiple of the cell side from it
+        const Segment& s = solids[static_cast<std::size_t>(rng.uniform01() * n) % solids.size()];
+        p = s.a + Vec2{reach * std::floor(rng.uniform(-3, 3)),
+                       reach * std::floor(rng.uniform(-3, 3))};
+        ++on_edges;
+      }
+      if (m % 4 == 1) {  // just beside a segment
+        const Segment& s = solids[static_cast<std::size_t>(rng.uniform01() * n) % solids.size()];
+        p = s.a + rng.uniform01() * (s.b - s.a) +
+            Vec2{rng.uniform(-2 * r, 2 * r), rng.uniform(-2 * r, 2 * r)};
+      }
+      const double a = rng.uniform(-std::numbers::pi, std::numbers::pi);
+      const double len = r * std::pow(10.0, rng.uniform(-4, 1.5));  // within reach and beyond
+      const Vec2 d = len * Vec2{std::cos(a), std::sin(a)};
+      int c_free = 0, c_grid = 0, c_plain = 0;
+      const Vec2 q_free = move_disc(p, d, r, solids, &c_free);
+      const Vec2 q_grid = grid.move_disc(p, d, r, &c_grid);
+      const Vec2 q_plain = plain.move_disc(p, d, r, &c_plain);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(q_grid.x), std::bit_cast<std::uint64_t>(q_free.x))
+          << "trial " << trial << " move " << m;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(q_grid.y), std::bit_cast<std::uint64_t>(q_free.y))
+          << "trial " << trial << " move " << m;
+      ASSERT_EQ(c_grid, c_free);
+      ASSERT_EQ(q_plain, q_free);
+      ASSERT_EQ(c_plain, c_free);
+      contacts_seen += c_free > 0;
+    }
+  }
+  EXPECT_GT(contacts_seen, 2000);  // the moves meet segments, so a missed one would show
+  EXPECT_GT(on_edges, 10000);
+}
+
+// A cell's set holds every segment a move it serves can meet, and cell() refuses what it cannot
+// serve: a longer reach, a point outside the grid, not a number.
+TEST(Geometry, GridCellsServeOnlyMovesWithinTheirReach) {
+  const std::vector<Segment> solids{{{0, 0}, {100, 0}}, {{0, 0}, {0, 100}}, {{50, 50}, {60, 50}}};
+  const PreparedSolids grid(solids, 5.0);
+  EXPECT_EQ(grid.cell_words(), 1u);
+  const std::uint64_t* near_origin = grid.cell(1.0, 1.0, 5.0);
+  ASSERT_NE(near_origin, nullptr);
+  EXPECT_EQ(*near_origin, 0b011u);
+  const std::uint64_t* middle = grid.cell(55.0, 52.0, 5.0);
+  ASSERT_NE(middle, nullptr);
+  EXPECT_EQ(*middle, 0b100u);
+  EXPECT_EQ(grid.cell(1.0, 1.0, 5.1), nullptr);
+  EXPECT_EQ(grid.cell(-10.0, 1.0, 1.0), nullptr);
+  EXPECT_EQ(grid.cell(std::nan(""), 1.0, 1.0), nullptr);
+  EXPECT_EQ(PreparedSolids(solids).cell(1.0, 1.0, 1.0), nullptr);  // no grid
+  EXPECT_EQ(PreparedSolids(solids).cell_words(), 0u);
 }
 
 }  // namespace

@@ -450,3 +450,26 @@ def test_typing_stub_matches_the_module():
     init = next(n for n in stubbed["DetectorParams"].body
                 if isinstance(n, ast.FunctionDef) and n.name == "__init__")
     assert [a.arg for a in init.args.kwonlyargs] == FIELDS + ["lam"]
+
+
+def test_bank_kernel_names_the_code_this_cpu_runs():
+    """`kernel` is read-only and says which code observe() runs: on an x86-64 Linux build (GCC,
+    the native code compiled in) the CPU's flags decide it, as the C++ side's check does."""
+    import platform
+
+    bank = unstuck.DetectorBank(5, 3)
+    assert bank.kernel in ("avx512", "avx2", "baseline")
+    with pytest.raises(AttributeError):
+        bank.kernel = "baseline"
+    cpuinfo = pathlib.Path("/proc/cpuinfo")
+    if platform.machine() not in ("x86_64", "AMD64") or not cpuinfo.exists():
+        return
+    flags = set()
+    for line in cpuinfo.read_text().splitlines():
+        if line.startswith("flags"):
+            flags = set(line.split(":", 1)[1].split())
+            break
+    expected = ("avx512" if {"avx512f", "avx512dq", "avx512vl"} <= flags
+                else "avx2" if "avx2" in flags else "baseline")
+    assert bank.kernel == expected
+    assert unstuck.DetectorBank(4096, 3).kernel == expected  # any size: the same choice

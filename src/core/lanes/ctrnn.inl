@@ -5,7 +5,7 @@
 /// its gated ones, each group in definition order, from the previous step's rates. `net` holds
 /// bias_i + I_i on entry (the same sum the row starts from).
 template <int W>
-[[gnu::always_inline]] inline void ctrnn_synapses(const Ctrnn& network,
+UNSTUCK_STAGE inline void ctrnn_synapses(const Ctrnn& network,
                                                   typename Ops<W>::Real* net,
                                                   const typename Ops<W>::Real* rate,
                                                   typename Ops<W>::Real gate) {
@@ -26,7 +26,7 @@ template <int W>
 /// Euler: v_i += dt_over_tau(i) · (net_i − v_i), rate_i = f(v_i), where `on` is set. Returns the
 /// bits in which some neuron's v changed (0 where none did).
 template <int W, class DtOverTau>
-[[gnu::always_inline]] inline typename Ops<W>::Bits ctrnn_euler(
+UNSTUCK_STAGE inline typename Ops<W>::Bits ctrnn_euler(
     const Ctrnn& network, typename Ops<W>::Real* v, typename Ops<W>::Real* rate,
     const typename Ops<W>::Real* net, DtOverTau dt_over_tau, typename Ops<W>::Int on) {
   using O = Ops<W>;

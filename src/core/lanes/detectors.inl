@@ -8,7 +8,7 @@
 /// σ: one sample `in` of `count` sensors and its reward, where `on` is set; dt is the step. `st`:
 /// the stasis detector's state over lane types whose Real and Int are Ops<W>'s.
 template <int W, class T, class Count>
-[[gnu::always_inline]] inline void stasis_update(const StasisParams& p, double dt,
+UNSTUCK_STAGE inline void stasis_update(const StasisParams& p, double dt,
                                                  BasicStasisState<T>& st,
                                                  const typename Ops<W>::Real* in,
                                                  typename Ops<W>::Real reward,
@@ -40,7 +40,7 @@ template <int W, class T, class Count>
 /// detector's state (k the index of the last sample, −1 before any; e0, e1 the times of each
 /// sensor's last two events, NaN: none), over lane types whose Real and Int are Ops<W>'s.
 template <int W, class T, class Count>
-[[gnu::always_inline]] inline void cycle_update(const CycleParams& p, double dt,
+UNSTUCK_STAGE inline void cycle_update(const CycleParams& p, double dt,
                                                 BasicCycleState<T>& st,
                                                 const typename Ops<W>::Real* in,
                                                 typename Ops<W>::Int on, Count count) {
@@ -175,7 +175,7 @@ template <class M, class D>
 /// at a check; last_return all ones if the last check found a return. `work`: room for count
 /// values (working space, no state).
 template <int W, class T, class Count>
-[[gnu::always_inline]] inline void recurrence_update(const RecurrenceParams& p, double dt,
+UNSTUCK_STAGE inline void recurrence_update(const RecurrenceParams& p, double dt,
                                                      BasicRecurrenceState<T>& st,
                                                      typename Ops<W>::Real* work,
                                                      const typename Ops<W>::Real* in,
@@ -284,7 +284,7 @@ template <int W, class T, class Count>
 
 /// The gate: w_max · min(1, base)^λ, base = c (+ (σ−τ_σ)/(1−τ_σ) once σ >= τ_σ); 0 for base <= 0.
 template <int W>
-[[gnu::always_inline]] inline typename Ops<W>::Real gate_lanes(const GateParams& p,
+UNSTUCK_STAGE inline typename Ops<W>::Real gate_lanes(const GateParams& p,
                                                                typename Ops<W>::Real sigma,
                                                                typename Ops<W>::Real c) {
   using O = Ops<W>;

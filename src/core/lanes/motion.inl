@@ -196,57 +196,107 @@ template <int W, class Visit>
   return select<W>(refused, from, p);
 }
 
-// The list size past which every segment is visited.
+// The most segments the broad phase lists; a move meeting more visits every segment.
 constexpr std::size_t kMaxListed = 64;
 
-// move_discs() over the segments of `items` that some lane of `on` lists (listed[i]: the lanes
-// whose move's box meets segment i's), in index order, each for the lanes that list it; every
-// segment for every lane if listed is null (past kMaxListed segments).
+// What the broad phase found: the segments whose padded box meets some lane's move box, in
+// index order (index[k]), with the lanes whose box meets it (lanes[k]); or `all`: every segment
+// for every lane (more than kMaxListed met, or no list was made).
 template <int W>
-[[gnu::always_inline]] inline Pt<W> move_discs_listed(std::span<const PreparedSolids::Item> items,
-                                                      const typename Ops<W>::Int* listed,
-                                                      Pt<W> from, Pt<W> displacement, double r,
-                                                      typename Ops<W>::Int on,
-                                                      typename Ops<W>::Int* contacts) {
+struct Listed {
+  std::uint32_t index[kMaxListed];
+  typename Ops<W>::Int lanes[kMaxListed];
+  std::size_t n = 0;
+  bool all = false;
+};
+
+// move_discs() over the listed segments that some lane of `on` lists, in index order, each for
+// the lanes that list it; every segment for every lane of `on` if listed.all.
+template <int W>
+UNSTUCK_STAGE inline Pt<W> move_discs_listed(std::span<const PreparedSolids::Item> items,
+                                             const Listed<W>& listed, Pt<W> from,
+                                             Pt<W> displacement, double r,
+                                             typename Ops<W>::Int on,
+                                             typename Ops<W>::Int* contacts) {
   using O = Ops<W>;
   using Int = typename O::Int;
   std::uint32_t visited[kMaxListed];
   std::size_t n_visited = 0;
-  if (listed != nullptr) {
-    for (std::size_t i = 0; i < items.size(); ++i)
-      if (O::any(listed[i] & on)) visited[n_visited++] = static_cast<std::uint32_t>(i);
+  if (!listed.all) {
+    for (std::size_t k = 0; k < listed.n; ++k)
+      if (O::any(listed.lanes[k] & on)) visited[n_visited++] = static_cast<std::uint32_t>(k);
   }
   const auto visit = [&](const auto& f) __attribute__((always_inline)) {
-    if (listed == nullptr) {
+    if (listed.all) {
       for (const PreparedSolids::Item& item : items) f(item, on);
     } else {
-      for (std::size_t k = 0; k < n_visited; ++k) f(items[visited[k]], Int(listed[visited[k]] & on));
+      for (std::size_t j = 0; j < n_visited; ++j)
+        f(items[listed.index[visited[j]]], Int(listed.lanes[visited[j]] & on));
     }
   };
   return move_discs<W>(visit, from, displacement, r, on, contacts);
 }
 
-// The broad phase: listed[i] gets the lanes whose move (from, by d) has a box meeting segment
-// i's padded one (a conservative test, geometry.hpp); returns the lanes that list any.
+// The broad phase: into `listed`, the segments whose padded box meets the box of some lane's
+// move (from, by d) and the lanes whose box meets each (a conservative test, geometry.hpp);
+// returns the lanes of `active` that list any. The candidates are the union of the active lanes'
+// grid cells' sets (PreparedSolids::cell), or every segment where a lane's move is not served by
+// the grid; each candidate is tested for every lane as in a scan of all segments, so the list is
+// the same either way (a segment outside a lane's cell set does not meet its box).
 template <int W>
-[[gnu::always_inline]] inline typename Ops<W>::Int list_segments(
-    std::span<const PreparedSolids::Item> items, Pt<W> from, Pt<W> d, double r,
-    typename Ops<W>::Int* listed) {
+UNSTUCK_STAGE inline typename Ops<W>::Int list_segments(const PreparedSolids& solids, Pt<W> from,
+                                                        Pt<W> d, double r,
+                                                        typename Ops<W>::Int active,
+                                                        Listed<W>& listed) {
   using O = Ops<W>;
   using Int = typename O::Int;
+  const std::span<const PreparedSolids::Item> items = solids.items();
   const auto span = O::vabs(d.x) + O::vabs(d.y);
   const auto reach = span + r + 1e-6 * (1.0 + r + span + O::vabs(from.x) + O::vabs(from.y));
   const auto bx0 = from.x - reach, bx1 = from.x + reach, by0 = from.y - reach,
              by1 = from.y + reach;
   Int near = O::splat_int(0);
-  for (std::size_t i = 0; i < items.size(); ++i) {
+  listed.n = 0;
+  listed.all = false;
+  const auto test = [&](std::size_t i) __attribute__((always_inline)) {
     const PreparedSolids::Item& s = items[i];
     const Int meets = ~(O::mask(s.x0 > bx1) | O::mask(s.x1 < bx0) | O::mask(s.y0 > by1) |
                         O::mask(s.y1 < by0));
-    if (listed != nullptr) listed[i] = meets;
+    if (!O::any(meets)) return;
     near |= meets;
+    if (listed.n == kMaxListed) {
+      listed.all = true;
+      return;
+    }
+    listed.index[listed.n] = static_cast<std::uint32_t>(i);
+    listed.lanes[listed.n] = meets;
+    ++listed.n;
+  };
+  // The union of the active lanes' cell sets, a word at a time.
+  const std::size_t words = solids.cell_words();
+  const std::uint64_t* cell[W];
+  bool grid = words > 0;
+  for (int l = 0; l < W && grid; ++l) {
+    if constexpr (W == 1) {
+      cell[0] = active != 0 ? solids.cell(from.x, from.y, reach) : nullptr;
+      grid = active == 0 || cell[0] != nullptr;
+    } else {
+      cell[l] = active[l] != 0 ? solids.cell(from.x[l], from.y[l], reach[l]) : nullptr;
+      grid = active[l] == 0 || cell[l] != nullptr;
+    }
   }
-  return near;
+  if (grid) {
+    for (std::size_t w = 0; w < words; ++w) {
+      std::uint64_t set = 0;
+      for (int l = 0; l < W; ++l)
+        if (cell[l] != nullptr) set |= cell[l][w];
+      for (; set != 0; set &= set - 1)
+        test(w * 64 + static_cast<std::size_t>(std::countr_zero(set)));
+    }
+  } else {
+    for (std::size_t i = 0; i < items.size(); ++i) test(i);
+  }
+  return near & active;
 }
 
 // Field f of prepared segment i (a, b, e, len2, len, u, n) in lane i of vector f, for a model
@@ -258,17 +308,17 @@ inline constexpr int kSegmentFields = 12;
 // step then sweeps as often as the lane with the most segments in reach needs, rather than once
 // for every segment some lane has in reach: eight lanes along different walls need one round.
 template <int W>
-[[gnu::always_inline]] inline Pt<W> move_discs_in_rounds(const typename Ops<W>::Real* fields,
-                                                         std::size_t n,
-                                                         const typename Ops<W>::Int* listed,
-                                                         Pt<W> from, Pt<W> displacement, double r,
-                                                         typename Ops<W>::Int on) {
+UNSTUCK_STAGE inline Pt<W> move_discs_in_rounds(const typename Ops<W>::Real* fields,
+                                                const Listed<W>& listed, Pt<W> from,
+                                                Pt<W> displacement, double r,
+                                                typename Ops<W>::Int on) {
   using O = Ops<W>;
   using Int = typename O::Int;
   // Bit i of a lane's word: the lane lists segment i. Each round takes every lane's lowest
   // bit left; its index is the exponent of that power of two, converted exactly to a double.
   Int bits = O::splat_int(0);
-  for (std::size_t i = 0; i < n; ++i) bits |= listed[i] & O::splat_int(std::int64_t{1} << i);
+  for (std::size_t k = 0; k < listed.n; ++k)
+    bits |= listed.lanes[k] & O::splat_int(std::int64_t{1} << listed.index[k]);
   bits &= on;
   LaneSegment<W> segment[W];
   Int has[W];

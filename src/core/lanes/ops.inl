@@ -21,6 +21,17 @@
 #error "define UNSTUCK_LANES_ISA before including ops.inl"
 #endif
 
+// The step's stages and their costly kernels: inlined, except in a profiling build
+// (-DUNSTUCK_PROFILE_STAGES, bench/profile.sh), where each is a function of its own so that
+// callgrind's inclusive counts give each stage's instructions.
+#ifndef UNSTUCK_STAGE
+#if defined(UNSTUCK_PROFILE_STAGES)
+#define UNSTUCK_STAGE [[gnu::noinline]]
+#else
+#define UNSTUCK_STAGE [[gnu::always_inline]]
+#endif
+#endif
+
 template <int W>
 struct Ops;
 
@@ -60,8 +71,8 @@ struct Ops<1> {
     return unstuck::fire(v, threshold);
 #endif
   }
-  [[gnu::always_inline]] static SinCos sin_cos(Real x) { return portable_sin_cos(x); }
-  [[gnu::always_inline]] static Real log1p(Real x) { return portable_log1p(x); }
+  UNSTUCK_STAGE static SinCos sin_cos(Real x) { return portable_sin_cos(x); }
+  UNSTUCK_STAGE static Real log1p(Real x) { return portable_log1p(x); }
   // Uniform in [lo, hi) from the stream `s`, advanced only where `draw` is set (Rng::uniform).
   [[gnu::always_inline]] static Real uniform(Bits (&s)[4], Int draw, double lo, double hi) {
     if (draw == 0) return lo;
@@ -158,7 +169,7 @@ struct Ops {
   };
   // portable_sin_cos on every lane: the same reduction and kernels for the lanes with 2^-27 <=
   // |x| <= kPortableTrigLimit, the scalar function for the others.
-  [[gnu::always_inline]] static LaneSinCos sin_cos(Real x) {
+  UNSTUCK_STAGE static LaneSinCos sin_cos(Real x) {
     namespace d = portable_math_detail;
     const Real t = x * d::kTwoOverPi + d::kRoundMagic;
     const Real k = t - d::kRoundMagic;
@@ -189,7 +200,7 @@ struct Ops {
   }
 
   // portable_log1p on every lane.
-  [[gnu::always_inline]] static Real log1p(Real x) {
+  UNSTUCK_STAGE static Real log1p(Real x) {
     namespace d = portable_math_detail;
     const Real u = 1.0 + x;
     const Int small = u < 2.0;

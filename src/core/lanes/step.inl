@@ -12,6 +12,12 @@
 
 #include "strategies.inl"
 
+/// Runs f, one of the escape strategies' three calls: a stage of its own in a profiling build.
+template <class F>
+UNSTUCK_STAGE inline void strategy_stage(const F& f) {
+  f();
+}
+
 /// What a step is given besides the state: the lanes' condition masks and a policy's inputs
 /// (lanes/action.hpp), or null for the paper's step.
 template <int W>
@@ -32,7 +38,7 @@ struct PatchView {
 /// The field Σ p_i / max(d_i², r_i²) over the live patches (patch(p): PatchView of patch p) at
 /// N points (x[k], y[k]), into c[k]: each point's sum in patch order.
 template <int W, std::size_t N, class Patch>
-[[gnu::always_inline]] inline void field_at(std::size_t patches, const Patch& patch,
+UNSTUCK_STAGE inline void field_at(std::size_t patches, const Patch& patch,
                                             const typename Ops<W>::Real (&x)[N],
                                             const typename Ops<W>::Real (&y)[N],
                                             typename Ops<W>::Real (&c)[N]) {
@@ -132,7 +138,7 @@ template <int W, class State>
 /// Stage 1 of a step: sense (the readings into the state's outputs where `active`), and eat
 /// from the patch touched.
 template <int W>
-[[gnu::always_inline]] inline void sense_and_eat(const ForagerModel& model, LaneState<W>& s,
+UNSTUCK_STAGE inline void sense_and_eat(const ForagerModel& model, LaneState<W>& s,
                                                  typename Ops<W>::Int active) {
   using O = Ops<W>;
   using Real = typename O::Real;
@@ -166,7 +172,7 @@ template <int W>
 /// taste, the condition's random currents (or a policy's); net_i starts as bias_i + I_i, then
 /// the synapses, then Euler. Returns the lanes whose potentials kept their bits.
 template <int W>
-[[gnu::always_inline]] inline typename Ops<W>::Bits network(const ForagerModel& model,
+UNSTUCK_STAGE inline typename Ops<W>::Bits network(const ForagerModel& model,
                                                             const StepInputs<W>& in,
                                                             LaneState<W>& s,
                                                             typename Ops<W>::Int active) {
@@ -202,7 +208,7 @@ template <int W>
     net[w.lm] = bias[w.lm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
     net[w.rm] = bias[w.rm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
   }
-  strategy_currents<W>(model, condition, s, active, net);
+  strategy_stage([&] { strategy_currents<W>(model, condition, s, active, net); });
   if (const ActionLanes<W>* action = in.action) {  // a policy's currents into LMI and RMI, in
                                                    // place of the random ones
     net[w.lmi] = O::select(action->currents, bias[w.lmi] + action->current_left, net[w.lmi]);
@@ -218,7 +224,7 @@ template <int W>
 /// Stage 3, the detectors on LSI, RSI and TS (reward = taste), and the gate for the next step,
 /// where the rates are finite. Returns the lanes whose watched rates are finite.
 template <int W>
-[[gnu::always_inline]] inline typename Ops<W>::Int detect(const ForagerModel& model,
+UNSTUCK_STAGE inline typename Ops<W>::Int detect(const ForagerModel& model,
                                                           const StepInputs<W>& in,
                                                           LaneState<W>& s,
                                                           typename Ops<W>::Int active) {
@@ -252,7 +258,7 @@ template <int W>
     next = O::select(condition.gate_stasis, gate_lanes<W>(dp.gate, s.stasis.sigma, c), next);
   }
   s.gate = O::select(observed, next, s.gate);
-  strategy_gate<W>(model, condition, s, active);
+  strategy_stage([&] { strategy_gate<W>(model, condition, s, active); });
   return finite_rates;
 }
 
@@ -260,7 +266,7 @@ template <int W>
 /// and barriers, from the pose (x0, y0) the step began at. `segment_fields`: the model's
 /// segments gathered for move_discs_in_rounds, or null.
 template <int W>
-[[gnu::always_inline]] inline void drive(const ForagerModel& model, const StepInputs<W>& in,
+UNSTUCK_STAGE inline void drive(const ForagerModel& model, const StepInputs<W>& in,
                                          LaneState<W>& s, typename Ops<W>::Int active,
                                          typename Ops<W>::Real x0, typename Ops<W>::Real y0,
                                          const typename Ops<W>::Real* segment_fields) {
@@ -280,7 +286,7 @@ template <int W>
   }
   Real speed = sc.body.k_v * 0.5 * (ml + mr);
   Real turn = sc.body.k_theta * (ml - mr) * dt;
-  strategy_drive<W>(model, in.condition, s, active, x0, y0, speed, turn);
+  strategy_stage([&] { strategy_drive<W>(model, in.condition, s, active, x0, y0, speed, turn); });
   Real heading = s.heading + turn;
   constexpr double pi = std::numbers::pi;
   heading = O::select(O::mask(heading > pi), heading - 2 * pi, heading);
@@ -294,22 +300,21 @@ template <int W>
   const Pt<W> from{x0, y0};
   const Pt<W> d{step_length * dir.cos, step_length * dir.sin};
   // The broad phase: a move whose box meets no segment's is from + d; the others collide.
-  const std::span<const PreparedSolids::Item> items = prepared_solids(model).items();
-  Int listed[kMaxListed];
-  const bool use_list = items.size() <= kMaxListed;
-  const Int near = list_segments<W>(items, from, d, br, use_list ? listed : nullptr) & active;
+  const PreparedSolids& solids = prepared_solids(model);
+  Listed<W> listed;
+  const Int near = list_segments<W>(solids, from, d, br, active, listed);
   s.position.x = O::select(active, x0 + d.x, s.position.x);
   s.position.y = O::select(active, y0 + d.y, s.position.y);
   if (O::any(near)) {
     Pt<W> to;
     if constexpr (W > 1) {
-      if (use_list && segment_fields != nullptr)
-        to = move_discs_in_rounds<W>(segment_fields, items.size(), listed, from, d, br, near);
+      if (!listed.all && segment_fields != nullptr)
+        to = move_discs_in_rounds<W>(segment_fields, listed, from, d, br, near);
       else
-        to = move_discs_listed<W>(items, use_list ? listed : nullptr, from, d, br, near, nullptr);
+        to = move_discs_listed<W>(solids.items(), listed, from, d, br, near, nullptr);
     } else {
       (void)segment_fields;
-      to = move_discs_listed<W>(items, use_list ? listed : nullptr, from, d, br, near, nullptr);
+      to = move_discs_listed<W>(solids.items(), listed, from, d, br, near, nullptr);
     }
     s.position.x = O::select(near, to.x, s.position.x);
     s.position.y = O::select(near, to.y, s.position.y);
@@ -319,7 +324,7 @@ template <int W>
 
 /// Stage 5, the numerical guard: a non-finite state is caught at the step it appears.
 template <int W>
-[[gnu::always_inline]] inline void guard(const ForagerModel& model, LaneState<W>& s,
+UNSTUCK_STAGE inline void guard(const ForagerModel& model, LaneState<W>& s,
                                          typename Ops<W>::Int active,
                                          typename Ops<W>::Int finite_rates) {
   using O = Ops<W>;
