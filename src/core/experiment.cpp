@@ -227,8 +227,11 @@ ExperimentResult run_experiment(const ForagerModel& model, const ExperimentConfi
       for (const std::optional<Lane>& lane : lanes) busy += lane.has_value() ? 1 : 0;
       if (busy == 0) return;
       // A batch step costs about the same however many lanes are busy: once the jobs have run
-      // out, two or fewer trials go faster one after the other in the scalar step.
-      const bool scalar_is_faster = busy <= 2 && next.load() >= n_jobs;
+      // out, the last trials go faster one after the other in the width-1 step, when they are
+      // few enough. Four AVX2 lanes step for about 1.4 width-1 steps (instructions and time,
+      // docs/performance.md): one trial left; eight AVX-512 lanes for about three: two left.
+      constexpr int kScalarTail = kLanes == 8 ? 2 : 1;
+      const bool scalar_is_faster = busy <= kScalarTail && next.load() >= n_jobs;
       if (!scalar_is_faster) {
         for (int li = 0; li < kLanes && aligned(); ++li) {
           std::optional<Lane>& slot = lanes[static_cast<std::size_t>(li)];

@@ -339,3 +339,61 @@ UNSTUCK_STAGE inline Pt<W> move_discs_in_rounds(const typename Ops<W>::Real* fie
   };
   return move_discs<W>(visit, from, displacement, r, on, nullptr);
 }
+
+// move_discs() with each lane's listed segments taken in rounds, as move_discs_in_rounds does,
+// for any number of segments: round k gives every lane its k-th listed segment, its fields
+// gathered lane by lane from the prepared items. Worth it where the rounds are fewer than the
+// segments some lane lists (lanes along different walls); returns false, having done nothing,
+// where they are not or some lane lists more than W (move_discs_listed serves those).
+template <int W>
+UNSTUCK_STAGE inline bool move_discs_gathered(std::span<const PreparedSolids::Item> items,
+                                              const Listed<W>& listed, Pt<W> from,
+                                              Pt<W> displacement, double r,
+                                              typename Ops<W>::Int on, Pt<W>& to) {
+  using O = Ops<W>;
+  using Int = typename O::Int;
+  // Bit k of a lane's word: the lane lists the k-th listed segment (k < kMaxListed = 64).
+  Int bits = O::splat_int(0);
+  std::size_t visited = 0;
+  for (std::size_t k = 0; k < listed.n; ++k) {
+    const Int lanes = listed.lanes[k] & on;
+    bits |= lanes & O::splat_int(static_cast<std::int64_t>(std::uint64_t{1} << k));
+    visited += O::any(lanes) ? 1 : 0;
+  }
+  int most = 0;
+  for (int l = 0; l < W; ++l) {
+    const int count = std::popcount(static_cast<std::uint64_t>(bits[l]));
+    most = count > most ? count : most;
+  }
+  if (most > W || static_cast<std::size_t>(most) >= visited) return false;
+  LaneSegment<W> segment[W];
+  Int has[W];
+  const PreparedSolids::Item& any_item = items[listed.index[0]];  // for lanes with none left
+  for (int k = 0; k < most; ++k) {
+    LaneSegment<W>& g = segment[k];
+    for (int l = 0; l < W; ++l) {
+      const std::uint64_t b = static_cast<std::uint64_t>(bits[l]);
+      const PreparedSolids::Item& it =
+          b != 0 ? items[listed.index[std::countr_zero(b)]] : any_item;
+      g.s.a.x[l] = it.s.a.x;
+      g.s.a.y[l] = it.s.a.y;
+      g.s.b.x[l] = it.s.b.x;
+      g.s.b.y[l] = it.s.b.y;
+      g.e.x[l] = it.e.x;
+      g.e.y[l] = it.e.y;
+      g.len2[l] = it.len2;
+      g.len[l] = it.len;
+      g.u.x[l] = it.u.x;
+      g.u.y[l] = it.u.y;
+      g.n.x[l] = it.n.x;
+      g.n.y[l] = it.n.y;
+    }
+    has[k] = bits != 0;
+    bits &= bits - 1;
+  }
+  const auto visit = [&](const auto& f) __attribute__((always_inline)) {
+    for (int k = 0; k < most; ++k) f(segment[k], has[k]);
+  };
+  to = move_discs<W>(visit, from, displacement, r, on, nullptr);
+  return true;
+}

@@ -310,7 +310,7 @@ UNSTUCK_STAGE inline void drive(const ForagerModel& model, const StepInputs<W>& 
     if constexpr (W > 1) {
       if (!listed.all && segment_fields != nullptr)
         to = move_discs_in_rounds<W>(segment_fields, listed, from, d, br, near);
-      else
+      else if (listed.all || !move_discs_gathered<W>(solids.items(), listed, from, d, br, near, to))
         to = move_discs_listed<W>(solids.items(), listed, from, d, br, near, nullptr);
     } else {
       (void)segment_fields;
