@@ -20,8 +20,12 @@ if [ -z "${UNSTUCK_PROFILE_NO_BUILD:-}" ]; then  # set: profile the binaries as 
     "-DCMAKE_CXX_FLAGS=-DUNSTUCK_PROFILE_STAGES" >/dev/null
   cmake --build "$prof" --target unstuck_profile >/dev/null
 fi
-out="$(mktemp -d)"
-trap 'rm -rf "$out"' EXIT
+out="${UNSTUCK_PROFILE_OUT:-}"  # set: keep the callgrind files and listings there
+if [ -z "$out" ]; then
+  out="$(mktemp -d)"
+  trap 'rm -rf "$out"' EXIT
+fi
+mkdir -p "$out"
 count() {  # count BUILD FAMILY LANES [portable] -> callgrind_annotate's inclusive table
   local tag="$(basename "$1")-$2-$3${4:+-$4}"
   valgrind --tool=callgrind --callgrind-out-file="$out/$tag.cg" \

@@ -60,7 +60,7 @@ def main():
             "synapses": stage("ctrnn_synapses"), "euler": stage("ctrnn_euler"),
             "detect": stage("detect"), "drive": stage("drive"),
             "sin_cos": r"^unstuck::lanes_\w+::Ops<\d+>::sin_cos\(",
-            "broad": stage("list_segments"), "collide": stage("move_discs_(?:listed|in_rounds)"),
+            "broad": stage("list_segments"), "collide": stage("move_discs_(?:listed|in_rounds|gathered)"),
             "guard": stage("guard"),
             "strat_network": r"strategy_stage<[^(]*::network<",
             "strat_detect": r"strategy_stage<[^(]*::detect<",

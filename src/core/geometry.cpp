@@ -89,11 +89,14 @@ PreparedSolids::PreparedSolids(std::span<const Segment> segments) {
 
 PreparedSolids::PreparedSolids(std::span<const Segment> segments, double reach)
     : PreparedSolids(segments) {
-  // No grid for no segments, a reach that is not a positive number, or so many segments that
-  // the cells' sets would be large.
-  constexpr std::size_t kMaxSegments = 4096;
+  // No grid for a reach that is not a positive number, for so many segments that the cells' sets
+  // would be large, or for a few: with at most kMinSegments a scan of every box costs less than
+  // the lanes' cell lookups (the paper arena's 7: 42 against 80 instructions an agent-step in 4
+  // lanes, bench/profile.sh).
+  constexpr std::size_t kMinSegments = 8, kMaxSegments = 4096;
   constexpr double kMaxSide = 64;  // cells a side at most
-  if (items_.empty() || !(reach > 0.0) || !std::isfinite(reach) || items_.size() > kMaxSegments)
+  if (items_.size() <= kMinSegments || !(reach > 0.0) || !std::isfinite(reach) ||
+      items_.size() > kMaxSegments)
     return;
   double bx0 = HUGE_VAL, by0 = HUGE_VAL, bx1 = -HUGE_VAL, by1 = -HUGE_VAL;
   for (const Item& it : items_) {

@@ -274,7 +274,7 @@ TEST(Geometry, GridBroadPhaseGivesTheBitsOfEverySegment) {
   int contacts_seen = 0, on_edges = 0;
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<Segment> solids;
-    const int n = 1 + static_cast<int>(rng.uniform01() * 200);
+    const int n = 9 + static_cast<int>(rng.uniform01() * 200);  // a grid from 9 segments
     const double extent = std::pow(10.0, rng.uniform(0.5, 3));
     for (int i = 0; i < n; ++i) {
       const Vec2 a{rng.uniform(-extent, extent), rng.uniform(-extent, extent)};
@@ -322,9 +322,13 @@ TEST(Geometry, GridBroadPhaseGivesTheBitsOfEverySegment) {
 }
 
 // A cell's set holds every segment a move it serves can meet, and cell() refuses what it cannot
-// serve: a longer reach, a point outside the grid, not a number.
+// serve: a longer reach, a point outside the grid, not a number. Eight segments or fewer get no
+// grid (a scan of their boxes is cheaper).
 TEST(Geometry, GridCellsServeOnlyMovesWithinTheirReach) {
-  const std::vector<Segment> solids{{{0, 0}, {100, 0}}, {{0, 0}, {0, 100}}, {{50, 50}, {60, 50}}};
+  std::vector<Segment> solids{{{0, 0}, {100, 0}}, {{0, 0}, {0, 100}}, {{50, 50}, {60, 50}}};
+  for (int i = 0; i < 5; ++i) solids.push_back({{90.0 + i, 90}, {90.5 + i, 90}});  // far away
+  EXPECT_EQ(PreparedSolids(solids, 5.0).cell_words(), 0u);  // 8 segments
+  solids.push_back({{90, 95}, {91, 95}});
   const PreparedSolids grid(solids, 5.0);
   EXPECT_EQ(grid.cell_words(), 1u);
   const std::uint64_t* near_origin = grid.cell(1.0, 1.0, 5.0);
