@@ -42,4 +42,5 @@ for family in paper box-canyon maze clutter rooms; do
     cells+=("$family-$lanes${p:+-$p}")
   done
 done
-python3 bench/profile_table.py "$out" "$(basename "$release")" "$(basename "$prof")" "$steps" "${cells[@]}"
+python3 bench/profile_table.py "$out" "$(basename "$release")" "$(basename "$prof")" "$steps" \
+  "${cells[@]}"

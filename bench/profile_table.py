@@ -47,11 +47,9 @@ def main():
     ]
     table = {}
     for cell in cells:
-        family, lanes, *portable = cell.split("-", 2) if not cell.startswith("box-canyon") else [
-            "box-canyon", *cell[len("box-canyon-"):].split("-", 1)]
-        tag = f"{lanes}{'-' + portable[0] if portable else ''}"
-        r = inclusive(f"{out}/{release}-{family}-{tag}.txt")
-        p = inclusive(f"{out}/{prof}-{family}-{tag}.txt")
+        # FAMILY-LANES[-portable]; a family's name may hold a hyphen (box-canyon).
+        r = inclusive(f"{out}/{release}-{cell}.txt")
+        p = inclusive(f"{out}/{prof}-{cell}.txt")
         loop = r"\brun_(batch_)?steps\b"
         f = {k: total(p, rx) for k, rx in {
             "all": loop,
@@ -60,7 +58,8 @@ def main():
             "synapses": stage("ctrnn_synapses"), "euler": stage("ctrnn_euler"),
             "detect": stage("detect"), "drive": stage("drive"),
             "sin_cos": r"^unstuck::lanes_\w+::Ops<\d+>::sin_cos\(",
-            "broad": stage("list_segments"), "collide": stage("move_discs_(?:listed|in_rounds|gathered)"),
+            "broad": stage("list_segments"),
+            "collide": stage("move_discs_(?:listed|in_rounds|gathered)"),
             "guard": stage("guard"),
             "strat_network": r"strategy_stage<[^(]*::network<",
             "strat_detect": r"strategy_stage<[^(]*::detect<",
@@ -75,11 +74,12 @@ def main():
             "drive_other": f["drive"] - f["sin_cos"] - f["broad"] - f["collide"] - f["strat_drive"],
             "guard": f["guard"],
             "strategies": f["strat_network"] + f["strat_detect"] + f["strat_drive"],
-            "bookkeeping": f["all"] - f["sense"] - f["network"] - f["detect"] - f["drive"] - f["guard"],
+            "bookkeeping": f["all"] - f["sense"] - f["network"] - f["detect"] - f["drive"]
+            - f["guard"],
             "all": f["all"], "release": total(r, loop),
         }
         table[cell] = {k: x / steps for k, x in v.items()}
-    heads = [c.replace("-portable", " portable").replace("-", " ", 0) for c in cells]
+    heads = [c.replace("-portable", " portable") for c in cells]
     print("| instructions per agent-step | " + " | ".join(heads) + " |")
     print("| --- |" + " ---: |" * len(cells))
     for label, key in rows:

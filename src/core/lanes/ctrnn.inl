@@ -6,9 +6,9 @@
 /// bias_i + I_i on entry (the same sum the row starts from).
 template <int W>
 UNSTUCK_STAGE inline void ctrnn_synapses(const Ctrnn& network,
-                                                  typename Ops<W>::Real* net,
-                                                  const typename Ops<W>::Real* rate,
-                                                  typename Ops<W>::Real gate) {
+                                         typename Ops<W>::Real* net,
+                                         const typename Ops<W>::Real* rate,
+                                         typename Ops<W>::Real gate) {
   using Real = typename Ops<W>::Real;
   const Ctrnn::Term* terms = network.terms().data();
   for (const Ctrnn::Row& row : network.rows()) {

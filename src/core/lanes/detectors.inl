@@ -9,10 +9,10 @@
 /// the stasis detector's state over lane types whose Real and Int are Ops<W>'s.
 template <int W, class T, class Count>
 UNSTUCK_STAGE inline void stasis_update(const StasisParams& p, double dt,
-                                                 BasicStasisState<T>& st,
-                                                 const typename Ops<W>::Real* in,
-                                                 typename Ops<W>::Real reward,
-                                                 typename Ops<W>::Int on, Count count) {
+                                        BasicStasisState<T>& st,
+                                        const typename Ops<W>::Real* in,
+                                        typename Ops<W>::Real reward,
+                                        typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -41,9 +41,9 @@ UNSTUCK_STAGE inline void stasis_update(const StasisParams& p, double dt,
 /// sensor's last two events, NaN: none), over lane types whose Real and Int are Ops<W>'s.
 template <int W, class T, class Count>
 UNSTUCK_STAGE inline void cycle_update(const CycleParams& p, double dt,
-                                                BasicCycleState<T>& st,
-                                                const typename Ops<W>::Real* in,
-                                                typename Ops<W>::Int on, Count count) {
+                                       BasicCycleState<T>& st,
+                                       const typename Ops<W>::Real* in,
+                                       typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -176,10 +176,10 @@ template <class M, class D>
 /// values (working space, no state).
 template <int W, class T, class Count>
 UNSTUCK_STAGE inline void recurrence_update(const RecurrenceParams& p, double dt,
-                                                     BasicRecurrenceState<T>& st,
-                                                     typename Ops<W>::Real* work,
-                                                     const typename Ops<W>::Real* in,
-                                                     typename Ops<W>::Int on, Count count) {
+                                            BasicRecurrenceState<T>& st,
+                                            typename Ops<W>::Real* work,
+                                            const typename Ops<W>::Real* in,
+                                            typename Ops<W>::Int on, Count count) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -285,8 +285,8 @@ UNSTUCK_STAGE inline void recurrence_update(const RecurrenceParams& p, double dt
 /// The gate: w_max · min(1, base)^λ, base = c (+ (σ−τ_σ)/(1−τ_σ) once σ >= τ_σ); 0 for base <= 0.
 template <int W>
 UNSTUCK_STAGE inline typename Ops<W>::Real gate_lanes(const GateParams& p,
-                                                               typename Ops<W>::Real sigma,
-                                                               typename Ops<W>::Real c) {
+                                                      typename Ops<W>::Real sigma,
+                                                      typename Ops<W>::Real c) {
   using O = Ops<W>;
   using Real = typename O::Real;
   Real base = c;

@@ -39,9 +39,9 @@ struct PatchView {
 /// N points (x[k], y[k]), into c[k]: each point's sum in patch order.
 template <int W, std::size_t N, class Patch>
 UNSTUCK_STAGE inline void field_at(std::size_t patches, const Patch& patch,
-                                            const typename Ops<W>::Real (&x)[N],
-                                            const typename Ops<W>::Real (&y)[N],
-                                            typename Ops<W>::Real (&c)[N]) {
+                                   const typename Ops<W>::Real (&x)[N],
+                                   const typename Ops<W>::Real (&y)[N],
+                                   typename Ops<W>::Real (&c)[N]) {
   using O = Ops<W>;
   using Real = typename O::Real;
   for (std::size_t k = 0; k < N; ++k) c[k] = O::splat(0.0);
@@ -139,7 +139,7 @@ template <int W, class State>
 /// from the patch touched.
 template <int W>
 UNSTUCK_STAGE inline void sense_and_eat(const ForagerModel& model, LaneState<W>& s,
-                                                 typename Ops<W>::Int active) {
+                                        typename Ops<W>::Int active) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -173,9 +173,9 @@ UNSTUCK_STAGE inline void sense_and_eat(const ForagerModel& model, LaneState<W>&
 /// the synapses, then Euler. Returns the lanes whose potentials kept their bits.
 template <int W>
 UNSTUCK_STAGE inline typename Ops<W>::Bits network(const ForagerModel& model,
-                                                            const StepInputs<W>& in,
-                                                            LaneState<W>& s,
-                                                            typename Ops<W>::Int active) {
+                                                   const StepInputs<W>& in,
+                                                   LaneState<W>& s,
+                                                   typename Ops<W>::Int active) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -225,9 +225,9 @@ UNSTUCK_STAGE inline typename Ops<W>::Bits network(const ForagerModel& model,
 /// where the rates are finite. Returns the lanes whose watched rates are finite.
 template <int W>
 UNSTUCK_STAGE inline typename Ops<W>::Int detect(const ForagerModel& model,
-                                                          const StepInputs<W>& in,
-                                                          LaneState<W>& s,
-                                                          typename Ops<W>::Int active) {
+                                                 const StepInputs<W>& in,
+                                                 LaneState<W>& s,
+                                                 typename Ops<W>::Int active) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -267,9 +267,9 @@ UNSTUCK_STAGE inline typename Ops<W>::Int detect(const ForagerModel& model,
 /// segments gathered for move_discs_in_rounds, or null.
 template <int W>
 UNSTUCK_STAGE inline void drive(const ForagerModel& model, const StepInputs<W>& in,
-                                         LaneState<W>& s, typename Ops<W>::Int active,
-                                         typename Ops<W>::Real x0, typename Ops<W>::Real y0,
-                                         const typename Ops<W>::Real* segment_fields) {
+                                LaneState<W>& s, typename Ops<W>::Int active,
+                                typename Ops<W>::Real x0, typename Ops<W>::Real y0,
+                                const typename Ops<W>::Real* segment_fields) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
@@ -325,8 +325,8 @@ UNSTUCK_STAGE inline void drive(const ForagerModel& model, const StepInputs<W>& 
 /// Stage 5, the numerical guard: a non-finite state is caught at the step it appears.
 template <int W>
 UNSTUCK_STAGE inline void guard(const ForagerModel& model, LaneState<W>& s,
-                                         typename Ops<W>::Int active,
-                                         typename Ops<W>::Int finite_rates) {
+                                typename Ops<W>::Int active,
+                                typename Ops<W>::Int finite_rates) {
   using O = Ops<W>;
   using Real = typename O::Real;
   using Int = typename O::Int;
