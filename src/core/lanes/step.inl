@@ -13,6 +13,8 @@
 #include "strategies.inl"
 
 /// Runs f, one of the escape strategies' three calls: a stage of its own in a profiling build.
+/// The lambdas passed are always_inline, so that the Release step inlines them as it did the
+/// calls (without it GCC kept drive<1>'s as a call).
 template <class F>
 UNSTUCK_STAGE inline void strategy_stage(const F& f) {
   f();
@@ -208,7 +210,9 @@ UNSTUCK_STAGE inline typename Ops<W>::Bits network(const ForagerModel& model,
     net[w.lm] = bias[w.lm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
     net[w.rm] = bias[w.rm] + O::select(noisy, O::uniform(words, noisy, -amp, amp), O::splat(0.0));
   }
-  strategy_stage([&] { strategy_currents<W>(model, condition, s, active, net); });
+  strategy_stage([&]() __attribute__((always_inline)) {
+    strategy_currents<W>(model, condition, s, active, net);
+  });
   if (const ActionLanes<W>* action = in.action) {  // a policy's currents into LMI and RMI, in
                                                    // place of the random ones
     net[w.lmi] = O::select(action->currents, bias[w.lmi] + action->current_left, net[w.lmi]);
@@ -258,7 +262,9 @@ UNSTUCK_STAGE inline typename Ops<W>::Int detect(const ForagerModel& model,
     next = O::select(condition.gate_stasis, gate_lanes<W>(dp.gate, s.stasis.sigma, c), next);
   }
   s.gate = O::select(observed, next, s.gate);
-  strategy_stage([&] { strategy_gate<W>(model, condition, s, active); });
+  strategy_stage([&]() __attribute__((always_inline)) {
+    strategy_gate<W>(model, condition, s, active);
+  });
   return finite_rates;
 }
 
@@ -286,7 +292,9 @@ UNSTUCK_STAGE inline void drive(const ForagerModel& model, const StepInputs<W>& 
   }
   Real speed = sc.body.k_v * 0.5 * (ml + mr);
   Real turn = sc.body.k_theta * (ml - mr) * dt;
-  strategy_stage([&] { strategy_drive<W>(model, in.condition, s, active, x0, y0, speed, turn); });
+  strategy_stage([&]() __attribute__((always_inline)) {
+    strategy_drive<W>(model, in.condition, s, active, x0, y0, speed, turn);
+  });
   Real heading = s.heading + turn;
   constexpr double pi = std::numbers::pi;
   heading = O::select(O::mask(heading > pi), heading - 2 * pi, heading);
