@@ -55,6 +55,10 @@ class DetectorBank {
   void restore(std::size_t a, const StasisState& stasis, const CycleState& cycle);
   /// The lanes of the code observe() runs (8 or 4).
   int lanes() const { return lanes_; }
+  /// The code observe() runs: "avx512" (8 lanes), "avx2" (4) or "baseline" (the portable 8-lane
+  /// copy, compiled for the baseline instruction set: Code::portable, or a CPU or compiler
+  /// without the native code).
+  const char* kernel_name() const { return kernel_name_; }
 
   DetectorBank(const DetectorBank& other);
   DetectorBank& operator=(const DetectorBank& other);
@@ -79,6 +83,7 @@ class DetectorBank {
   std::size_t n_sensors_;
   int lanes_;
   Kernel kernel_;
+  const char* kernel_name_;
   std::unique_ptr<Blocks> blocks_;
 };
 
