@@ -5,6 +5,7 @@
 #include <cassert>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numbers>
@@ -25,8 +26,8 @@ void require_positive(double value, const std::string& key, const std::string& u
 // A whole number as its digits: 1e6 is written 1000000.
 std::string digits(double value) {
   char buffer[400];
-  return std::string(
-      buffer, std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed).ptr);
+  const int n = std::snprintf(buffer, sizeof buffer, "%.0f", value);
+  return std::string(buffer, n > 0 ? static_cast<std::size_t>(n) : 0);
 }
 void require_nonnegative(double value, const std::string& key) {
   require(std::isfinite(value) && value >= 0.0, key, "a finite value >= 0", value);
