@@ -108,7 +108,8 @@ def test_copies_of_the_detectors_continue_bit_for_bit():
             got = other.observe(stream[k], reward[k])
             assert all(np.array_equal(w.view(np.uint64), g.view(np.uint64))
                        for w, g in zip(want, got))
-        for a, ((s, c), (s2, c2)) in enumerate(zip(one, one_copies)):
+        for i, ((s, c), (s2, c2)) in enumerate(zip(one, one_copies)):
+            a = i % 5  # the first five copy, the next five pickle, each against its own twin
             assert s.observe(stream[k, a], float(reward[k, a])) == \
                 s2.observe(stream[k, a], float(reward[k, a]))
             assert c.observe(stream[k, a]) == c2.observe(stream[k, a])
