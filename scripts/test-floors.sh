@@ -3,9 +3,10 @@
 # manylinux wheel by scripts/build-wheel.sh (auditwheel repair; `auditwheel show` must accept
 # it), installed in a fresh venv with the lowest versions pyproject.toml allows
 # (scripts/floors.txt), running the smoke subset of tests/python that touches each of them
-# (numpy, Gymnasium, pandas, pyarrow, Dask, SALib). Run after scripts/test.sh, which leaves the
-# build in $UNSTUCK_BUILD_DIR (default build-test): the wheel is made from that build
-# directory with that venv, so nothing is compiled again. Downloads go through pip's
+# (numpy, Gymnasium, pandas, pyarrow, Dask, SALib), on the oldest Python allowed where the
+# machine has it. Run after scripts/test.sh, which leaves the build in $UNSTUCK_BUILD_DIR
+# (default build-test): without that oldest Python, the wheel is made from that build directory
+# with that venv, so nothing is compiled again. Downloads go through pip's
 # cache (~/.cache/pip), so a machine that ran it once installs from there. Time-boxed: the
 # install and the tests get 10 minutes each at most.
 set -euo pipefail
@@ -14,9 +15,32 @@ build="${UNSTUCK_BUILD_DIR:-build-test}"
 venv="$build/venv"  # scripts/test.sh's, with the build requirements
 floors="$build/floors"
 [ -x "$venv/bin/python" ] || { echo "test-floors.sh: run scripts/test.sh first ($venv)" >&2; exit 2; }
-wheel=$(bash scripts/build-wheel.sh "$floors/wheel" "$build/python" "$venv/bin/python" | tail -1)
+# The oldest Python pyproject.toml allows (requires-python), where this machine has it (on PATH
+# or in pyenv's versions): the floors run on it, the wheel built for it (one more compile of the
+# extension, in $floors/python-oldest). Elsewhere they run on python3, and say so.
+oldest=$("$venv/bin/python" -c 'import tomllib, re; print(re.search(r">=\s*([0-9.]+)", tomllib.load(open("pyproject.toml", "rb"))["project"]["requires-python"]).group(1))')
+interpreter=""
+for candidate in $(command -v "python$oldest" || true) \
+  $(ls -d "$HOME"/.pyenv/versions/"$oldest".*/bin/"python$oldest" 2>/dev/null || true); do
+  # A pyenv shim is on PATH even where that version is not selected: take one that runs.
+  if "$candidate" -c 'import venv' >/dev/null 2>&1; then interpreter="$candidate"; break; fi
+done
+if [ -n "$interpreter" ]; then
+  echo "floors on Python $oldest ($interpreter), the oldest pyproject.toml allows"
+  builder="$floors/builder"
+  [ -x "$builder/bin/python" ] || "$interpreter" -m venv "$builder"
+  mapfile -t build_requires < <("$venv/bin/python" -c \
+    'import tomllib; print("\n".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
+  "$builder/bin/python" -m pip install -q --disable-pip-version-check "${build_requires[@]}"
+  wheel=$(bash scripts/build-wheel.sh "$floors/wheel" "$floors/python-oldest" \
+    "$builder/bin/python" | tail -1)
+else
+  interpreter=python3
+  echo "floors on $(python3 --version): no Python $oldest on this machine (the oldest pyproject.toml allows)"
+  wheel=$(bash scripts/build-wheel.sh "$floors/wheel" "$build/python" "$venv/bin/python" | tail -1)
+fi
 case "$wheel" in *manylinux*) ;; *) echo "test-floors.sh: not a manylinux wheel: $wheel" >&2; exit 1 ;; esac
-python3 -m venv --clear "$floors/venv"
+"$interpreter" -m venv --clear "$floors/venv"
 start=$SECONDS
 timeout 600 "$floors/venv/bin/python" -m pip install -q --disable-pip-version-check \
   -r scripts/floors.txt "$wheel"

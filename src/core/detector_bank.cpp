@@ -282,15 +282,25 @@ void put_agent(BankBlock<W>& b, int l, const StasisState& s, const CycleState& c
 
 }  // namespace
 
+namespace {
+
+// Agent a's two states, out of the blocks of `lanes` agents each.
+void read_agent(const DetectorBank::Blocks& b, int lanes, std::size_t a, StasisState& s,
+                CycleState& c) {
+  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes));
+  if (lanes == 4)
+    get_agent(b.four[a / 4], l, s, c);
+  else
+    get_agent(b.eight[a / 8], l, s, c);
+}
+
+}  // namespace
+
 StasisState DetectorBank::stasis_state(std::size_t a) const {
   require(a < n_agents_, "agent", "an index below the bank's agents", static_cast<double>(a));
   StasisState s;
   CycleState c;
-  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
-  if (lanes_ == 4)
-    get_agent(blocks_->four[a / 4], l, s, c);
-  else
-    get_agent(blocks_->eight[a / 8], l, s, c);
+  read_agent(*blocks_, lanes_, a, s, c);
   return s;
 }
 
@@ -298,11 +308,7 @@ CycleState DetectorBank::cycle_state(std::size_t a) const {
   require(a < n_agents_, "agent", "an index below the bank's agents", static_cast<double>(a));
   StasisState s;
   CycleState c;
-  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
-  if (lanes_ == 4)
-    get_agent(blocks_->four[a / 4], l, s, c);
-  else
-    get_agent(blocks_->eight[a / 8], l, s, c);
+  read_agent(*blocks_, lanes_, a, s, c);
   return c;
 }
 

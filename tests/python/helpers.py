@@ -3,7 +3,9 @@ sweeps' grid and command."""
 
 from __future__ import annotations
 
+import contextlib
 import pathlib
+import shutil
 import sys
 
 import numpy as np
@@ -57,3 +59,29 @@ def shards(out) -> list:
     """The names of the shards a sweep has written in `out`."""
     d = pathlib.Path(out) / "shards"
     return sorted(p.name for p in d.glob("*.parquet")) if d.is_dir() else []
+
+
+@contextlib.contextmanager
+def chromium_browser(missing):
+    """Headless Chromium (Debian's, driven by Playwright over the DevTools protocol) for the
+    browser tests; `missing(why)` skips or fails the test where it cannot start."""
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        missing("Playwright for Python is not installed (the package's test extra)")
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    if not exe:
+        missing("no Chromium on PATH")
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=exe, args=["--no-sandbox"])
+        try:
+            yield browser
+        finally:
+            browser.close()
+
+
+def artifacts_dir(unstuck_bin, name: str) -> pathlib.Path:
+    """BUILD/test-artifacts/NAME, where the browser tests keep their screenshots."""
+    d = pathlib.Path(unstuck_bin).parent / "test-artifacts" / name
+    d.mkdir(parents=True, exist_ok=True)
+    return d

@@ -15,10 +15,11 @@ import csv
 import math
 import os
 import pathlib
-import shutil
 import subprocess
 
 import pytest
+
+from helpers import artifacts_dir, chromium_browser
 
 REQUIRE = bool(os.environ.get("UNSTUCK_REQUIRE_CHROMIUM"))
 
@@ -31,24 +32,13 @@ def _missing(why: str):
 
 @pytest.fixture(scope="module")
 def chromium():
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        _missing("Playwright for Python is not installed (the package's test extra)")
-    exe = shutil.which("chromium") or shutil.which("chromium-browser")
-    if not exe:
-        _missing("no Chromium on PATH")
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=exe, args=["--no-sandbox"])
+    with chromium_browser(_missing) as browser:
         yield browser
-        browser.close()
 
 
 @pytest.fixture(scope="module")
 def artifacts(unstuck_bin) -> pathlib.Path:
-    d = unstuck_bin.parent / "test-artifacts" / "viewer"
-    d.mkdir(parents=True, exist_ok=True)
-    return d
+    return artifacts_dir(unstuck_bin, "viewer")
 
 
 @pytest.fixture(scope="module")
