@@ -31,7 +31,9 @@ if [ -n "$interpreter" ]; then
   [ -x "$builder/bin/python" ] || "$interpreter" -m venv "$builder"
   mapfile -t build_requires < <("$venv/bin/python" -c \
     'import tomllib; print("\n".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
-  "$builder/bin/python" -m pip install -q --disable-pip-version-check "${build_requires[@]}"
+  # pip >= 23.1 takes -C (config settings); an older Python's venv comes with an older pip.
+  "$builder/bin/python" -m pip install -q --disable-pip-version-check "pip>=23.1" \
+    "${build_requires[@]}"
   wheel=$(bash scripts/build-wheel.sh "$floors/wheel" "$floors/python-oldest" \
     "$builder/bin/python" | tail -1)
 else
