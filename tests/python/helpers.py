@@ -85,3 +85,27 @@ def artifacts_dir(unstuck_bin, name: str) -> pathlib.Path:
     d = pathlib.Path(unstuck_bin).parent / "test-artifacts" / name
     d.mkdir(parents=True, exist_ok=True)
     return d
+
+
+def open_offline_page(chromium, path, width: int, ready: str, hash_: str = "",
+                      timeout: int = 20000):
+    """A new page on the file `path` (+ `hash_`), `width` px wide, with every request but the
+    file itself refused and counted (page.requests) and the script errors kept (page.errors);
+    returned once the selector `ready` appears."""
+    page = chromium.new_page(viewport={"width": width, "height": 1000})
+    errors, requests = [], []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    url = pathlib.Path(path).as_uri()
+
+    def route(r):
+        if r.request.url.split("#")[0] == url:
+            r.continue_()
+        else:
+            requests.append(r.request.url)
+            r.abort()
+
+    page.route("**/*", route)
+    page.goto(url + hash_)
+    page.wait_for_selector(ready, timeout=timeout)
+    page.errors, page.requests = errors, requests
+    return page

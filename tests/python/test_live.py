@@ -26,7 +26,7 @@ import subprocess
 
 import pytest
 
-from helpers import artifacts_dir, chromium_browser
+from helpers import artifacts_dir, chromium_browser, open_offline_page
 
 REQUIRE = bool(os.environ.get("UNSTUCK_REQUIRE_WASM"))
 
@@ -66,23 +66,7 @@ def artifacts(unstuck_bin) -> pathlib.Path:
 
 
 def open_page(chromium, path):
-    page = chromium.new_page(viewport={"width": 1300, "height": 1000})
-    errors, requests = [], []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    url = pathlib.Path(path).as_uri()
-
-    def route(r):
-        if r.request.url.split("#")[0] == url:
-            r.continue_()
-        else:
-            requests.append(r.request.url)
-            r.abort()
-
-    page.route("**/*", route)
-    page.goto(url)
-    page.wait_for_selector("#live[data-ready='1']", timeout=60000)
-    page.errors, page.requests = errors, requests
-    return page
+    return open_offline_page(chromium, path, 1300, "#live[data-ready='1']", timeout=60000)
 
 
 def live(page, expr):

@@ -19,7 +19,7 @@ import subprocess
 
 import pytest
 
-from helpers import artifacts_dir, chromium_browser
+from helpers import artifacts_dir, chromium_browser, open_offline_page
 
 REQUIRE = bool(os.environ.get("UNSTUCK_REQUIRE_CHROMIUM"))
 
@@ -84,23 +84,7 @@ def read_trace(path) -> list[dict]:
 
 def open_page(chromium, path, hash_=""):
     """A new page on `path`, with every request but the file itself refused and counted."""
-    page = chromium.new_page(viewport={"width": 1280, "height": 1000})
-    errors, requests = [], []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    url = pathlib.Path(path).as_uri()
-
-    def route(r):
-        if r.request.url.split("#")[0] == url:
-            r.continue_()
-        else:
-            requests.append(r.request.url)
-            r.abort()
-
-    page.route("**/*", route)
-    page.goto(url + hash_)
-    page.wait_for_selector("#viewer[data-ready='1']", timeout=20000)
-    page.errors, page.requests = errors, requests
-    return page
+    return open_offline_page(chromium, path, 1280, "#viewer[data-ready='1']", hash_)
 
 
 def viewer(page, expr):
