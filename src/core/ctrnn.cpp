@@ -15,11 +15,12 @@ namespace unstuck {
 namespace ctrnn_scalar {
 // The width-1 instance of the network update the forager's step runs on every lane width.
 #define UNSTUCK_LANES_ISA 0
+#include "lanes/isa_begin.inl"
 template <int W>
 struct LaneVectors;
 #include "lanes/ops.inl"
 #include "lanes/ctrnn.inl"
-#undef UNSTUCK_LANES_ISA
+#include "lanes/isa_end.inl"
 }  // namespace ctrnn_scalar
 
 Ctrnn::Ctrnn(const NetworkDef& def, double dt) : def_(def) {

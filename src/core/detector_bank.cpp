@@ -23,12 +23,9 @@
 #include <immintrin.h>
 #endif
 
+#include "lanes/isa.hpp"
 #include "lanes/vectors.hpp"
 #include "unstuck/error.hpp"
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define UNSTUCK_BANK_NATIVE 1  // as UNSTUCK_NATIVE_LANES (lanes/prelude.hpp)
-#endif
 
 // The detectors' lane operations only: this library includes no core header.
 #define UNSTUCK_LANES_DETECTORS_ONLY
@@ -49,57 +46,55 @@ struct DetectorBank::Blocks {
   std::vector<BankBlock<8>> eight;
   RealLanes<4> scratch_four;
   RealLanes<8> scratch_eight;
+  template <int W>
+  auto* blocks() {
+    if constexpr (W == 4) return four.data(); else return eight.data();
+  }
+  template <int W>
+  auto* scratch() {
+    if constexpr (W == 4) return scratch_four.data(); else return scratch_eight.data();
+  }
 };
 
-namespace bank_portable {
+// Each copy's entry point (the copies below, one per instruction set: lanes/isa.hpp): bank.inl's
+// kernel at the copy's width.
+#define UNSTUCK_BANK_OBSERVE(W)                                                               \
+  void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,  \
+               const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic, \
+               double* gate) {                                                                \
+    bank_observe<W>(p, n, m, sensors, reward, b.blocks<W>(), b.scratch<W>(), stasis, cyclic,  \
+                    gate);                                                                    \
+  }
+
 #define UNSTUCK_LANES_ISA 0
+#include "lanes/isa_begin.inl"
+namespace bank_portable {
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
 #include "lanes/bank.inl"
-void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
-             const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
-             double* gate) {
-  bank_observe<8>(p, n, m, sensors, reward, b.eight.data(), b.scratch_eight.data(), stasis, cyclic,
-                  gate);
-}
-#undef UNSTUCK_LANES_ISA
+UNSTUCK_BANK_OBSERVE(8)
 }  // namespace bank_portable
+#include "lanes/isa_end.inl"
 
-#if defined(UNSTUCK_BANK_NATIVE)
-#pragma GCC push_options
-#pragma GCC target("avx2")
-namespace bank_avx2 {
 #define UNSTUCK_LANES_ISA 2
+#include "lanes/isa_begin.inl"
+namespace bank_avx2 {
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
 #include "lanes/bank.inl"
-void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
-             const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
-             double* gate) {
-  bank_observe<4>(p, n, m, sensors, reward, b.four.data(), b.scratch_four.data(), stasis, cyclic,
-                  gate);
-}
-#undef UNSTUCK_LANES_ISA
+UNSTUCK_BANK_OBSERVE(4)
 }  // namespace bank_avx2
-#pragma GCC pop_options
+#include "lanes/isa_end.inl"
 
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512dq,avx512vl")
-namespace bank_avx512 {
 #define UNSTUCK_LANES_ISA 3
+#include "lanes/isa_begin.inl"
+namespace bank_avx512 {
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
 #include "lanes/bank.inl"
-void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
-             const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
-             double* gate) {
-  bank_observe<8>(p, n, m, sensors, reward, b.eight.data(), b.scratch_eight.data(), stasis, cyclic,
-                  gate);
-}
-#undef UNSTUCK_LANES_ISA
+UNSTUCK_BANK_OBSERVE(8)
 }  // namespace bank_avx512
-#pragma GCC pop_options
-#endif
+#include "lanes/isa_end.inl"
 
 namespace {
 
@@ -127,18 +122,10 @@ struct Choice {
   const char* name;  // DetectorBank::kernel_name()
 };
 Choice choose(DetectorBank::Code code) {
-#if defined(UNSTUCK_BANK_NATIVE)
   if (code == DetectorBank::Code::native) {
-    static const bool avx512 = __builtin_cpu_supports("avx512f") != 0 &&
-                               __builtin_cpu_supports("avx512dq") != 0 &&
-                               __builtin_cpu_supports("avx512vl") != 0;
-    static const bool avx2 = __builtin_cpu_supports("avx2") != 0;
-    if (avx512) return {8, &bank_avx512::observe, "avx512"};
-    if (avx2) return {4, &bank_avx2::observe, "avx2"};
+    if (lanes_isa::cpu_runs(3)) return {8, &bank_avx512::observe, "avx512"};
+    if (lanes_isa::cpu_runs(2)) return {4, &bank_avx2::observe, "avx2"};
   }
-#else
-  (void)code;
-#endif
   return {8, &bank_portable::observe, "baseline"};
 }
 

@@ -17,13 +17,14 @@ namespace unstuck {
 namespace detectors_scalar {
 // The width-1 instances of the detectors' templates, compiled for the baseline instruction set.
 #define UNSTUCK_LANES_ISA 0
+#include "lanes/isa_begin.inl"
 #define UNSTUCK_LANES_DETECTORS_ONLY
 template <int W>
 struct LaneVectors;
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
 #undef UNSTUCK_LANES_DETECTORS_ONLY
-#undef UNSTUCK_LANES_ISA
+#include "lanes/isa_end.inl"
 }  // namespace detectors_scalar
 
 namespace {

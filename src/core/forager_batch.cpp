@@ -7,6 +7,8 @@
 #include <cassert>
 #include <type_traits>
 
+#include "lanes/isa.hpp"
+
 namespace unstuck {
 
 namespace {
@@ -31,16 +33,9 @@ void get(const V& lanes, int lane, S& value) {
 
 template <int Width>
 bool ForagerBatch<Width>::supports(const ForagerModel&) {
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  // Asked once per width: the instruction sets the native step of that width is compiled for.
-  static const bool cpu = Width == 4 ? __builtin_cpu_supports("avx2") != 0
-                                     : __builtin_cpu_supports("avx512f") != 0 &&
-                                           __builtin_cpu_supports("avx512dq") != 0 &&
-                                           __builtin_cpu_supports("avx512vl") != 0;
-  return cpu;
-#else
-  return false;  // see lanes/prelude.hpp
-#endif
+  // The instruction sets the native step of the width is compiled for (step_avx2.cpp,
+  // step_avx512.cpp).
+  return lanes_isa::cpu_runs(Width == 4 ? 2 : 3);
 }
 
 template <int Width>

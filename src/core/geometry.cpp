@@ -53,11 +53,12 @@ Item prepare(const Segment& s) {
 // The width-1 instance of the collision every lane width runs (lanes/motion.inl).
 namespace geometry_scalar {
 #define UNSTUCK_LANES_ISA 0
+#include "lanes/isa_begin.inl"
 template <int W>
 struct LaneVectors;
 #include "lanes/ops.inl"
 #include "lanes/motion.inl"
-#undef UNSTUCK_LANES_ISA
+#include "lanes/isa_end.inl"
 
 Vec2 move(const PreparedSolids& solids, bool prune, Vec2 from, Vec2 displacement, double r,
           int* contacts) {

@@ -2,14 +2,9 @@
 // FMA, which is a separate extension never enabled here, so the operations stay the scalar
 // step's).
 #include "lanes/prelude.hpp"
-#if defined(UNSTUCK_NATIVE_LANES)
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#define UNSTUCK_LANES_ISA 2
-#else
-#define UNSTUCK_LANES_ISA 0
-#endif
 
+#define UNSTUCK_LANES_ISA 2
+#include "lanes/isa_begin.inl"
 namespace unstuck::lanes_avx2 {
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
@@ -23,10 +18,7 @@ void step(const ForagerModel& model, const ConditionLanes<4>& condition, LaneSta
   *still = step_lanes<4>(model, StepInputs<4>{condition, action}, state, *active, segment_fields);
 }
 }  // namespace unstuck::lanes_avx2
-
-#if defined(UNSTUCK_NATIVE_LANES)
-#pragma GCC pop_options
-#endif
+#include "lanes/isa_end.inl"
 
 namespace unstuck::batch_step {
 template <>

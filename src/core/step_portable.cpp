@@ -2,7 +2,9 @@
 // with no target pragma, so that the lane code compiles, runs and is tested on every machine and
 // compiler (the compiler splits each vector into what the baseline instruction set has).
 #include "lanes/prelude.hpp"
+
 #define UNSTUCK_LANES_ISA 0
+#include "lanes/isa_begin.inl"
 
 namespace unstuck::lanes_portable {
 #include "lanes/ops.inl"
@@ -18,6 +20,7 @@ void step(const ForagerModel& model, const ConditionLanes<W>& condition, LaneSta
   *still = step_lanes<W>(model, StepInputs<W>{condition, action}, state, *active, segment_fields);
 }
 }  // namespace unstuck::lanes_portable
+#include "lanes/isa_end.inl"
 
 namespace unstuck::batch_step {
 template <>

@@ -4,7 +4,9 @@
 #include <cstring>
 
 #include "fixed_point.hpp"
+
 #define UNSTUCK_LANES_ISA 0
+#include "lanes/isa_begin.inl"
 
 namespace unstuck {
 namespace lanes_scalar {
@@ -16,6 +18,7 @@ namespace lanes_scalar {
 #include "lanes/step.inl"
 // clang-format on
 }  // namespace lanes_scalar
+#include "lanes/isa_end.inl"
 
 void ForagerModel::step(Condition condition, ForagerState& state) const {
   const ConditionLanes<1> masks = condition_lanes(condition);

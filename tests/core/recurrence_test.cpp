@@ -22,13 +22,14 @@
 // The templates with the portable lane operations, as src/core/step_portable.cpp has them
 // (ops.inl first: the order matters).
 #define UNSTUCK_LANES_ISA 0
+#include "lanes/isa_begin.inl"
 namespace unstuck::recurrence_lanes {
 // clang-format off
 #include "lanes/ops.inl"
 #include "lanes/detectors.inl"
 // clang-format on
 }  // namespace unstuck::recurrence_lanes
-#undef UNSTUCK_LANES_ISA
+#include "lanes/isa_end.inl"
 
 namespace unstuck {
 namespace {

@@ -1,9 +1,9 @@
 // Lane operations: Ops<1> on plain doubles (one agent), Ops<W> on GCC/Clang vectors of W lanes.
-// Included, inside a namespace of its own, by every file that instantiates the step for an
-// instruction set (step_scalar.cpp, step_avx2.cpp, step_avx512.cpp, step_portable.cpp) and by the
-// width-1 users of its templates (detectors.cpp, ctrnn.cpp, geometry.cpp), after their includes
-// and target pragma, so that every function here is compiled for that instruction set; the
-// namespace keeps the copies apart.
+// Included, inside a namespace of its own, by every file that instantiates the step or the
+// detector bank for an instruction set (step_scalar.cpp, step_avx2.cpp, step_avx512.cpp,
+// step_portable.cpp, detector_bank.cpp) and by the width-1 users of its templates
+// (detectors.cpp, ctrnn.cpp, geometry.cpp), inside the region lanes/isa_begin.inl opens, so that
+// every function here is compiled for that instruction set; the namespace keeps the copies apart.
 //
 // UNSTUCK_LANES_ISA names the instruction set: 0 portable (vector extensions only, the compiler
 // splits what the target lacks), 2 AVX2, 3 AVX-512 F/DQ/VL. Every operation gives each lane the
