@@ -130,6 +130,7 @@ add_library(unstuck_core
   src/core/experiment.cpp
   src/core/forager.cpp
   src/core/forager_batch.cpp
+  src/core/policy_batch.cpp
   src/core/geometry.cpp
   src/core/paper_scenario.cpp
   src/core/reachability.cpp

@@ -20,7 +20,10 @@ build="${UNSTUCK_BUILD_DIR:-build-test}"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUNSTUCK_WERROR=ON \
   -DUNSTUCK_BUILD_TESTS=ON -DUNSTUCK_WASM="$wasm" "$@" >/dev/null
 cmake --build "$build"
-ctest --test-dir "$build" --output-on-failure -j2
+# UNSTUCK_CTEST_EXCLUDE: a regex of tests to leave out (ctest -E), for CI's sanitizer job.
+ctest_args=()
+[[ -n "${UNSTUCK_CTEST_EXCLUDE:-}" ]] && ctest_args=(-E "$UNSTUCK_CTEST_EXCLUDE")
+ctest --test-dir "$build" --output-on-failure -j2 "${ctest_args[@]}"
 # UNSTUCK_SKIP_PYTHON=1 stops here: CI's sanitizer job, whose Python extension pip would build
 # without the sanitizers, so that its tests would run the code the Release job's already ran.
 if [[ -n "${UNSTUCK_SKIP_PYTHON:-}" ]]; then

@@ -186,11 +186,10 @@ struct PatchState {
   friend bool operator==(const PatchState&, const PatchState&) = default;
 };
 
-namespace detail {
-/// The types ForagerState is made of (BasicForagerState<detail::ScalarLanes>): plain doubles,
-/// one agent. The core's SIMD batches instantiate the same templates with vectors of 4 or 8
-/// lanes. Masks are integers with all bits set (−1) for true and 0 for false.
-struct ScalarLanes {
+/// The member types of one agent's state (ForagerState = BasicForagerState<AgentFieldTypes>):
+/// plain doubles and integers, the patches, the network and the stream. Masks are integers with
+/// all bits set (−1) for true and 0 for false.
+struct AgentFieldTypes {
   static constexpr int kWidth = 1;
   using Real = double;
   using Int = std::int64_t;
@@ -204,7 +203,6 @@ struct ScalarLanes {
   using Counts = std::vector<double>;
   using Sensors = double[3];  ///< the detectors' watched sensors: LSI, RSI, TS
 };
-}  // namespace detail
 
 /// What a field of the forager's state is to the step. The kind, declared with the field,
 /// decides which fields the fixed-point key holds (state, alone: fixed_point.hpp).
@@ -309,8 +307,8 @@ struct BasicStrategyState {
   UNSTUCK_STRATEGY_FIELDS(UNSTUCK_DECLARE_STATE_FIELD)
 };
 
-/// The whole mutable state of forager trials, one per lane of T (detail::ScalarLanes: one trial; a copy
-/// is a snapshot): UNSTUCK_FORAGER_FIELDS and UNSTUCK_FORAGER_PARTS. Defined once for every
+/// The whole mutable state of forager trials, one per lane of T (AgentFieldTypes: one trial; a
+/// copy is a snapshot): UNSTUCK_FORAGER_FIELDS and UNSTUCK_FORAGER_PARTS. Defined once for every
 /// width; for_each_field() lists its fields, and loading and storing SIMD lanes, the tests'
 /// comparisons and the fixed-point key all go through it. Parameters live in ForagerModel;
 /// scratch lives in the step.
@@ -334,7 +332,7 @@ struct BasicForagerState {
 #undef UNSTUCK_DECLARE_STATE_PART
 
 /// What one agent's state is: BasicForagerState of one lane.
-using ForagerState = BasicForagerState<detail::ScalarLanes>;
+using ForagerState = BasicForagerState<AgentFieldTypes>;
 
 // The accessors for_each_field() and the step use, for one agent's state.
 inline std::size_t patch_count(const ForagerState& s) { return s.patches.size(); }

@@ -13,14 +13,10 @@
 
 #include "lanes/action.hpp"
 #include "lanes/types.hpp"
+#include "policy_batch.hpp"  // BatchCode
 #include "unstuck/forager.hpp"
 
 namespace unstuck {
-
-/// The code a batch's step runs: compiled for the width's instruction set (AVX2 for 4 lanes,
-/// AVX-512 F/DQ/VL for 8, where the CPU has it), or the portable copy (vector extensions with no
-/// target, compiled and tested on every machine and compiler, slower).
-enum class BatchCode { native, portable };
 
 /// Up to `Width` trials of a model, each with its own condition, stepped together.
 template <int Width>

@@ -74,7 +74,7 @@ TrialResult trial_result(const ForagerState& state, int patches,
   r.steps = state.step;
   r.patches_eaten = patches - state.patches_left;
   r.found_all = state.patches_left == 0;
-  const BasicStrategyState<detail::ScalarLanes>& st = state.strategy;
+  const BasicStrategyState<AgentFieldTypes>& st = state.strategy;
   r.rungs = {st.fired_clear, st.fired_spin, st.fired_wait, st.fired_backup};
   r.rung_failures = st.rung_failures;
   r.gave_up = st.gave_up;

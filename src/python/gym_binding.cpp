@@ -1,6 +1,6 @@
 // The forager as Gymnasium environments, native part (unstuck._unstuck._ForagerEnvs): N copies
-// of the paper's forager stepped together on the SIMD lanes of ForagerBatch<W>, a policy's
-// action going into each step (lanes/action.hpp), with the observations, rewards, terminations,
+// of the paper's forager stepped together on SIMD lanes (policy_batch.hpp), a policy's action
+// going into each step, with the observations, rewards, terminations,
 // truncations and the info's pose, patches and detector levels written into arrays this object
 // owns, which Python views without copying. python/unstuck/envs.py builds the single and
 // the vector environment on it; their docstrings say what each value is.
@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "forager_batch.hpp"
+#include "policy_batch.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
@@ -47,34 +47,6 @@ namespace {
 
 // derive_seed's condition slot for the environments' episodes, apart from every condition's.
 constexpr std::uint64_t kEpisodeStream = 0x67796D00ull;  // "gym"
-
-enum class ActionMode { motors, circuit };
-
-// What the chemosensors and the taste sensor read with the lane's body where it is now: what
-// the lane's next step senses (the step's own sense stage), so the observation is the reading
-// the circuit or the policy acts on in that step.
-using Reading = SensorReading;
-template <int W>
-Reading read_lane(const ForagerModel& model, const LaneState<W>& s, int lane) {
-  return read_sensors<W>(model, s, lane);
-}
-
-// The environments at one lane width.
-class EnvsBase {
- public:
-  virtual ~EnvsBase() = default;
-  virtual void reset(std::size_t env, std::optional<std::uint64_t> seed) = 0;
-  virtual void step(const double* actions) = 0;
-  virtual int lanes() const = 0;
-  /// Env `env`'s trial as after its last step, every field (for the path of a rendering).
-  virtual void store(std::size_t env, ForagerState& state) const = 0;
-  /// Env `env`'s whole state appended to `words` as 64-bit words (its trial's fields in
-  /// for_each_field's order, then the episode's bookkeeping and last outputs), and read back
-  /// from `words` at `at` (advanced past them): a restored env continues bit for bit.
-  virtual void save(std::size_t env, std::vector<std::uint64_t>& words) const = 0;
-  virtual void restore(std::size_t env, const std::vector<std::uint64_t>& words,
-                       std::size_t& at) = 0;
-};
 
 // A field's value as a 64-bit word and back (doubles by their bits).
 template <class T>
@@ -116,13 +88,15 @@ struct Outputs {
   std::vector<std::int64_t> fault_step;  // the first step with a non-finite state, or -1
 };
 
-template <int W>
-class Envs final : public EnvsBase {
+// The environments, on batches of `lanes` lanes (PolicyBatch): env k is lane k % lanes of batch
+// k / lanes.
+class Envs {
  public:
-  Envs(const ForagerModel& model, std::size_t n, ActionMode mode, Condition condition,
-       long long max_steps, BatchCode code, Outputs& out)
+  Envs(const ForagerModel& model, std::size_t n, PolicyInput mode, Condition condition,
+       long long max_steps, int lanes, BatchCode code, Outputs& out)
       : model_(model),
         n_(n),
+        lanes_(lanes),
         mode_(mode),
         condition_(condition),
         max_steps_(max_steps),
@@ -132,21 +106,23 @@ class Envs final : public EnvsBase {
         food_(n),
         pending_(n, 0) {
     if (condition.def().gate_recurrence) model.require_recurrence();
-    const std::size_t batches = (n + W - 1) / W;
-    for (std::size_t b = 0; b < batches; ++b)
-      batches_.push_back(std::make_unique<ForagerBatch<W>>(model, code));
-    actions_.resize(batches);
+    const std::size_t batches = (n + lanes - 1) / lanes;
+    for (std::size_t b = 0; b < batches; ++b) batches_.emplace_back(model, lanes, code);
     const double amp = model.scenario().conditions.injection_amplitude;
-    low_ = mode == ActionMode::motors ? 0.0 : -amp;
-    high_ = mode == ActionMode::motors ? 1.0 : amp;
+    low_ = mode == PolicyInput::motors ? 0.0 : -amp;
+    high_ = mode == PolicyInput::motors ? 1.0 : amp;
   }
 
-  int lanes() const override { return W; }
-  void store(std::size_t env, ForagerState& state) const override {
-    batches_[env / W]->store(static_cast<int>(env % W), state);
+  int lanes() const { return lanes_; }
+  /// Env `env`'s trial as after its last step, every field (for the path of a rendering).
+  void store(std::size_t env, ForagerState& state) const {
+    batch(env).store(lane(env), state);
   }
 
-  void save(std::size_t env, std::vector<std::uint64_t>& words) const override {
+  /// Env `env`'s whole state appended to `words` as 64-bit words (its trial's fields in
+  /// for_each_field's order, then the episode's bookkeeping and last outputs), and read back
+  /// from `words` at `at` (advanced past them): a restored env continues bit for bit.
+  void save(std::size_t env, std::vector<std::uint64_t>& words) const {
     ForagerState s = model_.make_state(0);  // of the model's shape: patches, neurons, ring
     store(env, s);
     ForagerState::for_each_field([&](const Field&, const auto& v) { words.push_back(to_word(v)); },
@@ -157,8 +133,7 @@ class Envs final : public EnvsBase {
                   to_word(out_.truncated[env]), to_word(out_.fault_step[env])});
   }
 
-  void restore(std::size_t env, const std::vector<std::uint64_t>& words,
-               std::size_t& at) override {
+  void restore(std::size_t env, const std::vector<std::uint64_t>& words, std::size_t& at) {
     ForagerState s = model_.make_state(0);
     std::size_t need = 8;
     ForagerState::for_each_field([&](const Field&, const auto&) { ++need; }, s);
@@ -173,12 +148,12 @@ class Envs final : public EnvsBase {
     from_word(words[at++], out_.terminated[env]);
     from_word(words[at++], out_.truncated[env]);
     from_word(words[at++], out_.fault_step[env]);
-    batches_[env / W]->load(static_cast<int>(env % W), condition_, s);
-    observe(env);
+    batch(env).load(lane(env), condition_, s);
+    observe(env, batch(env).read(lane(env)));
   }
 
   // A new episode of `env`: the first of seed `seed`, or the next of its seed.
-  void reset(std::size_t env, std::optional<std::uint64_t> seed) override {
+  void reset(std::size_t env, std::optional<std::uint64_t> seed) {
     if (seed) {
       base_[env] = *seed;
       episode_[env] = 0;
@@ -187,97 +162,82 @@ class Envs final : public EnvsBase {
     }
     const ForagerState state = model_.make_state(
         derive_seed(base_[env], kEpisodeStream, static_cast<std::uint64_t>(episode_[env])));
-    ForagerBatch<W>& batch = *batches_[env / W];
-    const int lane = static_cast<int>(env % W);
-    batch.load(lane, condition_, state);
+    batch(env).load(lane(env), condition_, state);
     pending_[env] = 0;
     out_.reward[env] = 0.0;
     out_.terminated[env] = out_.truncated[env] = 0;
     out_.fault_step[env] = -1;
-    food_[env] = food(batch.lanes(), lane);
-    observe(env);
+    const PolicyLane now = batch(env).read(lane(env));
+    food_[env] = now.food;
+    observe(env, now);
   }
 
   // One step of every environment: those whose episode ended at the last step start the next
   // one instead (Gymnasium's next-step autoreset), ignoring their action.
-  void step(const double* actions) override {
+  void step(const double* actions) {
     for (std::size_t b = 0; b < batches_.size(); ++b) {
-      ActionLanes<W>& a = actions_[b];
-      for (int lane = 0; lane < W; ++lane) {
-        const std::size_t env = b * W + static_cast<std::size_t>(lane);
+      for (int l = 0; l < lanes_; ++l) {
+        const std::size_t env = b * static_cast<std::size_t>(lanes_) + static_cast<std::size_t>(l);
         const bool given = env < n_ && pending_[env] == 0;
         const double left = given ? std::clamp(actions[2 * env], low_, high_) : 0.0;
         const double right = given ? std::clamp(actions[2 * env + 1], low_, high_) : 0.0;
-        const std::int64_t mask = given ? -1 : 0;
-        if (mode_ == ActionMode::motors) {
-          a.motors[lane] = mask;
-          a.motor_left[lane] = left;
-          a.motor_right[lane] = right;
-        } else {
-          a.currents[lane] = mask;
-          a.current_left[lane] = left;
-          a.current_right[lane] = right;
-        }
+        batches_[b].set_input(l, mode_, given, left, right);
       }
-      batches_[b]->step(&a);
+      batches_[b].step();
     }
     for (std::size_t env = 0; env < n_; ++env) {
       if (pending_[env] != 0) {
         reset(env, std::nullopt);
         continue;
       }
-      const ForagerBatch<W>& batch = *batches_[env / W];
-      const int lane = static_cast<int>(env % W);
-      const double left = food(batch.lanes(), lane);
-      out_.reward[env] = food_[env] - left;
-      food_[env] = left;
+      const PolicyLane now = batch(env).read(lane(env));
+      out_.reward[env] = food_[env] - now.food;
+      food_[env] = now.food;
       // A numerical fault ends the episode (terminated: the state is no longer a forager's),
       // never as an ordinary truncation; info's fault_step says when.
-      const bool faulted = batch.fault_step(lane) >= 0;
-      const bool done = batch.patches_left(lane) == 0 || faulted;
-      const bool cut = !done && batch.steps(lane) >= max_steps_;
-      out_.fault_step[env] = faulted ? batch.fault_step(lane) : -1;
+      const bool faulted = now.fault_step >= 0;
+      const bool done = now.patches_left == 0 || faulted;
+      const bool cut = !done && now.steps >= max_steps_;
+      out_.fault_step[env] = faulted ? now.fault_step : -1;
       out_.terminated[env] = done;
       out_.truncated[env] = cut;
       pending_[env] = done || cut;
-      observe(env);
+      observe(env, now);
     }
   }
 
  private:
-  // The food left in the lane's patches, summed in patch order.
-  static double food(const LaneState<W>& s, int lane) {
-    double sum = 0.0;
-    for (std::size_t p = 0; p < s.patches.size.size(); ++p) sum += s.patches.size[p][lane];
-    return sum;
+  PolicyBatch& batch(std::size_t env) { return batches_[env / static_cast<std::size_t>(lanes_)]; }
+  const PolicyBatch& batch(std::size_t env) const {
+    return batches_[env / static_cast<std::size_t>(lanes_)];
   }
+  int lane(std::size_t env) const { return static_cast<int>(env % static_cast<std::size_t>(lanes_)); }
 
-  void observe(std::size_t env) {
-    const LaneState<W>& s = batches_[env / W]->lanes();
-    const int lane = static_cast<int>(env % W);
-    const Reading r = read_lane<W>(model_, s, lane);
-    out_.obs[3 * env] = r.chem_left;
-    out_.obs[3 * env + 1] = r.chem_right;
-    out_.obs[3 * env + 2] = r.taste;
-    out_.pose[3 * env] = s.position.x[lane];
-    out_.pose[3 * env + 1] = s.position.y[lane];
-    out_.pose[3 * env + 2] = s.heading[lane];
-    out_.patches_left[env] = s.patches_left[lane];
-    out_.stasis[env] = s.stasis.sigma[lane];
-    out_.cyclic[env] = s.cycle.c[lane];
-    out_.gate[env] = s.gate[lane];
-    out_.steps[env] = s.step[lane];
+  // The outputs of env `env` from its lane as after its last step: the observation is the
+  // reading the circuit or the policy acts on in its next step.
+  void observe(std::size_t env, const PolicyLane& now) {
+    out_.obs[3 * env] = now.chem_left;
+    out_.obs[3 * env + 1] = now.chem_right;
+    out_.obs[3 * env + 2] = now.taste;
+    out_.pose[3 * env] = now.x;
+    out_.pose[3 * env + 1] = now.y;
+    out_.pose[3 * env + 2] = now.heading;
+    out_.patches_left[env] = now.patches_left;
+    out_.stasis[env] = now.stasis;
+    out_.cyclic[env] = now.cyclic;
+    out_.gate[env] = now.gate;
+    out_.steps[env] = now.steps;
   }
 
   const ForagerModel& model_;
   std::size_t n_;
-  ActionMode mode_;
+  int lanes_;
+  PolicyInput mode_;
   Condition condition_;
   long long max_steps_;
   Outputs& out_;
   double low_ = 0.0, high_ = 0.0;
-  std::vector<std::unique_ptr<ForagerBatch<W>>> batches_;
-  std::vector<ActionLanes<W>> actions_;
+  std::vector<PolicyBatch> batches_;
   std::vector<std::uint64_t> base_;
   std::vector<long long> episode_;
   std::vector<double> food_;
@@ -311,11 +271,11 @@ class ForagerEnvs {
               long long max_steps, int lanes, const std::string& code,
               const std::string& scenario_toml)
       : model_(model_of(scenario_toml)), n_(checked_num_envs(n)), out_(n) {
-    ActionMode m;
+    PolicyInput m;
     if (mode == "motors")
-      m = ActionMode::motors;
+      m = PolicyInput::motors;
     else if (mode == "circuit")
-      m = ActionMode::circuit;
+      m = PolicyInput::circuit;
     else
       throw nb::value_error(
           ("action_mode: expected 'motors' or 'circuit', got '" + mode + "'").c_str());
@@ -336,8 +296,8 @@ class ForagerEnvs {
       throw nb::value_error(("code: expected 'native' or 'portable', got '" + code + "'").c_str());
     const ForagerModel& model = *model_;
     if (lanes == 0) {  // the widest the CPU runs natively; the portable code's 8 lanes otherwise
-      if (bc == BatchCode::native && !ForagerBatch<8>::supports(model)) {
-        lanes = ForagerBatch<4>::supports(model) ? 4 : 8;
+      if (bc == BatchCode::native && !PolicyBatch::supports(model, 8)) {
+        lanes = PolicyBatch::supports(model, 4) ? 4 : 8;
         if (lanes == 8) bc = BatchCode::portable;
       } else {
         lanes = 8;
@@ -345,15 +305,11 @@ class ForagerEnvs {
     }
     if (lanes != 4 && lanes != 8)
       throw nb::value_error(("lanes: expected 0, 4 or 8, got " + std::to_string(lanes)).c_str());
-    if (bc == BatchCode::native &&
-        !(lanes == 4 ? ForagerBatch<4>::supports(model) : ForagerBatch<8>::supports(model)))
+    if (bc == BatchCode::native && !PolicyBatch::supports(model, lanes))
       throw nb::value_error(("lanes: this CPU has no native code for " + std::to_string(lanes) +
                              " lanes (code='portable' runs them)")
                                 .c_str());
-    if (lanes == 4)
-      impl_ = std::make_unique<Envs<4>>(model, n, m, *c, max_steps, bc, out_);
-    else
-      impl_ = std::make_unique<Envs<8>>(model, n, m, *c, max_steps, bc, out_);
+    impl_ = std::make_unique<Envs>(model, n, m, *c, max_steps, lanes, bc, out_);
     code_ = bc == BatchCode::native ? "native" : "portable";
   }
 
@@ -477,7 +433,7 @@ class ForagerEnvs {
     return out_;
   }
 
-  // Every env's state as bytes (EnvsBase::save), and back: what pickle and copy.deepcopy of the
+  // Every env's state as bytes (Envs::save), and back: what pickle and copy.deepcopy of the
   // Python envs carry. The recorded path of a rendering is not in it: after a restore, render()
   // draws the path from the restored step on.
   nb::bytes state() {
@@ -523,7 +479,7 @@ class ForagerEnvs {
   std::shared_ptr<const ForagerModel> model_;  // outlives impl_, whose envs refer to it
   std::size_t n_;
   Outputs out_;
-  std::unique_ptr<EnvsBase> impl_;
+  std::unique_ptr<Envs> impl_;
   std::string code_;
 };
 

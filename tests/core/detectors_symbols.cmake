@@ -58,7 +58,7 @@ set(core_names
   "ForagerModel" "ForagerState" "BasicForagerState" "ForagerBatch" "Scenario" "Ctrnn"
   "CtrnnState" "Segment" "PreparedSolids" "Vec2" "Rng" "xoshiro256ss" "portable_sin_cos"
   "portable_log1p" "portable_math_detail" "unstuck::fire" "Condition" "run_trial"
-  "run_experiment" "ExperimentConfig" "ScalarLanes" "VectorLanes" "LaneState"
+  "run_experiment" "ExperimentConfig" "AgentFieldTypes" "VectorLanes" "LaneState"
   "unstuck::reachab")
 set(problems "")
 foreach(name IN LISTS det_defined det_undefined)

@@ -1,7 +1,7 @@
 // The lane types of a SIMD batch of forager trials: one trial per lane, structure of arrays
 // across trials. BasicForagerState<VectorLanes<W>> is the same state as ForagerState (which is
-// BasicForagerState<detail::ScalarLanes>), field for field, with a vector of W values where the agent has
-// one. Internal to the core: GCC/Clang vector extensions.
+// BasicForagerState<AgentFieldTypes>), field for field, with a vector of W values where the
+// agent has one. Internal to the core: GCC/Clang vector extensions.
 #pragma once
 
 #include <cstddef>
@@ -52,7 +52,7 @@ inline const PreparedSolids& prepared_solids(const ForagerModel& model) {
   return detail::ModelInternals::prepared_solids(model);
 }
 
-/// The lane types of W trials (compare detail::ScalarLanes, the width-1 case).
+/// The lane types of W trials (compare AgentFieldTypes, the width-1 case).
 template <int W>
 struct VectorLanes {
   static constexpr int kWidth = W;
@@ -71,7 +71,7 @@ struct VectorLanes {
 
 /// The lane types of width W: plain doubles for 1, vectors otherwise.
 template <int W>
-using Lanes = std::conditional_t<W == 1, detail::ScalarLanes, VectorLanes<W>>;
+using Lanes = std::conditional_t<W == 1, AgentFieldTypes, VectorLanes<W>>;
 
 template <int W>
 using LaneState = BasicForagerState<Lanes<W>>;
