@@ -18,6 +18,7 @@
 #include <span>
 #include <string>
 #include <type_traits>
+#include <variant>
 #include <vector>
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -35,18 +36,50 @@
 
 namespace unstuck {
 
-/// One block's state: W agents' stasis and cycle detectors.
+/// M sensors' lane vectors of W lanes, held inline: a bank block of 1, 2 or 3 sensors is one
+/// contiguous struct, with no array of its own to follow and none aliasing another.
+template <int W, std::size_t M>
+struct FixedLanes {
+  using V = typename LaneVectors<W>::Real;
+  V v[M];
+  V& operator[](std::size_t i) { return v[i]; }
+  const V& operator[](std::size_t i) const { return v[i]; }
+  V* data() { return v; }
+  const V* data() const { return v; }
+  static constexpr std::size_t size() { return M; }
+};
+
+/// The lane types of a block of W agents over M sensors: ArrayLanes (a run-time count, each
+/// per-sensor field an allocation of its own) for M = 0, FixedLanes inline for M = 1, 2, 3.
+template <int W, std::size_t M>
+struct BlockLanes {
+  static constexpr int kWidth = W;
+  using Real = typename LaneVectors<W>::Real;
+  using Int = typename LaneVectors<W>::Int;
+  using Sensors = FixedLanes<W, M>;
+};
 template <int W>
-struct BankBlock {
-  BasicStasisState<ArrayLanes<W>> stasis;
-  BasicCycleState<ArrayLanes<W>> cycle;
+struct BlockLanes<W, 0> : ArrayLanes<W> {};
+
+/// One block's state: W agents' stasis and cycle detectors over M sensors (0: a run-time
+/// count), on a boundary of the vector's size, so that a block's vectors straddle no cache
+/// line (a block is a whole number of vectors).
+template <int W, std::size_t M>
+struct alignas(8 * W) BankBlock {
+  static constexpr int kWidth = W;
+  static constexpr std::size_t kSensors = M;
+  BasicStasisState<BlockLanes<W, M>> stasis;
+  BasicCycleState<BlockLanes<W, M>> cycle;
 };
 
 struct DetectorBank::Blocks {
-  // The blocks of the bank's width (the other vector stays empty), and the kernel's room for one
-  // block's sample.
-  std::vector<BankBlock<4>> four;
-  std::vector<BankBlock<8>> eight;
+  // The blocks of the bank's width and sensor count (1, 2, 3, or 0 for more), and the kernel's
+  // room for one block's sample where the count is a run-time one.
+  std::variant<std::vector<BankBlock<4, 0>>, std::vector<BankBlock<4, 1>>,
+               std::vector<BankBlock<4, 2>>, std::vector<BankBlock<4, 3>>,
+               std::vector<BankBlock<8, 0>>, std::vector<BankBlock<8, 1>>,
+               std::vector<BankBlock<8, 2>>, std::vector<BankBlock<8, 3>>>
+      blocks;
   RealLanes<4> scratch_four;
   RealLanes<8> scratch_eight;
 };
@@ -59,8 +92,7 @@ namespace bank_portable {
 void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
              const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
              double* gate) {
-  bank_observe<8>(p, n, m, sensors, reward, b.eight.data(), b.scratch_eight.data(), stasis, cyclic,
-                  gate);
+  bank_observe<8>(p, n, m, sensors, reward, b, b.scratch_eight.data(), stasis, cyclic, gate);
 }
 #undef UNSTUCK_LANES_ISA
 }  // namespace bank_portable
@@ -76,8 +108,7 @@ namespace bank_avx2 {
 void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
              const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
              double* gate) {
-  bank_observe<4>(p, n, m, sensors, reward, b.four.data(), b.scratch_four.data(), stasis, cyclic,
-                  gate);
+  bank_observe<4>(p, n, m, sensors, reward, b, b.scratch_four.data(), stasis, cyclic, gate);
 }
 #undef UNSTUCK_LANES_ISA
 }  // namespace bank_avx2
@@ -93,8 +124,7 @@ namespace bank_avx512 {
 void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double* sensors,
              const double* reward, DetectorBank::Blocks& b, double* stasis, double* cyclic,
              double* gate) {
-  bank_observe<8>(p, n, m, sensors, reward, b.eight.data(), b.scratch_eight.data(), stasis, cyclic,
-                  gate);
+  bank_observe<8>(p, n, m, sensors, reward, b, b.scratch_eight.data(), stasis, cyclic, gate);
 }
 #undef UNSTUCK_LANES_ISA
 }  // namespace bank_avx512
@@ -104,7 +134,6 @@ void observe(const DetectorParams& p, std::size_t n, std::size_t m, const double
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kLargest = std::numeric_limits<double>::max();
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(__SANITIZE_ADDRESS__)
@@ -113,11 +142,25 @@ constexpr double kLargest = std::numeric_limits<double>::max();
 #define UNSTUCK_BANK_CLONES
 #endif
 
-// True if any of the n values is not finite (a read-only pass, before any state changes).
+// True if any of the n values is not finite (a read-only pass, before any state changes):
+// x − x is +0 for a finite x and NaN otherwise, and a sum of +0s and NaNs is +0 or NaN. Four
+// vectors of four sums a round (the compiler vectorises no floating-point sum by itself).
 UNSTUCK_BANK_CLONES bool any_not_finite(std::size_t n, const double* __restrict x) {
-  std::uint64_t bad = 0;
-  for (std::size_t j = 0; j < n; ++j) bad |= -static_cast<std::uint64_t>(!(std::abs(x[j]) <= kLargest));
-  return bad != 0;
+  using V = LaneVectors<4>::Real;
+  V a{}, b{}, c{}, d{};
+  std::size_t j = 0;
+  for (; j + 16 <= n; j += 16) {
+    const V* v = reinterpret_cast<const V*>(x + j);
+    const V p = v[0], q = v[1], r = v[2], s = v[3];
+    a += p - p;
+    b += q - q;
+    c += r - r;
+    d += s - s;
+  }
+  const V sum = (a + b) + (c + d);
+  double rest = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  for (; j < n; ++j) rest += x[j] - x[j];
+  return !(rest == 0.0);
 }
 
 // The code and width for `code` on this CPU.
@@ -147,8 +190,8 @@ Choice choose(DetectorBank::Code code) {
 namespace {
 
 // Lane l of a block to the state of a detector that has seen no sample.
-template <int W>
-void clear_lane(BankBlock<W>& b, std::size_t n_sensors, int l) {
+template <class Block>
+void clear_lane(Block& b, std::size_t n_sensors, int l) {
   for (std::size_t i = 0; i < n_sensors; ++i) {
     b.stasis.previous[i][l] = 0.0;
     b.cycle.previous[i][l] = 0.0;
@@ -164,19 +207,44 @@ void clear_lane(BankBlock<W>& b, std::size_t n_sensors, int l) {
   b.cycle.hits[l] = 0;
 }
 
-// Every block of `blocks` (n_agents at W a block), each lane fresh, the padding of the last one
-// too.
-template <int W>
-void make_blocks(std::vector<BankBlock<W>>& blocks, std::size_t n_agents, std::size_t n_sensors) {
-  blocks.resize((n_agents + W - 1) / W);
-  for (BankBlock<W>& b : blocks) {
-    b.stasis.previous = RealLanes<W>(n_sensors);
-    b.cycle.previous = RealLanes<W>(n_sensors);
-    b.cycle.tau = RealLanes<W>(n_sensors);
-    b.cycle.e0 = RealLanes<W>(n_sensors);
-    b.cycle.e1 = RealLanes<W>(n_sensors);
-    for (int l = 0; l < W; ++l) clear_lane(b, n_sensors, l);
+// The blocks of n_agents at W a block over n_sensors (inline for 1 to 3), each lane fresh, the
+// padding of the last one too.
+template <int W, std::size_t M>
+void make_blocks(DetectorBank::Blocks& b, std::size_t n_agents, std::size_t n_sensors) {
+  using Block = BankBlock<W, M>;
+  std::vector<Block>& blocks = b.blocks.emplace<std::vector<Block>>((n_agents + W - 1) / W);
+  for (Block& block : blocks) {
+    if constexpr (M == 0) {
+      block.stasis.previous = RealLanes<W>(n_sensors);
+      block.cycle.previous = RealLanes<W>(n_sensors);
+      block.cycle.tau = RealLanes<W>(n_sensors);
+      block.cycle.e0 = RealLanes<W>(n_sensors);
+      block.cycle.e1 = RealLanes<W>(n_sensors);
+    }
+    for (int l = 0; l < W; ++l) clear_lane(block, n_sensors, l);
   }
+}
+template <int W>
+void make_blocks(DetectorBank::Blocks& b, std::size_t n_agents, std::size_t n_sensors) {
+  if (n_sensors == 1)
+    make_blocks<W, 1>(b, n_agents, n_sensors);
+  else if (n_sensors == 2)
+    make_blocks<W, 2>(b, n_agents, n_sensors);
+  else if (n_sensors == 3)
+    make_blocks<W, 3>(b, n_agents, n_sensors);
+  else
+    make_blocks<W, 0>(b, n_agents, n_sensors);
+}
+
+// f(block, lane) for agent a's block and lane, whatever the blocks' type.
+template <class Blocks, class F>
+decltype(auto) with_agent(Blocks& b, std::size_t a, F&& f) {
+  return std::visit(
+      [&](auto& blocks) -> decltype(auto) {
+        constexpr int W = std::remove_reference_t<decltype(blocks)>::value_type::kWidth;
+        return f(blocks[a / W], static_cast<int>(a % W));
+      },
+      b.blocks);
 }
 
 }  // namespace
@@ -200,10 +268,10 @@ DetectorBank::DetectorBank(const DetectorParams& params, std::size_t n_agents,
           static_cast<double>(n_agents));
   blocks_ = std::make_unique<Blocks>();
   if (lanes_ == 4) {
-    make_blocks(blocks_->four, n_agents, n_sensors);
+    make_blocks<4>(*blocks_, n_agents, n_sensors);
     blocks_->scratch_four = RealLanes<4>(n_sensors);
   } else {
-    make_blocks(blocks_->eight, n_agents, n_sensors);
+    make_blocks<8>(*blocks_, n_agents, n_sensors);
     blocks_->scratch_eight = RealLanes<8>(n_sensors);
   }
 }
@@ -227,18 +295,15 @@ DetectorBank& DetectorBank::operator=(DetectorBank&&) noexcept = default;
 DetectorBank::~DetectorBank() = default;
 
 double DetectorBank::stasis_level(std::size_t a) const {
-  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
-  return lanes_ == 4 ? blocks_->four[a / 4].stasis.sigma[l] : blocks_->eight[a / 8].stasis.sigma[l];
+  return with_agent(*blocks_, a, [](const auto& b, int l) -> double { return b.stasis.sigma[l]; });
 }
 
 double DetectorBank::cyclic_level(std::size_t a) const {
-  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
-  return lanes_ == 4 ? blocks_->four[a / 4].cycle.c[l] : blocks_->eight[a / 8].cycle.c[l];
+  return with_agent(*blocks_, a, [](const auto& b, int l) -> double { return b.cycle.c[l]; });
 }
 
 long long DetectorBank::samples(std::size_t a) const {
-  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
-  return 1 + (lanes_ == 4 ? blocks_->four[a / 4].cycle.k[l] : blocks_->eight[a / 8].cycle.k[l]);
+  return with_agent(*blocks_, a, [](const auto& b, int l) -> long long { return 1 + b.cycle.k[l]; });
 }
 
 namespace {
@@ -250,6 +315,11 @@ void lane_get(const LaneArray<W, K>& lanes, int l, std::vector<T>& one) {
   one.resize(lanes.size());
   for (std::size_t i = 0; i < lanes.size(); ++i) one[i] = lanes[i][l];
 }
+template <int W, std::size_t M, class T>
+void lane_get(const FixedLanes<W, M>& lanes, int l, std::vector<T>& one) {
+  one.resize(M);
+  for (std::size_t i = 0; i < M; ++i) one[i] = lanes[i][l];
+}
 template <class V, class T>
 void lane_get(const V& lanes, int l, T& one) {
   one = lanes[l];
@@ -257,6 +327,10 @@ void lane_get(const V& lanes, int l, T& one) {
 template <int W, LaneKind K, class T>
 void lane_put(LaneArray<W, K>& lanes, int l, const std::vector<T>& one) {
   for (std::size_t i = 0; i < lanes.size(); ++i) lanes[i][l] = one[i];
+}
+template <int W, std::size_t M, class T>
+void lane_put(FixedLanes<W, M>& lanes, int l, const std::vector<T>& one) {
+  for (std::size_t i = 0; i < M; ++i) lanes[i][l] = one[i];
 }
 template <class V, class T>
 void lane_put(V& lanes, int l, const T& one) {
@@ -266,13 +340,13 @@ void lane_put(V& lanes, int l, const T& one) {
 #define UNSTUCK_LANE_GET(type, name, init, lanes, l, one) lane_get(lanes.name, l, one.name);
 #define UNSTUCK_LANE_PUT(type, name, init, lanes, l, one) lane_put(lanes.name, l, one.name);
 
-template <int W>
-void get_agent(const BankBlock<W>& b, int l, StasisState& s, CycleState& c) {
+template <class Block>
+void get_agent(const Block& b, int l, StasisState& s, CycleState& c) {
   UNSTUCK_STASIS_FIELDS(UNSTUCK_LANE_GET, b.stasis, l, s)
   UNSTUCK_CYCLE_FIELDS(UNSTUCK_LANE_GET, b.cycle, l, c)
 }
-template <int W>
-void put_agent(BankBlock<W>& b, int l, const StasisState& s, const CycleState& c) {
+template <class Block>
+void put_agent(Block& b, int l, const StasisState& s, const CycleState& c) {
   UNSTUCK_STASIS_FIELDS(UNSTUCK_LANE_PUT, b.stasis, l, s)
   UNSTUCK_CYCLE_FIELDS(UNSTUCK_LANE_PUT, b.cycle, l, c)
 }
@@ -282,25 +356,11 @@ void put_agent(BankBlock<W>& b, int l, const StasisState& s, const CycleState& c
 
 }  // namespace
 
-namespace {
-
-// Agent a's two states, out of the blocks of `lanes` agents each.
-void read_agent(const DetectorBank::Blocks& b, int lanes, std::size_t a, StasisState& s,
-                CycleState& c) {
-  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes));
-  if (lanes == 4)
-    get_agent(b.four[a / 4], l, s, c);
-  else
-    get_agent(b.eight[a / 8], l, s, c);
-}
-
-}  // namespace
-
 StasisState DetectorBank::stasis_state(std::size_t a) const {
   require(a < n_agents_, "agent", "an index below the bank's agents", static_cast<double>(a));
   StasisState s;
   CycleState c;
-  read_agent(*blocks_, lanes_, a, s, c);
+  with_agent(*blocks_, a, [&](const auto& b, int l) { get_agent(b, l, s, c); });
   return s;
 }
 
@@ -308,7 +368,7 @@ CycleState DetectorBank::cycle_state(std::size_t a) const {
   require(a < n_agents_, "agent", "an index below the bank's agents", static_cast<double>(a));
   StasisState s;
   CycleState c;
-  read_agent(*blocks_, lanes_, a, s, c);
+  with_agent(*blocks_, a, [&](const auto& b, int l) { get_agent(b, l, s, c); });
   return c;
 }
 
@@ -317,21 +377,13 @@ void DetectorBank::restore(std::size_t a, const StasisState& stasis, const Cycle
   // The one-agent detectors' checks, on detectors of this bank's constants and sensors.
   StasisDetector(params_.stasis, n_sensors_, params_.dt).restore(stasis);
   CycleDetector(params_.cycle, n_sensors_, params_.dt).restore(cycle);
-  const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
-  if (lanes_ == 4)
-    put_agent(blocks_->four[a / 4], l, stasis, cycle);
-  else
-    put_agent(blocks_->eight[a / 8], l, stasis, cycle);
+  with_agent(*blocks_, a, [&](auto& b, int l) { put_agent(b, l, stasis, cycle); });
 }
 
 void DetectorBank::reset(const bool* mask) {
   for (std::size_t a = 0; a < n_agents_; ++a) {
     if (mask && !mask[a]) continue;
-    const int l = static_cast<int>(a % static_cast<std::size_t>(lanes_));
-    if (lanes_ == 4)
-      clear_lane(blocks_->four[a / 4], n_sensors_, l);
-    else
-      clear_lane(blocks_->eight[a / 8], n_sensors_, l);
+    with_agent(*blocks_, a, [&](auto& b, int l) { clear_lane(b, n_sensors_, l); });
   }
 }
 

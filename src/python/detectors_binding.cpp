@@ -114,9 +114,10 @@ using OutArray = nb::ndarray<double, nb::c_contig, nb::device::cpu>;
 using MaskArray = nb::ndarray<const bool, nb::c_contig, nb::device::cpu>;
 using NumpyVector = nb::ndarray<nb::numpy, double, nb::ndim<1>>;
 
-// A new float64 numpy array of n values (its memory owned by the array).
+// A new float64 numpy array of n values (its memory owned by the array), not initialised: the
+// caller writes every value.
 NumpyVector new_vector(std::size_t n, double*& data) {
-  auto owner = std::make_unique<double[]>(n);
+  auto owner = std::make_unique_for_overwrite<double[]>(n);
   data = owner.get();
   nb::capsule capsule(owner.get(), [](void* p) noexcept { delete[] static_cast<double*>(p); });
   owner.release();

@@ -62,14 +62,15 @@ UNSTUCK_STAGE inline void cycle_update(const CycleParams& p, double dt,
   const double adapt = p.alpha_tau * dt;
   Int hits = O::splat_int(0);
   for (std::size_t i = 0; i < count; ++i) {
-    const Real s = in[i];
+    // Each field read once (a store to one array could alias the others' loads).
+    const Real s = in[i], before = previous[i], threshold = tau[i], t0 = e0[i], t1 = e1[i];
     // An upward crossing of the adaptive threshold; NaN times (no event yet) never count.
-    const Int event = update & O::mask(previous[i] < tau[i]) & O::mask(s >= tau[i]);
-    hits -= event & O::mask(O::vabs((t - e1[i]) - (e1[i] - e0[i])) < p.window);
-    e0[i] = O::select(event, e1[i], e0[i]);
-    e1[i] = O::select(event, t, e1[i]);
-    tau[i] = O::select(update, tau[i] + adapt * (s - tau[i]), O::select(first, s, tau[i]));
-    previous[i] = O::select(on, s, previous[i]);
+    const Int event = update & O::mask(before < threshold) & O::mask(s >= threshold);
+    hits -= event & O::mask(O::vabs((t - t1) - (t1 - t0)) < p.window);
+    e0[i] = O::select(event, t1, t0);
+    e1[i] = O::select(event, t, t1);
+    tau[i] = O::select(update, threshold + adapt * (s - threshold), O::select(first, s, threshold));
+    previous[i] = O::select(on, s, before);
   }
   last_hits = O::select(on, hits, last_hits);
   // clamp(c + dt (−k3 + k4 hits), 0, 1)

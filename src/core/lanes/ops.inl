@@ -121,7 +121,24 @@ struct Ops {
   // Reinterpretations of a vector's bits (a vector cast, unlike a scalar one, converts nothing).
   [[gnu::always_inline]] static Bits bits(Real x) { return (Bits)x; }
   [[gnu::always_inline]] static Real real(Bits b) { return (Real)b; }
-  [[gnu::always_inline]] static Real to_real(Int i) { return __builtin_convertvector(i, Real); }
+  // Each lane converted as static_cast<double> converts (rounded to nearest, once).
+  [[gnu::always_inline]] static Real to_real(Int i) {
+#if UNSTUCK_LANES_ISA == 2
+    if constexpr (kAvx2) {
+      // AVX2 has no vector int64 conversion (GCC converts lane by lane). With i = h·2^32 + l
+      // (h signed, l unsigned, 32 bits each): the bits 0x4530000080000000 ^ (i >> 32) are the
+      // double 2^84 + 2^63 + h·2^32, and those of l under 0x43300000 the double 2^52 + l. The
+      // first minus 2^84 + 2^63 + 2^52 is h·2^32 − 2^52, exact (a multiple of 2^32 of at most
+      // 33 significant bits); adding the second gives h·2^32 + l = i, rounded once.
+      const __m256i x = (__m256i)i;
+      const __m256i low = _mm256_blend_epi32(x, _mm256_set1_epi64x(0x4330000000000000), 0xaa);
+      const __m256i high =
+          _mm256_xor_si256(_mm256_srli_epi64(x, 32), _mm256_set1_epi64x(0x4530000080000000));
+      return ((Real)high - splat(0x1.00000801p+84)) + (Real)low;
+    }
+#endif
+    return __builtin_convertvector(i, Real);
+  }
   [[gnu::always_inline]] static Real vabs(Real x) { return real(bits(x) & 0x7fffffffffffffffull); }
   // The correctly rounded square root (sqrtpd: lane by lane the sqrtsd of std::sqrt).
   [[gnu::always_inline]] static Real sqrt(Real x) {
