@@ -143,6 +143,10 @@ struct BenchmarkOutcome {
   std::vector<std::string> arena_files;         ///< per arena, relative to the output directory
   std::vector<std::uint64_t> scenario_hashes;   ///< per arena, scenario_hash of its scenario
   std::vector<std::vector<BenchmarkRow>> rows;  ///< [arena][condition]
+  /// Per condition, the settings (KEY=VALUE) its trials ran with on top of each arena's
+  /// scenario file, as `reproduce --scenario FILE --set` applies them; empty: none (or, from
+  /// benchmark_outcome, unknown to the core: the front end fills it in).
+  std::vector<std::vector<std::string>> condition_settings;
   BenchmarkSummary summary;
   long long total_steps = 0;
   double wall_seconds = 0.0;  ///< of the session that finished the benchmark
@@ -155,6 +159,15 @@ struct BenchmarkRunArena {
   const ForagerModel* model = nullptr;  ///< outlives the run
   std::string file;                     ///< its scenario file, relative to the output directory
   std::uint64_t scenario_hash = 0;      ///< scenario_hash of the scenario its model runs
+  /// Per condition of the config (by index), the model its trials run on where it is not
+  /// `model` (a condition with settings of its own: the arena's scenario with them applied);
+  /// empty, or null entries, for `model`. Conditions on one model run as one experiment.
+  std::vector<const ForagerModel*> condition_models;
+  const ForagerModel& model_of(std::size_t condition) const {
+    return condition < condition_models.size() && condition_models[condition] != nullptr
+               ? *condition_models[condition]
+               : *model;
+  }
 };
 
 /// What a benchmark run calls back.
@@ -168,9 +181,13 @@ struct BenchmarkHooks {
 };
 
 /// Runs every arena's experiment: `config`'s trials, seed, step limit, lanes and conditions on
-/// each arena's model, from its first arena on. The arenas run in parallel, one per worker,
-/// `threads` workers (0: every hardware thread); with fewer arenas than workers, each arena's
-/// experiment gets the spare threads (config.threads is ignored). Which thread runs a trial
+/// each arena's model (a condition with a model of its own, BenchmarkRunArena::condition_models,
+/// on that one: the conditions of each model run as one experiment of theirs, and the arena's
+/// result gathers them in the config's condition order), from its first arena on. The
+/// experiments run in parallel, one per worker, `threads` workers (0: every hardware thread);
+/// with fewer experiments than workers, each gets the spare threads (config.threads is
+/// ignored). The hooks of arena k see condition indices of the config, whichever experiment
+/// runs the condition. Which thread runs a trial
 /// changes none of its bits. Returns each arena's result, `complete` false where a stop came
 /// first (an arena not started then has no conditions). Rethrows the first exception an arena's
 /// experiment threw, once every worker has stopped.

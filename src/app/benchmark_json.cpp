@@ -1,7 +1,10 @@
 #include "benchmark_json.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <optional>
+#include <string_view>
 
 namespace unstuck {
 
@@ -27,6 +30,23 @@ json rungs_json(const std::array<long long, 4>& rungs, long long failures, long 
   return j;
 }
 
+// A word of a shell command: bare where it needs no quoting, else in single quotes.
+std::string shell_word(const std::string& w) {
+  const bool bare = !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string_view("_.+-=:/,[]@%").find(c) != std::string_view::npos;
+  });
+  if (bare) return w;
+  std::string out = "'";
+  for (char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+const std::vector<std::string>& settings_of(const BenchmarkOutcome& b, std::size_t condition) {
+  static const std::vector<std::string> none;
+  return condition < b.condition_settings.size() ? b.condition_settings[condition] : none;
+}
+
 json condition_summary_json(const BenchmarkConditionSummary& s) {
   return {{"condition", std::string(s.condition.name())},
           {"arenas", s.arenas},
@@ -45,9 +65,11 @@ std::string benchmark_arena_file(const BenchmarkArena& arena) {
 
 std::string benchmark_row_command(const BenchmarkOutcome& b, std::size_t condition,
                                   const std::string& scenario_path) {
+  std::string sets;
+  for (const std::string& s : settings_of(b, condition)) sets += " --set " + shell_word(s);
   return "unstuck reproduce --scenario " + scenario_path + " --seed " + std::to_string(b.seed) +
          " --trials " + std::to_string(b.trials) + " --max-steps " + std::to_string(b.max_steps) +
-         " --conditions " + std::string(b.conditions.at(condition).name()) +
+         " --conditions " + std::string(b.conditions.at(condition).name()) + sets +
          (b.starts == Starts::shared ? " --starts shared" : "");
 }
 
@@ -72,6 +94,12 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
   for (Condition c : b.conditions) conditions.push_back(std::string(c.name()));
   doc["conditions"] = conditions;
   doc["starts"] = std::string(starts_name(b.starts));
+  // Each condition's own settings (a tuned-settings file's, --set CONDITION:KEY=VALUE).
+  json own = json::object();
+  for (std::size_t c = 0; c < b.conditions.size(); ++c) {
+    if (!settings_of(b, c).empty()) own[std::string(b.conditions[c].name())] = settings_of(b, c);
+  }
+  doc["condition_settings"] = own;
   doc["total_steps"] = b.total_steps;
   doc["wall_seconds"] = b.wall_seconds;
   json arenas = json::array();
@@ -98,6 +126,7 @@ json benchmark_to_json(const BenchmarkOutcome& b, const std::string& command) {
                       {"rungs", r.has_rungs ? rungs_json(r.rungs, r.rung_failures, r.gave_up,
                                                          r.trials)
                                             : json(nullptr)},
+                      {"settings", settings_of(b, c)},
                       {"command", benchmark_row_command(b, c, b.arena_files[a])}});
     }
   }

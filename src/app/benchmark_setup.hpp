@@ -24,12 +24,25 @@ struct BenchmarkSettings {
   long long max_steps = 1'000'000;
   std::uint64_t seed = 1;
   std::vector<std::string> conditions;  ///< empty: every condition of the table
-  std::vector<std::string> settings;    ///< KEY=VALUE on the paper scenario, the arenas' base
+  /// KEY=VALUE on the paper scenario, the arenas' base; CONDITION:KEY=VALUE on that condition's
+  /// trials alone, on top of each arena's file (as `reproduce --scenario FILE --set KEY=VALUE`).
+  std::vector<std::string> settings;
+  /// A tuned-settings file (read_settings_file): per condition, settings as CONDITION:KEY=VALUE
+  /// would give them, before those of `settings` (so a `settings` entry of the same key wins).
+  std::string settings_file;
   int lanes = 0;
   /// "shared" (paired: trial k of every condition in an arena starts from the same pose) or
   /// "independent" (each condition's trial k draws its own), as reproduce --starts.
   std::string starts = "shared";
 };
+
+/// The settings of a tuned-settings file (JSON, docs/benchmark.md, "Tuned settings"): its
+/// `conditions` object, condition name -> {scenario key: value}, as (condition, KEY=VALUE)
+/// pairs in the file's order, VALUE as TOML text. Other top-level keys: `unstuck_settings` (1)
+/// and `provenance` (anything; not read). Throws InvalidInput naming the file and the key (the
+/// line and column of a JSON syntax error) for anything else, an unknown condition included.
+std::vector<std::pair<std::string, std::string>> read_settings_file(
+    const std::string& path, const std::string& flag = "--settings");
 
 /// One arena, ready to run.
 struct PreparedArena {
@@ -39,12 +52,22 @@ struct PreparedArena {
   /// The model of the file as read back, as `reproduce --scenario FILE` reads it.
   std::unique_ptr<const ForagerModel> model;
   std::uint64_t hash = 0;  ///< scenario_hash of that scenario
+  /// Per condition of the config, the model of a condition with settings of its own (the file
+  /// as read back with them applied); null for `model`.
+  std::vector<std::shared_ptr<const ForagerModel>> condition_models;
+  /// The model condition `c` (of the config) runs on.
+  const ForagerModel& model_of(std::size_t c) const {
+    return c < condition_models.size() && condition_models[c] ? *condition_models[c] : *model;
+  }
 };
 
 struct PreparedBenchmark {
   std::vector<ArenaFamily> families;
   ExperimentConfig config;  ///< trials, seed, step limit, lanes, conditions (all if none given)
   std::vector<PreparedArena> arenas;
+  /// Per condition of the config, its own settings (KEY=VALUE, the file's then --set's), as its
+  /// rows' `reproduce` commands give them.
+  std::vector<std::vector<std::string>> condition_settings;
   /// The arenas as run_benchmark_arenas takes them, files as "arenas/FILE".
   std::vector<BenchmarkRunArena> run_arenas() const;
 };
@@ -56,8 +79,18 @@ struct PreparedBenchmark {
 PreparedBenchmark prepare_benchmark(const BenchmarkSettings& settings, const std::string& prefix);
 
 /// The settings as DIR/journal/benchmark.json records them (conditions: their names, all of
-/// them if none were given).
-nlohmann::ordered_json benchmark_journal_header(const BenchmarkSettings& settings);
+/// them if none were given), with the conditions' own settings as `prepared` resolved them.
+nlohmann::ordered_json benchmark_journal_header(const BenchmarkSettings& settings,
+                                                const PreparedBenchmark& prepared);
+
+/// The conditions' own settings a journal header records (condition name -> KEY=VALUE list;
+/// empty for a header written before they were recorded).
+std::vector<std::pair<std::string, std::vector<std::string>>> journal_condition_settings(
+    const std::filesystem::path& path);
+
+/// prepared.condition_settings by condition name, conditions without settings left out.
+std::vector<std::pair<std::string, std::vector<std::string>>> named_condition_settings(
+    const PreparedBenchmark& prepared);
 
 /// Reads DIR/journal/benchmark.json at `path`. Throws InvalidInput naming the file and the key
 /// if it is malformed.

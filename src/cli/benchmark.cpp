@@ -92,6 +92,9 @@ void adopt_benchmark_journal(BenchmarkOptions& o, std::optional<RunLock>& lock) 
   adopt("--max-steps", o.max_steps, j.max_steps, number);
   adopt("--conditions", o.conditions, j.conditions, joined);
   adopt("--starts", o.starts, j.starts, [](const std::string& v) { return v; });
+  adopt("--settings", o.settings_file, j.settings_file, [](const std::string& v) {
+    return v.empty() ? std::string("no --settings") : "--settings " + v;
+  });
   adopt("--set", o.settings, j.settings, [](const std::vector<std::string>& v) {
     return v.empty() ? std::string("no --set") : "--set " + joined(v);
   });
@@ -261,7 +264,7 @@ std::vector<FailureCauses> failure_causes(const BenchmarkOutcome& b,
       for (std::size_t t = 0; t < cr.runs.size(); ++t) {
         const TrialResult& r = cr.runs[t];
         if (r.found_all || r.failure == Failure::numerical) continue;
-        add_failure_cause(*arenas[k].model, cr.condition, b.seed, static_cast<int>(t), b.starts,
+        add_failure_cause(arenas[k].model_of(c), cr.condition, b.seed, static_cast<int>(t), b.starts,
                           b.max_steps, r, out[c]);
       }
     }
@@ -354,7 +357,10 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     const ConditionResult& cr = results[k].conditions[shown];
     const int trial = render::typical_trial(cr);
     const TrialResult& t = cr.runs[static_cast<std::size_t>(trial)];
-    const ForagerModel& model = *arenas[k].model;
+    const ForagerModel& model = arenas[k].model_of(shown);
+    std::string sets;  // the condition's own settings, as its row's command gives them
+    for (const std::string& setting : b.condition_settings[shown])
+      sets += " --set " + render::shell_word(setting);
     const render::PathRecord record = record_trial(
         model, cr.condition,
         make_trial_state(model, b.seed, cr.condition, trial, b.starts), b.max_steps,
@@ -367,14 +373,14 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
         std::to_string(t.seed) + ". " + render::outcome_text(record, t, b.max_steps) +
         " Replay: unstuck run --scenario " + b.arena_files[k] + " --condition " +
         std::string(cr.condition.name()) + " --seed " + std::to_string(b.seed) + " --trial " +
-        std::to_string(trial) + " --max-steps " + std::to_string(b.max_steps) +
+        std::to_string(trial) + " --max-steps " + std::to_string(b.max_steps) + sets +
         (b.starts == Starts::shared ? " --starts shared" : "") + ".";
     figures.push_back(write_benchmark_figure(
         render::path_figure(model, record, "path-" + family,
                             "Path of " + name + " in a " + family + " arena", caption),
         dir));
     // Its replay (docs/viewer.md), linked under the figure.
-    const std::string flags = " --scenario " + render::shell_word(b.arena_files[k]);
+    const std::string flags = " --scenario " + render::shell_word(b.arena_files[k]) + sets;
     const std::string page = "replays/path-" + family + ".html";
     figures.back().replay_command = render::view_command(
         cr.condition, b.seed, trial, b.starts, b.max_steps, flags, page);
@@ -405,7 +411,18 @@ int benchmark(const BenchmarkOptions& options) {
   settings.settings = opt.settings;
   settings.lanes = opt.lanes;
   settings.starts = opt.starts;
+  settings.settings_file = opt.settings_file;
   const PreparedBenchmark prepared = prepare_benchmark(settings, "--");
+  // A resumed benchmark runs each condition with the settings its journal recorded: a settings
+  // file changed since then is refused.
+  if (!opt.resume.empty()) {
+    const std::filesystem::path header = std::filesystem::path(opt.resume) / kJournalDir / kHeaderName;
+    if (journal_condition_settings(header) != named_condition_settings(prepared))
+      throw InvalidInput("--settings: " + opt.settings_file +
+                         " gives the conditions other settings than the journal " +
+                         header.string() +
+                         " recorded (a journal is only resumed by the same benchmark)");
+  }
   const ExperimentConfig& config = prepared.config;
   settings.conditions.clear();
   for (Condition c : config.conditions) settings.conditions.emplace_back(c.name());
@@ -426,7 +443,7 @@ int benchmark(const BenchmarkOptions& options) {
                          journal_dir.string() + " to start over");
     std::filesystem::remove_all(journal_dir);  // arena journals of no benchmark
     std::filesystem::create_directories(journal_dir);
-    write_file_atomically(header_path, benchmark_journal_header(settings).dump(2) + "\n");
+    write_file_atomically(header_path, benchmark_journal_header(settings, prepared).dump(2) + "\n");
   }
   const std::string resume_hint = "unstuck benchmark --resume " + opt.out;
 
@@ -507,8 +524,9 @@ int benchmark(const BenchmarkOptions& options) {
     return kInterruptedStatus;
   }
 
-  const BenchmarkOutcome b = benchmark_outcome(prepared.run_arenas(), results, config,
-                                               prepared.families, opt.arenas, wall);
+  BenchmarkOutcome b = benchmark_outcome(prepared.run_arenas(), results, config,
+                                         prepared.families, opt.arenas, wall);
+  b.condition_settings = prepared.condition_settings;
   print_summary(std::cout, b);
   std::optional<nlohmann::ordered_json> failures;
   if (opt.failures) {

@@ -99,8 +99,11 @@ struct BenchmarkOptions {
   std::vector<std::string> conditions;  ///< empty: every condition of the table
   int threads = 0;
   int lanes = 0;
-  std::vector<std::string> settings;  ///< --set KEY=VALUE on the paper scenario, the arenas' base
-  std::string starts = "shared";      ///< --starts: paired (shared) or independent
+  /// --set KEY=VALUE on the paper scenario, the arenas' base; --set CONDITION:KEY=VALUE on that
+  /// condition's trials, on top of each arena's file.
+  std::vector<std::string> settings;
+  std::string settings_file;      ///< --settings FILE: a tuned-settings file (per condition)
+  std::string starts = "shared";  ///< --starts: paired (shared) or independent
   bool failures = false;  ///< --failures: why trials failed, from their traces (failures.json)
   std::string out = "benchmark";
   std::string resume;  ///< --resume DIR: finish the benchmark journaled there

@@ -316,7 +316,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({0, 1, 4, 8}))
       ->capture_default_str();
   add_set_option(benchmark_cmd, bench.settings,
-                 "the built-in scenario, before the arenas are drawn from it");
+                 "the built-in scenario, before the arenas are drawn from it; "
+                 "CONDITION:KEY=VALUE: that condition's trials alone, on each arena's file");
+  benchmark_cmd->add_option(
+      "--settings", bench.settings_file,
+      "A tuned-settings file (JSON, as python -m unstuck.tune writes): each condition's own "
+      "settings, applied before --set CONDITION:KEY=VALUE");
   benchmark_cmd
       ->add_option("--starts", bench.starts,
                    "shared (paired: trial k of every condition in an arena starts from the same "
@@ -455,7 +460,7 @@ int main(int argc, char** argv) {
         bench.conditions = condition_list(bench_conditions);
       for (int i = 0; i < argc; ++i) bench.command_line += (i ? " " : "") + std::string(argv[i]);
       for (const char* flag : {"--seed", "--families", "--arenas", "--trials", "--max-steps",
-                               "--conditions", "--out", "--set", "--starts"}) {
+                               "--conditions", "--out", "--set", "--starts", "--settings"}) {
         if (benchmark_cmd->count(flag) > 0) bench.given_flags.emplace_back(flag);
       }
       return benchmark(bench);

@@ -240,30 +240,62 @@ std::vector<ExperimentResult> run_benchmark_arenas(const std::vector<BenchmarkRu
                                                    const BenchmarkHooks& hooks) {
   std::atomic<bool> own_stop{false};
   std::atomic<bool>& stop = hooks.stop != nullptr ? *hooks.stop : own_stop;
+  // The experiments: per arena, one per distinct model, its conditions in the config's order.
+  struct Unit {
+    std::size_t arena = 0;
+    const ForagerModel* model = nullptr;
+    std::vector<std::size_t> conditions;  ///< indices into config.conditions
+  };
+  std::vector<Unit> units;
+  std::vector<std::vector<std::size_t>> units_of(arenas.size());
+  for (std::size_t k = 0; k < arenas.size(); ++k) {
+    for (std::size_t c = 0; c < config.conditions.size(); ++c) {
+      const ForagerModel* m = &arenas[k].model_of(c);
+      auto it = std::find_if(units_of[k].begin(), units_of[k].end(),
+                             [&](std::size_t u) { return units[u].model == m; });
+      if (it == units_of[k].end()) {
+        units_of[k].push_back(units.size());
+        units.push_back({k, m, {}});
+        it = units_of[k].end() - 1;
+      }
+      units[*it].conditions.push_back(c);
+    }
+  }
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int wanted = threads > 0 ? threads : hardware;
-  const int workers = std::max(1, std::min<int>(wanted, static_cast<int>(arenas.size())));
-  ExperimentConfig each = config;
-  each.threads = std::max(1, wanted / workers);
-  std::vector<ExperimentResult> results(arenas.size());
+  const int workers = std::max(1, std::min<int>(wanted, static_cast<int>(units.size())));
+  std::vector<ExperimentResult> unit_results(units.size());
+  std::vector<char> unit_ran(units.size(), 0);
   std::mutex mutex;  // every arena's on_trial, and `failure`
   std::exception_ptr failure;
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (;;) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= arenas.size() || stop.load()) return;
-      ExperimentHooks h = hooks.arena ? hooks.arena(k) : ExperimentHooks{};
+      const std::size_t u = next.fetch_add(1);
+      if (u >= units.size() || stop.load()) return;
+      const Unit& unit = units[u];
+      ExperimentConfig each = config;
+      each.threads = std::max(1, wanted / workers);
+      each.conditions.clear();
+      for (std::size_t c : unit.conditions) each.conditions.push_back(config.conditions[c]);
+      ExperimentHooks h = hooks.arena ? hooks.arena(unit.arena) : ExperimentHooks{};
+      // The experiment's condition i is the config's unit.conditions[i].
+      if (h.known) {
+        h.known = [&unit, known = std::move(h.known)](std::size_t ci, int t) {
+          return known(unit.conditions[ci], t);
+        };
+      }
       if (h.on_trial) {
-        h.on_trial = [&mutex, on_trial = std::move(h.on_trial)](std::size_t ci, int t,
-                                                                const TrialResult& r) {
+        h.on_trial = [&mutex, &unit, on_trial = std::move(h.on_trial)](std::size_t ci, int t,
+                                                                       const TrialResult& r) {
           std::lock_guard<std::mutex> hold(mutex);
-          on_trial(ci, t, r);
+          on_trial(unit.conditions[ci], t, r);
         };
       }
       h.stop = &stop;
       try {
-        results[k] = run_experiment(*arenas[k].model, each, h);
+        unit_results[u] = run_experiment(*unit.model, each, h);
+        unit_ran[u] = 1;
       } catch (...) {
         std::lock_guard<std::mutex> hold(mutex);
         if (!failure) failure = std::current_exception();
@@ -277,6 +309,33 @@ std::vector<ExperimentResult> run_benchmark_arenas(const std::vector<BenchmarkRu
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  // Each arena's result: its one experiment's, or its experiments' gathered.
+  std::vector<ExperimentResult> results(arenas.size());
+  for (std::size_t k = 0; k < arenas.size(); ++k) {
+    if (units_of[k].size() == 1) {
+      results[k] = std::move(unit_results[units_of[k].front()]);
+      continue;
+    }
+    ExperimentResult& r = results[k];
+    r.config = config;
+    r.config.threads = std::max(1, wanted / workers);
+    bool all_ran = true;
+    for (std::size_t u : units_of[k]) all_ran = all_ran && unit_ran[u] != 0;
+    if (!all_ran) {
+      r.complete = false;  // an experiment of this arena never started: no conditions
+      continue;
+    }
+    r.conditions.resize(config.conditions.size());
+    for (std::size_t u : units_of[k]) {
+      ExperimentResult& part = unit_results[u];
+      for (std::size_t i = 0; i < units[u].conditions.size(); ++i)
+        r.conditions[units[u].conditions[i]] = std::move(part.conditions[i]);
+      r.total_steps += part.total_steps;
+      r.simulated_steps += part.simulated_steps;
+      r.wall_seconds = std::max(r.wall_seconds, part.wall_seconds);
+      r.complete = r.complete && part.complete;
+    }
+  }
   return results;
 }
 

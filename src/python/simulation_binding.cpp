@@ -364,8 +364,9 @@ std::string reproduce_json(const std::optional<std::vector<std::string>>& condit
 std::string benchmark_json(const std::vector<std::string>& families, int arenas, int trials,
                            long long max_steps, std::uint64_t seed,
                            const std::optional<std::vector<std::string>>& conditions,
-                           const std::vector<std::string>& settings, int lanes, int threads,
-                           const std::string& command) {
+                           const std::vector<std::string>& settings,
+                           const std::string& settings_file, const std::string& starts, int lanes,
+                           int threads, const std::string& command) {
   std::optional<PreparedBenchmark> prepared;
   try {
     if (conditions && conditions->empty())
@@ -379,6 +380,8 @@ std::string benchmark_json(const std::vector<std::string>& families, int arenas,
     b.seed = seed;
     b.conditions = conditions.value_or(std::vector<std::string>{});
     b.settings = settings;
+    b.settings_file = settings_file;
+    b.starts = starts;
     b.lanes = lanes;
     prepared.emplace(prepare_benchmark(b, ""));
   } catch (const InvalidInput& e) {
@@ -395,8 +398,9 @@ std::string benchmark_json(const std::vector<std::string>& families, int arenas,
     if (!benchmark_complete(results)) return std::string();  // stopped: KeyboardInterrupt
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const BenchmarkOutcome outcome =
+    BenchmarkOutcome outcome =
         benchmark_outcome(run, results, prepared->config, prepared->families, arenas, wall);
+    outcome.condition_settings = prepared->condition_settings;
     return benchmark_to_json(outcome, command).dump(2);
   });
 }
@@ -573,8 +577,8 @@ void bind_simulation(nb::module_& m) {
         "The experiment as the text of results.json (unstuck.reproduce parses it). Runs without\n"
         "the GIL; Ctrl-C stops it (KeyboardInterrupt).");
   m.def("_benchmark_json", &benchmark_json, nb::kw_only(), "families"_a, "arenas"_a, "trials"_a,
-        "max_steps"_a, "seed"_a, "conditions"_a = nb::none(), "settings"_a, "lanes"_a, "threads"_a,
-        "command"_a,
+        "max_steps"_a, "seed"_a, "conditions"_a = nb::none(), "settings"_a,
+        "settings_file"_a = "", "starts"_a = "shared", "lanes"_a, "threads"_a, "command"_a,
         "The benchmark as the text of benchmark.json (unstuck.benchmark parses it). Runs without\n"
         "the GIL; Ctrl-C stops it (KeyboardInterrupt).");
   m.def("_evaluate_json", &evaluate_json, nb::kw_only(), "conditions"_a = nb::none(), "trials"_a,

@@ -1,5 +1,6 @@
 #include "benchmark_report.hpp"
 
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -204,8 +205,10 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
     << "<p>Every condition on arenas drawn from families; one row per arena and condition, each "
        "exactly the trials of <code>unstuck reproduce --scenario arenas/FILE --seed "
     << b.seed << " --trials " << b.trials << " --max-steps " << b.max_steps
-    << " --conditions NAME</code> (the arena files are beside this page; "
-       "<code>benchmark.json</code> has every row and its command).</p>\n";
+    << " --conditions NAME</code>" << (b.starts == Starts::shared ? " <code>--starts shared</code>" : "")
+    << ", with the condition's own <code>--set KEY=VALUE</code> where it has settings of its "
+       "own (the arena files are beside this page; <code>benchmark.json</code> has every row "
+       "and its command).</p>\n";
   std::string families;
   for (ArenaFamily f : b.families)
     families += (families.empty() ? "" : ", ") + std::string(arena_family_name(f));
@@ -224,7 +227,28 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
     << with_commas(b.max_steps)
     << "</td></tr>\n<tr><td class=\"name\">steps</td><td class=\"name\">"
     << with_commas(b.total_steps) << " (the last session took " << secs
-    << " s)</td></tr>\n</table>\n";
+    << " s)</td></tr>\n<tr><td class=\"name\">starts</td><td class=\"name\">"
+    << (b.starts == Starts::shared
+            ? "shared (paired: trial k of every condition in an arena starts from the same pose)"
+            : "independent (each condition draws its own starts)")
+    << "</td></tr>\n</table>\n";
+  bool any_settings = false;
+  for (const auto& own : b.condition_settings) any_settings = any_settings || !own.empty();
+  if (any_settings) {
+    o << "<h2>Conditions' own settings</h2>\n<p>On top of each arena's file, as its rows' "
+         "commands give them (<code>--set</code>); the other conditions run at their "
+         "defaults.</p>\n<table>\n<tr><th class=\"name\">condition</th><th "
+         "class=\"name\">settings</th></tr>\n";
+    for (std::size_t c = 0; c < b.conditions.size() && c < b.condition_settings.size(); ++c) {
+      if (b.condition_settings[c].empty()) continue;
+      std::string text;
+      for (const std::string& setting : b.condition_settings[c])
+        text += (text.empty() ? "" : "<br>") + html_escape(setting);
+      o << "<tr><td class=\"name\">" << html_escape(label(b.conditions[c]))
+        << "</td><td class=\"name\"><code>" << text << "</code></td></tr>\n";
+    }
+    o << "</table>\n";
+  }
 
   auto summary_table = [&](const std::vector<BenchmarkConditionSummary>& rows) {
     o << "<table>\n<tr><th class=\"name\">condition</th><th>arenas</th><th>found all</th>"
@@ -280,6 +304,70 @@ std::string benchmark_html(const BenchmarkOutcome& b, const std::string& command
     }
     o << "</table>\n";
   }
+  if (!b.summary.speed.empty()) {
+    o << "<h3 id=\"speed\">Speed by pair</h3>\n<p>Per arena, the ratio of the two conditions' "
+         "Kaplan&ndash;Meier medians of the steps to find all food, a's over b's (below 1: a "
+         "finds all food sooner), over the arenas where both medians are defined; the median of "
+         "those ratios with its 95 % percentile bootstrap interval ("
+      << b.summary.bootstrap_resamples
+      << " resamples of those arenas within each family). The log-rank test is stratified by "
+         "arena over every trial (not finding all food censored at the steps run; z &gt; 0: a's "
+         "events come sooner), Holm-adjusted over the "
+      << b.summary.speed.size()
+      << " pairs.</p>\n<table>\n<tr><th class=\"name\">a</th><th class=\"name\">b</th>"
+         "<th>arenas with both medians</th><th>median ratio</th><th>95 % interval</th>"
+         "<th>log-rank z</th><th>p</th><th>p (Holm)</th></tr>\n";
+    for (const BenchmarkSpeedPair& t : b.summary.speed) {
+      char ratio[64] = "&ndash;", interval[96] = "&ndash;", rest[160];
+      if (t.ratio) std::snprintf(ratio, sizeof ratio, "%.3f", *t.ratio);
+      if (t.interval)
+        std::snprintf(interval, sizeof interval, "%.3f &ndash; %.3f", t.interval->low,
+                      t.interval->high);
+      std::snprintf(rest, sizeof rest, "<td>%.2f</td><td>%.3g</td><td>%.3g</td>", t.log_rank.z,
+                    t.log_rank.p, t.p_holm);
+      o << "<tr><td class=\"name\">" << html_escape(label(t.a)) << "</td><td class=\"name\">"
+        << html_escape(label(t.b)) << "</td><td>" << t.arenas << "</td><td>" << ratio
+        << "</td><td>" << interval << "</td>" << rest << "</tr>\n";
+    }
+    o << "</table>\n";
+  }
+  // progress-recovery's rungs, per condition of that strategy over every arena.
+  bool any_rungs = false;
+  for (std::size_t c = 0; c < b.conditions.size(); ++c) {
+    long long trials = 0, failed = 0, gave_up = 0;
+    std::array<long long, 4> rungs{};
+    bool has = false;
+    for (const auto& arena_rows : b.rows) {
+      if (c >= arena_rows.size() || !arena_rows[c].has_rungs) continue;
+      const BenchmarkRow& r = arena_rows[c];
+      has = true;
+      trials += r.trials;
+      for (std::size_t i = 0; i < 4; ++i) rungs[i] += r.rungs[i];
+      failed += r.rung_failures;
+      gave_up += r.gave_up;
+    }
+    if (!has) continue;
+    if (!any_rungs) {
+      o << "<h3 id=\"rungs\">Recovery rungs</h3>\n<p>The rungs the recovery started over "
+           "every arena's trials (a trial's count, then the mean a trial in brackets): clear, "
+           "spin, wait, back up; the rungs that failed (a blocked back-up) and the times the "
+           "retries ran out (gave up).</p>\n<table>\n<tr><th class=\"name\">condition</th>"
+           "<th>trials</th><th>clear</th><th>spin</th><th>wait</th><th>back up</th>"
+           "<th>failed</th><th>gave up</th></tr>\n";
+      any_rungs = true;
+    }
+    const double n = trials > 0 ? static_cast<double>(trials) : 1.0;
+    auto cell = [&](long long count) {
+      char text[96];
+      std::snprintf(text, sizeof text, "<td>%s (%.2f)</td>", with_commas(count).c_str(),
+                    count / n);
+      return std::string(text);
+    };
+    o << "<tr><td class=\"name\">" << html_escape(label(b.conditions[c])) << "</td><td>"
+      << with_commas(trials) << "</td>" << cell(rungs[0]) << cell(rungs[1]) << cell(rungs[2])
+      << cell(rungs[3]) << cell(failed) << cell(gave_up) << "</tr>\n";
+  }
+  if (any_rungs) o << "</table>\n";
 
   o << "<h2>Figures</h2>\n";
   for (const ReportFigure& f : figures) {

@@ -7,6 +7,7 @@
 #include <pty.h>
 
 #include <nlohmann/json.hpp>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -369,14 +370,198 @@ TEST_F(CliBenchmark, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// A tuned-settings file (--settings) and --set CONDITION:KEY=VALUE: each condition's rows run
+// with its own settings on top of the arena's file, their commands say so (and are exactly those
+// trials), benchmark.json records them per row and per condition, and a condition without
+// settings gives the rows it gives without the file.
+TEST_F(CliBenchmark, ConditionsOwnSettingsRunInTheirRowsAndCommands) {
+  testing::write_text(dir_ / "tuned.json", R"({
+  "unstuck_settings": 1,
+  "conditions": {
+    "stasis+cyclic": {"detectors.gate.w_max": 4.5, "detectors.gate.tau_sigma": 0.3},
+    "reward-timeout": {"strategies.reward-timeout.time": 12}
+  },
+  "provenance": {"budget": 3, "anything": ["is", "kept", "out"]}
+})");
+  const std::vector<std::string> common = {
+      "benchmark", "--families", "paper,clutter", "--arenas", "1", "--trials", "3",
+      "--max-steps", "30000", "--conditions", "random,stasis+cyclic,reward-timeout", "--seed", "3",
+      "--threads", "2"};
+  auto with = [&](std::vector<std::string> extra, const std::filesystem::path& out) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.end(), {"--out", out.string()});
+    return run_cli(args, dir_);
+  };
+  const auto out = dir_ / "tuned";
+  // The file's reward-timeout setting is overridden by a later --set of the same key.
+  const auto r = with({"--settings", (dir_ / "tuned.json").string(), "--set",
+                       "reward-timeout:strategies.reward-timeout.time=14"},
+                      out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto plain_out = dir_ / "plain";
+  ASSERT_EQ(with({}, plain_out).status, 0);
+  const json b = json::parse(read_text(out / "benchmark.json"));
+  const json plain = json::parse(read_text(plain_out / "benchmark.json"));
+  EXPECT_EQ(b["condition_settings"],
+            json::parse(R"({"stasis+cyclic": ["detectors.gate.w_max=4.5",
+                                              "detectors.gate.tau_sigma=0.3"],
+                           "reward-timeout": ["strategies.reward-timeout.time=12",
+                                              "strategies.reward-timeout.time=14"]})"));
+  EXPECT_EQ(plain["condition_settings"], json::object());
+  ASSERT_EQ(b["rows"].size(), 6u);
+  bool differs = false;
+  for (std::size_t i = 0; i < b["rows"].size(); ++i) {
+    const json& row = b["rows"][i];
+    const std::string condition = row["condition"];
+    const std::string command = row["command"];
+    if (condition == "random") {
+      EXPECT_EQ(row["settings"], json::array());
+      EXPECT_EQ(command.find("--set"), std::string::npos) << command;
+      // Untouched by the others' settings.
+      EXPECT_EQ(row, plain["rows"][i]);
+      continue;
+    }
+    EXPECT_EQ(row["settings"], b["condition_settings"][condition]);
+    for (const json& setting : row["settings"])
+      EXPECT_NE(command.find(" --set " + setting.get<std::string>()), std::string::npos)
+          << command;
+    differs = differs || row["found_all"] != plain["rows"][i]["found_all"] ||
+              row["mean_steps"] != plain["rows"][i]["mean_steps"];
+    // The row's command gives exactly its trials.
+    std::vector<std::string> args = words(command);
+    args.erase(args.begin());
+    for (std::string& w : args) {
+      if (w.rfind("arenas/", 0) == 0) w = (out / w).string();
+    }
+    const auto rep_dir = dir_ / "reproduce";
+    args.insert(args.end(), {"--out", rep_dir.string(), "--threads", "1"});
+    const auto rep = run_cli(args, dir_);
+    ASSERT_EQ(rep.status, 0) << rep.err;
+    const json res = json::parse(read_text(rep_dir / "results.json"));
+    const json& c = res["conditions"][0];
+    int found = 0;
+    for (const json& run : c["runs"]) found += run["found_all"].get<bool>() ? 1 : 0;
+    EXPECT_EQ(row["found_all"], found) << command;
+    std::filesystem::remove_all(rep_dir);
+  }
+  EXPECT_TRUE(differs) << "the settings change some tuned row (else this test is void)";
+  // The page lists them.
+  const std::string html = read_text(out / "benchmark.html");
+  EXPECT_NE(html.find("Conditions' own settings"), std::string::npos);
+  EXPECT_NE(html.find("detectors.gate.tau_sigma=0.3"), std::string::npos);
+}
+
+// A bad settings file or CONDITION:KEY=VALUE exits 2 naming the file and the key (or the flag),
+// before anything is written.
+TEST_F(CliBenchmark, BadSettingsFilesExitTwoNamingTheFileAndKey) {
+  const auto out = dir_ / "never";
+  struct Case {
+    std::string text;  // the file's text
+    std::vector<std::string> flags;
+    std::string says;
+  };
+  const std::string head = R"({"unstuck_settings": 1, "conditions": )";
+  const std::vector<Case> cases = {
+      {"{\"unstuck_settings\": 1,\n \"conditions\": {\n ,}}", {},
+       "SETTINGS: malformed JSON"},
+      {"[1, 2]", {}, "SETTINGS: expected a JSON object"},
+      {R"({"conditions": {}})", {}, "SETTINGS: unstuck_settings: expected 1"},
+      {R"({"unstuck_settings": 2, "conditions": {}})", {}, "unstuck_settings: expected 1"},
+      {R"({"unstuck_settings": 1})", {}, "SETTINGS: conditions: expected an object"},
+      {R"({"unstuck_settings": 1, "conditions": {}, "budget": 3})", {},
+       "SETTINGS: unknown key 'budget'"},
+      {head + R"({"dither": {"body.k_v": 1}}})", {},
+       "SETTINGS: conditions.dither: unknown condition 'dither'"},
+      {head + R"({"random": [1]}})", {}, "SETTINGS: conditions.random: expected an object"},
+      {head + R"({"random": {"conditions.random_weight": [1, 2]}}})", {},
+       "SETTINGS: conditions.random.conditions.random_weight: expected a number"},
+      {head + R"({"random": {"conditions.random_weight": 3}, "stasis": 1}})", {},
+       "SETTINGS: conditions.stasis: expected an object"},
+      {head + R"({"random": {"conditions.no_such_key": 1}}})", {},
+       "SETTINGS: conditions.random: conditions.no_such_key=1"},
+      {head + R"({"random": {"conditions.random_weight": -1}}})", {},
+       "SETTINGS: conditions.random: conditions.random_weight=-1"},
+      {head + "{}}", {"--set", "dither:body.k_v=1"},
+       "--set dither:body.k_v=1: unknown condition 'dither'"},
+      {head + "{}}", {"--set", "levy:strategies.levy.mu=2"},
+       "--set levy:strategies.levy.mu=2: the condition 'levy' is not run"},
+      {head + "{}}", {"--set", "random:conditions.random_weight=x y"},
+       "--set random:"},
+  };
+  for (const Case& c : cases) {
+    testing::write_text(dir_ / "s.json", c.text);
+    std::vector<std::string> args = {"benchmark", "--families", "clutter", "--arenas", "1",
+                                     "--trials", "1", "--conditions", "random,stasis",
+                                     "--settings", (dir_ / "s.json").string(), "--out",
+                                     out.string()};
+    args.insert(args.end(), c.flags.begin(), c.flags.end());
+    const auto r = run_cli(args, dir_);
+    std::string says = c.says;
+    if (says.rfind("SETTINGS", 0) == 0)
+      says.replace(0, 8, "--settings " + (dir_ / "s.json").string());
+    EXPECT_EQ(r.status, 2) << says << ": " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.says;
+  }
+  const auto missing = run_cli({"benchmark", "--families", "clutter", "--arenas", "1", "--settings",
+                                "no-such.json", "--out", out.string()},
+                               dir_);
+  EXPECT_EQ(missing.status, 2) << missing.err;
+  EXPECT_NE(missing.err.find("no-such.json"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST_F(CliBenchmark, TheHtmlLoadsInChromiumWithEveryFigure) {
   const auto out = dir_ / "bench";
   const auto r = run_cli({"benchmark", "--families", "box-canyon,clutter", "--arenas", "2",
                           "--trials", "2", "--max-steps", "20000", "--conditions",
-                          "random,stasis,stasis+cyclic", "--threads", "2", "--out", out.string()},
+                          "random,stasis+cyclic,progress+recovery", "--threads", "2", "--out",
+                          out.string()},
                          dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string html = read_text(out / "benchmark.html");
+  // The speed table: a row per pair with benchmark.json's ratio, interval and log-rank test.
+  const json b = json::parse(read_text(out / "benchmark.json"));
+  ASSERT_EQ(b["tests"]["speed"].size(), 3u);
+  const std::size_t speed_at = html.find("<h3 id=\"speed\">");
+  ASSERT_NE(speed_at, std::string::npos);
+  for (const json& p : b["tests"]["speed"]) {
+    char cells[256];
+    std::snprintf(cells, sizeof cells, "<td>%d</td>", p["arenas"].get<int>());
+    std::string row = std::string("<td class=\"name\">") + p["a"].get<std::string>() +
+                      "</td><td class=\"name\">" +
+                      p["b"].get<std::string>() +
+                      "</td>" + cells;
+    if (!p["median_ratio"].is_null()) {
+      std::snprintf(cells, sizeof cells, "<td>%.3f</td><td>%.3f &ndash; %.3f</td>",
+                    p["median_ratio"].get<double>(), p["interval"][0].get<double>(),
+                    p["interval"][1].get<double>());
+      row += cells;
+    } else {
+      row += "<td>&ndash;</td><td>&ndash;</td>";
+    }
+    std::snprintf(cells, sizeof cells, "<td>%.2f</td><td>%.3g</td><td>%.3g</td>",
+                  p["log_rank"]["z"].get<double>(), p["log_rank"]["p"].get<double>(),
+                  p["log_rank"]["p_holm"].get<double>());
+    row += cells;
+    EXPECT_NE(html.find(row, speed_at), std::string::npos) << row;
+  }
+  // The rungs table: progress+recovery's counts over every arena, as benchmark.json's.
+  ASSERT_EQ(b["recoveries"].size(), 1u);
+  const json& rec = b["recoveries"][0];
+  const std::size_t rungs_at = html.find("<h3 id=\"rungs\">");
+  ASSERT_NE(rungs_at, std::string::npos);
+  std::string rung_row = "<td class=\"name\">progress+recovery</td><td>" +
+                         std::to_string(rec["trials"].get<int>()) + "</td>";
+  for (const char* k : {"clear", "spin", "wait", "back_up", "failed", "gave_up"}) {
+    char cell[96];
+    std::snprintf(cell, sizeof cell, "<td>%lld (%.2f)</td>", rec[k].get<long long>(),
+                  rec["per_trial"][k].get<double>());
+    rung_row += cell;
+  }
+  EXPECT_NE(html.find(rung_row, rungs_at), std::string::npos) << rung_row;
+  EXPECT_GT(rec["spin"].get<long long>(), 0) << "rungs fired (else the row is all zeros)";
   for (const char* id : {"found-all", "survival-box-canyon", "survival-clutter", "path-box-canyon",
                          "path-clutter"}) {
     EXPECT_NE(html.find(std::string("<figure id=\"") + id + "\""), std::string::npos) << id;

@@ -220,7 +220,7 @@ class BenchmarkRun : public ::testing::Test {
       models_.push_back(std::make_unique<ForagerModel>(generate_arena(a.family, a.seed)));
     const auto drawn = benchmark_arenas(3, {ArenaFamily::paper, ArenaFamily::clutter}, 2);
     for (std::size_t k = 0; k < drawn.size(); ++k)
-      arenas_.push_back({drawn[k], models_[k].get(), "arena-" + std::to_string(k), k});
+      arenas_.push_back({drawn[k], models_[k].get(), "arena-" + std::to_string(k), k, {}});
     config_.trials = 3;
     config_.seed = 5;
     config_.max_steps = 1500;
@@ -280,6 +280,71 @@ TEST_F(BenchmarkRun, EachArenaIsItsExperimentAtAnyThreadCount) {
     for (const ExperimentResult& r : results) total += r.total_steps;
     EXPECT_EQ(b.total_steps, total);
     EXPECT_EQ(b.wall_seconds, 1.5);
+  }
+}
+
+// A condition with a model of its own (a tuned setting) runs on it, as its own experiment: its
+// results are run_experiment's of that model and that condition alone, the others' those of the
+// arena's model, at any thread count; the hooks see the config's condition indices.
+TEST_F(BenchmarkRun, AConditionWithAModelOfItsOwnRunsOnIt) {
+  config_.max_steps = 40000;  // long enough for stasis+cyclic to find all food
+  std::vector<std::unique_ptr<ForagerModel>> tuned;
+  for (std::size_t k = 0; k < arenas_.size(); ++k) {
+    Scenario s = models_[k]->scenario();
+    s.detectors.gate.w_max = 4.0;
+    tuned.push_back(std::make_unique<ForagerModel>(s));
+    arenas_[k].condition_models = {nullptr, tuned.back().get()};
+  }
+  auto steps_of = [](const ConditionResult& c) {
+    std::vector<long long> out;
+    for (const TrialResult& t : c.runs) out.push_back(t.steps);
+    return out;
+  };
+  ExperimentConfig alone = config_;
+  alone.threads = 1;
+  std::vector<std::vector<long long>> reactive, cyclic;
+  for (std::size_t k = 0; k < arenas_.size(); ++k) {
+    alone.conditions = {named("reactive")};
+    reactive.push_back(steps_of(run_experiment(*models_[k], alone).conditions[0]));
+    alone.conditions = {named("stasis+cyclic")};
+    cyclic.push_back(steps_of(run_experiment(*tuned[k], alone).conditions[0]));
+  }
+  alone.conditions = {named("stasis+cyclic")};
+  ASSERT_NE(steps_of(run_experiment(*models_[0], alone).conditions[0]), cyclic[0])
+      << "the setting changes the paper arena's stasis+cyclic trials (else this test is void)";
+  TrialResult fake;
+  fake.steps = 7;
+  fake.seed = trial_seed(config_.seed, named("stasis+cyclic"), 0);
+  for (const int threads : {1, 3}) {
+    std::mutex seen;
+    std::vector<std::size_t> indices;
+    BenchmarkHooks hooks;
+    hooks.arena = [&](std::size_t k) {
+      ExperimentHooks h;
+      if (k == 2)
+        h.known = [&](std::size_t ci, int t) -> std::optional<TrialResult> {
+          if (ci == 1 && t == 1) return fake;
+          return std::nullopt;
+        };
+      h.on_trial = [&](std::size_t ci, int, const TrialResult&) {
+        std::lock_guard<std::mutex> hold(seen);
+        indices.push_back(ci);
+      };
+      return h;
+    };
+    const auto results = run_benchmark_arenas(arenas_, config_, threads, hooks);
+    ASSERT_TRUE(benchmark_complete(results));
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      ASSERT_EQ(results[k].conditions.size(), 2u);
+      EXPECT_EQ(results[k].conditions[0].condition, named("reactive"));
+      EXPECT_EQ(results[k].conditions[1].condition, named("stasis+cyclic"));
+      EXPECT_EQ(steps_of(results[k].conditions[0]), reactive[k]) << k << ", " << threads;
+      std::vector<long long> want = cyclic[k];
+      if (k == 2) want[1] = 7;  // the known trial, at the config's index 1
+      EXPECT_EQ(steps_of(results[k].conditions[1]), want) << k << ", " << threads;
+    }
+    EXPECT_EQ(std::count(indices.begin(), indices.end(), 0u), 3 * 3);
+    EXPECT_EQ(std::count(indices.begin(), indices.end(), 1u), 3 * 3 - 1);
   }
 }
 
