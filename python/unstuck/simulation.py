@@ -7,8 +7,9 @@ the same C++ code."""
 from __future__ import annotations
 
 import json
+import os
 import shlex
-from typing import Any, Dict, List, NamedTuple, Optional, Sequence
+from typing import Any, Dict, List, NamedTuple, Optional, Sequence, Union
 
 import numpy as np
 
@@ -219,11 +220,16 @@ def _names(name: str, value: Any) -> Optional[List[str]]:
 def benchmark(*, families: Optional[Sequence[str]] = None, arenas: int = 20, trials: int = 100,
               max_steps: int = 1_000_000, seed: int = 1,
               conditions: Optional[Sequence[str]] = None, settings: Sequence[str] = (),
-              lanes: int = 0, threads: int = 0) -> Dict[str, Any]:
+              settings_file: Optional[Union[str, "os.PathLike[str]"]] = None,
+              starts: str = "shared", lanes: int = 0, threads: int = 0) -> Dict[str, Any]:
     """Every condition (or those named) on arenas drawn from families, as ``unstuck benchmark``
     runs it (docs/benchmark.md): ``arenas`` arenas of each family (default: all five; the paper
     family has one), ``trials`` trials per arena and condition, on the paper scenario with
-    ``settings`` applied first (KEY=VALUE texts, as ``--set``). Returns what benchmark.json holds
+    ``settings`` applied first (KEY=VALUE texts, as ``--set``; CONDITION:KEY=VALUE on that
+    condition's trials alone, on each arena's file), each condition with its own settings from
+    ``settings_file`` (a tuned-settings file, as ``--settings``; ``python -m unstuck.tune``
+    writes one) before those; ``starts`` "shared" (paired trials, the default) or
+    "independent", as ``--starts``. Returns what benchmark.json holds
     (a dict; its ``command`` is the equivalent command line), without writing any file; the
     same whatever ``threads`` (0: every hardware thread) and ``lanes``. Runs without the GIL;
     Ctrl-C raises KeyboardInterrupt. A wrong type raises TypeError naming the argument, a bad
@@ -237,6 +243,17 @@ def benchmark(*, families: Optional[Sequence[str]] = None, arenas: int = 20, tri
     _seed(seed)
     _whole("lanes", lanes, 0)
     _whole("threads", threads, 0, _limits["threads"])
+    if not isinstance(starts, str):
+        raise TypeError(f"starts: expected 'shared' or 'independent', got {type(starts).__name__}")
+    if starts not in ("shared", "independent"):
+        raise ValueError(f"starts: expected 'shared' or 'independent', got {starts!r}")
+    if settings_file is not None:
+        if not isinstance(settings_file, (str, os.PathLike)):
+            raise TypeError("settings_file: expected a path, got "
+                            f"{type(settings_file).__name__}")
+        settings_file = os.fspath(settings_file)
+        if not isinstance(settings_file, str):
+            raise TypeError("settings_file: expected a path as text, got bytes")
     if families is None:
         families = ["paper", "box-canyon", "maze", "clutter", "rooms"]
     words = ["unstuck", "benchmark", "--families", ",".join(families), "--arenas", str(arenas),
@@ -245,8 +262,13 @@ def benchmark(*, families: Optional[Sequence[str]] = None, arenas: int = 20, tri
         words += ["--conditions", ",".join(conditions)]
     for s in settings:
         words += ["--set", s]
+    if settings_file is not None:
+        words += ["--settings", settings_file]
+    if starts != "shared":
+        words += ["--starts", starts]
     text = _benchmark_json(families=families, arenas=arenas, trials=trials, max_steps=max_steps,
-                           seed=seed, conditions=conditions, settings=settings, lanes=lanes,
+                           seed=seed, conditions=conditions, settings=settings,
+                           settings_file=settings_file or "", starts=starts, lanes=lanes,
                            threads=threads, command=shlex.join(words))
     return json.loads(text)
 

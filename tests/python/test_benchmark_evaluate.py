@@ -49,6 +49,46 @@ def test_benchmark_is_unstuck_benchmark(unstuck_bin, tmp_path):
         [a["scenario_hash"] for a in mine["arenas"]]
 
 
+@pytest.mark.parametrize("starts", ["shared", "independent"])
+def test_benchmark_starts_and_settings_file_are_the_clis(unstuck_bin, tmp_path, starts):
+    # starts= is --starts: the same benchmark.json as the CLI's, paired or not; settings_file=
+    # and CONDITION:KEY=VALUE settings are --settings and --set, each condition's rows run with
+    # its own.
+    tuned = tmp_path / "tuned.json"
+    tuned.write_text(json.dumps({"unstuck_settings": 1, "conditions": {
+        "stasis+cyclic": {"detectors.gate.w_max": 5.5}}, "provenance": {"budget": 1}}))
+    kwargs = dict(families=["paper", "clutter"], arenas=1, trials=3, max_steps=20000, seed=2,
+                  conditions=["random", "stasis+cyclic"], threads=2, starts=starts)
+    mine = unstuck.benchmark(settings_file=tuned, settings=["random:conditions.random_weight=7"],
+                             **kwargs)
+    words = shlex.split(mine["command"])
+    assert ("--starts" in words) == (starts == "independent")
+    cli(unstuck_bin, *words[1:], "--out", str(tmp_path / "out"))
+    theirs = json.loads((tmp_path / "out/benchmark.json").read_text())
+    assert without(mine, VOLATILE) == without(theirs, VOLATILE)
+    assert mine["starts"] == starts
+    assert mine["condition_settings"] == {"random": ["conditions.random_weight=7"],
+                                          "stasis+cyclic": ["detectors.gate.w_max=5.5"]}
+    for row in mine["rows"]:
+        assert row["settings"] == mine["condition_settings"][row["condition"]]
+        assert ("--starts shared" in row["command"]) == (starts == "shared")
+    # Paired starts are a different set of trials from independent ones.
+    other = unstuck.benchmark(**{**kwargs, "starts": "independent" if starts == "shared"
+                                 else "shared"})
+    assert [r["mean_steps"] for r in other["rows"]] != [r["mean_steps"] for r in mine["rows"]]
+    with pytest.raises(ValueError, match=r"^starts: expected 'shared' or 'independent'"):
+        unstuck.benchmark(**{**kwargs, "starts": "paired"})
+    with pytest.raises(TypeError, match=r"^starts: expected"):
+        unstuck.benchmark(**{**kwargs, "starts": 1})
+    with pytest.raises(TypeError, match=r"^settings_file: expected a path"):
+        unstuck.benchmark(**kwargs, settings_file=3)
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"unstuck_settings": 1, "conditions": {"random": {"body.nope": 1}}}')
+    with pytest.raises(ValueError, match=r"^settings_file .*bad\.json: conditions\.random: "
+                                         r"body\.nope=1"):
+        unstuck.benchmark(**kwargs, settings_file=bad)
+
+
 def test_evaluate_is_unstuck_evaluate(unstuck_bin, tmp_path):
     scenario = unstuck.Scenario.paper().set("detectors.gate.tau_sigma", 0.4)
     mine = unstuck.evaluate(families=["paper", "maze"], arenas=1, trials=2, seed=3,
