@@ -21,6 +21,31 @@ UNSTUCK_STAGE inline void stasis_update(const StasisParams& p, double dt,
   Real& rate = st.rate;
   Int& started = st.started;
   const Int update = on & started;  // the first sample only becomes the previous one
+  if constexpr (W == 1) {
+    // One lane: plain branches, each computing only what its side needs (the selects below
+    // compute both sides), the same operations on the path taken.
+    if (on == 0) return;
+    if (update != 0) {
+      double change = 0.0;
+      for (std::size_t i = 0; i < count; ++i) change += std::abs(in[i] - previous[i]);
+      const double r = change / (static_cast<double>(count) * dt);
+      double next = 0.0;
+      if (!(reward != 0.0)) {
+        if (r < p.tau_s) {
+          const double up = sigma + p.k2 * dt;
+          next = up < 1.0 ? up : 1.0;
+        } else {
+          const double down = sigma - p.k1 * dt;
+          next = 0.0 < down ? down : 0.0;
+        }
+      }
+      rate = r;
+      sigma = next;
+    }
+    started |= on;
+    for (std::size_t i = 0; i < count; ++i) previous[i] = in[i];
+    return;
+  }
   Real change = O::splat(0.0);
   for (std::size_t i = 0; i < count; ++i) change += O::vabs(in[i] - previous[i]);
   const Real r = change / (static_cast<double>(count) * dt);
@@ -55,6 +80,35 @@ UNSTUCK_STAGE inline void cycle_update(const CycleParams& p, double dt,
   Int& k_last = st.k;
   Int& last_hits = st.hits;
   const Int k = k_last + 1;
+  if constexpr (W == 1) {
+    // One lane: plain branches (as stasis_update's); an event, rare, is the only path that
+    // needs the time, the interval test and the event times.
+    if (on == 0) return;
+    k_last = k;
+    if (k == 0) {  // the first sample: the thresholds start at it
+      for (std::size_t i = 0; i < count; ++i) tau[i] = previous[i] = in[i];
+      last_hits = 0;
+      return;
+    }
+    const double adapt = p.alpha_tau * dt;
+    std::int64_t hits = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double s = in[i], threshold = tau[i];
+      if (previous[i] < threshold && s >= threshold) {
+        const double t = static_cast<double>(k) * dt, t0 = e0[i], t1 = e1[i];
+        hits += std::abs((t - t1) - (t1 - t0)) < p.window ? 1 : 0;
+        e0[i] = t1;
+        e1[i] = t;
+      }
+      tau[i] = threshold + adapt * (s - threshold);
+      previous[i] = s;
+    }
+    last_hits = hits;
+    const double raised = c + dt * (-p.k3 + p.k4 * static_cast<double>(hits));
+    const double at_least = raised < 0.0 ? 0.0 : raised;
+    c = 1.0 < at_least ? 1.0 : at_least;
+    return;
+  }
   k_last = O::select(on, k, k_last);
   const Int first = on & O::mask(k == 0);
   const Int update = on & ~O::mask(k == 0);
@@ -291,8 +345,12 @@ UNSTUCK_STAGE inline typename Ops<W>::Real gate_lanes(const GateParams& p,
   using O = Ops<W>;
   using Real = typename O::Real;
   Real base = c;
-  base = O::select(O::mask(sigma >= p.tau_sigma),
-                   base + (sigma - p.tau_sigma) / (1.0 - p.tau_sigma), base);
+  if constexpr (W == 1) {  // one lane: the quotient only where σ is at the threshold or above
+    if (sigma >= p.tau_sigma) base = base + (sigma - p.tau_sigma) / (1.0 - p.tau_sigma);
+  } else {
+    base = O::select(O::mask(sigma >= p.tau_sigma),
+                     base + (sigma - p.tau_sigma) / (1.0 - p.tau_sigma), base);
+  }
   base = O::select(O::mask(base < 1.0), base, O::splat(1.0));
   Real w;
   // Exact products for the common exponents; pow() otherwise.
