@@ -17,15 +17,24 @@
 
 namespace unstuck {
 
-enum class ArenaFamily { paper, box_canyon, maze, clutter, rooms };
-inline constexpr std::array<ArenaFamily, 5> kAllArenaFamilies = {
-    ArenaFamily::paper, ArenaFamily::box_canyon, ArenaFamily::maze, ArenaFamily::clutter,
-    ArenaFamily::rooms};
+/// The trap families (paper to rooms: the paper's food in other arenas) and the task families
+/// (sparse, regrowth, decoys: other food, where "no reward lately" and "stuck or looping"
+/// part ways; docs/arenas.md). New families go at the end: a family's place seeds its arenas.
+enum class ArenaFamily { paper, box_canyon, maze, clutter, rooms, sparse, regrowth, decoys };
+inline constexpr std::array<ArenaFamily, 8> kAllArenaFamilies = {
+    ArenaFamily::paper,  ArenaFamily::box_canyon, ArenaFamily::maze,     ArenaFamily::clutter,
+    ArenaFamily::rooms,  ArenaFamily::sparse,     ArenaFamily::regrowth, ArenaFamily::decoys};
+/// The regrowth family's food.regrow_rate [size/s]: a patch of the paper's size 1 grows back
+/// from nothing in 50 s, and is there again to be eaten (size 0.05) 2.5 s after it is gone.
+inline constexpr double kRegrowthFamilyRate = 0.02;
+/// The task families alone.
+inline constexpr std::array<ArenaFamily, 3> kTaskArenaFamilies = {
+    ArenaFamily::sparse, ArenaFamily::regrowth, ArenaFamily::decoys};
 
-/// "paper", "box-canyon", "maze", "clutter", "rooms".
+/// "paper", "box-canyon", "maze", "clutter", "rooms", "sparse", "regrowth", "decoys".
 std::string_view arena_family_name(ArenaFamily family);
 std::optional<ArenaFamily> parse_arena_family(std::string_view name);
-/// "paper, box-canyon, maze, clutter, rooms": the names, for messages that list them.
+/// "paper, box-canyon, ..., decoys": the names, for messages that list them.
 std::string arena_family_choices();
 
 /// A generated arena failed its own check (arena_problems()): a bug in the generator, not bad
@@ -60,7 +69,9 @@ ArenaCheckFill arena_check_fill(const Scenario& scenario);
 std::vector<std::string> arena_problems(const Scenario& scenario);
 
 /// The paper's scenario with the arena of `family` drawn from `seed` (ignored for the paper
-/// family, which is paper_scenario() itself). The same (family, seed) gives the same scenario,
+/// family, which is paper_scenario() itself). The task families change the food as well:
+/// sparse a 200 × 200 u arena with three half-size patches far apart, regrowth food that grows
+/// back (food.regrow_rate), decoys three scented patches without food beside the four. The same (family, seed) gives the same scenario,
 /// bit for bit, on every machine: the draws come from one Rng stream and the geometry uses only
 /// correctly rounded arithmetic and portable_sin_cos; coordinates are rounded to 0.1 u.
 /// Placement rejects candidates that break a family's spacing rules and draws again from the

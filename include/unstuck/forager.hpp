@@ -36,6 +36,9 @@ struct Rect {
 struct PatchDef {
   Vec2 center;      ///< [u], inside the arena
   double size = 1;  ///< p_i, the initial amount of food and signal strength, > 0
+  /// A decoy: emits the signal of its size but holds no food: it is never eaten, never tasted,
+  /// never regrows, and finding all food does not need it. At least one patch is not a decoy.
+  bool decoy = false;
   friend bool operator==(const PatchDef&, const PatchDef&) = default;
 };
 
@@ -54,6 +57,12 @@ struct FoodDef {
   double radius_per_sqrt_size = 3.0;  ///< patch radius = this · sqrt(size) [u], > 0
   double eat_rate = 0.05;             ///< size eaten per second of contact [size/s], > 0
   double consumed_below = 0.05;       ///< a patch smaller than this is gone [size], > 0
+  /// Regrowth [size/s], >= 0 (0: food never grows back). In each step that no one eats from
+  /// it, a patch grows by regrow_rate · dt, up to its initial size; a consumed patch grows
+  /// back from nothing and is there again (sensed, tasted, eaten) once its size reaches
+  /// consumed_below. Finding all food means eating every patch that is not a decoy down
+  /// (below consumed_below) at least once.
+  double regrow_rate = 0.0;
   friend bool operator==(const FoodDef&, const FoodDef&) = default;
 };
 
@@ -182,7 +191,8 @@ struct PatchState {
   Vec2 center;
   double size = 0.0;    ///< remaining food
   double radius = 0.0;  ///< current radius [u]
-  bool eaten = false;   ///< consumed: no longer sensed, touched or drawn
+  bool eaten = false;   ///< consumed: no longer sensed, touched or drawn (until it regrows)
+  bool found = false;   ///< consumed at least once: it counts as found
   friend bool operator==(const PatchState&, const PatchState&) = default;
 };
 
@@ -270,7 +280,8 @@ struct Field {
 
 /// The forager's own fields, X(type, name, initialiser, kind): the steps taken; the position;
 /// the heading [rad], in (−π, π]; (cos, sin) of the heading, portable_sin_cos's bits (the step
-/// computes one sine-cosine pair, for the new heading); the food patches; the patches left; the
+/// computes one sine-cosine pair, for the new heading); the food patches; the patches left (not
+/// decoys, not yet found); the
 /// network (v, rate and net: the last step's total input, for inspection); the weight of the
 /// gated synapses used at the next step; the taste sensor of the last step (1 feeding, 0 not);
 /// the concentration at the left and the right chemosensor, last step; the heading change of
@@ -342,6 +353,7 @@ inline std::size_t neuron_count(const ForagerState& s) { return s.network.v.size
 inline double& patch_size(ForagerState& s, std::size_t p) { return s.patches[p].size; }
 inline double& patch_radius(ForagerState& s, std::size_t p) { return s.patches[p].radius; }
 inline bool& patch_eaten(ForagerState& s, std::size_t p) { return s.patches[p].eaten; }
+inline bool& patch_found(ForagerState& s, std::size_t p) { return s.patches[p].found; }
 inline double& network_v(ForagerState& s, std::size_t i) { return s.network.v[i]; }
 inline double& network_rate(ForagerState& s, std::size_t i) { return s.network.rate[i]; }
 inline double& network_net(ForagerState& s, std::size_t i) { return s.network.net[i]; }
@@ -366,6 +378,7 @@ inline std::uint64_t (&stream_words(ForagerState& s))[4] { return s.rng.words();
     f(Field{label ".size", FieldKind::kind}, patch_size(first, p), patch_size(s, p)...);       \
     f(Field{label ".radius", FieldKind::kind}, patch_radius(first, p), patch_radius(s, p)...); \
     f(Field{label ".eaten", FieldKind::kind}, patch_eaten(first, p), patch_eaten(s, p)...);    \
+    f(Field{label ".found", FieldKind::kind}, patch_found(first, p), patch_found(s, p)...);    \
   }
 #define UNSTUCK_VISIT_Network(path, label, kind)                                           \
   for (std::size_t i = 0; i < neuron_count(first); ++i) {                                  \

@@ -123,13 +123,21 @@ std::string scenario_to_toml(const Scenario& s) {
   o << "# Food patches: centre [u] and size p (signal p/d^2; radius food.radius_per_sqrt_size*sqrt(p)).\n";
   for (const PatchDef& p : a.patches) {
     o << "[[arena.patches]]\nx = " << num(p.center.x) << "\ny = " << num(p.center.y)
-      << "\nsize = " << num(p.size) << "\n\n";
+      << "\nsize = " << num(p.size) << "\n";
+    // Written only where set, so that a scenario without decoys keeps its bytes (and hash).
+    if (p.decoy) o << "decoy = true  # emits the signal of its size, holds no food\n";
+    o << "\n";
   }
   const FoodDef& f = s.food;
   o << "[food]\n"
     << "radius_per_sqrt_size = " << num(f.radius_per_sqrt_size) << "  # [u]\n"
     << "eat_rate = " << num(f.eat_rate) << "  # size eaten per second of contact\n"
-    << "consumed_below = " << num(f.consumed_below) << "  # a patch smaller than this is gone\n\n";
+    << "consumed_below = " << num(f.consumed_below) << "  # a patch smaller than this is gone\n";
+  // Written only where food grows back, so that the other scenarios keep their bytes (and hash).
+  if (f.regrow_rate != 0.0)
+    o << "regrow_rate = " << num(f.regrow_rate)
+      << "  # size regrown per second a patch is not eaten, up to its first size\n";
+  o << "\n";
   const BodyDef& b = s.body;
   o << "[body]\n"
     << "radius = " << num(b.radius) << "  # [u]\n"
@@ -236,10 +244,14 @@ class Reader {
 
   void note(const std::string& key, const toml::node& node) { lines_[key] = node.source().begin; }
 
-  // The node `name` of t, or nullptr (recorded as absent).
+  // The node `name` of t, or nullptr (recorded as absent, but for the keys scenario_to_toml
+  // writes only where they are set, whose absence means their default: a patch's decoy, false,
+  // and food.regrow_rate, 0).
   const toml::node* find(const toml::table& t, const std::string& prefix, const char* name) {
     const toml::node* n = t.get(name);
-    if (n == nullptr && absent_ != nullptr) absent_->push_back(prefix + name);
+    const std::string_view key = name;
+    if (n == nullptr && absent_ != nullptr && key != "decoy" && key != "regrow_rate")
+      absent_->push_back(prefix + name);
     return n;
   }
 
@@ -397,7 +409,7 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
       for (std::size_t i = 0; i < ps->size(); ++i) {
         const toml::table& t = *(*ps)[i].as_table();
         const std::string p = "arena.patches[" + std::to_string(i) + "].";
-        r.only(t, p, {"x", "y", "size"});
+        r.only(t, p, {"x", "y", "size", "decoy"});
         for (const char* k : {"x", "y", "size"}) {
           if (t.get(k) == nullptr) r.fail(&(*ps)[i], p + k, "missing (x, y and size are needed)");
         }
@@ -405,16 +417,18 @@ Scenario read_scenario(const toml::table& root, Reader& r) {
         r.number(t, p, "x", patch.center.x);
         r.number(t, p, "y", patch.center.y);
         r.number(t, p, "size", patch.size);
+        r.boolean(t, p, "decoy", patch.decoy);
         r.note(p.substr(0, p.size() - 1), (*ps)[i]);
         s.arena.patches.push_back(patch);
       }
     }
   }
   if (const toml::table* f = r.table(root, "", "food")) {
-    r.only(*f, "food.", {"radius_per_sqrt_size", "eat_rate", "consumed_below"});
+    r.only(*f, "food.", {"radius_per_sqrt_size", "eat_rate", "consumed_below", "regrow_rate"});
     r.number(*f, "food.", "radius_per_sqrt_size", s.food.radius_per_sqrt_size);
     r.number(*f, "food.", "eat_rate", s.food.eat_rate);
     r.number(*f, "food.", "consumed_below", s.food.consumed_below);
+    r.number(*f, "food.", "regrow_rate", s.food.regrow_rate);
   }
   if (const toml::table* b = r.table(root, "", "body")) {
     r.only(*b, "body.",

@@ -206,6 +206,7 @@ int run(const RunOptions& opt) {
   ForagerState state = make_trial_state(model, opt.seed, condition, opt.trial, starts);
   const Vec2 start = state.position;
   const double start_heading = state.heading;
+  const int food_patches = static_cast<int>(state.patches_left);  // decoys aside
 
   TrialResult result;
   // run_trial's steps, with the classifier kept, so that the summary can say what it saw.
@@ -258,7 +259,7 @@ int run(const RunOptions& opt) {
       << start_seed(opt.seed, condition, opt.trial, starts) << ")\n"
       << "found all      " << (result.found_all ? "yes" : "no") << "\n"
       << "steps          " << result.steps << "\n"
-      << "patches eaten  " << result.patches_eaten << " of " << state.patches.size() << "\n";
+      << "patches eaten  " << result.patches_eaten << " of " << food_patches << "\n";
   if (!result.found_all) {
     out << "failure        " << failure_name(result.failure);
     if (classifier.samples() > 0) {

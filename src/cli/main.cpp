@@ -232,7 +232,8 @@ int main(int argc, char** argv) {
       "arena", "Write a scenario whose arena is drawn from a family (docs/arenas.md)");
   arena_cmd
       ->add_option("--family", arena_opts.family,
-                   "paper (the built-in arena), box-canyon, maze, clutter or rooms")
+                   "paper (the built-in arena), box-canyon, maze, clutter, rooms, sparse, regrowth or "
+                   "decoys")
       ->required();
   arena_cmd->add_option("--seed", arena_opts.seed, "Arena seed (ignored by paper)")
       ->check(seed_validator())
@@ -256,7 +257,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   evaluate_cmd->add_option("--families", eval_families,
                            "Comma-separated arena families: paper, box-canyon, maze, clutter, "
-                           "rooms (default: all; paper is the --scenario's own arena)");
+                           "rooms, sparse, regrowth, decoys (default: paper to rooms; paper is the "
+                           "--scenario's own arena)");
   evaluate_cmd->add_option("--seed", eval.settings.seed, "Seed")
       ->check(seed_validator())
       ->capture_default_str();
@@ -289,7 +291,8 @@ int main(int argc, char** argv) {
       "benchmark", "Run every condition on arenas drawn from families (docs/benchmark.md)");
   benchmark_cmd->add_option("--families", bench_families,
                             "Comma-separated arena families: paper, box-canyon, maze, clutter, "
-                            "rooms (default: all)");
+                            "rooms, sparse, regrowth, decoys (default: paper, box-canyon, maze, "
+                            "clutter, rooms)");
   benchmark_cmd
       ->add_option("--arenas", bench.arenas,
                    "Arenas per family, seeds drawn from --seed (the paper family has one)")

@@ -25,6 +25,12 @@ std::string_view arena_family_name(ArenaFamily family) {
       return "clutter";
     case ArenaFamily::rooms:
       return "rooms";
+    case ArenaFamily::sparse:
+      return "sparse";
+    case ArenaFamily::regrowth:
+      return "regrowth";
+    case ArenaFamily::decoys:
+      return "decoys";
   }
   return "?";
 }
@@ -473,6 +479,148 @@ ArenaDef rooms(const Frame& f, Draws& draws) {
   return a;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The task families: food that separates "no reward lately" from "stuck or looping".
+
+// Scatters up to `wanted` straight barriers `lo`–`hi` u long at uniform centres and angles,
+// each kept when it keeps f.gap from the walls, the barriers kept and the start region, and
+// f.gap beyond the rim of every patch (decoys too); 200 tries per barrier asked.
+void scatter_barriers(const Frame& f, Draws& draws, ArenaDef& a, std::size_t wanted, double lo,
+                      double hi, double patch_radius_max) {
+  for (std::size_t attempt = 0; attempt < 200 * wanted && a.barriers.size() < wanted; ++attempt) {
+    const Vec2 c{draws.uniform(0, a.width), draws.uniform(0, a.height)};
+    const double half = draws.uniform(lo / 2, hi / 2);
+    const Vec2 d = draws.direction(0, std::numbers::pi);
+    const Segment s = tenth(Segment{c - half * d, c + half * d});
+    Frame g = f;
+    g.w = a.width;
+    g.h = a.height;
+    bool ok = clear_of_solids(g, s, a.barriers, f.gap) && rect_distance(a.start_region, s) >= f.gap;
+    for (const PatchDef& p : a.patches)
+      ok = ok && distance(s, p.center) >= patch_radius_max + f.gap;
+    if (ok) a.barriers.push_back(s);
+  }
+}
+
+// A `side` u square start region at a uniform place `inset` u or more from the walls.
+Rect draw_start_region(Draws& draws, double w, double h, double side, double inset) {
+  const double sx = tenth(draws.uniform(inset, w - inset - side));
+  const double sy = tenth(draws.uniform(inset, h - inset - side));
+  return {sx, sy, sx + side, sy + side};
+}
+
+// Patch centres uniform in [margin, w − margin] × [margin, h − margin], each `apart` from the
+// patches placed and `from_start` from the start region, up to 1,000 tries each.
+bool place_patch(Draws& draws, const ArenaDef& a, std::vector<PatchDef>& patches, double size,
+                 bool decoy, double margin, double apart, double from_start) {
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const Vec2 c = tenth(Vec2{draws.uniform(margin, a.width - margin),
+                              draws.uniform(margin, a.height - margin)});
+    if (rect_distance(a.start_region, c) < from_start) continue;
+    if (std::all_of(patches.begin(), patches.end(),
+                    [&](const PatchDef& q) { return norm(q.center - c) >= apart; })) {
+      patches.push_back({c, size, decoy});
+      return true;
+    }
+  }
+  return false;
+}
+
+// sparse: a 200 × 200 u arena (four times the paper's area), three patches of half the paper's
+// size (signal 0.5, radius 2.1 u), every two at least 70 u apart and each 60 u from the start
+// region: long approaches up a weak gradient, most longer than the clock's 20 s. Four to eight
+// short barriers (8–20 u) so that there is something to be stuck on.
+ArenaDef sparse(const Frame& f, Draws& draws) {
+  constexpr int kLayouts = 20;
+  for (int layout = 0; layout < kLayouts; ++layout) {
+    ArenaDef a;
+    a.width = 2 * f.w;
+    a.height = 2 * f.h;
+    a.start_region = draw_start_region(draws, a.width, a.height, 20, 10);
+    bool ok = true;
+    for (int k = 0; k < 3 && ok; ++k)
+      ok = place_patch(draws, a, a.patches, 0.5 * f.patches.front().size, false, 15.0, 70.0, 60.0);
+    if (!ok) continue;
+    scatter_barriers(f, draws, a, 4 + draws.below(5), 8.0, 20.0, f.pr);
+    return a;
+  }
+  throw PlacementFailed{"no room for three patches 70 u apart in each of 20 layouts"};
+}
+
+// regrowth: the paper's four patches, two of them a pair 12–20 u apart within 40 u of the start
+// region, the other two at least 45 u from the pair and 18 u from each other; 10–20 short
+// barriers (5–15 u). The food grows back (the family sets food.regrow_rate): an agent that
+// shuttles between the pair is fed again and again and never looks for the other two.
+ArenaDef regrowth(const Frame& f, Draws& draws) {
+  constexpr int kLayouts = 20;
+  for (int layout = 0; layout < kLayouts; ++layout) {
+    ArenaDef a;
+    a.width = f.w;
+    a.height = f.h;
+    a.start_region = draw_start_region(draws, f.w, f.h, 20, 5);
+    const double size = f.patches.front().size;
+    std::vector<PatchDef> pair;
+    bool ok = false;
+    for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
+      pair.clear();
+      if (!place_patch(draws, a, pair, size, false, 10.0, 0.0, 12.0)) break;
+      if (rect_distance(a.start_region, pair[0].center) > 40) continue;
+      const Vec2 second = tenth(pair[0].center + draws.uniform(12, 20) * draws.direction(0, 2 * std::numbers::pi));
+      if (second.x < 10 || second.x > f.w - 10 || second.y < 10 || second.y > f.h - 10 ||
+          rect_distance(a.start_region, second) < 12)
+        continue;
+      pair.push_back({second, size, false});
+      ok = true;
+    }
+    if (!ok) continue;
+    a.patches = pair;
+    std::vector<PatchDef> far = pair;
+    for (std::size_t k = 2; k < f.patches.size() && ok; ++k) {
+      ok = false;
+      for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
+        const Vec2 c = tenth(Vec2{draws.uniform(10, f.w - 10), draws.uniform(10, f.h - 10)});
+        if (rect_distance(a.start_region, c) < 25) continue;
+        if (norm(c - pair[0].center) < 45 || norm(c - pair[1].center) < 45) continue;
+        if (std::any_of(a.patches.begin() + 2, a.patches.end(),
+                        [&](const PatchDef& q) { return norm(q.center - c) < 18; }))
+          continue;
+        a.patches.push_back({c, f.patches[k].size, false});
+        ok = true;
+      }
+    }
+    if (!ok) continue;
+    scatter_barriers(f, draws, a, 10 + draws.below(11), 5.0, 15.0, f.pr);
+    return a;
+  }
+  throw PlacementFailed{"no room for the pair and two far patches in each of 20 layouts"};
+}
+
+// decoys: the paper's four patches and three decoys of twice their size (signal 2, radius
+// 4.2 u: each smells stronger than any patch) that hold no food, every two of the seven at
+// least 15 u apart and each 25 u from the start region; the decoys 20 u or more from it, so
+// that some lie on the way. 10–20 short barriers (5–15 u).
+ArenaDef decoys(const Frame& f, Draws& draws) {
+  constexpr int kLayouts = 20;
+  double largest = 0;
+  for (const PatchDef& p : f.patches) largest = std::max(largest, p.size);
+  const double decoy_size = 2 * largest;  // radius sqrt(2) times the largest patch's
+  for (int layout = 0; layout < kLayouts; ++layout) {
+    ArenaDef a;
+    a.width = f.w;
+    a.height = f.h;
+    a.start_region = draw_start_region(draws, f.w, f.h, 20, 5);
+    bool ok = true;
+    for (std::size_t k = 0; k < f.patches.size() && ok; ++k)
+      ok = place_patch(draws, a, a.patches, f.patches[k].size, false, 10.0, 15.0, 25.0);
+    for (int k = 0; k < 3 && ok; ++k)
+      ok = place_patch(draws, a, a.patches, decoy_size, true, 12.0, 15.0, 20.0);
+    if (!ok) continue;
+    scatter_barriers(f, draws, a, 10 + draws.below(11), 5.0, 15.0, std::numbers::sqrt2 * f.pr);
+    return a;
+  }
+  throw PlacementFailed{"no room for four patches and three decoys in each of 20 layouts"};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -608,6 +756,17 @@ Scenario generate_arena(ArenaFamily family, std::uint64_t seed, const Scenario& 
           break;
         case ArenaFamily::rooms:
           s.arena = rooms(f, draws);
+          break;
+        case ArenaFamily::sparse:
+          s.arena = sparse(f, draws);
+          break;
+        case ArenaFamily::regrowth:
+          s.arena = regrowth(f, draws);
+          // A patch grows back from nothing in 50 s (in 2.5 s it is there again to be eaten).
+          s.food.regrow_rate = kRegrowthFamilyRate;
+          break;
+        case ArenaFamily::decoys:
+          s.arena = decoys(f, draws);
           break;
         case ArenaFamily::paper:
           break;

@@ -126,6 +126,7 @@ ForagerModel::ForagerModel(const Scenario& s)
   require_positive(f.radius_per_sqrt_size, "food.radius_per_sqrt_size", "");
   require_positive(f.eat_rate, "food.eat_rate", "size/s");
   require_positive(f.consumed_below, "food.consumed_below", "");
+  require_nonnegative(f.regrow_rate, "food.regrow_rate");
   const ConditionParams& c = s.conditions;
   require_nonnegative(c.injection_amplitude, "conditions.injection_amplitude");
   require_nonnegative(c.random_weight, "conditions.random_weight");
@@ -180,6 +181,8 @@ ForagerModel::ForagerModel(const Scenario& s)
   visit_grid_.columns = static_cast<std::int64_t>(std::ceil(w / s.strategies.avoid_past.cell));
   visit_grid_.rows = static_cast<std::int64_t>(std::ceil(h / s.strategies.avoid_past.cell));
   if (a.patches.empty()) throw InvalidInput("arena.patches: expected at least one food patch");
+  if (std::all_of(a.patches.begin(), a.patches.end(), [](const PatchDef& p) { return p.decoy; }))
+    throw InvalidInput("arena.patches: expected at least one food patch that is not a decoy");
   for (std::size_t i = 0; i < a.patches.size(); ++i) {
     const PatchDef& p = a.patches[i];
     const std::string key = "arena.patches[" + std::to_string(i) + "]";
@@ -279,11 +282,12 @@ ForagerState ForagerModel::make_state(Vec2 position, double heading, std::uint64
   const SinCos dir = portable_sin_cos(heading);
   s.heading_dir = {dir.cos, dir.sin};
   s.rng.reseed(seed);
+  s.patches_left = 0;
   for (const PatchDef& p : scenario_.arena.patches) {
     s.patches.push_back(
-        {p.center, p.size, scenario_.food.radius_per_sqrt_size * std::sqrt(p.size), false});
+        {p.center, p.size, scenario_.food.radius_per_sqrt_size * std::sqrt(p.size), false, false});
+    if (!p.decoy) ++s.patches_left;  // decoys are not food: finding all does not need them
   }
-  s.patches_left = static_cast<std::int64_t>(s.patches.size());
   s.network = network_.make_state();
   const double none = std::numeric_limits<double>::quiet_NaN();  // no event yet
   for (int i = 0; i < 3; ++i) s.cycle.e0[i] = s.cycle.e1[i] = none;

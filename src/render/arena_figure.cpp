@@ -92,6 +92,20 @@ void draw_agent(cairo_t* cr, const ArenaLayout& l, const ForagerModel& model,
   cairo_restore(cr);
 }
 
+// A patch as a filled disc, or a decoy (scent without food) as a thick ring, radius r [px].
+void draw_patch_disc(cairo_t* cr, Vec2 c, double r, bool decoy) {
+  cairo_save(cr);
+  set_colour(cr, kPatchColour);
+  cairo_arc(cr, c.x, c.y, decoy ? std::max(r - 1.5, 0.5) : r, 0, 2 * M_PI);
+  if (decoy) {
+    cairo_set_line_width(cr, 3.0);
+    cairo_stroke(cr);
+  } else {
+    cairo_fill(cr);
+  }
+  cairo_restore(cr);
+}
+
 // A faint log-scale map of Σ p_i / d_i² over the initial patches, as an image under the arena.
 void draw_field(cairo_t* cr, const ArenaLayout& l, const ForagerModel& model,
                 const std::vector<PatchState>& patches) {
@@ -204,7 +218,7 @@ void draw_arena_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mo
   clear_background(cr, l.width, l.height);
   std::vector<PatchState> patches;
   for (const PatchDef& d : s.arena.patches)
-    patches.push_back({d.center, d.size, patch_radius(s, d.size), false});
+    patches.push_back({d.center, d.size, patch_radius(s, d.size), false, false});
   draw_field(cr, l, model, patches);
 
   cairo_save(cr);
@@ -224,13 +238,13 @@ void draw_arena_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mo
 
   for (std::size_t i = 0; i < patches.size(); ++i) {
     const Vec2 c = l.to_figure(patches[i].center);
-    set_colour(cr, kPatchColour);
-    cairo_arc(cr, c.x, c.y, patches[i].radius * l.scale, 0, 2 * M_PI);
-    cairo_fill(cr);
+    const bool decoy = s.arena.patches[i].decoy;
+    draw_patch_disc(cr, c, patches[i].radius * l.scale, decoy);
     char size[32];
     std::snprintf(size, sizeof size, "%g", patches[i].size);
     patch_label(cr, l, patches[i].center, patches[i].radius,
-                "patch " + std::to_string(i + 1) + " (p = " + size + ")");
+                std::string(decoy ? "decoy " : "patch ") + std::to_string(i + 1) + " (p = " +
+                    size + ")");
   }
   draw_walls_and_barriers(cr, l, s);
   if (agent) draw_agent(cr, l, model, *agent, kWhite);
@@ -316,6 +330,11 @@ void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mod
     const double r0 = patch_radius(s, d.size) * l.scale;
     const Vec2 c = l.to_figure(d.center);
     const bool eaten = i < path.final_patches.size() && path.final_patches[i].eaten;
+    if (d.decoy) {
+      draw_patch_disc(cr, c, r0, true);
+      patch_label(cr, l, d.center, patch_radius(s, d.size), "decoy " + std::to_string(i + 1));
+      continue;
+    }
     cairo_save(cr);
     if (eaten) {
       const double dash[] = {4.0, 3.0};
@@ -332,9 +351,14 @@ void draw_path_figure(cairo_t* cr, const ArenaLayout& l, const ForagerModel& mod
     }
     cairo_restore(cr);
     std::string label = "patch " + std::to_string(i + 1);
-    for (const EatenEvent& e : path.eaten)
-      if (e.patch == static_cast<int>(i)) label += ": eaten at step " + with_commas(e.step);
-    if (!eaten) label += ": left";
+    bool eaten_once = false;
+    for (const EatenEvent& e : path.eaten) {
+      if (e.patch == static_cast<int>(i)) {
+        label += ": eaten at step " + with_commas(e.step);
+        eaten_once = true;
+      }
+    }
+    if (!eaten) label += eaten_once ? ", grown back" : ": left";  // food.regrow_rate
     patch_label(cr, l, d.center, patch_radius(s, d.size), label);
   }
   draw_walls_and_barriers(cr, l, s);

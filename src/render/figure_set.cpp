@@ -114,7 +114,9 @@ FigureSpec path_figure(const ForagerModel& model, const PathRecord& record, std:
 }
 
 std::string outcome_text(const PathRecord& record, const TrialResult& r, long long max_steps) {
-  const int patches = static_cast<int>(record.final_patches.size());
+  // The food patches, decoys aside: those eaten and those left at the end.
+  const int patches = record.samples.empty() ? static_cast<int>(record.final_patches.size())
+                                             : r.patches_eaten + record.samples.back().patches_left;
   if (r.found_all)
     return "It found all " + std::to_string(patches) + " patches in " + with_commas(r.steps) +
            " steps.";

@@ -77,7 +77,8 @@ const char* live_player_script() {
     });
     if (edits.patches) {
       out.push('arena.patches=[' + edits.patches.map(function (p) {
-        return '{x = ' + num(p[0]) + ', y = ' + num(p[1]) + ', size = ' + p[2] + '}';
+        return '{x = ' + num(p[0]) + ', y = ' + num(p[1]) + ', size = ' + p[2] +
+               (p[3] === 1 ? ', decoy = true' : '') + '}';
       }).join(', ') + ']');
     }
     return out;
@@ -347,8 +348,10 @@ const char* live_player_script() {
       // An eaten-up patch: dashed, at its first radius (the scenario's size).
       var c = px(p.x, p.y), first = S.patches[i] ? S.patches[i][2] : 1;
       var r = p.eaten ? S.radius_per_sqrt_size * Math.sqrt(first) : p.radius;
+      var decoy = S.patches[i] && S.patches[i][3] === 1;  // scent without food: a ring
       g.beginPath(); g.arc(c[0], c[1], Math.max(1, r * view.scale), 0, 2 * Math.PI);
-      if (p.eaten) { g.setLineDash([3, 3]); g.strokeStyle = D.colours.patch; g.lineWidth = 1; g.stroke(); g.setLineDash([]); }
+      if (decoy) { g.strokeStyle = D.colours.patch; g.lineWidth = 3; g.stroke(); }
+      else if (p.eaten) { g.setLineDash([3, 3]); g.strokeStyle = D.colours.patch; g.lineWidth = 1; g.stroke(); g.setLineDash([]); }
       else { g.fillStyle = D.colours.patch; g.globalAlpha = 0.55; g.fill(); g.globalAlpha = 1; }
     });
     barriersDrawn().forEach(function (b, i) {

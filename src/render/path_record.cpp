@@ -98,9 +98,11 @@ PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenari
     r.final_patches.push_back(p);
   }
   const int n_patches = static_cast<int>(r.final_patches.size());
+  int n_food = 0;  // the patches patches_left counts: decoys aside
+  for (const PatchDef& d : scenario.arena.patches) n_food += !d.decoy;
   std::vector<std::string> cells;
   long long previous_step = 0;
-  int previous_left = n_patches;
+  int previous_left = n_food;
   // The levels' ranges: the detectors' in [0, 1], the gate's from 0 to the largest weight any
   // condition gives it.
   const double gate_max =
@@ -174,13 +176,13 @@ PathRecord read_trace(const std::filesystem::path& path, const Scenario& scenari
     s.rsi = optional_value(c_rsi);
     s.ts = optional_value(c_ts);
     s.patches_left = static_cast<std::int32_t>(left);
-    if (r.samples.empty() && s.patches_left < n_patches) previous_left = s.patches_left;
+    if (r.samples.empty() && s.patches_left < n_food) previous_left = s.patches_left;
     // Patches eaten at this step: the uneaten ones nearest the body.
     for (int gone = previous_left - s.patches_left; gone > 0; --gone) {
       int best = -1;
       double best_d = std::numeric_limits<double>::infinity();
       for (int i = 0; i < n_patches; ++i) {
-        if (r.final_patches[i].eaten) continue;
+        if (r.final_patches[i].eaten || scenario.arena.patches[i].decoy) continue;
         const double d = norm(r.final_patches[i].center - Vec2{s.x, s.y});
         if (d < best_d) best_d = d, best = i;
       }
@@ -220,11 +222,13 @@ void check_trace_fits(const PathRecord& record, const Scenario& scenario,
   auto at = [](const PathSample& s) {
     return "(" + short_number(s.x) + ", " + short_number(s.y) + ")";
   };
-  const int n_patches = static_cast<int>(a.patches.size());
+  int n_patches = 0;  // decoys aside
+  for (const PatchDef& d : a.patches) n_patches += !d.decoy;
   if (!record.samples.empty() && record.first_step == 0 &&
       record.samples.front().patches_left != n_patches)
     fail(0, "patches_left is " + std::to_string(record.samples.front().patches_left) +
-                " at the start, the scenario has " + std::to_string(n_patches) + " patches");
+                " at the start, the scenario has " + std::to_string(n_patches) +
+                " food patches");
   for (std::size_t k = 0; k < record.samples.size(); ++k) {
     const PathSample& s = record.samples[k];
     const long long step = record.first_step + static_cast<long long>(k);

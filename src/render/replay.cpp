@@ -39,7 +39,11 @@ ReplayRecorder::ReplayRecorder(const ForagerModel& model, Condition condition,
   trial_.condition = std::string(condition.name());
   trial_.colour = condition.def().colour;
   trial_.recurrence = condition.def().gate_recurrence;
-  for (const PatchState& p : start.patches) last_size_.push_back(p.size);
+  for (const PatchState& p : start.patches) {
+    last_size_.push_back(p.size);
+    full_size_.push_back(p.size);
+    last_eaten_.push_back(p.eaten);
+  }
   add(start);
 }
 
@@ -73,9 +77,15 @@ void ReplayRecorder::add(const ForagerState& s) {
 void ReplayRecorder::operator()(const ForagerState& s) {
   add(s);
   for (std::size_t p = 0; p < s.patches.size() && p < last_size_.size(); ++p) {
-    if (s.patches[p].size != last_size_[p]) {
-      trial_.bites.push_back({s.step, static_cast<int>(p), s.patches[p].size, s.patches[p].radius});
-      last_size_[p] = s.patches[p].size;
+    // Every bite; food growing back (food.regrow_rate) in steps of a hundredth of the patch's
+    // first size, when it is back and when it is full, so that a long trial stays small.
+    const PatchState& q = s.patches[p];
+    const double grown = q.size - last_size_[p];
+    if (grown < 0 || q.eaten != last_eaten_[p] ||
+        (grown > 0 && (grown >= 0.01 * full_size_[p] || q.size == full_size_[p]))) {
+      trial_.bites.push_back({s.step, static_cast<int>(p), q.size, q.radius});
+      last_size_[p] = q.size;
+      last_eaten_[p] = q.eaten;
     }
   }
 }
@@ -312,7 +322,8 @@ std::string scenario_json(const Scenario& sc) {
     const PatchDef& p = sc.arena.patches[i];
     o += (i ? "," : "") + std::string("[") + json_number(p.center.x) + "," +
          json_number(p.center.y) + "," + json_number(p.size) + "," +
-         json_number(sc.food.radius_per_sqrt_size * std::sqrt(p.size)) + "]";
+         json_number(sc.food.radius_per_sqrt_size * std::sqrt(p.size)) +
+         (p.decoy ? ",1]" : "]");  // a decoy: a fifth element, 1
   }
   const Rect& r = sc.arena.start_region;
   o += "],\"start_region\":[" + json_number(r.x0) + "," + json_number(r.y0) + "," +

@@ -74,6 +74,9 @@ class ReplayRecorder {
   Condition condition_;
   ReplayTrial trial_;
   std::vector<double> last_size_;
+  std::vector<double> full_size_;  // each patch's first size: regrowth is recorded in steps of
+                                   // a hundredth of it
+  std::vector<bool> last_eaten_;
 };
 
 /// Runs trial `trial` of `condition` (experiment seed `seed`, start poses `starts`) for at most

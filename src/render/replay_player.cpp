@@ -117,7 +117,8 @@ const char* replay_player_script() {
         if (list[mid][0] <= step) { found = mid; lo = mid + 1; } else hi = mid - 1;
       }
       if (found >= 0) { size = list[found][2]; radius = list[found][3]; }
-      return { x: p[0], y: p[1], size: size, radius: radius, eaten: found >= 0 && radius <= 0 };
+      return { x: p[0], y: p[1], size: size, radius: radius, eaten: found >= 0 && radius <= 0,
+               decoy: p[4] === 1 };
     });
   }
   function driverColour(gate) {
@@ -307,7 +308,8 @@ const char* replay_player_script() {
     ctx.drawImage(t.faint, 0, 0, W, H);
     patchesAt(t, st.step).forEach(function (p) {
       ctx.beginPath(); ctx.arc(p.x * s, p.y * s, Math.max(p.eaten ? 0 : 1, (p.eaten ? S.patches[0][3] * 0.3 : p.radius) * s), 0, 2 * Math.PI);
-      if (p.eaten) { ctx.setLineDash([3, 3]); ctx.strokeStyle = S.colours.patch; ctx.stroke(); ctx.setLineDash([]); }
+      if (p.decoy) { ctx.strokeStyle = S.colours.patch; ctx.lineWidth = 3; ctx.stroke(); ctx.lineWidth = 1; }
+      else if (p.eaten) { ctx.setLineDash([3, 3]); ctx.strokeStyle = S.colours.patch; ctx.stroke(); ctx.setLineDash([]); }
       else { ctx.fillStyle = S.colours.patch; ctx.globalAlpha = 0.75; ctx.fill(); ctx.globalAlpha = 1; }
     });
     ctx.strokeStyle = S.colours.barrier; ctx.lineWidth = 2; ctx.lineCap = 'round';

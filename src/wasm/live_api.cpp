@@ -273,7 +273,8 @@ EMSCRIPTEN_KEEPALIVE const char* unstuck_live_scenario() {
   for (std::size_t i = 0; i < sc.arena.patches.size(); ++i) {
     const PatchDef& p = sc.arena.patches[i];
     o += (i ? "," : "") + std::string("[") + json_number(p.center.x) + "," +
-         json_number(p.center.y) + "," + json_number(p.size) + "]";
+         json_number(p.center.y) + "," + json_number(p.size) +
+         (p.decoy ? ",1]" : "]");  // a decoy: a fourth element, 1
   }
   const Rect& r = sc.arena.start_region;
   o += "],\"start_region\":[" + json_number(r.x0) + "," + json_number(r.y0) + "," +

@@ -159,6 +159,47 @@ TEST(ScenarioToml, WrongTypeNamesFileLineColumnAndKey) {
   EXPECT_NE(m.find("network.synapses[0].gated"), std::string::npos) << m;
 }
 
+TEST(ScenarioToml, DecoysAndRegrowthReadWriteAndNameTheirKeys) {
+  // Written only where set: a scenario without them keeps its bytes (and its hash).
+  const std::string paper = scenario_to_toml(paper_scenario());
+  EXPECT_EQ(paper.find("decoy"), std::string::npos);
+  EXPECT_EQ(paper.find("regrow_rate"), std::string::npos);
+  Scenario s = paper_scenario();
+  s.food.regrow_rate = 0.0125;
+  s.arena.patches.push_back({{60.0, 45.0}, 2.5, true});
+  const std::string text = scenario_to_toml(s);
+  EXPECT_NE(text.find("regrow_rate = 0.0125"), std::string::npos) << text;
+  EXPECT_NE(text.find("decoy = true"), std::string::npos) << text;
+  const Scenario back = scenario_from_toml(text, "task.toml");
+  EXPECT_TRUE(back == s);
+  EXPECT_TRUE(back.arena.patches.back().decoy);
+  EXPECT_FALSE(back.arena.patches.front().decoy);
+  EXPECT_EQ(back.food.regrow_rate, 0.0125);
+  EXPECT_EQ(scenario_to_toml(back), text);
+  // "decoy = false" reads as no decoy.
+  EXPECT_FALSE(scenario_from_toml("[[arena.patches]]\nx = 30.0\ny = 22.0\nsize = 1.0\n"
+                                  "decoy = false\n",
+                                  "t.toml")
+                   .arena.patches[0]
+                   .decoy);
+
+  std::string m = read_error("[[arena.patches]]\nx = 30.0\ny = 22.0\nsize = 1.0\ndecoy = 1\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 5)) << m;
+  EXPECT_NE(m.find("arena.patches[0].decoy"), std::string::npos) << m;
+  EXPECT_NE(m.find("true or false"), std::string::npos) << m;
+  m = read_error("[food]\nregrow_rate = \"fast\"\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 2)) << m;
+  EXPECT_NE(m.find("food.regrow_rate"), std::string::npos) << m;
+  m = read_error("[food]\n\nregrow_rate = -0.5\n");
+  EXPECT_TRUE(at_line(m, "test.toml", 3)) << m;
+  EXPECT_NE(m.find("food.regrow_rate"), std::string::npos) << m;
+  EXPECT_NE(m.find(">= 0"), std::string::npos) << m;
+  // Only decoys: no food to find.
+  m = read_error("[[arena.patches]]\nx = 30.0\ny = 22.0\nsize = 1.0\ndecoy = true\n");
+  EXPECT_NE(m.find("arena.patches"), std::string::npos) << m;
+  EXPECT_NE(m.find("not a decoy"), std::string::npos) << m;
+}
+
 TEST(ScenarioToml, RetiredMathLibraryIsRefusedByName) {
   // Files written before the step was written once may say math = "portable": still read.
   EXPECT_EQ(scenario_from_toml("math = \"portable\"\n", "m.toml"), paper_scenario());

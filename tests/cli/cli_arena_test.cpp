@@ -127,7 +127,7 @@ TEST_F(CliArena, AnUnknownFamilyIsRefusedNamingTheFlag) {
   }
   const CliResult r = run({"arena", "--family", "hexagon", "--write", path("x.toml").string()});
   EXPECT_NE(r.err.find("unknown arena family 'hexagon' (expected one of paper, box-canyon, maze, "
-                       "clutter, rooms)"),
+                       "clutter, rooms, sparse, regrowth, decoys)"),
             std::string::npos)
       << r.err;
 }

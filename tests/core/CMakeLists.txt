@@ -9,6 +9,7 @@ unstuck_test(recurrence_test recurrence_test.cpp)  # docs/spec/recurrence.md, an
 unstuck_test(fit_test fit_test.cpp)  # docs/spec/fitting.md
 set_source_files_properties(recurrence_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 unstuck_test(forager_test forager_test.cpp)
+unstuck_test(food_test food_test.cpp)
 unstuck_test(forager_batch_test forager_batch_test.cpp)
 unstuck_test(strategies_test strategies_test.cpp)  # docs/strategies.md
 unstuck_test(stats_test stats_test.cpp)

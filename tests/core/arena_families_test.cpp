@@ -62,20 +62,70 @@ std::size_t solids(const Scenario& s) {
   return s.arena.barriers.size() + 4;
 }
 
-// What every arena of every family must be.
-void expect_fit_for_trials(const Scenario& s) {
+// The food of a family: the trap families keep the paper's arena size, patches and food rules
+// (only the arena differs); the task families change them as docs/arenas.md says.
+void expect_family_food(ArenaFamily family, const Scenario& s) {
   const Scenario paper = paper_scenario();
-  // The paper's agent and food: only the arena differs, of the same size, with as many patches
-  // and as much food.
   Scenario rest = s;
   rest.arena = paper.arena;
-  EXPECT_EQ(rest, paper) << "only the arena differs";
+  rest.food.regrow_rate = paper.food.regrow_rate;
+  EXPECT_EQ(rest, paper) << "only the arena (and the regrowth family's regrow rate) differs";
+  EXPECT_EQ(s.food.regrow_rate, family == ArenaFamily::regrowth ? kRegrowthFamilyRate : 0.0);
   const ArenaDef& a = s.arena;
-  EXPECT_EQ(a.width, paper.arena.width);
-  EXPECT_EQ(a.height, paper.arena.height);
-  ASSERT_EQ(a.patches.size(), paper.arena.patches.size());
-  for (std::size_t i = 0; i < a.patches.size(); ++i)
-    EXPECT_EQ(a.patches[i].size, paper.arena.patches[i].size);
+  const double side = family == ArenaFamily::sparse ? 200.0 : 100.0;
+  EXPECT_EQ(a.width, side);
+  EXPECT_EQ(a.height, side);
+  std::vector<PatchDef> food, decoys;
+  for (const PatchDef& p : a.patches) (p.decoy ? decoys : food).push_back(p);
+  EXPECT_EQ(decoys.size(), family == ArenaFamily::decoys ? 3u : 0u);
+  for (const PatchDef& d : decoys) EXPECT_EQ(d.size, 2.0);
+  ASSERT_EQ(food.size(), family == ArenaFamily::sparse ? 3u : paper.arena.patches.size());
+  for (std::size_t i = 0; i < food.size(); ++i)
+    EXPECT_EQ(food[i].size, family == ArenaFamily::sparse ? 0.5 : paper.arena.patches[i].size);
+}
+
+// sparse: every two patches at least 70 u apart, each 60 u from the start region.
+void expect_sparse(const Scenario& s) {
+  const auto& p = s.arena.patches;
+  const Rect& sr = s.arena.start_region;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GE(norm(p[i].center - p[j].center), 70.0);
+    const double dx = std::max({sr.x0 - p[i].center.x, 0.0, p[i].center.x - sr.x1});
+    const double dy = std::max({sr.y0 - p[i].center.y, 0.0, p[i].center.y - sr.y1});
+    EXPECT_GE(std::hypot(dx, dy), 60.0 - 1e-9);
+  }
+  EXPECT_GE(s.arena.barriers.size(), 1u);
+  EXPECT_LE(s.arena.barriers.size(), 8u);
+}
+
+// regrowth: a pair 12-20 u apart, the other two 45 u from both of the pair.
+void expect_regrowth(const Scenario& s) {
+  const auto& p = s.arena.patches;
+  ASSERT_EQ(p.size(), 4u);
+  const double pair = norm(p[0].center - p[1].center);
+  EXPECT_GE(pair, 12.0 - 0.15);
+  EXPECT_LE(pair, 20.0 + 0.15);
+  for (std::size_t k = 2; k < 4; ++k) {
+    EXPECT_GE(norm(p[k].center - p[0].center), 45.0);
+    EXPECT_GE(norm(p[k].center - p[1].center), 45.0);
+  }
+  EXPECT_GE(norm(p[2].center - p[3].center), 18.0);
+}
+
+// decoys: seven scented patches every two 15 u apart.
+void expect_decoys(const Scenario& s) {
+  const auto& p = s.arena.patches;
+  ASSERT_EQ(p.size(), 7u);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(p[i].decoy, i >= 4);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GE(norm(p[i].center - p[j].center), 15.0);
+  }
+}
+
+// What every arena of every family must be.
+void expect_fit_for_trials(const Scenario& s, ArenaFamily family = ArenaFamily::paper) {
+  expect_family_food(family, s);
+  const ArenaDef& a = s.arena;
 
   const double r = s.body.radius;
   ASSERT_NO_THROW(ForagerModel{s});
@@ -341,7 +391,7 @@ TEST_P(EveryFamily, SeedsGiveArenasFitForTrialsTheSameForTheSameSeed) {
     const auto k = static_cast<std::uint64_t>(seed);
     SCOPED_TRACE(label(family, k));
     const Scenario s = generate_arena(family, k);
-    expect_fit_for_trials(s);
+    expect_fit_for_trials(s, family);
     switch (family) {
       case ArenaFamily::paper:
         EXPECT_EQ(s, paper_scenario());
@@ -357,6 +407,15 @@ TEST_P(EveryFamily, SeedsGiveArenasFitForTrialsTheSameForTheSameSeed) {
         break;
       case ArenaFamily::rooms:
         expect_rooms(s);
+        break;
+      case ArenaFamily::sparse:
+        expect_sparse(s);
+        break;
+      case ArenaFamily::regrowth:
+        expect_regrowth(s);
+        break;
+      case ArenaFamily::decoys:
+        expect_decoys(s);
         break;
     }
     fewest = std::min(fewest, solids(s));
@@ -381,6 +440,8 @@ TEST_P(EveryFamily, SeedsGiveArenasFitForTrialsTheSameForTheSameSeed) {
   // lists (more), every segment (past 64: clutter).
   if (family == ArenaFamily::paper) {
     EXPECT_LE(most, 8u);
+  } else if (family == ArenaFamily::sparse) {
+    EXPECT_LE(most, 12u);  // the walls and at most eight barriers: rounds and lists
   } else {
     EXPECT_GT(fewest, 8u);
   }
@@ -562,7 +623,12 @@ TEST(ArenaFamilies, LanesGiveTheSameResultsOnGeneratedArenas) {
   arenas.push_back(generate_arena(ArenaFamily::maze, 1));
   arenas.push_back(generate_arena(ArenaFamily::rooms, 2));
   arenas.push_back(generate_arena(ArenaFamily::box_canyon, 3));
-  for (const Scenario* s : {&arenas[0], &arenas[1], &arenas[2], &arenas[3]}) {
+  // The task families: decoys, food that grows back, a 200 u arena.
+  arenas.push_back(generate_arena(ArenaFamily::sparse, 1));
+  arenas.push_back(generate_arena(ArenaFamily::regrowth, 2));
+  arenas.push_back(generate_arena(ArenaFamily::decoys, 3));
+  for (const Scenario* s : {&arenas[0], &arenas[1], &arenas[2], &arenas[3], &arenas[4],
+                            &arenas[5], &arenas[6]}) {
     const ForagerModel model(*s);
     ExperimentConfig config;
     config.trials = 8;

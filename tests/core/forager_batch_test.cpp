@@ -330,6 +330,31 @@ TYPED_TEST(ForagerBatchTest, LanesMatchOnGeneratedArenasOfEveryFamily) {
   }
 }
 
+TYPED_TEST(ForagerBatchTest, LanesMatchOnTheTaskFamiliesAndFoodThatGrowsBackFast) {
+  // The task families (sparse: 200 u, few small patches; regrowth: food.regrow_rate; decoys),
+  // and the paper arena with food that grows back ten times as fast as the regrowth family's and
+  // decoys beside it, so that patches are eaten, regrow and come back in some lanes and not in
+  // others; every lane in its own condition, the strategies' rows among them.
+  Scenario fast = paper_scenario();
+  fast.food.regrow_rate = 0.2;
+  fast.arena.patches.push_back({{60.0, 45.0}, 2.0, true});
+  fast.arena.patches.push_back({{10.0, 70.0}, 0.5, true});
+  const std::vector<Scenario> arenas = {generate_arena(ArenaFamily::sparse, 3),
+                                        generate_arena(ArenaFamily::regrowth, 5),
+                                        generate_arena(ArenaFamily::decoys, 7), fast};
+  for (const Scenario& s : arenas) {
+    const ForagerModel model(s);
+    std::vector<ForagerState> states;
+    std::vector<Condition> conditions;
+    for (int lane = 0; lane < TestFixture::kLanes; ++lane) {
+      conditions.push_back(all_conditions()[static_cast<std::size_t>(lane * 3 + 1) % all_conditions().size()]);
+      states.push_back(model.make_state(trial_seed(23, conditions.back(), lane)));
+    }
+    this->expect_lanes_match_scalar(model, states, conditions, 20000, 997);
+    if (this->HasFailure()) return;
+  }
+}
+
 TYPED_TEST(ForagerBatchTest, EscapeStrategiesGiveTheScalarStepsBitsOnPaperAndGeneratedArenas) {
   // The strategies' rows (docs/strategies.md) beside stasis+cyclic in every lane position, on
   // the paper arena with the defaults and with constants that make every strategy act often

@@ -170,7 +170,7 @@ TEST(CheckTraceFits, SaysWhatDiffersFromTheScenario) {
   // Beside patch 0 (distance 6.3, touching at 7), eating it: fits.
   EXPECT_EQ(misfit("0,16,12,0,0,0,0,2\n1,16,12,0,0,0,0,1\n"), "");
   EXPECT_EQ(misfit("0,16,12,0,0,0,0,1\n"),
-            "t.csv: step 0: patches_left is 1 at the start, the scenario has 2 patches" + tail);
+            "t.csv: step 0: patches_left is 1 at the start, the scenario has 2 food patches" + tail);
   EXPECT_EQ(misfit("0,16,12,0,0,0,0,2\n1,0.5,12,0,0,0,0,2\n"),
             "t.csv: step 1: the body at (0.5, 12) is not inside the arena (40 x 30, body radius "
             "1)" +

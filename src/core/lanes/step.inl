@@ -111,6 +111,7 @@ template <int W, class Patch>
   Int meal = O::splat_int(-1);
   Real meal_gap = O::splat(0.0);
   for (std::size_t p = 0; p < patches; ++p) {
+    if (defs[p].decoy) continue;  // a decoy's scent without food: never tasted nor eaten
     const PatchView<W> q = patch(p);
     const Real tx = px - q.center.x, ty = py - q.center.y;
     const Real reach = q.radius + br;
@@ -137,8 +138,39 @@ template <int W, class State>
   };
 }
 
+/// Food that grows back (food.regrow_rate > 0): each patch but a decoy that no lane of `active`
+/// eats from (meal: the patch each lane eats from, or −1) grows by regrow_rate · dt, up to its
+/// initial size, its radius following; a consumed patch regrows from nothing and is back once
+/// its size reaches food.consumed_below.
+template <int W>
+UNSTUCK_STAGE inline void regrow(const ForagerModel& model, LaneState<W>& s,
+                                 typename Ops<W>::Int meal, typename Ops<W>::Int active) {
+  using O = Ops<W>;
+  using Real = typename O::Real;
+  using Int = typename O::Int;
+  const Scenario& sc = model.scenario();
+  const double growth = sc.food.regrow_rate * sc.dt;
+  for (std::size_t p = 0; p < sc.arena.patches.size(); ++p) {
+    const PatchDef& def = sc.arena.patches[p];
+    if (def.decoy) continue;
+    const double full = def.size;
+    const Int grows = active & ~O::mask(meal == static_cast<std::int64_t>(p)) &
+                      O::mask(patch_size(s, p) < full);
+    if (!O::any(grows)) continue;
+    Real size = patch_size(s, p) + growth;
+    size = O::select(O::mask(size > full), O::splat(full), size);
+    const Int gone = O::mask(patch_eaten(s, p));
+    const Int back = gone & O::mask(size >= sc.food.consumed_below);
+    const Real radius =
+        O::select(gone & ~back, O::splat(0.0), sc.food.radius_per_sqrt_size * O::sqrt(size));
+    patch_size(s, p) = O::select(grows, size, patch_size(s, p));
+    patch_radius(s, p) = O::select(grows, radius, patch_radius(s, p));
+    patch_eaten(s, p) = gone & ~(grows & back);
+  }
+}
+
 /// Stage 1 of a step: sense (the readings into the state's outputs where `active`), and eat
-/// from the patch touched.
+/// from the patch touched, then food regrows.
 template <int W>
 UNSTUCK_STAGE inline void sense_and_eat(const ForagerModel& model, LaneState<W>& s,
                                         typename Ops<W>::Int active) {
@@ -153,21 +185,26 @@ UNSTUCK_STAGE inline void sense_and_eat(const ForagerModel& model, LaneState<W>&
   const Int meal = O::select(active, in.meal, O::splat_int(-1));
   const Int feeding = O::mask(meal >= 0);
   s.taste = O::select(active, O::select(feeding, O::splat(1.0), O::splat(0.0)), s.taste);
-  if (!O::any(feeding)) return;
-  const double bite = sc.food.eat_rate * sc.dt;
-  for (std::size_t p = 0; p < sc.arena.patches.size(); ++p) {
-    const Int eating = O::mask(meal == static_cast<std::int64_t>(p));
-    if (!O::any(eating)) continue;
-    const Real size = patch_size(s, p) - bite;
-    const Int consumed = eating & O::mask(size < sc.food.consumed_below);
-    const Real grown = sc.food.radius_per_sqrt_size * O::sqrt(size);
-    patch_eaten(s, p) = O::mask(patch_eaten(s, p)) | consumed;
-    patch_size(s, p) =
-        O::select(consumed, O::splat(0.0), O::select(eating, size, patch_size(s, p)));
-    patch_radius(s, p) =
-        O::select(consumed, O::splat(0.0), O::select(eating, grown, patch_radius(s, p)));
-    s.patches_left += consumed;  // all ones is −1
+  if (O::any(feeding)) {
+    const double bite = sc.food.eat_rate * sc.dt;
+    for (std::size_t p = 0; p < sc.arena.patches.size(); ++p) {
+      const Int eating = O::mask(meal == static_cast<std::int64_t>(p));
+      if (!O::any(eating)) continue;
+      const Real size = patch_size(s, p) - bite;
+      const Int consumed = eating & O::mask(size < sc.food.consumed_below);
+      const Real grown = sc.food.radius_per_sqrt_size * O::sqrt(size);
+      patch_eaten(s, p) = O::mask(patch_eaten(s, p)) | consumed;
+      patch_size(s, p) =
+          O::select(consumed, O::splat(0.0), O::select(eating, size, patch_size(s, p)));
+      patch_radius(s, p) =
+          O::select(consumed, O::splat(0.0), O::select(eating, grown, patch_radius(s, p)));
+      // A patch counts once, the first time it is consumed (regrown, it may be again).
+      const Int first = consumed & ~O::mask(patch_found(s, p));
+      patch_found(s, p) = O::mask(patch_found(s, p)) | consumed;
+      s.patches_left += first;  // all ones is −1
+    }
   }
+  if (sc.food.regrow_rate > 0.0) regrow<W>(model, s, meal, active);
 }
 
 /// Stage 2, the network: the sensor currents (a Weber-Fechner law of the concentration), the

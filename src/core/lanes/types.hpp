@@ -22,11 +22,12 @@ struct LaneVec {
   typename LaneVectors<W>::Real x{}, y{};
 };
 
-/// The food patches of W trials: remaining size, radius, and all ones where eaten.
+/// The food patches of W trials: remaining size, radius, and all ones where eaten (gone now)
+/// and where found (consumed at least once).
 template <int W>
 struct LanePatches {
   RealLanes<W> size, radius;
-  IntLanes<W> eaten;
+  IntLanes<W> eaten, found;
 };
 
 /// The networks of W trials: CtrnnState's fields, a vector per neuron.
@@ -121,6 +122,10 @@ auto& patch_eaten(BasicForagerState<VectorLanes<W>>& s, std::size_t p) {
   return s.patches.eaten[p];
 }
 template <int W>
+auto& patch_found(BasicForagerState<VectorLanes<W>>& s, std::size_t p) {
+  return s.patches.found[p];
+}
+template <int W>
 auto& network_v(BasicForagerState<VectorLanes<W>>& s, std::size_t i) {
   return s.network.v[i];
 }
@@ -149,7 +154,8 @@ auto& stream_words(BasicForagerState<VectorLanes<W>>& s) {
 #define UNSTUCK_SIZE_Patches(path)                  \
   s.path.size = RealLanes<W>(like.path.size());     \
   s.path.radius = RealLanes<W>(like.path.size());   \
-  s.path.eaten = IntLanes<W>(like.path.size());
+  s.path.eaten = IntLanes<W>(like.path.size());     \
+  s.path.found = IntLanes<W>(like.path.size());
 #define UNSTUCK_SIZE_Network(path)                  \
   s.path.v = RealLanes<W>(like.path.v.size());      \
   s.path.rate = RealLanes<W>(like.path.rate.size()); \
