@@ -232,7 +232,8 @@ int main(int argc, char** argv) {
       "arena", "Write a scenario whose arena is drawn from a family (docs/arenas.md)");
   arena_cmd
       ->add_option("--family", arena_opts.family,
-                   "paper (the built-in arena), box-canyon, maze, clutter or rooms")
+                   "paper (the built-in arena), box-canyon, maze, clutter, rooms, sparse, regrowth or "
+                   "decoys")
       ->required();
   arena_cmd->add_option("--seed", arena_opts.seed, "Arena seed (ignored by paper)")
       ->check(seed_validator())
@@ -256,7 +257,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   evaluate_cmd->add_option("--families", eval_families,
                            "Comma-separated arena families: paper, box-canyon, maze, clutter, "
-                           "rooms (default: all; paper is the --scenario's own arena)");
+                           "rooms, sparse, regrowth, decoys (default: paper to rooms; paper is the "
+                           "--scenario's own arena)");
   evaluate_cmd->add_option("--seed", eval.settings.seed, "Seed")
       ->check(seed_validator())
       ->capture_default_str();
@@ -289,7 +291,8 @@ int main(int argc, char** argv) {
       "benchmark", "Run every condition on arenas drawn from families (docs/benchmark.md)");
   benchmark_cmd->add_option("--families", bench_families,
                             "Comma-separated arena families: paper, box-canyon, maze, clutter, "
-                            "rooms (default: all)");
+                            "rooms, sparse, regrowth, decoys (default: paper, box-canyon, maze, "
+                            "clutter, rooms)");
   benchmark_cmd
       ->add_option("--arenas", bench.arenas,
                    "Arenas per family, seeds drawn from --seed (the paper family has one)")
@@ -316,7 +319,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({0, 1, 4, 8}))
       ->capture_default_str();
   add_set_option(benchmark_cmd, bench.settings,
-                 "the built-in scenario, before the arenas are drawn from it");
+                 "the built-in scenario, before the arenas are drawn from it; "
+                 "CONDITION:KEY=VALUE: that condition's trials alone, on each arena's file");
+  benchmark_cmd->add_option(
+      "--settings", bench.settings_file,
+      "A tuned-settings file (JSON, as python -m unstuck.tune writes): each condition's own "
+      "settings, applied before --set CONDITION:KEY=VALUE");
   benchmark_cmd
       ->add_option("--starts", bench.starts,
                    "shared (paired: trial k of every condition in an arena starts from the same "
@@ -455,7 +463,7 @@ int main(int argc, char** argv) {
         bench.conditions = condition_list(bench_conditions);
       for (int i = 0; i < argc; ++i) bench.command_line += (i ? " " : "") + std::string(argv[i]);
       for (const char* flag : {"--seed", "--families", "--arenas", "--trials", "--max-steps",
-                               "--conditions", "--out", "--set", "--starts"}) {
+                               "--conditions", "--out", "--set", "--starts", "--settings"}) {
         if (benchmark_cmd->count(flag) > 0) bench.given_flags.emplace_back(flag);
       }
       return benchmark(bench);
