@@ -38,8 +38,11 @@ if(UNSTUCK_WERROR)
   target_compile_options(unstuck_options INTERFACE -Werror)
 endif()
 if(UNSTUCK_SANITIZE)
+  # GCC warns of uninitialised reads inside libstdc++ (std::regex, std::function) when the
+  # sanitizers' instrumentation is optimised (-O1): false positives, not ours to fix.
   target_compile_options(unstuck_options INTERFACE -fsanitize=address,undefined
-                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all
+                                                   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(unstuck_options INTERFACE -fsanitize=address,undefined)
 endif()
 
