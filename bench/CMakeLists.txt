@@ -10,3 +10,8 @@ target_include_directories(unstuck_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 add_executable(unstuck_profile profile_main.cpp)
 target_link_libraries(unstuck_profile PRIVATE unstuck_core unstuck_options)
 target_include_directories(unstuck_profile PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
+
+# Whether a cheaper portable log1p or sin_cos would keep the bits (docs/performance.md).
+add_executable(unstuck_math_bits math_bits.cpp)
+target_link_libraries(unstuck_math_bits PRIVATE unstuck_options)
+target_include_directories(unstuck_math_bits PRIVATE ${PROJECT_SOURCE_DIR}/include)
