@@ -198,12 +198,19 @@ TEST_F(CliBenchmark, FailuresGivesTheCauseOfEveryFailedTrialFromItsTrace) {
 }
 
 TEST_F(CliBenchmark, SigintStopsItAndResumeFinishesTheSameBenchmark) {
-  auto args = [](const std::filesystem::path& out) {
+  // stasis with a setting of its own (a settings file) runs as an experiment of its own in
+  // each arena, beside random's, both journaled in the arena's journal.
+  const std::filesystem::path settings = dir_ / "tuned.json";
+  const std::string tuned =
+      R"({"unstuck_settings": 1, "conditions": {"stasis": {"detectors.gate.w_max": 6}}})";
+  testing::write_text(settings, tuned);
+  auto args = [&settings](const std::filesystem::path& out) {
     return std::vector<std::string>{
         "benchmark",     "--families", "maze",        "--arenas",  "2",
         "--trials",      "8",          "--max-steps", "1000000",   "--conditions",
         "random,stasis", "--seed",     "3",           "--threads", "2",
-        "--lanes",       "1",          "--out",       out.string()};
+        "--lanes",       "1",          "--settings",  settings.string(),
+        "--out",         out.string()};
   };
   const auto full = dir_ / "full", cut = dir_ / "cut";
   const auto whole = run_cli(args(full), dir_);
@@ -244,12 +251,24 @@ TEST_F(CliBenchmark, SigintStopsItAndResumeFinishesTheSameBenchmark) {
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("--seed: the journal"), std::string::npos) << other.err;
 
+  // The settings file changed since: refused, naming it.
+  testing::write_text(settings, R"({"unstuck_settings": 1, "conditions": {}})");
+  const auto changed = run_cli({"benchmark", "--resume", cut.string()}, dir_);
+  EXPECT_EQ(changed.status, 2);
+  EXPECT_NE(changed.err.find("--settings: " + settings.string() +
+                             " gives the conditions other settings than the journal"),
+            std::string::npos)
+      << changed.err;
+  testing::write_text(settings, tuned);
+
   const auto resumed = run_cli({"benchmark", "--resume", cut.string(), "--threads", "2"}, dir_);
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("resuming: " + std::to_string(before) + " trials"), std::string::npos)
       << resumed.out;
   EXPECT_FALSE(std::filesystem::exists(cut / "journal"));
   EXPECT_EQ(comparable(full / "benchmark.json"), comparable(cut / "benchmark.json"));
+  EXPECT_EQ(json::parse(read_text(cut / "benchmark.json"))["condition_settings"]["stasis"],
+            json::parse(R"(["detectors.gate.w_max=6"])"));
   const auto done = run_cli({"benchmark", "--resume", cut.string()}, dir_);
   EXPECT_EQ(done.status, 2);
   EXPECT_NE(done.err.find("is complete"), std::string::npos) << done.err;
