@@ -287,14 +287,15 @@ def run(*, out: str, budget: int = 16, design_seed: int = 1,
 
     def evaluate(i: int, settings: Dict[str, Dict[str, float]]) -> Dict[str, Dict[str, Any]]:
         if i in journal.done:
-            log(f"candidate {i + 1}/{budget}: from the journal")
+            log(f"candidate {i} of 0-{budget - 1}: from the journal")
             return journal.done[i]
         doc = unstuck.benchmark(families=families, arenas=arenas, trials=trials,
                                 max_steps=max_steps, seed=seed, conditions=conditions,
                                 settings=_settings_words(settings), threads=workers)
         got = {c: score(doc["rows"], c) for c in conditions}
         journal.add(i, got)
-        log(f"candidate {i + 1}/{budget}: " + ", ".join(
+        which = " (the defaults)" if i == 0 else ""
+        log(f"candidate {i} of 0-{budget - 1}{which}: " + ", ".join(
             f"{c} {got[c]['found_all']}/{got[c]['trials']}" for c in conditions))
         return got
 

@@ -171,7 +171,7 @@ def test_an_interrupted_tuning_keeps_its_candidates_and_the_same_command_finishe
     again = subprocess.run(tiny(tmp_path, "u.json", "--workers", "2"), capture_output=True,
                            text=True, timeout=600)
     assert again.returncode == 0, again.stderr
-    assert "candidate 1/3: from the journal" in again.stdout
+    assert "candidate 0 of 0-2: from the journal" in again.stdout
     resumed = json.loads((tmp_path / "u.json").read_text())
     assert resumed["provenance"]["candidates"]["random"][0]["found_all"] == 0
     assert resumed["provenance"]["candidates"]["reward-timeout"] == \
