@@ -11,7 +11,8 @@ The stasis detector, the cycle detector and the gate of the C++ library, on nump
 ``unstuck.Scenario``, ``unstuck.run`` and ``unstuck.reproduce`` run the paper's forager (a trial
 with its trace; the experiment as results.json holds it); ``unstuck.benchmark`` and
 ``unstuck.evaluate`` give what benchmark.json and detectors.json hold. ``python -m unstuck.sweep``
-runs sweeps of scenario settings (with the ``sweep`` extra). See docs/python.md and docs/sweeps.md.
+runs sweeps of scenario settings (with the ``sweep`` extra); ``python -m unstuck.tune`` tunes every
+benchmark condition on the same budget (docs/tuning.md). See docs/python.md and docs/sweeps.md.
 """
 
 from ._unstuck import (
