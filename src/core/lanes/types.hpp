@@ -1,7 +1,7 @@
 // The lane types of a SIMD batch of forager trials: one trial per lane, structure of arrays
 // across trials. BasicForagerState<VectorLanes<W>> is the same state as ForagerState (which is
-// BasicForagerState<detail::ScalarLanes>), field for field, with a vector of W values where the agent has
-// one. Internal to the core: GCC/Clang vector extensions.
+// BasicForagerState<AgentFieldTypes>), field for field, with a vector of W values where the
+// agent has one. Internal to the core: GCC/Clang vector extensions.
 #pragma once
 
 #include <cstddef>
@@ -22,11 +22,12 @@ struct LaneVec {
   typename LaneVectors<W>::Real x{}, y{};
 };
 
-/// The food patches of W trials: remaining size, radius, and all ones where eaten.
+/// The food patches of W trials: remaining size, radius, and all ones where eaten (gone now)
+/// and where found (consumed at least once).
 template <int W>
 struct LanePatches {
   RealLanes<W> size, radius;
-  IntLanes<W> eaten;
+  IntLanes<W> eaten, found;
 };
 
 /// The networks of W trials: CtrnnState's fields, a vector per neuron.
@@ -52,7 +53,7 @@ inline const PreparedSolids& prepared_solids(const ForagerModel& model) {
   return detail::ModelInternals::prepared_solids(model);
 }
 
-/// The lane types of W trials (compare detail::ScalarLanes, the width-1 case).
+/// The lane types of W trials (compare AgentFieldTypes, the width-1 case).
 template <int W>
 struct VectorLanes {
   static constexpr int kWidth = W;
@@ -71,7 +72,7 @@ struct VectorLanes {
 
 /// The lane types of width W: plain doubles for 1, vectors otherwise.
 template <int W>
-using Lanes = std::conditional_t<W == 1, detail::ScalarLanes, VectorLanes<W>>;
+using Lanes = std::conditional_t<W == 1, AgentFieldTypes, VectorLanes<W>>;
 
 template <int W>
 using LaneState = BasicForagerState<Lanes<W>>;
@@ -121,6 +122,10 @@ auto& patch_eaten(BasicForagerState<VectorLanes<W>>& s, std::size_t p) {
   return s.patches.eaten[p];
 }
 template <int W>
+auto& patch_found(BasicForagerState<VectorLanes<W>>& s, std::size_t p) {
+  return s.patches.found[p];
+}
+template <int W>
 auto& network_v(BasicForagerState<VectorLanes<W>>& s, std::size_t i) {
   return s.network.v[i];
 }
@@ -149,7 +154,8 @@ auto& stream_words(BasicForagerState<VectorLanes<W>>& s) {
 #define UNSTUCK_SIZE_Patches(path)                  \
   s.path.size = RealLanes<W>(like.path.size());     \
   s.path.radius = RealLanes<W>(like.path.size());   \
-  s.path.eaten = IntLanes<W>(like.path.size());
+  s.path.eaten = IntLanes<W>(like.path.size());     \
+  s.path.found = IntLanes<W>(like.path.size());
 #define UNSTUCK_SIZE_Network(path)                  \
   s.path.v = RealLanes<W>(like.path.v.size());      \
   s.path.rate = RealLanes<W>(like.path.rate.size()); \
