@@ -30,7 +30,8 @@ struct ReplaySample {
   std::int8_t action = 0;
 };
 
-/// A patch's size and radius after a step that ate from it.
+/// A patch's size and radius after a step that ate from it (or, with food.regrow_rate, grew it
+/// by a hundredth of its first size since the last record, brought it back or made it full).
 struct ReplayBite {
   long long step = 0;
   int patch = 0;

@@ -145,5 +145,52 @@ TEST(ReplayHtml, SelfContainedAndItsDataReadsBackBitForBit) {
   EXPECT_EQ(data["scenario"]["patches"].size(), sc.arena.patches.size());
 }
 
+TEST(ReplayHtml, DecoysAreMarkedAndRegrowthIsRecordedInHundredths) {
+  // A decoy's entry in the page's scenario has a fifth element, 1 (the player draws it as a
+  // ring); a patch growing back is recorded in steps of a hundredth of its first size, with
+  // its return and its last growth to full, not at every step.
+  Scenario sc = paper_scenario();
+  sc.food.regrow_rate = 0.05;
+  sc.arena.patches.push_back({{60.0, 45.0}, 2.0, true});
+  const ForagerModel model(sc);
+  const Condition c = *parse_condition("stasis+cyclic");
+  ForagerState state = make_trial_state(model, 1, c, 0, Starts::independent);
+  ReplayRecorder rec(model, c, state);
+  FailureClassifier classifier(sc.classify);
+  advance_trial(model, c, state, 20000, classifier, rec);
+  const ReplayTrial t = rec.take();
+  ASSERT_GT(t.bites.size(), 10u);
+  long long growths = 0;
+  std::vector<double> last(sc.arena.patches.size()), last_radius(sc.arena.patches.size());
+  for (std::size_t p = 0; p < last.size(); ++p) last[p] = sc.arena.patches[p].size;
+  for (std::size_t p = 0; p < last.size(); ++p) last_radius[p] = 1.0;
+  for (const auto& b : t.bites) {
+    ASSERT_LT(b.patch, 4);  // never the decoy
+    const auto p = static_cast<std::size_t>(b.patch);
+    const double grown = b.size - last[p];
+    if (grown > 0) {
+      ++growths;
+      // A hundredth of its size 1 or more, or its return, or its last step to full.
+      EXPECT_TRUE(grown >= 0.01 || (last_radius[p] == 0 && b.radius > 0) || b.size == 1.0)
+          << "step " << b.step << ": grown " << grown;
+    }
+    last[p] = b.size;
+    last_radius[p] = b.radius;
+  }
+  EXPECT_GT(growths, 0);
+  EXPECT_LT(growths, 20000);
+  ReplayPage page;
+  page.title = "decoys";
+  page.command = "unstuck view";
+  page.scenario = &sc;
+  page.trials.push_back(t);
+  const nlohmann::json data = testing::replay_data(replay_html(page));
+  const nlohmann::json& patches = data["scenario"]["patches"];
+  ASSERT_EQ(patches.size(), 5u);
+  for (std::size_t p = 0; p < 4; ++p) EXPECT_EQ(patches[p].size(), 4u);
+  ASSERT_EQ(patches[4].size(), 5u);
+  EXPECT_EQ(patches[4][4], 1);
+}
+
 }  // namespace
 }  // namespace unstuck::render
