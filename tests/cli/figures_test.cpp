@@ -141,7 +141,7 @@ TEST_F(FiguresCli, RenderRefusesATraceOfAnotherScenario) {
   const auto paper = run_cli("render " + q("t.csv") + " --figure " + q("p.svg"));
   EXPECT_EQ(paper.status, 2) << paper.output;
   EXPECT_NE(paper.output.find("t.csv: step 0: patches_left is 2 at the start, the scenario has 4 "
-                              "patches: the trace does not fit the scenario built-in (paper)"),
+                              "food patches: the trace does not fit the scenario built-in (paper)"),
             std::string::npos)
       << paper.output;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "p.svg"));
