@@ -44,6 +44,22 @@ class CliBenchmark : public ::testing::Test {
   void SetUp() override {
     dir_ = scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
+  // Runs a row's reproduce command (its words after "unstuck"; its arena paths point into the
+  // benchmark's output directory `out`) on one thread, and returns its results.json.
+  json run_row(std::vector<std::string> args, const std::filesystem::path& out) {
+    for (std::string& w : args) {
+      if (w.rfind("arenas/", 0) == 0) w = (out / w).string();
+    }
+    const auto rep_dir = dir_ / "reproduce";
+    std::filesystem::remove_all(rep_dir);
+    args.insert(args.end(), {"--out", rep_dir.string(), "--threads", "1"});
+    const auto rep = run_cli(args, dir_);
+    EXPECT_EQ(rep.status, 0) << rep.err;
+    if (rep.status != 0) return json::object();
+    json res = json::parse(read_text(rep_dir / "results.json"));
+    std::filesystem::remove_all(rep_dir);
+    return res;
+  }
   std::filesystem::path dir_;
 };
 
@@ -86,14 +102,7 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
     for (std::size_t i = 0; i + 1 < args.size(); ++i) {
       if (args[i] == "--scenario") scenario = args[i + 1];
     }
-    for (std::string& w : args) {
-      if (w.rfind("arenas/", 0) == 0) w = (out / w).string();
-    }
-    const auto rep_dir = dir_ / "reproduce";
-    args.insert(args.end(), {"--out", rep_dir.string(), "--threads", "1"});
-    const auto rep = run_cli(args, dir_);
-    ASSERT_EQ(rep.status, 0) << rep.err;
-    const json res = json::parse(read_text(rep_dir / "results.json"));
+    const json res = run_row(args, out);
     ASSERT_EQ(res["conditions"].size(), 1u);
     const json& c = res["conditions"][0];
     EXPECT_EQ(c["name"], row["condition"]);
@@ -129,7 +138,6 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
       EXPECT_EQ(row["median_steps"].get<double>(), *median) << what;
     else
       EXPECT_TRUE(row["median_steps"].is_null()) << what;
-    std::filesystem::remove_all(rep_dir);
   }
   // The summary: one entry per condition, rates within their intervals; the tests are there.
   ASSERT_EQ(b["summary"].size(), 2u);
@@ -450,19 +458,12 @@ TEST_F(CliBenchmark, ConditionsOwnSettingsRunInTheirRowsAndCommands) {
     // The row's command gives exactly its trials.
     std::vector<std::string> args = words(command);
     args.erase(args.begin());
-    for (std::string& w : args) {
-      if (w.rfind("arenas/", 0) == 0) w = (out / w).string();
-    }
-    const auto rep_dir = dir_ / "reproduce";
-    args.insert(args.end(), {"--out", rep_dir.string(), "--threads", "1"});
-    const auto rep = run_cli(args, dir_);
-    ASSERT_EQ(rep.status, 0) << rep.err;
-    const json res = json::parse(read_text(rep_dir / "results.json"));
+    const json res = run_row(args, out);
+    ASSERT_EQ(res["conditions"].size(), 1u) << command;
     const json& c = res["conditions"][0];
     int found = 0;
     for (const json& run : c["runs"]) found += run["found_all"].get<bool>() ? 1 : 0;
     EXPECT_EQ(row["found_all"], found) << command;
-    std::filesystem::remove_all(rep_dir);
   }
   EXPECT_TRUE(differs) << "the settings change some tuned row (else this test is void)";
   // The page lists them.
