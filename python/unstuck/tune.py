@@ -33,10 +33,11 @@ import math
 import os
 import shlex
 import sys
-import tempfile
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
+
+from ._files import write_text_atomically
 
 __all__ = ["Param", "SPACE", "DEFAULT_FAMILIES", "latin_hypercube", "candidates", "score",
            "choose", "search", "run", "main"]
@@ -330,12 +331,7 @@ def run(*, out: str, budget: int = 16, design_seed: int = 1,
                            for c in conditions},
         },
     }
-    where = os.path.dirname(os.path.abspath(out))
-    fd, tmp = tempfile.mkstemp(dir=where, prefix=".tuned-", suffix=".json")
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        json.dump(doc, f, indent=1)
-        f.write("\n")
-    os.replace(tmp, out)
+    write_text_atomically(out, json.dumps(doc, indent=1) + "\n")
     os.remove(journal.path)
     return doc
 

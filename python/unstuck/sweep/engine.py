@@ -8,12 +8,12 @@ from __future__ import annotations
 import math
 import os
 import sys
-import tempfile
 import threading
 import time
 from typing import Any, Dict, List, Optional
 
 import unstuck
+from .._files import write_atomically, write_text_atomically  # noqa: F401 (used here and by main)
 
 from .spec import Spec, job_id, variants
 
@@ -101,30 +101,6 @@ def _table(spec: Spec, job: Dict[str, Any], rows: List[Dict[str, Any]]):
     for c in COLUMNS_AFTER_PARAMETERS:
         columns[c] = pa.array([r[c] for r in rows], types[c])
     return pa.table(columns)
-
-
-def write_atomically(path: str, write) -> None:
-    """write(temporary path), then rename it to `path`: a reader sees the whole file or none."""
-    d = os.path.dirname(path) or "."
-    fd, tmp = tempfile.mkstemp(dir=d, prefix="." + os.path.basename(path) + ".", suffix=".tmp")
-    os.close(fd)
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # as open() would make it, not mkstemp's 0600
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def write_text_atomically(path: str, text: str) -> None:
-    def write(tmp):
-        with open(tmp, "w", encoding="utf-8") as f:
-            f.write(text)
-    write_atomically(path, write)
 
 
 def shard_path(out: str, job: Dict[str, Any]) -> str:
