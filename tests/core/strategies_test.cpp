@@ -3,14 +3,18 @@
 // instance of the step; forager_batch_test checks the lanes against it).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "condition_names.hpp"
+#include "strategy_steps.hpp"
 #include "unstuck/forager.hpp"
 #include "unstuck/trial.hpp"
 
@@ -507,6 +511,44 @@ TEST(AvoidPast, AHeldBodyTurnsToFaceAwayFromItsOwnCell) {
   double off = s.heading - away;
   off = std::remainder(off, 2 * std::numbers::pi);
   EXPECT_LT(std::abs(off), 0.35) << "heading " << s.heading << ", away " << away;
+}
+
+// strategy_steps is std::max(1, std::llround(seconds / dt)) without the library call: the same
+// value on the halves (which llround rounds away from zero), their neighbours one ulp either
+// side, whole numbers, quotients below 1, random ones over twenty decades and the scenario's
+// own constants; 2^60 steps ("never") from 2^60 up and for an infinite quotient.
+TEST(StrategySteps, IsLlroundsNearestStepAtLeastOne) {
+  const auto expected = [](double seconds, double dt) {
+    return std::max<std::int64_t>(1, std::llround(seconds / dt));
+  };
+  std::vector<double> xs;
+  for (double k = 0.0; k < 5000.0; k += 1.0) {
+    for (const double x : {k, k + 0.5}) {
+      xs.push_back(x);
+      xs.push_back(std::nextafter(x, 0.0));
+      xs.push_back(std::nextafter(x, 1e300));
+    }
+  }
+  for (const double x : {0x1p52 - 0.5, 0x1p52, 0x1p52 + 1.0, 0x1p53 + 2.0, 0x1p59 + 0x1p8,
+                         std::nextafter(0x1p60, 0.0), 4.9e-324, 1e-300})
+    xs.push_back(x);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> decade(-6.0, 14.0);
+  for (int i = 0; i < 200000; ++i) xs.push_back(std::pow(10.0, decade(rng)));
+  for (const double x : xs) ASSERT_EQ(strategy_steps(x, 1.0), expected(x, 1.0)) << x;
+  const Scenario s = paper_scenario();
+  const StrategyParams& st = s.strategies;
+  for (const double seconds :
+       {st.progress_recovery.time, st.progress_recovery.spin_angle / st.progress_recovery.spin_rate,
+        st.progress_recovery.wait_time,
+        st.progress_recovery.backup_length / st.progress_recovery.backup_speed,
+        st.reward_timeout.time, st.reward_timeout.duration, st.progress_random_turn.time,
+        st.progress_random_turn.drive_time, st.levy.time})
+    EXPECT_EQ(strategy_steps(seconds, s.dt), expected(seconds, s.dt)) << seconds;
+  constexpr std::int64_t never = std::int64_t{1} << 60;
+  EXPECT_EQ(strategy_steps(0x1p60, 1.0), never);
+  EXPECT_EQ(strategy_steps(1e300, 1e-300), never);
+  EXPECT_EQ(strategy_steps(std::numeric_limits<double>::infinity(), 1.0), never);
 }
 
 }  // namespace

@@ -134,8 +134,10 @@ template <int W, class Segment>
   // The two rounded ends.
   const Real a = dot(d, d);
   live &= ~O::mask(a == 0.0);
-  for (const auto& c : {s.s.a, s.s.b}) {
-    const Pt<W> m = minus(p, c);
+  // The ends by address: a list of the two copies would put them on the stack in halves and
+  // read them back whole, a store-to-load forwarding stall on each load.
+  for (const auto* c : {&s.s.a, &s.s.b}) {
+    const Pt<W> m = minus(p, *c);
     const Real b = dot(m, d);
     const Real disc = b * b - a * (dot(m, m) - r * r);
     const Int reaches = live & ~O::mask(b >= 0.0) & ~O::mask(disc < 0.0);

@@ -60,11 +60,6 @@ template <int W>
   }
 }
 
-/// A time in steps (nearest, at least 1): the strategies' constants are in seconds.
-inline std::int64_t strategy_steps(double seconds, double dt) {
-  return std::max<std::int64_t>(1, std::llround(seconds / dt));
-}
-
 /// Avoid-past (Balch and Arkin 1993, "Avoiding the past: a simple but effective strategy for
 /// reactive navigation", ICRA): the seconds spent in each cell of a grid over the arena, counted
 /// at the body's own position (which the paper's agent is not given), and a steering current
