@@ -141,11 +141,16 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
   // numbers (id="surface42"): for the same bytes as drawn one after the other, everything that
   // measures text or draws happens here, on this thread, in the figures' order. The workers
   // re-run the recorded trials (and prepare their paths) ahead of it, and encode the PNGs
-  // behind it; files are written in the figures' order as their PNGs are ready.
+  // behind it; files are written in the figures' order as their PNGs are ready. A replay page
+  // is text alone, made on any thread.
   const std::vector<render::FigureTrial> trials = render::experiment_figure_trials(result);
+  // Their replays (docs/viewer.md), each linked from its figure, are made by the workers too,
+  // behind the recordings, and written in order after the figures.
+  const std::string replay_flags = " --scenario scenario.toml";
+  const std::vector<ExperimentReplay> replays = experiment_replays(result, replay_flags);
   // --threads 1: no workers, all on this thread; more workers than tasks would only wait.
   const unsigned tasks =
-      static_cast<unsigned>(trials.size() + 2 * result.conditions.size() + 2);
+      static_cast<unsigned>(2 * trials.size() + 2 * result.conditions.size() + 2);
   const unsigned asked = threads > 0 ? static_cast<unsigned>(threads)
                                      : std::max(1u, std::thread::hardware_concurrency());
   const unsigned workers = asked <= 1 ? 0u : std::min(asked, tasks);
@@ -175,6 +180,11 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
           return record_figure_trial(model, t, result.config.max_steps);
         }));
     }
+    std::vector<std::future<std::string>> replay_pages;
+    for (const ExperimentReplay& r : replays)
+      replay_pages.push_back(pool.run([&model, &result, &r, &replay_flags] {
+        return experiment_replay_html(model, result, r, replay_flags);
+      }));
     const render::FigureTrialSource source = [&](std::size_t i) {
       if (workers > 0) return recorded.at(i).get();
       return record_figure_trial(model, trials.at(i), result.config.max_steps);
@@ -193,6 +203,18 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
           },
           source);
       write_drawn(true);
+      // Each replay page is linked from its figure.
+      for (std::size_t i = 0; i < replays.size(); ++i) {
+        const ExperimentReplay& r = replays[i];
+        const std::filesystem::path page = out / r.page;
+        std::filesystem::create_directories(page.parent_path());
+        write_file_atomically(page, replay_pages[i].get());
+        for (render::ReportFigure& f : report.figures) {
+          if (f.id != r.id) continue;
+          f.replay = r.page;
+          f.replay_command = r.command;
+        }
+      }
     } catch (...) {
       // What was drawn before the failure is written, as if drawn one after the other (an
       // earlier figure's failure, found only now, replaces this one).
@@ -200,8 +222,6 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
       throw;
     }
   }
-  // The replays of the drawn trials, linked from their figures (docs/viewer.md).
-  write_experiment_replays(model, result, out, " --scenario scenario.toml", report.figures);
   const std::filesystem::path html = out / "report.html";
   write_file_atomically(html, render::report_html(result, report));
   std::cout << "figures: " << dir.string() << " (" << report.figures.size()

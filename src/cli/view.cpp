@@ -133,42 +133,49 @@ int live_view(const ViewOptions& opt) {
 
 }  // namespace
 
-void write_replay_page(const ForagerModel& model, render::ReplayTrial trial,
-                       const std::string& scenario_label, const std::string& command,
-                       const std::filesystem::path& path) {
+std::string replay_page_html(const ForagerModel& model, render::ReplayTrial trial,
+                             const std::string& scenario_label, const std::string& command) {
   render::ReplayPage page;
   page.scenario = &model.scenario();
   page.scenario_label = scenario_label;
   page.command = command;
   page.title = "Replay: " + trial.title;
   page.trials.push_back(std::move(trial));
-  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path());
-  write_file_atomically(path, render::replay_html(page));
+  return render::replay_html(page);
 }
 
-void write_experiment_replays(const ForagerModel& model, const ExperimentResult& result,
-                              const std::filesystem::path& out, const std::string& flags,
-                              std::vector<render::ReportFigure>& figures) {
-  const ExperimentConfig& cfg = result.config;
+void write_replay_page(const ForagerModel& model, render::ReplayTrial trial,
+                       const std::string& scenario_label, const std::string& command,
+                       const std::filesystem::path& path) {
+  const std::string html = replay_page_html(model, std::move(trial), scenario_label, command);
+  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path());
+  write_file_atomically(path, html);
+}
+
+std::vector<ExperimentReplay> experiment_replays(const ExperimentResult& result,
+                                                 const std::string& flags) {
+  std::vector<ExperimentReplay> replays;
   std::optional<Condition> previous;
   for (const render::FigureTrial& t : render::experiment_figure_trials(result)) {
     // A condition's first trial is its typical one, a second its first failure.
-    const std::string id =
+    std::string id =
         "path-" + std::string(t.condition.name()) + (previous == t.condition ? "-failure" : "");
     previous = t.condition;
-    const std::string page = "replays/" + id + ".html";
-    const std::string command = render::view_command(t.condition, t.experiment_seed, t.trial,
-                                                     t.starts, cfg.max_steps, flags, page);
-    write_replay_page(model,
-                      render::record_replay(model, t.condition, t.experiment_seed, t.trial,
-                                            t.starts, cfg.max_steps, flags),
-                      "scenario.toml (the run's)", command, out / page);
-    for (render::ReportFigure& f : figures) {
-      if (f.id != id) continue;
-      f.replay = page;
-      f.replay_command = command;
-    }
+    std::string page = "replays/" + id + ".html";
+    std::string command = render::view_command(t.condition, t.experiment_seed, t.trial, t.starts,
+                                               result.config.max_steps, flags, page);
+    replays.push_back({t, std::move(id), std::move(page), std::move(command)});
   }
+  return replays;
+}
+
+std::string experiment_replay_html(const ForagerModel& model, const ExperimentResult& result,
+                                   const ExperimentReplay& replay, const std::string& flags) {
+  const render::FigureTrial& t = replay.trial;
+  return replay_page_html(model,
+                          render::record_replay(model, t.condition, t.experiment_seed, t.trial,
+                                                t.starts, result.config.max_steps, flags),
+                          "scenario.toml (the run's)", replay.command);
 }
 
 int view(const ViewOptions& opt) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "figure_set.hpp"
 #include "replay.hpp"
 #include "report.hpp"
 #include "unstuck/experiment.hpp"
@@ -41,11 +42,26 @@ void write_replay_page(const ForagerModel& model, render::ReplayTrial trial,
                        const std::string& scenario_label, const std::string& command,
                        const std::filesystem::path& path);
 
-/// The replays of the trials an experiment's figures draw (render::experiment_figure_trials):
-/// out/replays/<figure id>.html, each linked from its figure in `figures` (by id); `flags`
-/// (" --scenario scenario.toml") go into their commands, run from `out`.
-void write_experiment_replays(const ForagerModel& model, const ExperimentResult& result,
-                              const std::filesystem::path& out, const std::string& flags,
-                              std::vector<render::ReportFigure>& figures);
+/// The replay page of one recorded trial as HTML, `command` shown as the one that made it.
+std::string replay_page_html(const ForagerModel& model, render::ReplayTrial trial,
+                             const std::string& scenario_label, const std::string& command);
+
+/// The replay of a trial an experiment's figures draw (render::experiment_figure_trials): the
+/// trial, its figure's id, its page (replays/<id>.html, under the output directory) and the
+/// command that makes the page again, run from there.
+struct ExperimentReplay {
+  render::FigureTrial trial;
+  std::string id, page, command;
+};
+
+/// The replays of the trials an experiment's figures draw, in their order; `flags`
+/// (" --scenario scenario.toml") go into their commands.
+std::vector<ExperimentReplay> experiment_replays(const ExperimentResult& result,
+                                                 const std::string& flags);
+
+/// One of them re-run and recorded (render::record_replay), as its page's HTML: a function of
+/// its arguments alone, so that the pages can be made on any thread in any order.
+std::string experiment_replay_html(const ForagerModel& model, const ExperimentResult& result,
+                                   const ExperimentReplay& replay, const std::string& flags);
 
 }  // namespace unstuck::cli
