@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -116,14 +117,29 @@ render::PathRecord record_trial(const ForagerModel& model, Condition condition, 
   return recorder.take();
 }
 
-render::RecordedFigureTrial record_figure_trial(const ForagerModel& model,
-                                                const render::FigureTrial& trial,
-                                                long long max_steps) {
-  const ForagerState start = make_trial_state(model, trial.experiment_seed, trial.condition,
-                                              trial.trial, trial.starts);
-  return render::prepare_figure_trial(
-      model, trial, record_trial(model, trial.condition, start, max_steps, trial.steps));
+namespace {
+
+// A drawn trial run again once, recorded twice: its figure's path, ready to draw, and its
+// replay page. Touches no Cairo state, so it may run on any thread.
+struct RecordedTrial {
+  render::RecordedFigureTrial figure;
+  std::string replay;
+};
+
+RecordedTrial record_figure_and_replay(const ForagerModel& model, const ExperimentResult& result,
+                                       const ExperimentReplay& replay, const std::string& flags) {
+  const render::FigureTrial& t = replay.trial;
+  render::PathRecorder path(
+      model, make_trial_state(model, t.experiment_seed, t.condition, t.trial, t.starts));
+  path.reserve(static_cast<std::size_t>(std::max(t.steps, 0LL)) + 1);
+  const StepObserver also{1, &path, [](void* recorder, const ForagerState& s) {
+                            (*static_cast<render::PathRecorder*>(recorder))(s);
+                          }};
+  std::string page = experiment_replay_html(model, result, replay, flags, also);
+  return {render::prepare_figure_trial(model, t, path.take()), std::move(page)};
 }
+
+}  // namespace
 
 void write_figures_and_report(const ForagerModel& model, const ExperimentResult& result,
                               const std::filesystem::path& out, const std::string& command_line,
@@ -144,13 +160,14 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
   // behind it; files are written in the figures' order as their PNGs are ready. A replay page
   // is text alone, made on any thread.
   const std::vector<render::FigureTrial> trials = render::experiment_figure_trials(result);
-  // Their replays (docs/viewer.md), each linked from its figure, are made by the workers too,
-  // behind the recordings, and written in order after the figures.
+  // Their replays (docs/viewer.md), each linked from its figure, come from the same re-runs
+  // and are written in order after the figures.
   const std::string replay_flags = " --scenario scenario.toml";
   const std::vector<ExperimentReplay> replays = experiment_replays(result, replay_flags);
+  std::vector<std::optional<std::string>> replay_pages(replays.size());
   // --threads 1: no workers, all on this thread; more workers than tasks would only wait.
   const unsigned tasks =
-      static_cast<unsigned>(2 * trials.size() + 2 * result.conditions.size() + 2);
+      static_cast<unsigned>(trials.size() + 2 * result.conditions.size() + 2);
   const unsigned asked = threads > 0 ? static_cast<unsigned>(threads)
                                      : std::max(1u, std::thread::hardware_concurrency());
   const unsigned workers = asked <= 1 ? 0u : std::min(asked, tasks);
@@ -173,21 +190,19 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
   };
   {
     TaskPool pool(workers);  // before the futures it fulfils are waited on, after what it reads
-    std::vector<std::future<render::RecordedFigureTrial>> recorded;
+    std::vector<std::future<RecordedTrial>> recorded;
     if (workers > 0) {
-      for (const render::FigureTrial& t : trials)
-        recorded.push_back(pool.run([&model, &t, &result] {
-          return record_figure_trial(model, t, result.config.max_steps);
+      for (const ExperimentReplay& r : replays)
+        recorded.push_back(pool.run([&model, &result, &r, &replay_flags] {
+          return record_figure_and_replay(model, result, r, replay_flags);
         }));
     }
-    std::vector<std::future<std::string>> replay_pages;
-    for (const ExperimentReplay& r : replays)
-      replay_pages.push_back(pool.run([&model, &result, &r, &replay_flags] {
-        return experiment_replay_html(model, result, r, replay_flags);
-      }));
     const render::FigureTrialSource source = [&](std::size_t i) {
-      if (workers > 0) return recorded.at(i).get();
-      return record_figure_trial(model, trials.at(i), result.config.max_steps);
+      RecordedTrial r = workers > 0
+                            ? recorded.at(i).get()
+                            : record_figure_and_replay(model, result, replays.at(i), replay_flags);
+      replay_pages.at(i) = std::move(r.replay);
+      return std::move(r.figure);
     };
     try {
       render::for_each_experiment_figure(
@@ -208,7 +223,9 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
         const ExperimentReplay& r = replays[i];
         const std::filesystem::path page = out / r.page;
         std::filesystem::create_directories(page.parent_path());
-        write_file_atomically(page, replay_pages[i].get());
+        if (!replay_pages[i])  // a trial no figure drew
+          replay_pages[i] = record_figure_and_replay(model, result, r, replay_flags).replay;
+        write_file_atomically(page, *replay_pages[i]);
         for (render::ReportFigure& f : report.figures) {
           if (f.id != r.id) continue;
           f.replay = r.page;

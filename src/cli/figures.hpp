@@ -19,17 +19,12 @@ namespace unstuck::cli {
 render::PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
                                 long long max_steps, long long expected_steps = 0);
 
-/// Runs figure trial `trial` again (record_trial) and makes it ready to draw
-/// (render::prepare_figure_trial). Touches no Cairo state, so it may run on any thread.
-render::RecordedFigureTrial record_figure_trial(const ForagerModel& model,
-                                                const render::FigureTrial& trial,
-                                                long long max_steps);
-
-/// Writes out/figures/<id>.svg and .png for every figure of the experiment, and
-/// out/report.html (all atomically, in the figures' order); prints what it wrote. `threads`
-/// worker threads (0: one per core; 1: none, all on the calling thread) re-run the drawn trials
-/// (record_figure_trial)
-/// and encode the PNGs while the calling thread draws; the files are the same for any count.
+/// Writes out/figures/<id>.svg and .png for every figure of the experiment, the drawn trials'
+/// replays out/replays/<id>.html, and out/report.html (all atomically, in the figures' order);
+/// prints what it wrote. `threads` worker threads (0: one per core; 1: none, all on the calling
+/// thread) re-run the drawn trials, each once for its figure and its replay, make the replay
+/// pages and encode the PNGs while the calling thread draws; the files are the same for any
+/// count.
 void write_figures_and_report(const ForagerModel& model, const ExperimentResult& result,
                               const std::filesystem::path& out, const std::string& command_line,
                               const std::string& scenario_label, int threads = 1);

@@ -170,11 +170,12 @@ std::vector<ExperimentReplay> experiment_replays(const ExperimentResult& result,
 }
 
 std::string experiment_replay_html(const ForagerModel& model, const ExperimentResult& result,
-                                   const ExperimentReplay& replay, const std::string& flags) {
+                                   const ExperimentReplay& replay, const std::string& flags,
+                                   StepObserver also) {
   const render::FigureTrial& t = replay.trial;
   return replay_page_html(model,
                           render::record_replay(model, t.condition, t.experiment_seed, t.trial,
-                                                t.starts, result.config.max_steps, flags),
+                                                t.starts, result.config.max_steps, flags, also),
                           "scenario.toml (the run's)", replay.command);
 }
 

@@ -170,13 +170,16 @@ std::string view_command(Condition condition, std::uint64_t seed, int trial, Sta
 
 ReplayTrial record_replay(const ForagerModel& model, Condition condition, std::uint64_t seed,
                           int trial, Starts starts, long long max_steps,
-                          const std::string& run_flags) {
+                          const std::string& run_flags, StepObserver also) {
   const Scenario& sc = model.scenario();
   ForagerState state = make_trial_state(model, seed, condition, trial, starts);
   const int patches = state.patches_left;
   ReplayRecorder recorder(model, condition, state);
   FailureClassifier classifier(sc.classify);
-  advance_trial(model, condition, state, max_steps, classifier, recorder);
+  advance_trial(model, condition, state, max_steps, classifier, [&](const ForagerState& s) {
+    recorder(s);
+    if (also.call != nullptr) also.call(also.context, s);
+  });
   const TrialResult result = trial_result(state, patches, classifier);
   ReplayTrial t = recorder.take();
   t.title = std::string(condition.name()) + " \u00B7 seed " + std::to_string(seed) +

@@ -12,6 +12,7 @@
 #include "unstuck/conditions.hpp"
 #include "unstuck/experiment.hpp"
 #include "unstuck/forager.hpp"
+#include "unstuck/trial.hpp"
 
 namespace unstuck::render {
 
@@ -83,10 +84,12 @@ class ReplayRecorder {
 /// Runs trial `trial` of `condition` (experiment seed `seed`, start poses `starts`) for at most
 /// `max_steps`, as `unstuck run` and the experiment run it, recording every step: its replay
 /// with its marks (find_marks), the failure classifier's verdict, its outcome and the
-/// `unstuck run` that replays it, `run_flags` (e.g. " --scenario FILE") added to that.
+/// `unstuck run` that replays it, `run_flags` (e.g. " --scenario FILE") added to that. `also`,
+/// if it has a call, sees every step's state after the replay's recorder (a path recorder: the
+/// figure and the replay of one trial from one run).
 ReplayTrial record_replay(const ForagerModel& model, Condition condition, std::uint64_t seed,
                           int trial, Starts starts, long long max_steps,
-                          const std::string& run_flags = "");
+                          const std::string& run_flags = "", StepObserver also = {});
 
 /// The `unstuck view` command that writes the replay of that trial to `out`, `flags` (e.g.
 /// " --scenario scenario.toml") added: what a report prints beside a trial's figure.
