@@ -18,7 +18,15 @@ log="$tmp/log"
 : >"$log"
 for ((r = 1; r <= reps; ++r)); do
   for b in "${builds[@]}"; do
-    "$b/bench/unstuck_bench" --benchmark_format=json --benchmark_min_time=1 \
+    # Fresh copies of the binaries each repetition: on this machine the same bytes run up to
+    # 10 % apart from one file to another (where their pages fall), so a build's median is taken
+    # over several files, not one.
+    bin="$tmp/bin"
+    rm -rf "$bin"
+    mkdir -p "$bin/bench"
+    cp "$b/unstuck" "$bin/unstuck"
+    cp "$b/bench/unstuck_bench" "$bin/bench/unstuck_bench"
+    "$bin/bench/unstuck_bench" --benchmark_format=json --benchmark_min_time=1 \
       --benchmark_filter='^BM_(AgentStep_stasis_cyclic|BatchAgentStep_stasis_cyclic<4>)$' \
       >"$tmp/bench.json" 2>/dev/null
     python3 - "$tmp/bench.json" "$b" >>"$log" <<'PY'
@@ -31,14 +39,14 @@ for x in d["benchmarks"]:
         print(sys.argv[2], "step4_ns", x["per_agent_step"] * 1e9)
 PY
     rm -rf "$tmp/rep"
-    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$b/unstuck" reproduce --out "$tmp/rep" >/dev/null
+    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$bin/unstuck" reproduce --out "$tmp/rep" >/dev/null
     read -r wall user sys <"$tmp/time"
     sim=$(python3 -c "import json; print(json.load(open('$tmp/rep/results.json'))['wall_seconds'])")
     echo "$b reproduce_wall_s $wall" >>"$log"
     echo "$b reproduce_sim_s $sim" >>"$log"
     echo "$b reproduce_cpu_s $(python3 -c "print($user + $sys)")" >>"$log"
     rm -rf "$tmp/bm"
-    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$b/unstuck" benchmark \
+    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$bin/unstuck" benchmark \
       --families box-canyon,maze,clutter,rooms --arenas 2 --trials 16 --max-steps 50000 \
       --out "$tmp/bm" >/dev/null
     read -r wall user sys <"$tmp/time"

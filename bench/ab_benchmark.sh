@@ -20,8 +20,11 @@ trap 'rm -rf "$tmp"' EXIT
 for ((r = 1; r <= reps; ++r)); do
   for i in "${!builds[@]}"; do
     out="$tmp/$i-$r"
+    # A fresh copy of the binary each run (bench/ab.sh says why).
+    rm -f "$tmp/unstuck"
+    cp "${builds[$i]}/unstuck" "$tmp/unstuck"
     # shellcheck disable=SC2086  # the size flags are words
-    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "${builds[$i]}/unstuck" benchmark \
+    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$tmp/unstuck" benchmark \
       --families box-canyon,maze,clutter,rooms $size --out "$out" >/dev/null
     read -r wall user sys <"$tmp/time"
     cpu=$(python3 -c "print(round($user + $sys, 2))")
