@@ -9,6 +9,7 @@
 #include <numbers>
 #include <thread>
 
+#include "time_steps.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/error.hpp"
 #include "unstuck/experiment.hpp"
@@ -441,7 +442,7 @@ TraceTally score_trace(const EvaluateConfig& cfg, const std::vector<DetectorDef>
   for (const char f : fed) t.meals += f != 0;
   const double dt = model.scenario().dt;
   for (const double h : cfg.horizons) {
-    const auto hs = std::max(1LL, std::llround(h / dt));
+    const long long hs = steps_of(h, dt);
     const std::vector<Outcome> labels = outcome_labels(fed, hs);
     std::vector<Episode> episodes = hopeless_episodes(labels);
     HorizonTally ht;
@@ -578,7 +579,7 @@ EvaluationResult evaluate_detectors(const EvaluateConfig& config) {
   for (std::size_t h = 0; h < config.horizons.size(); ++h) {
     HorizonResult& hr = result.horizons[h];
     hr.horizon = config.horizons[h];
-    hr.horizon_steps = std::max(1LL, std::llround(config.horizons[h] / dt));
+    hr.horizon_steps = steps_of(config.horizons[h], dt);
     for (const TraceTally& t : tallies) {
       const HorizonTally& ht = t.horizons[h];
       hr.productive_steps += ht.productive;

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "condition_names.hpp"
-#include "strategy_steps.hpp"
+#include "time_steps.hpp"
 #include "unstuck/forager.hpp"
 #include "unstuck/trial.hpp"
 
@@ -513,11 +513,11 @@ TEST(AvoidPast, AHeldBodyTurnsToFaceAwayFromItsOwnCell) {
   EXPECT_LT(std::abs(off), 0.35) << "heading " << s.heading << ", away " << away;
 }
 
-// strategy_steps is std::max(1, std::llround(seconds / dt)) without the library call: the same
+// steps_of is std::max(1, std::llround(seconds / dt)) without the library call: the same
 // value on the halves (which llround rounds away from zero), their neighbours one ulp either
 // side, whole numbers, quotients below 1, random ones over twenty decades and the scenario's
 // own constants; 2^60 steps ("never") from 2^60 up and for an infinite quotient.
-TEST(StrategySteps, IsLlroundsNearestStepAtLeastOne) {
+TEST(StepsOf, IsLlroundsNearestStepAtLeastOne) {
   const auto expected = [](double seconds, double dt) {
     return std::max<std::int64_t>(1, std::llround(seconds / dt));
   };
@@ -535,7 +535,7 @@ TEST(StrategySteps, IsLlroundsNearestStepAtLeastOne) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> decade(-6.0, 14.0);
   for (int i = 0; i < 200000; ++i) xs.push_back(std::pow(10.0, decade(rng)));
-  for (const double x : xs) ASSERT_EQ(strategy_steps(x, 1.0), expected(x, 1.0)) << x;
+  for (const double x : xs) ASSERT_EQ(steps_of(x, 1.0), expected(x, 1.0)) << x;
   const Scenario s = paper_scenario();
   const StrategyParams& st = s.strategies;
   for (const double seconds :
@@ -544,11 +544,11 @@ TEST(StrategySteps, IsLlroundsNearestStepAtLeastOne) {
         st.progress_recovery.backup_length / st.progress_recovery.backup_speed,
         st.reward_timeout.time, st.reward_timeout.duration, st.progress_random_turn.time,
         st.progress_random_turn.drive_time, st.levy.time})
-    EXPECT_EQ(strategy_steps(seconds, s.dt), expected(seconds, s.dt)) << seconds;
+    EXPECT_EQ(steps_of(seconds, s.dt), expected(seconds, s.dt)) << seconds;
   constexpr std::int64_t never = std::int64_t{1} << 60;
-  EXPECT_EQ(strategy_steps(0x1p60, 1.0), never);
-  EXPECT_EQ(strategy_steps(1e300, 1e-300), never);
-  EXPECT_EQ(strategy_steps(std::numeric_limits<double>::infinity(), 1.0), never);
+  EXPECT_EQ(steps_of(0x1p60, 1.0), never);
+  EXPECT_EQ(steps_of(1e300, 1e-300), never);
+  EXPECT_EQ(steps_of(std::numeric_limits<double>::infinity(), 1.0), never);
 }
 
 }  // namespace

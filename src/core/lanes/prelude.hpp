@@ -21,7 +21,7 @@
 #include "forager_batch.hpp"
 #include "lanes/isa.hpp"
 #include "lanes/types.hpp"
-#include "strategy_steps.hpp"
+#include "time_steps.hpp"
 #include "unstuck/ctrnn.hpp"
 #include "unstuck/detectors.hpp"
 #include "unstuck/forager.hpp"

@@ -152,8 +152,8 @@ template <int W>
   st.open_left = O::select(open, st.open_left - 1, st.open_left);
   st.quiet_since = O::select(open & O::mask(st.open_left == 0), next, st.quiet_since);
   const Int opens = timeout & ~fed & ~open &
-                    O::mask(next - st.quiet_since >= strategy_steps(p.time, sc.dt));
-  st.open_left = O::select(opens, O::splat_int(strategy_steps(p.duration, sc.dt)), st.open_left);
+                    O::mask(next - st.quiet_since >= steps_of(p.time, sc.dt));
+  st.open_left = O::select(opens, O::splat_int(steps_of(p.duration, sc.dt)), st.open_left);
   s.gate = O::select(timeout,
                      O::select(O::mask(st.open_left > 0), O::splat(p.weight), O::splat(0.0)),
                      s.gate);
@@ -195,10 +195,10 @@ template <int W>
   const Int progress = condition.progress_recovery & active;
   if (O::any(progress)) {
     const StrategyParams::ProgressRecovery& p = sc.strategies.progress_recovery;
-    const std::int64_t allowance = strategy_steps(p.time, sc.dt);
-    const std::int64_t spin_steps = strategy_steps(p.spin_angle / p.spin_rate, sc.dt);
-    const std::int64_t wait_steps = strategy_steps(p.wait_time, sc.dt);
-    const std::int64_t backup_steps = strategy_steps(p.backup_length / p.backup_speed, sc.dt);
+    const std::int64_t allowance = steps_of(p.time, sc.dt);
+    const std::int64_t spin_steps = steps_of(p.spin_angle / p.spin_rate, sc.dt);
+    const std::int64_t wait_steps = steps_of(p.wait_time, sc.dt);
+    const std::int64_t backup_steps = steps_of(p.backup_length / p.backup_speed, sc.dt);
     // Starts the round robin's current rung in the lanes of `m` and moves the round robin on
     // (Nav2's RoundRobin goes on from the next behaviour whether this one succeeds or fails).
     auto start_rung = [&](Int m) {
@@ -281,7 +281,7 @@ template <int W>
     st.base_y = O::select(moved, y0, st.base_y);
     st.base_step = O::select(moved, k, st.base_step);
     const Int stalled =
-        watching & ~moved & O::mask(k - st.base_step >= strategy_steps(p.time, sc.dt));
+        watching & ~moved & O::mask(k - st.base_step >= steps_of(p.time, sc.dt));
     if (O::any(stalled)) {
       // One draw from the lane's stream: the turn, uniform in [−π, π), made at turn_rate in
       // whole steps (at least one).
@@ -306,7 +306,7 @@ template <int W>
       const Int turned = turning & O::mask(st.action_left == 0);
       st.action = O::select(turned, O::splat_int(2), st.action);
       st.action_left =
-          O::select(turned, O::splat_int(strategy_steps(p.drive_time, sc.dt)), st.action_left);
+          O::select(turned, O::splat_int(steps_of(p.drive_time, sc.dt)), st.action_left);
       const Int driven = driving & O::mask(st.action_left == 0);
       st.action = O::select(driven, O::splat_int(0), st.action);
       st.base_step = O::select(driven, O::splat_int(-1), st.base_step);
@@ -319,7 +319,7 @@ template <int W>
     st.quiet_since = O::select(fed, k + 1, st.quiet_since);
     st.next_turn = O::select(fed, O::splat_int(-1), st.next_turn);
     const Int starts = walk & ~fed & O::mask(st.next_turn < 0) &
-                       O::mask(k - st.quiet_since >= strategy_steps(p.time, sc.dt));
+                       O::mask(k - st.quiet_since >= steps_of(p.time, sc.dt));
     st.next_turn = O::select(starts, k, st.next_turn);
     const Int turning = walk & ~fed & O::mask(st.next_turn == k);
     if (O::any(turning)) {
