@@ -14,6 +14,17 @@
 namespace unstuck::render {
 namespace {
 
+// Trial 0 of stasis+cyclic (experiment seed 1) run for `steps` steps and recorded for its
+// replay; `end` is its last state.
+ReplayTrial recorded(const ForagerModel& model, long long steps, ForagerState& end) {
+  const Condition c = *parse_condition("stasis+cyclic");
+  end = make_trial_state(model, 1, c, 0, Starts::independent);
+  ReplayRecorder rec(model, c, end);
+  FailureClassifier classifier(model.scenario().classify);
+  advance_trial(model, c, end, steps, classifier, rec);
+  return rec.take();
+}
+
 // n samples from step 0, the body moving along x, 3 patches left, the gate shut.
 ReplayTrial straight_trial(long long n) {
   ReplayTrial t;
@@ -102,12 +113,8 @@ TEST(ThinSamples, WindowsNarrowWhenTheyAloneExceedTheBudget) {
 TEST(ReplayHtml, SelfContainedAndItsDataReadsBackBitForBit) {
   const Scenario sc = paper_scenario();
   const ForagerModel model(sc);
-  const Condition c = *parse_condition("stasis+cyclic");
-  ForagerState state = make_trial_state(model, 1, c, 0, Starts::independent);
-  ReplayRecorder rec(model, c, state);
-  FailureClassifier classifier(sc.classify);
-  advance_trial(model, c, state, 3000, classifier, rec);
-  ReplayTrial t = rec.take();
+  ForagerState state;
+  ReplayTrial t = recorded(model, 3000, state);
   t.title = "a </script> title & more";
   find_marks(t, sc.detectors.gate.w_max);
   ASSERT_EQ(t.samples.size(), 3001u);
@@ -153,12 +160,8 @@ TEST(ReplayHtml, DecoysAreMarkedAndRegrowthIsRecordedInHundredths) {
   sc.food.regrow_rate = 0.05;
   sc.arena.patches.push_back({{60.0, 45.0}, 2.0, true});
   const ForagerModel model(sc);
-  const Condition c = *parse_condition("stasis+cyclic");
-  ForagerState state = make_trial_state(model, 1, c, 0, Starts::independent);
-  ReplayRecorder rec(model, c, state);
-  FailureClassifier classifier(sc.classify);
-  advance_trial(model, c, state, 20000, classifier, rec);
-  const ReplayTrial t = rec.take();
+  ForagerState state;
+  const ReplayTrial t = recorded(model, 20000, state);
   ASSERT_GT(t.bites.size(), 10u);
   long long growths = 0;
   std::vector<double> last(sc.arena.patches.size()), last_radius(sc.arena.patches.size());
