@@ -471,8 +471,13 @@ const char* replay_player_script() {
     speed: function () { return speed; },
     setSpeed: function (v) { speed = v; speedSel.value = String(v); },
     state: function (k) { return stateAt(trials[k || 0], step); },
-    drawn: function (k) { return trials[k || 0].drawn; },
-    cursorX: function (k) { return Number(trials[k || 0].timeline.getAttribute('data-cursor-x')); },
+    // A seek draws on the next animation frame; these two draw a pending step first, so they
+    // always describe the step that step() returns, however late the frame.
+    drawn: function (k) { if (dirty) render(); return trials[k || 0].drawn; },
+    cursorX: function (k) {
+      if (dirty) render();
+      return Number(trials[k || 0].timeline.getAttribute('data-cursor-x'));
+    },
     stepToX: function (k, s) { return stepToX(trials[k || 0], s); },
     keptSteps: function (k) { return Array.prototype.slice.call(trials[k || 0].steps); },
     patches: function (k) { return patchesAt(trials[k || 0], step); },

@@ -250,6 +250,33 @@ def test_timeline_click_and_drag_seek(chromium, pages):
     page.close()
 
 
+def test_drawn_and_cursor_describe_a_seek_before_its_frame(chromium, pages):
+    """A click on the timeline seeks at once but draws on the next animation frame. Dispatched
+    and read in one script, so no frame can come between, drawn() and cursorX() still describe
+    the step that step() returns (a slow frame once left them one seek behind)."""
+    rows = read_trace(pages["trial_csv"])
+    page = open_page(chromium, pages["trial"])
+    for frac in [0.3, 0.8]:
+        got = page.evaluate(
+            """(frac) => {
+          const v = window.unstuckViewer, c = document.getElementById('timeline-0');
+          const r = c.getBoundingClientRect(), x0 = v.stepToX(0, v.firstStep);
+          const x = r.left + x0 + frac * (v.stepToX(0, v.lastStep) - x0);
+          const o = { bubbles: true, clientX: x, clientY: r.top + 60, pointerId: 1 };
+          c.dispatchEvent(new PointerEvent('pointerdown', o));
+          c.dispatchEvent(new PointerEvent('pointerup', o));
+          return { step: v.step(), drawn: v.drawn(0), cursor: v.cursorX(0),
+                   at: v.stepToX(0, v.step()), dataStep: document.getElementById('viewer')
+                     .getAttribute('data-step') };
+        }""", frac)
+        row = rows[got["step"]]
+        assert abs(got["step"] - frac * (len(rows) - 1)) < 40
+        assert got["drawn"]["x"] == row["x"] and got["drawn"]["y"] == row["y"]
+        assert got["cursor"] == pytest.approx(got["at"], abs=0.01)
+        assert got["dataStep"] == str(got["step"])
+    page.close()
+
+
 def test_thinned_page_exact_at_kept_steps_and_close_between(chromium, pages, artifacts):
     rows = read_trace(pages["thinned_csv"])
     page = open_page(chromium, pages["thinned"])
