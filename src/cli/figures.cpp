@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -159,15 +160,14 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
   // re-run the recorded trials (and prepare their paths) ahead of it, and encode the PNGs
   // behind it; files are written in the figures' order as their PNGs are ready. A replay page
   // is text alone, made on any thread.
-  const std::vector<render::FigureTrial> trials = render::experiment_figure_trials(result);
-  // Their replays (docs/viewer.md), each linked from its figure, come from the same re-runs
-  // and are written in order after the figures.
+  // The drawn trials' replays (docs/viewer.md), each linked from its figure, come from the
+  // same re-runs and are written in order after the figures.
   const std::string replay_flags = " --scenario scenario.toml";
   const std::vector<ExperimentReplay> replays = experiment_replays(result, replay_flags);
   std::vector<std::optional<std::string>> replay_pages(replays.size());
   // --threads 1: no workers, all on this thread; more workers than tasks would only wait.
   const unsigned tasks =
-      static_cast<unsigned>(trials.size() + 2 * result.conditions.size() + 2);
+      static_cast<unsigned>(replays.size() + 2 * result.conditions.size() + 2);
   const unsigned asked = threads > 0 ? static_cast<unsigned>(threads)
                                      : std::max(1u, std::thread::hardware_concurrency());
   const unsigned workers = asked <= 1 ? 0u : std::min(asked, tasks);
@@ -223,8 +223,8 @@ void write_figures_and_report(const ForagerModel& model, const ExperimentResult&
         const ExperimentReplay& r = replays[i];
         const std::filesystem::path page = out / r.page;
         std::filesystem::create_directories(page.parent_path());
-        if (!replay_pages[i])  // a trial no figure drew
-          replay_pages[i] = record_figure_and_replay(model, result, r, replay_flags).replay;
+        // for_each_experiment_figure asks for every trial, once, in order (figure_set.hpp).
+        if (!replay_pages[i]) throw std::logic_error("figure trial " + r.id + " was never drawn");
         write_file_atomically(page, *replay_pages[i]);
         for (render::ReportFigure& f : report.figures) {
           if (f.id != r.id) continue;

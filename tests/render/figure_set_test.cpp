@@ -90,6 +90,50 @@ TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
   }
 }
 
+// The CLI makes each drawn trial's replay page from the run its figure asks for
+// (src/cli/figures.cpp), so every figure trial must be asked for, once and in order, with a
+// failed trial among them.
+TEST(ExperimentFigures, AskForEveryFigureTrialOnceInOrder) {
+  const ForagerModel model(testing::tiny_scenario());
+  ExperimentConfig cfg;
+  cfg.trials = 3;
+  cfg.seed = 11;
+  cfg.max_steps = 4000;
+  cfg.threads = 1;
+  ExperimentResult result = run_experiment(model, cfg);
+  // One condition with a failure beside trials that found all food: a failure figure too.
+  ConditionResult& c = result.conditions.front();
+  for (TrialResult& t : c.runs) {
+    if (t.found_all) continue;
+    t.found_all = true;
+    t.failure = Failure::none;
+    ++c.found_all;
+  }
+  c.runs.back().found_all = false;
+  c.runs.back().failure = Failure::cycle;
+  --c.found_all;
+  const std::vector<FigureTrial> trials = experiment_figure_trials(result);
+  ASSERT_GT(trials.size(), result.conditions.size());
+  std::vector<std::size_t> asked;
+  int paths = 0;
+  for_each_experiment_figure(
+      model, result, [&](const FigureSpec& f) { paths += f.id.starts_with("path-"); },
+      [&](std::size_t i) {
+        asked.push_back(i);
+        const FigureTrial& t = trials.at(i);
+        return prepare_figure_trial(
+            model, t,
+            testing::record_trial(
+                model, t.condition,
+                make_trial_state(model, t.experiment_seed, t.condition, t.trial, t.starts),
+                cfg.max_steps));
+      });
+  std::vector<std::size_t> expected(trials.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) expected[i] = i;
+  EXPECT_EQ(asked, expected);
+  EXPECT_EQ(paths, static_cast<int>(trials.size()));  // one path figure per trial asked for
+}
+
 TEST(ExperimentFigures, PathCaptionNamesTheTypicalTrialAndItsSeed) {
   const ForagerModel model(testing::tiny_scenario());
   ExperimentConfig cfg;
