@@ -78,7 +78,7 @@ const char* live_player_script() {
     if (edits.patches) {
       out.push('arena.patches=[' + edits.patches.map(function (p) {
         return '{x = ' + num(p[0]) + ', y = ' + num(p[1]) + ', size = ' + p[2] +
-               (p[3] === 1 ? ', decoy = true' : '') + '}';
+               (p[4] === 1 ? ', decoy = true' : '') + '}';
       }).join(', ') + ']');
     }
     return out;
@@ -348,7 +348,7 @@ const char* live_player_script() {
       // An eaten-up patch: dashed, at its first radius (the scenario's size).
       var c = px(p.x, p.y), first = S.patches[i] ? S.patches[i][2] : 1;
       var r = p.eaten ? S.radius_per_sqrt_size * Math.sqrt(first) : p.radius;
-      var decoy = S.patches[i] && S.patches[i][3] === 1;  // scent without food: a ring
+      var decoy = S.patches[i] && S.patches[i][4] === 1;  // scent without food: a ring
       g.beginPath(); g.arc(c[0], c[1], Math.max(1, r * view.scale), 0, 2 * Math.PI);
       if (decoy) { g.strokeStyle = D.colours.patch; g.lineWidth = 3; g.stroke(); }
       else if (p.eaten) { g.setLineDash([3, 3]); g.strokeStyle = D.colours.patch; g.lineWidth = 1; g.stroke(); g.setLineDash([]); }

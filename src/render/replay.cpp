@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "arena_figure.hpp"
+#include "json_text.hpp"
 #include "number_text.hpp"
 #include "path_record.hpp"
 #include "replay_player.hpp"
@@ -247,36 +248,6 @@ Thinning thin_samples(const ReplayTrial& trial, std::size_t budget, long long wi
 
 namespace {
 
-// JSON text of a string (quotes, backslashes, control characters escaped; "</" as "<\/" so
-// that it cannot close the script element it sits in).
-std::string json_string(std::string_view text) {
-  std::string out = "\"";
-  char prev = 0;
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '/' && prev == '<') {
-      out += "\\/";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-    prev = c;
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 template <class T>
 void append_le(std::string& bytes, T v) {
   unsigned char raw[sizeof(T)];
@@ -308,29 +279,7 @@ std::string rgb_css(Rgb c) {
 }
 
 std::string scenario_json(const Scenario& sc) {
-  std::string o = "{";
-  o += "\"width\":" + json_number(sc.arena.width) + ",\"height\":" + json_number(sc.arena.height);
-  o += ",\"dt\":" + json_number(sc.dt);
-  o += ",\"w_max\":" + json_number(sc.detectors.gate.w_max);
-  o += ",\"body_radius\":" + json_number(sc.body.radius);
-  o += ",\"sensor_angle\":" + json_number(sc.body.sensor_angle);
-  o += ",\"barriers\":[";
-  for (std::size_t i = 0; i < sc.arena.barriers.size(); ++i) {
-    const Segment& b = sc.arena.barriers[i];
-    o += (i ? "," : "") + std::string("[") + json_number(b.a.x) + "," + json_number(b.a.y) + "," +
-         json_number(b.b.x) + "," + json_number(b.b.y) + "]";
-  }
-  o += "],\"patches\":[";
-  for (std::size_t i = 0; i < sc.arena.patches.size(); ++i) {
-    const PatchDef& p = sc.arena.patches[i];
-    o += (i ? "," : "") + std::string("[") + json_number(p.center.x) + "," +
-         json_number(p.center.y) + "," + json_number(p.size) + "," +
-         json_number(sc.food.radius_per_sqrt_size * std::sqrt(p.size)) +
-         (p.decoy ? ",1]" : "]");  // a decoy: a fifth element, 1
-  }
-  const Rect& r = sc.arena.start_region;
-  o += "],\"start_region\":[" + json_number(r.x0) + "," + json_number(r.y0) + "," +
-       json_number(r.x1) + "," + json_number(r.y1) + "]";
+  std::string o = "{" + scenario_drawing_json(sc);
   o += ",\"colours\":{\"chemotaxis\":" + json_string(rgb_css(kChemotaxisColour)) +
        ",\"weak\":" + json_string(rgb_css(kWeakInjectionColour)) +
        ",\"strong\":" + json_string(rgb_css(kStrongInjectionColour)) +

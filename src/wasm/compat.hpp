@@ -22,8 +22,9 @@ constexpr To bit_cast(const From& from) noexcept {
 #if defined(_LIBCPP_VERSION) && _LIBCPP_VERSION < 16000
 namespace std {
 // That libc++ has no floating-point to_chars (a double converts to the deleted bool overload).
-// The core writes doubles only into error messages: "%.17g", which reads back as the same double
-// (not always the shortest such text, as the native build's is).
+// The module writes doubles only into error messages and the scenario's JSON (json_text.hpp):
+// "%.17g", which reads back as the same double (not always the shortest such text, as the
+// native build's is).
 inline to_chars_result to_chars(char* first, char* last, double value) {
   char text[32];
   const int n = std::snprintf(text, sizeof text, "%.17g", value);

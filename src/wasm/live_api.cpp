@@ -25,8 +25,9 @@
 //   const double* unstuck_live_patches()  (and int unstuck_live_patch_count())
 //       The trial's patches now: x, y, size, radius, eaten (0/1) each.
 //   const char* unstuck_live_scenario()
-//       The model's scenario as JSON for drawing: arena, barriers, patches, start region, body,
-//       dt, w_max, the constants the page edits; and its TOML (`unstuck scenario --write`'s).
+//       The model's scenario as JSON: what draws its arena, as the replay pages have it
+//       (scenario_drawing_json, json_text.hpp), the constants the page edits, and its TOML
+//       (`unstuck scenario --write`'s).
 //   const char* unstuck_live_conditions()
 //       The condition table as JSON: name, label, colour, whether its level is r.
 //   const char* unstuck_live_error()
@@ -43,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "json_text.hpp"
 #include "scenario_toml.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
@@ -77,30 +79,6 @@ struct Live {
 Live& live() {
   static Live l;
   return l;
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string json_string(std::string_view s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
 }
 
 bool recurrence_level(Condition c) {
@@ -251,34 +229,14 @@ EMSCRIPTEN_KEEPALIVE const char* unstuck_live_scenario() {
   Live& l = live();
   if (!l.scenario) return "null";
   const Scenario& sc = *l.scenario;
-  std::string o = "{\"width\":" + json_number(sc.arena.width) +
-                  ",\"height\":" + json_number(sc.arena.height) + ",\"dt\":" + json_number(sc.dt);
-  o += ",\"w_max\":" + json_number(sc.detectors.gate.w_max);
+  std::string o = "{" + scenario_drawing_json(sc);
   o += ",\"tau_sigma\":" + json_number(sc.detectors.gate.tau_sigma);
   o += ",\"injection_amplitude\":" + json_number(sc.conditions.injection_amplitude);
   o += ",\"strategy_time\":{\"progress-recovery\":" +
        json_number(sc.strategies.progress_recovery.time) +
        ",\"reward-timeout\":" + json_number(sc.strategies.reward_timeout.time) +
        ",\"levy\":" + json_number(sc.strategies.levy.time) + "}";
-  o += ",\"body_radius\":" + json_number(sc.body.radius);
-  o += ",\"sensor_angle\":" + json_number(sc.body.sensor_angle);
   o += ",\"radius_per_sqrt_size\":" + json_number(sc.food.radius_per_sqrt_size);
-  o += ",\"barriers\":[";
-  for (std::size_t i = 0; i < sc.arena.barriers.size(); ++i) {
-    const Segment& b = sc.arena.barriers[i];
-    o += (i ? "," : "") + std::string("[") + json_number(b.a.x) + "," + json_number(b.a.y) + "," +
-         json_number(b.b.x) + "," + json_number(b.b.y) + "]";
-  }
-  o += "],\"patches\":[";
-  for (std::size_t i = 0; i < sc.arena.patches.size(); ++i) {
-    const PatchDef& p = sc.arena.patches[i];
-    o += (i ? "," : "") + std::string("[") + json_number(p.center.x) + "," +
-         json_number(p.center.y) + "," + json_number(p.size) +
-         (p.decoy ? ",1]" : "]");  // a decoy: a fourth element, 1
-  }
-  const Rect& r = sc.arena.start_region;
-  o += "],\"start_region\":[" + json_number(r.x0) + "," + json_number(r.y0) + "," +
-       json_number(r.x1) + "," + json_number(r.y1) + "]";
   o += ",\"toml\":" + json_string(scenario_to_toml(sc)) + "}";
   l.text = std::move(o);
   return l.text.c_str();
