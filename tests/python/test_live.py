@@ -18,6 +18,7 @@ fail); the CLI's refusals are tested either way.
 
 from __future__ import annotations
 
+import math
 import os
 import pathlib
 import shlex
@@ -180,6 +181,57 @@ def test_scenario_file_and_settings_give_unstuck_runs_bits(chromium, live_page, 
     assert "--scenario" in words and "body.k_v=9.1" in words
     assert page.errors == [] and page.requests == []
     page.close()
+
+
+def test_decoys_stay_decoys_through_an_edit(chromium, unstuck_bin, tmp_path):
+    """A decoys-family arena: the page's scenario marks the decoys its file declares, with each
+    patch's radius; taking a patch away writes the whole list back with the decoys still
+    decoys, and the edited trial ends as `unstuck run` with the page's command."""
+    arena = tmp_path / "decoys.toml"
+    r = cli(unstuck_bin, "arena", "--family", "decoys", "--seed", "2", "--write", arena)
+    assert r.returncode == 0, r.stderr
+    declared = arena.read_text().count("decoy = true")
+    assert declared > 0
+    out = tmp_path / "decoys.html"
+    r = cli(unstuck_bin, "view", "--live", "--condition", "stasis+cyclic", "--scenario", arena,
+            "--out", out)
+    assert r.returncode == 0, r.stderr
+    page = open_page(chromium, out)
+    scenario = live(page, "scenario()")
+    patches = scenario["patches"]
+    assert sum(len(q) == 5 and q[4] == 1 for q in patches) == declared
+    for q in patches:
+        assert q[3] == pytest.approx(scenario["radius_per_sqrt_size"] * math.sqrt(q[2]))
+
+    # Shift-click the centre of the food patch farthest from any barrier: it is taken away.
+    def clearance(q):
+        return min(segment_distance(q[:2], b) for b in scenario["barriers"])
+    food = max((q for q in patches if len(q) == 4), key=clearance)
+    restarts = live(page, "restarts()")
+    page.keyboard.down("Shift")
+    page.mouse.click(*arena_point(page, food[0], food[1]))
+    page.keyboard.up("Shift")
+    page.wait_for_function(f"window.unstuckLive.restarts() === {restarts + 1}")
+    after = live(page, "scenario()")["patches"]
+    assert len(after) == len(patches) - 1 and food not in after
+    assert sum(len(q) == 5 and q[4] == 1 for q in after) == declared
+    setting = next(s for s in live(page, "settings()") if s.startswith("arena.patches="))
+    assert setting.count("decoy = true") == declared
+
+    steps = 20000
+    live(page, f"configure({{maxSteps: {steps}}})")
+    live(page, f"run({steps}, 4099)")
+    words = shlex.split(live(page, "command()"))
+    assert words[:2] == ["unstuck", "run"]
+    same_state(live(page, "stateText()"), last_trace_row(unstuck_bin, words[2:]))
+    assert page.errors == [] and page.requests == []
+    page.close()
+
+
+def segment_distance(p, b):
+    dx, dy = b[2] - b[0], b[3] - b[1]
+    t = max(0.0, min(1.0, ((p[0] - b[0]) * dx + (p[1] - b[1]) * dy) / (dx * dx + dy * dy)))
+    return math.hypot(p[0] - b[0] - t * dx, p[1] - b[1] - t * dy)
 
 
 def canvas_box(page, selector):
