@@ -85,17 +85,17 @@ void adopt_benchmark_journal(BenchmarkOptions& o, std::optional<RunLock>& lock) 
     }
   };
   auto number = [](const auto& v) { return std::to_string(v); };
-  adopt("--seed", o.seed, j.seed, number);
-  adopt("--families", o.families, j.families, joined);
-  adopt("--arenas", o.arenas, j.arenas, number);
-  adopt("--trials", o.trials, j.trials, number);
-  adopt("--max-steps", o.max_steps, j.max_steps, number);
-  adopt("--conditions", o.conditions, j.conditions, joined);
-  adopt("--starts", o.starts, j.starts, [](const std::string& v) { return v; });
-  adopt("--settings", o.settings_file, j.settings_file, [](const std::string& v) {
+  adopt("--seed", o.settings.seed, j.seed, number);
+  adopt("--families", o.settings.families, j.families, joined);
+  adopt("--arenas", o.settings.arenas, j.arenas, number);
+  adopt("--trials", o.settings.trials, j.trials, number);
+  adopt("--max-steps", o.settings.max_steps, j.max_steps, number);
+  adopt("--conditions", o.settings.conditions, j.conditions, joined);
+  adopt("--starts", o.settings.starts, j.starts, [](const std::string& v) { return v; });
+  adopt("--settings", o.settings.settings_file, j.settings_file, [](const std::string& v) {
     return v.empty() ? std::string("no --settings") : "--settings " + v;
   });
-  adopt("--set", o.settings, j.settings, [](const std::vector<std::string>& v) {
+  adopt("--set", o.settings.settings, j.settings, [](const std::vector<std::string>& v) {
     return v.empty() ? std::string("no --set") : "--set " + joined(v);
   });
   o.out = o.resume;
@@ -401,24 +401,14 @@ int benchmark(const BenchmarkOptions& options) {
   if (!opt.resume.empty()) adopt_benchmark_journal(opt, lock);
 
   // Everything is checked, and every arena drawn, before anything is written.
-  BenchmarkSettings settings;
-  settings.families = opt.families;
-  settings.arenas = opt.arenas;
-  settings.trials = opt.trials;
-  settings.max_steps = opt.max_steps;
-  settings.seed = opt.seed;
-  settings.conditions = opt.conditions;
-  settings.settings = opt.settings;
-  settings.lanes = opt.lanes;
-  settings.starts = opt.starts;
-  settings.settings_file = opt.settings_file;
+  BenchmarkSettings settings = opt.settings;
   const PreparedBenchmark prepared = prepare_benchmark(settings, "--");
   // A resumed benchmark runs each condition with the settings its journal recorded: a settings
   // file changed since then is refused.
   if (!opt.resume.empty()) {
     const std::filesystem::path header = std::filesystem::path(opt.resume) / kJournalDir / kHeaderName;
     if (journal_condition_settings(header) != named_condition_settings(prepared))
-      throw InvalidInput("--settings: " + opt.settings_file +
+      throw InvalidInput("--settings: " + settings.settings_file +
                          " gives the conditions other settings than the journal " +
                          header.string() +
                          " recorded (a journal is only resumed by the same benchmark)");
@@ -465,7 +455,7 @@ int benchmark(const BenchmarkOptions& options) {
   const long long per_arena =
       static_cast<long long>(config.conditions.size()) * static_cast<long long>(config.trials);
   const long long total = per_arena * static_cast<long long>(arenas.size());
-  std::cout << "unstuck benchmark: " << arenas.size() << " arenas (" << joined(opt.families)
+  std::cout << "unstuck benchmark: " << arenas.size() << " arenas (" << joined(settings.families)
             << "), " << config.conditions.size() << " conditions x " << config.trials
             << " trials, seed " << config.seed << ", step limit " << config.max_steps << "\n";
   if (before > 0)
@@ -525,7 +515,7 @@ int benchmark(const BenchmarkOptions& options) {
   }
 
   BenchmarkOutcome b = benchmark_outcome(prepared.run_arenas(), results, config,
-                                         prepared.families, opt.arenas, wall);
+                                         prepared.families, settings.arenas, wall);
   b.condition_settings = prepared.condition_settings;
   print_summary(std::cout, b);
   std::optional<nlohmann::ordered_json> failures;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmark_setup.hpp"
 #include "experiment_options.hpp"
 #include "unstuck/conditions.hpp"
 
@@ -91,19 +92,10 @@ struct EvaluateOptions {
 /// prints the table at the default thresholds.
 int evaluate(const EvaluateOptions& options);
 struct BenchmarkOptions {
-  std::vector<std::string> families = {"paper", "box-canyon", "maze", "clutter", "rooms"};
-  int arenas = 20;  ///< per family (the paper family, whose seed is ignored, gives one)
-  int trials = 100;
-  long long max_steps = 1'000'000;
-  std::uint64_t seed = 1;
-  std::vector<std::string> conditions;  ///< empty: every condition of the table
+  /// --families, --arenas, --trials, --max-steps, --seed, --conditions, --lanes, --set,
+  /// --settings and --starts, as unstuck.benchmark()'s keywords give them too.
+  BenchmarkSettings settings;
   int threads = 0;
-  int lanes = 0;
-  /// --set KEY=VALUE on the paper scenario, the arenas' base; --set CONDITION:KEY=VALUE on that
-  /// condition's trials, on top of each arena's file.
-  std::vector<std::string> settings;
-  std::string settings_file;      ///< --settings FILE: a tuned-settings file (per condition)
-  std::string starts = "shared";  ///< --starts: paired (shared) or independent
   bool failures = false;  ///< --failures: why trials failed, from their traces (failures.json)
   std::string out = "benchmark";
   std::string resume;  ///< --resume DIR: finish the benchmark journaled there

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "figures.hpp"
 #include "flag_checks.hpp"
+#include "unstuck/arena_families.hpp"
 #include "unstuck/conditions.hpp"
 #include "unstuck/error.hpp"
 #include "view.hpp"
@@ -71,6 +72,19 @@ std::vector<std::string> condition_list(const std::string& text,
 // An empty string is a value, not "not given": `--scenario ''` is no file name, `--dt ''` no
 // number. Every option that takes a value is refused empty (--conditions and --families say
 // more about their lists themselves).
+// Names joined with ", ": every arena family's, or a list's.
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+std::string family_names() {
+  std::vector<std::string> names;
+  for (const unstuck::ArenaFamily f : unstuck::kAllArenaFamilies)
+    names.emplace_back(unstuck::arena_family_name(f));
+  return listed(names);
+}
+
 void refuse_empty_values(const CLI::App& command) {
   for (const CLI::Option* option : command.get_options()) {
     if (option->count() == 0 || option->get_expected_max() == 0) continue;  // absent, or a flag
@@ -256,9 +270,8 @@ int main(int argc, char** argv) {
       ->check(whole_range(1, 100000))
       ->capture_default_str();
   evaluate_cmd->add_option("--families", eval_families,
-                           "Comma-separated arena families: paper, box-canyon, maze, clutter, "
-                           "rooms, sparse, regrowth, decoys (default: paper to rooms; paper is the "
-                           "--scenario's own arena)");
+                           "Comma-separated arena families: " + family_names() +
+                               " (default: paper to rooms; paper is the --scenario's own arena)");
   evaluate_cmd->add_option("--seed", eval.settings.seed, "Seed")
       ->check(seed_validator())
       ->capture_default_str();
@@ -290,22 +303,22 @@ int main(int argc, char** argv) {
   auto* benchmark_cmd = app.add_subcommand(
       "benchmark", "Run every condition on arenas drawn from families (docs/benchmark.md)");
   benchmark_cmd->add_option("--families", bench_families,
-                            "Comma-separated arena families: paper, box-canyon, maze, clutter, "
-                            "rooms, sparse, regrowth, decoys (default: paper, box-canyon, maze, "
-                            "clutter, rooms)");
+                            "Comma-separated arena families: " + family_names() +
+                                " (default: " + listed(unstuck::BenchmarkSettings{}.families) +
+                                ")");
   benchmark_cmd
-      ->add_option("--arenas", bench.arenas,
+      ->add_option("--arenas", bench.settings.arenas,
                    "Arenas per family, seeds drawn from --seed (the paper family has one)")
       ->check(whole_range(1, 100000))
       ->capture_default_str();
-  benchmark_cmd->add_option("--trials", bench.trials, "Trials per arena and condition")
+  benchmark_cmd->add_option("--trials", bench.settings.trials, "Trials per arena and condition")
       ->check(whole_range(1, unstuck::limits::kMaxTrials))
       ->capture_default_str();
-  benchmark_cmd->add_option("--max-steps", bench.max_steps, "Step limit per trial")
+  benchmark_cmd->add_option("--max-steps", bench.settings.max_steps, "Step limit per trial")
       ->check(whole_range(1, unstuck::limits::kMaxSteps))
       ->capture_default_str();
   benchmark_cmd
-      ->add_option("--seed", bench.seed,
+      ->add_option("--seed", bench.settings.seed,
                    "Benchmark seed: the arenas' seeds and every trial's (as reproduce --seed)")
       ->check(seed_validator())
       ->capture_default_str();
@@ -314,19 +327,19 @@ int main(int argc, char** argv) {
   benchmark_cmd->add_option("--threads", bench.threads, "Worker threads (0 = all cores)")
       ->check(whole_range(0, unstuck::limits::kMaxThreads));
   benchmark_cmd
-      ->add_option("--lanes", bench.lanes,
+      ->add_option("--lanes", bench.settings.lanes,
                    "Trials each thread steps at once in SIMD lanes, as for reproduce")
       ->check(CLI::IsMember({0, 1, 4, 8}))
       ->capture_default_str();
-  add_set_option(benchmark_cmd, bench.settings,
+  add_set_option(benchmark_cmd, bench.settings.settings,
                  "the built-in scenario, before the arenas are drawn from it; "
                  "CONDITION:KEY=VALUE: that condition's trials alone, on each arena's file");
   benchmark_cmd->add_option(
-      "--settings", bench.settings_file,
+      "--settings", bench.settings.settings_file,
       "A tuned-settings file (JSON, as python -m unstuck.tune writes): each condition's own "
       "settings, applied before --set CONDITION:KEY=VALUE");
   benchmark_cmd
-      ->add_option("--starts", bench.starts,
+      ->add_option("--starts", bench.settings.starts,
                    "shared (paired: trial k of every condition in an arena starts from the same "
                    "pose) or independent, as for reproduce")
       ->check(CLI::IsMember({"shared", "independent"}))
@@ -451,8 +464,8 @@ int main(int argc, char** argv) {
     }
     if (*benchmark_cmd) {
       if (benchmark_cmd->count("--families") > 0) {
-        bench.families = split_commas(bench_families);
-        for (const std::string& f : bench.families) {
+        bench.settings.families = split_commas(bench_families);
+        for (const std::string& f : bench.settings.families) {
           if (f.empty())
             throw unstuck::InvalidInput(
                 "--families: expected a comma-separated list of arena families, got '" +
@@ -460,7 +473,7 @@ int main(int argc, char** argv) {
         }
       }
       if (benchmark_cmd->count("--conditions") > 0)
-        bench.conditions = condition_list(bench_conditions);
+        bench.settings.conditions = condition_list(bench_conditions);
       for (int i = 0; i < argc; ++i) bench.command_line += (i ? " " : "") + std::string(argv[i]);
       for (const char* flag : {"--seed", "--families", "--arenas", "--trials", "--max-steps",
                                "--conditions", "--out", "--set", "--starts", "--settings"}) {
