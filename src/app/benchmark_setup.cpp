@@ -233,11 +233,12 @@ PreparedBenchmark prepare_benchmark(const BenchmarkSettings& s, const std::strin
       for (std::size_t i : entries[c])
         sc = apply_settings(sc, std::vector<std::string>{own[i].second}, own_label[i]);
       a.condition_models[c] = std::make_shared<const ForagerModel>(sc);
-      check_conditions(*a.condition_models[c],
-                       std::span<const Condition>(&b.config.conditions[c], 1));
     }
   }
-  for (const PreparedArena& a : b.arenas) check_conditions(*a.model, b.config.conditions);
+  // Each condition on the model it runs on.
+  for (const PreparedArena& a : b.arenas)
+    for (std::size_t c = 0; c < b.config.conditions.size(); ++c)
+      check_conditions(a.model_of(c), std::span<const Condition>(&b.config.conditions[c], 1));
   return b;
 }
 
