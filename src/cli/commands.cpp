@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <csignal>
@@ -511,12 +513,11 @@ int conditions(const ConditionsOptions& opt) {
     std::cout << conditions_to_json().dump(2) << "\n";
     return 0;
   }
-  char line[256];
-  // The paper's columns: found all of trials, mean and sd of the steps.
-  std::snprintf(line, sizeof line, "%-17s %-17s %-17s %-6s %-5s %6s %8s | %7s %7s %7s\n",
-                "condition", "strategy", "gate", "inject", "noise", "stream", "timeline", "paper",
-                "mean", "sd");
-  std::cout << line;
+  // One row of text cells per condition, under the header; the text columns are as wide as
+  // their widest cell, the paper's columns (found all of trials, mean and sd of the steps)
+  // right-aligned.
+  std::vector<std::vector<std::string>> rows = {{"condition", "strategy", "gate", "inject", "noise",
+                                                 "stream", "timeline", "paper", "mean", "sd"}};
   for (const ConditionDef& d : condition_table()) {
     const std::string gate = d.gate_fixed                             ? "fixed"
                              : d.gate_stasis && d.gate_cyclic         ? "stasis+cyclic"
@@ -526,13 +527,28 @@ int conditions(const ConditionsOptions& opt) {
                                                                       : "shut";
     const std::string found =
         d.paper ? std::to_string(d.paper->found_all) + "/" + std::to_string(d.paper->trials) : "-";
-    std::snprintf(line, sizeof line, "%-17s %-17s %-17s %-6s %-5s %6llu %8s | %7s %7s %7s\n",
-                  std::string(d.name).c_str(), std::string(strategy_name(d.strategy)).c_str(),
-                  gate.c_str(), d.inject ? "yes" : "no", d.motor_noise ? "yes" : "no",
-                  static_cast<unsigned long long>(d.stream), d.timeline ? "yes" : "no",
-                  found.c_str(), thousands(d.paper ? d.paper->mean : std::nullopt).c_str(),
-                  thousands(d.paper ? d.paper->sd : std::nullopt).c_str());
-    std::cout << line;
+    rows.push_back({std::string(d.name), std::string(strategy_name(d.strategy)), gate,
+                    d.inject ? "yes" : "no", d.motor_noise ? "yes" : "no",
+                    std::to_string(d.stream), d.timeline ? "yes" : "no", found,
+                    thousands(d.paper ? d.paper->mean : std::nullopt),
+                    thousands(d.paper ? d.paper->sd : std::nullopt)});
+  }
+  // Left-aligned: the three names and the two yes/no columns; the rest right-aligned.
+  constexpr std::array<int, 10> kMinWidth = {0, 0, 0, 6, 5, 6, 8, 7, 7, 7};
+  constexpr std::array<bool, 10> kLeft = {true, true, true, true, true,
+                                          false, false, false, false, false};
+  std::array<std::size_t, 10> width{};
+  for (std::size_t k = 0; k < width.size(); ++k) {
+    width[k] = static_cast<std::size_t>(kMinWidth[k]);
+    for (const auto& r : rows) width[k] = std::max(width[k], r[k].size());
+  }
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      const std::string pad(width[k] - r[k].size(), ' ');
+      line += (k == 0 ? "" : k == 7 ? " | " : " ") + (kLeft[k] ? r[k] + pad : pad + r[k]);
+    }
+    std::cout << line << "\n";
   }
   std::cout << "\ngate: what sets the weight of the injection synapses: fixed "
                "(conditions.random_weight),\ngate_weight() of the stasis level (and the cyclic "

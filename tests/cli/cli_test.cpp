@@ -242,6 +242,22 @@ TEST_F(Cli, ConditionsPrintsTheTable) {
     EXPECT_NE(t.out.find("\n" + std::string(d.name) + " "), std::string::npos) << d.name;
     names += (names.empty() ? "" : ",") + std::string(d.name);
   }
+  // Its columns line up, however long the longest name: every row (the header's too) has the
+  // paper's columns' bar at the same place and the same length.
+  std::istringstream lines(t.out);
+  std::string header;
+  std::getline(lines, header);
+  const std::size_t bar = header.find(" | ");
+  ASSERT_NE(bar, std::string::npos) << header;
+  for (std::size_t i = 0; i < condition_table().size(); ++i) {
+    std::string row;
+    ASSERT_TRUE(std::getline(lines, row));
+    EXPECT_EQ(row.find(" | "), bar) << row;
+    EXPECT_EQ(row.size(), header.size()) << row;
+    // The strategy column starts where its header does.
+    const std::string strategy(strategy_name(condition_table()[i].strategy));
+    EXPECT_EQ(row.find(" " + strategy + " ") + 1, header.find("strategy")) << row;
+  }
   const Outcome help = run("reproduce --help");
   EXPECT_NE(help.out.find("subset of: " + names + " "), std::string::npos) << help.out;
   const Outcome bad = run("run --condition sideways");
