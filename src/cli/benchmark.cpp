@@ -12,13 +12,17 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "atomic_file.hpp"
 #include "benchmark_json.hpp"
@@ -254,20 +258,73 @@ void add_failure_cause(const ForagerModel& model, Condition condition, std::uint
 }
 
 // Per condition, over every arena: the causes of its failed trials (numerical faults left out).
+// The re-runs share `threads` threads (0: every core), each trial's causes kept apart and
+// summed in the trials' order afterwards, so the counts are the same at any thread count. A
+// progress line on a terminal counts them.
 std::vector<FailureCauses> failure_causes(const BenchmarkOutcome& b,
                                           const std::vector<PreparedArena>& arenas,
-                                          const std::vector<ExperimentResult>& results) {
-  std::vector<FailureCauses> out(b.conditions.size());
+                                          const std::vector<ExperimentResult>& results,
+                                          int threads) {
+  struct Failed {
+    std::size_t arena, condition;
+    int trial;
+  };
+  std::vector<Failed> failed;
   for (std::size_t k = 0; k < arenas.size(); ++k) {
     for (std::size_t c = 0; c < results[k].conditions.size(); ++c) {
       const ConditionResult& cr = results[k].conditions[c];
       for (std::size_t t = 0; t < cr.runs.size(); ++t) {
         const TrialResult& r = cr.runs[t];
         if (r.found_all || r.failure == Failure::numerical) continue;
-        add_failure_cause(arenas[k].model_of(c), cr.condition, b.seed, static_cast<int>(t), b.starts,
-                          b.max_steps, r, out[c]);
+        failed.push_back({k, c, static_cast<int>(t)});
       }
     }
+  }
+  std::vector<FailureCauses> each(failed.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;  // guards the progress line and the first error
+  std::exception_ptr error;
+  ProgressLine progress(std::cerr, stderr_is_terminal(), static_cast<long long>(failed.size()), 0);
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < failed.size();) {
+      const Failed& f = failed[i];
+      const ConditionResult& cr = results[f.arena].conditions[f.condition];
+      const TrialResult& r = cr.runs[static_cast<std::size_t>(f.trial)];
+      try {
+        add_failure_cause(arenas[f.arena].model_of(f.condition), cr.condition, b.seed, f.trial,
+                          b.starts, b.max_steps, r, each[i]);
+        const std::lock_guard lock(mutex);
+        progress.trial_done(r.steps);
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+        next.store(failed.size());  // the others stop after their trial
+      }
+    }
+  };
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers = std::min<std::size_t>(
+      threads > 0 ? static_cast<std::size_t>(threads) : cores, std::max<std::size_t>(failed.size(), 1));
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t i = 1; i < workers; ++i) pool.emplace_back(work);
+    work();
+  }
+  progress.clear();
+  if (error) std::rethrow_exception(error);
+  std::vector<FailureCauses> out(b.conditions.size());
+  for (std::size_t i = 0; i < failed.size(); ++i) {
+    FailureCauses& to = out[failed[i].condition];
+    const FailureCauses& from = each[i];
+    to.failed += from.failed;
+    to.pinned += from.pinned;
+    to.sliding += from.sliding;
+    to.orbiting += from.orbiting;
+    to.roaming += from.roaming;
+    to.ended_touching += from.ended_touching;
+    for (std::size_t r = 0; r < to.rungs.size(); ++r) to.rungs[r] += from.rungs[r];
+    to.rung_failures += from.rung_failures;
+    to.gave_up += from.gave_up;
   }
   return out;
 }
@@ -520,7 +577,7 @@ int benchmark(const BenchmarkOptions& options) {
   print_summary(std::cout, b);
   std::optional<nlohmann::ordered_json> failures;
   if (opt.failures) {
-    const std::vector<FailureCauses> causes = failure_causes(b, arenas, results);
+    const std::vector<FailureCauses> causes = failure_causes(b, arenas, results, opt.threads);
     print_failures(std::cout, b, causes);
     failures =
         failures_json(b, causes, arenas.front().model->scenario().classify.window_steps);

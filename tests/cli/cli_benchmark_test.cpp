@@ -196,6 +196,15 @@ TEST_F(CliBenchmark, FailuresGivesTheCauseOfEveryFailedTrialFromItsTrace) {
   EXPECT_EQ(all["condition"], "progress+recovery");
   EXPECT_LE(pr["rungs_per_failed_trial"]["spin"].get<double>() * pr["failed"].get<double>(),
             all["spin"].get<double>());
+  // The re-runs share the threads; one thread gives the same file.
+  const auto one = dir_ / "bench-one-thread";
+  const auto r1 = run_cli({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "4",
+                           "--max-steps", "30000", "--conditions",
+                           "reactive,progress+recovery,stasis+cyclic", "--seed", "2", "--threads",
+                           "1", "--failures", "--out", one.string()},
+                          dir_);
+  ASSERT_EQ(r1.status, 0) << r1.err;
+  EXPECT_EQ(read_text(one / "failures.json"), read_text(out / "failures.json"));
   // Without the flag there is no failures.json, and a run into the directory removes it.
   const auto plain = run_cli({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "1",
                               "--max-steps", "3000", "--conditions", "reactive", "--out",
