@@ -418,10 +418,11 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     std::string sets;  // the condition's own settings, as its row's command gives them
     for (const std::string& setting : b.condition_settings[shown])
       sets += " --set " + render::shell_word(setting);
-    const render::PathRecord record = record_trial(
-        model, cr.condition,
-        make_trial_state(model, b.seed, cr.condition, trial, b.starts), b.max_steps,
-        t.steps);
+    // One run records both the figure's path and the replay (linked under the figure).
+    const std::string flags = " --scenario " + render::shell_word(b.arena_files[k]) + sets;
+    RecordedPathAndReplay recorded = record_path_and_replay(
+        model, cr.condition, b.seed, trial, b.starts, b.max_steps, flags, t.steps);
+    const render::PathRecord& record = recorded.path;
     const std::string family(arena_family_name(f));
     const std::string name(cr.condition.def().label);
     const std::string caption =
@@ -436,15 +437,12 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
         render::path_figure(model, record, "path-" + family,
                             "Path of " + name + " in a " + family + " arena", caption),
         dir));
-    // Its replay (docs/viewer.md), linked under the figure.
-    const std::string flags = " --scenario " + render::shell_word(b.arena_files[k]) + sets;
+    // Its replay (docs/viewer.md).
     const std::string page = "replays/path-" + family + ".html";
     figures.back().replay_command = render::view_command(
         cr.condition, b.seed, trial, b.starts, b.max_steps, flags, page);
-    write_replay_page(model,
-                      render::record_replay(model, cr.condition, b.seed, trial, b.starts,
-                                            b.max_steps, flags),
-                      b.arena_files[k], figures.back().replay_command, dir / page);
+    write_replay_page(model, std::move(recorded.replay), b.arena_files[k], figures.back().replay_command,
+                      dir / page);
     figures.back().replay = page;
   }
   write_file_atomically(dir / "benchmark.html", render::benchmark_html(b, command, figures));

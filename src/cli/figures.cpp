@@ -110,12 +110,18 @@ void check_figure_path(const std::string& path, const std::string& flag) {
                        "': unknown figure format (expected a file name ending in .svg or .png)");
 }
 
-render::PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
-                                long long max_steps, long long expected_steps) {
-  render::PathRecorder recorder(model, state);
-  recorder.reserve(static_cast<std::size_t>(std::max(expected_steps, 0LL)) + 1);
-  run_trial(model, condition, state, max_steps, recorder);
-  return recorder.take();
+RecordedPathAndReplay record_path_and_replay(const ForagerModel& model, Condition condition,
+                                             std::uint64_t seed, int trial, Starts starts,
+                                             long long max_steps, const std::string& flags,
+                                             long long expected_steps) {
+  render::PathRecorder path(model, make_trial_state(model, seed, condition, trial, starts));
+  path.reserve(static_cast<std::size_t>(std::max(expected_steps, 0LL)) + 1);
+  const StepObserver also{1, &path, [](void* recorder, const ForagerState& s) {
+                            (*static_cast<render::PathRecorder*>(recorder))(s);
+                          }};
+  render::ReplayTrial replay =
+      render::record_replay(model, condition, seed, trial, starts, max_steps, flags, also);
+  return {path.take(), std::move(replay)};
 }
 
 namespace {
@@ -130,14 +136,12 @@ struct RecordedTrial {
 RecordedTrial record_figure_and_replay(const ForagerModel& model, const ExperimentResult& result,
                                        const ExperimentReplay& replay, const std::string& flags) {
   const render::FigureTrial& t = replay.trial;
-  render::PathRecorder path(
-      model, make_trial_state(model, t.experiment_seed, t.condition, t.trial, t.starts));
-  path.reserve(static_cast<std::size_t>(std::max(t.steps, 0LL)) + 1);
-  const StepObserver also{1, &path, [](void* recorder, const ForagerState& s) {
-                            (*static_cast<render::PathRecorder*>(recorder))(s);
-                          }};
-  std::string page = experiment_replay_html(model, result, replay, flags, also);
-  return {render::prepare_figure_trial(model, t, path.take()), std::move(page)};
+  RecordedPathAndReplay r = record_path_and_replay(model, t.condition, t.experiment_seed, t.trial,
+                                                   t.starts, result.config.max_steps, flags,
+                                                   t.steps);
+  std::string page = replay_page_html(model, std::move(r.replay), "scenario.toml (the run's)",
+                                      replay.command);
+  return {render::prepare_figure_trial(model, t, std::move(r.path)), std::move(page)};
 }
 
 }  // namespace

@@ -9,15 +9,26 @@
 
 #include "figure_set.hpp"
 #include "path_record.hpp"
+#include "replay.hpp"
 #include "unstuck/experiment.hpp"
 
 namespace unstuck::cli {
 
-/// Runs a trial of `condition` from `state` (e.g. make_trial_state's: trials are
-/// deterministic), recording every step for the figures; `expected_steps` (its known length, if
-/// any) sizes the record up front.
-render::PathRecord record_trial(const ForagerModel& model, Condition condition, ForagerState state,
-                                long long max_steps, long long expected_steps = 0);
+/// A trial run once and recorded twice: its path at every step, for a figure, and its replay.
+struct RecordedPathAndReplay {
+  render::PathRecord path;
+  render::ReplayTrial replay;
+};
+
+/// Runs trial `trial` of `condition` from make_trial_state(model, seed, condition, trial,
+/// starts) (trials are deterministic) and records both; `flags` go into the replay's
+/// `unstuck run` command (render::record_replay), and `expected_steps` (the trial's known
+/// length) sizes the path's record up front. Touches no Cairo state, so it may run on any
+/// thread.
+RecordedPathAndReplay record_path_and_replay(const ForagerModel& model, Condition condition,
+                                             std::uint64_t seed, int trial, Starts starts,
+                                             long long max_steps, const std::string& flags,
+                                             long long expected_steps);
 
 /// Writes out/figures/<id>.svg and .png for every figure of the experiment, the drawn trials'
 /// replays out/replays/<id>.html, and out/report.html (all atomically, in the figures' order);

@@ -169,16 +169,6 @@ std::vector<ExperimentReplay> experiment_replays(const ExperimentResult& result,
   return replays;
 }
 
-std::string experiment_replay_html(const ForagerModel& model, const ExperimentResult& result,
-                                   const ExperimentReplay& replay, const std::string& flags,
-                                   StepObserver also) {
-  const render::FigureTrial& t = replay.trial;
-  return replay_page_html(model,
-                          render::record_replay(model, t.condition, t.experiment_seed, t.trial,
-                                                t.starts, result.config.max_steps, flags, also),
-                          "scenario.toml (the run's)", replay.command);
-}
-
 int view(const ViewOptions& opt) {
   if (opt.live) return live_view(opt);
   // Everything is checked before anything is run or written.

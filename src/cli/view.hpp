@@ -59,11 +59,4 @@ struct ExperimentReplay {
 std::vector<ExperimentReplay> experiment_replays(const ExperimentResult& result,
                                                  const std::string& flags);
 
-/// One of them re-run and recorded (render::record_replay, `also` seeing its steps too), as its
-/// page's HTML: a function of its arguments alone, so that the pages can be made on any thread
-/// in any order.
-std::string experiment_replay_html(const ForagerModel& model, const ExperimentResult& result,
-                                   const ExperimentReplay& replay, const std::string& flags,
-                                   StepObserver also = {});
-
 }  // namespace unstuck::cli
