@@ -148,8 +148,8 @@ std::string condition_choices();
 /// Why a table is not one the step and the outputs can run (empty if it is): at least one row
 /// and at most 256; names unique, of lower-case letters, digits, '+' and '-'; labels not empty;
 /// streams unique; a gate either fixed or from the detectors, the cyclic or the recurrence level
-/// (not both) only with the stasis level (the lane step's gate masks); colours 0xRRGGBB; a paper
-/// row's counts in range.
+/// (not both) only with the stasis level (the lane step's gate masks); colours 0xRRGGBB and
+/// unique; a paper row's counts in range.
 std::string condition_table_error(std::span<const ConditionDef> table);
 
 /// For tests: makes `table` the condition table while it lives (it must outlive this), after

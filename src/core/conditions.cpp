@@ -7,9 +7,10 @@ namespace unstuck {
 
 namespace {
 
-// The conditions, one row each, in the order every output lists them. Colours are from Okabe
-// and Ito's palette (src/render/plot.hpp), distinct for the common colour-vision deficiencies;
-// dashed curves differ by more than colour. Streams are the seed slots the conditions
+// The conditions, one row each, in the order every output lists them. Colours are Okabe and
+// Ito's eight (src/render/plot.hpp), distinct for the common colour-vision deficiencies, then
+// two of Paul Tol's muted palette (indigo, wine), made for the same: every row its own, since
+// a bar chart tells them apart by colour alone; dashed curves differ by more than colour. Streams are the seed slots the conditions
 // have always had, so every trial keeps its seed. The paper's rows are its Table 1, and the
 // reactive row its text ("never able to find all four patches").
 constexpr std::array kBuiltinTable = {
@@ -39,8 +40,8 @@ constexpr std::array kBuiltinTable = {
     ConditionDef{.name = "progress+recovery", .label = "progress+recovery", .colour = 0xCC79A7,
                  .strategy = Strategy::progress_recovery, .stream = 5},
     ConditionDef{.name = "progress+random-turn", .label = "progress+random-turn",
-                 .colour = 0x009E73, .strategy = Strategy::progress_random_turn, .stream = 10},
-    ConditionDef{.name = "reward-timeout", .label = "reward-timeout", .colour = 0x0072B2,
+                 .colour = 0x332288, .strategy = Strategy::progress_random_turn, .stream = 10},
+    ConditionDef{.name = "reward-timeout", .label = "reward-timeout", .colour = 0x882255,
                  .dashed = true, .inject = true, .strategy = Strategy::reward_timeout,
                  .stream = 6},
     ConditionDef{.name = "levy", .label = "levy", .colour = 0xF0E442,
@@ -90,6 +91,8 @@ constexpr TableProblem table_problem(std::span<const ConditionDef> table) {
     for (std::size_t j = 0; j < i; ++j) {
       if (table[j].name == d.name) return {i, "name: already an earlier row's"};
       if (table[j].stream == d.stream) return {i, "stream: already an earlier row's"};
+      if (table[j].colour == d.colour)
+        return {i, "colour: already an earlier row's (the figures tell the rows apart by it)"};
     }
   }
   return {};

@@ -186,7 +186,7 @@ TEST(Conditions, TableChecksNameTheRowAndField) {
     table.push_back(extra);
     return condition_table_error(table);
   };
-  const ConditionDef ok{.name = "new", .label = "new", .stream = 20};
+  const ConditionDef ok{.name = "new", .label = "new", .colour = 0x123456, .stream = 20};
   EXPECT_EQ(error_with(ok), "");
   ConditionDef d = ok;
   d.name = "stasis";
@@ -206,6 +206,10 @@ TEST(Conditions, TableChecksNameTheRowAndField) {
   d = ok;
   d.colour = 0x1000000;
   EXPECT_EQ(error_with(d), "condition table, row 5 (new): colour: expected 0xRRGGBB");
+  d = ok;
+  d.colour = 0xD55E00;  // stasis+cyclic's
+  EXPECT_EQ(error_with(d), "condition table, row 5 (new): colour: already an earlier row's (the "
+                           "figures tell the rows apart by it)");
   d = ok;
   d.gate_fixed = d.gate_stasis = true;
   EXPECT_EQ(error_with(d),
