@@ -161,12 +161,15 @@ TEST_F(CliBenchmark, EveryRowIsTheTrialsOfItsReproduceCommand) {
 }
 
 TEST_F(CliBenchmark, FailuresGivesTheCauseOfEveryFailedTrialFromItsTrace) {
+  auto failures_run = [&](const char* threads, const std::filesystem::path& out) {
+    return run_cli({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "4",
+                    "--max-steps", "30000", "--conditions",
+                    "reactive,progress+recovery,stasis+cyclic", "--seed", "2", "--threads",
+                    threads, "--failures", "--out", out.string()},
+                   dir_);
+  };
   const auto out = dir_ / "bench";
-  const auto r = run_cli({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "4",
-                          "--max-steps", "30000", "--conditions",
-                          "reactive,progress+recovery,stasis+cyclic", "--seed", "2", "--threads",
-                          "2", "--failures", "--out", out.string()},
-                         dir_);
+  const auto r = failures_run("2", out);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Why trials failed"), std::string::npos) << r.out;
   const json b = json::parse(read_text(out / "benchmark.json"));
@@ -198,11 +201,7 @@ TEST_F(CliBenchmark, FailuresGivesTheCauseOfEveryFailedTrialFromItsTrace) {
             all["spin"].get<double>());
   // The re-runs share the threads; one thread gives the same file.
   const auto one = dir_ / "bench-one-thread";
-  const auto r1 = run_cli({"benchmark", "--families", "maze", "--arenas", "1", "--trials", "4",
-                           "--max-steps", "30000", "--conditions",
-                           "reactive,progress+recovery,stasis+cyclic", "--seed", "2", "--threads",
-                           "1", "--failures", "--out", one.string()},
-                          dir_);
+  const auto r1 = failures_run("1", one);
   ASSERT_EQ(r1.status, 0) << r1.err;
   EXPECT_EQ(read_text(one / "failures.json"), read_text(out / "failures.json"));
   // Without the flag there is no failures.json, and a run into the directory removes it.

@@ -46,13 +46,19 @@ TEST(TypicalTrial, IsTheFirstOfTheCommonestFailureWhenMostFail) {
   EXPECT_EQ(typical_trial(runs({{1000, cyc}, {1000, st}})), 0);  // tie: the class seen first
 }
 
-TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
-  const ForagerModel model(testing::tiny_scenario());
+// Three trials of every paper condition in the tiny scenario, some of which fail.
+ExperimentConfig three_trials() {
   ExperimentConfig cfg;
   cfg.trials = 3;
   cfg.seed = 11;
   cfg.max_steps = 4000;
   cfg.threads = 1;
+  return cfg;
+}
+
+TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
+  const ForagerModel model(testing::tiny_scenario());
+  const ExperimentConfig cfg = three_trials();
   const ExperimentResult result = run_experiment(model, cfg);
   TempDir dir;
   std::set<std::string> ids;
@@ -95,12 +101,7 @@ TEST(ExperimentFigures, EveryFigureIsAValidNonBlankSvgAndPng) {
 // failed trial among them.
 TEST(ExperimentFigures, AskForEveryFigureTrialOnceInOrder) {
   const ForagerModel model(testing::tiny_scenario());
-  ExperimentConfig cfg;
-  cfg.trials = 3;
-  cfg.seed = 11;
-  cfg.max_steps = 4000;
-  cfg.threads = 1;
-  ExperimentResult result = run_experiment(model, cfg);
+  ExperimentResult result = run_experiment(model, three_trials());
   // One condition with a failure beside trials that found all food: a failure figure too.
   ConditionResult& c = result.conditions.front();
   for (TrialResult& t : c.runs) {
@@ -120,13 +121,7 @@ TEST(ExperimentFigures, AskForEveryFigureTrialOnceInOrder) {
       model, result, [&](const FigureSpec& f) { paths += f.id.starts_with("path-"); },
       [&](std::size_t i) {
         asked.push_back(i);
-        const FigureTrial& t = trials.at(i);
-        return prepare_figure_trial(
-            model, t,
-            testing::record_trial(
-                model, t.condition,
-                make_trial_state(model, t.experiment_seed, t.condition, t.trial, t.starts),
-                cfg.max_steps));
+        return testing::recorded_figure_trial(model, result, trials, i);
       });
   std::vector<std::size_t> expected(trials.size());
   for (std::size_t i = 0; i < expected.size(); ++i) expected[i] = i;

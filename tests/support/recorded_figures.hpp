@@ -22,17 +22,25 @@ inline PathRecord record_trial(const ForagerModel& model, Condition condition, F
   return recorder.take();
 }
 
+/// experiment_figure_trials(result)[i], `trials` holding them, run again and prepared to draw.
+inline RecordedFigureTrial recorded_figure_trial(const ForagerModel& model,
+                                                 const ExperimentResult& result,
+                                                 const std::vector<FigureTrial>& trials,
+                                                 std::size_t i) {
+  const FigureTrial& t = trials.at(i);
+  return prepare_figure_trial(
+      model, t,
+      record_trial(model, t.condition,
+                   make_trial_state(model, t.experiment_seed, t.condition, t.trial, t.starts),
+                   result.config.max_steps));
+}
+
 /// for_each_experiment_figure with each figure trial run again when its figure needs it.
 inline void for_each_recorded_figure(const ForagerModel& model, const ExperimentResult& result,
                                      const std::function<void(const FigureSpec&)>& emit) {
   const std::vector<FigureTrial> trials = experiment_figure_trials(result);
   for_each_experiment_figure(model, result, emit, [&](std::size_t i) {
-    const FigureTrial& t = trials.at(i);
-    return prepare_figure_trial(
-        model, t,
-        record_trial(model, t.condition,
-                     make_trial_state(model, t.experiment_seed, t.condition, t.trial, t.starts),
-                     result.config.max_steps));
+    return recorded_figure_trial(model, result, trials, i);
   });
 }
 
