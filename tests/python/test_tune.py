@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -221,3 +222,32 @@ def test_the_function_raises_the_right_types(tmp_path):
         tune.choose([])
     assert math.isfinite(tune.SPACE["levy"][1].value(0.5))
     assert not os.path.exists(tmp_path / "x.json")
+
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples" / "benchmark"
+
+
+@pytest.mark.parametrize("name", ["tuned.json", "tasks-tuned.json"])
+def test_the_repositorys_tuned_files_are_the_tuners_choice_and_the_benchmark_reads_them(
+        name, unstuck_bin, tmp_path):
+    """examples/benchmark/'s files (docs/benchmark.md's tuned runs): each condition's settings are
+    its candidate that choose() picks from the scores the file records, on the same budget for
+    every condition, and `unstuck benchmark --settings` runs them."""
+    doc = json.loads((EXAMPLES / name).read_text())
+    p = doc["provenance"]
+    sizes = {len(c) for c in p["candidates"].values()}
+    assert sizes == {p["budget"]["candidates_per_condition"]}
+    for condition, candidates in p["candidates"].items():
+        best = tune.choose(candidates)
+        assert p["chosen"][condition] == best, condition
+        assert doc["conditions"].get(condition, {}) == candidates[best]["settings"], condition
+        assert candidates[0]["settings"] == {}  # candidate 0: the defaults
+    families = p["training"]["families"]
+    r = subprocess.run([str(unstuck_bin), "benchmark", "--families", families[0], "--arenas", "1",
+                        "--trials", "1", "--max-steps", "2000", "--conditions",
+                        ",".join(p["candidates"]), "--settings", str(EXAMPLES / name),
+                        "--out", str(tmp_path / "b")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    settings = json.loads((tmp_path / "b" / "benchmark.json").read_text())["condition_settings"]
+    for condition, values in doc["conditions"].items():
+        assert len(settings.get(condition, [])) == len(values), condition  # {}: its defaults
