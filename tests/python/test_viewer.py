@@ -16,6 +16,7 @@ import math
 import os
 import pathlib
 import subprocess
+import time
 
 import pytest
 
@@ -171,14 +172,17 @@ def test_play_pause_buttons_speed_and_keys(chromium, pages, artifacts):
     page = open_page(chromium, pages["trial"])
     assert viewer(page, "step()") == 0
     page.select_option("#speed", "100")
+    started = time.monotonic()
     page.click("#play")
     assert page.get_attribute("#viewer", "data-playing") == "1"
-    page.wait_for_timeout(1500)
+    page.wait_for_function("window.unstuckViewer.step() >= 1000", timeout=20000)
     page.keyboard.press("Space")
+    elapsed = time.monotonic() - started
     assert page.get_attribute("#viewer", "data-playing") == "0"
     played = viewer(page, "step()")
-    # 100x simulated time at dt 0.1 s is 1,000 steps a second: about 1,500 steps in 1.5 s.
-    assert 300 < played < 4000, played
+    # 100x simulated time at dt 0.1 s is 1,000 steps a second, never more (a slow frame plays
+    # at most 0.25 s of it, so a loaded machine plays slower, never faster).
+    assert 1000 <= played <= 1000 * elapsed + 1, (played, elapsed)
     page.wait_for_timeout(300)
     assert viewer(page, "step()") == played  # paused
     check_body_at(page, rows[played])
@@ -308,11 +312,13 @@ def test_million_step_page_plays_and_shows_the_verdict(chromium, pages, artifact
     page = open_page(chromium, pages["million"])
     assert viewer(page, "lastStep") == 1_000_000
     page.select_option("#speed", "10000")
+    started = time.monotonic()
     page.click("#play")
-    page.wait_for_timeout(1000)
+    page.wait_for_function("window.unstuckViewer.step() >= 20000", timeout=20000)
     page.click("#play")
-    # 10,000x at dt 0.1 s: 100,000 steps a second of play.
-    assert 20_000 < viewer(page, "step()") < 400_000
+    elapsed = time.monotonic() - started
+    # 10,000x at dt 0.1 s: 100,000 steps a second of play, never more.
+    assert 20_000 <= viewer(page, "step()") <= 100_000 * elapsed + 1
     page.keyboard.press("End")
     marks = viewer(page, "marks(0)")
     assert marks[-1] == [1_000_000, "verdict", "failure: cycle"]
