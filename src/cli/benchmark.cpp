@@ -303,8 +303,8 @@ std::vector<FailureCauses> failure_causes(const BenchmarkOutcome& b,
     }
   };
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers = std::min<std::size_t>(
-      threads > 0 ? static_cast<std::size_t>(threads) : cores, std::max<std::size_t>(failed.size(), 1));
+  const std::size_t asked = threads > 0 ? static_cast<std::size_t>(threads) : cores;
+  const std::size_t workers = std::min<std::size_t>(asked, std::max<std::size_t>(failed.size(), 1));
   {
     std::vector<std::jthread> pool;
     for (std::size_t i = 1; i < workers; ++i) pool.emplace_back(work);
@@ -441,8 +441,8 @@ void write_benchmark_report(const BenchmarkOutcome& b, const std::vector<Prepare
     const std::string page = "replays/path-" + family + ".html";
     figures.back().replay_command = render::view_command(
         cr.condition, b.seed, trial, b.starts, b.max_steps, flags, page);
-    write_replay_page(model, std::move(recorded.replay), b.arena_files[k], figures.back().replay_command,
-                      dir / page);
+    write_replay_page(model, std::move(recorded.replay), b.arena_files[k],
+                      figures.back().replay_command, dir / page);
     figures.back().replay = page;
   }
   write_file_atomically(dir / "benchmark.html", render::benchmark_html(b, command, figures));

@@ -10,9 +10,10 @@ namespace {
 // The conditions, one row each, in the order every output lists them. Colours are Okabe and
 // Ito's eight (src/render/plot.hpp), distinct for the common colour-vision deficiencies, then
 // two of Paul Tol's muted palette (indigo, wine), made for the same: every row its own, since
-// a bar chart tells them apart by colour alone; dashed curves differ by more than colour. Streams are the seed slots the conditions
-// have always had, so every trial keeps its seed. The paper's rows are its Table 1, and the
-// reactive row its text ("never able to find all four patches").
+// a bar chart tells them apart by colour alone; dashed curves differ by more than colour.
+// Streams are the seed slots the conditions have always had, so every trial keeps its seed. The
+// paper's rows are its Table 1, and the reactive row its text ("never able to find all four
+// patches").
 constexpr std::array kBuiltinTable = {
     ConditionDef{.name = "reactive", .label = "reactive", .colour = 0x000000, .dashed = true,
                  .paper = PaperRow{.trials = 100, .found_all = 0, .note = "from its text (\"never "
