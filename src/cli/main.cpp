@@ -69,22 +69,16 @@ std::vector<std::string> condition_list(const std::string& text,
   return names;
 }
 
-// An empty string is a value, not "not given": `--scenario ''` is no file name, `--dt ''` no
-// number. Every option that takes a value is refused empty (--conditions and --families say
-// more about their lists themselves).
-// Names joined with ", ": every arena family's, or a list's.
+// Names joined with ", ", for the help text.
 std::string listed(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
 }
-std::string family_names() {
-  std::vector<std::string> names;
-  for (const unstuck::ArenaFamily f : unstuck::kAllArenaFamilies)
-    names.emplace_back(unstuck::arena_family_name(f));
-  return listed(names);
-}
 
+// An empty string is a value, not "not given": `--scenario ''` is no file name, `--dt ''` no
+// number. Every option that takes a value is refused empty (--conditions and --families say
+// more about their lists themselves).
 void refuse_empty_values(const CLI::App& command) {
   for (const CLI::Option* option : command.get_options()) {
     if (option->count() == 0 || option->get_expected_max() == 0) continue;  // absent, or a flag
@@ -270,7 +264,7 @@ int main(int argc, char** argv) {
       ->check(whole_range(1, 100000))
       ->capture_default_str();
   evaluate_cmd->add_option("--families", eval_families,
-                           "Comma-separated arena families: " + family_names() +
+                           "Comma-separated arena families: " + unstuck::arena_family_choices() +
                                " (default: paper to rooms; paper is the --scenario's own arena)");
   evaluate_cmd->add_option("--seed", eval.settings.seed, "Seed")
       ->check(seed_validator())
@@ -303,7 +297,7 @@ int main(int argc, char** argv) {
   auto* benchmark_cmd = app.add_subcommand(
       "benchmark", "Run every condition on arenas drawn from families (docs/benchmark.md)");
   benchmark_cmd->add_option("--families", bench_families,
-                            "Comma-separated arena families: " + family_names() +
+                            "Comma-separated arena families: " + unstuck::arena_family_choices() +
                                 " (default: " + listed(unstuck::BenchmarkSettings{}.families) +
                                 ")");
   benchmark_cmd
