@@ -345,9 +345,8 @@ const char* live_player_script() {
     g.fillRect(r0[0], r0[1], (S.start_region[2] - S.start_region[0]) * view.scale,
                (S.start_region[3] - S.start_region[1]) * view.scale);
     patches().forEach(function (p, i) {
-      // An eaten-up patch: dashed, at its first radius (the scenario's size).
-      var c = px(p.x, p.y), first = S.patches[i] ? S.patches[i][2] : 1;
-      var r = p.eaten ? S.radius_per_sqrt_size * Math.sqrt(first) : p.radius;
+      // An eaten-up patch: dashed, at its first radius (the scenario's, patches' fourth element).
+      var c = px(p.x, p.y), r = p.eaten && S.patches[i] ? S.patches[i][3] : p.radius;
       var decoy = S.patches[i] && S.patches[i][4] === 1;  // scent without food: a ring
       g.beginPath(); g.arc(c[0], c[1], Math.max(1, r * view.scale), 0, 2 * Math.PI);
       if (decoy) { g.strokeStyle = D.colours.patch; g.lineWidth = 3; g.stroke(); }
@@ -485,7 +484,7 @@ const char* live_player_script() {
     var k = -1, best = Infinity;
     S.patches.forEach(function (q, i) {
       var d = Math.hypot(q[0] - p[0], q[1] - p[1]);
-      if (d < best && d <= S.radius_per_sqrt_size * Math.sqrt(q[2]) + 2) { best = d; k = i; }
+      if (d < best && d <= q[3] + 2) { best = d; k = i; }
     });
     if (k < 0) return false;
     var before = edits.patches;

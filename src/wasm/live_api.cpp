@@ -236,7 +236,6 @@ EMSCRIPTEN_KEEPALIVE const char* unstuck_live_scenario() {
        json_number(sc.strategies.progress_recovery.time) +
        ",\"reward-timeout\":" + json_number(sc.strategies.reward_timeout.time) +
        ",\"levy\":" + json_number(sc.strategies.levy.time) + "}";
-  o += ",\"radius_per_sqrt_size\":" + json_number(sc.food.radius_per_sqrt_size);
   o += ",\"toml\":" + json_string(scenario_to_toml(sc)) + "}";
   l.text = std::move(o);
   return l.text.c_str();

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import os
 import pathlib
+import re
 import shlex
 import shutil
 import subprocess
@@ -200,8 +201,10 @@ def test_decoys_stay_decoys_through_an_edit(chromium, unstuck_bin, tmp_path):
     scenario = live(page, "scenario()")
     patches = scenario["patches"]
     assert sum(len(q) == 5 and q[4] == 1 for q in patches) == declared
+    per_sqrt_size = float(re.search(r"^radius_per_sqrt_size = ([0-9.]+)", arena.read_text(),
+                                    re.M).group(1))
     for q in patches:
-        assert q[3] == pytest.approx(scenario["radius_per_sqrt_size"] * math.sqrt(q[2]))
+        assert q[3] == pytest.approx(per_sqrt_size * math.sqrt(q[2]))
 
     # Shift-click the centre of the food patch farthest from any barrier: it is taken away.
     def clearance(q):
